@@ -1,0 +1,43 @@
+# ssli: interactive trajectory prediction with interaction pretext tasks.
+# One library target per top-level folder; a folder depends only on folders
+# below it (io <- interact <- nets <- losses <- solver <- bin; metrics uses io
+# and interact). See ../shared/BUILD_NOTES.md for the Debian stack facts.
+cmake_minimum_required(VERSION 3.25)
+project(ssli LANGUAGES CXX C)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(gflags REQUIRED)
+find_package(glog 0.6 REQUIRED)
+find_package(Ceres 2.1 REQUIRED)
+find_package(fcl 0.7 REQUIRED)
+find_package(GTest REQUIRED)
+find_package(benchmark REQUIRED)
+find_package(Threads REQUIRED)
+find_package(pugixml REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(ZLIB REQUIRED)
+
+include(cmake/SsliLibrary.cmake)
+
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+
+add_subdirectory(io)
+add_subdirectory(interact)
+add_subdirectory(nets)
+add_subdirectory(losses)
+add_subdirectory(solver)
+add_subdirectory(metrics)
+add_subdirectory(tools)
+add_subdirectory(bin)
+
+enable_testing()
+add_subdirectory(tests)
+add_subdirectory(bench)

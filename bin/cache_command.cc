@@ -1,0 +1,58 @@
+// ssli cache: Argoverse-format CSV scenes (+ optional map) -> dataset cache.
+#include <cstdio>
+#include <iostream>
+
+#include <gflags/gflags.h>
+#include <glog/logging.h>
+
+#include "bin/command.h"
+#include "bin/common_flags.h"
+#include "io/atomic_file.h"
+#include "io/cache_builder.h"
+
+DEFINE_string(frame, "robust", "target frame: robust (SPEC §1 default) or paper");
+DEFINE_string(summary_json, "", "also write the build summary as JSON here");
+
+namespace ssli {
+namespace {
+
+int RunCache(const std::vector<std::string>&) {
+  std::string error;
+  CacheBuildOptions options;
+  if (FLAGS_data.empty() || FLAGS_out.empty()) {
+    std::cerr << "ssli cache: --data and --out are required\n";
+    return 2;
+  }
+  options.inputs = ListSceneFiles(FLAGS_data, &error);
+  if (options.inputs.empty()) {
+    std::cerr << "ssli cache: " << error << "\n";
+    return 1;
+  }
+  options.output_path = FLAGS_out;
+  options.map = FLAGS_map;
+  options.jobs = FLAGS_jobs;
+  if (!ParseFrameMode(FLAGS_frame, &options.preprocess.frame_mode)) {
+    std::cerr << "ssli cache: --frame must be robust or paper\n";
+    return 2;
+  }
+  options.metadata_json = "{\"frame\":\"" + FLAGS_frame + "\",\"map\":\"" + FLAGS_map + "\"}";
+  CacheBuildSummary summary;
+  if (!BuildDatasetCache(options, &summary, &error)) {
+    std::cerr << "ssli cache: " << error << "\n";
+    return 1;
+  }
+  std::cout << "dataset cache " << FLAGS_out << "\n" << summary.Table();
+  for (const auto& e : summary.errors) std::cout << "  skipped: " << e << "\n";
+  if (!FLAGS_summary_json.empty() &&
+      !WriteFileAtomically(FLAGS_summary_json, summary.Json() + "\n", &error)) {
+    std::cerr << "ssli cache: " << error << "\n";
+    return 1;
+  }
+  return summary.scenes_written > 0 ? 0 : 1;
+}
+
+}  // namespace
+}  // namespace ssli
+
+SSLI_REGISTER_COMMAND(cache, "build a dataset cache from CSV scenes (+ map)", "data,map,out,jobs",
+                      ssli::RunCache);

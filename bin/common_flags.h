@@ -1,0 +1,15 @@
+// Flags shared by several subcommands. gflags names are process-global, so a
+// flag used by more than one command is defined once, in common_flags.cc, and
+// each command lists the shared flags it reads in its registration (they are
+// shown by `ssli <command> --help`).
+#pragma once
+
+#include <gflags/gflags.h>
+
+DECLARE_string(data);   // scenes: a directory of .csv files (or one file)
+DECLARE_string(map);    // a vector-map XML file or a directory of <CITY_NAME>.xml
+DECLARE_string(out);    // output file or directory
+DECLARE_string(scene);  // one scene: .csv path, or name / index inside --cache
+DECLARE_string(cache);  // a dataset cache file
+DECLARE_int32(jobs);    // worker threads
+DECLARE_int32(seed);    // random seed

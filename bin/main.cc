@@ -1,0 +1,88 @@
+// ssli: one command with subcommands. `ssli help` lists them;
+// `ssli <command> --help` prints that command's flags.
+#include <algorithm>
+#include <cstring>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include <gflags/gflags.h>
+#include <glog/logging.h>
+
+#include "bin/command.h"
+
+namespace ssli {
+
+std::vector<Command>& CommandRegistry() {
+  static std::vector<Command> registry;
+  return registry;
+}
+
+namespace {
+
+void PrintCommands() {
+  auto commands = CommandRegistry();
+  std::sort(commands.begin(), commands.end(),
+            [](const Command& a, const Command& b) { return a.name < b.name; });
+  std::cout << "usage: ssli <command> [--flags]\n\ncommands:\n";
+  for (const Command& c : commands) {
+    std::cout << "  " << c.name << std::string(c.name.size() < 12 ? 12 - c.name.size() : 1, ' ')
+              << c.summary << "\n";
+  }
+  std::cout << "\n`ssli <command> --help` lists a command's flags.\n";
+}
+
+void PrintCommandHelp(const Command& command) {
+  std::cout << "ssli " << command.name << ": " << command.summary << "\n\nflags:\n";
+  std::vector<gflags::CommandLineFlagInfo> flags;
+  gflags::GetAllFlags(&flags);
+  const std::string shared = "," + command.shared_flags + ",";
+  for (const auto& f : flags) {
+    const bool is_shared = f.filename.find("common_flags") != std::string::npos &&
+                           shared.find("," + f.name + ",") != std::string::npos;
+    if (f.filename != command.source_file && !is_shared) continue;
+    std::cout << "  --" << f.name << " (" << f.type << ", default \"" << f.default_value
+              << "\")\n      " << f.description << "\n";
+  }
+}
+
+}  // namespace
+}  // namespace ssli
+
+int main(int argc, char** argv) {
+  using ssli::CommandRegistry;
+  FLAGS_logtostderr = true;
+  google::InitGoogleLogging(argv[0]);
+  if (argc < 2 || !std::strcmp(argv[1], "help") || !std::strcmp(argv[1], "--help") ||
+      !std::strcmp(argv[1], "-h")) {
+    if (argc >= 3) argv[1] = argv[2], argv[2] = const_cast<char*>("--help");
+    else {
+      ssli::PrintCommands();
+      return 0;
+    }
+  }
+  const std::string name = argv[1];
+  auto& registry = CommandRegistry();
+  auto it = std::find_if(registry.begin(), registry.end(),
+                         [&](const ssli::Command& c) { return c.name == name; });
+  if (it == registry.end()) {
+    std::cerr << "ssli: unknown command '" << name << "'\n\n";
+    ssli::PrintCommands();
+    return 2;
+  }
+  for (int i = 2; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--help") || !std::strcmp(argv[i], "-h")) {
+      ssli::PrintCommandHelp(*it);
+      return 0;
+    }
+  }
+  // Parse the command's flags; argv[1] (the command name) is skipped.
+  std::vector<char*> args = {argv[0]};
+  for (int i = 2; i < argc; ++i) args.push_back(argv[i]);
+  int n = static_cast<int>(args.size());
+  char** p = args.data();
+  gflags::SetUsageMessage("ssli " + name);
+  gflags::ParseCommandLineFlags(&n, &p, /*remove_flags=*/true);
+  std::vector<std::string> positional(p + 1, p + n);
+  return it->run(positional);
+}

@@ -1,0 +1,51 @@
+// ssli render: draw a scene (CSV + optional map) as SVG.
+#include <iostream>
+#include <sstream>
+
+#include <gflags/gflags.h>
+
+#include "bin/command.h"
+#include "bin/common_flags.h"
+#include "io/argoverse_csv.h"
+#include "io/atomic_file.h"
+#include "io/map_catalog.h"
+#include "io/scene_svg.h"
+
+DEFINE_double(radius, 60.0, "view radius in metres around the target");
+DEFINE_string(highlight, "", "comma-separated TRACK_IDs drawn red (interacting agents)");
+
+namespace ssli {
+namespace {
+
+int RunRender(const std::vector<std::string>&) {
+  std::string error;
+  Scene scene;
+  if (FLAGS_scene.empty() || !ReadArgoverseCsv(FLAGS_scene, &scene, &error)) {
+    std::cerr << "ssli render: " << (FLAGS_scene.empty() ? "--scene is required" : error) << "\n";
+    return FLAGS_scene.empty() ? 2 : 1;
+  }
+  MapCatalog maps;
+  const VectorMap* map = nullptr;
+  if (!maps.Open(FLAGS_map, &error) || !maps.ForCity(scene.city, &map, &error)) {
+    std::cerr << "ssli render: " << error << "\n";
+    return 1;
+  }
+  SceneSvgOptions options;
+  options.view_radius = FLAGS_radius;
+  std::stringstream ids(FLAGS_highlight);
+  for (std::string id; std::getline(ids, id, ',');)
+    if (!id.empty()) options.highlight.insert(id);
+  const std::string out = FLAGS_out.empty() ? "scene.svg" : FLAGS_out;
+  if (!WriteFileAtomically(out, RenderSceneSvg(scene, map, options), &error)) {
+    std::cerr << "ssli render: " << error << "\n";
+    return 1;
+  }
+  std::cout << "wrote " << out << "\n";
+  return 0;
+}
+
+}  // namespace
+}  // namespace ssli
+
+SSLI_REGISTER_COMMAND(render, "draw a scene (lanes, past, futures) as SVG", "scene,map,out",
+                      ssli::RunRender);

@@ -1,0 +1,1 @@
+ssli_library(ssli_interact DEPS ssli_io fcl)

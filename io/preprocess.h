@@ -1,0 +1,58 @@
+// SPEC §1 preprocessing: raw Scene (+ optional map) -> SceneTensors.
+//
+// Target frame (paper or robust mode), actor selection, the 20x3 past input,
+// the 30-step future with validity, and the lane graph. A scene without a map
+// gets an empty lane graph.
+//
+//   ssli::PreprocessOptions options;           // robust frame, 100 m box
+//   ssli::SceneTensors tensors;
+//   ssli::PreprocessSkipReason reason;
+//   if (!ssli::PreprocessScene(scene, &map, options, &tensors, &error, &reason)) skip(reason);
+#pragma once
+
+#include <string>
+
+#include "io/scene.h"
+#include "io/scene_tensors.h"
+#include "io/vector_map.h"
+
+namespace ssli {
+
+enum class FrameMode {
+  kPaper,   // heading of raw p19 - p18 (the paper's §V-D rule)
+  kRobust,  // smoother on observed steps 0..19, heading at 19 (SPEC §1 default)
+};
+bool ParseFrameMode(const std::string& name, FrameMode* mode);  // "paper" | "robust"
+
+struct PreprocessOptions {
+  FrameMode frame_mode = FrameMode::kRobust;
+  double actor_box = 100.0;        // keep actors with |x|,|y| <= actor_box at step 19 (frame)
+  double lane_box = 100.0;         // lanes whose frame bounding box meets [-lane_box, lane_box]^2
+  double cross_distance = 6.0;     // left/right edges: nearest neighbour-lane node within this
+  double cross_angle_deg = 45.0;   // ... whose direction differs by less than this
+
+  bool IsValid(std::string* error) const;
+};
+
+enum class PreprocessSkipReason {
+  kNone = 0,
+  kAgentMissingNow,       // AGENT not observed at step 19
+  kAgentNoHeading,        // paper mode: step 18 missing or p18 == p19
+};
+const char* PreprocessSkipReasonName(PreprocessSkipReason reason);
+
+// The SPEC §1 target frame for `scene`; false (with reason) if it cannot be
+// built in the chosen mode.
+bool ComputeTargetFrame(const Scene& scene, FrameMode mode, TargetFrame* frame,
+                        std::string* error, PreprocessSkipReason* reason = nullptr);
+
+// SPEC §1 actor rule: track observed at step 19 whose step-19 position lies
+// in [-box, box]^2 of the frame. The target always qualifies.
+bool IsActorKept(const Track& track, const TargetFrame& frame, double box);
+
+// `map` may be null (map-free scene: empty lane graph).
+bool PreprocessScene(const Scene& scene, const VectorMap* map, const PreprocessOptions& options,
+                     SceneTensors* tensors, std::string* error,
+                     PreprocessSkipReason* reason = nullptr);
+
+}  // namespace ssli

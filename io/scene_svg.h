@@ -1,0 +1,46 @@
+// Draws a scene as SVG: lanes (grey, with direction ticks; intersection
+// lanes dashed), every actor's past (black), the target's future (yellow),
+// other futures (grey, or red for highlighted tracks such as the interacting
+// agents), current positions as dots, optional predicted modes (blue, opacity
+// by probability) and marked steps (red rings, e.g. CAM collision steps).
+// The view is centred on the target at step 19, north up, with a scale bar.
+//
+//   ssli::SceneSvgOptions options;
+//   options.highlight = {"track-7"};
+//   std::string svg = ssli::RenderSceneSvg(scene, &map, options);
+#pragma once
+
+#include <set>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "io/scene.h"
+#include "io/vector_map.h"
+
+namespace ssli {
+
+struct PredictedMode {
+  std::string track_id;
+  double probability = 1.0;
+  std::vector<Eigen::Vector2d> xy;  // city coordinates, future steps 1..30
+};
+
+struct MarkedPoint {
+  Eigen::Vector2d xy;       // city coordinates
+  std::string label;        // tooltip
+};
+
+struct SceneSvgOptions {
+  double view_radius = 60.0;          // metres around the target at step 19
+  double pixels_per_metre = 6.0;
+  std::set<std::string> highlight;    // track ids drawn red (interacting agents)
+  std::vector<PredictedMode> predictions;
+  std::vector<MarkedPoint> marks;
+  std::string title;                  // default: scene name and city
+};
+
+std::string RenderSceneSvg(const Scene& scene, const VectorMap* map, const SceneSvgOptions& options);
+
+}  // namespace ssli

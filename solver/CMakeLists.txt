@@ -1,0 +1,1 @@
+ssli_library(ssli_solver DEPS ssli_losses Ceres::ceres)

@@ -1,0 +1,1 @@
+ssli_test(ssli_io_tests DEPS ssli_io)

@@ -18,8 +18,10 @@ namespace fs = std::filesystem;
 
 std::string SampleDir() { return std::string(SSLI_TEST_DATA_DIR) + "/argoverse_sample/data"; }
 
+// One directory per test: ctest runs tests of this file in parallel.
 std::string TempDir(const std::string& name) {
-  const std::string dir = testing::TempDir() + "/ssli_cache_" + name;
+  const std::string dir = testing::TempDir() + "/ssli_cache_" + name + "_" +
+                          testing::UnitTest::GetInstance()->current_test_info()->name();
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;

@@ -10,7 +10,6 @@
 #include "io/atomic_file.h"
 #include "io/cache_builder.h"
 
-DEFINE_string(frame, "robust", "target frame: robust (SPEC §1 default) or paper");
 DEFINE_string(summary_json, "", "also write the build summary as JSON here");
 
 namespace ssli {
@@ -54,5 +53,5 @@ int RunCache(const std::vector<std::string>&) {
 }  // namespace
 }  // namespace ssli
 
-SSLI_REGISTER_COMMAND(cache, "build a dataset cache from CSV scenes (+ map)", "data,map,out,jobs",
+SSLI_REGISTER_COMMAND(cache, "build a dataset cache from CSV scenes (+ map)", "data,map,out,jobs,frame",
                       ssli::RunCache);

@@ -7,3 +7,4 @@ DEFINE_string(scene, "", "a scene .csv file, or a scene name / record index insi
 DEFINE_string(cache, "", "dataset cache file");
 DEFINE_int32(jobs, 2, "worker threads");
 DEFINE_int32(seed, 1, "random seed");
+DEFINE_string(frame, "robust", "target frame: robust (SPEC §1 default: smoothed observed heading) or paper (raw p19 - p18)");

@@ -13,3 +13,4 @@ DECLARE_string(scene);  // one scene: .csv path, or name / index inside --cache
 DECLARE_string(cache);  // a dataset cache file
 DECLARE_int32(jobs);    // worker threads
 DECLARE_int32(seed);    // random seed
+DECLARE_string(frame);  // target frame: robust (SPEC §1 default) or paper

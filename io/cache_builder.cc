@@ -182,7 +182,7 @@ bool BuildDatasetCache(const CacheBuildOptions& options, CacheBuildSummary* summ
   std::vector<std::thread> threads;
   for (int t = 0; t < options.jobs; ++t) threads.emplace_back(worker);
 
-  ProgressLine progress("cache", n, "scenes", options.show_progress);
+  ProgressLine progress(options.progress_label, n, "scenes", options.show_progress);
   bool write_ok = true;
   for (; next_to_write < n; ) {
     SceneResult r;

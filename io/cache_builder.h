@@ -40,6 +40,7 @@ struct CacheBuildOptions {
   SceneProcessor processor;         // optional
   std::string metadata_json = "{}"; // stored in the cache header
   bool show_progress = true;        // progress line on stderr
+  std::string progress_label = "cache";
   int max_error_messages = 20;      // kept in the summary
 
   bool IsValid(std::string* error) const;

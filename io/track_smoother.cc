@@ -170,6 +170,9 @@ bool SmoothTrack(const Track& track, const std::array<double, kSceneSteps>& time
     solver_options.logging_type = ceres::SILENT;
     solver_options.minimizer_progress_to_stdout = false;
     solver_options.num_threads = 1;
+    // The cost is quadratic but for the Huber tails: start as Gauss-Newton
+    // (huge trust region), which saves about one LM iteration per track.
+    solver_options.initial_trust_region_radius = 1e10;
     ceres::Solver::Summary summary;
     ceres::Solve(solver_options, &problem, &summary);
     out.solver_iterations = static_cast<int>(summary.iterations.size());

@@ -1,0 +1,84 @@
+// ssli label: Argoverse-format CSV scenes (+ optional map) -> dataset cache
+// with interaction labels (SPEC §2-§4), label_report.json, a summary table,
+// and optionally the candidate table (--dump_pairs).
+//
+//   ssli label --data=data/train --map=data/maps --out=out/train_labels --jobs=2
+//              --dump_pairs=out/train_pairs.csv
+//
+// Writes OUT/dataset.cache (each scene flagged interactive or not in its
+// kSectionInteractionLabels section) and OUT/label_report.json.
+#include <filesystem>
+#include <iostream>
+
+#include <gflags/gflags.h>
+#include <glog/logging.h>
+
+#include "bin/command.h"
+#include "bin/common_flags.h"
+#include "interact/label_options.h"
+#include "interact/labeling_collector.h"
+#include "io/atomic_file.h"
+#include "io/cache_builder.h"
+
+DEFINE_string(dump_pairs, "",
+              "write one CSV row per SPEC §2 candidate here "
+              "(scene,target,other,d_min,oncoming,kept,intent,rg,cd,dm,ti)");
+
+namespace ssli {
+namespace {
+
+int RunLabel(const std::vector<std::string>&) {
+  if (FLAGS_data.empty() || FLAGS_out.empty()) {
+    std::cerr << "ssli label: --data and --out are required\n";
+    return 2;
+  }
+  std::string error;
+  CacheBuildOptions build;
+  build.inputs = ListSceneFiles(FLAGS_data, &error);
+  if (build.inputs.empty()) {
+    std::cerr << "ssli label: " << error << "\n";
+    return 1;
+  }
+  std::error_code ec;
+  std::filesystem::create_directories(FLAGS_out, ec);
+  if (ec) {
+    std::cerr << "ssli label: " << FLAGS_out << ": " << ec.message() << "\n";
+    return 1;
+  }
+  if (!ParseFrameMode(FLAGS_frame, &build.preprocess.frame_mode)) {
+    std::cerr << "ssli label: --frame must be robust or paper\n";
+    return 2;
+  }
+  build.progress_label = "label";
+  LabelOptions label_options;
+  label_options.frame_mode = build.preprocess.frame_mode;
+  label_options.actor_box = build.preprocess.actor_box;
+  LabelingCollector collector(label_options, /*collect_pairs=*/!FLAGS_dump_pairs.empty());
+  build.output_path = FLAGS_out + "/dataset.cache";
+  build.map = FLAGS_map;
+  build.jobs = FLAGS_jobs;
+  build.processor = collector.Processor();
+  build.metadata_json = "{\"frame\":\"" + FLAGS_frame + "\",\"map\":\"" + FLAGS_map + "\",\"labels\":1}";
+  CacheBuildSummary summary;
+  if (!BuildDatasetCache(build, &summary, &error)) {
+    std::cerr << "ssli label: " << error << "\n";
+    return 1;
+  }
+  const LabelReport report = collector.Report(summary);
+  std::cout << "labeled dataset cache " << build.output_path << "\n" << report.SummaryTable();
+  for (const auto& e : summary.errors) std::cout << "  skipped: " << e << "\n";
+  const std::string report_path = FLAGS_out + "/label_report.json";
+  if (!WriteFileAtomically(report_path, report.ToJson(), &error) ||
+      (!FLAGS_dump_pairs.empty() &&
+       !WriteFileAtomically(FLAGS_dump_pairs, collector.PairTable(build.inputs), &error))) {
+    std::cerr << "ssli label: " << error << "\n";
+    return 1;
+  }
+  return summary.scenes_written > 0 ? 0 : 1;
+}
+
+}  // namespace
+}  // namespace ssli
+
+SSLI_REGISTER_COMMAND(label, "label interacting pairs and pretext labels; write a labeled cache",
+                      "data,map,out,jobs,frame", ssli::RunLabel);

@@ -1,0 +1,58 @@
+// SPEC §3: the target's intent (7 classes) from its whole 50-step
+// trajectory smoothed by the SPEC §1 smoother, with or without a map.
+//
+// Rules, in order: (1) moved < 2 m: Other; (2) |dpsi| > 150 deg: Other
+// (U-turn); (3) Left if dpsi >= 30 deg or (map) >= 10 future steps on a LEFT
+// lane, Right likewise (both: the sign of dpsi decides, >= 0 is left), with
+// -waiting if the speed stays < 1 m/s for >= 10 consecutive steps;
+// (4) |dpsi| < 15 deg and a lane change: Lane-change; (5) |dpsi| < 15 deg:
+// Straight; (6) Other. dpsi is the unwrapped heading change from step 19 to
+// the target's last valid step, left positive.
+//
+//   ssli::IntentEvidence evidence;
+//   ssli::Intent intent = ssli::ClassifyIntent(target, smooth, frame, &map, &corridors,
+//                                              options, &evidence);
+//
+// A static target (no step moving >= 0.5 m/s, SPEC §1) has no heading: its
+// dpsi is 0 and its lane matches skip the direction test.
+#pragma once
+
+#include "interact/label_classes.h"
+#include "interact/label_options.h"
+#include "interact/lane_corridor.h"
+#include "io/scene.h"
+#include "io/scene_tensors.h"
+#include "io/track_smoother.h"
+#include "io/vector_map.h"
+
+namespace ssli {
+
+// Which rule of SPEC §3 decided, and the quantities it looked at, so a label
+// can be audited.
+struct IntentEvidence {
+  int rule = 0;                     // 1..6 as numbered above
+  double moved = 0.0;               // metres between first and last smoothed positions
+  double dpsi_deg = 0.0;            // unwrapped heading change 19 -> last valid step
+  bool slow = false;                // speed < slow_speed on >= slow_min_steps consecutive steps
+  int left_lane_steps = 0;          // (map) future steps matched to a LEFT lane
+  int right_lane_steps = 0;         // (map) ... to a RIGHT lane
+  int lane_now = -1;                // (map) lane index matched at step 19, -1 unmatched
+  int lane_last = -1;               // (map) lane index matched at the last valid step
+  bool lane_change_by_map = false;  // rule 4 decided with lanes (else by lateral offset)
+  double lateral_change = 0.0;      // target-frame y(last) - y(19) of the smoothed track
+};
+
+// `map` and `corridors` are both null (map-free) or both set (corridors
+// over *map). `smooth` must be the whole-track smoothing of `target`, which
+// must be observed at step 19.
+Intent ClassifyIntent(const Track& target, const SmoothedTrack& smooth, const TargetFrame& frame,
+                      const VectorMap* map, LaneCorridors* corridors, const LabelOptions& options,
+                      IntentEvidence* evidence);
+
+// SPEC §1 lane matching of `track` at `step` with LabelPosition and the
+// whole-track smoothed heading at that step (direction test skipped for a
+// static track). -1 if unmatched or the step has no label position.
+int MatchTrackLane(const VectorMap& map, const Track& track, const SmoothedTrack& smooth, int step,
+                   const LabelOptions& options, std::vector<int>* scratch = nullptr);
+
+}  // namespace ssli

@@ -1,0 +1,56 @@
+#include "interact/label_options.h"
+
+#include <cmath>
+
+#include "io/scene.h"
+
+namespace ssli {
+
+bool LabelOptions::IsValid(std::string* error) const {
+  auto fail = [&](const std::string& what) {
+    if (error) *error = "LabelOptions: " + what;
+    return false;
+  };
+  auto positive = [](double v) { return std::isfinite(v) && v > 0; };
+  auto angle = [](double v) { return std::isfinite(v) && v > 0 && v <= 180; };
+  std::string smoother_error;
+  if (!smoother.IsValid(&smoother_error)) return fail(smoother_error);
+  if (smoother.first_step != 0 || smoother.last_step != kSceneSteps - 1)
+    return fail("smoother must cover the whole track (steps 0..49): labels use the future");
+  if (!positive(actor_box)) return fail("actor_box must be > 0");
+  if (!positive(lane_match_distance)) return fail("lane_match_distance must be > 0");
+  if (!angle(lane_match_angle_deg)) return fail("lane_match_angle_deg must be in (0, 180]");
+  if (!(std::isfinite(corridor_length) && corridor_length >= 0))
+    return fail("corridor_length must be >= 0");
+  if (min_future_steps < 1 || min_future_steps > kFutureSteps)
+    return fail("min_future_steps must be in [1, 30]");
+  if (!positive(interaction_distance)) return fail("interaction_distance must be > 0");
+  if (!angle(oncoming_angle_deg)) return fail("oncoming_angle_deg must be in (0, 180]");
+  if (closing_step <= kNowStep || closing_step >= kSceneSteps)
+    return fail("closing_step must be a future step (20..49)");
+  if (!(std::isfinite(min_moved_distance) && min_moved_distance >= 0))
+    return fail("min_moved_distance must be >= 0");
+  if (!(straight_angle_deg > 0 && straight_angle_deg <= turn_angle_deg &&
+        turn_angle_deg <= u_turn_angle_deg && u_turn_angle_deg <= 360))
+    return fail("need 0 < straight_angle_deg <= turn_angle_deg <= u_turn_angle_deg <= 360");
+  if (turn_lane_min_steps < 1 || turn_lane_min_steps > kFutureSteps)
+    return fail("turn_lane_min_steps must be in [1, 30]");
+  if (!positive(slow_speed)) return fail("slow_speed must be > 0");
+  if (slow_min_steps < 1 || slow_min_steps > kSceneSteps)
+    return fail("slow_min_steps must be in [1, 50]");
+  if (!positive(lane_change_offset)) return fail("lane_change_offset must be > 0");
+  if (range_gap_future_step < 1 || range_gap_future_step > kFutureSteps)
+    return fail("range_gap_future_step must be in [1, 30]");
+  if (!(cd_edge_near > 0 && cd_edge_near < cd_edge_mid && cd_edge_mid < cd_edge_far &&
+        std::isfinite(cd_edge_far)))
+    return fail("need 0 < cd_edge_near < cd_edge_mid < cd_edge_far");
+  if (!positive(dm_threshold)) return fail("dm_threshold must be > 0");
+  if (!positive(ti_weak_distance)) return fail("ti_weak_distance must be > 0");
+  if (!(ti_lane_half_width > 0 && ti_lane_half_width < ti_neighbour_outer &&
+        std::isfinite(ti_neighbour_outer)))
+    return fail("need 0 < ti_lane_half_width < ti_neighbour_outer");
+  if (!angle(ti_heading_deg)) return fail("ti_heading_deg must be in (0, 180]");
+  return true;
+}
+
+}  // namespace ssli

@@ -1,0 +1,66 @@
+#include "interact/labeling_collector.h"
+
+#include <filesystem>
+
+#include <glog/logging.h>
+
+#include "interact/interaction_section.h"
+#include "interact/pair_table.h"
+#include "interact/scene_labels.h"
+#include "io/dataset_cache.h"
+
+namespace ssli {
+
+LabelingCollector::LabelingCollector(const LabelOptions& options, bool collect_pairs)
+    : options_(options), collect_pairs_(collect_pairs) {
+  if (collect_pairs_) options_.exact_far_distances = true;
+  std::string error;
+  CHECK(options_.IsValid(&error)) << error;
+}
+
+SceneProcessor LabelingCollector::Processor() {
+  return [this](const Scene& scene, const VectorMap* map, CachedScene* cached,
+                std::string* skip_reason,
+                std::string* error) { return Process(scene, map, cached, skip_reason, error); };
+}
+
+bool LabelingCollector::Process(const Scene& scene, const VectorMap* map, CachedScene* cached,
+                                std::string* skip_reason, std::string* error) {
+  SceneLabels labels;
+  InteractionSection section;
+  // The cached frame, so labels and tensors agree on every frame rule.
+  if (!LabelSceneInFrame(scene, map, cached->tensors.frame, options_, &labels, error) ||
+      !MakeInteractionSection(scene, labels, cached->tensors, &section, error)) {
+    *skip_reason = "label_failed";
+    return false;
+  }
+  cached->sections[kSectionInteractionLabels] = EncodeInteractionSection(section);
+  std::string rows;
+  if (collect_pairs_) AppendPairRows(scene, labels, &rows);
+  std::lock_guard<std::mutex> lock(mutex_);
+  report_.AddScene(labels);
+  if (collect_pairs_) rows_[scene.name] = std::move(rows);
+  return true;
+}
+
+LabelReport LabelingCollector::Report(const CacheBuildSummary& build) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  LabelReport report = report_;
+  report.scenes_read = build.scenes_read;
+  report.scenes_skipped.clear();
+  for (const auto& [reason, count] : build.skipped) report.scenes_skipped[reason] = count;
+  report.seconds = build.seconds;
+  return report;
+}
+
+std::string LabelingCollector::PairTable(const std::vector<std::string>& inputs) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::string out = PairTableHeader();
+  for (const std::string& path : inputs) {
+    auto it = rows_.find(std::filesystem::path(path).stem().string());
+    if (it != rows_.end()) out += it->second;
+  }
+  return out;
+}
+
+}  // namespace ssli

@@ -1,0 +1,58 @@
+// Interaction labeling inside a dataset-cache build (`ssli label`): a
+// SceneProcessor for BuildDatasetCache (io/cache_builder.h) that labels each
+// preprocessed scene in the cached tensors' target frame, stores the
+// InteractionSection in the cached scene, and accumulates the LabelReport
+// and, optionally, the `--dump_pairs` table.
+//
+//   ssli::LabelingCollector collector(label_options, /*collect_pairs=*/true);
+//   ssli::CacheBuildOptions build;
+//   build.processor = collector.Processor();   // collector must outlive the build
+//   ssli::BuildDatasetCache(build, &summary, &error);
+//   ssli::LabelReport report = collector.Report(summary);
+//   std::string csv = collector.PairTable(build.inputs);
+//
+// Thread-safe: the processor may run on several workers at once.
+#pragma once
+
+#include <map>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "interact/label_options.h"
+#include "interact/label_report.h"
+#include "io/cache_builder.h"
+
+namespace ssli {
+
+class LabelingCollector {
+ public:
+  // With `collect_pairs`, every candidate row is kept for PairTable() and
+  // far candidates get exact distances (LabelOptions::exact_far_distances).
+  LabelingCollector(const LabelOptions& options, bool collect_pairs);
+  LabelingCollector(const LabelingCollector&) = delete;
+  LabelingCollector& operator=(const LabelingCollector&) = delete;
+
+  // Skips a scene whose labeling fails with reason "label_failed".
+  SceneProcessor Processor();
+
+  // The labeled scenes' totals, with the files read and skipped (by any
+  // stage) and the wall time taken from the build summary.
+  LabelReport Report(const CacheBuildSummary& build) const;
+
+  // Header plus the rows of every labeled scene, scenes in the order of
+  // `inputs` (CSV paths; a scene is matched by file stem).
+  std::string PairTable(const std::vector<std::string>& inputs) const;
+
+ private:
+  bool Process(const Scene& scene, const VectorMap* map, CachedScene* cached,
+               std::string* skip_reason, std::string* error);
+
+  LabelOptions options_;
+  bool collect_pairs_;
+  mutable std::mutex mutex_;
+  LabelReport report_;                       // labeled scenes only
+  std::map<std::string, std::string> rows_;  // scene name -> its rows
+};
+
+}  // namespace ssli

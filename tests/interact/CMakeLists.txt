@@ -1,0 +1,1 @@
+ssli_test(ssli_interact_tests DEPS ssli_interact)

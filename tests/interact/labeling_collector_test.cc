@@ -1,0 +1,127 @@
+// `ssli label`'s library path end to end on the five real Argoverse files
+// (map-free) plus the argoverse-api fixture with 2 timestamps: the cache
+// builder with the labeling processor, the report, the pair table and the
+// cached interaction sections. Expected totals are sums over the reference
+// table of argoverse_sample_test.cc (independent labeler).
+#include "interact/labeling_collector.h"
+
+#include <filesystem>
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "interact/interaction_section.h"
+#include "io/dataset_cache.h"
+
+namespace ssli {
+namespace {
+
+namespace fs = std::filesystem;
+
+class LabelingCollectorTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("ssli_label_test_" + std::to_string(getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_ / "scenes");
+    const fs::path data = fs::path(SSLI_TEST_DATA_DIR) / "argoverse_sample";
+    for (const char* name : {"2645", "3700", "3828", "3861", "4791"})
+      fs::copy_file(data / "data" / (std::string(name) + ".csv"),
+                    dir_ / "scenes" / (std::string(name) + ".csv"));
+    fs::copy_file(data / "api_fixture_0.csv", dir_ / "scenes" / "0.csv");
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  fs::path dir_;
+};
+
+TEST_F(LabelingCollectorTest, LabelsCachesAndReports) {
+  LabelingCollector collector(LabelOptions(), /*collect_pairs=*/true);
+  CacheBuildOptions build;
+  std::string error;
+  build.inputs = ListSceneFiles((dir_ / "scenes").string(), &error);
+  ASSERT_EQ(build.inputs.size(), 6u) << error;
+  build.output_path = (dir_ / "labels.cache").string();
+  build.jobs = 2;
+  build.show_progress = false;
+  build.processor = collector.Processor();
+  CacheBuildSummary summary;
+  ASSERT_TRUE(BuildDatasetCache(build, &summary, &error)) << error;
+  EXPECT_EQ(summary.scenes_written, 5);
+
+  const LabelReport report = collector.Report(summary);
+  EXPECT_EQ(report.scenes_read, 6);
+  EXPECT_EQ(report.scenes_skipped, (std::map<std::string, int64_t>{{"wrong_step_count", 1}}));
+  EXPECT_EQ(report.interactive, 4);  // 2645 has no kept pair
+  EXPECT_EQ(report.non_interactive, 1);
+  EXPECT_EQ(report.candidates, 53);  // 11 + 15 + 14 + 2 + 11
+  EXPECT_EQ(report.pairs_kept, 7);
+  EXPECT_EQ(report.pairs_dropped_oncoming, 0);
+  EXPECT_EQ(report.intent_hist[int(Intent::kStraight)], 3);
+  EXPECT_EQ(report.intent_hist[int(Intent::kLaneChange)], 1);
+  EXPECT_EQ(report.intent_hist[int(Intent::kRightTurn)], 1);
+  EXPECT_EQ(report.cd_hist, (std::array<int64_t, 4>{3, 2, 1, 1}));
+  EXPECT_EQ(report.dm_hist, (std::array<int64_t, 3>{3, 4, 0}));
+  EXPECT_EQ(report.ti_hist, (std::array<int64_t, 5>{2, 2, 0, 0, 3}));
+  EXPECT_EQ(report.rg_count, 7);
+  EXPECT_NEAR(report.RgMean(), 11.183853770114284, 1e-9);
+  EXPECT_NEAR(report.RgStd(), 7.172943053858991, 1e-9);
+
+  // The JSON carries the keys with the same numbers.
+  const nlohmann::json j = nlohmann::json::parse(report.ToJson());
+  for (const char* key : {"scenes_read", "scenes_skipped", "interactive", "non_interactive",
+                          "candidates", "pairs_kept", "pairs_dropped_oncoming", "intent_hist",
+                          "cd_hist", "dm_hist", "ti_hist", "rg_mean", "rg_std", "seconds"}) {
+    EXPECT_TRUE(j.contains(key)) << key;
+  }
+  EXPECT_EQ(j["scenes_skipped"]["wrong_step_count"], 1);
+  EXPECT_EQ(j["intent_hist"]["Lane-change"], 1);
+  EXPECT_EQ(j["intent_hist"]["Left-turn-waiting"], 0);
+  EXPECT_EQ(j["cd_hist"]["<=5"], 3);
+  EXPECT_EQ(j["dm_hist"]["closing"], 4);
+  EXPECT_EQ(j["ti_hist"]["weak"], 3);
+  EXPECT_NEAR(j["rg_mean"].get<double>(), 11.183853770114284, 1e-9);
+
+  // Pair table: header + 53 rows, scenes in input order (0.csv skipped).
+  const std::string csv = collector.PairTable(build.inputs);
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 54);
+  EXPECT_EQ(csv.rfind("scene,target,other,d_min,oncoming,kept,intent,rg,cd,dm,ti\n2645,", 0), 0u);
+  EXPECT_NE(csv.find("\n3861,00000000-0000-0000-0000-000000042732,"
+                     "00000000-0000-0000-0000-000000043093,0.3854,0,1,Straight,3.1656,0,0,1\n"),
+            std::string::npos);
+
+  // Every cached scene has its section; its pairs point at actor rows with
+  // the candidate's TRACK_ID.
+  DatasetCacheReader reader;
+  ASSERT_TRUE(reader.Open(build.output_path, &error)) << error;
+  ASSERT_EQ(reader.size(), 5);
+  int kept = 0, interactive = 0;
+  for (int i = 0; i < reader.size(); ++i) {
+    CachedScene cached;
+    ASSERT_TRUE(reader.Read(i, &cached, &error)) << error;
+    ASSERT_TRUE(cached.sections.count(kSectionInteractionLabels));
+    InteractionSection section;
+    ASSERT_TRUE(
+        DecodeInteractionSection(cached.sections[kSectionInteractionLabels], &section, &error))
+        << error;
+    interactive += section.interactive;
+    for (const InteractionPair& p : section.pairs) {
+      ASSERT_GE(p.actor, 1);
+      ASSERT_LT(p.actor, cached.tensors.num_actors());
+      kept += p.kept;
+    }
+    if (cached.tensors.name == "3861") {
+      ASSERT_EQ(section.pairs.size(), 2u);
+      EXPECT_EQ(section.intent, Intent::kStraight);
+      const InteractionPair& p = section.pairs[1];
+      EXPECT_EQ(cached.tensors.track_id[p.actor], "00000000-0000-0000-0000-000000043093");
+      EXPECT_NEAR(p.d_min, 0.3854192056, 1e-9);
+      EXPECT_EQ(p.labels.ti, Interaction::kCloseFollow);
+    }
+  }
+  EXPECT_EQ(kept, 7);
+  EXPECT_EQ(interactive, 4);
+}
+
+}  // namespace
+}  // namespace ssli

@@ -6,7 +6,7 @@ add_test(NAME cli.help COMMAND ssli help)
 set_tests_properties(cli.help PROPERTIES PASS_REGULAR_EXPRESSION "cache.*inspect.*render")
 
 add_test(NAME cli.cache_help COMMAND ssli cache --help)
-set_tests_properties(cli.cache_help PROPERTIES PASS_REGULAR_EXPRESSION "--frame.*--data.*--jobs")
+set_tests_properties(cli.cache_help PROPERTIES PASS_REGULAR_EXPRESSION "--data.*--frame.*--jobs")
 
 add_test(NAME cli.unknown_command COMMAND ssli frobnicate)
 set_tests_properties(cli.unknown_command PROPERTIES WILL_FAIL TRUE)

@@ -9,10 +9,13 @@
 #include "io/argoverse_csv.h"
 #include "io/atomic_file.h"
 #include "io/map_catalog.h"
+#include "interact/scene_labels.h"
 #include "io/scene_svg.h"
 
 DEFINE_double(radius, 60.0, "view radius in metres around the target");
-DEFINE_string(highlight, "", "comma-separated TRACK_IDs drawn red (interacting agents)");
+DEFINE_string(highlight, "", "comma-separated TRACK_IDs drawn red");
+DEFINE_bool(interacting, false,
+            "label the scene (SPEC §2) and draw its interacting agents red, as in the paper's figure");
 
 namespace ssli {
 namespace {
@@ -36,6 +39,20 @@ int RunRender(const std::vector<std::string>&) {
   for (std::string id; std::getline(ids, id, ',');)
     if (!id.empty()) options.highlight.insert(id);
   const std::string out = FLAGS_out.empty() ? "scene.svg" : FLAGS_out;
+  if (FLAGS_interacting) {
+    SceneLabels labels;
+    LabelOptions label_options;
+    if (!ParseFrameMode(FLAGS_frame, &label_options.frame_mode) ||
+        !LabelScene(scene, map, label_options, &labels, &error)) {
+      std::cerr << "ssli render: " << (error.empty() ? "bad --frame" : error) << "\n";
+      return 1;
+    }
+    for (const CandidateLabel& c : labels.candidates)
+      if (c.kept) options.highlight.insert(scene.tracks[c.track_index].id);
+    options.title = "scene " + scene.name + " (" + scene.city + "), intent " +
+                    IntentName(labels.intent) + ", " + std::to_string(labels.num_kept) +
+                    " interacting";
+  }
   if (!WriteFileAtomically(out, RenderSceneSvg(scene, map, options), &error)) {
     std::cerr << "ssli render: " << error << "\n";
     return 1;
@@ -47,5 +64,5 @@ int RunRender(const std::vector<std::string>&) {
 }  // namespace
 }  // namespace ssli
 
-SSLI_REGISTER_COMMAND(render, "draw a scene (lanes, past, futures) as SVG", "scene,map,out",
+SSLI_REGISTER_COMMAND(render, "draw a scene (lanes, past, futures) as SVG", "scene,map,out,frame",
                       ssli::RunRender);

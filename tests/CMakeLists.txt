@@ -1,4 +1,5 @@
 include(GoogleTest)
 add_subdirectory(io)
 add_subdirectory(interact)
+add_subdirectory(metrics)
 add_subdirectory(cli)

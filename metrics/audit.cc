@@ -1,0 +1,422 @@
+#include "metrics/audit.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <set>
+#include <sstream>
+#include <tuple>
+
+#include <glog/logging.h>
+#include <nlohmann/json.hpp>
+
+#include "interact/label_classes.h"
+#include "interact/label_options.h"
+#include "interact/scene_labels.h"
+#include "io/argoverse_csv.h"
+#include "io/atomic_file.h"
+#include "io/map_catalog.h"
+#include "io/scene_svg.h"
+#include "metrics/predictions_csv.h"
+#include "metrics/scene_forecast_builder.h"
+#include "metrics/scene_labels_adapter.h"
+
+namespace ssli {
+
+bool AuditOptions::IsValid(std::string* error) const {
+  std::string problem;
+  if (predictions_path.empty())
+    problem = "a predictions file is required";
+  else if (data_path.empty())
+    problem = "a scene directory (or file) is required";
+  else if (out_dir.empty())
+    problem = "an output directory is required";
+  else if (worst_scenes < 0)
+    problem = "worst_scenes must be >= 0";
+  if (!problem.empty()) {
+    if (error) *error = "AuditOptions: " + problem;
+    return false;
+  }
+  SceneMetricsOptions m;
+  m.miss_threshold = miss_threshold;
+  m.cam_distance = cam_distance;
+  return m.IsValid(error);
+}
+
+namespace {
+
+namespace fs = std::filesystem;
+
+SceneMetricsOptions MetricsOptionsOf(const AuditOptions& o) {
+  SceneMetricsOptions m;
+  m.miss_threshold = o.miss_threshold;
+  m.cam_distance = o.cam_distance;
+  m.keep_events = true;
+  m.box_cam = true;
+  return m;
+}
+
+// The CSV that holds `scene`, or "" with a reason if there is none.
+std::string ScenePath(const AuditOptions& o, bool data_is_dir, const std::string& scene,
+                      std::string* reason) {
+  if (data_is_dir) {
+    const fs::path p = fs::path(o.data_path) / (scene + ".csv");
+    if (fs::exists(p)) return p.string();
+    *reason = "no scene file " + p.string();
+    return "";
+  }
+  if (fs::path(o.data_path).stem().string() == scene) return o.data_path;
+  *reason = "not the scene given (" + o.data_path + ")";
+  return "";
+}
+
+// Reads the scene, joins its predictions and (with options.label_scenes)
+// labels it; false with a reason.
+bool LoadScene(const AuditOptions& options, MapCatalog* maps, const std::string& path,
+               const ScenePredictions& group, Scene* scene, SceneForecast* forecast,
+               SceneLabels* labels, std::string* reason) {
+  if (!ReadArgoverseCsv(path, scene, reason) ||
+      !BuildSceneForecast(*scene, group.tracks, forecast, reason))
+    return false;
+  if (!options.label_scenes) return true;
+  const VectorMap* map = nullptr;
+  return maps->ForCity(scene->city, &map, reason) &&
+         LabelScene(*scene, map, LabelOptions(), labels, reason) &&
+         AttachSceneLabels(*scene, *labels, forecast, reason);
+}
+
+// Why each candidate near the target was (not) labeled interacting.
+void ExplainPairs(const Scene& scene, const SceneLabels& labels, nlohmann::json* out) {
+  const double d_th = LabelOptions().interaction_distance;
+  for (const CandidateLabel& c : labels.candidates) {
+    if (!c.kept && !(c.d_min_exact && c.d_min < d_th)) continue;
+    const PretextLabels& l = c.labels;
+    nlohmann::json j = {{"scene", scene.name},
+                        {"target", scene.target().id},
+                        {"track", scene.tracks[c.track_index].id},
+                        {"intent", IntentName(labels.intent)},
+                        {"d_min", c.d_min},
+                        {"t1", c.t1},
+                        {"t2", c.t2},
+                        {"oncoming", c.oncoming},
+                        {"kept", c.kept}};
+    j["RG"] = l.rg_valid ? nlohmann::json(l.rg) : nlohmann::json();
+    j["CD"] = l.cd_valid ? nlohmann::json(CdClassName(l.cd)) : nlohmann::json();
+    j["DM"] = l.dm_valid ? nlohmann::json(DmClassName(l.dm)) : nlohmann::json();
+    j["TI"] = l.ti_valid ? nlohmann::json(InteractionName(l.ti)) : nlohmann::json();
+    out->push_back(std::move(j));
+  }
+}
+
+nlohmann::json EventJson(const std::string& scene, int k, const SceneForecast& f,
+                         const CamEvent& e) {
+  return {{"scene", scene},
+          {"K", k},
+          {"track_a", f.agents[e.agent_a].track_id},
+          {"track_b", f.agents[e.agent_b].track_id},
+          {"step", e.step},
+          {"predicted_distance", e.predicted_distance},
+          {"true_distance", e.true_distance}};
+}
+
+nlohmann::json BoxEventJson(const std::string& scene, int k, const SceneForecast& f,
+                            const BoxCamEvent& e) {
+  return {{"scene", scene},
+          {"K", k},
+          {"track_a", f.agents[e.agent_a].track_id},
+          {"track_b", f.agents[e.agent_b].track_id},
+          {"step", e.step},
+          {"predicted_distance", e.predicted_distance},
+          {"true_distance", e.true_distance},
+          {"true_gap", e.true_gap}};
+}
+
+CamComparison Compare(const std::vector<SceneMetrics>& scenes, int k) {
+  CamComparison c;
+  c.k = k;
+  using Key = std::tuple<size_t, int, int, int>;
+  std::set<Key> centre, box;
+  for (size_t s = 0; s < scenes.size(); ++s) {
+    for (const CamEvent& e : k == 1 ? scenes[s].cam_1_events : scenes[s].cam_6_events)
+      centre.insert({s, e.agent_a, e.agent_b, e.step});
+    for (const BoxCamEvent& e : k == 1 ? scenes[s].box_cam_1_events : scenes[s].box_cam_6_events)
+      box.insert({s, e.agent_a, e.agent_b, e.step});
+  }
+  c.centre_events = centre.size();
+  c.box_events = box.size();
+  for (const Key& key : centre) c.both += box.count(key);
+  c.centre_only = c.centre_events - c.both;
+  c.box_only = c.box_events - c.both;
+  return c;
+}
+
+std::vector<WorstList> WorstScenes(const std::vector<SceneMetrics>& scenes, int n) {
+  struct Metric {
+    const char* name;
+    double (*value)(const SceneMetrics&);  // NaN: not available for the scene
+    bool positive_only;                    // list only scenes with a value > 0
+  };
+  static const Metric kMetrics[] = {
+      {"minFDE_6",
+       [](const SceneMetrics& s) { return s.target_k6.evaluated ? s.target_k6.fde : NAN; }, false},
+      {"minADE_6",
+       [](const SceneMetrics& s) { return s.target_k6.evaluated ? s.target_k6.ade : NAN; }, false},
+      {"minFDE_1",
+       [](const SceneMetrics& s) { return s.target_k1.evaluated ? s.target_k1.fde : NAN; }, false},
+      {"CAM_6", [](const SceneMetrics& s) { return static_cast<double>(s.cam_6); }, true},
+      {"CAM_1", [](const SceneMetrics& s) { return static_cast<double>(s.cam_1); }, true},
+      {"box_CAM_6", [](const SceneMetrics& s) { return static_cast<double>(s.box_cam_6); }, true},
+      {"i_minFDE_6",
+       [](const SceneMetrics& s) {
+         double sum = 0;
+         int n = 0;
+         for (const InteractingAgentMetrics& j : s.interacting)
+           if (j.k6.evaluated) sum += j.k6.fde, ++n;
+         return n > 0 ? sum / n : NAN;
+       },
+       false},
+  };
+  std::vector<WorstList> lists;
+  for (const Metric& m : kMetrics) {
+    WorstList list;
+    list.metric = m.name;
+    for (const SceneMetrics& s : scenes) {
+      const double v = m.value(s);
+      if (std::isnan(v) || (m.positive_only && v <= 0)) continue;
+      list.scenes.push_back({s.name, v});
+    }
+    std::sort(list.scenes.begin(), list.scenes.end(),
+              [](const RankedScene& a, const RankedScene& b) {
+                return a.value != b.value ? a.value > b.value : a.scene < b.scene;
+              });
+    if (static_cast<int>(list.scenes.size()) > n) list.scenes.resize(n);
+    lists.push_back(std::move(list));
+  }
+  return lists;
+}
+
+std::string Fixed(double v, int digits = 3) {
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), "%.*f", digits, v);
+  return buf;
+}
+
+// The picture of one audited scene: every predicted mode, the CAM_6 events
+// (centre and box) marked at both agents' predicted positions.
+std::string ScenePicture(const Scene& scene, const SceneForecast& f, const SceneMetrics& m,
+                         const VectorMap* map) {
+  SceneSvgOptions o;
+  for (const AgentForecast& a : f.agents)
+    for (int mode = 0; mode < a.num_modes(); ++mode) {
+      PredictedMode p;
+      p.track_id = a.track_id;
+      p.probability = a.probabilities.empty() ? 1.0 : a.probabilities[mode];
+      p.xy.assign(a.modes[mode].begin(), a.modes[mode].end());
+      o.predictions.push_back(std::move(p));
+    }
+  const AgentDisplacement& t = m.target_k6;
+  o.title = scene.name + " (" + scene.city + ")" +
+            (t.evaluated ? "  minFDE_6 " + Fixed(t.fde) : std::string()) + "  CAM_6 " +
+            std::to_string(m.cam_6) + "  box CAM_6 " + std::to_string(std::max(0, m.box_cam_6));
+  for (int j : f.interacting) o.highlight.insert(f.agents[j].track_id);
+  // The positions CAM_6 judged: each agent's minFDE_6 mode.
+  std::vector<int> mode6;
+  for (const AgentForecast& a : f.agents) {
+    const AgentDisplacement d = EvaluateAgentDisplacement(a, DisplacementOptions());
+    mode6.push_back(d.evaluated ? d.mode : 0);
+  }
+  auto mark = [&](const char* kind, int a, int b, int step, double pred, double truth) {
+    const std::string label = std::string(kind) + " step " + std::to_string(step) + ": " +
+                              f.agents[a].track_id + " / " + f.agents[b].track_id + ", predicted " +
+                              Fixed(pred, 2) + " m, true " + Fixed(truth, 2) + " m";
+    o.highlight.insert(f.agents[a].track_id);
+    o.highlight.insert(f.agents[b].track_id);
+    for (int agent : {a, b})
+      o.marks.push_back({f.agents[agent].modes[mode6[agent]][step - 1], label});
+  };
+  for (const CamEvent& e : m.cam_6_events)
+    mark("CAM_6", e.agent_a, e.agent_b, e.step, e.predicted_distance, e.true_distance);
+  for (const BoxCamEvent& e : m.box_cam_6_events)
+    mark("box CAM_6", e.agent_a, e.agent_b, e.step, e.predicted_distance, e.true_distance);
+  return RenderSceneSvg(scene, map, o);
+}
+
+std::string SummaryText(const AuditSummary& s, const AuditOptions& o) {
+  std::ostringstream out;
+  out << "ssli audit of " << o.predictions_path << " against " << o.data_path << "\n\n";
+  out << FormatMetricsTables({{"predictions", "-", "-", &s.report}}) << "\n";
+  out << "CAM: centre distance < " << Fixed(o.cam_distance, 1)
+      << " m vs oriented footprints overlapping (events summed over scenes)\n";
+  out << "  K  centre   box   both  centre-only  box-only\n";
+  for (const CamComparison& c : s.cam_comparison) {
+    char line[160];
+    std::snprintf(line, sizeof(line), "  %d  %6lld %5lld %6lld  %11lld  %8lld\n", c.k,
+                  static_cast<long long>(c.centre_events), static_cast<long long>(c.box_events),
+                  static_cast<long long>(c.both), static_cast<long long>(c.centre_only),
+                  static_cast<long long>(c.box_only));
+    out << line;
+  }
+  out << "\nWorst " << o.worst_scenes << " scenes per metric\n";
+  for (const WorstList& w : s.worst) {
+    out << "  " << w.metric << ":";
+    if (w.scenes.empty()) out << " (none)";
+    for (const RankedScene& r : w.scenes) out << " " << r.scene << " (" << Fixed(r.value) << ")";
+    out << "\n";
+  }
+  if (!s.skipped.empty()) {
+    out << "\nSkipped " << s.skipped.size() << " scene(s):\n";
+    for (size_t i = 0; i < s.skipped.size() && i < 20; ++i)
+      out << "  " << s.skipped[i].scene << ": " << s.skipped[i].reason << "\n";
+    if (s.skipped.size() > 20) out << "  ... (all in audit_report.json)\n";
+  }
+  return out.str();
+}
+
+}  // namespace
+
+std::string AuditSummary::BriefReport() const {
+  std::ostringstream out;
+  out << "audited " << report.scenes << " scenes (" << report.agents << " agents), skipped "
+      << skipped.size() << "\n";
+  for (const CamComparison& c : cam_comparison)
+    out << "CAM_" << c.k << " events: centre " << c.centre_events << ", box " << c.box_events
+        << " (both " << c.both << ")\n";
+  for (const std::string& f : written) out << "wrote " << f << "\n";
+  return out.str();
+}
+
+bool RunAudit(const AuditOptions& options, AuditSummary* summary, std::string* error) {
+  CHECK(summary != nullptr);
+  if (!options.IsValid(error)) return false;
+  std::vector<TrackPrediction> predictions;
+  if (!ReadPredictionsCsv(options.predictions_path, &predictions, error)) return false;
+  MapCatalog maps;
+  if (!maps.Open(options.map_path, error)) return false;
+  std::error_code ec;
+  fs::create_directories(options.out_dir, ec);
+  if (ec) {
+    if (error) *error = options.out_dir + ": cannot create directory: " + ec.message();
+    return false;
+  }
+  const bool data_is_dir = fs::is_directory(options.data_path);
+  if (!data_is_dir && !fs::is_regular_file(options.data_path)) {
+    if (error) *error = options.data_path + ": no such scene file or directory";
+    return false;
+  }
+
+  AuditSummary s;
+  const SceneMetricsOptions metrics_options = MetricsOptionsOf(options);
+  const std::vector<ScenePredictions> groups = GroupPredictionsByScene(predictions);
+  std::vector<SceneMetrics> per_scene;
+  std::vector<size_t> group_of;  // per_scene[i] comes from groups[group_of[i]]
+  std::vector<std::string> path_of;
+  nlohmann::json cam_events = nlohmann::json::array(), box_events = nlohmann::json::array();
+  nlohmann::json pairs = nlohmann::json::array();
+  for (size_t g = 0; g < groups.size(); ++g) {
+    std::string reason;
+    const std::string path = ScenePath(options, data_is_dir, groups[g].scene, &reason);
+    Scene scene;
+    SceneForecast forecast;
+    SceneLabels labels;
+    SceneMetrics m;
+    if (path.empty() ||
+        !LoadScene(options, &maps, path, groups[g], &scene, &forecast, &labels, &reason) ||
+        !EvaluateScene(forecast, metrics_options, &m, &reason)) {
+      s.skipped.push_back({groups[g].scene, reason});
+      continue;
+    }
+    if (options.label_scenes) ExplainPairs(scene, labels, &pairs);
+    for (int k : {1, 6}) {
+      for (const CamEvent& e : k == 1 ? m.cam_1_events : m.cam_6_events)
+        cam_events.push_back(EventJson(m.name, k, forecast, e));
+      for (const BoxCamEvent& e : k == 1 ? m.box_cam_1_events : m.box_cam_6_events)
+        box_events.push_back(BoxEventJson(m.name, k, forecast, e));
+    }
+    per_scene.push_back(std::move(m));
+    group_of.push_back(g);
+    path_of.push_back(path);
+  }
+  s.cam_comparison = {Compare(per_scene, 1), Compare(per_scene, 6)};
+  s.worst = WorstScenes(per_scene, options.worst_scenes);
+
+  // Pictures of the worst scenes (each once).
+  nlohmann::json pictures = nlohmann::json::array();
+  if (options.pictures && options.worst_scenes > 0) {
+    std::set<std::string> drawn;
+    const fs::path dir = fs::path(options.out_dir) / "svg";
+    for (const WorstList& w : s.worst)
+      for (const RankedScene& r : w.scenes) {
+        if (!drawn.insert(r.scene).second) continue;
+        size_t i = 0;
+        while (per_scene[i].name != r.scene) ++i;
+        Scene scene;
+        SceneForecast forecast;
+        SceneLabels labels;
+        std::string reason;
+        CHECK(LoadScene(options, &maps, path_of[i], groups[group_of[i]], &scene, &forecast, &labels,
+                        &reason))
+            << reason;
+        const VectorMap* map = nullptr;
+        if (!maps.ForCity(scene.city, &map, &reason)) {
+          LOG(WARNING) << r.scene << ": picture without lanes: " << reason;
+          map = nullptr;
+        }
+        fs::create_directories(dir, ec);
+        const std::string file = (dir / (r.scene + ".svg")).string();
+        if (!WriteFileAtomically(file, ScenePicture(scene, forecast, per_scene[i], map), error))
+          return false;
+        pictures.push_back(file);
+        s.written.push_back(file);
+      }
+  }
+
+  s.report = AggregateMetrics(std::move(per_scene), metrics_options);
+
+  nlohmann::json audit;
+  audit["predictions"] = options.predictions_path;
+  audit["data"] = options.data_path;
+  MetricsJsonOptions with_scenes;
+  with_scenes.include_scenes = true;
+  audit["metrics"] = MetricsReportJson(s.report, with_scenes);
+  audit["cam_events"] = std::move(cam_events);
+  audit["box_cam_events"] = std::move(box_events);
+  nlohmann::json comparison = nlohmann::json::array();
+  for (const CamComparison& c : s.cam_comparison)
+    comparison.push_back({{"K", c.k},
+                          {"centre_events", c.centre_events},
+                          {"box_events", c.box_events},
+                          {"both", c.both},
+                          {"centre_only", c.centre_only},
+                          {"box_only", c.box_only}});
+  audit["cam_comparison"] = comparison;
+  nlohmann::json worst;
+  for (const WorstList& w : s.worst) {
+    nlohmann::json list = nlohmann::json::array();
+    for (const RankedScene& r : w.scenes) list.push_back({{"scene", r.scene}, {"value", r.value}});
+    worst[w.metric] = list;
+  }
+  audit["worst_scenes"] = worst;
+  nlohmann::json skipped = nlohmann::json::array();
+  for (const SkippedScene& k : s.skipped)
+    skipped.push_back({{"scene", k.scene}, {"reason", k.reason}});
+  audit["skipped"] = skipped;
+  if (options.label_scenes) audit["pairs"] = std::move(pairs);
+  audit["pictures"] = pictures;
+  if (!s.report.labels_available())
+    audit["note"] =
+        "no interaction labels: i-minFDE_6, ni-minFDE_6 and the curated set are unavailable";
+
+  const std::string report_path = (fs::path(options.out_dir) / "audit_report.json").string();
+  const std::string metrics_path = (fs::path(options.out_dir) / "metrics.json").string();
+  const std::string summary_path = (fs::path(options.out_dir) / "summary.txt").string();
+  if (!WriteFileAtomically(report_path, audit.dump(2) + "\n", error) ||
+      !WriteMetricsJson(s.report, metrics_path, MetricsJsonOptions(), error) ||
+      !WriteFileAtomically(summary_path, SummaryText(s, options), error))
+    return false;
+  s.written.insert(s.written.begin(), {report_path, metrics_path, summary_path});
+  *summary = std::move(s);
+  return true;
+}
+
+}  // namespace ssli

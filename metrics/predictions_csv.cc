@@ -1,0 +1,224 @@
+#include "metrics/predictions_csv.h"
+
+#include <charconv>
+#include <cmath>
+#include <map>
+#include <unordered_map>
+
+#include "io/atomic_file.h"
+#include "io/csv_text.h"
+
+namespace ssli {
+
+namespace {
+
+constexpr char kHeader[] = "scene,track,mode,prob,step,x,y";
+constexpr int kFields = 7;
+
+struct ModeRows {
+  double prob = 0.0;
+  int prob_line = 0;
+  FutureXY xy;
+  std::array<int, kFutureSteps> line{};  // 0 = step not given yet
+};
+
+struct TrackRows {
+  std::string scene, track;
+  int first_line = 0;
+  std::map<int, ModeRows> modes;
+};
+
+bool ParseInt(std::string_view text, int* value) {
+  if (text.empty()) return false;
+  const char* end = text.data() + text.size();
+  auto [ptr, ec] = std::from_chars(text.data(), end, *value);
+  return ec == std::errc() && ptr == end;
+}
+
+std::string Quote(std::string_view s) {
+  std::string q;  // appends, not operator+: GCC 12 gives a false -Wrestrict on "'" + s
+  q.reserve(s.size() + 2);
+  q.push_back('\'');
+  q.append(s);
+  q.push_back('\'');
+  return q;
+}
+
+std::string TrackName(const std::string& scene, const std::string& track) {
+  return "track " + Quote(track) + " of scene " + Quote(scene);
+}
+
+std::string ShortestText(double v) {
+  std::string s;
+  AppendShortestDouble(v, &s);
+  return s;
+}
+
+bool BadName(const std::string& s) {
+  return s.empty() || s.find_first_of(",\r\n") != std::string::npos;
+}
+
+}  // namespace
+
+bool ParsePredictionsCsv(const std::string& text, const std::string& display_path,
+                         std::vector<TrackPrediction>* predictions, std::string* error) {
+  auto fail = [&](int line, const std::string& problem) {
+    if (error) {
+      *error = display_path;
+      if (line > 0) error->append(":").append(std::to_string(line));
+      error->append(": ").append(problem);
+    }
+    return false;
+  };
+  CsvLineScanner lines(text);
+  std::string_view line;
+  if (!lines.Next(&line)) return fail(0, "empty file (no header '" + std::string(kHeader) + "')");
+  if (line != kHeader)
+    return fail(lines.line_number(),
+                "header must be '" + std::string(kHeader) + "', got " + Quote(line));
+
+  std::vector<TrackRows> tracks;
+  std::unordered_map<std::string, int> track_index;
+  std::string_view f[kFields];
+  while (lines.Next(&line)) {
+    const int ln = lines.line_number();
+    const int n = SplitCsvFields(line, f, kFields);
+    if (n != kFields)
+      return fail(ln, "expected " + std::to_string(kFields) + " fields, got " + std::to_string(n));
+    if (f[0].empty()) return fail(ln, "scene is empty");
+    if (f[1].empty()) return fail(ln, "track is empty");
+    int mode = 0, step = 0;
+    if (!ParseInt(f[2], &mode) || mode < 0)
+      return fail(ln, "mode " + Quote(f[2]) + " is not a non-negative integer");
+    double prob = 0.0, x = 0.0, y = 0.0;
+    NumberStatus status = ParseFiniteDouble(f[3], &prob);
+    if (status != NumberStatus::kOk)
+      return fail(ln, "prob " + Quote(f[3]) + " " + NumberStatusProblem(status));
+    if (prob < 0.0 || prob > 1.0) return fail(ln, "prob " + Quote(f[3]) + " is outside [0, 1]");
+    if (!ParseInt(f[4], &step) || step < 1 || step > kFutureSteps)
+      return fail(
+          ln, "step " + Quote(f[4]) + " is not an integer in 1.." + std::to_string(kFutureSteps));
+    if ((status = ParseFiniteDouble(f[5], &x)) != NumberStatus::kOk)
+      return fail(ln, "x " + Quote(f[5]) + " " + NumberStatusProblem(status));
+    if ((status = ParseFiniteDouble(f[6], &y)) != NumberStatus::kOk)
+      return fail(ln, "y " + Quote(f[6]) + " " + NumberStatusProblem(status));
+
+    std::string key(f[0]);
+    key += '\n';
+    key += f[1];
+    auto [it, inserted] = track_index.emplace(std::move(key), static_cast<int>(tracks.size()));
+    if (inserted) tracks.push_back({std::string(f[0]), std::string(f[1]), ln, {}});
+    TrackRows& t = tracks[it->second];
+    auto [mit, new_mode] = t.modes.try_emplace(mode);
+    ModeRows& m = mit->second;
+    if (new_mode) {
+      m.prob = prob;
+      m.prob_line = ln;
+    } else if (prob != m.prob) {
+      return fail(ln, "prob " + Quote(f[3]) + " of mode " + std::to_string(mode) + " of " +
+                          TrackName(t.scene, t.track) + " differs from " + ShortestText(m.prob) +
+                          " at line " + std::to_string(m.prob_line));
+    }
+    if (m.line[step - 1] != 0)
+      return fail(ln, "duplicate row for mode " + std::to_string(mode) + " step " +
+                          std::to_string(step) + " of " + TrackName(t.scene, t.track) +
+                          " (first at line " + std::to_string(m.line[step - 1]) + ")");
+    m.line[step - 1] = ln;
+    m.xy[step - 1] = Eigen::Vector2d(x, y);
+  }
+
+  std::vector<TrackPrediction> out;
+  out.reserve(tracks.size());
+  for (TrackRows& t : tracks) {
+    TrackPrediction p;
+    p.scene = t.scene;
+    p.track = t.track;
+    p.line = t.first_line;
+    double sum = 0.0;
+    int expected = 0;
+    for (auto& [mode, m] : t.modes) {
+      if (mode != expected)
+        return fail(t.first_line, TrackName(t.scene, t.track) + " lacks mode " +
+                                      std::to_string(expected) + " (modes must be 0..K-1)");
+      ++expected;
+      for (int k = 1; k <= kFutureSteps; ++k)
+        if (m.line[k - 1] == 0)
+          return fail(t.first_line, "mode " + std::to_string(mode) + " of " +
+                                        TrackName(t.scene, t.track) + " lacks step " +
+                                        std::to_string(k));
+      p.modes.push_back(m.xy);
+      p.probabilities.push_back(m.prob);
+      sum += m.prob;
+    }
+    if (!(std::abs(sum - 1.0) <= kProbabilitySumTolerance))
+      return fail(t.first_line, "the probabilities of " + TrackName(t.scene, t.track) + " sum to " +
+                                    ShortestText(sum) + ", not 1");
+    out.push_back(std::move(p));
+  }
+  *predictions = std::move(out);
+  return true;
+}
+
+bool ReadPredictionsCsv(const std::string& path, std::vector<TrackPrediction>* predictions,
+                        std::string* error) {
+  std::string text;
+  if (!ReadTextFile(path, &text, error)) return false;
+  return ParsePredictionsCsv(text, path, predictions, error);
+}
+
+bool FormatPredictionsCsv(const std::vector<TrackPrediction>& predictions, std::string* text,
+                          std::string* error) {
+  std::unordered_map<std::string, int> seen;
+  std::string out = std::string(kHeader) + "\n";
+  for (const TrackPrediction& p : predictions) {
+    auto fail = [&](const std::string& problem) {
+      if (error) *error = p.scene + "/" + p.track + ": " + problem;
+      return false;
+    };
+    if (BadName(p.scene))
+      return fail("scene name " + Quote(p.scene) + " is empty or has a comma or line break");
+    if (BadName(p.track))
+      return fail("track id " + Quote(p.track) + " is empty or has a comma or line break");
+    if (!seen.emplace(p.scene + "\n" + p.track, 1).second) return fail("given twice");
+    if (p.modes.empty()) return fail("no modes");
+    if (p.probabilities.size() != p.modes.size())
+      return fail(std::to_string(p.probabilities.size()) + " probabilities for " +
+                  std::to_string(p.modes.size()) + " modes");
+    double sum = 0.0;
+    for (double q : p.probabilities) {
+      if (!std::isfinite(q) || q < 0.0 || q > 1.0)
+        return fail("probability " + ShortestText(q) + " outside [0, 1]");
+      sum += q;
+    }
+    if (!(std::abs(sum - 1.0) <= kProbabilitySumTolerance))
+      return fail("probabilities sum to " + ShortestText(sum) + ", not 1");
+    std::string prefix = p.scene + "," + p.track + ",";
+    for (size_t m = 0; m < p.modes.size(); ++m) {
+      std::string mode_prefix = prefix + std::to_string(m) + ",";
+      AppendShortestDouble(p.probabilities[m], &mode_prefix);
+      mode_prefix += ',';
+      for (int k = 1; k <= kFutureSteps; ++k) {
+        const Eigen::Vector2d& xy = p.modes[m][k - 1];
+        if (!xy.allFinite()) return fail("non-finite position in mode " + std::to_string(m));
+        out += mode_prefix;
+        out += std::to_string(k);
+        out += ',';
+        AppendShortestDouble(xy.x(), &out);
+        out += ',';
+        AppendShortestDouble(xy.y(), &out);
+        out += '\n';
+      }
+    }
+  }
+  *text = std::move(out);
+  return true;
+}
+
+bool WritePredictionsCsv(const std::vector<TrackPrediction>& predictions, const std::string& path,
+                         std::string* error) {
+  std::string text;
+  if (!FormatPredictionsCsv(predictions, &text, error)) return false;
+  return WriteFileAtomically(path, text, error);
+}
+
+}  // namespace ssli

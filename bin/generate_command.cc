@@ -1,0 +1,85 @@
+// ssli generate: SUMO simulations -> Argoverse-format scenes + vector maps.
+//
+//   ssli generate --out=data/generated --network=all --seed=1 --scenes=2000 --split=train
+//
+// writes DIR/<split>/<n>.csv (+ .classes, scenes.json) and DIR/maps/<CITY>.xml;
+// a scene's CITY_NAME names its map. See tools/scene_generator.h.
+#include <iostream>
+#include <sstream>
+
+#include <gflags/gflags.h>
+#include <glog/logging.h>
+
+#include "bin/command.h"
+#include "bin/common_flags.h"
+#include "tools/scene_generator.h"
+
+DEFINE_string(network, "all", "grid, priority, arterial, all, or a comma-separated list");
+DEFINE_int32(scenes, 100, "scenes to write (split over the networks)");
+DEFINE_string(split, "train", "output subdirectory (train, val, test; use different --seed each)");
+DEFINE_double(noise, 0.0, "sigma (m) of Gaussian noise added to positions; 0.1-0.3 is realistic");
+DEFINE_bool(overwrite, false, "replace an existing non-empty <out>/<split> directory");
+DEFINE_bool(prune_maps, false, "keep only map lanes near the written scenes (small fixtures)");
+DEFINE_bool(keep_work, false, "keep <out>/.work (SUMO inputs and logs; FCD is always deleted)");
+DEFINE_bool(progress, true, "progress line on stderr");
+DEFINE_int32(grid_junctions, 5, "junctions per side of the grid network");
+DEFINE_double(sim_warmup, 200.0, "simulated seconds before the first scene window");
+DEFINE_int32(max_scenes_per_run, 400, "scenes per SUMO run at most (more runs, more parallelism)");
+
+namespace ssli {
+namespace {
+
+bool ParseNetworks(const std::string& text, std::vector<NetworkKind>* kinds) {
+  kinds->clear();
+  if (text == "all") {
+    *kinds = AllNetworkKinds();
+    return true;
+  }
+  std::stringstream in(text);
+  std::string name;
+  while (std::getline(in, name, ',')) {
+    NetworkKind kind;
+    if (!ParseNetworkKind(name, &kind)) return false;
+    kinds->push_back(kind);
+  }
+  return !kinds->empty();
+}
+
+int RunGenerate(const std::vector<std::string>&) {
+  GenerateOptions options;
+  options.out_dir = FLAGS_out;
+  if (!ParseNetworks(FLAGS_network, &options.networks)) {
+    std::cerr << "ssli generate: --network must be grid, priority, arterial, all or a list\n";
+    return 2;
+  }
+  if (FLAGS_seed < 0) {
+    std::cerr << "ssli generate: --seed must be >= 0\n";
+    return 2;
+  }
+  options.seed = static_cast<uint64_t>(FLAGS_seed);
+  options.scenes = FLAGS_scenes;
+  options.split = FLAGS_split;
+  options.jobs = FLAGS_jobs;
+  options.noise = FLAGS_noise;
+  options.overwrite = FLAGS_overwrite;
+  options.prune_maps = FLAGS_prune_maps;
+  options.keep_work = FLAGS_keep_work;
+  options.progress = FLAGS_progress;
+  options.network.grid_junctions = FLAGS_grid_junctions;
+  options.warmup_seconds = FLAGS_sim_warmup;
+  options.max_scenes_per_run = FLAGS_max_scenes_per_run;
+  GenerateSummary summary;
+  std::string error;
+  if (!GenerateScenes(options, &summary, &error)) {
+    std::cerr << "ssli generate: " << error << "\n";
+    return 1;
+  }
+  std::cout << summary.FullReport();
+  return 0;
+}
+
+}  // namespace
+}  // namespace ssli
+
+SSLI_REGISTER_COMMAND(generate, "make Argoverse-format scenes and maps with SUMO", "out,seed,jobs",
+                      ssli::RunGenerate);

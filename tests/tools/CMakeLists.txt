@@ -1,0 +1,1 @@
+ssli_test(ssli_tools_tests DEPS ssli_tools)

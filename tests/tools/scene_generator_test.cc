@@ -1,0 +1,119 @@
+// End-to-end runs of the SUMO pipeline on a tiny network (a 2x2 signalised
+// grid, ~50 simulated seconds and ~2 s of CPU per run).
+#include "tools/scene_generator.h"
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+
+#include <gtest/gtest.h>
+
+#include "io/argoverse_csv.h"
+#include "io/atomic_file.h"
+#include "io/vector_map.h"
+
+namespace ssli {
+namespace fs = std::filesystem;
+namespace {
+
+bool SumoInstalled() {
+  std::error_code ec;
+  return fs::exists("/usr/bin/sumo", ec) && fs::exists("/usr/bin/netgenerate", ec) &&
+         fs::exists(DefaultPython(), ec);
+}
+
+GenerateOptions TinyRun(const std::string& out, uint64_t seed) {
+  GenerateOptions options;
+  options.out_dir = out;
+  options.split = "val";
+  options.networks = {NetworkKind::kGrid};
+  options.network.grid_junctions = 2;
+  options.seed = seed;
+  options.scenes = 4;
+  options.jobs = 2;
+  options.max_scenes_per_run = 2;  // two runs, in parallel
+  options.warmup_seconds = 40.0;
+  options.progress = false;
+  options.overwrite = true;
+  return options;
+}
+
+// Relative path -> contents of every regular file under `root`.
+std::map<std::string, std::string> Files(const fs::path& root) {
+  std::map<std::string, std::string> files;
+  for (const auto& entry : fs::recursive_directory_iterator(root)) {
+    if (!entry.is_regular_file()) continue;
+    std::string text, error;
+    EXPECT_TRUE(ReadFileToString(entry.path().string(), &text, &error)) << error;
+    files[fs::relative(entry.path(), root).string()] = text;
+  }
+  return files;
+}
+
+TEST(SceneGeneratorTest, SameSeedGivesIdenticalFilesAndScenesReadBack) {
+  if (!SumoInstalled()) GTEST_SKIP() << "SUMO is not installed (scripts/setup)";
+  const fs::path root = fs::path(::testing::TempDir()) / "ssli_generate_test";
+  fs::remove_all(root);
+  GenerateSummary first, second, other;
+  std::string error;
+  ASSERT_TRUE(GenerateScenes(TinyRun((root / "a").string(), 11), &first, &error)) << error;
+  // Same seed, one job: the output must not depend on scheduling either.
+  GenerateOptions serial = TinyRun((root / "b").string(), 11);
+  serial.jobs = 1;
+  ASSERT_TRUE(GenerateScenes(serial, &second, &error)) << error;
+  // Another seed; only the first run (same quota as run 0 of "a").
+  GenerateOptions reseeded = TinyRun((root / "c").string(), 12);
+  reseeded.scenes = 2;
+  ASSERT_TRUE(GenerateScenes(reseeded, &other, &error)) << error;
+  EXPECT_EQ(first.scenes_written, 4);
+  EXPECT_EQ(first.runs.size(), 2u);
+  EXPECT_FALSE(fs::exists(root / "a" / ".work"));  // FCD and work files are cleaned up
+
+  const auto a = Files(root / "a");
+  const auto b = Files(root / "b");
+  const auto c = Files(root / "c");
+  // 4 scenes with side files, the index, the map and its lane mapping.
+  ASSERT_EQ(a.size(), 11u);
+  ASSERT_EQ(a.size(), b.size());
+  for (const auto& [name, text] : a) {
+    ASSERT_TRUE(b.count(name)) << name;
+    EXPECT_TRUE(text == b.at(name)) << name << " differs between two runs with the same seed";
+  }
+  EXPECT_TRUE(a.at("val/1.csv") != c.at("val/1.csv")) << "another seed should give other scenes";
+  EXPECT_TRUE(a.at("maps/SUMO_GRID.xml") == c.at("maps/SUMO_GRID.xml"))
+      << "the map does not depend on the seed";
+
+  VectorMap map;
+  ASSERT_TRUE(ReadVectorMapXml((root / "a/maps/SUMO_GRID.xml").string(), &map, &error)) << error;
+  EXPECT_GT(map.NumLanes(), 100);
+  for (int n = 1; n <= 4; ++n) {
+    Scene scene;
+    const std::string path = (root / "a/val" / (std::to_string(n) + ".csv")).string();
+    ASSERT_TRUE(ReadArgoverseCsv(path, &scene, &error)) << error;
+    EXPECT_EQ(scene.city, "SUMO_GRID");
+    EXPECT_EQ(scene.target().NumValid(), kSceneSteps) << path;
+    ASSERT_GE(scene.av_index, 0) << path;
+    EXPECT_EQ(scene.tracks[scene.av_index].NumValid(), kSceneSteps) << path;
+    for (const Track& t : scene.tracks) EXPECT_NE(t.agent_class, AgentClass::kUnknown) << path;
+  }
+  fs::remove_all(root);
+}
+
+TEST(SceneGeneratorTest, RefusesANonEmptySplitWithoutOverwrite) {
+  const fs::path root = fs::path(::testing::TempDir()) / "ssli_generate_refuse";
+  fs::remove_all(root);
+  fs::create_directories(root / "val");
+  std::ofstream(root / "val" / "old.csv") << "keep me\n";
+  GenerateOptions options = TinyRun(root.string(), 1);
+  options.overwrite = false;
+  GenerateSummary summary;
+  std::string error;
+  EXPECT_FALSE(GenerateScenes(options, &summary, &error));
+  EXPECT_EQ(error, (root / "val").string() +
+                       ": exists and is not empty (remove it or pass --overwrite)");
+  EXPECT_TRUE(fs::exists(root / "val" / "old.csv"));
+  fs::remove_all(root);
+}
+
+}  // namespace
+}  // namespace ssli

@@ -28,3 +28,107 @@ set_tests_properties(cli.render_real_scene PROPERTIES PASS_REGULAR_EXPRESSION "w
 
 add_test(NAME cli.cache_missing_dir COMMAND ssli cache --data=/nonexistent --out=${CLI_OUT}/x.cache)
 set_tests_properties(cli.cache_missing_dir PROPERTIES WILL_FAIL TRUE)
+
+# label -> train (a few steps) -> report on the real samples (SPEC §5, §6).
+add_test(NAME cli.train_help COMMAND ssli train --help)
+set_tests_properties(cli.train_help PROPERTIES
+  PASS_REGULAR_EXPRESSION "--batch_size.*--pretext.*--resume.*--train.*--variant")
+
+add_test(NAME cli.train_label_samples
+         COMMAND ssli label --data=${SAMPLE} --out=${CLI_OUT}/train_labels --jobs=2)
+set_tests_properties(cli.train_label_samples PROPERTIES
+  PASS_REGULAR_EXPRESSION "labeled dataset cache"
+  FIXTURES_SETUP train_labels)
+
+add_test(NAME cli.train_clean COMMAND ${CMAKE_COMMAND} -E rm -rf ${CLI_OUT}/train_run)
+set_tests_properties(cli.train_clean PROPERTIES FIXTURES_SETUP train_clean)
+
+add_test(NAME cli.train_few_steps
+         COMMAND ssli train --train=${CLI_OUT}/train_labels/dataset.cache
+                 --val=${CLI_OUT}/train_labels/dataset.cache --out=${CLI_OUT}/train_run
+                 --variant=baseline --pretext=all --epochs=2 --batch_size=2 --max_steps=3
+                 --seed=1 --threads=1 --net_width=32)
+set_tests_properties(cli.train_few_steps PROPERTIES
+  PASS_REGULAR_EXPRESSION "epoch 0 done.*val minFDE_6.*COMPLETED, 3 iterations.*validation +minFDE_6"
+  FIXTURES_REQUIRED "train_labels;train_clean"
+  FIXTURES_SETUP train_run)
+
+add_test(NAME cli.train_report COMMAND ssli report ${CLI_OUT}/train_run)
+set_tests_properties(cli.train_report PROPERTIES
+  PASS_REGULAR_EXPRESSION "COMPLETED.*Cost per epoch.*range_gap.*confined to A2A.*backward.*scenes/s.*loss_curves.svg"
+  FIXTURES_REQUIRED train_run)
+
+add_test(NAME cli.train_existing_run_refused
+         COMMAND ssli train --train=${CLI_OUT}/train_labels/dataset.cache --out=${CLI_OUT}/train_run
+                 --pretext=all --net_width=32)
+set_tests_properties(cli.train_existing_run_refused PROPERTIES
+  PASS_REGULAR_EXPRESSION "already holds a run"
+  FIXTURES_REQUIRED train_run)
+
+add_test(NAME cli.train_missing_cache
+         COMMAND ssli train --train=${CLI_OUT}/no_such.cache --out=${CLI_OUT}/train_missing)
+set_tests_properties(cli.train_missing_cache PROPERTIES WILL_FAIL TRUE)
+
+# ssli eval (SPEC §7) on the SUMO fixture: label -> a tiny 2-step network ->
+# eval --model (tables, predictions.csv, metrics.json, HDF5) -> eval
+# --predictions of that file (identical metrics) and of perfect target-only
+# predictions (minFDE ~ 0, every scene scored).
+set(SUMO_FIXTURE ${PROJECT_SOURCE_DIR}/tests/data/sumo_fixture)
+set(EVAL_CACHE ${CLI_OUT}/eval_labels/dataset.cache)
+
+add_test(NAME cli.eval_help COMMAND ssli eval --help)
+set_tests_properties(cli.eval_help PROPERTIES
+  PASS_REGULAR_EXPRESSION "--data.*--out.*--eval_threads.*--h5.*--model.*--predictions")
+
+add_test(NAME cli.eval_label_fixture
+         COMMAND ssli label --data=${SUMO_FIXTURE}/val --map=${SUMO_FIXTURE}/maps
+                 --out=${CLI_OUT}/eval_labels --jobs=2)
+set_tests_properties(cli.eval_label_fixture PROPERTIES
+  PASS_REGULAR_EXPRESSION "labeled dataset cache"
+  FIXTURES_SETUP eval_labels)
+
+add_test(NAME cli.eval_needs_one_source
+         COMMAND ssli eval --data=${EVAL_CACHE} --out=${CLI_OUT}/eval_none)
+set_tests_properties(cli.eval_needs_one_source PROPERTIES
+  PASS_REGULAR_EXPRESSION "give exactly one of --model and --predictions")
+
+add_test(NAME cli.eval_missing_predictions_file
+         COMMAND ssli eval --predictions=${CLI_OUT}/no_such.csv --data=${EVAL_CACHE}
+                 --out=${CLI_OUT}/eval_none)
+set_tests_properties(cli.eval_missing_predictions_file PROPERTIES WILL_FAIL TRUE
+  FIXTURES_REQUIRED eval_labels)
+
+add_test(NAME cli.eval_perfect_targets
+         COMMAND ${CMAKE_COMMAND} -DSSLI=$<TARGET_FILE:ssli> -DSCENES=${SUMO_FIXTURE}/val
+                 -DCACHE=${EVAL_CACHE} -DOUT=${CLI_OUT}/eval_perfect
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/eval_perfect_targets.cmake)
+set_tests_properties(cli.eval_perfect_targets PROPERTIES
+  PASS_REGULAR_EXPRESSION "perfect target predictions of 20 scenes: OK"
+  FIXTURES_REQUIRED eval_labels)
+
+add_test(NAME cli.eval_net_clean COMMAND ${CMAKE_COMMAND} -E rm -rf ${CLI_OUT}/eval_net)
+set_tests_properties(cli.eval_net_clean PROPERTIES FIXTURES_SETUP eval_net_clean)
+
+add_test(NAME cli.eval_train_tiny_net
+         COMMAND ssli train --train=${EVAL_CACHE} --out=${CLI_OUT}/eval_net --epochs=1
+                 --batch_size=4 --max_steps=2 --val_every=0 --net_width=16 --threads=1 --seed=1)
+set_tests_properties(cli.eval_train_tiny_net PROPERTIES
+  PASS_REGULAR_EXPRESSION "COMPLETED"
+  FIXTURES_REQUIRED "eval_labels;eval_net_clean"
+  FIXTURES_SETUP eval_net)
+
+add_test(NAME cli.eval_model
+         COMMAND ssli eval --model=${CLI_OUT}/eval_net/last.ckpt --data=${EVAL_CACHE}
+                 --out=${CLI_OUT}/eval_model --eval_threads=2 --h5)
+set_tests_properties(cli.eval_model PROPERTIES
+  PASS_REGULAR_EXPRESSION "Table I.*Table II.*evaluated 20 of 20 cached scenes.*wrote [^\n]*predictions.csv.*wrote [^\n]*metrics.json.*wrote [^\n]*argoverse_forecasting.h5"
+  FIXTURES_REQUIRED "eval_labels;eval_net"
+  FIXTURES_SETUP eval_model)
+
+add_test(NAME cli.eval_rescore_model_predictions
+         COMMAND ${CMAKE_COMMAND} -DSSLI=$<TARGET_FILE:ssli> -DCACHE=${EVAL_CACHE}
+                 -DMODEL_OUT=${CLI_OUT}/eval_model -DOUT=${CLI_OUT}/eval_rescored
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/eval_rescore.cmake)
+set_tests_properties(cli.eval_rescore_model_predictions PROPERTIES
+  PASS_REGULAR_EXPRESSION "rescored 20 scenes: identical metrics"
+  FIXTURES_REQUIRED "eval_labels;eval_model")

@@ -1,0 +1,146 @@
+#!/usr/bin/env bash
+# ssli (nets/) versus its PyTorch twin (bench/pytorch/ssli_twin.py), side by
+# side on the same batch of 32 scenes: training step (forward + loss +
+# backward, no optimiser) and inference throughput in scenes/s, peak memory.
+#
+#   BUILD_DIR=build-nets bench/compare_pytorch.sh            # synthetic scenes
+#   CACHE=/path/train.cache bench/compare_pytorch.sh         # SUMO scenes from a dataset cache
+#   STEPS=4 WARMUP=2 ROUNDS=2 PRETEXT=1 bench/compare_pytorch.sh
+#
+# The machine is shared by the team, so each side's configurations are run
+# ROUNDS times, alternating ssli and PyTorch, and every configuration is
+# judged by its fastest step over all rounds (the least disturbed one);
+# medians and CPU times are printed too, and cpu_parallelism= lines show how
+# many cores were free when ssli started.
+#
+# ssli runs with 1 and 2 threads, intra-op (OpenMP inside kernels) and
+# sharded (the batch split over threads). PyTorch runs in its plain
+# configuration (system BLAS, default malloc; 1 and 2 torch threads) and in
+# the best one known on this machine (../shared/BUILD_NOTES.md: glibc malloc
+# tuned against page-fault churn, OpenBLAS with its own AVX-512 kernels,
+# OpenBLAS on 1 or 2 threads, torch on 1 or 2 threads). The last two lines compare the best of each side:
+#   train_step_speedup_vs_pytorch: X.XX
+#   inference_speedup_vs_pytorch: X.XX
+set -euo pipefail
+
+ROOT=$(cd "$(dirname "$0")/.." && pwd)
+BUILD_DIR=${BUILD_DIR:-$ROOT/build}
+BENCH=$BUILD_DIR/bench/nets_train_bench
+PYTHON=/usr/bin/python3  # Debian's python3-torch is importable only by the system python
+STEPS=${STEPS:-4}
+WARMUP=${WARMUP:-2}
+ROUNDS=${ROUNDS:-2}
+OPENBLAS_DIR=${OPENBLAS_DIR:-/usr/lib/x86_64-linux-gnu/openblas-pthread}
+
+if [[ ! -x "$BENCH" ]]; then
+  echo "compare_pytorch.sh: $BENCH not found; build it: cmake --build $BUILD_DIR --target nets_train_bench" >&2
+  exit 1
+fi
+if ! "$PYTHON" -c "import torch" 2>/dev/null; then
+  echo "compare_pytorch.sh: $PYTHON cannot import torch (apt-get install python3-torch)" >&2
+  exit 1
+fi
+
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+batch=$work/batch.bin
+log=$work/log.txt
+common=(--batch=32 --steps="$STEPS" --warmup="$WARMUP")
+[[ -n "${CACHE:-}" ]] && common+=(--cache="$CACHE")
+pretext=()
+[[ "${PRETEXT:-0}" == 1 ]] && pretext=(--pretext)
+
+echo "== batch"
+"$BENCH" "${common[@]}" --steps=0 --export_batch="$batch" | tee -a "$log"
+
+# Both sides get the same BLAS environment: OpenBLAS may pick its own kernels.
+free_blas=(-u OPENBLAS_CORETYPE -u OPENBLAS_L2_SIZE)
+plain_env=(-u MALLOC_MMAP_MAX_ -u MALLOC_TRIM_THRESHOLD_ -u MALLOC_TOP_PAD_)
+tuned_env=("${free_blas[@]}" MALLOC_MMAP_MAX_=0 MALLOC_TRIM_THRESHOLD_=68719476736
+           MALLOC_TOP_PAD_=1073741824 LD_LIBRARY_PATH="$OPENBLAS_DIR")
+
+twin() {  # twin <label> <env arguments...> -- <twin_bench arguments...>
+  local label=$1
+  shift
+  local envs=()
+  while [[ $1 != -- ]]; do envs+=("$1"); shift; done
+  shift
+  echo "-- torch config=$label"
+  env "${envs[@]}" "$PYTHON" "$ROOT/bench/pytorch/twin_bench.py" "$batch" --steps "$STEPS" \
+    --warmup "$WARMUP" "${pretext[@]}" "$@" | sed "s/^torch /torch config=$label /" | tee -a "$log"
+}
+
+for round in $(seq "$ROUNDS"); do
+  echo "== round $round: ssli"
+  env "${free_blas[@]}" "$BENCH" "${common[@]}" "${pretext[@]}" --threads=1,2 \
+    --parallel=intra,shards $([[ $round == 1 ]] && echo --gemm_rate) | tee -a "$log"
+  echo "== round $round: pytorch"
+  twin plain "${plain_env[@]}" -- --threads 1,2
+  if [[ -e "$OPENBLAS_DIR/libblas.so.3" ]]; then
+    twin tuned-openblas1 "${tuned_env[@]}" OPENBLAS_NUM_THREADS=1 -- --threads 1
+    twin tuned-openblas2 "${tuned_env[@]}" OPENBLAS_NUM_THREADS=2 -- --threads 1,2
+  else
+    echo "compare_pytorch.sh: no OpenBLAS in $OPENBLAS_DIR (apt-get install libopenblas0-pthread)"
+    twin tuned MALLOC_MMAP_MAX_=0 MALLOC_TRIM_THRESHOLD_=68719476736 MALLOC_TOP_PAD_=1073741824 \
+      -- --threads 1,2
+  fi
+done
+
+"$PYTHON" - "$log" <<'PYEOF'
+import re
+import sys
+
+rows = []
+parallelism = []
+for line in open(sys.argv[1]):
+    fields = dict(re.findall(r"(\w+)=(\S+)", line))
+    if line.startswith("ssli cpu_parallelism="):
+        parallelism.append(fields["cpu_parallelism"])
+    if line.startswith(("ssli mode=", "torch config=")) and "scenes_per_s" in fields:
+        fields["side"] = line.split()[0]
+        rows.append(fields)
+
+def label(r):
+    if r["side"] == "ssli":
+        return f"ssli {r['parallel']} threads={r['threads']}"
+    return f"torch {r['config']} threads={r['threads']}"
+
+print()
+# The machine is shared: the fastest step of each run is the least disturbed
+# measurement of its speed; medians are listed too.
+for r in rows:
+    r["best_scenes_per_s"] = int(r["batch"]) / (float(r["min_step_ms"]) / 1e3)
+print(f"{'mode':6} {'configuration':34} {'scenes/s':>9} {'median/s':>9} {'min ms':>8} {'cpu ms':>8} "
+      f"{'peak MB':>8}")
+# One row per configuration: its fastest step over all rounds.
+merged = {}
+for r in rows:
+    key = (r["side"], r["mode"], label(r))
+    if key not in merged or r["best_scenes_per_s"] > merged[key]["best_scenes_per_s"]:
+        merged[key] = r
+rows = list(merged.values())
+best = {}
+for r in rows:
+    mem = r.get("tape_peak_mb") if r["side"] == "ssli" else r.get("step_rss_mb")
+    print(f"{r['mode']:6} {label(r):34} {r['best_scenes_per_s']:9.2f} {float(r['scenes_per_s']):9.2f} "
+          f"{float(r['min_step_ms']):8.1f} {float(r['cpu_ms']):8.1f} {float(mem):8.1f}")
+    key = (r["side"], r["mode"])
+    if key not in best or r["best_scenes_per_s"] > best[key]["best_scenes_per_s"]:
+        best[key] = r
+print()
+print("scenes/s from the fastest step, median/s from the median step; peak MB: ssli = tape "
+      "arenas (values, adjoints, statistics), torch = process RSS growth during the steps")
+for mode in ("train", "infer"):
+    s, t = best.get(("ssli", mode)), best.get(("torch", mode))
+    if s and t:
+        print(f"best {mode}: {label(s)} {s['best_scenes_per_s']:.2f} scenes/s vs "
+              f"{label(t)} {t['best_scenes_per_s']:.2f} scenes/s")
+s, t = best.get(("ssli", "train")), best.get(("torch", "train"))
+if s and t:
+    print(f"train_peak_memory_ratio_ssli_over_pytorch: "
+          f"{float(s['tape_peak_mb']) / max(float(t['step_rss_mb']), 1e-9):.2f}")
+for mode, name in (("train", "train_step"), ("infer", "inference")):
+    s, t = best.get(("ssli", mode)), best.get(("torch", mode))
+    if s and t:
+        print(f"{name}_speedup_vs_pytorch: {s['best_scenes_per_s'] / t['best_scenes_per_s']:.2f}")
+PYEOF

@@ -1,0 +1,80 @@
+// ssli eval: the SPEC §7 metrics of a trained network, or of an existing
+// predictions file, on the scenes of a (labeled) dataset cache.
+//
+//   ssli eval --model=runs/base/best.ckpt --data=out/val_labels/dataset.cache --out=out/eval
+//             [--eval_threads=2] [--h5]
+//   ssli eval --predictions=other/predictions.csv --data=out/val_labels/dataset.cache
+//             --out=out/eval_other
+//
+// Prints the metric tables (the layout of the paper's Tables I and II) and
+// writes OUT/metrics.json; with --model also OUT/predictions.csv (every
+// actor, city coordinates); with --h5 OUT/argoverse_forecasting.h5 (the
+// Argoverse competition file of the targets). Labels come from the cache
+// (`ssli label`); a cache without them gives no interactive metrics.
+#include <iostream>
+
+#include <gflags/gflags.h>
+
+#include "bin/command.h"
+#include "bin/common_flags.h"
+#include "bin/eval_model.h"
+#include "metrics/eval_run.h"
+
+DEFINE_string(model, "", "checkpoint of `ssli train` to evaluate (RUN_DIR/best.ckpt)");
+DEFINE_string(predictions, "",
+              "instead of --model: score this predictions.csv (scene,track,mode,prob,step,x,y; "
+              "city coordinates); scenes without a prediction for their target are skipped, "
+              "other actors without one are left out of CAM and i-minFDE_6");
+DEFINE_int32(eval_threads, 2, "threads: network kernels and scene scoring");
+DEFINE_bool(h5, false, "also write OUT/argoverse_forecasting.h5 (targets; integer scene names)");
+DEFINE_bool(eval_scenes, true, "per-scene values in metrics.json (\"scenes\")");
+
+namespace ssli {
+namespace {
+
+int RunEvalCommand(const std::vector<std::string>&) {
+  if (FLAGS_model.empty() == FLAGS_predictions.empty()) {
+    std::cerr << "ssli eval: give exactly one of --model and --predictions\n";
+    return 2;
+  }
+  EvalOptions eval;
+  eval.cache_path = FLAGS_data;
+  eval.out_dir = FLAGS_out;
+  eval.threads = FLAGS_eval_threads;
+  eval.write_h5 = FLAGS_h5;
+  eval.per_scene_json = FLAGS_eval_scenes;
+  std::string error;
+  EvalSummary summary;
+  bool ok = false;
+  if (!FLAGS_model.empty()) {
+    EvalModelOptions options;
+    options.checkpoint_path = FLAGS_model;
+    options.eval = eval;
+    if (!options.IsValid(&error)) {
+      std::cerr << "ssli eval: " << error << " (--data=CACHE --out=DIR)\n";
+      return 2;
+    }
+    ok = EvaluateModelOnCache(options, &summary, &error);
+  } else {
+    EvalPredictionsOptions options;
+    options.predictions_path = FLAGS_predictions;
+    options.eval = eval;
+    if (!options.IsValid(&error)) {
+      std::cerr << "ssli eval: " << error << " (--data=CACHE --out=DIR)\n";
+      return 2;
+    }
+    ok = EvaluatePredictionsOnCache(options, &summary, &error);
+  }
+  if (!ok) {
+    std::cerr << "ssli eval: " << error << "\n";
+    return 1;
+  }
+  std::cout << summary.tables << "\n" << summary.BriefReport();
+  return summary.report.scenes > 0 ? 0 : 1;
+}
+
+}  // namespace
+}  // namespace ssli
+
+SSLI_REGISTER_COMMAND(eval, "SPEC §7 metrics of a model or a predictions.csv on a dataset cache",
+                      "data,out", ssli::RunEvalCommand);

@@ -1,0 +1,117 @@
+// ssli train: trains the SSL-Interactions network on a labeled dataset cache
+// (SPEC §5, §6) and keeps the run in --out (solver/net_trainer.h).
+//
+//   ssli train --train=out/train/dataset.cache --val=out/val/dataset.cache
+//              --out=runs/rg --variant=baseline --pretext=rg --epochs=36
+//              --batch_size=32 --seed=1 --threads=2 [--solver=lbfgs] [--resume]
+//
+// Exit code 0 when the run completed (or was stopped by --max_steps), 1 when
+// it could not start or ended with a failure, 2 for bad flags.
+#include <gflags/gflags.h>
+
+#include <cstdio>
+#include <iostream>
+
+#include "bin/command.h"
+#include "bin/common_flags.h"
+#include "solver/net_trainer.h"
+#include "solver/net_variant.h"
+
+DEFINE_string(train, "", "labeled training cache (`ssli label`'s OUT/dataset.cache)");
+DEFINE_string(val, "",
+              "validation cache (target minFDE_6 / MR_6 each --val_every epochs); "
+              "empty: none, best.ckpt by training loss");
+DEFINE_string(variant, "baseline", "baseline (with A2A) or no_a2a (SPEC §5)");
+DEFINE_string(pretext, "none",
+              "pretext tasks trained with lambda = 1: none, all, or a comma "
+              "list of rg, cd, dm, ti");
+DEFINE_int32(epochs, 36, "epochs to train (counted over resumes)");
+DEFINE_int32(batch_size, 32, "scenes per batch (adam); the fixed batch size (lbfgs)");
+DEFINE_int32(threads, 1, "kernel threads; a resumed run is bit-identical with the same count");
+DEFINE_string(solver, "adam", "adam, or lbfgs (Ceres, one fixed batch; fine-tuning)");
+DEFINE_bool(resume, false, "continue the run in --out from its last.ckpt");
+DEFINE_int32(val_every, 1, "validate every this many epochs (0: only at the end)");
+DEFINE_double(lr, 1e-3, "Adam learning rate (paper: 1e-3)");
+DEFINE_double(lr_decayed, 1e-4, "learning rate after the decay point (paper: 1e-4)");
+DEFINE_int32(lr_decay_epoch, -1, "0-based epoch from which --lr_decayed is used; -1: never");
+DEFINE_int64(lr_decay_step, -1, "0-based step from which --lr_decayed is used; -1: never");
+DEFINE_int64(max_steps, -1,
+             "stop after this many steps in total (adam); LBFGS iterations "
+             "(lbfgs, default 50); -1: no limit");
+DEFINE_int64(checkpoint_every, 0, "also write last.ckpt every this many steps (0: epoch ends)");
+DEFINE_int64(log_every, 1, "train_log.jsonl every this many steps (epoch ends always)");
+DEFINE_int32(max_nonfinite, 5, "stop after this many non-finite steps in a row");
+DEFINE_int32(net_width, 128, "network width (SPEC §5: 128; smaller for quick experiments)");
+
+namespace ssli {
+namespace {
+
+int RunTrain(const std::vector<std::string>& args) {
+  if (!args.empty()) {
+    std::cerr << "ssli train: unexpected argument '" << args[0] << "'\n";
+    return 2;
+  }
+  if (FLAGS_train.empty() || FLAGS_out.empty()) {
+    std::cerr << "ssli train: --train and --out are required\n";
+    return 2;
+  }
+  std::string error;
+  solver::NetTrainingOptions options;
+  options.train_cache = FLAGS_train;
+  options.val_cache = FLAGS_val;
+  options.run_dir = FLAGS_out;
+  if (!solver::MakeNetVariant(FLAGS_variant, FLAGS_pretext, &options.net, &options.weights,
+                              &error) ||
+      (FLAGS_net_width != 128 && !solver::SetNetWidth(FLAGS_net_width, &options.net, &error))) {
+    std::cerr << "ssli train: " << error << "\n";
+    return 2;
+  }
+  options.solver = FLAGS_solver;
+  options.adam.learning_rate = FLAGS_lr;
+  options.adam.decayed_learning_rate = FLAGS_lr_decayed;
+  options.adam.decay_at_epoch = FLAGS_lr_decay_epoch;
+  options.adam.decay_at_iteration = FLAGS_lr_decay_step;
+  options.adam.batch_size = FLAGS_batch_size;
+  options.adam.seed = static_cast<uint64_t>(FLAGS_seed);
+  options.adam.max_epochs = FLAGS_epochs;
+  options.adam.max_consecutive_nonfinite = FLAGS_max_nonfinite;
+  if (FLAGS_solver == "lbfgs") {
+    options.lbfgs_batch_size = FLAGS_batch_size;
+    if (FLAGS_max_steps >= 0) options.lbfgs_max_iterations = static_cast<int>(FLAGS_max_steps);
+  } else {
+    options.adam.max_iterations = FLAGS_max_steps;
+  }
+  options.threads = FLAGS_threads;
+  options.resume = FLAGS_resume;
+  options.validate_every_epochs = FLAGS_val_every;
+  options.checkpoint_every_iterations = FLAGS_checkpoint_every;
+  options.log_every_iterations = FLAGS_log_every;
+  if (!options.IsValid(&error)) {
+    std::cerr << "ssli train: " << error << "\n";
+    return 2;
+  }
+  solver::NetTrainingResult result;
+  if (!solver::TrainNetwork(options, &result, &error)) {
+    std::cerr << "ssli train: " << error << "\n";
+    return 1;
+  }
+  std::cout << "training set   " << result.train.ToString() << "\n";
+  if (result.val.scenes > 0) std::cout << "validation set " << result.val.ToString() << "\n";
+  std::cout << result.summary.BriefReport() << "\n";
+  if (result.last_validation.count > 0) {
+    std::cout << "validation     " << result.last_validation.ToString() << "\n";
+  }
+  std::printf("throughput     %.2f scenes/s (%d threads, %lld parameters)\n",
+              result.scenes_per_second, options.threads,
+              static_cast<long long>(result.num_parameters));
+  std::cout << "run            " << options.run_dir
+            << " (last.ckpt, best.ckpt, train_log.jsonl, solver_report.txt; `ssli report "
+            << options.run_dir << "`)\n";
+  return result.summary.IsSolutionUsable() ? 0 : 1;
+}
+
+}  // namespace
+}  // namespace ssli
+
+SSLI_REGISTER_COMMAND(train, "train the network on a labeled cache (checkpoints, logs, reports)",
+                      "out,seed", ssli::RunTrain);

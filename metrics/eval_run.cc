@@ -1,0 +1,357 @@
+#include "metrics/eval_run.h"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <optional>
+#include <sstream>
+#include <thread>
+
+#include <glog/logging.h>
+#include <nlohmann/json.hpp>
+
+#include "io/atomic_file.h"
+#include "metrics/argoverse_h5.h"
+#include "metrics/eval_cache_forecast.h"
+
+namespace ssli {
+
+namespace {
+
+constexpr char kMetricsFile[] = "metrics.json";
+constexpr char kPredictionsFile[] = "predictions.csv";
+constexpr char kH5File[] = "argoverse_forecasting.h5";
+// Records scored per parallel round when reading a predictions file.
+constexpr size_t kRecordsPerRound = 256;
+// Skip reasons printed by BriefReport (all of them are in metrics.json).
+constexpr size_t kReasonsShown = 5;
+
+std::string JoinPath(const std::string& dir, const char* file) {
+  return (std::filesystem::path(dir) / file).string();
+}
+
+}  // namespace
+
+bool EvalOptions::IsValid(std::string* error) const {
+  std::string problem;
+  if (cache_path.empty())
+    problem = "a dataset cache is required";
+  else if (out_dir.empty())
+    problem = "an output directory is required";
+  else if (threads < 1)
+    problem = "threads = " + std::to_string(threads) + ": must be >= 1";
+  if (!problem.empty()) {
+    if (error) *error = "EvalOptions: " + problem;
+    return false;
+  }
+  SceneMetricsOptions m;
+  m.miss_threshold = miss_threshold;
+  m.cam_distance = cam_distance;
+  return m.IsValid(error);
+}
+
+bool EvalPredictionsOptions::IsValid(std::string* error) const {
+  if (predictions_path.empty()) {
+    if (error) *error = "EvalPredictionsOptions: a predictions file is required";
+    return false;
+  }
+  return eval.IsValid(error);
+}
+
+// The outcome of one record, computed on a worker thread.
+struct CacheEvaluation::Scored {
+  std::string error;  // fatal problem
+  std::string scene;
+  CachedSceneEvaluation evaluation;
+  int tracks_ignored = 0;
+  std::string* csv_rows = nullptr;        // a buffer of row_buffers_ (write_predictions)
+  std::optional<TrackPrediction> target;  // options_.write_h5, scored scenes
+};
+
+CacheEvaluation::CacheEvaluation() = default;
+CacheEvaluation::~CacheEvaluation() = default;
+
+bool CacheEvaluation::Open(const EvalOptions& options, std::string* error,
+                           int64_t expected_scenes) {
+  CHECK(!open_) << "CacheEvaluation opened twice";
+  if (!options.IsValid(error)) return false;
+  options_ = options;
+  metrics_options_.miss_threshold = options.miss_threshold;
+  metrics_options_.cam_distance = options.cam_distance;
+  if (!cache_.Open(options.cache_path, error)) return false;
+  std::error_code ec;
+  std::filesystem::create_directories(options.out_dir, ec);
+  if (ec) {
+    if (error) *error = options.out_dir + ": cannot create directory: " + ec.message();
+    return false;
+  }
+  if (options.write_predictions &&
+      !csv_.Open(JoinPath(options.out_dir, kPredictionsFile), error))
+    return false;
+  seen_.assign(cache_.size(), false);
+  summary_ = EvalSummary();
+  summary_.cache_scenes = cache_.size();
+  expected_scenes_ = expected_scenes > 0 ? expected_scenes : cache_.size();
+  progress_ = std::make_unique<ProgressLine>("eval", expected_scenes_, "scenes", options.progress);
+  open_ = true;
+  return true;
+}
+
+void CacheEvaluation::ScoreOne(int64_t record, size_t index, const TracksOf& tracks_of,
+                               Scored* scored) const {
+  CachedScene cached;
+  CachedSceneTruth truth;
+  std::string problem;
+  if (!cache_.Read(static_cast<int>(record), &cached, &problem)) {
+    scored->error = problem;
+    return;
+  }
+  if (!ReadCachedSceneTruth(cached, &truth, &problem)) {
+    scored->error = cache_.path() + ": record " + std::to_string(record) + ": " + problem;
+    return;
+  }
+  scored->scene = truth.name;
+  std::vector<RowPrediction> rows(truth.actors.size());
+  if (const std::vector<TrackPrediction>* tracks = tracks_of(index, truth.name)) {
+    std::unordered_map<std::string, int> row_of;
+    for (int r = 0; r < static_cast<int>(truth.actors.size()); ++r)
+      row_of.emplace(truth.actors[r].track_id, r);
+    for (const TrackPrediction& t : *tracks) {
+      auto it = row_of.find(t.track);
+      if (it == row_of.end()) {
+        ++scored->tracks_ignored;
+        continue;
+      }
+      RowPrediction& row = rows[it->second];
+      if (!row.empty()) {
+        scored->error = truth.name + ": track '" + t.track + "' predicted twice";
+        return;
+      }
+      row.modes = t.modes;
+      row.probabilities = t.probabilities;
+    }
+    if (options_.write_predictions) {
+      // Rows carry the cache's scene name (the model path's already do).
+      std::vector<TrackPrediction> renamed;
+      const bool named = std::all_of(tracks->begin(), tracks->end(),
+                                     [&](const TrackPrediction& t) { return t.scene == truth.name; });
+      if (!named) {
+        renamed = *tracks;
+        for (TrackPrediction& t : renamed) t.scene = truth.name;
+      }
+      scored->csv_rows->clear();
+      if (!AppendPredictionRows(named ? *tracks : renamed, scored->csv_rows, &problem)) {
+        scored->error = problem;
+        return;
+      }
+    }
+  }
+  if (options_.write_h5 && !rows[0].empty()) {
+    TrackPrediction target;
+    target.scene = truth.name;
+    target.track = truth.actors[0].track_id;
+    target.modes = rows[0].modes;
+    target.probabilities = rows[0].probabilities;
+    scored->target = std::move(target);
+  }
+  if (!EvaluateCachedScene(truth, std::move(rows), metrics_options_, &scored->evaluation,
+                           &problem))
+    scored->error = problem;
+}
+
+bool CacheEvaluation::Score(const std::vector<int64_t>& records, const TracksOf& tracks_of,
+                            std::string* error) {
+  CHECK(open_) << "CacheEvaluation not open";
+  for (int64_t r : records) {
+    if (r < 0 || r >= cache_.size()) {
+      if (error)
+        *error = cache_.path() + ": record " + std::to_string(r) + " outside its " +
+                 std::to_string(cache_.size()) + " scenes";
+      return false;
+    }
+    if (seen_[r]) {
+      if (error) *error = cache_.path() + ": record " + std::to_string(r) + " given twice";
+      return false;
+    }
+    seen_[r] = true;
+  }
+  const auto start = std::chrono::steady_clock::now();
+  std::vector<Scored> scored(records.size());
+  if (row_buffers_.size() < records.size()) row_buffers_.resize(records.size());
+  for (size_t i = 0; i < records.size(); ++i) scored[i].csv_rows = &row_buffers_[i];
+  std::atomic<size_t> next{0};
+  auto work = [&] {
+    for (size_t i; (i = next.fetch_add(1)) < records.size();)
+      ScoreOne(records[i], i, tracks_of, &scored[i]);
+  };
+  const int workers = static_cast<int>(
+      std::min<size_t>(static_cast<size_t>(options_.threads), records.size()));
+  std::vector<std::thread> pool;
+  for (int w = 1; w < workers; ++w) pool.emplace_back(work);
+  work();
+  for (std::thread& t : pool) t.join();
+  for (Scored& s : scored)
+    if (!Append(&s, error)) return false;
+  summary_.scoring_seconds +=
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  progress_->Update(summary_.scenes_given);
+  return true;
+}
+
+bool CacheEvaluation::Append(Scored* s, std::string* error) {
+  if (!s->error.empty()) {
+    if (error) *error = s->error;
+    return false;
+  }
+  ++summary_.scenes_given;
+  scene_names_.insert(s->scene);
+  summary_.tracks_ignored += s->tracks_ignored;
+  if (!s->csv_rows->empty() && !csv_.Append(*s->csv_rows, error)) return false;
+  s->csv_rows->clear();
+  CachedSceneEvaluation& e = s->evaluation;
+  if (!e.scored) {
+    ++summary_.scenes_skipped;
+    summary_.skipped.push_back(std::move(e.skip_reason));
+    return true;
+  }
+  summary_.actors_unpredicted += e.actors_unpredicted;
+  summary_.pairs_unpredicted += e.pairs_unpredicted;
+  if (s->target) {
+    target_track_[s->scene] = s->target->track;
+    targets_.push_back(std::move(*s->target));
+  }
+  per_scene_.push_back(std::move(e.metrics));
+  return true;
+}
+
+bool CacheEvaluation::AddScenes(const std::vector<RecordPredictions>& scenes,
+                                std::string* error) {
+  std::vector<int64_t> records(scenes.size());
+  for (size_t i = 0; i < scenes.size(); ++i) records[i] = scenes[i].record;
+  return Score(
+      records, [&scenes](size_t i, const std::string&) { return &scenes[i].tracks; }, error);
+}
+
+bool CacheEvaluation::AddRecords(const std::vector<int64_t>& records,
+                                 const PredictionsByScene& by_scene, std::string* error) {
+  return Score(
+      records,
+      [&by_scene](size_t, const std::string& scene) -> const std::vector<TrackPrediction>* {
+        auto it = by_scene.find(scene);
+        return it == by_scene.end() ? nullptr : &it->second;
+      },
+      error);
+}
+
+bool CacheEvaluation::Finish(EvalSummary* summary, std::string* error) {
+  CHECK(open_) << "CacheEvaluation not open";
+  CHECK(summary != nullptr);
+  open_ = false;
+  progress_->Finish(summary_.scenes_given);
+  EvalSummary s = std::move(summary_);
+  s.report = AggregateMetrics(std::move(per_scene_), metrics_options_);
+  s.tables = FormatMetricsTables({{options_.table_model, options_.table_a2a,
+                                   options_.table_pretext, &s.report}});
+
+  if (csv_.is_open()) {
+    if (!csv_.Finish(error)) return false;
+    s.written.push_back(JoinPath(options_.out_dir, kPredictionsFile));
+  }
+  s.seconds = progress_->ElapsedSeconds();
+
+  MetricsJsonOptions json_options;
+  json_options.include_scenes = options_.per_scene_json;
+  nlohmann::json j = MetricsReportJson(s.report, json_options);
+  nlohmann::json run;
+  run["source"] = options_.source;
+  run["cache"] = options_.cache_path;
+  run["cache_scenes"] = s.cache_scenes;
+  run["scenes_given"] = s.scenes_given;
+  run["scenes_skipped"] = s.scenes_skipped;
+  run["skipped"] = s.skipped;
+  run["actors_unpredicted"] = s.actors_unpredicted;
+  run["pairs_unpredicted"] = s.pairs_unpredicted;
+  run["tracks_ignored"] = s.tracks_ignored;
+  run["unknown_scenes"] = s.unknown_scenes;
+  run["threads"] = options_.threads;
+  run["seconds"] = s.seconds;
+  run["scoring_seconds"] = s.scoring_seconds;
+  j["eval"] = std::move(run);
+  const std::string metrics_path = JoinPath(options_.out_dir, kMetricsFile);
+  if (!WriteFileAtomically(metrics_path, j.dump(2) + "\n", error)) return false;
+  s.written.push_back(metrics_path);
+
+  if (options_.write_h5) {
+    std::vector<CompetitionForecast> forecasts;
+    const std::string h5_path = JoinPath(options_.out_dir, kH5File);
+    std::string problem;
+    if (!CompetitionForecastsFromPredictions(targets_, target_track_, &forecasts, &problem) ||
+        !WriteArgoverseForecastingH5(forecasts, h5_path, &problem)) {
+      if (error) *error = h5_path + ": " + problem;
+      *summary = std::move(s);
+      return false;
+    }
+    s.written.push_back(h5_path);
+  }
+  *summary = std::move(s);
+  return true;
+}
+
+std::string EvalSummary::BriefReport() const {
+  std::ostringstream out;
+  char rate[128];
+  std::snprintf(rate, sizeof rate, "%.2f s (%.0f scenes/s; %.2f s reading, scoring, writing)",
+                seconds, seconds > 0 ? scenes_given / seconds : 0.0, scoring_seconds);
+  out << "evaluated " << report.scenes << " of " << cache_scenes << " cached scenes ("
+      << report.agents << " agents, " << report.interacting_pairs << " interacting pairs, "
+      << report.interactive_scenes << " interactive scenes) in " << rate << "\n";
+  if (scenes_skipped > 0) {
+    out << "skipped " << scenes_skipped << " scene(s) without a prediction for the target:\n";
+    for (size_t i = 0; i < skipped.size() && i < kReasonsShown; ++i)
+      out << "  " << skipped[i] << "\n";
+    if (skipped.size() > kReasonsShown) out << "  ... (all under eval.skipped in metrics.json)\n";
+  }
+  if (cache_scenes > scenes_given)
+    out << (cache_scenes - scenes_given) << " cached scene(s) not evaluated\n";
+  if (actors_unpredicted > 0)
+    out << actors_unpredicted << " actor(s) without a prediction, left out of CAM; "
+        << pairs_unpredicted << " of them interacting, left out of i-minFDE_6\n";
+  if (tracks_ignored > 0)
+    out << tracks_ignored << " predicted track(s) are not actors of their cached scene (ignored)\n";
+  if (unknown_scenes > 0)
+    out << unknown_scenes << " predicted scene(s) are not in the cache (ignored)\n";
+  for (const std::string& f : written) out << "wrote " << f << "\n";
+  return out.str();
+}
+
+bool EvaluatePredictionsOnCache(const EvalPredictionsOptions& options, EvalSummary* summary,
+                                std::string* error) {
+  CHECK(summary != nullptr);
+  if (!options.IsValid(error)) return false;
+  std::vector<TrackPrediction> predictions;
+  if (!ReadPredictionsCsv(options.predictions_path, &predictions, error)) return false;
+  CacheEvaluation::PredictionsByScene by_scene;
+  for (TrackPrediction& p : predictions) by_scene[p.scene].push_back(std::move(p));
+  predictions.clear();
+
+  EvalOptions eval = options.eval;
+  eval.write_predictions = false;
+  if (eval.source.empty()) eval.source = "predictions " + options.predictions_path;
+  CacheEvaluation evaluation;
+  if (!evaluation.Open(eval, error)) return false;
+  const int64_t n = evaluation.cache().size();
+  std::vector<int64_t> round;
+  for (int64_t first = 0; first < n; first += kRecordsPerRound) {
+    round.clear();
+    for (int64_t r = first; r < std::min<int64_t>(n, first + kRecordsPerRound); ++r)
+      round.push_back(r);
+    if (!evaluation.AddRecords(round, by_scene, error)) return false;
+  }
+  for (const auto& [scene, tracks] : by_scene)
+    if (!evaluation.HasScene(scene)) evaluation.CountUnknownScene();
+  return evaluation.Finish(summary, error);
+}
+
+}  // namespace ssli

@@ -1,0 +1,168 @@
+// Element-wise, broadcast and row-indexing kernels of kernels.h.
+#include <omp.h>
+
+#include <cstring>
+
+#include "nets/kernels/kernels.h"
+#include "nets/kernels/partial_sums.h"
+
+namespace ssli::nets::kernels {
+namespace {
+
+using internal::Parallel;
+
+template <typename T>
+void ReluImpl(int64_t n, const T* x, T* y) {
+#pragma omp parallel for simd schedule(static) if (Parallel(n))
+  for (int64_t i = 0; i < n; ++i) y[i] = x[i] > T(0) ? x[i] : T(0);
+}
+
+template <typename T>
+void ReluBackwardImpl(int64_t n, const T* y, const T* dy, T* dx, bool accumulate) {
+  if (accumulate) {
+#pragma omp parallel for simd schedule(static) if (Parallel(n))
+    for (int64_t i = 0; i < n; ++i) dx[i] += y[i] > T(0) ? dy[i] : T(0);
+  } else {
+#pragma omp parallel for simd schedule(static) if (Parallel(n))
+    for (int64_t i = 0; i < n; ++i) dx[i] = y[i] > T(0) ? dy[i] : T(0);
+  }
+}
+
+template <typename T>
+void ScaleImpl(int64_t n, T scale, const T* src, T* dst, bool accumulate) {
+  if (accumulate) {
+#pragma omp parallel for simd schedule(static) if (Parallel(n))
+    for (int64_t i = 0; i < n; ++i) dst[i] += scale * src[i];
+  } else {
+#pragma omp parallel for simd schedule(static) if (Parallel(n))
+    for (int64_t i = 0; i < n; ++i) dst[i] = scale * src[i];
+  }
+}
+
+template <typename T>
+void AddImpl(int64_t n, const T* a, const T* b, T* y) {
+#pragma omp parallel for simd schedule(static) if (Parallel(n))
+  for (int64_t i = 0; i < n; ++i) y[i] = a[i] + b[i];
+}
+
+template <typename T>
+void AddRowVectorImpl(int64_t rows, int64_t cols, const T* x, const T* b, T* y) {
+#pragma omp parallel for schedule(static) if (Parallel(rows * cols))
+  for (int64_t r = 0; r < rows; ++r) {
+    const T* xr = x + r * cols;
+    T* yr = y + r * cols;
+#pragma omp simd
+    for (int64_t c = 0; c < cols; ++c) yr[c] = xr[c] + b[c];
+  }
+}
+
+template <typename T>
+void ColumnSumsImpl(int64_t rows, int64_t cols, const T* x, int64_t ldx, T* out,
+                    bool accumulate) {
+  if (!accumulate) std::memset(out, 0, sizeof(T) * cols);
+  const bool parallel = Parallel(rows * cols);
+  const int threads = parallel ? omp_get_max_threads() : 1;
+  internal::PartialColumnSums<T> partial(threads, 1, cols);
+#pragma omp parallel num_threads(threads) if (parallel)
+  {
+    T* p = partial.Get(omp_get_thread_num(), 0);
+#pragma omp for schedule(static)
+    for (int64_t r = 0; r < rows; ++r) {
+      const T* xr = x + r * ldx;
+#pragma omp simd
+      for (int64_t c = 0; c < cols; ++c) p[c] += xr[c];
+    }
+  }
+  partial.ReduceInto(0, out);
+}
+
+template <typename T>
+void GatherRowsImpl(int64_t n, int64_t cols, const T* src, int64_t lds, const int32_t* index,
+                    T* dst, int64_t ldd, bool accumulate) {
+#pragma omp parallel for schedule(static) if (Parallel(n * cols))
+  for (int64_t i = 0; i < n; ++i) {
+    const T* s = src + static_cast<int64_t>(index[i]) * lds;
+    T* d = dst + i * ldd;
+    if (accumulate) {
+#pragma omp simd
+      for (int64_t c = 0; c < cols; ++c) d[c] += s[c];
+    } else {
+      std::memcpy(d, s, sizeof(T) * cols);
+    }
+  }
+}
+
+template <typename T>
+void ScatterAddRowsImpl(int64_t n, int64_t cols, const T* src, int64_t lds, const int32_t* index,
+                        T* dst, int64_t ldd) {
+  for (int64_t i = 0; i < n; ++i) {
+    const T* s = src + i * lds;
+    T* d = dst + static_cast<int64_t>(index[i]) * ldd;
+#pragma omp simd
+    for (int64_t c = 0; c < cols; ++c) d[c] += s[c];
+  }
+}
+
+template <typename T>
+void SegmentSumRowsImpl(int64_t rows, int64_t cols, const T* src, int64_t lds,
+                        const int32_t* offsets, const int32_t* index, T* dst, int64_t ldd,
+                        bool accumulate) {
+  const int64_t work = (static_cast<int64_t>(offsets[rows]) + rows) * cols;
+#pragma omp parallel for schedule(static) if (Parallel(work))
+  for (int64_t r = 0; r < rows; ++r) {
+    T* d = dst + r * ldd;
+    int32_t e = offsets[r];
+    const int32_t end = offsets[r + 1];
+    if (!accumulate) {
+      // The first term is copied (or the row zeroed): no separate clearing pass.
+      if (e == end) {
+        std::memset(d, 0, sizeof(T) * cols);
+        continue;
+      }
+      std::memcpy(d, src + static_cast<int64_t>(index[e]) * lds, sizeof(T) * cols);
+      ++e;
+    }
+    for (; e < end; ++e) {
+      const T* s = src + static_cast<int64_t>(index[e]) * lds;
+#pragma omp simd
+      for (int64_t c = 0; c < cols; ++c) d[c] += s[c];
+    }
+  }
+}
+
+}  // namespace
+
+#define SSLI_DEFINE_ELEMENTWISE(T)                                                              \
+  void Relu(int64_t n, const T* x, T* y) { ReluImpl(n, x, y); }                                 \
+  void ReluBackward(int64_t n, const T* y, const T* dy, T* dx, bool accumulate) {               \
+    ReluBackwardImpl(n, y, dy, dx, accumulate);                                                 \
+  }                                                                                             \
+  void Scale(int64_t n, T scale, const T* src, T* dst, bool accumulate) {                       \
+    ScaleImpl(n, scale, src, dst, accumulate);                                                  \
+  }                                                                                             \
+  void Add(int64_t n, const T* a, const T* b, T* y) { AddImpl(n, a, b, y); }                    \
+  void AddRowVector(int64_t rows, int64_t cols, const T* x, const T* b, T* y) {                 \
+    AddRowVectorImpl(rows, cols, x, b, y);                                                      \
+  }                                                                                             \
+  void ColumnSums(int64_t rows, int64_t cols, const T* x, int64_t ldx, T* out,                  \
+                  bool accumulate) {                                                            \
+    ColumnSumsImpl(rows, cols, x, ldx, out, accumulate);                                        \
+  }                                                                                             \
+  void GatherRows(int64_t n, int64_t cols, const T* src, int64_t lds, const int32_t* index,     \
+                  T* dst, int64_t ldd, bool accumulate) {                                       \
+    GatherRowsImpl(n, cols, src, lds, index, dst, ldd, accumulate);                             \
+  }                                                                                             \
+  void ScatterAddRows(int64_t n, int64_t cols, const T* src, int64_t lds, const int32_t* index, \
+                      T* dst, int64_t ldd) {                                                    \
+    ScatterAddRowsImpl(n, cols, src, lds, index, dst, ldd);                                     \
+  }                                                                                             \
+  void SegmentSumRows(int64_t rows, int64_t cols, const T* src, int64_t lds,                    \
+                      const int32_t* offsets, const int32_t* index, T* dst, int64_t ldd,        \
+                      bool accumulate) {                                                        \
+    SegmentSumRowsImpl(rows, cols, src, lds, offsets, index, dst, ldd, accumulate);             \
+  }
+
+SSLI_DEFINE_ELEMENTWISE(float)
+SSLI_DEFINE_ELEMENTWISE(double)
+
+}  // namespace ssli::nets::kernels

@@ -1,0 +1,71 @@
+#include "nets/map_net.h"
+
+#include "nets/ops_basic.h"
+#include "nets/ops_linear.h"
+#include "nets/ops_norm.h"
+
+namespace ssli::nets {
+
+template <typename T>
+GraphRelations MakeLaneRelations(Tape<T>* tape, const LaneGraph& graph) {
+  const EdgeList* relations[kNumLaneRelations];
+  for (int i = 0; i < kNumDilations; ++i) {
+    relations[i] = &graph.pre[i];
+    relations[kNumDilations + i] = &graph.suc[i];
+  }
+  relations[2 * kNumDilations] = &graph.left;
+  relations[2 * kNumDilations + 1] = &graph.right;
+  return MakeGraphRelations(tape, graph.num_nodes(), relations);
+}
+
+MapNet::MapNet(ParameterLayout* layout, const std::string& name, const NetConfig& config)
+    : Layer(layout, name),
+      input0_(layout, name + ".input.0", 2, config.map_width),
+      seg0_(layout, name + ".seg.0", 2, config.map_width),
+      input2_(layout, name + ".input.2", config.map_width, config.map_width, /*relu=*/false),
+      // feat = relu(input + seg): seg's GroupNorm adds the input branch, then ReLU.
+      seg2_(layout, name + ".seg.2", config.map_width, config.map_width, /*relu=*/true) {
+  const int n = config.map_width;
+  for (int i = 0; i < config.map_blocks; ++i) {
+    const std::string id = std::to_string(i);
+    Block block;
+    // Each column block is an nn.Linear(n, n, bias=False): fan_in n.
+    block.relations = layout->Add(name + ".fuse.relations." + id + ".weight", n,
+                                  (kNumLaneRelations + 1) * n, Init::kKaimingUniform, n);
+    block.norm_gamma = layout->Add(name + ".fuse.norm." + id + ".weight", 1, n, Init::kOnes);
+    block.norm_beta = layout->Add(name + ".fuse.norm." + id + ".bias", 1, n, Init::kZeros);
+    // LaneGCN's ctr2 has act=False; the ReLU after the residual is fused here.
+    block.ctr2.emplace(layout, name + ".fuse.ctr2." + id, n, n, /*relu=*/true);
+    blocks_.push_back(std::move(block));
+  }
+  Finish(layout);
+}
+
+template <typename T>
+Var<T> MapNet::Forward(const Parameters<T>& p, const Var<T>& ctrs, const Var<T>& feats,
+                       const GraphRelations& relations) const {
+  CHECK_EQ(ctrs.rows(), relations.num_nodes);
+  CHECK_EQ(feats.rows(), relations.num_nodes);
+  Tape<T>* tape = ctrs.tape();
+  const Var<T> input = input2_.Forward(p, input0_.ForwardRelu(p, ctrs));
+  Var<T> feat = seg2_.Forward(p, seg0_.ForwardRelu(p, feats), input);
+  GroupNormOptions relu;
+  relu.relu = true;
+  for (const Block& block : blocks_) {
+    SumTerms<T> conv;
+    conv.Graph(feat, p.OnTape(tape, block.relations), relations);
+    const Var<T> h =
+        NormalizedSum(conv, p.OnTape(tape, block.norm_gamma), p.OnTape(tape, block.norm_beta), relu);
+    feat = block.ctr2->Forward(p, h, feat);
+  }
+  return feat;
+}
+
+template GraphRelations MakeLaneRelations(Tape<float>*, const LaneGraph&);
+template GraphRelations MakeLaneRelations(Tape<double>*, const LaneGraph&);
+template Var<float> MapNet::Forward(const Parameters<float>&, const Var<float>&, const Var<float>&,
+                                    const GraphRelations&) const;
+template Var<double> MapNet::Forward(const Parameters<double>&, const Var<double>&,
+                                     const Var<double>&, const GraphRelations&) const;
+
+}  // namespace ssli::nets

@@ -1,0 +1,47 @@
+#include "nets/net_config.h"
+
+#include "io/scene.h"
+
+namespace ssli::nets {
+
+const char* PretextTaskName(PretextTask task) {
+  switch (task) {
+    case PretextTask::kRangeGap:
+      return "rg";
+    case PretextTask::kClosestDistance:
+      return "cd";
+    case PretextTask::kDirectionOfMovement:
+      return "dm";
+    case PretextTask::kTypeOfInteraction:
+      return "ti";
+  }
+  return "?";
+}
+
+bool NetConfig::IsValid(std::string* error) const {
+  auto fail = [error](const std::string& message) {
+    if (error) *error = "NetConfig: " + message;
+    return false;
+  };
+  if (actor_channels.empty()) return fail("actor_channels is empty");
+  for (int c : actor_channels) {
+    if (c < 1) return fail("actor_channels must be >= 1");
+  }
+  // Each stride-2 group halves the steps; the FPN doubles them back.
+  int steps = kObservedSteps;
+  for (size_t g = 1; g < actor_channels.size(); ++g) {
+    if (steps % 2 != 0) {
+      return fail(std::to_string(actor_channels.size()) + " ActorNet groups cannot upsample back to " +
+                  std::to_string(kObservedSteps) + " steps");
+    }
+    steps /= 2;
+  }
+  if (actor_blocks_per_group < 1) return fail("actor_blocks_per_group must be >= 1");
+  if (actor_width < 1 || map_width < 1 || pretext_width < 1) return fail("widths must be >= 1");
+  if (map_blocks < 0 || m2a_blocks < 0 || a2a_blocks < 0) return fail("block counts must be >= 0");
+  if (m2a_distance <= 0 || a2a_distance <= 0) return fail("distances must be > 0");
+  if (num_modes < 1 || future_steps < 1) return fail("num_modes and future_steps must be >= 1");
+  return true;
+}
+
+}  // namespace ssli::nets

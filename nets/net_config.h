@@ -1,0 +1,48 @@
+// The shape of the SSL-Interactions network (SPEC §5) and its variants.
+// Defaults are the paper's model; tests shrink the widths.
+//
+//   NetConfig config;                        // SPEC §5, 2,108,073 parameters
+//   config.pretext = {true, false, false, false};   // + range-gap head
+//   config.use_a2a = false;                  // the no-A2A variant
+//   std::string error;
+//   if (!config.IsValid(&error)) LOG(FATAL) << error;
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+namespace ssli::nets {
+
+// The four pretext tasks (SPEC §4/§5), in this order everywhere.
+enum class PretextTask : int { kRangeGap = 0, kClosestDistance, kDirectionOfMovement, kTypeOfInteraction };
+inline constexpr int kNumPretextTasks = 4;
+// Outputs per mode: RG regresses 1 value, CD / DM / TI classify into 4 / 3 / 5.
+inline constexpr int kPretextOutputs[kNumPretextTasks] = {1, 4, 3, 5};
+// "rg", "cd", "dm", "ti".
+const char* PretextTaskName(PretextTask task);
+
+struct NetConfig {
+  // ActorNet: one group of residual blocks per entry (the first at stride 1,
+  // the others at stride 2), then an FPN back to the 20 observed steps.
+  std::vector<int> actor_channels = {32, 64, 128};
+  int actor_blocks_per_group = 2;
+  int actor_width = 128;  // n_actor: FPN output and every actor feature after it
+  int map_width = 128;    // n_map
+  int map_blocks = 2;     // LaneConv residual blocks (full LaneGCN: 4)
+  int m2a_blocks = 2;
+  double m2a_distance = 12.0;   // metres, lane node -> actor (LaneGCN: 6)
+  bool use_a2a = true;          // false: the no-A2A variant
+  int a2a_blocks = 4;           // (LaneGCN: 2)
+  double a2a_distance = 100.0;  // metres
+  int num_modes = 6;            // K
+  int future_steps = 30;        // T_c
+  std::array<bool, kNumPretextTasks> pretext = {false, false, false, false};
+  int pretext_width = 128;      // residual blocks of the pretext heads
+
+  // False with a reason for widths < 1, distances <= 0, or an ActorNet
+  // pyramid whose upsampling cannot return to the 20 observed steps.
+  bool IsValid(std::string* error) const;
+};
+
+}  // namespace ssli::nets

@@ -1,0 +1,87 @@
+// Data-parallel forward and backward over scene shards, one thread each.
+//
+// Scenes are independent in the network (norms are per row or per sample),
+// so a batch can be split into contiguous shards of about equal work, each
+// run on its own tape by its own thread with single-threaded kernels, and
+// the shards' gradients summed: one fork and one join per pass instead of
+// one per op, which is what makes two cores pay off. Each shard's parameter
+// adjoints go to a private gradient vector; Backward() adds them to the
+// Parameters' gradients in shard order, so results are deterministic for a
+// given shard count (they differ from the unsharded pass only by rounding).
+// Losses that normalise over the whole batch compute their normalisers from
+// all shards' outputs between Forward() and Backward().
+//
+//   ShardedStep<float> step(net, /*shards=*/2);
+//   step.Forward(params, scenes, scene_pairs);
+//   step.Backward(&params, [&](int s) {
+//     return std::vector<ShardLoss<float>>{{MainLoss(step.outputs(s)), BlockMask::All()}};
+//   });
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <span>
+#include <vector>
+
+#include "io/scene_tensors.h"
+#include "nets/ssli_net.h"
+
+namespace ssli::nets {
+
+template <typename T>
+struct ShardLoss {
+  Var<T> loss;                      // scalar on the shard's tape
+  BlockMask mask = BlockMask::All();
+};
+
+template <typename T>
+class ShardedStep {
+ public:
+  // `net` outlives this object; shards >= 1.
+  ShardedStep(const SsliNet& net, int shards);
+
+  // Splits `scenes` (each with its pretext pairs in scene-local actor rows,
+  // or an empty list) into at most `shards` contiguous shards and runs
+  // net.Forward on each in parallel. With recording off, the tapes record
+  // nothing (inference). Scenes must outlive the step's use of them.
+  void Forward(const Parameters<T>& params, std::span<const SceneTensors* const> scenes,
+               std::span<const std::vector<ActorPair>> scene_pairs, bool recording = true);
+
+  int num_shards() const { return static_cast<int>(shards_.size()); }
+  // Scenes [first_scene(s), first_scene(s + 1)) form shard s.
+  int first_scene(int shard) const { return shards_.at(shard).first_scene; }
+  const SceneBatch& batch(int shard) const { return shards_.at(shard).batch; }
+  const std::vector<ActorPair>& pairs(int shard) const { return shards_.at(shard).pairs; }
+  const NetOutputs<T>& outputs(int shard) const { return shards_.at(shard).outputs; }
+  Tape<T>& tape(int shard) { return *tapes_.at(shard); }
+
+  // Runs make_losses(shard) on each shard's thread (it records the losses on
+  // tape(shard)), sweeps every loss back with its mask into the shard's
+  // gradient vector, then adds those to params->gradients() in shard order.
+  void Backward(Parameters<T>* params,
+                const std::function<std::vector<ShardLoss<T>>(int shard)>& make_losses);
+
+  // Peak tape memory summed over the shards.
+  size_t peak_bytes() const;
+  // Thread CPU seconds each shard spent in the last Forward + Backward (load balance).
+  const std::vector<double>& shard_seconds() const { return seconds_; }
+
+ private:
+  struct Shard {
+    int first_scene = 0;
+    SceneBatch batch;
+    std::vector<ActorPair> pairs;
+    NetOutputs<T> outputs;
+  };
+  const SsliNet& net_;
+  int max_shards_;
+  std::vector<Shard> shards_;
+  std::vector<std::unique_ptr<Tape<T>>> tapes_;
+  std::vector<std::vector<T>> gradients_;
+  std::vector<double> seconds_;
+};
+
+extern template class ShardedStep<float>;
+extern template class ShardedStep<double>;
+
+}  // namespace ssli::nets

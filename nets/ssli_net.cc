@@ -1,0 +1,155 @@
+#include "nets/ssli_net.h"
+
+#include <cmath>
+
+#include "io/scene.h"
+
+namespace ssli::nets {
+
+const char* NetBlockName(NetBlock block) {
+  static const char* const kNames[kNumNetBlocks] = {
+      "actor_net", "map_net", "m2a", "a2a", "header", "pretext_rg", "pretext_cd", "pretext_dm",
+      "pretext_ti"};
+  CHECK(block >= 0 && block < kNumNetBlocks) << "block " << static_cast<int>(block);
+  return kNames[block];
+}
+
+SsliNet::SsliNet(const NetConfig& config) : config_(config) {
+  std::string error;
+  CHECK(config_.IsValid(&error)) << error;
+  for (int b = 0; b < kNumNetBlocks; ++b) {
+    const int id = layout_.AddBlock(NetBlockName(static_cast<NetBlock>(b)));
+    CHECK_EQ(id, b);
+    switch (b) {
+      case kActorNetBlock:
+        actor_net_.emplace(&layout_, "actor_net", config_);
+        break;
+      case kMapNetBlock:
+        map_net_.emplace(&layout_, "map_net", config_);
+        break;
+      case kM2ABlock:
+        for (int i = 0; i < config_.m2a_blocks; ++i) {
+          m2a_.emplace_back(&layout_, "m2a.att." + std::to_string(i), config_.actor_width,
+                            config_.map_width);
+        }
+        break;
+      case kA2ABlock:
+        for (int i = 0; config_.use_a2a && i < config_.a2a_blocks; ++i) {
+          a2a_.emplace_back(&layout_, "a2a.att." + std::to_string(i), config_.actor_width,
+                            config_.actor_width);
+        }
+        break;
+      case kHeaderBlock:
+        header_.emplace(&layout_, "header", config_);
+        break;
+      default: {
+        const int task = b - kPretextRgBlock;
+        if (config_.pretext[task]) {
+          pretext_[task].emplace(&layout_, NetBlockName(static_cast<NetBlock>(b)),
+                                 config_.actor_width, config_.pretext_width, config_.num_modes,
+                                 kPretextOutputs[task]);
+        }
+      }
+    }
+  }
+}
+
+BlockMask SsliNet::PretextGradientMask() {
+  return BlockMask::Only(
+      {kA2ABlock, kPretextRgBlock, kPretextCdBlock, kPretextDmBlock, kPretextTiBlock});
+}
+
+template <typename T>
+NetOutputs<T> SsliNet::Forward(const Parameters<T>& params, const SceneBatch& batch,
+                               std::span<const ActorPair> pairs, Tape<T>* tape) const {
+  const int actors = batch.num_actors();
+  const int nodes = batch.graph.num_nodes();
+  CHECK_EQ(batch.past.rows(), actors);
+  CHECK_EQ(batch.past.cols(), kPastChannels * kObservedSteps);
+  CHECK_EQ(batch.ctrs.cols(), 2);
+  CHECK(batch.graph.feats.rows() == nodes && batch.graph.ctrs.cols() == 2);
+  CHECK_EQ(static_cast<int>(batch.actor_offset.size()), batch.num_scenes() + 1);
+  CHECK_EQ(static_cast<int>(batch.node_offset.size()), batch.num_scenes() + 1);
+
+  NetOutputs<T> out;
+  const Var<T> actor_ctrs = tape->Constant(actors, 2, batch.ctrs.data());
+  Var<T> features;
+  {
+    typename Tape<T>::BlockScope scope(tape, kActorNetBlock);
+    // (N, 3*20) channel-major rows -> (N*20, 3) time-major.
+    Var<T> past = tape->Constant(actors * kObservedSteps, kPastChannels);
+    for (int n = 0; n < actors; ++n) {
+      for (int c = 0; c < kPastChannels; ++c) {
+        for (int s = 0; s < kObservedSteps; ++s) {
+          past.mutable_value()[(static_cast<int64_t>(n) * kObservedSteps + s) * kPastChannels + c] =
+              batch.past(n, c * kObservedSteps + s);
+        }
+      }
+    }
+    features = actor_net_->Forward(params, past);
+  }
+  Var<T> lanes;
+  {
+    typename Tape<T>::BlockScope scope(tape, kMapNetBlock);
+    lanes = map_net_->Forward(params, tape->Constant(nodes, 2, batch.graph.ctrs.data()),
+                              tape->Constant(nodes, 2, batch.graph.feats.data()),
+                              MakeLaneRelations(tape, batch.graph));
+  }
+  {
+    typename Tape<T>::BlockScope scope(tape, kM2ABlock);
+    const AttentionPairs<T> m2a_pairs =
+        BuildAttentionPairs(tape, batch.ctrs, std::span<const int>(batch.actor_offset),
+                            batch.graph.ctrs, std::span<const int>(batch.node_offset),
+                            config_.m2a_distance);
+    for (const Attention& att : m2a_) features = att.Forward(params, features, lanes, m2a_pairs);
+  }
+  if (!a2a_.empty()) {
+    typename Tape<T>::BlockScope scope(tape, kA2ABlock);
+    const AttentionPairs<T> a2a_pairs = BuildAttentionPairs(
+        tape, batch.ctrs, std::span<const int>(batch.actor_offset), batch.ctrs,
+        std::span<const int>(batch.actor_offset), config_.a2a_distance);
+    for (const Attention& att : a2a_) features = att.Forward(params, features, features, a2a_pairs);
+  }
+  out.actor_features = features;
+  {
+    typename Tape<T>::BlockScope scope(tape, kHeaderBlock);
+    HeaderOutputs<T> header = header_->Forward(params, features, actor_ctrs);
+    out.reg = header.reg;
+    out.cls = header.cls;
+  }
+  bool any_pretext = false;
+  for (const auto& head : pretext_) any_pretext = any_pretext || head.has_value();
+  if (!any_pretext) return out;
+
+  std::vector<int32_t> target(pairs.size()), other(pairs.size());
+  Var<T> distance = tape->Constant(static_cast<int>(pairs.size()), 1);
+  for (size_t i = 0; i < pairs.size(); ++i) {
+    CHECK(pairs[i].target >= 0 && pairs[i].target < actors && pairs[i].other >= 0 &&
+          pairs[i].other < actors)
+        << "pretext pair " << i << " (" << pairs[i].target << ", " << pairs[i].other
+        << ") outside the batch's " << actors << " actors";
+    CHECK_EQ(batch.actor_scene[pairs[i].target], batch.actor_scene[pairs[i].other])
+        << "pretext pair " << i << " spans two scenes";
+    target[i] = pairs[i].target;
+    other[i] = pairs[i].other;
+    const double dx = static_cast<double>(batch.ctrs(target[i], 0)) - batch.ctrs(other[i], 0);
+    const double dy = static_cast<double>(batch.ctrs(target[i], 1)) - batch.ctrs(other[i], 1);
+    distance.mutable_value()[i] = static_cast<T>(std::sqrt(dx * dx + dy * dy));
+  }
+  const RowIndex target_index = MakeRowIndex(tape, target, actors);
+  const RowIndex other_index = MakeRowIndex(tape, other, actors);
+  for (int task = 0; task < kNumPretextTasks; ++task) {
+    if (!pretext_[task]) continue;
+    typename Tape<T>::BlockScope scope(tape, kPretextRgBlock + task);
+    out.pretext[task] =
+        pretext_[task]->Forward(params, features, target_index, other_index, distance);
+  }
+  return out;
+}
+
+template NetOutputs<float> SsliNet::Forward(const Parameters<float>&, const SceneBatch&,
+                                            std::span<const ActorPair>, Tape<float>*) const;
+template NetOutputs<double> SsliNet::Forward(const Parameters<double>&, const SceneBatch&,
+                                             std::span<const ActorPair>, Tape<double>*) const;
+
+}  // namespace ssli::nets

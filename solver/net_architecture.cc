@@ -1,0 +1,111 @@
+#include "solver/net_architecture.h"
+
+#include <nlohmann/json.hpp>
+
+#include "solver/gradient_norms.h"
+
+namespace ssli::solver {
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+Json ConfigJson(const nets::NetConfig& c) {
+  Json j;
+  j["actor_channels"] = c.actor_channels;
+  j["actor_blocks_per_group"] = c.actor_blocks_per_group;
+  j["actor_width"] = c.actor_width;
+  j["map_width"] = c.map_width;
+  j["map_blocks"] = c.map_blocks;
+  j["m2a_blocks"] = c.m2a_blocks;
+  j["m2a_distance"] = c.m2a_distance;
+  j["use_a2a"] = c.use_a2a;
+  j["a2a_blocks"] = c.a2a_blocks;
+  j["a2a_distance"] = c.a2a_distance;
+  j["num_modes"] = c.num_modes;
+  j["future_steps"] = c.future_steps;
+  j["pretext"] = c.pretext;
+  j["pretext_width"] = c.pretext_width;
+  return j;
+}
+
+template <typename Value>
+bool Field(const Json& j, const char* name, Value* value, std::string* error) {
+  if (!j.contains(name)) {
+    *error = std::string("net config: missing field \"") + name + "\"";
+    return false;
+  }
+  try {
+    *value = j.at(name).get<Value>();
+  } catch (const Json::exception& e) {
+    *error = std::string("net config: field \"") + name + "\": " + e.what();
+    return false;
+  }
+  return true;
+}
+
+bool ConfigFromJson(const Json& j, nets::NetConfig* c, std::string* error) {
+  if (!j.is_object()) {
+    *error = "net config: not a JSON object";
+    return false;
+  }
+  nets::NetConfig parsed;
+  if (!Field(j, "actor_channels", &parsed.actor_channels, error) ||
+      !Field(j, "actor_blocks_per_group", &parsed.actor_blocks_per_group, error) ||
+      !Field(j, "actor_width", &parsed.actor_width, error) ||
+      !Field(j, "map_width", &parsed.map_width, error) ||
+      !Field(j, "map_blocks", &parsed.map_blocks, error) ||
+      !Field(j, "m2a_blocks", &parsed.m2a_blocks, error) ||
+      !Field(j, "m2a_distance", &parsed.m2a_distance, error) ||
+      !Field(j, "use_a2a", &parsed.use_a2a, error) ||
+      !Field(j, "a2a_blocks", &parsed.a2a_blocks, error) ||
+      !Field(j, "a2a_distance", &parsed.a2a_distance, error) ||
+      !Field(j, "num_modes", &parsed.num_modes, error) ||
+      !Field(j, "future_steps", &parsed.future_steps, error) ||
+      !Field(j, "pretext", &parsed.pretext, error) ||
+      !Field(j, "pretext_width", &parsed.pretext_width, error)) {
+    return false;
+  }
+  if (!parsed.IsValid(error)) return false;
+  *c = parsed;
+  return true;
+}
+
+}  // namespace
+
+std::string NetConfigToJson(const nets::NetConfig& config) { return ConfigJson(config).dump(); }
+
+bool NetConfigFromJson(const std::string& json, nets::NetConfig* config, std::string* error) {
+  const Json j = Json::parse(json, nullptr, /*allow_exceptions=*/false);
+  if (j.is_discarded()) {
+    *error = "net config: malformed JSON";
+    return false;
+  }
+  return ConfigFromJson(j, config, error);
+}
+
+std::vector<ParameterBlockRange> NetParameterBlocks(const nets::SsliNet& net) {
+  std::vector<ParameterBlockRange> blocks;
+  for (const nets::ParameterBlock& b : net.layout().blocks()) {
+    if (b.size > 0) blocks.push_back({b.name, b.offset, b.size});
+  }
+  return blocks;
+}
+
+std::string NetArchitecture(const nets::SsliNet& net) {
+  Json j;
+  j["net"] = ConfigJson(net.config());
+  j["blocks"] = ParameterBlocksFingerprint(NetParameterBlocks(net), net.layout().size());
+  return j.dump();
+}
+
+bool NetConfigFromArchitecture(const std::string& architecture, nets::NetConfig* config,
+                               std::string* error) {
+  const Json j = Json::parse(architecture, nullptr, /*allow_exceptions=*/false);
+  if (j.is_discarded() || !j.is_object() || !j.contains("net")) {
+    *error = "architecture string is not an ssli network's (no \"net\" config)";
+    return false;
+  }
+  return ConfigFromJson(j.at("net"), config, error);
+}
+
+}  // namespace ssli::solver

@@ -1,0 +1,199 @@
+#include "solver/net_objective.h"
+
+#include <glog/logging.h>
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+
+#include "losses/best_mode.h"
+#include "losses/tape_losses.h"
+#include "nets/ops_basic.h"
+#include "solver/gradient_norms.h"
+#include "solver/net_architecture.h"
+
+namespace ssli::solver {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using nets::Var;
+
+double SecondsSince(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+bool AllFinite(const Var<float>& v) {
+  if (!v.valid()) return true;
+  const float* x = v.value();
+  for (int64_t i = 0; i < v.size(); ++i) {
+    if (!std::isfinite(x[i])) return false;
+  }
+  return true;
+}
+
+// Sum of `parts` (valid Vars), or an invalid Var when there is none.
+Var<float> SumOf(const std::vector<Var<float>>& parts) {
+  Var<float> total;
+  for (const Var<float>& p : parts) total = total.valid() ? nets::Add(total, p) : p;
+  return total;
+}
+
+// The loss of pretext task `task` on its head's output: each pair scored on
+// its target's best mode, with the task's label and mask.
+Var<float> PretextLoss(int task, const Var<float>& output,
+                       const std::vector<nets::ActorPair>& pairs,
+                       const std::vector<PretextLabels>& labels,
+                       const std::vector<losses::BestMode>& best, int num_modes) {
+  if (task == static_cast<int>(nets::PretextTask::kRangeGap)) {
+    std::vector<losses::RangeGapPair> scored(pairs.size());
+    for (size_t p = 0; p < pairs.size(); ++p) {
+      scored[p] = {pairs[p].target, best[pairs[p].target].mode, labels[p].rg_valid, labels[p].rg};
+    }
+    return losses::RangeGapLoss(output, scored, num_modes);
+  }
+  std::vector<losses::ClassPair> scored(pairs.size());
+  for (size_t p = 0; p < pairs.size(); ++p) {
+    const PretextLabels& l = labels[p];
+    losses::ClassPair& c = scored[p];
+    c.target = pairs[p].target;
+    c.mode = best[pairs[p].target].mode;
+    switch (static_cast<nets::PretextTask>(task)) {
+      case nets::PretextTask::kClosestDistance:
+        c.valid = l.cd_valid;
+        c.label = l.cd;
+        break;
+      case nets::PretextTask::kDirectionOfMovement:
+        c.valid = l.dm_valid;
+        c.label = l.dm;
+        break;
+      default:
+        c.valid = l.ti_valid;
+        c.label = static_cast<int>(l.ti);
+    }
+  }
+  return losses::PretextClassLoss(output, scored, num_modes, nets::kPretextOutputs[task]);
+}
+
+}  // namespace
+
+NetObjective::NetObjective(const nets::SsliNet* net, const DatasetCacheReader* cache,
+                           const NetObjectiveOptions& options)
+    : net_(net), cache_(cache), options_(options), params_(net->layout()) {
+  CHECK(net_ != nullptr && cache_ != nullptr);
+  std::string error;
+  CHECK(options_.weights.IsValid(&error)) << error;
+  const auto& names = losses::CostTermNames();
+  term_names_ = {names[0], names[1]};
+  term_tasks_ = {-1, -1};
+  for (int task = 0; task < nets::kNumPretextTasks; ++task) {
+    if (!options_.weights.enabled[task]) continue;
+    CHECK(net_->config().pretext[task])
+        << "pretext task " << nets::PretextTaskName(static_cast<nets::PretextTask>(task))
+        << " is enabled in the loss but the network has no head for it";
+    term_names_.push_back(names[2 + task]);
+    term_tasks_.push_back(task);
+    any_pretext_ = true;
+  }
+  blocks_ = NetParameterBlocks(*net_);
+}
+
+bool NetObjective::Evaluate(std::span<const int64_t> samples, const float* parameters,
+                            ObjectiveEvaluation* evaluation, float* gradient) {
+  return EvaluateTerms(samples, parameters, std::vector<bool>(term_names_.size(), true), evaluation,
+                       gradient);
+}
+
+bool NetObjective::EvaluateTerms(std::span<const int64_t> samples, const float* parameters,
+                                 const std::vector<bool>& gradient_terms,
+                                 ObjectiveEvaluation* evaluation, float* gradient) {
+  CHECK_EQ(gradient_terms.size(), term_names_.size());
+  *evaluation = ObjectiveEvaluation();
+  data_error_.clear();
+
+  // Data.
+  Clock::time_point start = Clock::now();
+  if (!batch_.Read(*cache_, samples, any_pretext_, &data_error_)) {
+    evaluation->times.data = SecondsSince(start);
+    LOG(ERROR) << data_error_;
+    return false;
+  }
+  const losses::FutureTruth truth = batch_.Truth();
+  evaluation->times.data = SecondsSince(start);
+
+  // Forward and losses.
+  start = Clock::now();
+  std::copy(parameters, parameters + NumParameters(), params_.values());
+  tape_.Reset();
+  tape_.set_recording(gradient != nullptr);
+  const nets::NetOutputs<float> out =
+      net_->Forward(params_, batch_.batch(), batch_.pairs(), &tape_);
+  bool finite = AllFinite(out.reg) && AllFinite(out.cls);
+  for (int t = 2; t < static_cast<int>(term_tasks_.size()); ++t) {
+    finite = finite && AllFinite(out.pretext[term_tasks_[t]]);
+  }
+  if (!finite) {
+    evaluation->times.forward = SecondsSince(start);
+    return false;
+  }
+  const int num_modes = net_->config().num_modes;
+  std::vector<Var<float>> terms(term_names_.size());
+  terms[0] = losses::TrajectoryRegressionLoss(out.reg, truth, num_modes);
+  terms[1] = losses::ModeConfidenceLoss(out.reg, out.cls, truth, num_modes);
+  if (any_pretext_) {
+    // SPEC §6: the target's k* selects which of the K pretext outputs is scored.
+    const std::vector<losses::BestMode> best =
+        losses::FindBestModes(truth, num_modes, out.reg.value());
+    for (size_t t = 2; t < terms.size(); ++t) {
+      terms[t] = PretextLoss(term_tasks_[t], out.pretext[term_tasks_[t]], batch_.pairs(),
+                             batch_.pair_labels(), best, num_modes);
+    }
+  }
+  std::array<double, losses::kNumPretextCosts> pretext_values = {0, 0, 0, 0};
+  for (size_t t = 0; t < terms.size(); ++t) {
+    const double value = terms[t].value()[0];
+    if (t >= 2) {
+      pretext_values[term_tasks_[t]] = value;
+      evaluation->terms.push_back(options_.weights.lambda[term_tasks_[t]] * value);
+    } else {
+      evaluation->terms.push_back(value);
+    }
+  }
+  evaluation->total = losses::TotalLoss(options_.weights, evaluation->terms[0],
+                                        evaluation->terms[1], pretext_values);
+  evaluation->times.forward = SecondsSince(start);
+  if (!std::isfinite(evaluation->total)) return false;
+  if (gradient == nullptr) return true;
+
+  // Backward: the pretext sweep under the stop-gradient mask, then the main one.
+  start = Clock::now();
+  params_.ZeroGradients();
+  std::vector<Var<float>> pretext_parts, main_parts;
+  for (size_t t = 0; t < terms.size(); ++t) {
+    if (!gradient_terms[t] || !terms[t].requires_grad()) continue;
+    if (t < 2) {
+      main_parts.push_back(terms[t]);
+    } else {
+      pretext_parts.push_back(
+          nets::Scale(terms[t], static_cast<float>(options_.weights.lambda[term_tasks_[t]])));
+    }
+  }
+  if (const Var<float> pretext = SumOf(pretext_parts); pretext.valid()) {
+    tape_.Backward(pretext, nets::SsliNet::PretextGradientMask());
+  }
+  if (any_pretext_ && options_.pretext_block_norms) {
+    for (const ParameterBlockRange& b : blocks_) {
+      evaluation->extra_gradient_norms.push_back(
+          {"pretext/" + b.name, GradientNorm(params_.gradients(), b.offset, b.size)});
+    }
+  }
+  if (const Var<float> main = SumOf(main_parts); main.valid()) tape_.Backward(main);
+  std::copy(params_.gradients(), params_.gradients() + NumParameters(), gradient);
+  evaluation->times.backward = SecondsSince(start);
+  // A NaN can hide from the forward values (a ReLU may map it to 0) and
+  // still reach the gradient.
+  return std::all_of(gradient, gradient + NumParameters(),
+                     [](float g) { return std::isfinite(g); });
+}
+
+}  // namespace ssli::solver

@@ -1,0 +1,110 @@
+// The SSL-Interactions training loss (SPEC §6, paper eq. 4) over a labeled
+// dataset cache, as a TrainingObjective for the solvers (adam_solver.h,
+// lbfgs_solver.h). Samples are the cache's scenes.
+//
+// Evaluate(batch):
+//   data      read the batch's scenes from the cache (labeled_batch.h: only
+//             the batch is in memory -- memory stays flat for any dataset
+//             size; reading 32 scenes costs milliseconds next to the
+//             network's seconds), collate, list the targets' pairs A_T;
+//   forward   copy the parameters in, one forward pass (nets/ssli_net.h), the
+//             best modes k* (losses/best_mode.h) and the cost terms on the
+//             tape (losses/tape_losses.h): the main loss (regression +
+//             confidence) over every actor with a valid future, and each
+//             enabled pretext loss on the target's k* output, averaged over
+//             the target's scored pairs, then over targets (masked labels
+//             skipped);
+//   backward  one sweep for the pretext terms restricted to
+//             SsliNet::PretextGradientMask() (SPEC §6 stop-gradient: only A2A
+//             and the pretext heads receive their gradient), seeded with the
+//             terms' lambdas, then one sweep for the main loss over every
+//             block; the per-block norms of the pretext-only gradient are
+//             reported as extra gradient norms "pretext/<block>".
+// A non-finite network output, loss or gradient makes Evaluate return false
+// (the solver rejects the step). A batch that cannot be read (a corrupted
+// record) also returns false and sets data_error(), which the trainer turns
+// into an aborted run with that message.
+//
+//   nets::SsliNet net(config);
+//   DatasetCacheReader cache;  cache.Open(path, &error);
+//   NetObjectiveOptions options;  options.weights.enabled = config.pretext;
+//   NetObjective objective(&net, &cache, options);
+//   SolveAdam(adam_options, &objective, params.values(), &state, &summary);
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "io/dataset_cache.h"
+#include "losses/loss_weights.h"
+#include "nets/parameters.h"
+#include "nets/ssli_net.h"
+#include "nets/tape.h"
+#include "solver/labeled_batch.h"
+#include "solver/training_objective.h"
+
+namespace ssli::solver {
+
+struct NetObjectiveOptions {
+  // Which pretext terms are part of the loss and their lambdas (SPEC §6).
+  // A task can only be enabled if the network has its head.
+  losses::LossWeights weights;
+  // Report the per-block norms of the pretext terms' gradient alone
+  // (ObjectiveEvaluation::extra_gradient_norms "pretext/<block>", every
+  // non-empty block), the evidence that it is confined to A2A and the
+  // pretext heads. One pass over the gradient per evaluation.
+  bool pretext_block_norms = true;
+};
+
+class NetObjective final : public TrainingObjective {
+ public:
+  // `net` and `cache` are not owned and must outlive the objective. CHECKs
+  // options.weights.IsValid() and that every enabled task has a head
+  // (programmer errors: the trainer validates user input first).
+  NetObjective(const nets::SsliNet* net, const DatasetCacheReader* cache,
+               const NetObjectiveOptions& options);
+
+  int64_t NumParameters() const override { return net_->layout().size(); }
+  int64_t NumSamples() const override { return cache_->size(); }
+  // "trajectory_regression", "mode_confidence", then the enabled pretext
+  // terms in PretextTask order ("range_gap", ...), each as weighted in the
+  // total (lambda * L_task).
+  std::vector<std::string> TermNames() const override { return term_names_; }
+  // The net's non-empty parameter blocks (actor_net, map_net, m2a, a2a,
+  // header, pretext_*).
+  std::vector<ParameterBlockRange> ParameterBlocks() const override { return blocks_; }
+
+  bool Evaluate(std::span<const int64_t> samples, const float* parameters,
+                ObjectiveEvaluation* evaluation, float* gradient) override;
+
+  // Evaluate() with the gradient of only the terms with gradient_terms[i]
+  // (one flag per TermNames() entry), each swept as in training (pretext
+  // terms under the stop-gradient mask). evaluation->total and ->terms are
+  // those of every term, as in Evaluate(). For diagnostics and the
+  // stop-gradient tests.
+  bool EvaluateTerms(std::span<const int64_t> samples, const float* parameters,
+                     const std::vector<bool>& gradient_terms, ObjectiveEvaluation* evaluation,
+                     float* gradient);
+
+  // Why the last Evaluate() could not read its batch; empty otherwise.
+  const std::string& data_error() const { return data_error_; }
+
+ private:
+  const nets::SsliNet* net_;
+  const DatasetCacheReader* cache_;
+  NetObjectiveOptions options_;
+  bool any_pretext_ = false;
+  std::vector<int> term_tasks_;  // per term: -1 (main) or the PretextTask
+  std::vector<std::string> term_names_;
+  std::vector<ParameterBlockRange> blocks_;
+
+  // Reused across evaluations (memory is allocated by the first one).
+  nets::Parameters<float> params_;
+  nets::Tape<float> tape_;
+  LabeledBatch batch_;
+  std::string data_error_;
+};
+
+}  // namespace ssli::solver

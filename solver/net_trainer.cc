@@ -1,0 +1,524 @@
+#include "solver/net_trainer.h"
+
+#include <glog/logging.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <limits>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <vector>
+
+#include "io/atomic_file.h"
+#include "io/progress.h"
+#include "nets/kernels/kernels.h"
+#include "nets/parameters.h"
+#include "nets/ssli_net.h"
+#include "solver/adam_solver.h"
+#include "solver/checkpoint.h"
+#include "solver/checkpoint_callback.h"
+#include "solver/net_architecture.h"
+#include "solver/net_objective.h"
+#include "solver/predict.h"
+#include "solver/shuffle_rng.h"
+#include "solver/solver_report.h"
+#include "solver/train_log.h"
+
+namespace ssli::solver {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using Json = nlohmann::ordered_json;
+
+double SecondsSince(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+Json JsonNumber(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
+
+Json MetricsJson(const TargetMetrics& m) {
+  return Json{{"targets", m.count},
+              {"non_finite", m.non_finite},
+              {"min_fde_6", JsonNumber(m.min_fde_6)},
+              {"miss_rate_6", JsonNumber(m.miss_rate_6)},
+              {"min_ade_6", JsonNumber(m.min_ade_6)},
+              {"min_fde_1", JsonNumber(m.min_fde_1)}};
+}
+
+// Aborts the run when the objective could not read its batch.
+class DataErrorCallback final : public IterationCallback {
+ public:
+  explicit DataErrorCallback(const NetObjective* objective) : objective_(objective) {}
+  CallbackReturnType operator()(const IterationContext& context) override {
+    if (objective_->data_error().empty()) return CallbackReturnType::kContinue;
+    *context.message = "training data: " + objective_->data_error();
+    return CallbackReturnType::kAbort;
+  }
+
+ private:
+  const NetObjective* objective_;
+};
+
+// Target minFDE_6 / MR_6 on the validation cache at the epoch ends due.
+class ValidationCallback final : public IterationCallback {
+ public:
+  ValidationCallback(const nets::SsliNet* net, const DatasetCacheReader* cache, int every_epochs,
+                     int batch_size)
+      : net_(net),
+        cache_(cache),
+        every_(every_epochs),
+        batch_size_(batch_size),
+        params_(net->layout()) {}
+
+  CallbackReturnType operator()(const IterationContext& context) override {
+    fresh_ = false;
+    const IterationRecord& r = context.record;
+    if (cache_ == nullptr || every_ <= 0 || !r.end_of_epoch || (r.epoch + 1) % every_ != 0) {
+      return CallbackReturnType::kContinue;
+    }
+    std::string error;
+    if (!Validate(context.parameters, &error)) {
+      *context.message = "validation: " + error;
+      return CallbackReturnType::kAbort;
+    }
+    return CallbackReturnType::kContinue;
+  }
+
+  // Validates `parameters` now; sets metrics() and fresh().
+  bool Validate(const float* parameters, std::string* error) {
+    const Clock::time_point start = Clock::now();
+    std::copy(parameters, parameters + params_.size(), params_.values());
+    TargetMetricsAccumulator accumulator;
+    PredictOptions options;
+    options.batch_size = batch_size_;
+    const bool ok = PredictScenes(
+        *net_, params_, *cache_, options,
+        [&accumulator](ScenePrediction&& p, std::string*) {
+          accumulator.Add(p);
+          return true;
+        },
+        error);
+    seconds_ += SecondsSince(start);
+    if (!ok) return false;
+    metrics_ = accumulator.Result();
+    fresh_ = true;
+    return true;
+  }
+
+  bool enabled() const { return cache_ != nullptr; }
+  // Whether metrics() were computed at the latest iteration.
+  bool fresh() const { return fresh_; }
+  const TargetMetrics& metrics() const { return metrics_; }
+  double seconds() const { return seconds_; }
+
+ private:
+  const nets::SsliNet* net_;
+  const DatasetCacheReader* cache_;
+  int every_;
+  int batch_size_;
+  nets::Parameters<float> params_;
+  TargetMetrics metrics_;
+  bool fresh_ = false;
+  double seconds_ = 0;
+};
+
+// The progress line (epoch, step, scenes/s, each term, ETA) and one stdout
+// line per epoch end.
+class ProgressCallback final : public IterationCallback {
+ public:
+  ProgressCallback(const ValidationCallback* validation, int64_t total_steps, bool enabled)
+      : validation_(validation),
+        enabled_(enabled),
+        line_("train", total_steps, "steps", enabled, /*interval_seconds=*/0.5) {}
+
+  CallbackReturnType operator()(const IterationContext& context) override {
+    const IterationRecord& r = context.record;
+    ++done_;
+    scenes_ += r.batch_size;
+    seconds_ += r.iteration_seconds;
+    const double rate = seconds_ > 0 ? scenes_ / seconds_ : 0.0;
+    char head[160];
+    std::snprintf(head, sizeof head, "epoch %d step %lld | %.1f scenes/s | ", r.epoch,
+                  static_cast<long long>(r.iteration), rate);
+    char loss[64];
+    std::snprintf(loss, sizeof loss, "loss %.4g", r.loss);
+    std::string tail = loss;
+    for (size_t t = 0; t < r.terms.size() && t < context.summary.term_names.size(); ++t) {
+      char term[96];
+      std::snprintf(term, sizeof term, " %s %.4g", ShortName(context.summary.term_names[t]),
+                    r.terms[t]);
+      tail += term;
+    }
+    if (!r.accepted) tail += " | REJECTED";
+    line_.Update(done_, head + tail);
+    if (enabled_ && r.end_of_epoch) {
+      std::string epoch_line = "epoch " + std::to_string(r.epoch) + " done (step " +
+                               std::to_string(r.iteration) + "): " + tail;
+      if (validation_->fresh()) epoch_line += " | val " + validation_->metrics().ToString();
+      if (::isatty(STDERR_FILENO)) std::fprintf(stderr, "\r\033[K");
+      std::cout << epoch_line << std::endl;
+    }
+    return CallbackReturnType::kContinue;
+  }
+
+  void Finish(const std::string& message) { line_.Finish(done_, message); }
+
+ private:
+  static const char* ShortName(const std::string& term) {
+    if (term == "trajectory_regression") return "reg";
+    if (term == "mode_confidence") return "cls";
+    if (term == "range_gap") return "rg";
+    if (term == "closest_distance") return "cd";
+    if (term == "direction_of_movement") return "dm";
+    if (term == "interaction_type") return "ti";
+    return term.c_str();
+  }
+
+  const ValidationCallback* validation_;
+  bool enabled_;
+  ProgressLine line_;
+  int64_t done_ = 0;
+  int64_t scenes_ = 0;
+  double seconds_ = 0;
+};
+
+// Measures the time spent in another callback (checkpoint writes, logging).
+class TimedCallback final : public IterationCallback {
+ public:
+  explicit TimedCallback(IterationCallback* inner) : inner_(inner) {}
+  CallbackReturnType operator()(const IterationContext& context) override {
+    const Clock::time_point start = Clock::now();
+    const CallbackReturnType action = (*inner_)(context);
+    seconds_ += SecondsSince(start);
+    return action;
+  }
+  double seconds() const { return seconds_; }
+
+ private:
+  IterationCallback* inner_;
+  double seconds_ = 0;
+};
+
+bool AnyEnabled(const losses::LossWeights& w) {
+  return std::any_of(w.enabled.begin(), w.enabled.end(), [](bool b) { return b; });
+}
+
+// A resumed run must keep what determines its trajectory: the Adam options
+// (except the epoch and iteration limits, which may be raised), the loss,
+// the training set's size. The architecture is checked by ReadCheckpoint.
+bool CheckResumable(const std::string& stored_json, const std::string& current_json,
+                    const std::string& path, std::string* error) {
+  const Json stored = Json::parse(stored_json, nullptr, /*allow_exceptions=*/false);
+  const Json current = Json::parse(current_json, nullptr, /*allow_exceptions=*/false);
+  if (!stored.is_object()) {
+    *error = path + ": the checkpoint's options are not a training run's";
+    return false;
+  }
+  std::vector<std::string> keys = {"loss", "train_scenes"};
+  if (current.value("solver", "") == "adam") keys.push_back("adam");
+  for (const std::string& key : keys) {
+    Json a = stored.value(key, Json()), b = current.value(key, Json());
+    if (key == "adam" && a.is_object() && b.is_object()) {
+      for (const char* free : {"max_epochs", "max_iterations"}) a.erase(free), b.erase(free);
+    }
+    if (a != b) {
+      *error = path + ": --resume with different \"" + key + "\" options: the run has " + a.dump() +
+               ", now " + b.dump() + " (only epochs and max_steps may change)";
+      return false;
+    }
+  }
+  if (stored.value("threads", 0) != current.value("threads", 0)) {
+    LOG(WARNING) << "resuming with " << current.value("threads", 0) << " threads instead of "
+                 << stored.value("threads", 0) << ": not bit-identical to an uninterrupted run";
+  }
+  return true;
+}
+
+bool WriteRunSummary(const std::string& path, const NetTrainingResult& result,
+                     const std::string& solver, std::string* error) {
+  const TrainingSummary& s = result.summary;
+  Json j;
+  j["solver"] = solver;
+  j["termination"] = TerminationTypeName(s.termination_type);
+  j["message"] = s.message;
+  j["usable"] = s.IsSolutionUsable();
+  j["num_parameters"] = result.num_parameters;
+  j["train"] = result.train.ToString();
+  if (result.val.scenes > 0) j["val"] = result.val.ToString();
+  j["first_iteration"] = s.first_iteration;
+  j["iterations"] = s.records.size();
+  j["accepted"] = s.num_accepted;
+  j["rejected"] = s.num_rejected;
+  j["scenes_per_second"] = result.scenes_per_second;
+  j["time"] = {{"data", s.total_times.data},
+               {"forward", s.total_times.forward},
+               {"backward", s.total_times.backward},
+               {"update", s.total_times.update},
+               {"validation", result.validation_seconds},
+               {"checkpoints", result.checkpoint_seconds},
+               {"logging", result.logging_seconds},
+               {"total", s.total_time_in_seconds}};
+  j["last_validation"] = MetricsJson(result.last_validation);
+  j["best_score"] = JsonNumber(result.best_score);
+  if (result.ran_lbfgs) j["lbfgs"] = result.lbfgs.ceres.BriefReport();
+  return WriteFileAtomically(path, j.dump(2) + "\n", error);
+}
+
+double ScenesPerSecond(const TrainingSummary& s) {
+  double scenes = 0, seconds = 0;
+  for (const IterationRecord& r : s.records) scenes += r.batch_size, seconds += r.iteration_seconds;
+  return seconds > 0 ? scenes / seconds : 0.0;
+}
+
+}  // namespace
+
+bool NetTrainingOptions::IsValid(std::string* error) const {
+  auto fail = [error](const std::string& message) {
+    *error = message;
+    return false;
+  };
+  if (train_cache.empty()) return fail("no training cache (--train)");
+  if (run_dir.empty()) return fail("no run directory (--out)");
+  if (!net.IsValid(error)) return false;
+  if (!weights.IsValid(error)) return false;
+  for (int t = 0; t < nets::kNumPretextTasks; ++t) {
+    if (weights.enabled[t] && !net.pretext[t]) {
+      return fail(std::string("pretext task ") +
+                  nets::PretextTaskName(static_cast<nets::PretextTask>(t)) +
+                  " is trained but the network has no head for it");
+    }
+  }
+  if (solver != "adam" && solver != "lbfgs") {
+    return fail("solver '" + solver + "': must be adam or lbfgs");
+  }
+  if (!adam.IsValid(error)) return false;
+  if (!adam.callbacks.empty())
+    return fail("AdamOptions.callbacks must be empty (the trainer sets them)");
+  if (lbfgs_max_iterations < 0) return fail("lbfgs_max_iterations must be >= 0");
+  if (lbfgs_batch_size < 1) return fail("lbfgs_batch_size must be >= 1");
+  if (threads < 1) return fail("threads = " + std::to_string(threads) + ": must be >= 1");
+  if (validate_every_epochs < 0) return fail("validate_every_epochs must be >= 0");
+  if (validation_batch_size < 1) return fail("validation_batch_size must be >= 1");
+  if (checkpoint_every_iterations < 0) return fail("checkpoint_every_iterations must be >= 0");
+  if (log_every_iterations < 1) return fail("log_every_iterations must be >= 1");
+  return true;
+}
+
+std::string NetTrainingOptionsToJson(const NetTrainingOptions& o, const CacheScan& train) {
+  Json j;
+  j["train_cache"] = o.train_cache;
+  j["val_cache"] = o.val_cache;
+  j["run_dir"] = o.run_dir;
+  j["solver"] = o.solver;
+  j["net"] = Json::parse(NetConfigToJson(o.net));
+  Json enabled, lambda;
+  for (int t = 0; t < nets::kNumPretextTasks; ++t) {
+    const char* name = nets::PretextTaskName(static_cast<nets::PretextTask>(t));
+    enabled[name] = o.weights.enabled[t];
+    lambda[name] = o.weights.lambda[t];
+  }
+  j["loss"] = {{"pretext", enabled}, {"lambda", lambda}};
+  j["adam"] = Json::parse(AdamOptionsToJson(o.adam));
+  j["lbfgs"] = {{"max_iterations", o.lbfgs_max_iterations}, {"batch_size", o.lbfgs_batch_size}};
+  j["threads"] = o.threads;
+  j["validate_every_epochs"] = o.validate_every_epochs;
+  j["validation_batch_size"] = o.validation_batch_size;
+  j["checkpoint_every_iterations"] = o.checkpoint_every_iterations;
+  j["log_every_iterations"] = o.log_every_iterations;
+  j["train_scenes"] = train.scenes;
+  return j.dump();
+}
+
+bool TrainNetwork(const NetTrainingOptions& o, NetTrainingResult* result, std::string* error) {
+  CHECK(result != nullptr && error != nullptr);
+  *result = NetTrainingResult();
+  if (!o.IsValid(error)) return false;
+
+  // Everything is checked before RUN_DIR is touched.
+  const bool need_labels = AnyEnabled(o.weights);
+  DatasetCacheReader train;
+  if (!train.Open(o.train_cache, error) || !ScanCache(train, need_labels, &result->train, error)) {
+    return false;
+  }
+  if (result->train.scenes == 0) {
+    *error = o.train_cache + ": empty training set (the cache holds no scenes)";
+    return false;
+  }
+  if (result->train.actors_with_future == 0) {
+    *error = o.train_cache + ": no actor has a valid future step: nothing to train on";
+    return false;
+  }
+  DatasetCacheReader val;
+  const bool has_val = !o.val_cache.empty();
+  if (has_val) {
+    if (!val.Open(o.val_cache, error) || !ScanCache(val, false, &result->val, error)) return false;
+    if (result->val.targets_with_future == 0) {
+      *error = o.val_cache + ": no validation target has a valid future step";
+      return false;
+    }
+  }
+  const nets::SsliNet net(o.net);
+  const std::string architecture = NetArchitecture(net);
+  const std::string options_json = NetTrainingOptionsToJson(o, result->train);
+  const std::string last_path = CheckpointCallback::LastPath(o.run_dir);
+  const std::string best_path = CheckpointCallback::BestPath(o.run_dir);
+  std::error_code ec;
+  const bool has_last = std::filesystem::exists(last_path, ec);
+  Checkpoint resumed;
+  if (o.resume) {
+    if (!has_last) {
+      *error = last_path + ": no checkpoint to resume from";
+      return false;
+    }
+    if (!ReadCheckpoint(last_path, architecture, &resumed, error) ||
+        !CheckResumable(resumed.options_json, options_json, last_path, error)) {
+      return false;
+    }
+    if (o.solver == "adam" && !resumed.state.initialized && resumed.state.iteration > 0) {
+      *error = last_path +
+               ": written by the LBFGS solver, it holds no Adam state to continue (resume it "
+               "with --solver=lbfgs, or start a new run)";
+      return false;
+    }
+  } else if (has_last) {
+    *error = o.run_dir +
+             " already holds a run (last.ckpt): pass --resume to continue it, or "
+             "choose another --out";
+    return false;
+  }
+  std::filesystem::create_directories(o.run_dir, ec);
+  if (ec) {
+    *error = o.run_dir + ": " + ec.message();
+    return false;
+  }
+
+  nets::kernels::SetNumThreads(o.threads);
+  nets::Parameters<float> params(net.layout());
+  AdamState state;
+  if (o.resume) {
+    std::copy(resumed.parameters.begin(), resumed.parameters.end(), params.values());
+    state = resumed.state;
+  } else {
+    params.Initialize(o.adam.seed);
+  }
+  result->num_parameters = params.size();
+  NetObjectiveOptions objective_options;
+  objective_options.weights = o.weights;
+  NetObjective objective(&net, &train, objective_options);
+
+  // Steps already logged are those the checkpoint includes; LBFGS steps
+  // continue that numbering.
+  const int64_t first_step = o.resume ? state.iteration : 0;
+  TrainLogWriter log;
+  if (!log.Open(o.run_dir + "/train_log.jsonl", o.resume ? first_step : -1, error)) return false;
+  if (!WriteFileAtomically(o.run_dir + "/options.json", Json::parse(options_json).dump(2) + "\n",
+                           error)) {
+    return false;
+  }
+
+  DataErrorCallback data_errors(&objective);
+  ValidationCallback validation(&net, has_val ? &val : nullptr, o.validate_every_epochs,
+                                o.validation_batch_size);
+  const bool lbfgs = o.solver == "lbfgs";
+  TrainLogCallback log_callback(
+      &log, o.log_every_iterations,
+      [&validation, lbfgs, first_step](const IterationContext& c, Json* record) {
+        if (lbfgs) {
+          // Ceres' iteration 0 (the starting point) is the run's next step.
+          (*record)["step"] = first_step + c.record.iteration + 1;
+          (*record)["solver"] = "lbfgs";
+        }
+        if (validation.fresh()) (*record)["val"] = MetricsJson(validation.metrics());
+      });
+  double best_score = o.resume ? resumed.best_score : std::numeric_limits<double>::infinity();
+
+  const int64_t batches_per_epoch = BatchesPerEpoch(o.adam, train.size());
+  int64_t planned = o.lbfgs_max_iterations + 1;  // LBFGS: iteration 0 is the start point
+  if (!lbfgs) {
+    planned = static_cast<int64_t>(o.adam.max_epochs) * batches_per_epoch;
+    if (o.adam.max_iterations >= 0) planned = std::min(planned, o.adam.max_iterations);
+    planned = std::max<int64_t>(0, planned - state.iteration);
+  }
+  ProgressCallback progress(&validation, planned, o.show_progress);
+  TimedCallback timed_log(&log_callback);
+  if (!lbfgs) {
+    AdamOptions adam = o.adam;
+    CheckpointCallbackOptions checkpoint_options;
+    checkpoint_options.directory = o.run_dir;
+    checkpoint_options.architecture = architecture;
+    checkpoint_options.options_json = options_json;
+    checkpoint_options.every_n_iterations = o.checkpoint_every_iterations;
+    CheckpointScorer scorer;
+    if (has_val) {
+      scorer = [&validation](const IterationContext&, double* score, std::string*) {
+        *score = validation.fresh() ? validation.metrics().min_fde_6
+                                    : std::numeric_limits<double>::infinity();
+        return true;
+      };
+    }
+    CheckpointCallback checkpoints(checkpoint_options, scorer);
+    checkpoints.set_best_score(best_score);
+    TimedCallback timed_checkpoints(&checkpoints);
+    adam.callbacks = {&data_errors, &validation, &timed_checkpoints, &timed_log, &progress};
+    SolveAdam(adam, &objective, params.values(), &state, &result->summary);
+    best_score = checkpoints.best_score();
+    result->checkpoint_seconds = timed_checkpoints.seconds();
+  } else {
+    // One fixed batch drawn with the seed.
+    std::vector<int64_t> samples = ShuffleRng(o.adam.seed).Permutation(train.size());
+    samples.resize(std::min<int64_t>(o.lbfgs_batch_size, train.size()));
+    std::sort(samples.begin(), samples.end());
+    LbfgsOptions lbfgs_options;
+    lbfgs_options.ceres.max_num_iterations = o.lbfgs_max_iterations;
+    lbfgs_options.ceres.logging_type = ceres::SILENT;
+    lbfgs_options.callbacks = {&data_errors, &timed_log, &progress};
+    if (!lbfgs_options.IsValid(error)) return false;
+    SolveLbfgs(lbfgs_options, &objective, samples, params.values(), &result->lbfgs);
+    result->ran_lbfgs = true;
+    result->summary = result->lbfgs.training;
+    // LBFGS keeps no Adam state, only the step count (so that a resumed
+    // LBFGS run continues the log's numbering).
+    state = AdamState();
+    state.iteration = first_step + static_cast<int64_t>(result->summary.records.size());
+  }
+  result->logging_seconds = timed_log.seconds();
+
+  // The run's end: validate the final weights unless the last step did, and
+  // keep them in last.ckpt (and in best.ckpt if they are the best).
+  if (!result->summary.records.empty()) {
+    bool improved = lbfgs && !has_val;
+    if (has_val && !validation.fresh()) {
+      if (!validation.Validate(params.values(), error)) return false;
+      if (validation.metrics().min_fde_6 < best_score) {
+        best_score = validation.metrics().min_fde_6;
+        improved = true;
+      }
+    }
+    const Clock::time_point checkpoint_start = Clock::now();
+    const Checkpoint last{architecture, options_json, best_score,
+                          std::vector<float>(params.values(), params.values() + params.size()),
+                          state};
+    if (!WriteCheckpoint(last_path, last, error) ||
+        (improved && !WriteCheckpoint(best_path, last, error))) {
+      return false;
+    }
+    result->checkpoint_seconds += SecondsSince(checkpoint_start);
+  }
+  progress.Finish(TerminationTypeName(result->summary.termination_type));
+
+  result->best_score = best_score;
+  if (validation.fresh()) result->last_validation = validation.metrics();
+  result->validation_seconds = validation.seconds();
+  result->scenes_per_second = ScenesPerSecond(result->summary);
+  return WriteSolverReport(o.run_dir + "/solver_report.txt",
+                           result->ran_lbfgs ? nullptr : &result->summary,
+                           result->ran_lbfgs ? &result->lbfgs : nullptr, error) &&
+         WriteRunSummary(o.run_dir + "/run_summary.json", *result, o.solver, error);
+}
+
+}  // namespace ssli::solver

@@ -1,0 +1,60 @@
+#include "solver/net_variant.h"
+
+#include <sstream>
+
+namespace ssli::solver {
+
+bool ParsePretextTasks(const std::string& spec, std::array<bool, 4>* tasks, std::string* error) {
+  std::array<bool, 4> parsed = {false, false, false, false};
+  if (spec == "all") {
+    parsed = {true, true, true, true};
+  } else if (!spec.empty() && spec != "none") {
+    std::stringstream in(spec);
+    for (std::string item; std::getline(in, item, ',');) {
+      int task = -1;
+      for (int t = 0; t < nets::kNumPretextTasks; ++t) {
+        if (item == nets::PretextTaskName(static_cast<nets::PretextTask>(t))) task = t;
+      }
+      if (task < 0) {
+        *error = "pretext '" + spec + "': unknown task '" + item +
+                 "' (use none, all, or a comma list of rg, cd, dm, ti)";
+        return false;
+      }
+      if (parsed[task]) {
+        *error = "pretext '" + spec + "': task '" + item + "' named twice";
+        return false;
+      }
+      parsed[task] = true;
+    }
+  }
+  *tasks = parsed;
+  return true;
+}
+
+bool MakeNetVariant(const std::string& variant, const std::string& pretext, nets::NetConfig* config,
+                    losses::LossWeights* weights, std::string* error) {
+  if (variant != "baseline" && variant != "no_a2a") {
+    *error = "variant '" + variant + "': must be baseline or no_a2a";
+    return false;
+  }
+  std::array<bool, 4> tasks;
+  if (!ParsePretextTasks(pretext, &tasks, error)) return false;
+  config->use_a2a = variant == "baseline";
+  config->pretext = tasks;
+  weights->enabled = tasks;
+  return true;
+}
+
+bool SetNetWidth(int width, nets::NetConfig* config, std::string* error) {
+  if (width < 4 || width % 4 != 0) {
+    *error = "net width " + std::to_string(width) + ": must be a multiple of 4, >= 4";
+    return false;
+  }
+  config->actor_channels = {width / 4, width / 2, width};
+  config->actor_width = width;
+  config->map_width = width;
+  config->pretext_width = width;
+  return true;
+}
+
+}  // namespace ssli::solver

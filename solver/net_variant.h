@@ -1,0 +1,34 @@
+// The model variants of the paper's experiments (SPEC §5, §8) by name: the
+// network config and loss weights of `--variant={baseline,no_a2a}` with
+// `--pretext={none,rg,cd,dm,ti,all or a comma list}`. Each named pretext
+// task gets its head and its loss (lambda = 1, paper §V-C).
+//
+//   nets::NetConfig config;
+//   losses::LossWeights weights;
+//   if (!MakeNetVariant("no_a2a", "rg,dm", &config, &weights, &error)) ...
+#pragma once
+
+#include <array>
+#include <string>
+
+#include "losses/loss_weights.h"
+#include "nets/net_config.h"
+
+namespace ssli::solver {
+
+// "none" (or empty), "all", or a comma list of rg / cd / dm / ti (no
+// repeats) into per-task flags in PretextTask order. False with a message.
+bool ParsePretextTasks(const std::string& spec, std::array<bool, 4>* tasks, std::string* error);
+
+// Sets config->use_a2a from `variant` (baseline: A2A; no_a2a: without) and
+// the pretext heads plus weights->enabled from `pretext`; other fields are
+// kept. False with a message for an unknown name.
+bool MakeNetVariant(const std::string& variant, const std::string& pretext, nets::NetConfig* config,
+                    losses::LossWeights* weights, std::string* error);
+
+// Every width of the network scaled to `width` (SPEC §5: 128): ActorNet
+// channels width/4, width/2, width; actor, map and pretext widths `width`.
+// For quick experiments and tests. False unless width >= 4 and width % 4 == 0.
+bool SetNetWidth(int width, nets::NetConfig* config, std::string* error);
+
+}  // namespace ssli::solver

@@ -1,0 +1,178 @@
+#include "solver/svg_plot.h"
+
+#include <glog/logging.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+namespace ssli::solver {
+namespace {
+
+constexpr const char* kColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd",
+                                    "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#17becf"};
+constexpr int kNumColours = sizeof(kColours) / sizeof(kColours[0]);
+
+std::string Escape(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    switch (c) {
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '&':
+        out += "&amp;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
+    }
+  }
+  return out;
+}
+
+std::string Number(double v) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.4g", v);
+  return buffer;
+}
+
+std::string Coordinate(double v) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.1f", v);
+  return buffer;
+}
+
+// Round tick positions covering [lo, hi]: steps of 1, 2 or 5 times a power of ten.
+std::vector<double> Ticks(double lo, double hi, int target) {
+  const double raw = (hi - lo) / std::max(1, target);
+  const double magnitude = std::pow(10.0, std::floor(std::log10(raw)));
+  double step = magnitude;
+  for (double m : {1.0, 2.0, 5.0, 10.0}) {
+    step = m * magnitude;
+    if (step >= raw) break;
+  }
+  std::vector<double> ticks;
+  for (double t = std::ceil(lo / step - 1e-9) * step; t <= hi + 1e-9 * step; t += step) {
+    ticks.push_back(std::abs(t) < 1e-12 * step ? 0.0 : t);
+  }
+  return ticks;
+}
+
+// A range with some room, never empty.
+void Widen(double* lo, double* hi) {
+  if (!(*lo < *hi)) {
+    const double pad = std::max(1.0, std::abs(*lo) * 0.1);
+    *lo -= pad;
+    *hi += pad;
+  }
+}
+
+}  // namespace
+
+std::string LinePlot::ToSvg() const {
+  const double left = 70, right = 180, top = 36, bottom = 50;
+  const double plot_w = std::max(50.0, width - left - right);
+  const double plot_h = std::max(50.0, height - top - bottom);
+
+  auto keep = [this](double x, double y) {
+    return std::isfinite(x) && std::isfinite(y) && (!log_y || y > 0);
+  };
+  auto ty = [this](double y) { return log_y ? std::log10(y) : y; };
+  double x_lo = std::numeric_limits<double>::infinity(), x_hi = -x_lo;
+  double y_lo = x_lo, y_hi = -x_lo;
+  for (const PlotSeries& s : series) {
+    CHECK_EQ(s.x.size(), s.y.size()) << "series " << s.name;
+    for (size_t i = 0; i < s.x.size(); ++i) {
+      if (!keep(s.x[i], s.y[i])) continue;
+      x_lo = std::min(x_lo, s.x[i]), x_hi = std::max(x_hi, s.x[i]);
+      y_lo = std::min(y_lo, ty(s.y[i])), y_hi = std::max(y_hi, ty(s.y[i]));
+    }
+  }
+  const bool empty = !std::isfinite(x_lo);
+  if (empty) x_lo = 0, x_hi = 1, y_lo = 0, y_hi = 1;
+  Widen(&x_lo, &x_hi);
+  Widen(&y_lo, &y_hi);
+  if (!log_y) {
+    const double pad = 0.05 * (y_hi - y_lo);
+    y_lo -= pad, y_hi += pad;
+  }
+  auto px = [&](double x) { return left + (x - x_lo) / (x_hi - x_lo) * plot_w; };
+  auto py = [&](double y) { return top + (1.0 - (y - y_lo) / (y_hi - y_lo)) * plot_h; };
+
+  std::string svg = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
+  svg += "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + std::to_string(width) +
+         "\" height=\"" + std::to_string(height) +
+         "\" font-family=\"sans-serif\" font-size=\"12\">\n";
+  svg += "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
+  svg += "<text x=\"" + Coordinate(left + plot_w / 2) +
+         "\" y=\"22\" text-anchor=\"middle\" font-size=\"15\">" + Escape(title) + "</text>\n";
+  // Grid and ticks.
+  for (double t : Ticks(x_lo, x_hi, 6)) {
+    const std::string x = Coordinate(px(t));
+    svg += "<line x1=\"" + x + "\" y1=\"" + Coordinate(top) + "\" x2=\"" + x + "\" y2=\"" +
+           Coordinate(top + plot_h) + "\" stroke=\"#e0e0e0\"/>\n";
+    svg += "<text x=\"" + x + "\" y=\"" + Coordinate(top + plot_h + 16) +
+           "\" text-anchor=\"middle\">" + Number(t) + "</text>\n";
+  }
+  const std::vector<double> y_ticks = log_y && y_hi - y_lo >= 1.0
+                                          ? Ticks(std::ceil(y_lo), std::floor(y_hi), 6)
+                                          : Ticks(y_lo, y_hi, 6);
+  for (double t : y_ticks) {
+    if (log_y && y_hi - y_lo >= 1.0 && t != std::floor(t)) continue;  // decades only
+    const std::string y = Coordinate(py(t));
+    svg += "<line x1=\"" + Coordinate(left) + "\" y1=\"" + y + "\" x2=\"" +
+           Coordinate(left + plot_w) + "\" y2=\"" + y + "\" stroke=\"#e0e0e0\"/>\n";
+    svg += "<text x=\"" + Coordinate(left - 6) + "\" y=\"" + Coordinate(py(t) + 4) +
+           "\" text-anchor=\"end\">" + Number(log_y ? std::pow(10.0, t) : t) + "</text>\n";
+  }
+  svg += "<rect x=\"" + Coordinate(left) + "\" y=\"" + Coordinate(top) + "\" width=\"" +
+         Coordinate(plot_w) + "\" height=\"" + Coordinate(plot_h) +
+         "\" fill=\"none\" stroke=\"black\"/>\n";
+  svg += "<text x=\"" + Coordinate(left + plot_w / 2) + "\" y=\"" + Coordinate(height - 12.0) +
+         "\" text-anchor=\"middle\">" + Escape(x_label) + "</text>\n";
+  svg += "<text transform=\"translate(16," + Coordinate(top + plot_h / 2) +
+         ") rotate(-90)\" text-anchor=\"middle\">" + Escape(y_label + (log_y ? " (log)" : "")) +
+         "</text>\n";
+  // Series and legend.
+  for (size_t s = 0; s < series.size(); ++s) {
+    const char* colour = kColours[s % kNumColours];
+    std::string points;
+    int kept = 0;
+    for (size_t i = 0; i < series[s].x.size(); ++i) {
+      if (!keep(series[s].x[i], series[s].y[i])) continue;
+      if (kept++ > 0) points += ' ';
+      points += Coordinate(px(series[s].x[i]));
+      points += ',';
+      points += Coordinate(py(ty(series[s].y[i])));
+    }
+    if (kept == 1) {
+      const size_t comma = points.find(',');
+      svg += "<circle cx=\"" + points.substr(0, comma) + "\" cy=\"" + points.substr(comma + 1) +
+             "\" r=\"3\" fill=\"" + colour + "\"/>\n";
+    } else if (kept > 1) {
+      svg += "<polyline fill=\"none\" stroke=\"" + std::string(colour) +
+             "\" stroke-width=\"1.5\" points=\"" + points + "\"/>\n";
+    }
+    const double ly = top + 10 + 18.0 * s;
+    svg += "<line x1=\"" + Coordinate(left + plot_w + 12) + "\" y1=\"" + Coordinate(ly) +
+           "\" x2=\"" + Coordinate(left + plot_w + 32) + "\" y2=\"" + Coordinate(ly) +
+           "\" stroke=\"" + colour + "\" stroke-width=\"2\"/>\n";
+    svg += "<text x=\"" + Coordinate(left + plot_w + 36) + "\" y=\"" + Coordinate(ly + 4) + "\">" +
+           Escape(series[s].name) + "</text>\n";
+  }
+  if (empty) {
+    svg += "<text x=\"" + Coordinate(left + plot_w / 2) + "\" y=\"" + Coordinate(top + plot_h / 2) +
+           "\" text-anchor=\"middle\" fill=\"#888\">no data</text>\n";
+  }
+  svg += "</svg>\n";
+  return svg;
+}
+
+}  // namespace ssli::solver

@@ -1,0 +1,61 @@
+# `ssli eval --predictions` with perfect target-only predictions: each
+# scene's AGENT future (steps 20..49 of the CSV, 1 mode, p = 1) written as a
+# predictions.csv, scored against the labeled cache of the same scenes.
+# Expected: minFDE ~ 0 (the cache keeps the truth as float32 in the target
+# frame), no miss, no CAM event (one agent per scene), every scene scored,
+# every interacting agent counted as unpredicted (so i-minFDE_6 is null).
+#
+#   cmake -DSSLI=ssli -DSCENES=dir -DCACHE=dataset.cache -DOUT=dir -P eval_perfect_targets.cmake
+include(${CMAKE_CURRENT_LIST_DIR}/eval_json.cmake)
+
+file(MAKE_DIRECTORY "${OUT}")
+file(GLOB scene_files "${SCENES}/*.csv")
+list(LENGTH scene_files num_scenes)
+set(rows "scene,track,mode,prob,step,x,y\n")
+foreach(csv ${scene_files})
+  get_filename_component(scene "${csv}" NAME_WE)
+  file(STRINGS "${csv}" agent_rows REGEX ",AGENT,")  # the fixture lists rows by time
+  list(LENGTH agent_rows n)
+  if(NOT n EQUAL 50)
+    message(FATAL_ERROR "${csv}: ${n} AGENT rows, expected 50")
+  endif()
+  foreach(step RANGE 1 30)
+    math(EXPR index "19 + ${step}")
+    list(GET agent_rows ${index} row)
+    string(REPLACE "," ";" fields "${row}")
+    list(GET fields 1 track)
+    list(GET fields 3 x)
+    list(GET fields 4 y)
+    string(APPEND rows "${scene},${track},0,1,${step},${x},${y}\n")
+  endforeach()
+endforeach()
+file(WRITE "${OUT}/perfect_targets.csv" "${rows}")
+
+eval_run("${SSLI}" eval "--predictions=${OUT}/perfect_targets.csv" "--data=${CACHE}"
+         "--out=${OUT}" --eval_threads=2)
+eval_read_json(json "${OUT}/metrics.json")
+eval_check_keys("${json}")
+eval_expect("${json}" ${num_scenes} counts scenes)
+eval_expect("${json}" ${num_scenes} counts agents)
+eval_expect("${json}" 0 eval scenes_skipped)
+eval_expect("${json}" 0.0 MR_6)
+eval_expect("${json}" 0.0 MR_1)
+eval_expect("${json}" 0.0 CAM_6)
+eval_expect("${json}" 0.0 curated CAM_6)
+eval_expect("${json}" "" i_minFDE_6_all)  # null: no interacting agent predicted
+string(JSON pairs GET "${json}" counts pairs)
+eval_expect("${json}" ${pairs} eval pairs_unpredicted)
+if(pairs LESS 1)
+  message(FATAL_ERROR "the fixture should have interacting pairs, counts.pairs = ${pairs}")
+endif()
+string(JSON interactive GET "${json}" counts interactive_scenes)
+eval_expect("${json}" ${interactive} curated scenes)
+string(JSON curated_fde GET "${json}" curated minFDE_6)
+foreach(key minFDE_6 minADE_6 minFDE_1 brier_minFDE_6)
+  string(JSON value GET "${json}" ${key})
+  if(value STREQUAL "" OR value GREATER_EQUAL 0.001 OR curated_fde GREATER_EQUAL 0.001)
+    message(FATAL_ERROR "${key} = ${value} (curated minFDE_6 ${curated_fde}): perfect "
+                        "predictions should give ~0")
+  endif()
+endforeach()
+message("perfect target predictions of ${num_scenes} scenes: OK")

@@ -1,0 +1,1 @@
+ssli_test(ssli_losses_tests DEPS ssli_losses)

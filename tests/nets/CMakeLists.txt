@@ -1,0 +1,1 @@
+ssli_test(ssli_nets_tests DEPS ssli_nets)

@@ -1,0 +1,160 @@
+// SPEC §6 stop-gradient: a pretext loss restricted to {a2a, pretext_*}
+// leaves exactly zero gradient in every other block, one forward pass serves
+// both losses, and the no-A2A variants keep bit-identical backbones.
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "nets/ops_basic.h"
+#include "nets/ssli_net.h"
+#include "tests/nets/gradient_check.h"
+#include "tests/nets/model_fixture.h"
+
+namespace ssli::nets {
+namespace {
+
+template <typename T>
+Var<T> Weighted(const Var<T>& v, uint64_t seed) {
+  const double scale = 1.0 / std::sqrt(static_cast<double>(std::max<int64_t>(v.size(), 1)));
+  const test::TestMatrix r = test::RandomMatrix(v.rows(), v.cols(), seed, -scale, scale);
+  return Sum(Mul(v, v.tape()->Constant(v.rows(), v.cols(), r.values.data())));
+}
+
+template <typename T>
+Var<T> MainLoss(const NetOutputs<T>& out) {
+  return Add(Weighted(out.reg, 1), Weighted(out.cls, 2));
+}
+
+template <typename T>
+Var<T> PretextLoss(const NetOutputs<T>& out) {
+  Var<T> total = Weighted(out.pretext[0], 3);
+  for (int t = 1; t < kNumPretextTasks; ++t) total = Add(total, Weighted(out.pretext[t], 3 + t));
+  return total;
+}
+
+bool IsPretextBlock(int b) { return SsliNet::PretextGradientMask().Allows(b); }
+
+class StopGradientTest : public ::testing::Test {
+ protected:
+  StopGradientTest() : net_(test::SmallConfig()) {
+    tb_.Add(test::SmallScene(3, 30, 71));
+    tb_.Add(test::SmallScene(4, 30, 72));
+    tb_.Collate();
+  }
+  test::TestBatch tb_;
+  SsliNet net_;
+};
+
+TEST_F(StopGradientTest, PretextLossReachesOnlyA2aAndHeads) {
+  Parameters<double> params(net_.layout());
+  test::RandomizeParameters(73, &params);
+  Tape<double> tape;
+  NetOutputs<double> out = net_.Forward(params, tb_.batch, tb_.pairs, &tape);
+  tape.Backward(PretextLoss(out), SsliNet::PretextGradientMask());
+  for (int b = 0; b < kNumNetBlocks; ++b) {
+    std::span<const double> g = params.block_gradients(b);
+    if (IsPretextBlock(b)) {
+      EXPECT_GT(params.BlockGradientNorm(b), 0) << NetBlockName(static_cast<NetBlock>(b));
+    } else {
+      for (size_t i = 0; i < g.size(); ++i) {
+        ASSERT_EQ(g[i], 0.0) << NetBlockName(static_cast<NetBlock>(b)) << " [" << i << "]";
+      }
+    }
+  }
+  // The restricted gradient is the true partial derivative for the allowed
+  // blocks: the pretext loss depends on A2A parameters only through A2A.
+  const std::vector<double> restricted(params.gradients(), params.gradients() + params.size());
+  auto pretext_loss = [&]() {
+    Tape<double> t;
+    t.set_recording(false);
+    return PretextLoss(net_.Forward(params, tb_.batch, tb_.pairs, &t)).value()[0];
+  };
+  const double h = 1e-5;
+  for (int b : {static_cast<int>(kA2ABlock), static_cast<int>(kPretextTiBlock)}) {
+    const ParameterBlock& block = net_.layout().blocks()[b];
+    for (int k = 0; k < 10; ++k) {
+      const int64_t i = block.offset + (block.size - 1) * k / 9;
+      double* v = params.values() + i;
+      const double x0 = *v;
+      double l[4];
+      const double offsets[4] = {2 * h, h, -h, -2 * h};
+      for (int j = 0; j < 4; ++j) {
+        *v = x0 + offsets[j];
+        l[j] = pretext_loss();
+      }
+      *v = x0;
+      const double fd = (-l[0] + 8 * l[1] - 8 * l[2] + l[3]) / (12 * h);
+      EXPECT_LT(std::abs(fd - restricted[i]) / std::max({std::abs(fd), std::abs(restricted[i]), 1e-3}),
+                1e-6)
+          << block.name << " [" << i - block.offset << "] fd " << fd << " tape " << restricted[i];
+    }
+  }
+}
+
+TEST_F(StopGradientTest, OneForwardServesBothLosses) {
+  Parameters<float> params(net_.layout());
+  params.Initialize(74);
+  // Main loss alone.
+  Tape<float> tape;
+  NetOutputs<float> out = net_.Forward(params, tb_.batch, tb_.pairs, &tape);
+  tape.Backward(MainLoss(out));
+  const std::vector<float> main_only(params.gradients(), params.gradients() + params.size());
+  // Pretext alone (restricted), on the same forward pass.
+  params.ZeroGradients();
+  tape.Backward(PretextLoss(out), SsliNet::PretextGradientMask());
+  const std::vector<float> pretext_only(params.gradients(), params.gradients() + params.size());
+  // Both, in one accumulator: main sweep, then the restricted pretext sweep.
+  params.ZeroGradients();
+  tape.Backward(MainLoss(out));
+  tape.Backward(PretextLoss(out), SsliNet::PretextGradientMask());
+  for (int b = 0; b < kNumNetBlocks; ++b) {
+    const ParameterBlock& block = net_.layout().blocks()[b];
+    for (int64_t i = block.offset; i < block.offset + block.size; ++i) {
+      if (IsPretextBlock(b)) {
+        ASSERT_EQ(params.gradients()[i], main_only[i] + pretext_only[i]) << block.name;
+      } else {
+        ASSERT_EQ(params.gradients()[i], main_only[i]) << block.name;  // bit-identical
+      }
+    }
+  }
+  EXPECT_GT(params.BlockGradientNorm(kA2ABlock), 0);
+}
+
+TEST(StopGradientVariantTest, NoA2aVariantsKeepBitIdenticalBackbones) {
+  // Ten SGD steps of the no-A2A model with and without all pretext heads.
+  test::TestBatch tb;
+  tb.Add(test::SmallScene(3, 30, 75));
+  tb.Add(test::SmallScene(3, 30, 76));
+  tb.Collate();
+  NetConfig plain = test::SmallConfig();
+  plain.use_a2a = false;
+  plain.pretext = {false, false, false, false};
+  NetConfig with_pretext = plain;
+  with_pretext.pretext = {true, true, true, true};
+  SsliNet net_a(plain), net_b(with_pretext);
+  Parameters<float> pa(net_a.layout()), pb(net_b.layout());
+  pa.Initialize(77);
+  pb.Initialize(77);
+  Tape<float> ta, tb_tape;
+  for (int step = 0; step < 10; ++step) {
+    pa.ZeroGradients();
+    pb.ZeroGradients();
+    ta.Reset();
+    tb_tape.Reset();
+    NetOutputs<float> oa = net_a.Forward(pa, tb.batch, tb.pairs, &ta);
+    ta.Backward(MainLoss(oa));
+    NetOutputs<float> ob = net_b.Forward(pb, tb.batch, tb.pairs, &tb_tape);
+    tb_tape.Backward(MainLoss(ob));
+    tb_tape.Backward(PretextLoss(ob), SsliNet::PretextGradientMask());
+    for (int64_t i = 0; i < pa.size(); ++i) pa.values()[i] -= 0.01f * pa.gradients()[i];
+    for (int64_t i = 0; i < pb.size(); ++i) pb.values()[i] -= 0.01f * pb.gradients()[i];
+  }
+  // The backbone blocks come first in both layouts, at the same offsets.
+  ASSERT_EQ(pa.size(), net_a.layout().blocks()[kHeaderBlock].offset +
+                           net_a.layout().blocks()[kHeaderBlock].size);
+  EXPECT_GT(pb.BlockGradientNorm(kPretextRgBlock), 0);
+  for (int64_t i = 0; i < pa.size(); ++i) ASSERT_EQ(pa.values()[i], pb.values()[i]) << i;
+}
+
+}  // namespace
+}  // namespace ssli::nets

@@ -1,0 +1,1 @@
+ssli_test(ssli_solver_tests DEPS ssli_solver)

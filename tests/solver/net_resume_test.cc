@@ -1,0 +1,111 @@
+// Resume bit-exactness with the real network objective through the trainer
+// (solver/net_trainer.h): N steps in one go versus N/2 steps, stop, --resume
+// to N, give bit-identical weights, Adam state, best checkpoint and training
+// log (same seed, same threads). The stop falls mid-epoch, so the resumed
+// run continues an epoch's sample order from the checkpoint.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "solver/checkpoint.h"
+#include "solver/net_architecture.h"
+#include "tests/solver/net_test_util.h"
+
+namespace ssli::solver {
+namespace {
+
+class NetResumeTest : public test::LabeledSamplesTest {};
+
+Checkpoint Read(const std::string& path) {
+  Checkpoint c;
+  std::string error;
+  EXPECT_TRUE(ReadCheckpoint(path, "", &c, &error)) << error;
+  return c;
+}
+
+std::vector<nlohmann::json> LogRecords(const std::string& path) {
+  std::vector<nlohmann::json> records;
+  std::ifstream in(path);
+  for (std::string line; std::getline(in, line);) {
+    nlohmann::json j = nlohmann::json::parse(line);
+    j.erase("time");  // wall-clock times differ between runs
+    records.push_back(j);
+  }
+  return records;
+}
+
+bool SameBits(const std::vector<float>& a, const std::vector<float>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(float)) == 0;
+}
+
+TEST_F(NetResumeTest, StoppedAndResumedRunMatchesTheUninterruptedOneBitForBit) {
+  constexpr int kSteps = 8;  // batches of 2 of 5 scenes: 3 per epoch; step 4 is mid-epoch 1
+  std::string error;
+  NetTrainingResult result;
+
+  NetTrainingOptions straight = test::QuickTraining(cache_path_, dir_ + "/straight");
+  straight.adam.max_iterations = kSteps;
+  ASSERT_TRUE(TrainNetwork(straight, &result, &error)) << error;
+  ASSERT_EQ(result.summary.termination_type, TerminationType::kCompleted) << result.summary.message;
+  ASSERT_EQ(result.summary.records.size(), static_cast<size_t>(kSteps));
+
+  NetTrainingOptions first_half = test::QuickTraining(cache_path_, dir_ + "/resumed");
+  first_half.adam.max_iterations = kSteps / 2;
+  ASSERT_TRUE(TrainNetwork(first_half, &result, &error)) << error;
+  ASSERT_EQ(result.summary.records.size(), static_cast<size_t>(kSteps / 2));
+  EXPECT_FALSE(result.summary.records.back().end_of_epoch);
+  const Checkpoint middle = Read(dir_ + "/resumed/last.ckpt");
+  EXPECT_EQ(middle.state.iteration, kSteps / 2);
+  NetTrainingOptions second_half = first_half;
+  second_half.adam.max_iterations = kSteps;
+  second_half.resume = true;
+  ASSERT_TRUE(TrainNetwork(second_half, &result, &error)) << error;
+  ASSERT_EQ(result.summary.termination_type, TerminationType::kCompleted) << result.summary.message;
+  EXPECT_EQ(result.summary.first_iteration, kSteps / 2);
+  EXPECT_EQ(result.summary.records.size(), static_cast<size_t>(kSteps / 2));
+
+  const Checkpoint a = Read(dir_ + "/straight/last.ckpt");
+  const Checkpoint b = Read(dir_ + "/resumed/last.ckpt");
+  EXPECT_TRUE(SameBits(a.parameters, b.parameters));
+  EXPECT_TRUE(SameBits(a.state.first_moment, b.state.first_moment));
+  EXPECT_TRUE(SameBits(a.state.second_moment, b.state.second_moment));
+  EXPECT_EQ(a.state.iteration, kSteps);
+  EXPECT_EQ(b.state.iteration, kSteps);
+  EXPECT_EQ(a.state.adam_step, b.state.adam_step);
+  EXPECT_EQ(a.state.epoch, b.state.epoch);
+  EXPECT_EQ(a.state.batch_in_epoch, b.state.batch_in_epoch);
+  EXPECT_EQ(a.state.order, b.state.order);
+  EXPECT_EQ(a.state.rng, b.state.rng);
+  EXPECT_EQ(a.best_score, b.best_score);
+  EXPECT_TRUE(SameBits(Read(dir_ + "/straight/best.ckpt").parameters,
+                       Read(dir_ + "/resumed/best.ckpt").parameters));
+  // The resumed run's weights moved in its second half.
+  EXPECT_FALSE(SameBits(b.parameters, middle.parameters));
+
+  const std::vector<nlohmann::json> la = LogRecords(dir_ + "/straight/train_log.jsonl");
+  const std::vector<nlohmann::json> lb = LogRecords(dir_ + "/resumed/train_log.jsonl");
+  ASSERT_EQ(la.size(), static_cast<size_t>(kSteps));
+  ASSERT_EQ(lb.size(), la.size());
+  for (size_t i = 0; i < la.size(); ++i) EXPECT_EQ(la[i], lb[i]) << "step " << i + 1;
+}
+
+TEST_F(NetResumeTest, ResumeAfterACompletedRunChangesNothing) {
+  NetTrainingOptions o = test::QuickTraining(cache_path_, dir_ + "/run");
+  o.adam.max_epochs = 1;
+  std::string error;
+  NetTrainingResult result;
+  ASSERT_TRUE(TrainNetwork(o, &result, &error)) << error;
+  const Checkpoint before = Read(dir_ + "/run/last.ckpt");
+  o.resume = true;
+  ASSERT_TRUE(TrainNetwork(o, &result, &error)) << error;
+  EXPECT_EQ(result.summary.termination_type, TerminationType::kCompleted);
+  EXPECT_TRUE(result.summary.records.empty());
+  EXPECT_TRUE(SameBits(Read(dir_ + "/run/last.ckpt").parameters, before.parameters));
+}
+
+}  // namespace
+}  // namespace ssli::solver

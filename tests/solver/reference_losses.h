@@ -1,0 +1,196 @@
+// Second-path references for the training objective's tests: the cost
+// terms and the gradient of a NetUnderTest on cache records, computed with
+// the records decoded and the pairs assembled here and every loss by its
+// cost functor in double (losses/), independently of NetObjective.
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "interact/interaction_section.h"
+#include "losses/best_mode.h"
+#include "losses/closest_distance_cost.h"
+#include "losses/direction_of_movement_cost.h"
+#include "losses/interaction_type_cost.h"
+#include "losses/mode_confidence_cost.h"
+#include "losses/range_gap_cost.h"
+#include "losses/trajectory_regression_cost.h"
+#include "tests/solver/net_test_util.h"
+
+namespace ssli::solver::test {
+
+// The scored pairs of each pretext cost, assembled from the labels.
+inline std::vector<losses::RangeGapPair> RangeGapPairs(const std::vector<nets::ActorPair>& pairs,
+                                                       const std::vector<PretextLabels>& labels,
+                                                       const std::vector<losses::BestMode>& best) {
+  std::vector<losses::RangeGapPair> p;
+  for (size_t i = 0; i < pairs.size(); ++i) {
+    p.push_back({pairs[i].target, best[pairs[i].target].mode, labels[i].rg_valid, labels[i].rg});
+  }
+  return p;
+}
+
+inline std::vector<losses::ClassPair> ClassPairs(int task,
+                                                 const std::vector<nets::ActorPair>& pairs,
+                                                 const std::vector<PretextLabels>& labels,
+                                                 const std::vector<losses::BestMode>& best) {
+  std::vector<losses::ClassPair> p;
+  for (size_t i = 0; i < pairs.size(); ++i) {
+    const PretextLabels& l = labels[i];
+    const bool valid = task == 1 ? l.cd_valid : task == 2 ? l.dm_valid : l.ti_valid;
+    const int label = task == 1 ? l.cd : task == 2 ? l.dm : static_cast<int>(l.ti);
+    p.push_back({pairs[i].target, best[pairs[i].target].mode, valid, label});
+  }
+  return p;
+}
+
+// A cost functor's value on `outputs`; with `gradient`, also its analytic gradient.
+template <typename Cost>
+bool RunCost(const Cost& cost, const double* outputs, double* value, double* gradient) {
+  return gradient ? cost.Gradient(outputs, value, gradient) : cost(outputs, value);
+}
+
+// Pretext task `task`'s cost (rg, cd, dm, ti) by its functor.
+inline bool PretextCost(int task, const std::vector<nets::ActorPair>& pairs,
+                        const std::vector<PretextLabels>& labels,
+                        const std::vector<losses::BestMode>& best, int k, const double* outputs,
+                        double* value, double* gradient = nullptr) {
+  switch (task) {
+    case 0:
+      return RunCost(losses::RangeGapCost(RangeGapPairs(pairs, labels, best), k), outputs, value,
+                     gradient);
+    case 1:
+      return RunCost(losses::ClosestDistanceCost(ClassPairs(1, pairs, labels, best), k), outputs,
+                     value, gradient);
+    case 2:
+      return RunCost(losses::DirectionOfMovementCost(ClassPairs(2, pairs, labels, best), k),
+                     outputs, value, gradient);
+    default:
+      return RunCost(losses::InteractionTypeCost(ClassPairs(3, pairs, labels, best), k), outputs,
+                     value, gradient);
+  }
+}
+
+// The terms by a second path: records decoded and pairs assembled here,
+// every loss by its cost functor in double on the network's float outputs.
+inline std::vector<double> FunctorTerms(const NetUnderTest& t, const DatasetCacheReader& cache,
+                                        const std::vector<int64_t>& records) {
+  std::vector<CachedScene> scenes(records.size());
+  std::vector<InteractionSection> sections(records.size());
+  std::vector<const SceneTensors*> tensors;
+  std::string error;
+  for (size_t s = 0; s < records.size(); ++s) {
+    EXPECT_TRUE(cache.Read(static_cast<int>(records[s]), &scenes[s], &error)) << error;
+    EXPECT_TRUE(DecodeInteractionSection(scenes[s].sections.at(kSectionInteractionLabels),
+                                         &sections[s], &error))
+        << error;
+    tensors.push_back(&scenes[s].tensors);
+  }
+  const SceneBatch batch = CollateScenes(tensors);
+  std::vector<nets::ActorPair> pairs;
+  std::vector<PretextLabels> labels;
+  for (size_t s = 0; s < records.size(); ++s) {
+    for (const InteractionPair& p : sections[s].pairs) {
+      if (!p.kept) continue;
+      pairs.push_back({batch.actor_offset[s], batch.actor_offset[s] + p.actor});
+      labels.push_back(p.labels);
+    }
+  }
+  nets::Tape<float> tape;
+  tape.set_recording(false);
+  const nets::NetOutputs<float> out = t.net.Forward(t.params, batch, pairs, &tape);
+  const int k = t.net.config().num_modes;
+  const std::vector<double> reg(out.reg.value(), out.reg.value() + out.reg.size());
+  const std::vector<double> cls(out.cls.value(), out.cls.value() + out.cls.size());
+  const losses::FutureTruth truth(batch.num_actors(), kFutureSteps, batch.future.data(),
+                                  batch.future_valid.data());
+  std::vector<double> terms(2);
+  EXPECT_TRUE(losses::TrajectoryRegressionCost(truth, k)(reg.data(), &terms[0]));
+  EXPECT_TRUE(losses::ModeConfidenceCost(truth, k)(reg.data(), cls.data(), &terms[1]));
+  const std::vector<losses::BestMode> best = losses::FindBestModes(truth, k, reg.data());
+  for (int task = 0; task < nets::kNumPretextTasks; ++task) {
+    if (!t.net.config().pretext[task]) continue;
+    const nets::Var<float>& o = out.pretext[task];
+    const std::vector<double> values(o.value(), o.value() + o.size());
+    double cost = 0;
+    EXPECT_TRUE(PretextCost(task, pairs, labels, best, k, values.data(), &cost));
+    terms.push_back(cost);
+  }
+  return terms;
+}
+
+// The gradient by a second path, in double: the same forward pass on a
+// double tape, each cost functor's analytic gradient (losses/) seeded into
+// its network output with BackwardFrom, the pretext outputs' seeds (times
+// lambda) swept under the stop-gradient mask. Not a finite-difference
+// check on purpose: by design (SPEC §6 stop-gradient, LaneGCN's detached
+// endpoints in the confidence branch) the training gradient is not the
+// derivative of the total.
+inline std::vector<double> ReferenceGradient(const NetUnderTest& t, const DatasetCacheReader& cache,
+                                             const std::vector<int64_t>& records,
+                                             const std::array<double, 4>& lambda) {
+  std::vector<CachedScene> scenes(records.size());
+  std::vector<const SceneTensors*> tensors;
+  std::vector<nets::ActorPair> pairs;
+  std::vector<PretextLabels> labels;
+  std::string error;
+  for (size_t s = 0; s < records.size(); ++s) {
+    EXPECT_TRUE(cache.Read(static_cast<int>(records[s]), &scenes[s], &error)) << error;
+    tensors.push_back(&scenes[s].tensors);
+  }
+  const SceneBatch batch = CollateScenes(tensors);
+  for (size_t s = 0; s < records.size(); ++s) {
+    InteractionSection section;
+    EXPECT_TRUE(DecodeInteractionSection(scenes[s].sections.at(kSectionInteractionLabels), &section,
+                                         &error));
+    for (const InteractionPair& p : section.pairs) {
+      if (!p.kept) continue;
+      pairs.push_back({batch.actor_offset[s], batch.actor_offset[s] + p.actor});
+      labels.push_back(p.labels);
+    }
+  }
+  nets::Parameters<double> params(t.net.layout());
+  params.CopyValuesFrom(t.params);
+  nets::Tape<double> tape;
+  const nets::NetOutputs<double> out = t.net.Forward(params, batch, pairs, &tape);
+  const int k = t.net.config().num_modes;
+  const losses::FutureTruth truth(batch.num_actors(), kFutureSteps, batch.future.data(),
+                                  batch.future_valid.data());
+  const std::vector<losses::BestMode> best = losses::FindBestModes(truth, k, out.reg.value());
+  double cost;
+  for (int task = 0; task < nets::kNumPretextTasks; ++task) {
+    if (!t.net.config().pretext[task]) continue;
+    const nets::Var<double>& o = out.pretext[task];
+    std::vector<double> seed(o.size());
+    EXPECT_TRUE(PretextCost(task, pairs, labels, best, k, o.value(), &cost, seed.data()));
+    for (double& v : seed) v *= lambda[task];
+    tape.BackwardFrom(o, seed.data(), nets::SsliNet::PretextGradientMask());
+  }
+  std::vector<double> d_reg(out.reg.size()), d_cls(out.cls.size());
+  EXPECT_TRUE(
+      losses::TrajectoryRegressionCost(truth, k).Gradient(out.reg.value(), &cost, d_reg.data()));
+  tape.BackwardFrom(out.reg, d_reg.data());
+  EXPECT_TRUE(losses::ModeConfidenceCost(truth, k).Gradient(out.reg.value(), out.cls.value(), &cost,
+                                                            d_cls.data()));
+  tape.BackwardFrom(out.cls, d_cls.data());
+  return std::vector<double>(params.gradients(), params.gradients() + params.size());
+}
+
+// The largest |gradient - reference| of a block over the block's largest
+// |reference| entry (0 for a block whose reference is all zero and whose
+// gradient matches it).
+inline double BlockError(const std::vector<float>& gradient, const std::vector<double>& reference,
+                         const ParameterBlockRange& b, double* scale) {
+  *scale = 0;
+  double worst = 0;
+  for (int64_t i = b.offset; i < b.offset + b.size; ++i) {
+    *scale = std::max(*scale, std::abs(reference[i]));
+    worst = std::max(worst, std::abs(gradient[i] - reference[i]));
+  }
+  return *scale > 0 ? worst / *scale : worst;
+}
+
+}  // namespace ssli::solver::test

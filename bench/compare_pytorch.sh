@@ -75,7 +75,8 @@ for round in $(seq "$ROUNDS"); do
   env "${free_blas[@]}" "$BENCH" "${common[@]}" "${pretext[@]}" --threads=1,2 \
     --parallel=intra,shards $([[ $round == 1 ]] && echo --gemm_rate) | tee -a "$log"
   echo "== round $round: pytorch"
-  twin plain "${plain_env[@]}" -- --threads 1,2
+  # The plain configuration is slow and far from PyTorch's best: once.
+  [[ $round == 1 ]] && twin plain "${plain_env[@]}" -- --threads 1,2
   if [[ -e "$OPENBLAS_DIR/libblas.so.3" ]]; then
     twin tuned-openblas1 "${tuned_env[@]}" OPENBLAS_NUM_THREADS=1 -- --threads 1
     twin tuned-openblas2 "${tuned_env[@]}" OPENBLAS_NUM_THREADS=2 -- --threads 1,2
@@ -110,6 +111,7 @@ print()
 # measurement of its speed; medians are listed too.
 for r in rows:
     r["best_scenes_per_s"] = int(r["batch"]) / (float(r["min_step_ms"]) / 1e3)
+print("cpu_parallelism at each ssli start (2.0 = both cores free): " + " ".join(parallelism))
 print(f"{'mode':6} {'configuration':34} {'scenes/s':>9} {'median/s':>9} {'min ms':>8} {'cpu ms':>8} "
       f"{'peak MB':>8}")
 # One row per configuration: its fastest step over all rounds.

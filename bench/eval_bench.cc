@@ -44,8 +44,8 @@ std::string TrackId(int i) {
 
 SyntheticScene MakeScene(const std::string& name, int n, uint32_t seed) {
   std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> pos(-100.0, 100.0), angle(-M_PI, M_PI),
-      speed(0.0, 15.0), drift(-3.0, 3.0);
+  std::uniform_real_distribution<double> pos(-100.0, 100.0), angle(-M_PI, M_PI), speed(0.0, 15.0),
+      drift(-3.0, 3.0);
   SyntheticScene s;
   SceneTensors& t = s.cached.tensors;
   t.name = name;
@@ -59,7 +59,8 @@ SyntheticScene MakeScene(const std::string& name, int n, uint32_t seed) {
     t.track_id.push_back(TrackId(a));
     t.agent_class.push_back(AgentClass::kCar);
     t.object_type.push_back(a == 0 ? ObjectType::kAgent : ObjectType::kOthers);
-    const Eigen::Vector2d start = a == 0 ? Eigen::Vector2d::Zero() : Eigen::Vector2d(pos(rng), pos(rng));
+    const Eigen::Vector2d start =
+        a == 0 ? Eigen::Vector2d::Zero() : Eigen::Vector2d(pos(rng), pos(rng));
     const double h = angle(rng), v = speed(rng);
     const Eigen::Vector2d vel(v * std::cos(h), v * std::sin(h));
     t.ctrs.row(a) = start.cast<float>().transpose();

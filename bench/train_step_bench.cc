@@ -11,6 +11,7 @@
 // Only full batches are timed (an epoch's last, partial batch is skipped).
 // Each measurement is one line of key=value pairs starting with "ssli".
 #include <glog/logging.h>
+#include <time.h>
 
 #include <algorithm>
 #include <cstdio>
@@ -72,6 +73,31 @@ bool ParseFlags(int argc, char** argv, Flags* f) {
   return true;
 }
 
+double CpuSeconds() {
+  timespec t;
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return t.tv_sec + 1e-9 * t.tv_nsec;
+}
+
+// Process CPU time of each iteration (from one callback call to the next):
+// with one thread it stays near the wall time on an idle machine and does
+// not grow when other processes share the cores.
+class CpuTimeCallback final : public IterationCallback {
+ public:
+  CpuTimeCallback() : last_(CpuSeconds()) {}
+  CallbackReturnType operator()(const IterationContext&) override {
+    const double now = CpuSeconds();
+    seconds_.push_back(now - last_);
+    last_ = now;
+    return CallbackReturnType::kContinue;
+  }
+  const std::vector<double>& seconds() const { return seconds_; }
+
+ private:
+  double last_;
+  std::vector<double> seconds_;
+};
+
 double Median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
@@ -108,6 +134,8 @@ int Run(const Flags& flags) {
     adam.drop_last_batch = true;
     adam.max_epochs = 1000000;
     adam.max_iterations = flags.warmup + flags.steps;
+    CpuTimeCallback cpu;
+    adam.callbacks = {&cpu};
     AdamState state;
     TrainingSummary summary;
     SolveAdam(adam, &objective, params.values(), &state, &summary);
@@ -115,7 +143,7 @@ int Run(const Flags& flags) {
       std::fprintf(stderr, "train_step_bench: %s\n", summary.BriefReport().c_str());
       return 1;
     }
-    std::vector<double> data, forward, backward, update, step;
+    std::vector<double> data, forward, backward, update, step, cpu_step;
     for (size_t i = flags.warmup; i < summary.records.size(); ++i) {
       const IterationRecord& r = summary.records[i];
       data.push_back(r.times.data);
@@ -123,14 +151,16 @@ int Run(const Flags& flags) {
       backward.push_back(r.times.backward);
       update.push_back(r.times.update);
       step.push_back(r.iteration_seconds);
+      cpu_step.push_back(cpu.seconds()[i]);
     }
     std::printf(
         "ssli threads=%d batch=%d variant=%s pretext=%s params=%lld steps=%zu step_ms=%.1f "
-        "data_ms=%.1f forward_ms=%.1f backward_ms=%.1f update_ms=%.1f scenes_per_s=%.2f "
-        "kernels=\"%s\"\n",
+        "min_step_ms=%.1f cpu_ms=%.1f data_ms=%.1f forward_ms=%.1f backward_ms=%.1f update_ms=%.1f "
+        "scenes_per_s=%.2f kernels=\"%s\"\n",
         threads, flags.batch, flags.variant.c_str(), flags.pretext.c_str(),
-        static_cast<long long>(params.size()), step.size(), 1e3 * Median(step), 1e3 * Median(data),
-        1e3 * Median(forward), 1e3 * Median(backward), 1e3 * Median(update),
+        static_cast<long long>(params.size()), step.size(), 1e3 * Median(step),
+        1e3 * *std::min_element(step.begin(), step.end()), 1e3 * Median(cpu_step),
+        1e3 * Median(data), 1e3 * Median(forward), 1e3 * Median(backward), 1e3 * Median(update),
         flags.batch / Median(step), nets::kernels::BuildDescription());
     std::fflush(stdout);
   }

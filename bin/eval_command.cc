@@ -26,6 +26,9 @@ DEFINE_string(predictions, "",
               "city coordinates); scenes without a prediction for their target are skipped, "
               "other actors without one are left out of CAM and i-minFDE_6");
 DEFINE_int32(eval_threads, 2, "threads: network kernels and scene scoring");
+DEFINE_int32(eval_batch_size, 8,
+             "scenes per forward pass of the network (--model); 8 needs ~300 MB per thread for "
+             "the paper model, 32 ~800 MB and more CPU time here (fresh pages are costly)");
 DEFINE_bool(h5, false, "also write OUT/argoverse_forecasting.h5 (targets; integer scene names)");
 DEFINE_bool(eval_scenes, true, "per-scene values in metrics.json (\"scenes\")");
 
@@ -49,6 +52,7 @@ int RunEvalCommand(const std::vector<std::string>&) {
   if (!FLAGS_model.empty()) {
     EvalModelOptions options;
     options.checkpoint_path = FLAGS_model;
+    options.batch_size = FLAGS_eval_batch_size;
     options.eval = eval;
     if (!options.IsValid(&error)) {
       std::cerr << "ssli eval: " << error << " (--data=CACHE --out=DIR)\n";
@@ -76,5 +80,6 @@ int RunEvalCommand(const std::vector<std::string>&) {
 }  // namespace
 }  // namespace ssli
 
-SSLI_REGISTER_COMMAND(eval, "SPEC §7 metrics of a model or a predictions.csv on a dataset cache",
-                      "data,out", ssli::RunEvalCommand);
+SSLI_REGISTER_COMMAND(
+    eval, "SPEC §7 metrics of a model or a predictions.csv on a dataset cache (--data=CACHE)",
+    "data,out", ssli::RunEvalCommand);

@@ -1,6 +1,14 @@
 #include "bin/eval_model.h"
 
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
 #include <filesystem>
+#include <latch>
+#include <mutex>
+#include <thread>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -12,8 +20,8 @@ namespace ssli {
 
 namespace {
 
-// Scenes predicted before they are scored together (in parallel).
-constexpr size_t kScenesPerRound = 64;
+static_assert(std::is_same_v<solver::CityTrajectory, FutureXY>,
+              "the network's trajectories move into TrackPrediction unchanged");
 
 // The tracks of one forecast, in actor-row order.
 RecordPredictions ToRecordPredictions(solver::ScenePrediction&& scene) {
@@ -24,7 +32,7 @@ RecordPredictions ToRecordPredictions(solver::ScenePrediction&& scene) {
     TrackPrediction t;
     t.scene = scene.name;
     t.track = std::move(actor.track_id);
-    t.modes = std::move(actor.modes);  // CityTrajectory is FutureXY
+    t.modes = std::move(actor.modes);
     t.probabilities = std::move(actor.probabilities);
     out.tracks.push_back(std::move(t));
   }
@@ -70,21 +78,73 @@ bool EvaluateModelOnCache(const EvalModelOptions& options, EvalSummary* summary,
   CacheEvaluation evaluation;
   if (!evaluation.Open(eval, error)) return false;
 
-  nets::kernels::SetNumThreads(eval.threads);
-  std::vector<RecordPredictions> pending;
-  auto sink = [&](solver::ScenePrediction&& scene, std::string* sink_error) {
-    pending.push_back(ToRecordPredictions(std::move(scene)));
-    if (pending.size() < kScenesPerRound) return true;
-    const bool ok = evaluation.AddScenes(pending, sink_error);
-    pending.clear();
-    return ok;
+  // A chunk is one forward pass of batch_size records, the same whatever
+  // the thread count (so are the results, bit for bit).
+  const int64_t chunk = options.batch_size;
+  const int64_t num_records = evaluation.cache().size();
+  const int64_t num_chunks = (num_records + chunk - 1) / chunk;
+  const int workers =
+      static_cast<int>(std::min<int64_t>(eval.threads, std::max<int64_t>(num_chunks, 1)));
+  std::atomic<int64_t> next_chunk{0};
+  std::mutex mutex;
+  std::condition_variable turn;
+  int64_t next_commit = 0;  // guarded by mutex
+  bool failed = false;      // guarded by mutex
+  std::string first_error;  // guarded by mutex
+  std::latch ready(workers);
+
+  auto work = [&] {
+    {
+      // Single-threaded kernels on every worker; Eigen's thread count is
+      // process-global, so the workers set it one at a time and start
+      // predicting only once all have.
+      std::lock_guard<std::mutex> lock(mutex);
+      nets::kernels::SetNumThreads(1);
+    }
+    ready.arrive_and_wait();
+    std::vector<RecordPredictions> predicted;
+    std::vector<ScoredScene> scored;
+    solver::PredictOptions predict;
+    predict.batch_size = options.batch_size;
+    for (int64_t c; (c = next_chunk.fetch_add(1)) < num_chunks;) {
+      predict.records.clear();
+      for (int64_t r = c * chunk; r < std::min(num_records, (c + 1) * chunk); ++r)
+        predict.records.push_back(r);
+      predicted.clear();
+      std::string problem;
+      const auto start = std::chrono::steady_clock::now();
+      const bool ok = solver::PredictScenes(
+          *trained.net, *trained.parameters, evaluation.cache(), predict,
+          [&](solver::ScenePrediction&& scene, std::string*) {
+            predicted.push_back(ToRecordPredictions(std::move(scene)));
+            return true;
+          },
+          &problem);
+      const double predict_seconds =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      if (ok) evaluation.ScoreScenes(predicted, /*threads=*/1, &scored);
+
+      std::unique_lock<std::mutex> lock(mutex);
+      turn.wait(lock, [&] { return failed || next_commit == c; });
+      if (failed) return;
+      if (ok) evaluation.AddPredictSeconds(predict_seconds);
+      if (!ok || !evaluation.CommitScenes(&scored, &problem)) {
+        failed = true;
+        first_error = problem;
+      }
+      ++next_commit;
+      turn.notify_all();
+      if (failed) return;
+    }
   };
-  solver::PredictOptions predict;
-  predict.batch_size = options.batch_size;
-  if (!solver::PredictScenes(*trained.net, *trained.parameters, evaluation.cache(), predict, sink,
-                             error))
+  std::vector<std::thread> pool;
+  for (int w = 1; w < workers; ++w) pool.emplace_back(work);
+  work();
+  for (std::thread& t : pool) t.join();
+  if (failed) {
+    if (error) *error = first_error;
     return false;
-  if (!pending.empty() && !evaluation.AddScenes(pending, error)) return false;
+  }
   return evaluation.Finish(summary, error);
 }
 

@@ -15,8 +15,12 @@
 //
 // The network's forecasts (city coordinates, softmax probabilities, modes
 // in branch order) go into predictions.csv unchanged; every actor row of
-// every scene is predicted. eval.threads is both the network's kernel thread
-// count and the number of scene-scoring workers (the two alternate).
+// every scene is predicted. Data-parallel: eval.threads workers, each with
+// single-threaded kernels, take batches of batch_size records in turn,
+// predict and score them, and commit them in record order. The batches do
+// not depend on the thread count, and neither do the results.
+// (One fork per chunk instead of one per op: under a busy machine, OpenMP
+// kernels on 2 threads were measured 10-15x slower than on one.)
 #pragma once
 
 #include <string>
@@ -28,7 +32,7 @@ namespace ssli {
 struct EvalModelOptions {
   std::string checkpoint_path;  // an `ssli train` checkpoint (best.ckpt / last.ckpt)
   EvalOptions eval;
-  int batch_size = 32;  // scenes per forward pass
+  int batch_size = 8;  // scenes per forward pass (memory grows with it)
 
   bool IsValid(std::string* error) const;
 };

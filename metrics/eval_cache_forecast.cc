@@ -45,7 +45,8 @@ bool ReadCachedSceneTruth(const CachedScene& cached, CachedSceneTruth* truth, st
     for (int k = 0; k < kFutureSteps; ++k) {
       actor.truth_valid[k] = t.future_valid(a, k) > 0.5f;
       if (actor.truth_valid[k])
-        actor.truth[k] = t.frame.ToCity(Eigen::Vector2d(t.future(a, 2 * k), t.future(a, 2 * k + 1)));
+        actor.truth[k] =
+            t.frame.ToCity(Eigen::Vector2d(t.future(a, 2 * k), t.future(a, 2 * k + 1)));
     }
   }
 
@@ -75,9 +76,9 @@ bool ReadCachedSceneTruth(const CachedScene& cached, CachedSceneTruth* truth, st
   return true;
 }
 
-bool BuildCachedSceneForecast(const CachedSceneTruth& truth,
-                              std::vector<RowPrediction> predictions, SceneForecast* forecast,
-                              std::vector<int>* agent_row, std::string* error) {
+bool BuildCachedSceneForecast(const CachedSceneTruth& truth, std::vector<RowPrediction> predictions,
+                              SceneForecast* forecast, std::vector<int>* agent_row,
+                              std::string* error) {
   CHECK(forecast != nullptr);
   CHECK_EQ(predictions.size(), truth.actors.size());
   CHECK(!truth.actors.empty());

@@ -85,8 +85,8 @@ struct RowPrediction {
 };
 
 struct CachedSceneEvaluation {
-  bool scored = false;      // false: the target has no prediction (see skip_reason)
-  std::string skip_reason;  // "<scene>: <why>" when not scored
+  bool scored = false;         // false: the target has no prediction (see skip_reason)
+  std::string skip_reason;     // "<scene>: <why>" when not scored
   int actors_unpredicted = 0;  // actor rows other than the target without a prediction
   int pairs_unpredicted = 0;   // of which interacting agents
   SceneMetrics metrics;        // valid when scored
@@ -100,9 +100,9 @@ struct CachedSceneEvaluation {
 // SceneForecast contract); EvaluateCachedScene restores the labels' class.
 // False with "<scene>: no prediction for the target track '<id>'" when row 0
 // has none.
-bool BuildCachedSceneForecast(const CachedSceneTruth& truth,
-                              std::vector<RowPrediction> predictions, SceneForecast* forecast,
-                              std::vector<int>* agent_row, std::string* error);
+bool BuildCachedSceneForecast(const CachedSceneTruth& truth, std::vector<RowPrediction> predictions,
+                              SceneForecast* forecast, std::vector<int>* agent_row,
+                              std::string* error);
 
 // Joins, validates and evaluates (EvaluateScene) with the missing-prediction
 // rules above. A scene whose target has no prediction is returned with

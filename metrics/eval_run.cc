@@ -5,7 +5,6 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
-#include <optional>
 #include <sstream>
 #include <thread>
 
@@ -14,7 +13,6 @@
 
 #include "io/atomic_file.h"
 #include "metrics/argoverse_h5.h"
-#include "metrics/eval_cache_forecast.h"
 
 namespace ssli {
 
@@ -60,21 +58,10 @@ bool EvalPredictionsOptions::IsValid(std::string* error) const {
   return eval.IsValid(error);
 }
 
-// The outcome of one record, computed on a worker thread.
-struct CacheEvaluation::Scored {
-  std::string error;  // fatal problem
-  std::string scene;
-  CachedSceneEvaluation evaluation;
-  int tracks_ignored = 0;
-  std::string* csv_rows = nullptr;        // a buffer of row_buffers_ (write_predictions)
-  std::optional<TrackPrediction> target;  // options_.write_h5, scored scenes
-};
-
 CacheEvaluation::CacheEvaluation() = default;
 CacheEvaluation::~CacheEvaluation() = default;
 
-bool CacheEvaluation::Open(const EvalOptions& options, std::string* error,
-                           int64_t expected_scenes) {
+bool CacheEvaluation::Open(const EvalOptions& options, std::string* error) {
   CHECK(!open_) << "CacheEvaluation opened twice";
   if (!options.IsValid(error)) return false;
   options_ = options;
@@ -87,30 +74,47 @@ bool CacheEvaluation::Open(const EvalOptions& options, std::string* error,
     if (error) *error = options.out_dir + ": cannot create directory: " + ec.message();
     return false;
   }
-  if (options.write_predictions &&
-      !csv_.Open(JoinPath(options.out_dir, kPredictionsFile), error))
+  if (options.write_predictions && !csv_.Open(JoinPath(options.out_dir, kPredictionsFile), error))
     return false;
   seen_.assign(cache_.size(), false);
   summary_ = EvalSummary();
   summary_.cache_scenes = cache_.size();
-  expected_scenes_ = expected_scenes > 0 ? expected_scenes : cache_.size();
-  progress_ = std::make_unique<ProgressLine>("eval", expected_scenes_, "scenes", options.progress);
+  progress_ = std::make_unique<ProgressLine>("eval", cache_.size(), "scenes", options.progress);
   open_ = true;
   return true;
 }
 
 void CacheEvaluation::ScoreOne(int64_t record, size_t index, const TracksOf& tracks_of,
-                               Scored* scored) const {
+                               ScoredScene* scored) const {
+  const auto start = std::chrono::steady_clock::now();
+  // Reset, keeping the row buffer's capacity.
+  scored->record = record;
+  scored->error.clear();
+  scored->scene.clear();
+  scored->evaluation = CachedSceneEvaluation();
+  scored->tracks_ignored = 0;
+  scored->csv_rows.clear();
+  scored->target.reset();
+  auto done = [&] {
+    scored->seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
+
+  if (record < 0 || record >= cache_.size()) {
+    scored->error = cache_.path() + ": record " + std::to_string(record) + " outside its " +
+                    std::to_string(cache_.size()) + " scenes";
+    return done();
+  }
   CachedScene cached;
   CachedSceneTruth truth;
   std::string problem;
   if (!cache_.Read(static_cast<int>(record), &cached, &problem)) {
     scored->error = problem;
-    return;
+    return done();
   }
   if (!ReadCachedSceneTruth(cached, &truth, &problem)) {
     scored->error = cache_.path() + ": record " + std::to_string(record) + ": " + problem;
-    return;
+    return done();
   }
   scored->scene = truth.name;
   std::vector<RowPrediction> rows(truth.actors.size());
@@ -127,7 +131,7 @@ void CacheEvaluation::ScoreOne(int64_t record, size_t index, const TracksOf& tra
       RowPrediction& row = rows[it->second];
       if (!row.empty()) {
         scored->error = truth.name + ": track '" + t.track + "' predicted twice";
-        return;
+        return done();
       }
       row.modes = t.modes;
       row.probabilities = t.probabilities;
@@ -135,16 +139,16 @@ void CacheEvaluation::ScoreOne(int64_t record, size_t index, const TracksOf& tra
     if (options_.write_predictions) {
       // Rows carry the cache's scene name (the model path's already do).
       std::vector<TrackPrediction> renamed;
-      const bool named = std::all_of(tracks->begin(), tracks->end(),
-                                     [&](const TrackPrediction& t) { return t.scene == truth.name; });
+      const bool named = std::all_of(tracks->begin(), tracks->end(), [&](const TrackPrediction& t) {
+        return t.scene == truth.name;
+      });
       if (!named) {
         renamed = *tracks;
         for (TrackPrediction& t : renamed) t.scene = truth.name;
       }
-      scored->csv_rows->clear();
-      if (!AppendPredictionRows(named ? *tracks : renamed, scored->csv_rows, &problem)) {
+      if (!AppendPredictionRows(named ? *tracks : renamed, &scored->csv_rows, &problem)) {
         scored->error = problem;
-        return;
+        return done();
       }
     }
   }
@@ -156,60 +160,62 @@ void CacheEvaluation::ScoreOne(int64_t record, size_t index, const TracksOf& tra
     target.probabilities = rows[0].probabilities;
     scored->target = std::move(target);
   }
-  if (!EvaluateCachedScene(truth, std::move(rows), metrics_options_, &scored->evaluation,
-                           &problem))
+  if (!EvaluateCachedScene(truth, std::move(rows), metrics_options_, &scored->evaluation, &problem))
     scored->error = problem;
+  done();
 }
 
-bool CacheEvaluation::Score(const std::vector<int64_t>& records, const TracksOf& tracks_of,
-                            std::string* error) {
+void CacheEvaluation::Score(const std::vector<int64_t>& records, const TracksOf& tracks_of,
+                            int threads, std::vector<ScoredScene>* scored) const {
   CHECK(open_) << "CacheEvaluation not open";
-  for (int64_t r : records) {
-    if (r < 0 || r >= cache_.size()) {
-      if (error)
-        *error = cache_.path() + ": record " + std::to_string(r) + " outside its " +
-                 std::to_string(cache_.size()) + " scenes";
-      return false;
-    }
-    if (seen_[r]) {
-      if (error) *error = cache_.path() + ": record " + std::to_string(r) + " given twice";
-      return false;
-    }
-    seen_[r] = true;
-  }
-  const auto start = std::chrono::steady_clock::now();
-  std::vector<Scored> scored(records.size());
-  if (row_buffers_.size() < records.size()) row_buffers_.resize(records.size());
-  for (size_t i = 0; i < records.size(); ++i) scored[i].csv_rows = &row_buffers_[i];
+  CHECK(scored != nullptr);
+  scored->resize(records.size());
   std::atomic<size_t> next{0};
   auto work = [&] {
     for (size_t i; (i = next.fetch_add(1)) < records.size();)
-      ScoreOne(records[i], i, tracks_of, &scored[i]);
+      ScoreOne(records[i], i, tracks_of, &(*scored)[i]);
   };
-  const int workers = static_cast<int>(
-      std::min<size_t>(static_cast<size_t>(options_.threads), records.size()));
+  const int workers =
+      static_cast<int>(std::min<size_t>(static_cast<size_t>(std::max(threads, 1)), records.size()));
   std::vector<std::thread> pool;
   for (int w = 1; w < workers; ++w) pool.emplace_back(work);
   work();
   for (std::thread& t : pool) t.join();
-  for (Scored& s : scored)
-    if (!Append(&s, error)) return false;
-  summary_.scoring_seconds +=
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+void CacheEvaluation::ScoreScenes(const std::vector<RecordPredictions>& scenes, int threads,
+                                  std::vector<ScoredScene>* scored) const {
+  std::vector<int64_t> records(scenes.size());
+  for (size_t i = 0; i < scenes.size(); ++i) records[i] = scenes[i].record;
+  Score(
+      records, [&scenes](size_t i, const std::string&) { return &scenes[i].tracks; }, threads,
+      scored);
+}
+
+bool CacheEvaluation::CommitScenes(std::vector<ScoredScene>* scored, std::string* error) {
+  CHECK(open_) << "CacheEvaluation not open";
+  for (ScoredScene& s : *scored)
+    if (!CommitOne(&s, error)) return false;
   progress_->Update(summary_.scenes_given);
   return true;
 }
 
-bool CacheEvaluation::Append(Scored* s, std::string* error) {
+bool CacheEvaluation::CommitOne(ScoredScene* s, std::string* error) {
   if (!s->error.empty()) {
     if (error) *error = s->error;
     return false;
   }
+  if (seen_[s->record]) {
+    if (error) *error = cache_.path() + ": record " + std::to_string(s->record) + " given twice";
+    return false;
+  }
+  seen_[s->record] = true;
   ++summary_.scenes_given;
+  summary_.scoring_seconds += s->seconds;
   scene_names_.insert(s->scene);
   summary_.tracks_ignored += s->tracks_ignored;
-  if (!s->csv_rows->empty() && !csv_.Append(*s->csv_rows, error)) return false;
-  s->csv_rows->clear();
+  if (!s->csv_rows.empty() && !csv_.Append(s->csv_rows, error)) return false;
+  s->csv_rows.clear();
   CachedSceneEvaluation& e = s->evaluation;
   if (!e.scored) {
     ++summary_.scenes_skipped;
@@ -221,28 +227,27 @@ bool CacheEvaluation::Append(Scored* s, std::string* error) {
   if (s->target) {
     target_track_[s->scene] = s->target->track;
     targets_.push_back(std::move(*s->target));
+    s->target.reset();
   }
   per_scene_.push_back(std::move(e.metrics));
   return true;
 }
 
-bool CacheEvaluation::AddScenes(const std::vector<RecordPredictions>& scenes,
-                                std::string* error) {
-  std::vector<int64_t> records(scenes.size());
-  for (size_t i = 0; i < scenes.size(); ++i) records[i] = scenes[i].record;
-  return Score(
-      records, [&scenes](size_t i, const std::string&) { return &scenes[i].tracks; }, error);
+bool CacheEvaluation::AddScenes(const std::vector<RecordPredictions>& scenes, std::string* error) {
+  ScoreScenes(scenes, options_.threads, &scored_);
+  return CommitScenes(&scored_, error);
 }
 
 bool CacheEvaluation::AddRecords(const std::vector<int64_t>& records,
                                  const PredictionsByScene& by_scene, std::string* error) {
-  return Score(
+  Score(
       records,
       [&by_scene](size_t, const std::string& scene) -> const std::vector<TrackPrediction>* {
         auto it = by_scene.find(scene);
         return it == by_scene.end() ? nullptr : &it->second;
       },
-      error);
+      options_.threads, &scored_);
+  return CommitScenes(&scored_, error);
 }
 
 bool CacheEvaluation::Finish(EvalSummary* summary, std::string* error) {
@@ -252,8 +257,8 @@ bool CacheEvaluation::Finish(EvalSummary* summary, std::string* error) {
   progress_->Finish(summary_.scenes_given);
   EvalSummary s = std::move(summary_);
   s.report = AggregateMetrics(std::move(per_scene_), metrics_options_);
-  s.tables = FormatMetricsTables({{options_.table_model, options_.table_a2a,
-                                   options_.table_pretext, &s.report}});
+  s.tables = FormatMetricsTables(
+      {{options_.table_model, options_.table_a2a, options_.table_pretext, &s.report}});
 
   if (csv_.is_open()) {
     if (!csv_.Finish(error)) return false;
@@ -278,6 +283,7 @@ bool CacheEvaluation::Finish(EvalSummary* summary, std::string* error) {
   run["threads"] = options_.threads;
   run["seconds"] = s.seconds;
   run["scoring_seconds"] = s.scoring_seconds;
+  run["predict_seconds"] = s.predict_seconds;
   j["eval"] = std::move(run);
   const std::string metrics_path = JoinPath(options_.out_dir, kMetricsFile);
   if (!WriteFileAtomically(metrics_path, j.dump(2) + "\n", error)) return false;
@@ -287,9 +293,11 @@ bool CacheEvaluation::Finish(EvalSummary* summary, std::string* error) {
     std::vector<CompetitionForecast> forecasts;
     const std::string h5_path = JoinPath(options_.out_dir, kH5File);
     std::string problem;
-    if (!CompetitionForecastsFromPredictions(targets_, target_track_, &forecasts, &problem) ||
-        !WriteArgoverseForecastingH5(forecasts, h5_path, &problem)) {
-      if (error) *error = h5_path + ": " + problem;
+    bool ok = CompetitionForecastsFromPredictions(targets_, target_track_, &forecasts, &problem);
+    if (!ok) problem = h5_path + ": " + problem;
+    ok = ok && WriteArgoverseForecastingH5(forecasts, h5_path, &problem);  // "<path>: ..."
+    if (!ok) {
+      if (error) *error = problem + " (metrics.json was written)";
       *summary = std::move(s);
       return false;
     }
@@ -301,9 +309,14 @@ bool CacheEvaluation::Finish(EvalSummary* summary, std::string* error) {
 
 std::string EvalSummary::BriefReport() const {
   std::ostringstream out;
-  char rate[128];
-  std::snprintf(rate, sizeof rate, "%.2f s (%.0f scenes/s; %.2f s reading, scoring, writing)",
-                seconds, seconds > 0 ? scenes_given / seconds : 0.0, scoring_seconds);
+  char rate[160];
+  if (predict_seconds > 0)
+    std::snprintf(rate, sizeof rate,
+                  "%.2f s, %.0f scenes/s (thread-seconds: network %.2f, scoring %.2f)", seconds,
+                  seconds > 0 ? scenes_given / seconds : 0.0, predict_seconds, scoring_seconds);
+  else
+    std::snprintf(rate, sizeof rate, "%.2f s, %.0f scenes/s (scoring %.2f thread-seconds)", seconds,
+                  seconds > 0 ? scenes_given / seconds : 0.0, scoring_seconds);
   out << "evaluated " << report.scenes << " of " << cache_scenes << " cached scenes ("
       << report.agents << " agents, " << report.interacting_pairs << " interacting pairs, "
       << report.interactive_scenes << " interactive scenes) in " << rate << "\n";

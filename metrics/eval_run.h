@@ -27,6 +27,11 @@
 //   if (!evaluation.Finish(&summary, &error)) ...
 //   std::cout << summary.tables << summary.BriefReport();
 //
+// metrics.json is MetricsReportJson (metrics/metrics_report.h: the SPEC §7
+// keys at the top level, "curated", "counts", optionally "scenes") plus
+// "eval": the run's own counts (scenes skipped and why, unpredicted actors
+// and pairs, ignored tracks, unknown scenes, seconds).
+//
 // Results do not depend on the thread count: scenes are scored in parallel
 // but collected (and written) in the order given.
 #pragma once
@@ -35,6 +40,7 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <unordered_map>
 #include <unordered_set>
@@ -42,6 +48,7 @@
 
 #include "io/dataset_cache.h"
 #include "io/progress.h"
+#include "metrics/eval_cache_forecast.h"
 #include "metrics/eval_predictions_stream.h"
 #include "metrics/metrics_report.h"
 #include "metrics/predictions_csv.h"
@@ -63,7 +70,7 @@ struct EvalOptions {
   // Per-scene values in metrics.json ("scenes"), so any aggregate can be
   // traced back to its scenes.
   bool per_scene_json = true;
-  bool progress = true;  // progress line on stderr
+  bool progress = true;                           // progress line on stderr
   double miss_threshold = kDefaultMissThreshold;  // MR (SPEC §7)
   double cam_distance = kDefaultCamDistance;      // d_CAM (SPEC §7)
   // What is evaluated, for metrics.json: e.g. "model runs/base/best.ckpt".
@@ -84,21 +91,38 @@ struct RecordPredictions {
 
 struct EvalSummary {
   MetricsReport report;
-  int64_t cache_scenes = 0;      // records of the cache
-  int64_t scenes_given = 0;      // records predictions were given for
-  int64_t scenes_skipped = 0;    // of which not scored (target without prediction)
+  int64_t cache_scenes = 0;          // records of the cache
+  int64_t scenes_given = 0;          // records predictions were given for
+  int64_t scenes_skipped = 0;        // of which not scored (target without prediction)
   std::vector<std::string> skipped;  // their reasons, in record order
-  int64_t actors_unpredicted = 0;  // non-target actor rows without prediction (out of CAM)
-  int64_t pairs_unpredicted = 0;   // of which interacting agents (out of i-minFDE_6)
-  int64_t tracks_ignored = 0;      // predicted tracks that are not actor rows
-  int64_t unknown_scenes = 0;      // predictions-file scenes the cache lacks
-  double seconds = 0.0;            // from Open to Finish
-  double scoring_seconds = 0.0;    // of which in Add* (reading, scoring, writing rows)
-  std::string tables;              // FormatMetricsTables of the report
+  int64_t actors_unpredicted = 0;    // non-target actor rows without prediction (out of CAM)
+  int64_t pairs_unpredicted = 0;     // of which interacting agents (out of i-minFDE_6)
+  int64_t tracks_ignored = 0;        // predicted tracks that are not actor rows
+  int64_t unknown_scenes = 0;        // predictions-file scenes the cache lacks
+  double seconds = 0.0;              // wall time from Open to Finish
+  // Thread-seconds (summed over threads): reading and scoring scenes and
+  // formatting their rows; running the network (AddPredictSeconds).
+  double scoring_seconds = 0.0;
+  double predict_seconds = 0.0;
+  std::string tables;                // FormatMetricsTables of the report
   std::vector<std::string> written;  // files written
 
   // Counts, skipped / missing predictions, speed and the files written.
   std::string BriefReport() const;
+};
+
+// One scene scored but not yet appended (CacheEvaluation::ScoreScenes, then
+// CommitScenes). Reusable: CommitScenes keeps csv_rows' capacity, so a
+// caller scoring round after round into the same vector allocates once.
+struct ScoredScene {
+  int64_t record = -1;
+  std::string error;  // a fatal problem, reported by CommitScenes
+  std::string scene;  // the cache's name of the record
+  CachedSceneEvaluation evaluation;
+  int tracks_ignored = 0;
+  std::string csv_rows;                   // EvalOptions::write_predictions
+  std::optional<TrackPrediction> target;  // EvalOptions::write_h5, scored scenes
+  double seconds = 0.0;                   // time taken to score it
 };
 
 class CacheEvaluation {
@@ -109,15 +133,13 @@ class CacheEvaluation {
   CacheEvaluation& operator=(const CacheEvaluation&) = delete;
 
   // Validates the options, opens the cache, creates out_dir and starts
-  // predictions.csv. `expected_scenes` sizes the progress line (0 = the
-  // cache's size).
-  bool Open(const EvalOptions& options, std::string* error, int64_t expected_scenes = 0);
+  // predictions.csv (the progress line counts up to the cache's size).
+  bool Open(const EvalOptions& options, std::string* error);
   const DatasetCacheReader& cache() const { return cache_; }
+  const EvalOptions& options() const { return options_; }
 
-  // Scores the scenes (in parallel) and appends them in the order given.
-  // False with a message for an unreadable record, a record given twice,
-  // invalid predictions (e.g. a track given twice, non-finite values) or an
-  // output write failure.
+  // Scores the scenes (in parallel) and appends them in the order given:
+  // ScoreScenes with options().threads, then CommitScenes.
   bool AddScenes(const std::vector<RecordPredictions>& scenes, std::string* error);
 
   // The same for records whose predictions are looked up by the scene name
@@ -126,39 +148,50 @@ class CacheEvaluation {
   bool AddRecords(const std::vector<int64_t>& records, const PredictionsByScene& by_scene,
                   std::string* error);
 
-  // Whether a scene of that name was among the records added so far.
+  // The two halves of AddScenes, for callers that score on their own
+  // threads. ScoreScenes is thread-safe (several threads may score at once,
+  // into different vectors) and uses `threads` threads itself; it resizes
+  // *scored to one entry per scene. CommitScenes appends them (metrics,
+  // predictions.csv rows) and must be called in the order the scenes are to
+  // appear, one call at a time. It is false with the message of the first
+  // scene that had a problem (an unreadable record or one outside the
+  // cache, a track given twice, invalid predictions), for a record given
+  // twice, or a write failure.
+  void ScoreScenes(const std::vector<RecordPredictions>& scenes, int threads,
+                   std::vector<ScoredScene>* scored) const;
+  bool CommitScenes(std::vector<ScoredScene>* scored, std::string* error);
+
+  // Adds thread-seconds spent running a network (EvalSummary::predict_seconds).
+  void AddPredictSeconds(double seconds) { summary_.predict_seconds += seconds; }
+  // Whether a scene of that name was among the records committed so far.
   bool HasScene(const std::string& name) const { return scene_names_.count(name) > 0; }
   // Counts a predictions-file scene the cache does not have.
   void CountUnknownScene() { ++summary_.unknown_scenes; }
 
   // Aggregates, writes metrics.json (and the HDF5 file), commits
-  // predictions.csv and fills *summary. Call once, after the last Add.
+  // predictions.csv and fills *summary. Call once, after the last commit.
   bool Finish(EvalSummary* summary, std::string* error);
 
  private:
-  struct Scored;
   // Scores records[i] with the tracks tracks_of(i, scene name) (null: none).
-  using TracksOf =
-      std::function<const std::vector<TrackPrediction>*(size_t, const std::string&)>;
-  bool Score(const std::vector<int64_t>& records, const TracksOf& tracks_of, std::string* error);
-  void ScoreOne(int64_t record, size_t index, const TracksOf& tracks_of, Scored* scored) const;
-  bool Append(Scored* scored, std::string* error);
+  using TracksOf = std::function<const std::vector<TrackPrediction>*(size_t, const std::string&)>;
+  void Score(const std::vector<int64_t>& records, const TracksOf& tracks_of, int threads,
+             std::vector<ScoredScene>* scored) const;
+  void ScoreOne(int64_t record, size_t index, const TracksOf& tracks_of, ScoredScene* scored) const;
+  bool CommitOne(ScoredScene* scored, std::string* error);
 
   EvalOptions options_;
   SceneMetricsOptions metrics_options_;
   DatasetCacheReader cache_;
-  std::vector<bool> seen_;  // per record: given already
+  std::vector<bool> seen_;  // per record: committed already
   std::unordered_set<std::string> scene_names_;
   std::vector<SceneMetrics> per_scene_;
   std::map<std::string, std::string> target_track_;  // scene -> AGENT track (HDF5)
   std::vector<TrackPrediction> targets_;             // the targets' predictions (HDF5)
   EvalSummary summary_;
   PredictionsCsvStream csv_;
-  // One predictions.csv row buffer per scene of a round, reused across
-  // rounds so that their capacity stays (see AppendPredictionRows).
-  std::vector<std::string> row_buffers_;
+  std::vector<ScoredScene> scored_;  // AddScenes / AddRecords' reused round
   std::unique_ptr<ProgressLine> progress_;
-  int64_t expected_scenes_ = 0;
   bool open_ = false;
 };
 

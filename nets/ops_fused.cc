@@ -34,7 +34,7 @@ void ForwardTerm(Tape<T>* tape, const SumTerm<T>& t, int64_t rows, int64_t cols,
       break;
     case Kind::kConv: {
       const int64_t sequences = t.x_rows / t.steps;
-      const int64_t out_steps = rows / sequences;
+      const int64_t out_steps = t.out_steps;
       const int64_t width = static_cast<int64_t>(t.x_cols) * t.kernel;
       const T* columns = t.x->value;
       if (t.kernel != 1 || t.stride != 1) {
@@ -82,7 +82,7 @@ void BackwardTerm(Tape<T>* tape, const SumTerm<T>& t, int64_t rows, int64_t cols
     }
     case Kind::kConv: {
       const int64_t sequences = t.x_rows / t.steps;
-      const int64_t out_steps = rows / sequences;
+      const int64_t out_steps = t.out_steps;
       const int64_t width = static_cast<int64_t>(t.x_cols) * t.kernel;
       const bool direct = t.kernel == 1 && t.stride == 1;
       T* dw = tape->AdjointForAccumulate(t.weight);
@@ -254,6 +254,7 @@ SumTerms<T>& SumTerms<T>::Conv(const Var<T>& x, const Var<T>& weight, int steps,
   t.weight_rows = weight.rows();
   t.weight_cols = weight.cols();
   t.steps = steps;
+  t.out_steps = out_steps;
   t.kernel = kernel;
   t.stride = stride;
   t.padding = padding;

@@ -44,7 +44,7 @@ struct SumTerm {
   int first_col = 0;                  // linear: weight column window start
   RowIndex index;                     // gather
   GraphRelations relations;           // graph
-  int steps = 0, kernel = 1, stride = 1, padding = 0;  // conv
+  int steps = 0, out_steps = 0, kernel = 1, stride = 1, padding = 0;  // conv
 };
 
 template <typename T>

@@ -119,7 +119,7 @@ set_tests_properties(cli.eval_train_tiny_net PROPERTIES
 
 add_test(NAME cli.eval_model
          COMMAND ssli eval --model=${CLI_OUT}/eval_net/last.ckpt --data=${EVAL_CACHE}
-                 --out=${CLI_OUT}/eval_model --eval_threads=2 --h5)
+                 --out=${CLI_OUT}/eval_model --eval_threads=2 --eval_batch_size=3 --h5)
 set_tests_properties(cli.eval_model PROPERTIES
   PASS_REGULAR_EXPRESSION "Table I.*Table II.*evaluated 20 of 20 cached scenes.*wrote [^\n]*predictions.csv.*wrote [^\n]*metrics.json.*wrote [^\n]*argoverse_forecasting.h5"
   FIXTURES_REQUIRED "eval_labels;eval_net"
@@ -132,3 +132,11 @@ add_test(NAME cli.eval_rescore_model_predictions
 set_tests_properties(cli.eval_rescore_model_predictions PROPERTIES
   PASS_REGULAR_EXPRESSION "rescored 20 scenes: identical metrics"
   FIXTURES_REQUIRED "eval_labels;eval_model")
+
+add_test(NAME cli.eval_model_thread_count_invariant
+         COMMAND ${CMAKE_COMMAND} -DSSLI=$<TARGET_FILE:ssli> -DMODEL=${CLI_OUT}/eval_net/last.ckpt
+                 -DCACHE=${EVAL_CACHE} -DMODEL_OUT=${CLI_OUT}/eval_model
+                 -DOUT=${CLI_OUT}/eval_model_1thread -P ${CMAKE_CURRENT_SOURCE_DIR}/eval_threads.cmake)
+set_tests_properties(cli.eval_model_thread_count_invariant PROPERTIES
+  PASS_REGULAR_EXPRESSION "1 and 2 threads: identical outputs"
+  FIXTURES_REQUIRED "eval_labels;eval_net;eval_model")

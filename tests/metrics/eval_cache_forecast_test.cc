@@ -70,9 +70,8 @@ TEST(ReadCachedSceneTruthTest, ConvertsFrameToCityAndReadsLabels) {
   EXPECT_NEAR(truth.actors[3].truth[4].x(), 70.0, kTol);
   EXPECT_TRUE(truth.actors[2].truth_valid[11]);   // future step 12
   EXPECT_FALSE(truth.actors[2].truth_valid[12]);  // step 13
-  EXPECT_EQ(std::count(truth.actors[2].truth_valid.begin(), truth.actors[2].truth_valid.end(),
-                       true),
-            12);
+  EXPECT_EQ(
+      std::count(truth.actors[2].truth_valid.begin(), truth.actors[2].truth_valid.end(), true), 12);
   EXPECT_TRUE(truth.labels_available);
   EXPECT_TRUE(truth.interactive);
   EXPECT_EQ(truth.interacting, (std::vector<int>{1, 2}));  // C (row 3) was dropped
@@ -153,7 +152,7 @@ TEST(EvaluateCachedSceneTest, TargetShiftedByThreeMetresMisses) {
   const SceneMetrics& m = r.metrics;
   EXPECT_NEAR(m.target_k6.fde, 3.0, kTol);
   EXPECT_NEAR(m.target_k6.ade, 3.0, kTol);
-  EXPECT_TRUE(m.target_k6.miss);  // 3 > 2 m
+  EXPECT_TRUE(m.target_k6.miss);                  // 3 > 2 m
   EXPECT_NEAR(m.target_k6.brier_fde, 3.0, kTol);  // p = 1
   EXPECT_NEAR(m.target_k1.fde, 3.0, kTol);
   EXPECT_EQ(m.cam_6, 0);
@@ -207,7 +206,7 @@ TEST(EvaluateCachedSceneTest, InteractingAgentWithPartialTruthUsesItsLastValidSt
   EXPECT_NEAR(m.interacting[1].k6.fde, 1.5, kTol);
   EXPECT_EQ(m.interacting[1].k6.fde_step, 12);
   const MetricsReport report = AggregateMetrics({m});
-  EXPECT_NEAR(report.IMinFde6All(), 0.75, kTol);  // (A 0 + B 1.5) / 2
+  EXPECT_NEAR(report.IMinFde6All(), 0.75, kTol);    // (A 0 + B 1.5) / 2
   EXPECT_NEAR(report.IMinFde6Strong(), 0.0, kTol);  // A only (B is weak)
   EXPECT_EQ(report.interacting_pairs, 2);
   EXPECT_EQ(report.strong_pairs, 1);
@@ -237,8 +236,7 @@ TEST(EvaluateCachedSceneTest, MissingInteractingAgentStaysListedUnevaluated) {
 }
 
 TEST(EvaluateCachedSceneTest, TargetOnlyPredictionKeepsTheSceneCurated) {
-  const CachedSceneEvaluation r =
-      Evaluate(Truth(), Predictions(Perfect(), /*missing=*/{1, 2, 3}));
+  const CachedSceneEvaluation r = Evaluate(Truth(), Predictions(Perfect(), /*missing=*/{1, 2, 3}));
   ASSERT_TRUE(r.scored);
   EXPECT_EQ(r.actors_unpredicted, 3);
   EXPECT_EQ(r.pairs_unpredicted, 2);
@@ -283,8 +281,8 @@ TEST(BuildCachedSceneForecastTest, AgentsInRowOrderWithLabelsOfPredictedAgents) 
   SceneForecast forecast;
   std::vector<int> agent_row;
   std::string error;
-  ASSERT_TRUE(BuildCachedSceneForecast(Truth(), Predictions(Perfect(), {2}), &forecast,
-                                       &agent_row, &error))
+  ASSERT_TRUE(
+      BuildCachedSceneForecast(Truth(), Predictions(Perfect(), {2}), &forecast, &agent_row, &error))
       << error;
   EXPECT_EQ(agent_row, (std::vector<int>{0, 1, 3}));
   ASSERT_EQ(forecast.agents.size(), 3u);
@@ -297,8 +295,8 @@ TEST(BuildCachedSceneForecastTest, AgentsInRowOrderWithLabelsOfPredictedAgents) 
 
   // Neither interacting agent predicted: the forecast alone is not
   // interactive (its contract); EvaluateCachedScene restores the class.
-  ASSERT_TRUE(BuildCachedSceneForecast(Truth(), Predictions(Perfect(), {1, 2}), &forecast,
-                                       nullptr, &error));
+  ASSERT_TRUE(BuildCachedSceneForecast(Truth(), Predictions(Perfect(), {1, 2}), &forecast, nullptr,
+                                       &error));
   EXPECT_FALSE(forecast.interactive);
   EXPECT_TRUE(forecast.labels_available);
   EXPECT_TRUE(ValidateSceneForecast(forecast, &error)) << error;

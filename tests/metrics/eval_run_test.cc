@@ -49,7 +49,8 @@ std::vector<RecordPredictions> Inputs() {
   std::vector<RecordPredictions> in(3);
   for (int r = 0; r < kEvalSceneRows; ++r) {
     in[0].tracks.push_back(Track("1", r, {0.0, 0.0}));
-    in[1].tracks.push_back(Track("2", r, r == 0 ? Eigen::Vector2d(3.0, 0.0) : Eigen::Vector2d(0, 0)));
+    in[1].tracks.push_back(
+        Track("2", r, r == 0 ? Eigen::Vector2d(3.0, 0.0) : Eigen::Vector2d(0, 0)));
   }
   in[2].tracks.push_back(Track("3", 1, {0.0, 0.0}));
   for (int i = 0; i < 3; ++i) in[i].record = i;
@@ -99,9 +100,9 @@ TEST(CacheEvaluationTest, WritesMetricsJsonWithTheRequiredKeys) {
   EXPECT_EQ(summary.report.scenes, 2);
 
   const nlohmann::json j = ReadJson(out + "/metrics.json");
-  for (const char* key : {"minADE_1", "minFDE_1", "MR_1", "minADE_6", "minFDE_6", "MR_6",
-                          "brier_minFDE_6", "i_minFDE_6_all", "i_minFDE_6_strong", "ni_minFDE_6",
-                          "CAM_1", "CAM_6"})
+  for (const char* key :
+       {"minADE_1", "minFDE_1", "MR_1", "minADE_6", "minFDE_6", "MR_6", "brier_minFDE_6",
+        "i_minFDE_6_all", "i_minFDE_6_strong", "ni_minFDE_6", "CAM_1", "CAM_6"})
     EXPECT_TRUE(j.contains(key)) << key;
   // Targets: 0 m and 3 m (mode 0 is the most probable and the best).
   EXPECT_NEAR(j["minFDE_6"].get<double>(), 1.5, kTol);
@@ -160,6 +161,29 @@ TEST(CacheEvaluationTest, HdfFileHasTheScoredTargets) {
   EXPECT_NEAR(forecasts[1].modes[0][0].x(), 103.0, 1e-4);
   EXPECT_NEAR(forecasts[1].modes[0][0].y(), 51.0, 1e-4);
   EXPECT_EQ(forecasts[1].probabilities, (std::vector<double>{0.75, 0.25}));
+}
+
+TEST(CacheEvaluationTest, HdfFileNeedsIntegerSceneNames) {
+  const std::string cache = ScratchPath("named.cache");
+  DatasetCacheWriter writer;
+  std::string error;
+  ASSERT_TRUE(writer.Open(cache, "{}", &error)) << error;
+  ASSERT_TRUE(writer.Append(EvalScene("north"), &error)) << error;
+  ASSERT_TRUE(writer.Finish(&error)) << error;
+  EvalOptions options = Options(cache, ScratchPath("out"));
+  options.write_h5 = true;
+  CacheEvaluation evaluation;
+  ASSERT_TRUE(evaluation.Open(options, &error)) << error;
+  RecordPredictions in;
+  in.record = 0;
+  for (int r = 0; r < kEvalSceneRows; ++r) in.tracks.push_back(Track("north", r, {0.0, 0.0}));
+  ASSERT_TRUE(evaluation.AddScenes({in}, &error)) << error;
+  EvalSummary summary;
+  EXPECT_FALSE(evaluation.Finish(&summary, &error));
+  EXPECT_NE(error.find("argoverse_forecasting.h5: scene 'north': not an integer"),
+            std::string::npos)
+      << error;
+  EXPECT_TRUE(std::filesystem::exists(options.out_dir + "/metrics.json"));
 }
 
 TEST(CacheEvaluationTest, ResultsDoNotDependOnTheThreadCount) {
@@ -231,7 +255,7 @@ TEST(EvaluatePredictionsOnCacheTest, CountsUnknownScenesIgnoredTracksAndMissingA
   TrackPrediction stranger = Track("1", 3, {0.0, 0.0});
   stranger.track = "Z";  // not an actor row of scene 1
   file.push_back(stranger);
-  file.push_back(Track("2", 0, {3.0, 0.0}));  // scene 2: target only
+  file.push_back(Track("2", 0, {3.0, 0.0}));   // scene 2: target only
   file.push_back(Track("99", 0, {0.0, 0.0}));  // not in the cache
   const std::string path = ScratchPath("predictions.csv");
   std::string error;
@@ -243,13 +267,13 @@ TEST(EvaluatePredictionsOnCacheTest, CountsUnknownScenesIgnoredTracksAndMissingA
   EvalSummary summary;
   ASSERT_TRUE(EvaluatePredictionsOnCache(options, &summary, &error)) << error;
   EXPECT_EQ(summary.report.scenes, 2);
-  EXPECT_EQ(summary.scenes_skipped, 1);  // scene 3
-  EXPECT_EQ(summary.unknown_scenes, 1);  // scene 99
-  EXPECT_EQ(summary.tracks_ignored, 1);  // Z
+  EXPECT_EQ(summary.scenes_skipped, 1);          // scene 3
+  EXPECT_EQ(summary.unknown_scenes, 1);          // scene 99
+  EXPECT_EQ(summary.tracks_ignored, 1);          // Z
   EXPECT_EQ(summary.actors_unpredicted, 2 + 3);  // B, C of scene 1; A, B, C of scene 2
   EXPECT_EQ(summary.pairs_unpredicted, 1 + 2);
-  EXPECT_EQ(summary.report.interacting_pairs, 4);  // still counted
-  EXPECT_EQ(summary.report.curated.scenes, 2);     // both stay interactive
+  EXPECT_EQ(summary.report.interacting_pairs, 4);        // still counted
+  EXPECT_EQ(summary.report.curated.scenes, 2);           // both stay interactive
   EXPECT_NEAR(summary.report.IMinFde6All(), 0.0, kTol);  // A of scene 1
   EXPECT_NEAR(summary.report.all.k6.MinFde(), 1.5, kTol);
   const nlohmann::json j = ReadJson(options.eval.out_dir + "/metrics.json");
@@ -263,7 +287,8 @@ TEST(EvaluatePredictionsOnCacheTest, MalformedFileIsAnErrorWithItsLine) {
   const std::string cache = WriteCache();
   const std::string path = ScratchPath("bad.csv");
   std::string error;
-  ASSERT_TRUE(WriteFileAtomically(path, "scene,track,mode,prob,step,x,y\n1,T,0,1,31,0,0\n", &error));
+  ASSERT_TRUE(
+      WriteFileAtomically(path, "scene,track,mode,prob,step,x,y\n1,T,0,1,31,0,0\n", &error));
   EvalPredictionsOptions options;
   options.predictions_path = path;
   options.eval = Options(cache, ScratchPath("out"));

@@ -125,3 +125,22 @@ TEST(OpsFusedTest, GraphTermGradients) {
 
 }  // namespace
 }  // namespace ssli::nets
+
+namespace ssli::nets {
+namespace {
+
+TEST(OpsFusedTest, EmptyInputs) {
+  // No sequences, no pairs: every term kind yields an empty normalised sum.
+  Tape<double> tape;
+  const double g[4] = {1, 1, 1, 1}, b[4] = {0, 0, 0, 0};
+  Var<double> gamma = tape.Constant(1, 4, g), beta = tape.Constant(1, 4, b);
+  SumTerms<double> conv;
+  conv.Conv(tape.Zeros(0, 3), tape.Zeros(4, 9), 20, 3, 2);
+  EXPECT_EQ(NormalizedSum(conv, gamma, beta, Relu(10)).rows(), 0);
+  SumTerms<double> gather;
+  gather.Gather(tape.Zeros(5, 4), MakeRowIndex(&tape, {}, 5));
+  EXPECT_EQ(NormalizedSum(gather, gamma, beta, Relu()).rows(), 0);
+}
+
+}  // namespace
+}  // namespace ssli::nets

@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -98,6 +99,27 @@ TEST_F(NetTrainerTest, TheRunDirectoryHoldsTheRun) {
   ASSERT_TRUE(ReadFileToString(o.run_dir + "/solver_report.txt", &report, &error)) << error;
   EXPECT_NE(report.find("ssli training report (adam)"), std::string::npos);
   EXPECT_NE(report.find("range_gap"), std::string::npos);
+}
+
+TEST_F(NetTrainerTest, WithoutAValidationSetTheBestIsByTrainingLoss) {
+  NetTrainingOptions o = test::QuickTraining(cache_path_, dir_ + "/run");
+  o.val_cache.clear();
+  o.adam.max_epochs = 3;
+  NetTrainingResult result;
+  std::string error;
+  ASSERT_TRUE(TrainNetwork(o, &result, &error)) << error;
+  EXPECT_EQ(result.last_validation.count, 0);
+  // The epochs' mean training losses, from the log.
+  std::vector<double> sums(3, 0.0);
+  for (const Json& r : Log(o.run_dir)) {
+    EXPECT_FALSE(r.contains("val"));
+    sums[r["epoch"].get<int>()] += r["loss"].get<double>() / 3;
+  }
+  const int best_epoch =
+      static_cast<int>(std::min_element(sums.begin(), sums.end()) - sums.begin());
+  const Checkpoint best = ReadCkpt(o.run_dir + "/best.ckpt");
+  EXPECT_NEAR(best.best_score, sums[best_epoch], 1e-9 * sums[best_epoch]);
+  EXPECT_EQ(best.state.epoch, best_epoch + 1);
 }
 
 TEST_F(NetTrainerTest, LoggingAndValidationIntervals) {

@@ -12,7 +12,7 @@
 //   nets_train_bench [--threads=1,2] [--batch=32] [--steps=6] [--warmup=2]
 //                    [--actors=15] [--nodes=600] [--scales=1] [--pretext]
 //                    [--mode=train,infer] [--cache=FILE] [--export_batch=FILE]
-//                    [--gemm_rate] [--profile] [--parallel=intra,shards]
+//                    [--gemm_rate] [--profile] [--parallel=intra,shards] [--shards_per_thread=1]
 //
 // --scales=1,2,4 multiplies actors and lane nodes per scene (and the box
 // area, so densities and neighbour counts stay those of a real scene).
@@ -65,6 +65,7 @@ struct Flags {
   // "intra": one tape, kernels on --threads OpenMP threads; "shards": the
   // batch split over --threads tapes run in parallel (nets/sharded_step.h).
   std::vector<std::string> parallel = {"intra", "shards"};
+  int shards_per_thread = 1;
 };
 
 std::vector<std::string> Split(const std::string& s) {
@@ -102,6 +103,7 @@ bool ParseFlags(int argc, char** argv, Flags* f) {
     else if (key == "--gemm_rate") f->gemm_rate = true;
     else if (key == "--profile") f->profile = true;
     else if (key == "--parallel") f->parallel = Split(value);
+    else if (key == "--shards_per_thread") f->shards_per_thread = std::stoi(value);
     else {
       std::fprintf(stderr, "nets_train_bench: unknown flag %s (see the header of %s)\n",
                    arg.c_str(), __FILE__);
@@ -274,7 +276,7 @@ void Run(const Flags& flags, int scale, const Batch& b) {
         Tape<float> tape;
         tape.set_recording(train);
         tape.set_profiling(flags.profile);
-        ShardedStep<float> step(net, threads);
+        ShardedStep<float> step(net, threads, threads * flags.shards_per_thread);
         std::vector<double> times, cpu_times;
         double flops = 0;
         long faults = 0;

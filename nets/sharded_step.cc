@@ -3,6 +3,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <cmath>
 #include <ctime>
 
 namespace ssli::nets {
@@ -14,19 +15,40 @@ double ThreadSeconds() {
   return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
-// Forward GEMM work of a scene, in MFLOP, from the SPEC §5 model's counts:
-// MapNet ~1.1 per lane node; ActorNet ~8.5 and M2A ~5 per actor; A2A
-// ~0.26 per actor pair (4 blocks, every pair within 100 m).
-double SceneWork(const SceneTensors& s) {
+// Pairs of rows of `a` and `b` within `distance` (as BuildAttentionPairs).
+int64_t PairsWithin(const MatrixXfR& a, const MatrixXfR& b, double distance) {
+  int64_t pairs = 0;
+  const double max_sq = distance * distance;
+  for (int i = 0; i < a.rows(); ++i) {
+    for (int j = 0; j < b.rows(); ++j) {
+      const double dx = static_cast<double>(a(i, 0)) - b(j, 0);
+      const double dy = static_cast<double>(a(i, 1)) - b(j, 1);
+      if (dx * dx + dy * dy <= max_sq) ++pairs;
+    }
+  }
+  return pairs;
+}
+
+// Forward GEMM work of a scene in MFLOP, from the per-item counts of the
+// SPEC §5 model (128 channels): MapNet 1.1 per lane node; ActorNet 8.5,
+// header 1.3, the per-agent parts of M2A 0.33 and of A2A 0.8 per actor;
+// M2A 0.13 per (actor, node) pair, A2A 0.26 per actor pair. The backward
+// pass costs about twice its forward pass everywhere.
+double SceneWork(const SceneTensors& s, const NetConfig& config) {
   const double actors = s.num_actors();
-  return 1.1 * s.graph.num_nodes() + 13.5 * actors + 0.26 * actors * actors + 1.0;
+  const double m2a_pairs = static_cast<double>(PairsWithin(s.ctrs, s.graph.ctrs, config.m2a_distance));
+  const double a2a_pairs =
+      config.use_a2a ? static_cast<double>(PairsWithin(s.ctrs, s.ctrs, config.a2a_distance)) : 0.0;
+  return 1.1 * s.graph.num_nodes() + 11.0 * actors + 0.13 * m2a_pairs + 0.26 * a2a_pairs + 1.0;
 }
 
 }  // namespace
 
 template <typename T>
-ShardedStep<T>::ShardedStep(const SsliNet& net, int shards) : net_(net), max_shards_(shards) {
-  CHECK_GE(shards, 1);
+ShardedStep<T>::ShardedStep(const SsliNet& net, int threads, int shards)
+    : net_(net), threads_(threads), max_shards_(shards > 0 ? shards : threads) {
+  CHECK_GE(threads, 1);
+  shards = max_shards_;
   for (int s = 0; s < shards; ++s) {
     tapes_.push_back(std::make_unique<Tape<T>>());
     gradients_.emplace_back(net.layout().size(), T(0));
@@ -40,23 +62,29 @@ void ShardedStep<T>::Forward(const Parameters<T>& params,
   CHECK(scene_pairs.empty() || scene_pairs.size() == scenes.size())
       << "one pair list per scene (or none)";
   // Contiguous shards with about equal cumulative work.
+  std::vector<double> work;
   double total = 0;
-  for (const SceneTensors* s : scenes) total += SceneWork(*s);
+  for (const SceneTensors* s : scenes) {
+    work.push_back(SceneWork(*s, net_.config()));
+    total += work.back();
+  }
   const int count = std::max(1, std::min<int>(max_shards_, static_cast<int>(scenes.size())));
   shards_.assign(count, Shard());
+  // Boundary k goes where the cumulative work is closest to k/count of the
+  // total, keeping at least one scene per shard.
+  const int num_scenes = static_cast<int>(scenes.size());
+  std::vector<double> cumulative(num_scenes + 1, 0.0);
+  for (int i = 0; i < num_scenes; ++i) cumulative[i + 1] = cumulative[i] + work[i];
   std::vector<int> bounds = {0};
-  double done = 0;
-  for (int i = 0; i < static_cast<int>(scenes.size()); ++i) {
-    done += SceneWork(*scenes[i]);
-    const int remaining_shards = count - static_cast<int>(bounds.size());
-    const int remaining_scenes = static_cast<int>(scenes.size()) - (i + 1);
-    if (remaining_shards > 0 &&
-        (done >= total * static_cast<double>(bounds.size()) / count ||
-         remaining_scenes == remaining_shards)) {
-      bounds.push_back(i + 1);
+  for (int k = 1; k < count; ++k) {
+    const double target = total * k / count;
+    int best = bounds.back() + 1;
+    for (int b = best; b <= num_scenes - (count - k); ++b) {
+      if (std::abs(cumulative[b] - target) < std::abs(cumulative[best] - target)) best = b;
     }
+    bounds.push_back(best);
   }
-  bounds.push_back(static_cast<int>(scenes.size()));
+  bounds.push_back(num_scenes);
   CHECK_EQ(static_cast<int>(bounds.size()), count + 1);
 
   for (int s = 0; s < count; ++s) {
@@ -73,7 +101,7 @@ void ShardedStep<T>::Forward(const Parameters<T>& params,
   }
   seconds_.assign(count, 0.0);
   omp_set_max_active_levels(1);  // kernels run single-threaded inside a shard
-#pragma omp parallel for num_threads(count) schedule(static, 1)
+#pragma omp parallel for num_threads(std::min(threads_, count)) schedule(dynamic, 1)
   for (int s = 0; s < count; ++s) {
     const double t0 = ThreadSeconds();
     Tape<T>& tape = *tapes_[s];
@@ -91,7 +119,7 @@ void ShardedStep<T>::Backward(Parameters<T>* params,
   const int count = num_shards();
   CHECK_GT(count, 0) << "Backward before Forward";
   omp_set_max_active_levels(1);
-#pragma omp parallel for num_threads(count) schedule(static, 1)
+#pragma omp parallel for num_threads(std::min(threads_, count)) schedule(dynamic, 1)
   for (int s = 0; s < count; ++s) {
     const double t0 = ThreadSeconds();
     std::fill(gradients_[s].begin(), gradients_[s].end(), T(0));

@@ -11,7 +11,7 @@
 // Losses that normalise over the whole batch compute their normalisers from
 // all shards' outputs between Forward() and Backward().
 //
-//   ShardedStep<float> step(net, /*shards=*/2);
+//   ShardedStep<float> step(net, /*threads=*/2);
 //   step.Forward(params, scenes, scene_pairs);
 //   step.Backward(&params, [&](int s) {
 //     return std::vector<ShardLoss<float>>{{MainLoss(step.outputs(s)), BlockMask::All()}};
@@ -37,8 +37,11 @@ struct ShardLoss {
 template <typename T>
 class ShardedStep {
  public:
-  // `net` outlives this object; shards >= 1.
-  ShardedStep(const SsliNet& net, int shards);
+  // `net` outlives this object. The batch is split into `shards` parts run
+  // by `threads` threads (default: one shard per thread); with more shards
+  // than threads, threads take the next shard when they finish one, which
+  // evens out shards of unequal cost. Results depend on the shard count only.
+  ShardedStep(const SsliNet& net, int threads, int shards = 0);
 
   // Splits `scenes` (each with its pretext pairs in scene-local actor rows,
   // or an empty list) into at most `shards` contiguous shards and runs
@@ -74,6 +77,7 @@ class ShardedStep {
     NetOutputs<T> outputs;
   };
   const SsliNet& net_;
+  int threads_;
   int max_shards_;
   std::vector<Shard> shards_;
   std::vector<std::unique_ptr<Tape<T>>> tapes_;

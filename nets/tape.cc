@@ -34,7 +34,7 @@ BlockMask& BlockMask::Add(int block) {
 }
 
 template <typename T>
-Tape<T>::Tape() : values_(size_t{1} << 22), adjoints_(size_t{1} << 22) {
+Tape<T>::Tape() : values_(size_t{1} << 18), adjoints_(size_t{1} << 18) {
   steps_.reserve(1024);
 }
 

@@ -14,3 +14,9 @@ DECLARE_string(cache);  // a dataset cache file
 DECLARE_int32(jobs);    // worker threads
 DECLARE_int32(seed);    // random seed
 DECLARE_string(frame);  // target frame: robust (SPEC §1 default) or paper
+DECLARE_string(train);      // a labeled training cache
+DECLARE_string(val);        // a labeled validation cache
+DECLARE_int32(batch_size);  // scenes per training batch
+DECLARE_double(lr);         // Adam learning rate ...
+DECLARE_double(lr_decayed);  // ... after the decay point
+DECLARE_int32(net_width);   // network width (SPEC §5: 128)

@@ -6,11 +6,12 @@
 //   ssli eval --predictions=other/predictions.csv --data=out/val_labels/dataset.cache
 //             --out=out/eval_other
 //
-// Prints the metric tables (the layout of the paper's Tables I and II) and
-// writes OUT/metrics.json; with --model also OUT/predictions.csv (every
-// actor, city coordinates); with --h5 OUT/argoverse_forecasting.h5 (the
-// Argoverse competition file of the targets). Labels come from the cache
-// (`ssli label`); a cache without them gives no interactive metrics.
+// Prints the metric tables (the layout of the paper's Tables I and II, then
+// the metrics per agent class) and writes OUT/metrics.json; with --model
+// also OUT/predictions.csv (every actor, city coordinates); with --h5
+// OUT/argoverse_forecasting.h5 (the Argoverse competition file of the
+// targets). Labels come from the cache (`ssli label`); a cache without them
+// gives no interactive metrics.
 #include <iostream>
 
 #include <gflags/gflags.h>
@@ -73,7 +74,7 @@ int RunEvalCommand(const std::vector<std::string>&) {
     std::cerr << "ssli eval: " << error << "\n";
     return 1;
   }
-  std::cout << summary.tables << "\n" << summary.BriefReport();
+  std::cout << summary.tables << "\n" << summary.per_class_table << "\n" << summary.BriefReport();
   return summary.report.scenes > 0 ? 0 : 1;
 }
 

@@ -3,7 +3,7 @@
 // and optionally the candidate table (--dump_pairs).
 //
 //   ssli label --data=data/train --map=data/maps --out=out/train_labels --jobs=2
-//              --dump_pairs=out/train_pairs.csv
+//              --dump_pairs=out/train_pairs.csv [--select=interactive]
 //
 // Writes OUT/dataset.cache (each scene flagged interactive or not in its
 // kSectionInteractionLabels section) and OUT/label_report.json.
@@ -23,6 +23,10 @@
 DEFINE_string(dump_pairs, "",
               "write one CSV row per SPEC §2 candidate here "
               "(scene,target,other,d_min,oncoming,kept,intent,rg,cd,dm,ti)");
+
+DEFINE_string(select, "all",
+              "scenes written to the cache: all, interactive (the curated set, SPEC §2) or "
+              "non_interactive (for ni-minFDE_6); the others are labeled, counted, left out");
 
 namespace ssli {
 namespace {
@@ -53,12 +57,19 @@ int RunLabel(const std::vector<std::string>&) {
   LabelOptions label_options;
   label_options.frame_mode = build.preprocess.frame_mode;
   label_options.actor_box = build.preprocess.actor_box;
-  LabelingCollector collector(label_options, /*collect_pairs=*/!FLAGS_dump_pairs.empty());
+  SceneSelection selection;
+  if (!ParseSceneSelection(FLAGS_select, &selection)) {
+    std::cerr << "ssli label: --select must be all, interactive or non_interactive\n";
+    return 2;
+  }
+  LabelingCollector collector(label_options, /*collect_pairs=*/!FLAGS_dump_pairs.empty(),
+                              selection);
   build.output_path = FLAGS_out + "/dataset.cache";
   build.map = FLAGS_map;
   build.jobs = FLAGS_jobs;
   build.processor = collector.Processor();
-  build.metadata_json = "{\"frame\":\"" + FLAGS_frame + "\",\"map\":\"" + FLAGS_map + "\",\"labels\":1}";
+  build.metadata_json = "{\"frame\":\"" + FLAGS_frame + "\",\"map\":\"" + FLAGS_map +
+                        "\",\"labels\":1,\"select\":\"" + FLAGS_select + "\"}";
   CacheBuildSummary summary;
   if (!BuildDatasetCache(build, &summary, &error)) {
     std::cerr << "ssli label: " << error << "\n";

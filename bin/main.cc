@@ -36,6 +36,9 @@ void PrintCommandHelp(const Command& command) {
   std::cout << "ssli " << command.name << ": " << command.summary << "\n\nflags:\n";
   std::vector<gflags::CommandLineFlagInfo> flags;
   gflags::GetAllFlags(&flags);
+  // By name, the command's own and the shared ones together.
+  std::sort(flags.begin(), flags.end(),
+            [](const auto& a, const auto& b) { return a.name < b.name; });
   const std::string shared = "," + command.shared_flags + ",";
   for (const auto& f : flags) {
     const bool is_shared = f.filename.find("common_flags") != std::string::npos &&

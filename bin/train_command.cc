@@ -3,6 +3,7 @@
 //
 //   ssli train --train=out/train/dataset.cache --val=out/val/dataset.cache
 //              --out=runs/rg --variant=baseline --pretext=rg --epochs=36
+//              [--task_weighting=uncertainty]
 //              --batch_size=32 --seed=1 --threads=2 [--solver=lbfgs] [--resume]
 //
 // Exit code 0 when the run completed (or was stopped by --max_steps), 1 when
@@ -17,22 +18,18 @@
 #include "solver/net_trainer.h"
 #include "solver/net_variant.h"
 
-DEFINE_string(train, "", "labeled training cache (`ssli label`'s OUT/dataset.cache)");
-DEFINE_string(val, "",
-              "validation cache (target minFDE_6 / MR_6 each --val_every epochs); "
-              "empty: none, best.ckpt by training loss");
 DEFINE_string(variant, "baseline", "baseline (with A2A) or no_a2a (SPEC §5)");
 DEFINE_string(pretext, "none",
               "pretext tasks trained with lambda = 1: none, all, or a comma "
               "list of rg, cd, dm, ti");
+DEFINE_string(task_weighting, "fixed",
+              "pretext loss weights: fixed (lambda = 1, the paper) or uncertainty "
+              "(learned per task, Kendall et al. 2018; shown as weight_* in the logs)");
 DEFINE_int32(epochs, 36, "epochs to train (counted over resumes)");
-DEFINE_int32(batch_size, 32, "scenes per batch (adam); the fixed batch size (lbfgs)");
 DEFINE_int32(threads, 1, "kernel threads; a resumed run is bit-identical with the same count");
 DEFINE_string(solver, "adam", "adam, or lbfgs (Ceres, one fixed batch; fine-tuning)");
 DEFINE_bool(resume, false, "continue the run in --out from its last.ckpt");
 DEFINE_int32(val_every, 1, "validate every this many epochs (0: only at the end)");
-DEFINE_double(lr, 1e-3, "Adam learning rate (paper: 1e-3)");
-DEFINE_double(lr_decayed, 1e-4, "learning rate after the decay point (paper: 1e-4)");
 DEFINE_int32(lr_decay_epoch, -1, "0-based epoch from which --lr_decayed is used; -1: never");
 DEFINE_int64(lr_decay_step, -1, "0-based step from which --lr_decayed is used; -1: never");
 DEFINE_int64(max_steps, -1,
@@ -41,7 +38,6 @@ DEFINE_int64(max_steps, -1,
 DEFINE_int64(checkpoint_every, 0, "also write last.ckpt every this many steps (0: epoch ends)");
 DEFINE_int64(log_every, 1, "train_log.jsonl every this many steps (epoch ends always)");
 DEFINE_int32(max_nonfinite, 5, "stop after this many non-finite steps in a row");
-DEFINE_int32(net_width, 128, "network width (SPEC §5: 128; smaller for quick experiments)");
 
 namespace ssli {
 namespace {
@@ -60,8 +56,8 @@ int RunTrain(const std::vector<std::string>& args) {
   options.train_cache = FLAGS_train;
   options.val_cache = FLAGS_val;
   options.run_dir = FLAGS_out;
-  if (!solver::MakeNetVariant(FLAGS_variant, FLAGS_pretext, &options.net, &options.weights,
-                              &error) ||
+  if (!solver::MakeNetVariant(FLAGS_variant, FLAGS_pretext, FLAGS_task_weighting, &options.net,
+                              &options.weights, &error) ||
       (FLAGS_net_width != 128 && !solver::SetNetWidth(FLAGS_net_width, &options.net, &error))) {
     std::cerr << "ssli train: " << error << "\n";
     return 2;
@@ -114,4 +110,4 @@ int RunTrain(const std::vector<std::string>& args) {
 }  // namespace ssli
 
 SSLI_REGISTER_COMMAND(train, "train the network on a labeled cache (checkpoints, logs, reports)",
-                      "out,seed", ssli::RunTrain);
+                      "out,seed,train,val,batch_size,net_width,lr,lr_decayed", ssli::RunTrain);

@@ -11,8 +11,22 @@
 
 namespace ssli {
 
-LabelingCollector::LabelingCollector(const LabelOptions& options, bool collect_pairs)
-    : options_(options), collect_pairs_(collect_pairs) {
+bool ParseSceneSelection(const std::string& name, SceneSelection* selection) {
+  if (name == "all") {
+    *selection = SceneSelection::kAll;
+  } else if (name == "interactive") {
+    *selection = SceneSelection::kInteractive;
+  } else if (name == "non_interactive") {
+    *selection = SceneSelection::kNonInteractive;
+  } else {
+    return false;
+  }
+  return true;
+}
+
+LabelingCollector::LabelingCollector(const LabelOptions& options, bool collect_pairs,
+                                     SceneSelection selection)
+    : options_(options), collect_pairs_(collect_pairs), selection_(selection) {
   if (collect_pairs_) options_.exact_far_distances = true;
   std::string error;
   CHECK(options_.IsValid(&error)) << error;
@@ -37,9 +51,23 @@ bool LabelingCollector::Process(const Scene& scene, const VectorMap* map, Cached
   cached->sections[kSectionInteractionLabels] = EncodeInteractionSection(section);
   std::string rows;
   if (collect_pairs_) AppendPairRows(scene, labels, &rows);
-  std::lock_guard<std::mutex> lock(mutex_);
-  report_.AddScene(labels);
-  if (collect_pairs_) rows_[scene.name] = std::move(rows);
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    report_.AddScene(labels);
+    if (collect_pairs_) rows_[scene.name] = std::move(rows);
+  }
+  // SPEC §2: the scene is interactive iff A_T is non-empty.
+  const bool interactive = labels.num_kept > 0;
+  if (selection_ == SceneSelection::kInteractive && !interactive) {
+    error->clear();  // a selection, not a problem: no message (io/cache_builder.h)
+    *skip_reason = "deselected_non_interactive";
+    return false;
+  }
+  if (selection_ == SceneSelection::kNonInteractive && interactive) {
+    error->clear();
+    *skip_reason = "deselected_interactive";
+    return false;
+  }
   return true;
 }
 

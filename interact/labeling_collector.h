@@ -11,6 +11,12 @@
 //   ssli::LabelReport report = collector.Report(summary);
 //   std::string csv = collector.PairTable(build.inputs);
 //
+// With a selection other than kAll, scenes of the other kind are labeled
+// (and counted in the report) but left out of the cache, skipped with
+// reason "deselected_interactive" / "deselected_non_interactive" and no
+// error message: `ssli label --select=interactive` writes the paper's
+// curated set (SPEC §2, §7), `--select=non_interactive` the ni-minFDE set.
+//
 // Thread-safe: the processor may run on several workers at once.
 #pragma once
 
@@ -25,11 +31,17 @@
 
 namespace ssli {
 
+// Which labeled scenes go into the cache.
+enum class SceneSelection { kAll, kInteractive, kNonInteractive };
+// "all", "interactive", "non_interactive"; false for another name.
+bool ParseSceneSelection(const std::string& name, SceneSelection* selection);
+
 class LabelingCollector {
  public:
   // With `collect_pairs`, every candidate row is kept for PairTable() and
   // far candidates get exact distances (LabelOptions::exact_far_distances).
-  LabelingCollector(const LabelOptions& options, bool collect_pairs);
+  LabelingCollector(const LabelOptions& options, bool collect_pairs,
+                    SceneSelection selection = SceneSelection::kAll);
   LabelingCollector(const LabelingCollector&) = delete;
   LabelingCollector& operator=(const LabelingCollector&) = delete;
 
@@ -50,6 +62,7 @@ class LabelingCollector {
 
   LabelOptions options_;
   bool collect_pairs_;
+  SceneSelection selection_;
   mutable std::mutex mutex_;
   LabelReport report_;                       // labeled scenes only
   std::map<std::string, std::string> rows_;  // scene name -> its rows

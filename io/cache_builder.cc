@@ -137,7 +137,7 @@ SceneResult ProcessOne(const std::string& path, const CacheBuildOptions& options
   if (options.processor &&
       !options.processor(scene, map, &result.cached, &result.skip_reason, &result.error)) {
     if (result.skip_reason.empty()) result.skip_reason = "processor";
-    result.error = path + ": " + result.error;
+    if (!result.error.empty()) result.error = path + ": " + result.error;
     return result;
   }
   result.ok = true;
@@ -197,7 +197,8 @@ bool BuildDatasetCache(const CacheBuildOptions& options, CacheBuildSummary* summ
     ++summary->scenes_read;
     if (!r.ok) {
       ++summary->skipped[r.skip_reason];
-      if (static_cast<int>(summary->errors.size()) < options.max_error_messages)
+      if (!r.error.empty() &&
+          static_cast<int>(summary->errors.size()) < options.max_error_messages)
         summary->errors.push_back(r.error);
     } else if (write_ok) {
       const SceneTensors& t = r.cached.tensors;

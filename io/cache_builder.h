@@ -26,7 +26,8 @@ namespace ssli {
 
 // Extra per-scene work (e.g. interaction labelling) run by the workers after
 // preprocessing. Return false to skip the scene: set *skip_reason (a
-// snake_case key) and *error. Must be thread-safe.
+// snake_case key) and *error (left empty for a deliberate skip, e.g. a
+// selection: counted under its reason, no message kept). Must be thread-safe.
 using SceneProcessor = std::function<bool(const Scene& scene, const VectorMap* map,
                                           CachedScene* cached, std::string* skip_reason,
                                           std::string* error)>;

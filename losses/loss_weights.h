@@ -6,6 +6,12 @@
 // by default (paper §V-C). In a backward pass, a task's sweep is seeded
 // with its lambda.
 //
+// Beyond the paper, a network with learned task weights
+// (nets::TaskWeighting::kUncertainty, Kendall et al. 2018) turns each
+// enabled task's term into exp(-s_t) lambda_t L_task + s_t with s_t a
+// network parameter; that total is nets::SsliNet::PretextTotal(), and
+// TotalLoss() below is the fixed-weight one.
+//
 //   LossWeights weights;
 //   weights.enabled = {true, false, false, false};      // + range-gap
 //   double total = TotalLoss(weights, reg, cls, {rg, 0, 0, 0});

@@ -259,6 +259,7 @@ bool CacheEvaluation::Finish(EvalSummary* summary, std::string* error) {
   s.report = AggregateMetrics(std::move(per_scene_), metrics_options_);
   s.tables = FormatMetricsTables(
       {{options_.table_model, options_.table_a2a, options_.table_pretext, &s.report}});
+  s.per_class_table = FormatPerClassTable(s.report);
 
   if (csv_.is_open()) {
     if (!csv_.Finish(error)) return false;

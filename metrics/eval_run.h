@@ -28,7 +28,8 @@
 //   std::cout << summary.tables << summary.BriefReport();
 //
 // metrics.json is MetricsReportJson (metrics/metrics_report.h: the SPEC §7
-// keys at the top level, "curated", "counts", optionally "scenes") plus
+// keys at the top level, "curated", "per_class", "counts", optionally
+// "scenes") plus
 // "eval": the run's own counts (scenes skipped and why, unpredicted actors
 // and pairs, ignored tracks, unknown scenes, seconds).
 //
@@ -105,6 +106,7 @@ struct EvalSummary {
   double scoring_seconds = 0.0;
   double predict_seconds = 0.0;
   std::string tables;                // FormatMetricsTables of the report
+  std::string per_class_table;       // FormatPerClassTable of the report
   std::vector<std::string> written;  // files written
 
   // Counts, skipped / missing predictions, speed and the files written.

@@ -1,5 +1,6 @@
 #include "metrics/metrics_report.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -51,6 +52,33 @@ void TargetKeys(const TargetSetMetrics& set, nlohmann::json* j) {
   }
 }
 
+// The per-class figures of one group of agents (SPEC §7 definitions).
+nlohmann::json ClassDisplacementJson(const DisplacementMeans& k1, const DisplacementMeans& k6) {
+  nlohmann::json j;
+  j["count"] = k6.count();
+  j["minADE_1"] = Number(k1.MinAde());
+  j["minFDE_1"] = Number(k1.MinFde());
+  j["minADE_6"] = Number(k6.MinAde());
+  j["minFDE_6"] = Number(k6.MinFde());
+  j["MR_6"] = Number(k6.MissRate());
+  return j;
+}
+
+// {"car": {...}, ...}: the classes with agents (see the header).
+nlohmann::json PerClassJson(const PerClassMetrics& classes) {
+  nlohmann::json j = nlohmann::json::object();
+  for (const auto& [cls, c] : classes) {
+    if (c.agents() == 0) continue;
+    nlohmann::json e;
+    e["agents"] = ClassDisplacementJson(c.k1, c.k6);
+    e["targets"] = ClassDisplacementJson(c.target_k1, c.target_k6);
+    e["unevaluated"] = c.unevaluated;
+    e["partial_future"] = c.partial_future;
+    j[AgentClassName(cls)] = std::move(e);
+  }
+  return j;
+}
+
 nlohmann::json DisplacementJson(const AgentDisplacement& d) {
   if (!d.evaluated) return nlohmann::json();
   nlohmann::json j;
@@ -80,8 +108,11 @@ std::string Improvement(double value, double base) {
   return buf;
 }
 
-// A plain-text table with a header row, columns padded to their widest cell.
-std::string Table(const std::vector<std::vector<std::string>>& rows) {
+// A plain-text table with a header row, columns padded to their widest cell;
+// a " | " before each column in `bars`, two spaces before the others.
+std::string Table(const std::vector<std::vector<std::string>>& rows,
+                  const std::vector<size_t>& bars = {1, 3}) {
+  auto bar = [&bars](size_t c) { return std::find(bars.begin(), bars.end(), c) != bars.end(); };
   std::vector<size_t> width;
   for (const auto& r : rows)
     for (size_t c = 0; c < r.size(); ++c) {
@@ -91,14 +122,13 @@ std::string Table(const std::vector<std::vector<std::string>>& rows) {
   std::ostringstream out;
   for (size_t i = 0; i < rows.size(); ++i) {
     for (size_t c = 0; c < rows[i].size(); ++c) {
-      if (c > 0) out << (c == 1 || c == 3 ? " | " : "  ");
+      if (c > 0) out << (bar(c) ? " | " : "  ");
       out << rows[i][c] << std::string(width[c] - rows[i][c].size(), ' ');
     }
     out << "\n";
     if (i == 0) {
       size_t total = 0;
-      for (size_t c = 0; c < width.size(); ++c)
-        total += width[c] + (c == 0 ? 0 : (c == 1 || c == 3 ? 3 : 2));
+      for (size_t c = 0; c < width.size(); ++c) total += width[c] + (c == 0 ? 0 : (bar(c) ? 3 : 2));
       out << std::string(total, '-') << "\n";
     }
   }
@@ -129,6 +159,7 @@ MetricsReport AggregateMetrics(std::vector<SceneMetrics> per_scene,
     r.cam_pair_steps += s.cam_pair_steps;
     if (!s.target_k6.evaluated) ++r.targets_unevaluated;
     AddScene(s, &r.all);
+    AddSceneClasses(s.per_class, s.target_class, s.target_k1, s.target_k6, &r.per_class);
     if (!s.labels_available) continue;
     ++r.labeled_scenes;
     if (!s.interactive) {
@@ -138,6 +169,7 @@ MetricsReport AggregateMetrics(std::vector<SceneMetrics> per_scene,
     }
     ++r.interactive_scenes;
     AddScene(s, &r.curated);
+    AddSceneClasses(s.per_class, s.target_class, s.target_k1, s.target_k6, &r.per_class_curated);
     for (const InteractingAgentMetrics& j : s.interacting) {
       ++r.interacting_pairs;
       if (!j.weak) ++r.strong_pairs;
@@ -202,6 +234,38 @@ std::string FormatMetricsTables(const std::vector<MetricsTableRow>& rows, int ba
   return out.str();
 }
 
+std::string FormatPerClassTable(const MetricsReport& r) {
+  std::vector<std::vector<std::string>> t = {
+      {"Class", "Set", "Agents", "minADE_1", "minFDE_1", "minADE_6", "minFDE_6", "MR_6 (%)",
+       "Targets", "minADE_1", "minFDE_1", "minADE_6", "minFDE_6", "MR_6 (%)"}};
+  int64_t partial = 0, unevaluated = 0;
+  auto add_rows = [&](const PerClassMetrics& classes, const char* set, bool count) {
+    for (const auto& [cls, c] : classes) {
+      if (c.agents() == 0) continue;
+      if (count) partial += c.partial_future, unevaluated += c.unevaluated;
+      t.push_back({AgentClassName(cls), set, std::to_string(c.k6.count()), Fixed(c.k1.MinAde()),
+                   Fixed(c.k1.MinFde()), Fixed(c.k6.MinAde()), Fixed(c.k6.MinFde()),
+                   Fixed(100.0 * c.k6.MissRate()), std::to_string(c.target_k6.count()),
+                   Fixed(c.target_k1.MinAde()), Fixed(c.target_k1.MinFde()),
+                   Fixed(c.target_k6.MinAde()), Fixed(c.target_k6.MinFde()),
+                   Fixed(100.0 * c.target_k6.MissRate())});
+    }
+  };
+  add_rows(r.per_class, "all", true);
+  if (r.labels_available()) add_rows(r.per_class_curated, "curated", false);
+  std::ostringstream out;
+  out << "Per agent class: every agent with predictions and ground truth | the target agents ("
+      << r.scenes << " scenes, " << r.curated.scenes
+      << " curated; agents with a partial future, scored at their last valid step: " << partial
+      << "; without ground truth, left out: " << unevaluated << ")\n";
+  if (t.size() == 1) {
+    out << "(no agents)\n";
+    return out.str();
+  }
+  out << Table(t, {1, 2, 8});
+  return out.str();
+}
+
 nlohmann::json SceneMetricsJson(const SceneMetrics& s) {
   nlohmann::json j;
   j["scene"] = s.name;
@@ -221,6 +285,15 @@ nlohmann::json SceneMetricsJson(const SceneMetrics& s) {
     pairs.push_back(p);
   }
   j["interacting"] = pairs;
+  j["target_class"] = AgentClassName(s.target_class);
+  nlohmann::json classes = nlohmann::json::object();
+  for (const SceneClassMetrics& c : s.per_class) {
+    nlohmann::json e = ClassDisplacementJson(c.k1, c.k6);
+    e["unevaluated"] = c.unevaluated;
+    e["partial_future"] = c.partial_future;
+    classes[AgentClassName(c.agent_class)] = std::move(e);
+  }
+  j["per_class"] = std::move(classes);
   j["CAM_1_events"] = s.cam_1;
   j["CAM_6_events"] = s.cam_6;
   if (s.box_cam_1 >= 0) j["box_CAM_1_events"] = s.box_cam_1;
@@ -244,7 +317,9 @@ nlohmann::json MetricsReportJson(const MetricsReport& r, const MetricsJsonOption
       curated[key] = nullptr;
   }
   curated["scenes"] = r.curated.scenes;
+  curated["per_class"] = PerClassJson(r.per_class_curated);
   j["curated"] = curated;
+  j["per_class"] = PerClassJson(r.per_class);
   j["labels_available"] = r.labels_available();
   nlohmann::json counts;
   counts["scenes"] = r.scenes;

@@ -9,10 +9,14 @@
 // have labels; with none they are unavailable (NaN here, null in JSON).
 // CAM_K of a set = its CAM_K events / its scene count. MR is a fraction here
 // and in JSON (as argoverse-api), a percentage in the table (as the paper).
+// Per agent class (metrics/agent_class_metrics.h, beyond the paper): the
+// displacement metrics of every agent and of the targets of each class,
+// over all scenes and over the curated set.
 //
 //   std::vector<ssli::SceneMetrics> per_scene = ...;   // EvaluateScene each
 //   ssli::MetricsReport report = ssli::AggregateMetrics(std::move(per_scene));
 //   std::cout << ssli::FormatMetricsTables({{"baseline", "yes", "-", &report}});
+//   std::cout << ssli::FormatPerClassTable(report);
 //   if (!ssli::WriteMetricsJson(report, dir + "/metrics.json", {}, &error)) ...
 #pragma once
 
@@ -23,6 +27,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "metrics/agent_class_metrics.h"
 #include "metrics/displacement.h"
 #include "metrics/scene_metrics.h"
 
@@ -54,6 +59,8 @@ struct MetricsReport {
   DisplacementMeans interacting_all;     // i-minFDE_6 all-interactive = MinFde()
   DisplacementMeans interacting_strong;  // i-minFDE_6 strong-interactive
   DisplacementMeans non_interactive;     // ni-minFDE_6 = MinFde()
+  PerClassMetrics per_class;             // every evaluated scene, by agent class
+  PerClassMetrics per_class_curated;     // the curated set, by agent class
   // Counts.
   int scenes = 0;
   int labeled_scenes = 0;
@@ -96,6 +103,12 @@ struct MetricsTableRow {
 // improvement columns.
 std::string FormatMetricsTables(const std::vector<MetricsTableRow>& rows, int baseline_row = -1);
 
+// The per-agent-class table: one row per class and set (all scenes, then
+// the curated set when labels exist), classes without agents omitted;
+// count, minADE_1, minFDE_1, minADE_6, minFDE_6, MR_6 % of every agent of
+// the class, then of its target agents.
+std::string FormatPerClassTable(const MetricsReport& report);
+
 struct MetricsJsonOptions {
   bool include_scenes = false;  // add the "scenes" array of per-scene values
 };
@@ -105,6 +118,12 @@ struct MetricsJsonOptions {
 // ni_minFDE_6, CAM_1, CAM_6 at the top level (all scenes; also p_minFDE_6,
 // p_MR_6, brier_minFDE_1 and box_CAM_1 / box_CAM_6 when computed), the
 // target metrics and CAM again under "curated", "counts" and "options".
+// "per_class" (and "curated"."per_class", {} without labels) maps each
+// AgentClassName with agents to
+//   {"agents":  {"count", "minADE_1", "minFDE_1", "minADE_6", "minFDE_6", "MR_6"},
+//    "targets": {the same over the class's target agents},
+//    "unevaluated": predicted agents without valid ground truth (in no mean),
+//    "partial_future": counted agents with fewer valid steps than the horizon}.
 // Unavailable values are null.
 nlohmann::json MetricsReportJson(const MetricsReport& report, const MetricsJsonOptions& options);
 

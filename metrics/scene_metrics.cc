@@ -68,6 +68,8 @@ bool EvaluateScene(const SceneForecast& scene, const SceneMetricsOptions& option
   }
   m.target_k1 = choice1[scene.target];
   m.target_k6 = choice6[scene.target];
+  m.target_class = scene.agents[scene.target].agent_class;
+  m.per_class = CollectClassMetrics(scene, choice1, choice6, options.horizon);
   for (size_t j = 0; j < scene.interacting.size(); ++j) {
     const int a = scene.interacting[j];
     m.interacting.push_back({a, scene.agents[a].track_id, scene.interacting_weak[j], choice6[a]});

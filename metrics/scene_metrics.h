@@ -2,7 +2,9 @@
 // (metrics/metrics_report.h) can be traced back to the scenes behind it:
 // the target's displacement metrics for K = 1 and K = 6, the minFDE_6 of
 // each interacting agent with its TI-weak flag, and the CAM_1 / CAM_6 event
-// counts (optionally the events themselves and the oriented-box variant).
+// counts (optionally the events themselves and the oriented-box variant),
+// and the displacement sums of every agent class (metrics/agent_class_metrics.h:
+// agents with a partially valid future count, at their last valid step).
 //
 // CAM_K takes every agent of the scene with at least one valid ground-truth
 // step within the horizon, judged by its minFDE_K mode (K = 1: its most
@@ -20,6 +22,8 @@
 #include <string>
 #include <vector>
 
+#include "io/scene.h"
+#include "metrics/agent_class_metrics.h"
 #include "metrics/box_cam.h"
 #include "metrics/cam.h"
 #include "metrics/displacement.h"
@@ -55,7 +59,11 @@ struct SceneMetrics {
   std::string target_track;
   AgentDisplacement target_k1;
   AgentDisplacement target_k6;
+  AgentClass target_class = AgentClass::kUnknown;
   std::vector<InteractingAgentMetrics> interacting;
+  // Every agent with predictions, summed by class (AgentClass order; the
+  // classes present only).
+  std::vector<SceneClassMetrics> per_class;
   int cam_1 = 0;       // centre-distance CAM events, K = 1
   int cam_6 = 0;       // K = 6
   int box_cam_1 = -1;  // oriented-box events; -1 when not computed

@@ -18,6 +18,26 @@ const char* PretextTaskName(PretextTask task) {
   return "?";
 }
 
+const char* TaskWeightingName(TaskWeighting weighting) {
+  switch (weighting) {
+    case TaskWeighting::kFixed:
+      return "fixed";
+    case TaskWeighting::kUncertainty:
+      return "uncertainty";
+  }
+  return "?";
+}
+
+bool ParseTaskWeighting(const std::string& name, TaskWeighting* weighting) {
+  for (TaskWeighting w : {TaskWeighting::kFixed, TaskWeighting::kUncertainty}) {
+    if (name == TaskWeightingName(w)) {
+      *weighting = w;
+      return true;
+    }
+  }
+  return false;
+}
+
 bool NetConfig::IsValid(std::string* error) const {
   auto fail = [error](const std::string& message) {
     if (error) *error = "NetConfig: " + message;
@@ -41,6 +61,15 @@ bool NetConfig::IsValid(std::string* error) const {
   if (map_blocks < 0 || m2a_blocks < 0 || a2a_blocks < 0) return fail("block counts must be >= 0");
   if (m2a_distance <= 0 || a2a_distance <= 0) return fail("distances must be > 0");
   if (num_modes < 1 || future_steps < 1) return fail("num_modes and future_steps must be >= 1");
+  if (task_weighting != TaskWeighting::kFixed) {
+    if (task_weighting != TaskWeighting::kUncertainty) return fail("unknown task_weighting");
+    bool any_head = false;
+    for (bool head : pretext) any_head = any_head || head;
+    if (!any_head) {
+      return fail(std::string(TaskWeightingName(task_weighting)) +
+                  " task weighting needs at least one pretext head");
+    }
+  }
   return true;
 }
 

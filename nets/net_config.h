@@ -4,6 +4,7 @@
 //   NetConfig config;                        // SPEC §5, 2,108,073 parameters
 //   config.pretext = {true, false, false, false};   // + range-gap head
 //   config.use_a2a = false;                  // the no-A2A variant
+//   config.task_weighting = TaskWeighting::kUncertainty;  // learned lambdas
 //   std::string error;
 //   if (!config.IsValid(&error)) LOG(FATAL) << error;
 #pragma once
@@ -22,6 +23,22 @@ inline constexpr int kPretextOutputs[kNumPretextTasks] = {1, 4, 3, 5};
 // "rg", "cd", "dm", "ti".
 const char* PretextTaskName(PretextTask task);
 
+// How the pretext losses are weighted in the total (SPEC §6).
+enum class TaskWeighting : int {
+  // The paper's fixed lambda_t (losses::LossWeights::lambda).
+  kFixed = 0,
+  // Homoscedastic-uncertainty weights (Kendall, Gal & Cipolla 2018): one
+  // learned log-variance s_t per pretext head, a network parameter in the
+  // block "task_weights", and the task's term exp(-s_t) lambda_t L_t + s_t.
+  // Beyond the paper (issue 7), which found an unweighted sum of all four
+  // tasks unhelpful.
+  kUncertainty,
+};
+// "fixed", "uncertainty".
+const char* TaskWeightingName(TaskWeighting weighting);
+// The inverse of TaskWeightingName; false for any other name.
+bool ParseTaskWeighting(const std::string& name, TaskWeighting* weighting);
+
 struct NetConfig {
   // ActorNet: one group of residual blocks per entry (the first at stride 1,
   // the others at stride 2), then an FPN back to the 20 observed steps.
@@ -39,9 +56,14 @@ struct NetConfig {
   int future_steps = 30;        // T_c
   std::array<bool, kNumPretextTasks> pretext = {false, false, false, false};
   int pretext_width = 128;      // residual blocks of the pretext heads
+  // kUncertainty adds the task_weights block (one parameter per pretext
+  // head) after all others, so the other parameters keep their offsets and
+  // initial values; kFixed nets have exactly the paper's layout.
+  TaskWeighting task_weighting = TaskWeighting::kFixed;
 
-  // False with a reason for widths < 1, distances <= 0, or an ActorNet
-  // pyramid whose upsampling cannot return to the 20 observed steps.
+  // False with a reason for widths < 1, distances <= 0, an ActorNet
+  // pyramid whose upsampling cannot return to the 20 observed steps, or
+  // learned task weights without any pretext head.
   bool IsValid(std::string* error) const;
 };
 

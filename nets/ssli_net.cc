@@ -2,15 +2,17 @@
 
 #include <cmath>
 
+#include "nets/ops_basic.h"
+
 #include "io/scene.h"
 
 namespace ssli::nets {
 
 const char* NetBlockName(NetBlock block) {
-  static const char* const kNames[kNumNetBlocks] = {
-      "actor_net", "map_net", "m2a", "a2a", "header", "pretext_rg", "pretext_cd", "pretext_dm",
-      "pretext_ti"};
-  CHECK(block >= 0 && block < kNumNetBlocks) << "block " << static_cast<int>(block);
+  static const char* const kNames[kNumNetBlocks + 1] = {
+      "actor_net",  "map_net",    "m2a",        "a2a",         "header",
+      "pretext_rg", "pretext_cd", "pretext_dm", "pretext_ti", "task_weights"};
+  CHECK(block >= 0 && block <= kTaskWeightsBlock) << "block " << static_cast<int>(block);
   return kNames[block];
 }
 
@@ -52,12 +54,104 @@ SsliNet::SsliNet(const NetConfig& config) : config_(config) {
       }
     }
   }
+  // Last, so every other parameter keeps the offset (and, drawn in
+  // registration order, the initial value) it has without the block.
+  if (has_task_weights()) {
+    CHECK_EQ(layout_.AddBlock(NetBlockName(kTaskWeightsBlock)), kTaskWeightsBlock);
+    for (int task = 0; task < kNumPretextTasks; ++task) {
+      if (!config_.pretext[task]) continue;
+      log_variance_[task] = layout_.Add(
+          std::string("task_weights.") + PretextTaskName(static_cast<PretextTask>(task)), 1, 1,
+          Init::kZeros);
+    }
+  }
 }
 
 BlockMask SsliNet::PretextGradientMask() {
-  return BlockMask::Only(
-      {kA2ABlock, kPretextRgBlock, kPretextCdBlock, kPretextDmBlock, kPretextTiBlock});
+  return BlockMask::Only({kA2ABlock, kPretextRgBlock, kPretextCdBlock, kPretextDmBlock,
+                          kPretextTiBlock, kTaskWeightsBlock});
 }
+
+ParameterId SsliNet::task_log_variance(int task) const {
+  CHECK(task >= 0 && task < kNumPretextTasks) << "task " << task;
+  return log_variance_[task];
+}
+
+template <typename T>
+double SsliNet::TaskWeight(const Parameters<T>& params, int task) const {
+  const ParameterId s = task_log_variance(task);
+  if (!s.valid()) {
+    CHECK(!has_task_weights()) << "learned task weight of task "
+                               << PretextTaskName(static_cast<PretextTask>(task))
+                               << ", which has no head";
+    return 1.0;
+  }
+  return std::exp(-static_cast<double>(params.values()[layout_.info(s).offset]));
+}
+
+template <typename T>
+double SsliNet::WeightedPretextTerm(const Parameters<T>& params,
+                                    const PretextTerm<T>& term) const {
+  if (!term.scored) return 0.0;
+  const double lambda_loss = term.lambda * static_cast<double>(term.loss.value()[0]);
+  if (!has_task_weights()) return lambda_loss;
+  const ParameterId s = task_log_variance(term.task);
+  CHECK(s.valid()) << "pretext task " << PretextTaskName(static_cast<PretextTask>(term.task))
+                   << " has no head";
+  return TaskWeight(params, term.task) * lambda_loss +
+         static_cast<double>(params.values()[layout_.info(s).offset]);
+}
+
+template <typename T>
+double SsliNet::PretextTotal(const Parameters<T>& params,
+                             std::span<const PretextTerm<T>> terms) const {
+  std::array<bool, kNumPretextTasks> seen = {};
+  double total = 0;
+  for (const PretextTerm<T>& term : terms) {
+    CHECK(term.task >= 0 && term.task < kNumPretextTasks) << "task " << term.task;
+    CHECK(!seen[term.task]) << "pretext task " << term.task << " given twice";
+    seen[term.task] = true;
+    total += WeightedPretextTerm(params, term);
+  }
+  return total;
+}
+
+template <typename T>
+double SsliNet::BackwardPretext(Parameters<T>* params, std::span<const PretextTerm<T>> terms,
+                                Tape<T>* tape) const {
+  const double total = PretextTotal(*params, terms);
+  Var<T> sweep;
+  for (const PretextTerm<T>& term : terms) {
+    if (!term.loss.requires_grad()) continue;
+    const Var<T> part =
+        Scale(term.loss, static_cast<T>(TaskWeight(*params, term.task) * term.lambda));
+    sweep = sweep.valid() ? Add(sweep, part) : part;
+  }
+  if (sweep.valid()) tape->Backward(sweep, PretextGradientMask());
+  if (has_task_weights()) {
+    T* gradients = tape->parameter_gradients() ? tape->parameter_gradients() : params->gradients();
+    for (const PretextTerm<T>& term : terms) {
+      if (!term.scored) continue;
+      // d/ds (exp(-s) lambda L + s) = 1 - exp(-s) lambda L.
+      const double lambda_loss = term.lambda * static_cast<double>(term.loss.value()[0]);
+      gradients[layout_.info(task_log_variance(term.task)).offset] +=
+          static_cast<T>(1.0 - TaskWeight(*params, term.task) * lambda_loss);
+    }
+  }
+  return total;
+}
+
+#define SSLI_INSTANTIATE_PRETEXT_WEIGHTING(T)                                                \
+  template double SsliNet::TaskWeight(const Parameters<T>&, int) const;                     \
+  template double SsliNet::WeightedPretextTerm(const Parameters<T>&, const PretextTerm<T>&) \
+      const;                                                                                 \
+  template double SsliNet::PretextTotal(const Parameters<T>&,                               \
+                                        std::span<const PretextTerm<T>>) const;             \
+  template double SsliNet::BackwardPretext(Parameters<T>*, std::span<const PretextTerm<T>>, \
+                                           Tape<T>*) const;
+SSLI_INSTANTIATE_PRETEXT_WEIGHTING(float)
+SSLI_INSTANTIATE_PRETEXT_WEIGHTING(double)
+#undef SSLI_INSTANTIATE_PRETEXT_WEIGHTING
 
 template <typename T>
 NetOutputs<T> SsliNet::Forward(const Parameters<T>& params, const SceneBatch& batch,

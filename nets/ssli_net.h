@@ -4,9 +4,10 @@
 // trajectory header with its confidence branch, and up to four pretext heads
 // on the A2A features of (target, interacting agent) pairs.
 //
-// Parameters are grouped in the blocks of NetBlock (always all nine, in that
-// order, some possibly empty), so block ids are the enum values. The
-// stop-gradient of SPEC §6 is a backward sweep restricted to
+// Parameters are grouped in the blocks of NetBlock (always the first nine,
+// in that order, some possibly empty; kTaskWeightsBlock as a tenth only
+// with NetConfig::task_weighting = kUncertainty), so block ids are the enum
+// values. The stop-gradient of SPEC §6 is a backward sweep restricted to
 // PretextGradientMask(): one forward pass, then
 //
 //   NetOutputs<float> out = net.Forward(params, batch, pairs, &tape);
@@ -14,7 +15,11 @@
 //   tape.Backward(pretext_loss, SsliNet::PretextGradientMask()); // A2A + heads only
 //
 // leaves ActorNet, MapNet, M2A and the header with exactly the main loss's
-// gradient.
+// gradient. BackwardPretext() is that second sweep for the per-task losses,
+// weighted by fixed lambdas or by the learned task weights:
+//
+//   std::vector<PretextTerm<float>> terms = {{.task = 0, .loss = rg_loss}, ...};
+//   double pretext_total = net.BackwardPretext(&params, terms, &tape);
 //
 //   SsliNet net(NetConfig{});
 //   Parameters<float> params(net.layout());
@@ -48,9 +53,14 @@ enum NetBlock : int {
   kPretextCdBlock,
   kPretextDmBlock,
   kPretextTiBlock,
-  kNumNetBlocks,
+  kNumNetBlocks,  // the blocks every net has
+  // The learned log-variances s_t (NetConfig::task_weighting =
+  // kUncertainty): "task_weights.rg", ... one 1 x 1 parameter per pretext
+  // head, initialised to 0 (weight exp(-s_t) = 1). Only such nets have it.
+  kTaskWeightsBlock = kNumNetBlocks,
 };
-// "actor_net", "map_net", "m2a", "a2a", "header", "pretext_rg", ...
+// "actor_net", "map_net", "m2a", "a2a", "header", "pretext_rg", ...,
+// "task_weights".
 const char* NetBlockName(NetBlock block);
 
 // A (target, interacting agent) pair for the pretext heads: rows of the
@@ -58,6 +68,18 @@ const char* NetBlockName(NetBlock block);
 struct ActorPair {
   int target = 0;
   int other = 0;
+};
+
+// One pretext task's loss in the SPEC §6 total, for BackwardPretext().
+template <typename T>
+struct PretextTerm {
+  int task = 0;       // PretextTask
+  Var<T> loss;        // 1 x 1, L_t on the forward pass's tape
+  double lambda = 1;  // the fixed lambda_t (losses::LossWeights::lambda)
+  // False when no pair of the batch was scored for the task (loss is the
+  // constant 0): the task then has no data, and with learned weights its
+  // term is 0 too (no s_t regulariser, s_t gets no gradient).
+  bool scored = true;
 };
 
 template <typename T>
@@ -87,8 +109,44 @@ class SsliNet {
   NetOutputs<T> Forward(const Parameters<T>& params, const SceneBatch& batch,
                         std::span<const ActorPair> pairs, Tape<T>* tape) const;
 
-  // SPEC §6: the blocks a pretext loss may reach (A2A and the four heads).
+  // SPEC §6: the blocks a pretext loss may reach (A2A, the four heads, and
+  // the learned task weights).
   static BlockMask PretextGradientMask();
+
+  // Whether the net learns its task weights (the task_weights block).
+  bool has_task_weights() const {
+    return config_.task_weighting == TaskWeighting::kUncertainty;
+  }
+  // The parameter of s_t for `task`: valid iff has_task_weights() and the
+  // net has that task's head.
+  ParameterId task_log_variance(int task) const;
+  // exp(-s_t) for a learned weight, 1 otherwise: the factor on lambda_t.
+  template <typename T>
+  double TaskWeight(const Parameters<T>& params, int task) const;
+
+  // The weighted pretext part of the total, from the terms' loss values:
+  //   fixed:    sum_t lambda_t L_t
+  //   learned:  sum_t (exp(-s_t) lambda_t L_t + s_t)   (Kendall et al. 2018)
+  // (unscored terms count 0). Each task at most once; a learned task must
+  // have its head.
+  template <typename T>
+  double PretextTotal(const Parameters<T>& params, std::span<const PretextTerm<T>> terms) const;
+  // The per-task value of PretextTotal: lambda_t L_t, or exp(-s_t)
+  // lambda_t L_t + s_t.
+  template <typename T>
+  double WeightedPretextTerm(const Parameters<T>& params, const PretextTerm<T>& term) const;
+
+  // Adds the gradient of PretextTotal(): one backward sweep of the terms on
+  // `tape` restricted to PretextGradientMask(), each seeded with its weight
+  // lambda_t (fixed) or exp(-s_t) lambda_t (learned), then, for learned
+  // weights, the analytic d/ds_t = 1 - exp(-s_t) lambda_t L_t of each scored
+  // term into the task_weights gradient (tape->parameter_gradients() when
+  // set, params' gradients otherwise -- where the tape's parameter adjoints
+  // go). Terms whose loss needs no gradient are skipped in the sweep.
+  // Returns PretextTotal().
+  template <typename T>
+  double BackwardPretext(Parameters<T>* params, std::span<const PretextTerm<T>> terms,
+                         Tape<T>* tape) const;
 
  private:
   NetConfig config_;
@@ -99,6 +157,7 @@ class SsliNet {
   std::vector<Attention> a2a_;
   std::optional<Header> header_;
   std::array<std::optional<PretextHead>, kNumPretextTasks> pretext_;
+  std::array<ParameterId, kNumPretextTasks> log_variance_;
 };
 
 }  // namespace ssli::nets

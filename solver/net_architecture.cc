@@ -25,6 +25,12 @@ Json ConfigJson(const nets::NetConfig& c) {
   j["future_steps"] = c.future_steps;
   j["pretext"] = c.pretext;
   j["pretext_width"] = c.pretext_width;
+  // Only when not the paper's fixed weighting, so the architecture strings
+  // (and checkpoints) of every fixed-weight net are those written before
+  // the field existed.
+  if (c.task_weighting != nets::TaskWeighting::kFixed) {
+    j["task_weighting"] = nets::TaskWeightingName(c.task_weighting);
+  }
   return j;
 }
 
@@ -64,6 +70,15 @@ bool ConfigFromJson(const Json& j, nets::NetConfig* c, std::string* error) {
       !Field(j, "pretext", &parsed.pretext, error) ||
       !Field(j, "pretext_width", &parsed.pretext_width, error)) {
     return false;
+  }
+  if (j.contains("task_weighting")) {  // optional: absent means fixed
+    std::string name;
+    if (!Field(j, "task_weighting", &name, error)) return false;
+    if (!nets::ParseTaskWeighting(name, &parsed.task_weighting)) {
+      *error = "net config: field \"task_weighting\": unknown weighting '" + name +
+               "' (fixed or uncertainty)";
+      return false;
+    }
   }
   if (!parsed.IsValid(error)) return false;
   *c = parsed;

@@ -3,6 +3,8 @@
 // parameter layout's block fingerprint, e.g.
 //   {"net":{"actor_channels":[32,64,128],...,"pretext":[true,false,false,false]},
 //    "blocks":"actor_net:...,a2a:...,...|2108073"}
+// A net with learned task weights adds "task_weighting":"uncertainty" to the
+// config and its task_weights block to the fingerprint.
 // Two networks share an architecture iff their strings are equal, which is
 // what ReadCheckpoint checks; the config part lets a checkpoint rebuild its
 // network (solver/predict.h) without any other file.
@@ -24,8 +26,10 @@ namespace ssli::solver {
 // Every NetConfig field, as a JSON object string (field order fixed).
 std::string NetConfigToJson(const nets::NetConfig& config);
 // Parses NetConfigToJson's output (every field required, so a checkpoint of
-// a different config version is rejected); the result must be IsValid().
-// False with a message naming the bad field.
+// a different config version is rejected, except "task_weighting", written
+// only for learned weights: its absence means kFixed, so checkpoints from
+// before it load unchanged); the result must be IsValid(). False with a
+// message naming the bad field.
 bool NetConfigFromJson(const std::string& json, nets::NetConfig* config, std::string* error);
 
 // The non-empty blocks of the net's parameter layout, in layout order.

@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "losses/best_mode.h"
+#include "losses/pretext_pair.h"
 #include "losses/tape_losses.h"
 #include "nets/ops_basic.h"
 #include "solver/gradient_norms.h"
@@ -41,15 +42,22 @@ Var<float> SumOf(const std::vector<Var<float>>& parts) {
 
 // The loss of pretext task `task` on its head's output: each pair scored on
 // its target's best mode, with the task's label and mask.
+// `any_scored`: whether some pair counts (otherwise the loss is the constant 0).
 Var<float> PretextLoss(int task, const Var<float>& output,
                        const std::vector<nets::ActorPair>& pairs,
                        const std::vector<PretextLabels>& labels,
-                       const std::vector<losses::BestMode>& best, int num_modes) {
+                       const std::vector<losses::BestMode>& best, int num_modes,
+                       bool* any_scored) {
+  auto scored_somewhere = [](const auto& scored) {
+    return std::any_of(scored.begin(), scored.end(),
+                       [](const auto& p) { return losses::IsScored(p); });
+  };
   if (task == static_cast<int>(nets::PretextTask::kRangeGap)) {
     std::vector<losses::RangeGapPair> scored(pairs.size());
     for (size_t p = 0; p < pairs.size(); ++p) {
       scored[p] = {pairs[p].target, best[pairs[p].target].mode, labels[p].rg_valid, labels[p].rg};
     }
+    *any_scored = scored_somewhere(scored);
     return losses::RangeGapLoss(output, scored, num_modes);
   }
   std::vector<losses::ClassPair> scored(pairs.size());
@@ -72,6 +80,7 @@ Var<float> PretextLoss(int task, const Var<float>& output,
         c.label = static_cast<int>(l.ti);
     }
   }
+  *any_scored = scored_somewhere(scored);
   return losses::PretextClassLoss(output, scored, num_modes, nets::kPretextOutputs[task]);
 }
 
@@ -94,6 +103,14 @@ NetObjective::NetObjective(const nets::SsliNet* net, const DatasetCacheReader* c
     term_names_.push_back(names[2 + task]);
     term_tasks_.push_back(task);
     any_pretext_ = true;
+  }
+  num_loss_terms_ = static_cast<int>(term_names_.size());
+  if (net_->has_task_weights()) {
+    for (int t = 2; t < num_loss_terms_; ++t) {
+      term_names_.push_back(
+          std::string("weight_") +
+          nets::PretextTaskName(static_cast<nets::PretextTask>(term_tasks_[t])));
+    }
   }
   blocks_ = NetParameterBlocks(*net_);
 }
@@ -137,30 +154,42 @@ bool NetObjective::EvaluateTerms(std::span<const int64_t> samples, const float* 
     return false;
   }
   const int num_modes = net_->config().num_modes;
-  std::vector<Var<float>> terms(term_names_.size());
-  terms[0] = losses::TrajectoryRegressionLoss(out.reg, truth, num_modes);
-  terms[1] = losses::ModeConfidenceLoss(out.reg, out.cls, truth, num_modes);
+  Var<float> main_terms[2];
+  main_terms[0] = losses::TrajectoryRegressionLoss(out.reg, truth, num_modes);
+  main_terms[1] = losses::ModeConfidenceLoss(out.reg, out.cls, truth, num_modes);
+  std::vector<nets::PretextTerm<float>> pretext_terms;
   if (any_pretext_) {
     // SPEC §6: the target's k* selects which of the K pretext outputs is scored.
     const std::vector<losses::BestMode> best =
         losses::FindBestModes(truth, num_modes, out.reg.value());
-    for (size_t t = 2; t < terms.size(); ++t) {
-      terms[t] = PretextLoss(term_tasks_[t], out.pretext[term_tasks_[t]], batch_.pairs(),
-                             batch_.pair_labels(), best, num_modes);
+    for (int t = 2; t < num_loss_terms_; ++t) {
+      nets::PretextTerm<float> term;
+      term.task = term_tasks_[t];
+      term.lambda = options_.weights.lambda[term.task];
+      term.loss = PretextLoss(term.task, out.pretext[term.task], batch_.pairs(),
+                              batch_.pair_labels(), best, num_modes, &term.scored);
+      pretext_terms.push_back(term);
     }
   }
-  std::array<double, losses::kNumPretextCosts> pretext_values = {0, 0, 0, 0};
-  for (size_t t = 0; t < terms.size(); ++t) {
-    const double value = terms[t].value()[0];
-    if (t >= 2) {
-      pretext_values[term_tasks_[t]] = value;
-      evaluation->terms.push_back(options_.weights.lambda[term_tasks_[t]] * value);
-    } else {
-      evaluation->terms.push_back(value);
-    }
+  for (const Var<float>& term : main_terms) evaluation->terms.push_back(term.value()[0]);
+  for (const nets::PretextTerm<float>& term : pretext_terms) {
+    evaluation->terms.push_back(net_->WeightedPretextTerm(params_, term));
   }
-  evaluation->total = losses::TotalLoss(options_.weights, evaluation->terms[0],
-                                        evaluation->terms[1], pretext_values);
+  if (net_->has_task_weights()) {
+    evaluation->total = evaluation->terms[0] + evaluation->terms[1] +
+                        net_->PretextTotal(
+                            params_, std::span<const nets::PretextTerm<float>>(pretext_terms));
+    for (const nets::PretextTerm<float>& term : pretext_terms) {
+      evaluation->terms.push_back(net_->TaskWeight(params_, term.task));
+    }
+  } else {
+    std::array<double, losses::kNumPretextCosts> pretext_values = {0, 0, 0, 0};
+    for (const nets::PretextTerm<float>& term : pretext_terms) {
+      pretext_values[term.task] = term.loss.value()[0];
+    }
+    evaluation->total = losses::TotalLoss(options_.weights, evaluation->terms[0],
+                                          evaluation->terms[1], pretext_values);
+  }
   evaluation->times.forward = SecondsSince(start);
   if (!std::isfinite(evaluation->total)) return false;
   if (gradient == nullptr) return true;
@@ -168,24 +197,23 @@ bool NetObjective::EvaluateTerms(std::span<const int64_t> samples, const float* 
   // Backward: the pretext sweep under the stop-gradient mask, then the main one.
   start = Clock::now();
   params_.ZeroGradients();
-  std::vector<Var<float>> pretext_parts, main_parts;
-  for (size_t t = 0; t < terms.size(); ++t) {
-    if (!gradient_terms[t] || !terms[t].requires_grad()) continue;
-    if (t < 2) {
-      main_parts.push_back(terms[t]);
-    } else {
-      pretext_parts.push_back(
-          nets::Scale(terms[t], static_cast<float>(options_.weights.lambda[term_tasks_[t]])));
-    }
+  std::vector<nets::PretextTerm<float>> swept_pretext;
+  for (int t = 2; t < num_loss_terms_; ++t) {
+    if (gradient_terms[t]) swept_pretext.push_back(pretext_terms[t - 2]);
   }
-  if (const Var<float> pretext = SumOf(pretext_parts); pretext.valid()) {
-    tape_.Backward(pretext, nets::SsliNet::PretextGradientMask());
+  if (!swept_pretext.empty()) {
+    net_->BackwardPretext(&params_, std::span<const nets::PretextTerm<float>>(swept_pretext),
+                          &tape_);
   }
   if (any_pretext_ && options_.pretext_block_norms) {
     for (const ParameterBlockRange& b : blocks_) {
       evaluation->extra_gradient_norms.push_back(
           {"pretext/" + b.name, GradientNorm(params_.gradients(), b.offset, b.size)});
     }
+  }
+  std::vector<Var<float>> main_parts;
+  for (int t = 0; t < 2; ++t) {
+    if (gradient_terms[t] && main_terms[t].requires_grad()) main_parts.push_back(main_terms[t]);
   }
   if (const Var<float> main = SumOf(main_parts); main.valid()) tape_.Backward(main);
   std::copy(params_.gradients(), params_.gradients() + NumParameters(), gradient);

@@ -20,6 +20,14 @@
 //             terms' lambdas, then one sweep for the main loss over every
 //             block; the per-block norms of the pretext-only gradient are
 //             reported as extra gradient norms "pretext/<block>".
+// A net with learned task weights (NetConfig::task_weighting =
+// kUncertainty, Kendall et al. 2018) weights pretext task t by exp(-s_t),
+// s_t a parameter of its task_weights block: the total is
+//   L_main + sum_t (exp(-s_t) lambda_t L_t + s_t)
+// (a task with no scored pair in the batch adds 0), the pretext sweep is
+// seeded with exp(-s_t) lambda_t, and d/ds_t = 1 - exp(-s_t) lambda_t L_t
+// (SsliNet::BackwardPretext); the stop-gradient still holds, the s_t being
+// reached only by the pretext terms.
 // A non-finite network output, loss or gradient makes Evaluate return false
 // (the solver rejects the step). A batch that cannot be read (a corrupted
 // record) also returns false and sets data_error(), which the trainer turns
@@ -70,7 +78,10 @@ class NetObjective final : public TrainingObjective {
   int64_t NumSamples() const override { return cache_->size(); }
   // "trajectory_regression", "mode_confidence", then the enabled pretext
   // terms in PretextTask order ("range_gap", ...), each as weighted in the
-  // total (lambda * L_task).
+  // total (lambda * L_task; learned: exp(-s) lambda L_task + s). With learned
+  // task weights, then the effective weight exp(-s_t) of each enabled task
+  // ("weight_rg", ...), which is not part of the total: what the training
+  // log shows of the learned weighting.
   std::vector<std::string> TermNames() const override { return term_names_; }
   // The net's non-empty parameter blocks (actor_net, map_net, m2a, a2a,
   // header, pretext_*).
@@ -80,8 +91,9 @@ class NetObjective final : public TrainingObjective {
                 ObjectiveEvaluation* evaluation, float* gradient) override;
 
   // Evaluate() with the gradient of only the terms with gradient_terms[i]
-  // (one flag per TermNames() entry), each swept as in training (pretext
-  // terms under the stop-gradient mask). evaluation->total and ->terms are
+  // (one flag per TermNames() entry; those of the "weight_*" entries are
+  // ignored), each swept as in training (pretext terms under the
+  // stop-gradient mask, with their s_t gradient). evaluation->total and ->terms are
   // those of every term, as in Evaluate(). For diagnostics and the
   // stop-gradient tests.
   bool EvaluateTerms(std::span<const int64_t> samples, const float* parameters,
@@ -96,7 +108,8 @@ class NetObjective final : public TrainingObjective {
   const DatasetCacheReader* cache_;
   NetObjectiveOptions options_;
   bool any_pretext_ = false;
-  std::vector<int> term_tasks_;  // per term: -1 (main) or the PretextTask
+  int num_loss_terms_ = 0;       // TermNames() before the "weight_*" entries
+  std::vector<int> term_tasks_;  // per loss term: -1 (main) or the PretextTask
   std::vector<std::string> term_names_;
   std::vector<ParameterBlockRange> blocks_;
 

@@ -68,19 +68,20 @@ class DataErrorCallback final : public IterationCallback {
 class ValidationCallback final : public IterationCallback {
  public:
   ValidationCallback(const nets::SsliNet* net, const DatasetCacheReader* cache, int every_epochs,
-                     int batch_size)
+                     int64_t every_iterations, int batch_size)
       : net_(net),
         cache_(cache),
         every_(every_epochs),
+        every_iterations_(every_iterations),
         batch_size_(batch_size),
         params_(net->layout()) {}
 
   CallbackReturnType operator()(const IterationContext& context) override {
     fresh_ = false;
     const IterationRecord& r = context.record;
-    if (cache_ == nullptr || every_ <= 0 || !r.end_of_epoch || (r.epoch + 1) % every_ != 0) {
-      return CallbackReturnType::kContinue;
-    }
+    const bool epoch_due = every_ > 0 && r.end_of_epoch && (r.epoch + 1) % every_ == 0;
+    const bool step_due = every_iterations_ > 0 && r.iteration % every_iterations_ == 0;
+    if (cache_ == nullptr || !(epoch_due || step_due)) return CallbackReturnType::kContinue;
     std::string error;
     if (!Validate(context.parameters, &error)) {
       *context.message = "validation: " + error;
@@ -120,6 +121,7 @@ class ValidationCallback final : public IterationCallback {
   const nets::SsliNet* net_;
   const DatasetCacheReader* cache_;
   int every_;
+  int64_t every_iterations_;
   int batch_size_;
   nets::Parameters<float> params_;
   TargetMetrics metrics_;
@@ -303,6 +305,7 @@ bool NetTrainingOptions::IsValid(std::string* error) const {
   if (lbfgs_batch_size < 1) return fail("lbfgs_batch_size must be >= 1");
   if (threads < 1) return fail("threads = " + std::to_string(threads) + ": must be >= 1");
   if (validate_every_epochs < 0) return fail("validate_every_epochs must be >= 0");
+  if (validate_every_iterations < 0) return fail("validate_every_iterations must be >= 0");
   if (validation_batch_size < 1) return fail("validation_batch_size must be >= 1");
   if (checkpoint_every_iterations < 0) return fail("checkpoint_every_iterations must be >= 0");
   if (log_every_iterations < 1) return fail("log_every_iterations must be >= 1");
@@ -328,6 +331,7 @@ std::string NetTrainingOptionsToJson(const NetTrainingOptions& o, const CacheSca
   j["threads"] = o.threads;
   j["validate_every_epochs"] = o.validate_every_epochs;
   j["validation_batch_size"] = o.validation_batch_size;
+  j["validate_every_iterations"] = o.validate_every_iterations;
   j["checkpoint_every_iterations"] = o.checkpoint_every_iterations;
   j["log_every_iterations"] = o.log_every_iterations;
   j["train_scenes"] = train.scenes;
@@ -423,7 +427,7 @@ bool TrainNetwork(const NetTrainingOptions& o, NetTrainingResult* result, std::s
 
   DataErrorCallback data_errors(&objective);
   ValidationCallback validation(&net, has_val ? &val : nullptr, o.validate_every_epochs,
-                                o.validation_batch_size);
+                                o.validate_every_iterations, o.validation_batch_size);
   const bool lbfgs = o.solver == "lbfgs";
   TrainLogCallback log_callback(
       &log, o.log_every_iterations,
@@ -434,7 +438,9 @@ bool TrainNetwork(const NetTrainingOptions& o, NetTrainingResult* result, std::s
           (*record)["solver"] = "lbfgs";
         }
         if (validation.fresh()) (*record)["val"] = MetricsJson(validation.metrics());
-      });
+      },
+      // Every validation is kept, whatever the logging interval.
+      [&validation](const IterationContext&) { return validation.fresh(); });
   double best_score = o.resume ? resumed.best_score : std::numeric_limits<double>::infinity();
 
   const int64_t batches_per_epoch = BatchesPerEpoch(o.adam, train.size());

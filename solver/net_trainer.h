@@ -71,6 +71,9 @@ struct NetTrainingOptions {
   int threads = 1;                // kernel threads (nets/kernels SetNumThreads)
   bool resume = false;            // continue the run in run_dir from last.ckpt
   int validate_every_epochs = 1;  // validation every this many epochs (and at the end)
+  // Also validate after every this many steps (0: epoch ends only), for
+  // learning curves of runs shorter than a few epochs (`ssli ablate`).
+  int64_t validate_every_iterations = 0;
   int validation_batch_size = 32;
   int64_t checkpoint_every_iterations = 0;  // extra last.ckpt writes; 0: epoch ends only
   int64_t log_every_iterations = 1;  // train_log.jsonl (rejected steps and epoch ends always)

@@ -33,12 +33,29 @@ bool ParsePretextTasks(const std::string& spec, std::array<bool, 4>* tasks, std:
 
 bool MakeNetVariant(const std::string& variant, const std::string& pretext, nets::NetConfig* config,
                     losses::LossWeights* weights, std::string* error) {
+  return MakeNetVariant(variant, pretext, "fixed", config, weights, error);
+}
+
+bool MakeNetVariant(const std::string& variant, const std::string& pretext,
+                    const std::string& task_weighting, nets::NetConfig* config,
+                    losses::LossWeights* weights, std::string* error) {
+  nets::TaskWeighting weighting;
+  if (!nets::ParseTaskWeighting(task_weighting, &weighting)) {
+    *error = "task weighting '" + task_weighting + "': must be fixed or uncertainty";
+    return false;
+  }
   if (variant != "baseline" && variant != "no_a2a") {
     *error = "variant '" + variant + "': must be baseline or no_a2a";
     return false;
   }
   std::array<bool, 4> tasks;
   if (!ParsePretextTasks(pretext, &tasks, error)) return false;
+  if (weighting != nets::TaskWeighting::kFixed && tasks == std::array<bool, 4>{}) {
+    *error = "task weighting '" + task_weighting + "' learns the pretext tasks' weights: it needs "
+             "--pretext with at least one task (pretext is '" + pretext + "')";
+    return false;
+  }
+  config->task_weighting = weighting;
   config->use_a2a = variant == "baseline";
   config->pretext = tasks;
   weights->enabled = tasks;

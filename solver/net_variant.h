@@ -1,11 +1,14 @@
 // The model variants of the paper's experiments (SPEC §5, §8) by name: the
 // network config and loss weights of `--variant={baseline,no_a2a}` with
 // `--pretext={none,rg,cd,dm,ti,all or a comma list}`. Each named pretext
-// task gets its head and its loss (lambda = 1, paper §V-C).
+// task gets its head and its loss (lambda = 1, paper §V-C). Beyond the
+// paper, `--task_weighting=uncertainty` learns the pretext tasks' weights
+// (nets::TaskWeighting; default fixed, the paper's).
 //
 //   nets::NetConfig config;
 //   losses::LossWeights weights;
 //   if (!MakeNetVariant("no_a2a", "rg,dm", &config, &weights, &error)) ...
+//   if (!MakeNetVariant("baseline", "all", "uncertainty", &config, &weights, &error)) ...
 #pragma once
 
 #include <array>
@@ -24,6 +27,12 @@ bool ParsePretextTasks(const std::string& spec, std::array<bool, 4>* tasks, std:
 // the pretext heads plus weights->enabled from `pretext`; other fields are
 // kept. False with a message for an unknown name.
 bool MakeNetVariant(const std::string& variant, const std::string& pretext, nets::NetConfig* config,
+                    losses::LossWeights* weights, std::string* error);
+// The same plus config->task_weighting from `task_weighting` ("fixed" or
+// "uncertainty"; the five-argument form sets "fixed"). False with a message
+// for an unknown name, or learned weights without any pretext task.
+bool MakeNetVariant(const std::string& variant, const std::string& pretext,
+                    const std::string& task_weighting, nets::NetConfig* config,
                     losses::LossWeights* weights, std::string* error);
 
 // Every width of the network scaled to `width` (SPEC §5: 128): ActorNet

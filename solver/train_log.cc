@@ -106,15 +106,19 @@ bool TrainLogWriter::Append(const nlohmann::ordered_json& record, std::string* e
 }
 
 TrainLogCallback::TrainLogCallback(TrainLogWriter* writer, int64_t every_n_iterations,
-                                   Decorator decorate)
-    : writer_(writer), every_n_(every_n_iterations), decorate_(std::move(decorate)) {
+                                   Decorator decorate, Force force)
+    : writer_(writer),
+      every_n_(every_n_iterations),
+      decorate_(std::move(decorate)),
+      force_(std::move(force)) {
   CHECK(writer_ != nullptr);
   CHECK_GE(every_n_, 1);
 }
 
 CallbackReturnType TrainLogCallback::operator()(const IterationContext& context) {
   const IterationRecord& r = context.record;
-  if (r.iteration % every_n_ != 0 && r.accepted && !r.end_of_epoch) {
+  if (r.iteration % every_n_ != 0 && r.accepted && !r.end_of_epoch &&
+      !(force_ && force_(context))) {
     return CallbackReturnType::kContinue;
   }
   nlohmann::ordered_json j =

@@ -56,19 +56,23 @@ class TrainLogWriter {
   std::FILE* file_ = nullptr;
 };
 
-// Logs every n-th iteration, every rejected one and every epoch end.
+// Logs every n-th iteration, every rejected one, every epoch end and every
+// iteration `force` (if set) asks for (e.g. one just validated).
 // `decorate`, if set, may add fields to each record (e.g. validation
 // metrics at epoch ends). A write failure aborts the run.
 class TrainLogCallback final : public IterationCallback {
  public:
   using Decorator = std::function<void(const IterationContext&, nlohmann::ordered_json*)>;
-  TrainLogCallback(TrainLogWriter* writer, int64_t every_n_iterations, Decorator decorate = {});
+  using Force = std::function<bool(const IterationContext&)>;
+  TrainLogCallback(TrainLogWriter* writer, int64_t every_n_iterations, Decorator decorate = {},
+                   Force force = {});
   CallbackReturnType operator()(const IterationContext& context) override;
 
  private:
   TrainLogWriter* writer_;
   int64_t every_n_;
   Decorator decorate_;
+  Force force_;
 };
 
 }  // namespace ssli::solver

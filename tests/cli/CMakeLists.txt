@@ -78,7 +78,7 @@ set(EVAL_CACHE ${CLI_OUT}/eval_labels/dataset.cache)
 
 add_test(NAME cli.eval_help COMMAND ssli eval --help)
 set_tests_properties(cli.eval_help PROPERTIES
-  PASS_REGULAR_EXPRESSION "--data.*--out.*--eval_threads.*--h5.*--model.*--predictions")
+  PASS_REGULAR_EXPRESSION "--data.*--eval_threads.*--h5.*--model.*--out.*--predictions")
 
 add_test(NAME cli.eval_label_fixture
          COMMAND ssli label --data=${SUMO_FIXTURE}/val --map=${SUMO_FIXTURE}/maps
@@ -121,7 +121,7 @@ add_test(NAME cli.eval_model
          COMMAND ssli eval --model=${CLI_OUT}/eval_net/last.ckpt --data=${EVAL_CACHE}
                  --out=${CLI_OUT}/eval_model --eval_threads=2 --eval_batch_size=3 --h5)
 set_tests_properties(cli.eval_model PROPERTIES
-  PASS_REGULAR_EXPRESSION "Table I.*Table II.*evaluated 20 of 20 cached scenes.*wrote [^\n]*predictions.csv.*wrote [^\n]*metrics.json.*wrote [^\n]*argoverse_forecasting.h5"
+  PASS_REGULAR_EXPRESSION "Table I.*Table II.*Per agent class.*car.*evaluated 20 of 20 cached scenes.*wrote [^\n]*predictions.csv.*wrote [^\n]*metrics.json.*wrote [^\n]*argoverse_forecasting.h5"
   FIXTURES_REQUIRED "eval_labels;eval_net"
   FIXTURES_SETUP eval_model)
 
@@ -140,3 +140,9 @@ add_test(NAME cli.eval_model_thread_count_invariant
 set_tests_properties(cli.eval_model_thread_count_invariant PROPERTIES
   PASS_REGULAR_EXPRESSION "1 and 2 threads: identical outputs"
   FIXTURES_REQUIRED "eval_labels;eval_net;eval_model")
+
+# `ssli ablate` (issue 7): a tiny study on the SUMO fixture, resumed once.
+add_test(NAME cli.ablate_study
+         COMMAND ${CMAKE_COMMAND} -DSSLI=$<TARGET_FILE:ssli> -DSCENES=${SUMO_FIXTURE}/val
+                 -DMAPS=${SUMO_FIXTURE}/maps -DOUT=${CLI_OUT}/ablate
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/ablate_study.cmake)

@@ -3,7 +3,8 @@
 # predictions.csv, scored against the labeled cache of the same scenes.
 # Expected: minFDE ~ 0 (the cache keeps the truth as float32 in the target
 # frame), no miss, no CAM event (one agent per scene), every scene scored,
-# every interacting agent counted as unpredicted (so i-minFDE_6 is null).
+# every interacting agent counted as unpredicted (so i-minFDE_6 is null);
+# per agent class, the targets alone, each ~0.
 #
 #   cmake -DSSLI=ssli -DSCENES=dir -DCACHE=dataset.cache -DOUT=dir -P eval_perfect_targets.cmake
 include(${CMAKE_CURRENT_LIST_DIR}/eval_json.cmake)
@@ -58,4 +59,31 @@ foreach(key minFDE_6 minADE_6 minFDE_1 brier_minFDE_6)
                         "predictions should give ~0")
   endif()
 endforeach()
+# Per agent class: only the targets are predicted, so each class's agents are
+# its targets, the counts add up to the scenes, and every error is ~0.
+string(JSON num_classes ERROR_VARIABLE missing LENGTH "${json}" per_class)
+if(missing OR num_classes LESS 1)
+  message(FATAL_ERROR "metrics.json lacks per_class (or it is empty): ${missing}")
+endif()
+string(JSON type ERROR_VARIABLE missing TYPE "${json}" curated per_class)
+if(missing OR NOT type STREQUAL "OBJECT")
+  message(FATAL_ERROR "metrics.json lacks the object curated.per_class")
+endif()
+set(class_total 0)
+math(EXPR last_class "${num_classes} - 1")
+foreach(i RANGE ${last_class})
+  string(JSON cls MEMBER "${json}" per_class ${i})
+  string(JSON agents GET "${json}" per_class ${cls} agents count)
+  eval_expect("${json}" ${agents} per_class ${cls} targets count)
+  eval_expect("${json}" 0 per_class ${cls} partial_future)
+  eval_expect("${json}" 0.0 per_class ${cls} agents MR_6)
+  string(JSON fde GET "${json}" per_class ${cls} agents minFDE_6)
+  if(fde GREATER_EQUAL 0.001)
+    message(FATAL_ERROR "per_class.${cls}.agents.minFDE_6 = ${fde}: should be ~0")
+  endif()
+  math(EXPR class_total "${class_total} + ${agents}")
+endforeach()
+if(NOT class_total EQUAL num_scenes)
+  message(FATAL_ERROR "per_class agent counts add up to ${class_total}, not ${num_scenes}")
+endif()
 message("perfect target predictions of ${num_scenes} scenes: OK")

@@ -5,6 +5,7 @@
 // table of argoverse_sample_test.cc (independent labeler).
 #include "interact/labeling_collector.h"
 
+#include <map>
 #include <filesystem>
 #include <unistd.h>
 
@@ -121,6 +122,62 @@ TEST_F(LabelingCollectorTest, LabelsCachesAndReports) {
   }
   EXPECT_EQ(kept, 7);
   EXPECT_EQ(interactive, 4);
+}
+
+// --select: the curated (interactive) and the non-interactive caches split
+// the labeled scenes; 2645 is the one sample without a kept pair (see the
+// test above), the fixture file 0.csv is skipped for its step count.
+TEST_F(LabelingCollectorTest, SelectionSplitsInteractiveFromNonInteractive) {
+  std::map<SceneSelection, std::vector<std::string>> names;
+  for (SceneSelection selection : {SceneSelection::kInteractive, SceneSelection::kNonInteractive}) {
+    LabelingCollector collector(LabelOptions(), /*collect_pairs=*/false, selection);
+    CacheBuildOptions build;
+    std::string error;
+    build.inputs = ListSceneFiles((dir_ / "scenes").string(), &error);
+    build.output_path = (dir_ / "selected.cache").string();
+    build.show_progress = false;
+    build.processor = collector.Processor();
+    CacheBuildSummary summary;
+    ASSERT_TRUE(BuildDatasetCache(build, &summary, &error)) << error;
+    const bool want_interactive = selection == SceneSelection::kInteractive;
+    EXPECT_EQ(summary.scenes_written, want_interactive ? 4 : 1);
+    EXPECT_EQ(summary.skipped.at(want_interactive ? "deselected_non_interactive"
+                                                  : "deselected_interactive"),
+              want_interactive ? 1 : 4);
+    // Only the real problem keeps a message.
+    ASSERT_EQ(summary.errors.size(), 1u);
+    EXPECT_NE(summary.errors[0].find("0.csv"), std::string::npos) << summary.errors[0];
+    // The report still counts every labeled scene.
+    const LabelReport report = collector.Report(summary);
+    EXPECT_EQ(report.interactive, 4);
+    EXPECT_EQ(report.non_interactive, 1);
+
+    DatasetCacheReader reader;
+    ASSERT_TRUE(reader.Open(build.output_path, &error)) << error;
+    for (int i = 0; i < reader.size(); ++i) {
+      CachedScene cached;
+      ASSERT_TRUE(reader.Read(i, &cached, &error)) << error;
+      InteractionSection section;
+      ASSERT_TRUE(
+          DecodeInteractionSection(cached.sections[kSectionInteractionLabels], &section, &error));
+      EXPECT_EQ(section.interactive, want_interactive) << cached.tensors.name;
+      names[selection].push_back(cached.tensors.name);
+    }
+  }
+  EXPECT_EQ(names[SceneSelection::kNonInteractive], std::vector<std::string>{"2645"});
+  EXPECT_EQ(names[SceneSelection::kInteractive],
+            (std::vector<std::string>{"3700", "3828", "3861", "4791"}));
+}
+
+TEST(SceneSelection, ParsesTheFlagNames) {
+  SceneSelection s = SceneSelection::kAll;
+  ASSERT_TRUE(ParseSceneSelection("interactive", &s));
+  EXPECT_EQ(s, SceneSelection::kInteractive);
+  ASSERT_TRUE(ParseSceneSelection("non_interactive", &s));
+  EXPECT_EQ(s, SceneSelection::kNonInteractive);
+  ASSERT_TRUE(ParseSceneSelection("all", &s));
+  EXPECT_EQ(s, SceneSelection::kAll);
+  EXPECT_FALSE(ParseSceneSelection("curated", &s));
 }
 
 }  // namespace

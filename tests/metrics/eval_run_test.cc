@@ -124,6 +124,21 @@ TEST(CacheEvaluationTest, WritesMetricsJsonWithTheRequiredKeys) {
   EXPECT_EQ(j["counts"]["pairs"], 4);
   EXPECT_EQ(j["eval"]["scenes_skipped"], 1);
   EXPECT_EQ(j["scenes"].size(), 2u);
+  // Per agent class: every row is a car; 8 agents, one of them (record 1's
+  // target) 3 m off and a miss; B's future ends at step 12 in both scenes.
+  ASSERT_EQ(j["per_class"].size(), 1u);
+  for (const nlohmann::json* car : {&j["per_class"]["car"], &j["curated"]["per_class"]["car"]}) {
+    EXPECT_EQ((*car)["agents"]["count"], 8);
+    EXPECT_NEAR((*car)["agents"]["minFDE_6"].get<double>(), 3.0 / 8, kTol);
+    EXPECT_NEAR((*car)["agents"]["minFDE_1"].get<double>(), 3.0 / 8, kTol);
+    EXPECT_DOUBLE_EQ((*car)["agents"]["MR_6"].get<double>(), 1.0 / 8);
+    EXPECT_EQ((*car)["targets"]["count"], 2);
+    EXPECT_NEAR((*car)["targets"]["minFDE_6"].get<double>(), 1.5, kTol);
+    EXPECT_EQ((*car)["partial_future"], 2);
+    EXPECT_EQ((*car)["unevaluated"], 0);
+  }
+  EXPECT_NE(summary.per_class_table.find("Per agent class"), std::string::npos);
+  EXPECT_NE(summary.per_class_table.find("car"), std::string::npos);
 }
 
 TEST(CacheEvaluationTest, PredictionsCsvHoldsEveryTrackGiven) {

@@ -36,6 +36,27 @@ TEST(SsliNetTest, ParameterCountsMatchLaneGcnLayerDefinitions) {
   }
 }
 
+TEST(SsliNetTest, FixedWeightLayoutIsUnchangedByTheTaskWeightsOption) {
+  // The paper's nets (fixed lambdas) have exactly the nine blocks and the
+  // parameter count they had before learned task weights existed; the
+  // learned variant adds one parameter per head in a tenth block.
+  SsliNet plain(NetConfig{});
+  EXPECT_EQ(plain.config().task_weighting, TaskWeighting::kFixed);
+  EXPECT_EQ(plain.layout().blocks().size(), 9u);
+  EXPECT_EQ(plain.layout().size(), 2108073);
+  EXPECT_EQ(plain.layout().FindBlock("task_weights"), -1);
+  EXPECT_EQ(plain.layout().blocks().back().name, "pretext_ti");
+  NetConfig heads;
+  heads.pretext = {true, true, true, true};
+  const int64_t with_heads = 2108073 + 4 * (50176 + 33280) + 129 * (6 + 24 + 18 + 30);
+  EXPECT_EQ(SsliNet(heads).layout().size(), with_heads);
+  EXPECT_EQ(SsliNet(heads).layout().blocks().size(), 9u);
+  heads.task_weighting = TaskWeighting::kUncertainty;
+  SsliNet learned(heads);
+  EXPECT_EQ(learned.layout().size(), with_heads + 4);
+  EXPECT_EQ(BlockSize(learned, kTaskWeightsBlock), 4);
+}
+
 TEST(SsliNetTest, FullLaneGcnDiffersExactlyByA2mAndM2m) {
   // LaneGCN proper: 4 MapNet blocks, A2A x 2, plus A2M and M2M = 3,701,161. A2M is
   // Linear(132, 128, GN) 17,152 + 2 Att 265,472; M2M is 4 LaneConv blocks 1,050,624.

@@ -1,7 +1,10 @@
 // SPEC §6 stop-gradient: a pretext loss restricted to {a2a, pretext_*}
 // leaves exactly zero gradient in every other block, one forward pass serves
-// both losses, and the no-A2A variants keep bit-identical backbones.
+// both losses, and the no-A2A variants keep bit-identical backbones -- also
+// with learned task weights, whose block only the pretext terms reach.
 #include <cmath>
+#include <span>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -153,6 +156,114 @@ TEST(StopGradientVariantTest, NoA2aVariantsKeepBitIdenticalBackbones) {
   ASSERT_EQ(pa.size(), net_a.layout().blocks()[kHeaderBlock].offset +
                            net_a.layout().blocks()[kHeaderBlock].size);
   EXPECT_GT(pb.BlockGradientNorm(kPretextRgBlock), 0);
+  for (int64_t i = 0; i < pa.size(); ++i) ASSERT_EQ(pa.values()[i], pb.values()[i]) << i;
+}
+
+// The pretext terms as BackwardPretext() takes them, lambda = 1.
+template <typename T>
+std::vector<PretextTerm<T>> PretextTerms(const NetOutputs<T>& out) {
+  std::vector<PretextTerm<T>> terms;
+  for (int t = 0; t < kNumPretextTasks; ++t) {
+    PretextTerm<T> term;
+    term.task = t;
+    term.loss = Weighted(out.pretext[t], 3 + t);
+    terms.push_back(term);
+  }
+  return terms;
+}
+
+NetConfig LearnedWeights(NetConfig config) {
+  config.task_weighting = TaskWeighting::kUncertainty;
+  return config;
+}
+
+TEST(StopGradientLearnedWeightsTest, PretextTermsReachOnlyA2aHeadsAndTaskWeights) {
+  test::TestBatch tb;
+  tb.Add(test::SmallScene(3, 30, 91));
+  tb.Add(test::SmallScene(4, 30, 92));
+  tb.Collate();
+  SsliNet net(LearnedWeights(test::SmallConfig()));
+  ASSERT_EQ(net.layout().blocks().size(), static_cast<size_t>(kTaskWeightsBlock) + 1);
+  Parameters<double> params(net.layout());
+  test::RandomizeParameters(93, &params);
+  Tape<double> tape;
+  NetOutputs<double> out = net.Forward(params, tb.batch, tb.pairs, &tape);
+  const std::vector<PretextTerm<double>> terms = PretextTerms(out);
+  net.BackwardPretext(&params, std::span<const PretextTerm<double>>(terms), &tape);
+  for (int b = 0; b <= kTaskWeightsBlock; ++b) {
+    const std::span<const double> g = params.block_gradients(b);
+    if (IsPretextBlock(b)) {
+      EXPECT_GT(params.BlockGradientNorm(b), 0) << NetBlockName(static_cast<NetBlock>(b));
+    } else {
+      for (size_t i = 0; i < g.size(); ++i) {
+        ASSERT_EQ(g[i], 0.0) << NetBlockName(static_cast<NetBlock>(b)) << " [" << i << "]";
+      }
+    }
+  }
+  // The main loss never reaches the task weights.
+  params.ZeroGradients();
+  tape.Backward(MainLoss(out));
+  for (double g : params.block_gradients(kTaskWeightsBlock)) EXPECT_EQ(g, 0.0);
+}
+
+TEST(StopGradientLearnedWeightsTest, BackboneGradientIsTheFixedWeightNets) {
+  // Same seed, same shared parameters: the main loss's gradient, and the sum
+  // with the pretext sweep outside A2A and the heads, are bit-identical with
+  // and without the task_weights block.
+  test::TestBatch tb;
+  tb.Add(test::SmallScene(3, 30, 94));
+  tb.Collate();
+  SsliNet fixed(test::SmallConfig()), learned(LearnedWeights(test::SmallConfig()));
+  Parameters<float> pf(fixed.layout()), pl(learned.layout());
+  pf.Initialize(95);
+  pl.Initialize(95);
+  Tape<float> tf, tl;
+  const NetOutputs<float> of = fixed.Forward(pf, tb.batch, tb.pairs, &tf);
+  const NetOutputs<float> ol = learned.Forward(pl, tb.batch, tb.pairs, &tl);
+  tf.Backward(MainLoss(of));
+  tl.Backward(MainLoss(ol));
+  const std::vector<PretextTerm<float>> terms_f = PretextTerms(of), terms_l = PretextTerms(ol);
+  // s_t = 0: exp(-s_t) = 1, the fixed lambdas.
+  fixed.BackwardPretext(&pf, std::span<const PretextTerm<float>>(terms_f), &tf);
+  learned.BackwardPretext(&pl, std::span<const PretextTerm<float>>(terms_l), &tl);
+  for (int64_t i = 0; i < pf.size(); ++i) ASSERT_EQ(pl.gradients()[i], pf.gradients()[i]) << i;
+  EXPECT_EQ(ol.reg.value()[0], of.reg.value()[0]);
+}
+
+TEST(StopGradientLearnedWeightsTest, NoA2aVariantsKeepBitIdenticalBackbones) {
+  // The paper's control with learned weights: ten SGD steps of no-A2A with
+  // and without all pretext heads and their task weights.
+  test::TestBatch tb;
+  tb.Add(test::SmallScene(3, 30, 96));
+  tb.Add(test::SmallScene(3, 30, 97));
+  tb.Collate();
+  NetConfig plain = test::SmallConfig();
+  plain.use_a2a = false;
+  plain.pretext = {false, false, false, false};
+  NetConfig with_pretext = LearnedWeights(plain);
+  with_pretext.pretext = {true, true, true, true};
+  SsliNet net_a(plain), net_b(with_pretext);
+  Parameters<float> pa(net_a.layout()), pb(net_b.layout());
+  pa.Initialize(98);
+  pb.Initialize(98);
+  Tape<float> ta, tb_tape;
+  for (int step = 0; step < 10; ++step) {
+    pa.ZeroGradients();
+    pb.ZeroGradients();
+    ta.Reset();
+    tb_tape.Reset();
+    NetOutputs<float> oa = net_a.Forward(pa, tb.batch, tb.pairs, &ta);
+    ta.Backward(MainLoss(oa));
+    NetOutputs<float> ob = net_b.Forward(pb, tb.batch, tb.pairs, &tb_tape);
+    tb_tape.Backward(MainLoss(ob));
+    const std::vector<PretextTerm<float>> terms = PretextTerms(ob);
+    net_b.BackwardPretext(&pb, std::span<const PretextTerm<float>>(terms), &tb_tape);
+    for (int64_t i = 0; i < pa.size(); ++i) pa.values()[i] -= 0.01f * pa.gradients()[i];
+    for (int64_t i = 0; i < pb.size(); ++i) pb.values()[i] -= 0.01f * pb.gradients()[i];
+  }
+  EXPECT_GT(pb.BlockGradientNorm(kTaskWeightsBlock), 0);
+  // The learned weights moved away from 1 (s_t away from 0).
+  for (float s : pb.block_values(kTaskWeightsBlock)) EXPECT_NE(s, 0.0f);
   for (int64_t i = 0; i < pa.size(); ++i) ASSERT_EQ(pa.values()[i], pb.values()[i]) << i;
 }
 

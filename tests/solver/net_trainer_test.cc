@@ -147,6 +147,27 @@ TEST_F(NetTrainerTest, LoggingAndValidationIntervals) {
   EXPECT_TRUE(std::filesystem::exists(end_only.run_dir + "/best.ckpt"));
 }
 
+// Step-based validation (learning curves of short runs): every 5th step,
+// whatever the epoch boundaries (3 steps per epoch here).
+TEST_F(NetTrainerTest, ValidationEveryNSteps) {
+  NetTrainingOptions o = test::QuickTraining(cache_path_, dir_ + "/steps");
+  o.validate_every_epochs = 0;
+  o.validate_every_iterations = 5;
+  o.log_every_iterations = 4;  // validated steps are logged anyway
+  NetTrainingResult result;
+  std::string error;
+  ASSERT_TRUE(TrainNetwork(o, &result, &error)) << error;
+  std::set<int> validated;
+  for (const Json& r : Log(o.run_dir))
+    if (r.contains("val")) validated.insert(r["step"].get<int>());
+  EXPECT_EQ(validated, (std::set<int>{5, 10}));
+  EXPECT_EQ(result.last_validation.count, 5);  // and the final weights (step 12)
+
+  o.validate_every_iterations = -1;
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_NE(error.find("validate_every_iterations"), std::string::npos) << error;
+}
+
 TEST_F(NetTrainerTest, LbfgsThroughCeres) {
   NetTrainingOptions o = test::QuickTraining(cache_path_, dir_ + "/run");
   o.solver = "lbfgs";

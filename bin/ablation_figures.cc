@@ -1,0 +1,193 @@
+#include "bin/ablation_figures.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+#include <vector>
+
+#include "interact/interaction_section.h"
+#include "io/argoverse_csv.h"
+#include "io/atomic_file.h"
+#include "io/dataset_cache.h"
+#include "io/map_catalog.h"
+#include "io/scene_svg.h"
+#include "solver/predict.h"
+
+namespace ssli {
+namespace {
+
+using Json = nlohmann::json;
+
+constexpr double kPanelRadius = 45.0;  // metres around the target
+constexpr double kPixelsPerMetre = 5.0;
+
+// Target minFDE_6 per curated scene of a run's eval_val/metrics.json.
+bool TargetFde(const std::string& run, std::map<std::string, double>* fde, std::string* error) {
+  const std::string path = run + "/eval_val/metrics.json";
+  std::string text;
+  if (!ReadFileToString(path, &text, error)) return false;
+  Json j;
+  try {
+    j = Json::parse(text);
+  } catch (const std::exception& e) {
+    *error = path + ": not JSON: " + e.what();
+    return false;
+  }
+  if (!j.contains("scenes")) {
+    *error = path + ": no per-scene values (\"scenes\")";
+    return false;
+  }
+  for (const Json& s : j["scenes"]) {
+    if (s.value("interactive", Json(false)) != Json(true)) continue;
+    const Json& t = s["target_6"];
+    if (t.is_object() && t["minFDE"].is_number()) (*fde)[s["scene"]] = t["minFDE"].get<double>();
+  }
+  return true;
+}
+
+std::string Fixed(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.2f", v);
+  return text;
+}
+
+// The modes of the target and its interacting agents.
+std::vector<PredictedMode> DrawnModes(const solver::ScenePrediction& p,
+                                      const std::set<std::string>& drawn) {
+  std::vector<PredictedMode> modes;
+  for (const solver::PredictedActor& a : p.actors) {
+    if (!drawn.count(a.track_id)) continue;
+    for (size_t k = 0; k < a.modes.size(); ++k) {
+      PredictedMode m;
+      m.track_id = a.track_id;
+      m.probability = a.probabilities[k];
+      m.xy.assign(a.modes[k].begin(), a.modes[k].end());
+      modes.push_back(std::move(m));
+    }
+  }
+  return modes;
+}
+
+// An <svg> document as a group at (x, y) of a larger one.
+std::string Placed(const std::string& svg, double x, double y) {
+  std::string body = svg;
+  if (body.rfind("<?xml", 0) == 0) body = body.substr(body.find("?>") + 2);
+  char head[96];
+  std::snprintf(head, sizeof head, "<g transform=\"translate(%.0f,%.0f)\">", x, y);
+  return head + body + "</g>\n";
+}
+
+}  // namespace
+
+bool MakeQualitativeFigure(const QualitativeFigureOptions& o, std::string* svg,
+                           std::string* error) {
+  std::map<std::string, double> base_fde, pretext_fde;
+  if (!TargetFde(o.baseline_run, &base_fde, error) || !TargetFde(o.pretext_run, &pretext_fde, error))
+    return false;
+  // Improvement per scene; best first, ties by name.
+  std::vector<std::pair<double, std::string>> gains;
+  for (const auto& [scene, fde] : base_fde) {
+    auto it = pretext_fde.find(scene);
+    if (it != pretext_fde.end()) gains.push_back({fde - it->second, scene});
+  }
+  if (gains.empty()) {
+    *error = o.baseline_run + ", " + o.pretext_run + ": no curated scene evaluated by both";
+    return false;
+  }
+  std::sort(gains.begin(), gains.end(), [](const auto& a, const auto& b) {
+    return a.first != b.first ? a.first > b.first : a.second < b.second;
+  });
+  std::vector<std::string> chosen;
+  for (int i = 0; i < o.scenes && i < static_cast<int>(gains.size()); ++i)
+    chosen.push_back(gains[i].second);
+  for (int i = 0; i < o.scenes / 2 && static_cast<int>(gains.size()) - 1 - i >= o.scenes; ++i)
+    chosen.push_back(gains[gains.size() - 1 - i].second);
+
+  // Records of the chosen scenes and their interacting agents.
+  DatasetCacheReader cache;
+  if (!cache.Open(o.val_cache, error)) return false;
+  const std::set<std::string> wanted(chosen.begin(), chosen.end());
+  std::map<std::string, int64_t> record_of;
+  std::map<std::string, std::set<std::string>> drawn_tracks;
+  for (int i = 0; i < cache.size() && record_of.size() < wanted.size(); ++i) {
+    CachedScene cached;
+    if (!cache.Read(i, &cached, error)) return false;
+    if (!wanted.count(cached.tensors.name)) continue;
+    record_of[cached.tensors.name] = i;
+    std::set<std::string>& drawn = drawn_tracks[cached.tensors.name];
+    drawn.insert(cached.tensors.track_id[0]);
+    InteractionSection section;
+    auto it = cached.sections.find(kSectionInteractionLabels);
+    if (it != cached.sections.end() && DecodeInteractionSection(it->second, &section, error)) {
+      for (const InteractionPair& p : section.pairs)
+        if (p.kept) drawn.insert(cached.tensors.track_id[p.actor]);
+    }
+  }
+  solver::PredictOptions predict;
+  for (const std::string& name : chosen) {
+    if (!record_of.count(name)) {
+      *error = o.val_cache + ": scene '" + name + "' of the evaluations is not in the cache";
+      return false;
+    }
+    predict.records.push_back(record_of[name]);
+  }
+  predict.batch_size = 1;
+  std::vector<solver::ScenePrediction> base_pred, pretext_pred;
+  for (auto [run, out] : {std::pair{&o.baseline_run, &base_pred}, {&o.pretext_run, &pretext_pred}}) {
+    solver::TrainedNet trained;
+    if (!solver::LoadTrainedNet(*run + "/last.ckpt", &trained, error) ||
+        !solver::PredictScenes(trained, cache, predict, out, error)) {
+      return false;
+    }
+  }
+
+  MapCatalog maps;
+  if (!o.map.empty() && !maps.Open(o.map, error)) return false;
+  const double panel = 2 * kPanelRadius * kPixelsPerMetre;
+  const double row_height = panel + 40 + 16;
+  std::ostringstream body;
+  for (size_t r = 0; r < chosen.size(); ++r) {
+    Scene scene;
+    const std::string path = o.scene_dir + "/" + chosen[r] + ".csv";
+    if (!ReadArgoverseCsv(path, &scene, error)) return false;
+    const VectorMap* map = nullptr;
+    if (!o.map.empty() && !maps.ForCity(scene.city, &map, error)) return false;
+    const bool worse = base_fde[chosen[r]] < pretext_fde[chosen[r]];
+    for (int side = 0; side < 2; ++side) {
+      SceneSvgOptions s;
+      s.view_radius = kPanelRadius;
+      s.pixels_per_metre = kPixelsPerMetre;
+      s.highlight = drawn_tracks[chosen[r]];
+      s.highlight.erase(base_pred[r].actors[0].track_id);  // the target keeps its colour
+      const solver::ScenePrediction& p = side == 0 ? base_pred[r] : pretext_pred[r];
+      s.predictions = DrawnModes(p, drawn_tracks[chosen[r]]);
+      const double fde = side == 0 ? base_fde[chosen[r]] : pretext_fde[chosen[r]];
+      s.title = chosen[r] + (worse ? " (worse)" : "") + " | " +
+                (side == 0 ? o.baseline_label : o.pretext_label) + " | target minFDE_6 " +
+                Fixed(fde) + " m";
+      body << Placed(RenderSceneSvg(scene, map, s), side * (panel + 16), 40 + r * row_height);
+    }
+  }
+  std::ostringstream out;
+  const double width = 2 * panel + 16;
+  const double height = 40 + chosen.size() * row_height;
+  out << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << width << "\" height=\"" << height
+      << "\" viewBox=\"0 0 " << width << " " << height << "\">\n"
+      << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
+      << "<text x=\"8\" y=\"16\" font-family=\"sans-serif\" font-size=\"13\">Left: "
+      << o.baseline_label << ". Right: " << o.pretext_label
+      << ". Rows: the curated validation scenes where the pretext model's target minFDE_6 "
+         "improves most, then where it worsens most.</text>\n"
+      << "<text x=\"8\" y=\"32\" font-family=\"sans-serif\" font-size=\"12\">Red: interacting "
+         "agents (SPEC §2); the K = 6 modes of the target and its interacting agents, opacity "
+         "by probability.</text>\n"
+      << body.str() << "</svg>\n";
+  *svg = out.str();
+  return true;
+}
+
+}  // namespace ssli

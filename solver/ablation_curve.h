@@ -1,0 +1,22 @@
+// The ablation study's learning curves: validation minFDE_6 (curated
+// validation scenes) against training steps, one line per variant, the
+// mean over its seeds at each validated step (steps every seed reached),
+// from the runs' results files' "curve" (bin/ablation_worker.h).
+//
+//   std::string svg = LearningCurveSvg(results);
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "solver/svg_plot.h"
+
+namespace ssli::solver {
+
+// One series per variant, in first-appearance order.
+std::vector<PlotSeries> LearningCurves(const std::vector<nlohmann::ordered_json>& results);
+
+std::string LearningCurveSvg(const std::vector<nlohmann::ordered_json>& results);
+
+}  // namespace ssli::solver

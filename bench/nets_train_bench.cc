@@ -18,7 +18,9 @@
 // area, so densities and neighbour counts stay those of a real scene).
 // --cache reads the first --batch scenes of a dataset cache instead of
 // generating synthetic ones. --export_batch writes the batch for the twin.
-// Each measurement is one line of key=value pairs starting with "ssli".
+// Each measurement is one line of key=value pairs starting with "ssli";
+// "ssli relations" and "ssli m2a_nodes" describe the batch's lane graph
+// (the rows the sparse LaneConv paths of nets/ops_graph.h work on).
 #include <sys/resource.h>
 #include <time.h>
 
@@ -40,6 +42,7 @@
 #include "io/dataset_cache.h"
 #include "io/scene_tensors.h"
 #include "nets/kernels/kernels.h"
+#include "nets/map_net.h"
 #include "nets/ops_basic.h"
 #include "nets/sharded_step.h"
 #include "nets/ssli_net.h"
@@ -255,7 +258,70 @@ Var<T> WeightedSum(const Var<T>& v, void*) {
   return Sum(Mul(v, w));
 }
 
+// Per lane relation (pre 1..32, suc 1..32, left, right): edges and the
+// fraction of nodes that receive (u) / send (v) an edge -- the rows the
+// sparse GraphConv path (nets/ops_graph.h) computes on.
+void PrintRelations(const LaneGraph& graph) {
+  const EdgeList* relations[kNumLaneRelations];
+  for (int i = 0; i < kNumDilations; ++i) {
+    relations[i] = &graph.pre[i];
+    relations[kNumDilations + i] = &graph.suc[i];
+  }
+  relations[2 * kNumDilations] = &graph.left;
+  relations[2 * kNumDilations + 1] = &graph.right;
+  const int nodes = graph.num_nodes();
+  std::printf("ssli relations nodes=%d (edges,u_frac,v_frac):", nodes);
+  for (const EdgeList* r : relations) {
+    std::vector<char> has_u(nodes, 0), has_v(nodes, 0);
+    for (int e = 0; e < r->size(); ++e) {
+      has_u[r->u[e]] = 1;
+      has_v[r->v[e]] = 1;
+    }
+    const double u = std::count(has_u.begin(), has_u.end(), 1);
+    const double v = std::count(has_v.begin(), has_v.end(), 1);
+    std::printf(" %d,%.2f,%.2f", r->size(), nodes ? u / nodes : 0.0, nodes ? v / nodes : 0.0);
+  }
+  std::printf("\n");
+}
+
+// Lane nodes M2A reads (within m2a_distance of an actor of their scene),
+// and those plus their one-hop neighbours over all relations (what the last
+// MapNet block's LaneConv reads): the rows MapNet's last block and its
+// first would need if MapNet were evaluated only where it is used.
+void PrintUsedNodes(const SceneBatch& batch, double distance) {
+  const LaneGraph& graph = batch.graph;
+  const int nodes = graph.num_nodes();
+  std::vector<char> used(nodes, 0);
+  for (int s = 0; s < batch.num_scenes(); ++s) {
+    for (int a = batch.actor_offset[s]; a < batch.actor_offset[s + 1]; ++a) {
+      for (int n = batch.node_offset[s]; n < batch.node_offset[s + 1]; ++n) {
+        const double dx = double{batch.ctrs(a, 0)} - graph.ctrs(n, 0);
+        const double dy = double{batch.ctrs(a, 1)} - graph.ctrs(n, 1);
+        if (dx * dx + dy * dy <= distance * distance) used[n] = 1;
+      }
+    }
+  }
+  std::vector<char> reach = used;
+  auto spread = [&](const EdgeList& e) {
+    for (int i = 0; i < e.size(); ++i) {
+      if (used[e.u[i]]) reach[e.v[i]] = 1;
+    }
+  };
+  for (int i = 0; i < kNumDilations; ++i) {
+    spread(graph.pre[i]);
+    spread(graph.suc[i]);
+  }
+  spread(graph.left);
+  spread(graph.right);
+  const double u = std::count(used.begin(), used.end(), 1);
+  const double r = std::count(reach.begin(), reach.end(), 1);
+  std::printf("ssli m2a_nodes used_frac=%.3f one_hop_frac=%.3f\n", nodes ? u / nodes : 0.0,
+              nodes ? r / nodes : 0.0);
+}
+
 void Run(const Flags& flags, int scale, const Batch& b) {
+  PrintRelations(b.batch.graph);
+  PrintUsedNodes(b.batch, NetConfig().m2a_distance);
   NetConfig config;
   if (flags.pretext) config.pretext = {true, true, true, true};
   SsliNet net(config);

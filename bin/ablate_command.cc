@@ -15,7 +15,8 @@
 // DIR/results/<run>.json) are kept, stopped ones continue from their last
 // checkpoint. A study directory refuses other options (DIR/plan.json).
 // Writes DIR/table1.md/.json, DIR/table2.md/.json, DIR/val_curve.svg,
-// DIR/qualitative.svg (with --data), and prints the tables.
+// DIR/qualitative.svg (with --data), and prints the tables; --tables_only
+// does only that, from the runs finished so far.
 #include <fcntl.h>
 #include <gflags/gflags.h>
 #include <glog/logging.h>
@@ -58,6 +59,9 @@ DEFINE_string(variants, "",
 DEFINE_int32(parallel, 2, "runs trained at the same time (one kernel thread each)");
 DEFINE_int32(val_points, 5, "validations per run for the learning curve");
 DEFINE_int32(figure_scenes, 4, "scenes of the qualitative figure where the pretext model gains most");
+DEFINE_bool(tables_only, false,
+            "only write the tables and figures of the runs finished so far (no training; "
+            "safe while the study runs)");
 DEFINE_string(worker, "", "(internal) run only this run key, e.g. dm.seed2");
 
 namespace ssli {
@@ -352,6 +356,15 @@ int RunAblate(const std::vector<std::string>& args) {
   }
   if (!FLAGS_worker.empty()) return RunWorker(options);
 
+  if (FLAGS_tables_only) {
+    if (!fs::exists(options.out_dir + "/plan.json") || !CheckPlan(options, &error) ||
+        !WriteOutputs(options, solver::PlanRuns(options), &error)) {
+      std::cerr << "ssli ablate: " << (error.empty() ? options.out_dir + ": no study here" : error)
+                << "\n";
+      return 1;
+    }
+    return 0;
+  }
   std::error_code ec;
   fs::create_directories(options.out_dir + "/results", ec);
   if (ec) {

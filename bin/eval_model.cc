@@ -106,6 +106,8 @@ bool EvaluateModelOnCache(const EvalModelOptions& options, EvalSummary* summary,
     std::vector<ScoredScene> scored;
     solver::PredictOptions predict;
     predict.batch_size = options.batch_size;
+    // The worker's tape and batch buffers, reused chunk after chunk.
+    solver::PredictWorkspace workspace;
     for (int64_t c; (c = next_chunk.fetch_add(1)) < num_chunks;) {
       predict.records.clear();
       for (int64_t r = c * chunk; r < std::min(num_records, (c + 1) * chunk); ++r)
@@ -119,7 +121,7 @@ bool EvaluateModelOnCache(const EvalModelOptions& options, EvalSummary* summary,
             predicted.push_back(ToRecordPredictions(std::move(scene)));
             return true;
           },
-          &problem);
+          &workspace, &problem);
       const double predict_seconds =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       if (ok) evaluation.ScoreScenes(predicted, /*threads=*/1, &scored);

@@ -13,23 +13,139 @@ namespace {
 // Nodes per chunk: a chunk's [x | A_1 x | ... | A_R x] (512 x 1920 floats,
 // 4 MB) stays in cache between the gather and the GEMM (measured best of 256..1024).
 constexpr int64_t kChunkRows = 512;
+// Relations per GraphRelations the split into dense and sparse ones handles.
+constexpr int kMaxRelations = 64;
 
-// Rows [r0, r0 + rows) of [x | A_1 x | ... | A_R x] (A_r sums over the
-// compressed rows of relation r, reversed: over its transpose) into `out`
-// (rows x (R+1)*cols).
+bool SparseForward(const RelationIndex& ri, int64_t m) {
+  return ri.target_rows != nullptr &&
+         static_cast<double>(ri.num_target_rows) < kSparseRelationFraction * static_cast<double>(m);
+}
+
+bool SparseBackward(const RelationIndex& ri, int64_t m) {
+  return ri.source_rows != nullptr &&
+         static_cast<double>(ri.num_source_rows) < kSparseRelationFraction * static_cast<double>(m);
+}
+
+// The relations of `rel` split by `sparse(ri, m)`: dense ones go to the
+// one-GEMM chunks, sparse ones are computed on their compact rows.
+struct RelationSplit {
+  int dense[kMaxRelations];
+  int sparse[kMaxRelations];
+  int num_dense = 0;
+  int num_sparse = 0;
+  int64_t max_sparse_rows = 0;
+};
+
+RelationSplit SplitRelations(const GraphRelations& rel, bool backward) {
+  CHECK_LE(rel.num_relations, kMaxRelations) << "GraphConv: too many relations";
+  RelationSplit split;
+  for (int k = 0; k < rel.num_relations; ++k) {
+    const RelationIndex& ri = rel.relations[k];
+    if (backward ? SparseBackward(ri, rel.num_nodes) : SparseForward(ri, rel.num_nodes)) {
+      split.sparse[split.num_sparse++] = k;
+      split.max_sparse_rows = std::max(split.max_sparse_rows,
+                                       backward ? ri.num_source_rows : ri.num_target_rows);
+    } else {
+      split.dense[split.num_dense++] = k;
+    }
+  }
+  return split;
+}
+
+// Weight block of column block j of the dense GEMM: 0 (the node itself) or
+// relation dense[j - 1] + 1.
+int64_t DenseBlock(const RelationSplit& split, int j) {
+  return j == 0 ? 0 : split.dense[j - 1] + 1;
+}
+
+// Rows [r0, r0 + rows) of [x | A_d1 x | ... | A_dn x] for the dense
+// relations d (A_r sums over the compressed rows of relation r, reversed:
+// over its transpose) into `out` (rows x (n+1)*cols).
 template <typename T>
-void GatherRelations(const T* x, int64_t cols, const GraphRelations& rel, bool reversed,
-                     int64_t r0, int64_t rows, T* out) {
-  const int64_t width = (rel.num_relations + 1) * cols;
+void GatherRelations(const T* x, int64_t cols, const GraphRelations& rel,
+                     const RelationSplit& split, bool reversed, int64_t r0, int64_t rows, T* out) {
+  const int64_t width = (split.num_dense + 1) * cols;
   for (int64_t r = 0; r < rows; ++r) {
     std::memcpy(out + r * width, x + (r0 + r) * cols, sizeof(T) * cols);
   }
-  for (int k = 0; k < rel.num_relations; ++k) {
-    const RelationIndex& ri = rel.relations[k];
+  for (int j = 0; j < split.num_dense; ++j) {
+    const RelationIndex& ri = rel.relations[split.dense[j]];
     const int32_t* offsets = reversed ? ri.source_offsets : ri.target_offsets;
     const int32_t* index = reversed ? ri.targets : ri.sources;
-    kernels::SegmentSumRows(rows, cols, x, cols, offsets + r0, index, out + (k + 1) * cols, width,
+    kernels::SegmentSumRows(rows, cols, x, cols, offsets + r0, index, out + (j + 1) * cols, width,
                             false);
+  }
+}
+
+// The rows of dy (m x out) that hold a non-zero value, ascending, into
+// `rows`; returns their count.
+template <typename T>
+int64_t NonZeroRows(const T* dy, int64_t m, int64_t out, int32_t* rows) {
+  int64_t n = 0;
+  for (int64_t u = 0; u < m; ++u) {
+    const T* d = dy + u * out;
+    bool zero = true;
+    for (int64_t o = 0; o < out && zero; ++o) zero = d[o] == T(0);
+    if (!zero) rows[n++] = static_cast<int32_t>(u);
+  }
+  return n;
+}
+
+// GraphConvBackward when only the n rows `rows` of dy are non-zero (e.g. a
+// MapNet output that M2A reads near the actors only): with
+// X = [x | A_1 x | ... | A_R x] and P = dy W (M x (R+1)*in),
+//   dW = dy^T X   and   dx = P_0 + sum_r A_r^T P_r,
+// both on the non-zero rows alone (zero rows add nothing).
+template <typename T>
+void RowSparseBackward(Tape<T>* tape, const T* dy, const T* x, int64_t in, const T* w,
+                       int64_t out, const GraphRelations& rel, const int32_t* rows, int64_t n,
+                       T* dx, bool accumulate_dx, T* dw) {
+  const int64_t m = rel.num_nodes;
+  const int64_t width = (rel.num_relations + 1) * in;
+  if (dx && !accumulate_dx) std::memset(dx, 0, sizeof(T) * m * in);
+  const int64_t chunk_rows = std::min(n, kChunkRows);
+  T* dy_rows = tape->template Scratch<T>(0, chunk_rows * out);
+  T* gathered = dw ? tape->template Scratch<T>(2, chunk_rows * width) : nullptr;
+  T* product = dx ? tape->template Scratch<T>(1, chunk_rows * width) : nullptr;
+  for (int64_t c0 = 0; c0 < n; c0 += kChunkRows) {
+    const int64_t count = std::min(kChunkRows, n - c0);
+    const int32_t* chunk = rows + c0;
+    kernels::GatherRows(count, out, dy, out, chunk, dy_rows, out, false);
+    if (dw) {
+      kernels::GatherRows(count, in, x, in, chunk, gathered, width, false);
+      for (int k = 0; k < rel.num_relations; ++k) {
+        const RelationIndex& ri = rel.relations[k];
+        for (int64_t i = 0; i < count; ++i) {
+          T* d = gathered + i * width + (k + 1) * in;
+          std::memset(d, 0, sizeof(T) * in);
+          for (int32_t e = ri.target_offsets[chunk[i]]; e < ri.target_offsets[chunk[i] + 1]; ++e) {
+            const T* src = x + static_cast<int64_t>(ri.sources[e]) * in;
+            for (int64_t c = 0; c < in; ++c) d[c] += src[c];
+          }
+        }
+      }
+      kernels::Gemm(true, false, out, width, count, T(1), dy_rows, out, gathered, width, T(1), dw,
+                    width);
+    }
+    if (dx) {
+      kernels::Gemm(false, false, count, width, out, T(1), dy_rows, out, w, width, T(0), product,
+                    width);
+      for (int64_t i = 0; i < count; ++i) {
+        const T* p = product + i * width;
+        T* d = dx + static_cast<int64_t>(chunk[i]) * in;
+        for (int64_t c = 0; c < in; ++c) d[c] += p[c];
+      }
+      for (int k = 0; k < rel.num_relations; ++k) {
+        const RelationIndex& ri = rel.relations[k];
+        for (int64_t i = 0; i < count; ++i) {
+          const T* p = product + i * width + (k + 1) * in;
+          for (int32_t e = ri.target_offsets[chunk[i]]; e < ri.target_offsets[chunk[i] + 1]; ++e) {
+            T* d = dx + static_cast<int64_t>(ri.sources[e]) * in;
+            for (int64_t c = 0; c < in; ++c) d[c] += p[c];
+          }
+        }
+      }
+    }
   }
 }
 
@@ -40,12 +156,43 @@ void GraphConvForward(Tape<T>* tape, const T* x, int64_t in, const T* w, int64_t
                       const GraphRelations& relations, T* y, bool accumulate) {
   const int64_t m = relations.num_nodes;
   const int64_t blocks = relations.num_relations + 1;
-  T* chunk = tape->template Scratch<T>(2, std::min(m, kChunkRows) * blocks * in);
+  const RelationSplit split = SplitRelations(relations, /*backward=*/false);
+  const int64_t width = (split.num_dense + 1) * in;
+  // Slot 0: the dense relations' weight blocks packed side by side (when
+  // some are left out), then the sparse relations' compact rows.
+  const int64_t packed = split.num_sparse > 0 ? out * width : 0;
+  T* slot0 = tape->template Scratch<T>(0, packed + split.max_sparse_rows * (in + out));
+  const T* dense_w = w;
+  int64_t ldw = blocks * in;
+  if (split.num_sparse > 0) {
+    for (int64_t o = 0; o < out; ++o) {
+      for (int j = 0; j <= split.num_dense; ++j) {
+        std::memcpy(slot0 + o * width + j * in, w + o * blocks * in + DenseBlock(split, j) * in,
+                    sizeof(T) * in);
+      }
+    }
+    dense_w = slot0;
+    ldw = width;
+  }
+  T* chunk = tape->template Scratch<T>(2, std::min(m, kChunkRows) * width);
   for (int64_t r0 = 0; r0 < m; r0 += kChunkRows) {
     const int64_t rows = std::min(kChunkRows, m - r0);
-    GatherRelations(x, in, relations, /*reversed=*/false, r0, rows, chunk);
-    kernels::Gemm(false, true, rows, out, blocks * in, T(1), chunk, blocks * in, w, blocks * in,
-                  T(accumulate), y + r0 * out, out);
+    GatherRelations(x, in, relations, split, /*reversed=*/false, r0, rows, chunk);
+    kernels::Gemm(false, true, rows, out, width, T(1), chunk, width, dense_w, ldw, T(accumulate),
+                  y + r0 * out, out);
+  }
+  // y[u] += (sum_{v in E_r(u)} x[v]) W_{r+1}^T on the u with edges only.
+  T* gathered = slot0 + packed;
+  T* product = gathered + split.max_sparse_rows * in;
+  for (int j = 0; j < split.num_sparse; ++j) {
+    const int k = split.sparse[j];
+    const RelationIndex& ri = relations.relations[k];
+    const int64_t n = ri.num_target_rows;
+    if (n == 0) continue;
+    kernels::SegmentSumRows(n, in, x, in, ri.target_row_offsets, ri.sources, gathered, in, false);
+    kernels::Gemm(false, true, n, out, in, T(1), gathered, in, w + (k + 1) * in, blocks * in, T(0),
+                  product, out);
+    kernels::ScatterAddRows(n, out, product, out, ri.target_rows, y, out);
   }
 }
 
@@ -56,41 +203,78 @@ void GraphConvBackward(Tape<T>* tape, const T* dy, const T* x, int64_t in, const
   // With Y = [dy | A_1^T dy | ... | A_R^T dy] (M x (R+1)*out) and the weight
   // blocks stacked by rows, V = [W_0; W_1; ...] ((R+1)*out x in):
   //   dx = Y V   and   dV = Y^T x,
-  // so one gather of Y per chunk serves both products.
+  // so one gather of Y per chunk serves both products (dense relations).
+  // A sparse relation r computes Z = (A_r^T dy) on the v with outgoing
+  // edges only: dx[v] += Z W_r and dW_r += Z^T x[v].
   const int64_t m = relations.num_nodes;
   const int64_t blocks = relations.num_relations + 1;
   if (dx == nullptr && dw == nullptr) return;
-  T* stacked = nullptr;
+  // An adjoint that is zero on most rows costs only its non-zero rows.
+  int32_t* nonzero = tape->template NewArray<int32_t>(m);
+  const int64_t n = NonZeroRows(dy, m, out, nonzero);
+  if (static_cast<double>(n) < kSparseRelationFraction * static_cast<double>(m)) {
+    RowSparseBackward(tape, dy, x, in, w, out, relations, nonzero, n, dx, accumulate_dx, dw);
+    return;
+  }
+  const RelationSplit split = SplitRelations(relations, /*backward=*/true);
+  const int64_t dense_blocks = split.num_dense + 1;
+  const int64_t width = dense_blocks * out;
+  const int64_t stacked_size = dx ? dense_blocks * out * in : 0;
+  // Slot 1: the stacked dense weights, then the sparse relations' Z, Z W_r
+  // and x rows.
+  T* slot1 = tape->template Scratch<T>(1, stacked_size + split.max_sparse_rows * (out + 2 * in));
+  T* stacked = dx ? slot1 : nullptr;
   if (dx) {
-    stacked = tape->template Scratch<T>(1, blocks * out * in);
-    for (int64_t k = 0; k < blocks; ++k) {
+    for (int64_t j = 0; j < dense_blocks; ++j) {
+      const int64_t k = DenseBlock(split, static_cast<int>(j));
       for (int64_t o = 0; o < out; ++o) {
-        std::memcpy(stacked + (k * out + o) * in, w + o * blocks * in + k * in, sizeof(T) * in);
+        std::memcpy(stacked + (j * out + o) * in, w + o * blocks * in + k * in, sizeof(T) * in);
       }
     }
   }
-  T* dstacked = dw ? tape->template Scratch<T>(0, blocks * out * in) : nullptr;
-  if (dstacked) std::memset(dstacked, 0, sizeof(T) * blocks * out * in);
-  T* chunk = tape->template Scratch<T>(2, std::min(m, kChunkRows) * blocks * out);
+  T* dstacked = dw ? tape->template Scratch<T>(0, dense_blocks * out * in) : nullptr;
+  if (dstacked) std::memset(dstacked, 0, sizeof(T) * dense_blocks * out * in);
+  T* chunk = tape->template Scratch<T>(2, std::min(m, kChunkRows) * width);
   for (int64_t r0 = 0; r0 < m; r0 += kChunkRows) {
     const int64_t rows = std::min(kChunkRows, m - r0);
-    GatherRelations(dy, out, relations, /*reversed=*/true, r0, rows, chunk);
+    GatherRelations(dy, out, relations, split, /*reversed=*/true, r0, rows, chunk);
     if (dx) {
-      kernels::Gemm(false, false, rows, in, blocks * out, T(1), chunk, blocks * out, stacked, in,
+      kernels::Gemm(false, false, rows, in, width, T(1), chunk, width, stacked, in,
                     T(accumulate_dx), dx + r0 * in, in);
     }
     if (dstacked) {
-      kernels::Gemm(true, false, blocks * out, in, rows, T(1), chunk, blocks * out, x + r0 * in, in,
-                    T(1), dstacked, in);
+      kernels::Gemm(true, false, width, in, rows, T(1), chunk, width, x + r0 * in, in, T(1),
+                    dstacked, in);
     }
   }
   if (dw) {
-    for (int64_t k = 0; k < blocks; ++k) {
+    for (int64_t j = 0; j < dense_blocks; ++j) {
+      const int64_t k = DenseBlock(split, static_cast<int>(j));
       for (int64_t o = 0; o < out; ++o) {
-        const T* src = dstacked + (k * out + o) * in;
+        const T* src = dstacked + (j * out + o) * in;
         T* dst = dw + o * blocks * in + k * in;
         for (int64_t i = 0; i < in; ++i) dst[i] += src[i];
       }
+    }
+  }
+  T* z = slot1 + stacked_size;
+  T* z_w = z + split.max_sparse_rows * out;
+  T* x_rows = z_w + split.max_sparse_rows * in;
+  for (int j = 0; j < split.num_sparse; ++j) {
+    const int k = split.sparse[j];
+    const RelationIndex& ri = relations.relations[k];
+    const int64_t n = ri.num_source_rows;
+    if (n == 0) continue;
+    kernels::SegmentSumRows(n, out, dy, out, ri.source_row_offsets, ri.targets, z, out, false);
+    if (dx) {
+      kernels::Gemm(false, false, n, in, out, T(1), z, out, w + (k + 1) * in, blocks * in, T(0),
+                    z_w, in);
+      kernels::ScatterAddRows(n, in, z_w, in, ri.source_rows, dx, in);
+    }
+    if (dw) {
+      kernels::GatherRows(n, in, x, in, ri.source_rows, x_rows, in, false);
+      kernels::Gemm(true, false, out, in, n, T(1), z, out, x_rows, in, T(1), dw + (k + 1) * in,
+                    blocks * in);
     }
   }
 }
@@ -126,6 +310,28 @@ void BuildCsr(Tape<T>* tape, int num_nodes, const std::vector<int32_t>& keys,
   for (int64_t e = 0; e < n; ++e) grouped[fill[keys[e]]++] = values[e];
   *offsets_out = offsets;
   *values_out = grouped;
+}
+
+// The rows of a CSR (offsets, num_nodes + 1) with a non-empty range,
+// ascending, and their offsets (*count + 1; contiguous, as the rows are).
+template <typename T>
+void BuildCompactRows(Tape<T>* tape, int num_nodes, const int32_t* offsets, int64_t* count,
+                      const int32_t** rows_out, const int32_t** offsets_out) {
+  int64_t n = 0;
+  for (int u = 0; u < num_nodes; ++u) n += offsets[u + 1] > offsets[u];
+  int32_t* rows = tape->template NewArray<int32_t>(n);
+  int32_t* row_offsets = tape->template NewArray<int32_t>(n + 1);
+  int64_t i = 0;
+  for (int u = 0; u < num_nodes; ++u) {
+    if (offsets[u + 1] == offsets[u]) continue;
+    rows[i] = u;
+    row_offsets[i] = offsets[u];
+    ++i;
+  }
+  row_offsets[n] = offsets[num_nodes];
+  *count = n;
+  *rows_out = rows;
+  *offsets_out = row_offsets;
 }
 
 template <typename T>
@@ -170,6 +376,10 @@ GraphRelations MakeGraphRelations(Tape<T>* tape, int num_nodes,
     ri.edges = edges.size();
     BuildCsr(tape, num_nodes, edges.u, edges.v, &ri.target_offsets, &ri.sources);
     BuildCsr(tape, num_nodes, edges.v, edges.u, &ri.source_offsets, &ri.targets);
+    BuildCompactRows(tape, num_nodes, ri.target_offsets, &ri.num_target_rows, &ri.target_rows,
+                     &ri.target_row_offsets);
+    BuildCompactRows(tape, num_nodes, ri.source_offsets, &ri.num_source_rows, &ri.source_rows,
+                     &ri.source_row_offsets);
     out[k] = ri;
   }
   g.relations = out;

@@ -10,6 +10,17 @@
 // pass does the same on the reversed edges for dx and recomputes the chunk
 // for dW, so no (M x (R+1)*in) intermediate is ever stored.
 //
+// A sparse relation -- edges into fewer than kSparseRelationFraction of the
+// nodes, e.g. the 32-hop or left/right ones -- leaves the rest of its column
+// block zero, so it is computed apart on the compact rows that have edges
+// (segment sum, GEMM with its W_r, scatter-add; backward the same on the
+// rows with outgoing edges), and an empty relation costs nothing.
+// Likewise an output adjoint that is zero on most rows (MapNet's output is
+// read by M2A only near the actors) is swept back from its non-zero rows
+// only: dW = dy^T [x | A_1 x | ...] and dx = sum_r A_r^T (dy W_r) there.
+// The sums are the same up to float rounding (the order of the terms
+// changes).
+//
 //   GraphRelations rel = MakeGraphRelations(&tape, num_nodes, {&pre0, ..., &right});
 //   Var<float> temp = GraphConv(feat, fuse_weight, rel);  // (M x out)
 #pragma once
@@ -29,7 +40,23 @@ struct RelationIndex {
   const int32_t* sources = nullptr;         // (edges) the v of each edge, grouped by u
   const int32_t* source_offsets = nullptr;  // (M+1) by v
   const int32_t* targets = nullptr;         // (edges) the u of each edge, grouped by v
+  // The same restricted to the nodes that have edges (ascending): the u with
+  // an incoming edge, with offsets into `sources` (num_target_rows + 1), and
+  // the v with an outgoing edge, with offsets into `targets`. Null rows =
+  // not computed (the relation then always takes the dense path).
+  int64_t num_target_rows = 0;
+  const int32_t* target_rows = nullptr;
+  const int32_t* target_row_offsets = nullptr;
+  int64_t num_source_rows = 0;
+  const int32_t* source_rows = nullptr;
+  const int32_t* source_row_offsets = nullptr;
 };
+
+// A relation whose edges reach fewer than this fraction of the nodes (as
+// targets in forward, as sources in backward) takes the sparse path. A
+// compact row costs its GEMM share plus a scatter-add (~15 % more), an
+// empty row of the dense path a full GEMM row: break-even near 0.85.
+inline constexpr double kSparseRelationFraction = 0.75;
 
 struct GraphRelations {
   int num_nodes = 0;

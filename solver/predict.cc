@@ -113,6 +113,13 @@ bool LoadTrainedNet(const std::string& checkpoint_path, TrainedNet* trained, std
 bool PredictScenes(const nets::SsliNet& net, const nets::Parameters<float>& parameters,
                    const DatasetCacheReader& cache, const PredictOptions& options,
                    const PredictionSink& sink, std::string* error) {
+  PredictWorkspace workspace;
+  return PredictScenes(net, parameters, cache, options, sink, &workspace, error);
+}
+
+bool PredictScenes(const nets::SsliNet& net, const nets::Parameters<float>& parameters,
+                   const DatasetCacheReader& cache, const PredictOptions& options,
+                   const PredictionSink& sink, PredictWorkspace* workspace, std::string* error) {
   if (!options.IsValid(error)) return false;
   std::vector<int64_t> records = options.records;
   if (records.empty()) {
@@ -126,9 +133,10 @@ bool PredictScenes(const nets::SsliNet& net, const nets::Parameters<float>& para
       return false;
     }
   }
-  nets::Tape<float> tape;
+  nets::Tape<float>& tape = workspace->tape;
   tape.set_recording(false);
-  LabeledBatch batch;
+  tape.set_parameter_gradients(nullptr);
+  LabeledBatch& batch = workspace->batch;
   for (size_t first = 0; first < records.size(); first += options.batch_size) {
     const size_t count = std::min<size_t>(options.batch_size, records.size() - first);
     if (!batch.Read(cache, std::span<const int64_t>(records.data() + first, count),

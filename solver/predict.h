@@ -31,6 +31,8 @@
 #include "nets/net_config.h"
 #include "nets/parameters.h"
 #include "nets/ssli_net.h"
+#include "nets/tape.h"
+#include "solver/labeled_batch.h"
 
 namespace ssli::solver {
 
@@ -85,6 +87,14 @@ bool LoadTrainedNet(const std::string& checkpoint_path, TrainedNet* trained, std
 // false (with *error) stops the prediction.
 using PredictionSink = std::function<bool(ScenePrediction&& prediction, std::string* error)>;
 
+// The memory one caller's predictions reuse from call to call: the tape's
+// arenas (a fresh tape pays a page fault per 4 KiB of the first batch's
+// values) and the batch buffers. One per thread; not shareable.
+struct PredictWorkspace {
+  nets::Tape<float> tape;
+  LabeledBatch batch;
+};
+
 // Streams the forecasts of the selected scenes into `sink` (memory stays at
 // one batch). False with a message for invalid options, an unreadable
 // record, or a sink failure (non-finite outputs are passed on, flagged by
@@ -92,6 +102,10 @@ using PredictionSink = std::function<bool(ScenePrediction&& prediction, std::str
 bool PredictScenes(const nets::SsliNet& net, const nets::Parameters<float>& parameters,
                    const DatasetCacheReader& cache, const PredictOptions& options,
                    const PredictionSink& sink, std::string* error);
+// The same in `workspace`'s memory (for a caller predicting chunk after chunk).
+bool PredictScenes(const nets::SsliNet& net, const nets::Parameters<float>& parameters,
+                   const DatasetCacheReader& cache, const PredictOptions& options,
+                   const PredictionSink& sink, PredictWorkspace* workspace, std::string* error);
 
 // The same, collected into a vector (fine for validation-sized sets).
 bool PredictScenes(const TrainedNet& trained, const DatasetCacheReader& cache,

@@ -14,7 +14,7 @@ using internal::Parallel;
 template <typename T>
 void ReluImpl(int64_t n, const T* x, T* y) {
 #pragma omp parallel for simd schedule(static) if (Parallel(n))
-  for (int64_t i = 0; i < n; ++i) y[i] = x[i] > T(0) ? x[i] : T(0);
+  for (int64_t i = 0; i < n; ++i) y[i] = x[i] <= T(0) ? T(0) : x[i];  // NaN stays NaN
 }
 
 template <typename T>

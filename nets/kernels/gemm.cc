@@ -6,16 +6,24 @@
 //
 // OpenBLAS is loaded at run time (dlopen "libopenblas.so.0", Debian's
 // libopenblas0-pthread): no build dependency, and Eigen when it is absent.
-// SSLI_BLAS=eigen forces Eigen; SSLI_BLAS=openblas forces OpenBLAS even when
-// OPENBLAS_CORETYPE pins a core type (by default a pinned core type means
-// Eigen: on this machine's Haswell setting OpenBLAS is slower than Eigen).
+// It is loaded once, when this library is (before any thread exists), with
+// its own CPU detection: an OPENBLAS_CORETYPE / OPENBLAS_L2_SIZE in the
+// environment (this machine pins Haswell for other programs' BLAS, which
+// makes OpenBLAS slower than Eigen: ~110 vs ~150 GFLOP/s, against ~190 for
+// the AVX-512 kernels it detects) is hidden while it loads and restored
+// right after. SSLI_BLAS=eigen forces Eigen; SSLI_BLAS=openblas-pinned
+// loads OpenBLAS with the environment's pin; SSLI_BLAS=openblas = default.
 #include <dlfcn.h>
 #include <omp.h>
 
 #include <atomic>
 #include <cstdlib>
 #include <cstring>
+#include <initializer_list>
+#include <string>
 #include <type_traits>
+#include <utility>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -42,14 +50,30 @@ struct OpenBlas {
   SgemmFn sgemm = nullptr;
 };
 
+// dlopen with the environment variables `names` hidden (the process is
+// single-threaded when this runs, see PreloadOpenBlas).
+void* OpenWithoutEnv(const char* library, std::initializer_list<const char*> names) {
+  std::vector<std::pair<const char*, std::string>> saved;
+  for (const char* name : names) {
+    if (const char* value = std::getenv(name)) {
+      saved.emplace_back(name, value);
+      unsetenv(name);
+    }
+  }
+  void* handle = dlopen(library, RTLD_NOW | RTLD_LOCAL);
+  for (const auto& [name, value] : saved) setenv(name, value.c_str(), /*overwrite=*/1);
+  return handle;
+}
+
 const OpenBlas& LoadOpenBlas() {
   static const OpenBlas blas = [] {
     OpenBlas b;
     const char* choice = std::getenv("SSLI_BLAS");
     if (choice != nullptr && std::strcmp(choice, "eigen") == 0) return b;
-    const bool forced = choice != nullptr && std::strcmp(choice, "openblas") == 0;
-    if (!forced && std::getenv("OPENBLAS_CORETYPE") != nullptr) return b;
-    void* handle = dlopen("libopenblas.so.0", RTLD_NOW | RTLD_LOCAL);
+    const bool pinned = choice != nullptr && std::strcmp(choice, "openblas-pinned") == 0;
+    void* handle = pinned ? dlopen("libopenblas.so.0", RTLD_NOW | RTLD_LOCAL)
+                          : OpenWithoutEnv("libopenblas.so.0",
+                                           {"OPENBLAS_CORETYPE", "OPENBLAS_L2_SIZE"});
     if (handle == nullptr) return b;
     auto set_threads = reinterpret_cast<void (*)(int)>(dlsym(handle, "openblas_set_num_threads"));
     if (set_threads != nullptr) set_threads(1);
@@ -58,6 +82,10 @@ const OpenBlas& LoadOpenBlas() {
   }();
   return blas;
 }
+
+// Loads OpenBLAS when this library is loaded: the environment may only be
+// changed while no other thread can read it.
+__attribute__((constructor)) void PreloadOpenBlas() { LoadOpenBlas(); }
 
 // Row-major C = op(A) op(B) is column-major C^T = op(B)^T op(A)^T.
 bool OpenBlasGemm(bool trans_a, bool trans_b, int64_t m, int64_t n, int64_t k, float alpha,

@@ -69,7 +69,7 @@ void ForwardImpl(const GroupNormShape& s, const T* x, const T* gamma, const T* b
         xhat[o + c] = h;
         T v = g[c] * h + bt[c];
         if (res) v += res[c];
-        if (relu) v = v > T(0) ? v : T(0);
+        if (relu) v = v <= T(0) ? T(0) : v;  // NaN stays NaN (as Relu)
         y[o + c] = v;
       }
     }

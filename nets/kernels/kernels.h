@@ -69,7 +69,7 @@ struct GroupNormShape {
       const GroupNormShape& shape, const T* dy, const T* y, const T* xhat, const T* inv_std,   \
       const T* gamma, bool relu, T* dx, bool accumulate_dx, T* dresidual,                       \
       bool accumulate_residual, T* dgamma, T* dbeta);                                           \
-  /* y = max(x, 0). */                                                                          \
+  /* y = max(x, 0); NaN -> NaN. */                                                              \
   SSLI_KERNEL_API void Relu(int64_t n, const T* x, T* y);                                       \
   /* dx (+)= dy where y > 0. */                                                                 \
   SSLI_KERNEL_API void ReluBackward(int64_t n, const T* y, const T* dy, T* dx, bool accumulate); \

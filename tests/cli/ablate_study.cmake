@@ -61,6 +61,15 @@ if(NOT before STREQUAL after)
   message(FATAL_ERROR "table1.json changed when resuming a finished study")
 endif()
 
+# --tables_only rewrites the same tables without training.
+file(REMOVE "${OUT}/study/table1.json")
+execute_process(COMMAND ${study} --tables_only RESULT_VARIABLE rc OUTPUT_VARIABLE out
+                ERROR_VARIABLE err)
+file(READ "${OUT}/study/table1.json" rewritten)
+if(NOT rc EQUAL 0 OR NOT before STREQUAL rewritten)
+  message(FATAL_ERROR "--tables_only did not reproduce table1.json (${rc}):\n${err}")
+endif()
+
 # Other options in the same directory are refused, naming plan.json.
 execute_process(COMMAND "${SSLI}" ablate "--train=${OUT}/int/dataset.cache"
                         "--val=${OUT}/int/dataset.cache" "--out=${OUT}/study" --seeds=1 --budget=5

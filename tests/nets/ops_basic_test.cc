@@ -1,4 +1,8 @@
 // Element-wise ops: values worked out by hand, gradients against finite differences.
+#include <cmath>
+#include <limits>
+#include <vector>
+
 #include <gtest/gtest.h>
 
 #include "nets/ops_basic.h"
@@ -64,6 +68,37 @@ TEST(OpsBasicTest, ReluGradientIsZeroBelowAndOneAbove) {
   EXPECT_EQ(g[0], 0);
   EXPECT_EQ(g[1], 1);
   EXPECT_EQ(g[2], 1);
+}
+
+// ReLU must not hide a diverged value: NaN in, NaN out (as torch.relu), in
+// float (the training type) and double; -0 and +inf keep max(x, 0).
+template <typename T>
+void ExpectReluPropagatesNan() {
+  Tape<T> tape;
+  const T nan = std::numeric_limits<T>::quiet_NaN();
+  const T inf = std::numeric_limits<T>::infinity();
+  // Long enough for the vectorised loop and its remainder.
+  std::vector<T> x(37, T(-1));
+  x[0] = nan;
+  x[5] = T(2);
+  x[17] = -nan;
+  x[33] = inf;
+  x[34] = -inf;
+  x[35] = T(-0.0);
+  x[36] = nan;
+  const Var<T> y = Relu(tape.Constant(1, static_cast<int>(x.size()), x.data()));
+  for (size_t i = 0; i < x.size(); ++i) {
+    if (std::isnan(x[i])) {
+      EXPECT_TRUE(std::isnan(y.value()[i])) << i << ": " << y.value()[i];
+    } else {
+      EXPECT_EQ(y.value()[i], x[i] > T(0) ? x[i] : T(0)) << i;
+    }
+  }
+}
+
+TEST(OpsBasicTest, ReluPropagatesNan) {
+  ExpectReluPropagatesNan<float>();
+  ExpectReluPropagatesNan<double>();
 }
 
 }  // namespace

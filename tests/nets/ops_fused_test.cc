@@ -1,6 +1,9 @@
 // Fused NormalizedSum / LinearRelu: equal to the unfused composition, and
 // finite-difference gradients for every term kind.
+#include <cmath>
+#include <limits>
 #include <random>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -140,6 +143,39 @@ TEST(OpsFusedTest, EmptyInputs) {
   SumTerms<double> gather;
   gather.Gather(tape.Zeros(5, 4), MakeRowIndex(&tape, {}, 5));
   EXPECT_EQ(NormalizedSum(gather, gamma, beta, Relu()).rows(), 0);
+}
+
+TEST(OpsFusedTest, FusedReluPropagatesNan) {
+  // float, the training type: a NaN residual entry and a NaN input row come
+  // out as NaN (not as 0), every other entry stays finite.
+  Tape<float> tape;
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  std::vector<float> a = {1, -2, 3, 0.5f, -1, 2};  // 2 x 3
+  std::vector<float> w = {1, 0, 0, 0, 1, 0, 0, 0, 1, -1, -1, -1};  // 4 x 3
+  std::vector<float> res(8, -10.0f);  // pushes every normalised value below 0
+  res[5] = nan;
+  const float g[4] = {1, 1, 1, 1}, b[4] = {0, 0, 0, 0};
+  SumTerms<float> terms;
+  terms.Linear(tape.Constant(2, 3, a.data()), tape.Constant(4, 3, w.data()));
+  const Var<float> y = NormalizedSum(terms, tape.Constant(1, 4, g), tape.Constant(1, 4, b), Relu(),
+                                     tape.Constant(2, 4, res.data()));
+  for (int i = 0; i < 8; ++i) {
+    if (i == 5) {
+      EXPECT_TRUE(std::isnan(y.value()[i])) << y.value()[i];
+    } else {
+      EXPECT_EQ(y.value()[i], 0.0f) << i;
+    }
+  }
+  a[4] = nan;  // row 1
+  const float bias[4] = {0, 0, 0, 0};
+  const Var<float> lr =
+      LinearRelu(tape.Constant(2, 3, a.data()), tape.Constant(4, 3, w.data()), tape.Constant(1, 4, bias));
+  // Row 0: relu(a0 W^T) = relu(1, -2, 3, -2) by hand; row 1: all NaN.
+  const float row0[4] = {1, 0, 3, 0};
+  for (int o = 0; o < 4; ++o) {
+    EXPECT_EQ(lr.value()[o], row0[o]) << o;
+    EXPECT_TRUE(std::isnan(lr.value()[4 + o])) << o;
+  }
 }
 
 }  // namespace

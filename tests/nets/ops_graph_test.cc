@@ -1,11 +1,13 @@
 // GraphConv (LaneConv's fused relation GEMM): hand values, a naive edge-loop
 // reference across chunk boundaries, and finite-difference gradients.
+#include <algorithm>
 #include <random>
 
 #include <gtest/gtest.h>
 
 #include "nets/ops_basic.h"
 #include "nets/ops_graph.h"
+#include "nets/ops_rows.h"
 #include "tests/nets/gradient_check.h"
 
 namespace ssli::nets {
@@ -97,6 +99,154 @@ TEST(OpsGraphTest, Gradients) {
         return GraphConv(in[0], in[1], MakeGraphRelations(t, 0, rel));
       },
       {none, RandomMatrix(4, 6, 4)}));
+}
+
+// Relations on both sides of kSparseRelationFraction, and forward and
+// backward apart: a fan-out (one source, edges into 80 % of the nodes:
+// dense forward, sparse backward), a fan-in (80 % of the nodes into one:
+// sparse forward, dense backward), a random dense one, a single edge and
+// an empty relation. Values and both gradients against the edge loop, and
+// the split does not depend on the order of the edges.
+TEST(OpsGraphTest, SparseAndDenseRelationsMatchEdgeLoop) {
+  const int m = 1200, in = 4, out = 3;  // three chunks
+  std::mt19937_64 rng(11);
+  std::vector<EdgeList> edges(5);
+  for (int u = 0; u < m; ++u) {
+    if (u % 5 == 0) continue;
+    edges[0].u.push_back(u);
+    edges[0].v.push_back(7);
+    edges[1].u.push_back(m - 3);
+    edges[1].v.push_back(u);
+  }
+  ASSERT_GT(edges[0].size(), kSparseRelationFraction * m);
+  edges[2] = RandomEdges(m, 2 * m, &rng);
+  edges[3].u = {m - 1};
+  edges[3].v = {0};
+  const int relations = static_cast<int>(edges.size());
+  const int width = (relations + 1) * in;
+  const auto x = RandomMatrix(m, in, 21), w = RandomMatrix(out, width, 22),
+             dy = RandomMatrix(m, out, 23);
+  std::vector<double> ey(static_cast<size_t>(m) * out, 0.0), egx(x.values.size(), 0.0),
+      egw(w.values.size(), 0.0);
+  auto add_term = [&](int block, int u, int v) {
+    for (int o = 0; o < out; ++o) {
+      for (int i = 0; i < in; ++i) {
+        const double wv = w.values[o * width + block * in + i];
+        ey[u * out + o] += wv * x.values[v * in + i];
+        egx[v * in + i] += wv * dy.values[u * out + o];
+        egw[o * width + block * in + i] += dy.values[u * out + o] * x.values[v * in + i];
+      }
+    }
+  };
+  for (int u = 0; u < m; ++u) add_term(0, u, u);
+  for (int r = 0; r < relations; ++r) {
+    for (int e = 0; e < edges[r].size(); ++e) add_term(r + 1, edges[r].u[e], edges[r].v[e]);
+  }
+  for (const bool reversed_edge_order : {false, true}) {
+    std::vector<EdgeList> order = edges;
+    if (reversed_edge_order) {
+      for (EdgeList& e : order) {
+        std::reverse(e.u.begin(), e.u.end());
+        std::reverse(e.v.begin(), e.v.end());
+      }
+    }
+    const EdgeList* rel[5] = {&order[0], &order[1], &order[2], &order[3], &order[4]};
+    std::vector<double> gx(x.values.size(), 0.0), gw(w.values.size(), 0.0);
+    Tape<double> tape;
+    const GraphRelations g = MakeGraphRelations(&tape, m, rel);
+    // The compact rows: the fan-out reaches 960 targets from 1 source, the
+    // fan-in 960 sources into 1 target, the empty relation none.
+    EXPECT_EQ(g.relations[0].num_target_rows, 960);
+    EXPECT_EQ(g.relations[0].num_source_rows, 1);
+    EXPECT_EQ(g.relations[1].num_target_rows, 1);
+    EXPECT_EQ(g.relations[1].num_source_rows, 960);
+    EXPECT_EQ(g.relations[3].target_rows[0], m - 1);
+    EXPECT_EQ(g.relations[4].num_target_rows, 0);
+    Var<double> y = GraphConv(
+        tape.Parameter(const_cast<double*>(x.values.data()), gx.data(), m, in),
+        tape.Parameter(const_cast<double*>(w.values.data()), gw.data(), out, width), g);
+    tape.BackwardFrom(y, dy.values.data());
+    for (size_t i = 0; i < ey.size(); ++i) ASSERT_NEAR(y.value()[i], ey[i], 1e-12) << i;
+    for (size_t i = 0; i < egx.size(); ++i) ASSERT_NEAR(gx[i], egx[i], 1e-11) << i;
+    for (size_t i = 0; i < egw.size(); ++i) ASSERT_NEAR(gw[i], egw[i], 1e-9) << i;
+  }
+}
+
+// An output adjoint that is zero on most rows (as M2A leaves MapNet's)
+// takes the row-sparse backward: both gradients against the edge loop.
+TEST(OpsGraphTest, RowSparseAdjointMatchesEdgeLoop) {
+  const int m = 1100, in = 3, out = 2, relations = 3;
+  std::mt19937_64 rng(41);
+  std::vector<EdgeList> edges = {RandomEdges(m, 1500, &rng), RandomEdges(m, 40, &rng), EdgeList()};
+  const EdgeList* rel[3] = {&edges[0], &edges[1], &edges[2]};
+  const int width = (relations + 1) * in;
+  const auto x = RandomMatrix(m, in, 42), w = RandomMatrix(out, width, 43);
+  auto dy = RandomMatrix(m, out, 44);
+  for (int u = 0; u < m; ++u) {
+    if (u % 3 != 1) std::fill_n(dy.values.begin() + u * out, out, 0.0);  // a third non-zero
+  }
+  std::vector<double> gx(x.values.size(), 0.0), gw(w.values.size(), 0.0);
+  Tape<double> tape;
+  const Var<double> xv = tape.Parameter(const_cast<double*>(x.values.data()), gx.data(), m, in);
+  const Var<double> y = GraphConv(
+      xv, tape.Parameter(const_cast<double*>(w.values.data()), gw.data(), out, width),
+      MakeGraphRelations(&tape, m, rel));
+  tape.BackwardFrom(y, dy.values.data());
+  std::vector<double> egx(gx.size(), 0.0), egw(gw.size(), 0.0);
+  auto add_term = [&](int block, int u, int v) {
+    for (int o = 0; o < out; ++o) {
+      for (int i = 0; i < in; ++i) {
+        egx[v * in + i] += w.values[o * width + block * in + i] * dy.values[u * out + o];
+        egw[o * width + block * in + i] += dy.values[u * out + o] * x.values[v * in + i];
+      }
+    }
+  };
+  for (int u = 0; u < m; ++u) add_term(0, u, u);
+  for (int r = 0; r < relations; ++r) {
+    for (int e = 0; e < edges[r].size(); ++e) add_term(r + 1, edges[r].u[e], edges[r].v[e]);
+  }
+  for (size_t i = 0; i < egx.size(); ++i) ASSERT_NEAR(gx[i], egx[i], 1e-12) << i;
+  for (size_t i = 0; i < egw.size(); ++i) ASSERT_NEAR(gw[i], egw[i], 1e-10) << i;
+}
+
+TEST(OpsGraphTest, RowSparseAdjointGradients) {
+  // Only 3 of 10 output rows reach the loss, and x also feeds it directly
+  // (so the row-sparse dx accumulates onto another contribution).
+  std::mt19937_64 rng(51);
+  std::vector<EdgeList> edges = {RandomEdges(10, 25, &rng), RandomEdges(10, 3, &rng), EdgeList()};
+  const auto x = RandomMatrix(10, 2, 52), w = RandomMatrix(2, 8, 53);
+  EXPECT_TRUE(CheckTapeGradients(
+      [&](Tape<double>* t, In in) {
+        const EdgeList* rel[3] = {&edges[0], &edges[1], &edges[2]};
+        const Var<double> y = GraphConv(in[0], in[1], MakeGraphRelations(t, 10, rel));
+        const std::vector<int32_t> rows = {7, 2, 7, 4};
+        const RowIndex some = MakeRowIndex(t, rows, 10);
+        return Add(GatherRows(y, some), GatherRows(in[0], some));
+      },
+      {x, w}));
+}
+
+TEST(OpsGraphTest, SparseRelationGradients) {
+  // 10 nodes: a fan-out from node 2 into 8 of them (dense forward, sparse
+  // backward), a fan-in of 8 into node 4 (the reverse), 3 edges with a
+  // repeated target and a repeated edge (sparse both ways), an empty one.
+  std::vector<EdgeList> edges(4);
+  for (int u = 0; u < 10; ++u) {
+    if (u == 2 || u == 6) continue;
+    edges[0].u.push_back(u);
+    edges[0].v.push_back(2);
+    edges[1].u.push_back(4);
+    edges[1].v.push_back(u);
+  }
+  edges[2].u = {1, 1, 8, 8};
+  edges[2].v = {3, 9, 0, 0};
+  const auto x = RandomMatrix(10, 3, 31), w = RandomMatrix(2, 15, 32);
+  EXPECT_TRUE(CheckTapeGradients(
+      [&](Tape<double>* t, In in) {
+        const EdgeList* rel[4] = {&edges[0], &edges[1], &edges[2], &edges[3]};
+        return GraphConv(in[0], in[1], MakeGraphRelations(t, 10, rel));
+      },
+      {x, w}));
 }
 
 }  // namespace

@@ -184,7 +184,7 @@ bool CheckPlan(const solver::AblationOptions& options, std::string* error) {
   return WriteFileAtomically(path, plan, error) &&
          WriteFileAtomically(options.out_dir + "/.gitignore",
                              "# checkpoints, logs and evaluations; results/ and the tables are "
-                             "the committed record\nruns/\n",
+                             "the committed record\nruns/\n.lock\n",
                              error);
 }
 

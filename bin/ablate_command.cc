@@ -8,8 +8,9 @@
 //               --budget=2000 [--variants=baseline,dm] [--parallel=2]
 //               [--data=data/study/val --map=data/study/maps]   (the qualitative figure)
 //
-// Each run is one child process (`ssli ablate ... --worker=<run>`, one
-// kernel thread), --parallel of them at a time; its output goes to
+// The study itself is bin/ablation_study.h: each run is one child process
+// (`ssli ablate ... --worker=<run>`, one kernel thread, bin/ablation_worker.h),
+// --parallel of them at a time; its output goes to
 // DIR/runs/<variant>/seed<k>/worker.log. Resumable: kill the study at any
 // moment and run the same command again -- finished runs (their
 // DIR/results/<run>.json) are kept, stopped ones continue from their last
@@ -17,38 +18,20 @@
 // Writes DIR/table1.md/.json, DIR/table2.md/.json, DIR/val_curve.svg,
 // DIR/qualitative.svg (with --data), and prints the tables; --tables_only
 // does only that, from the runs finished so far.
-#include <fcntl.h>
 #include <gflags/gflags.h>
-#include <glog/logging.h>
 #include <signal.h>
-#include <spawn.h>
-#include <sys/file.h>
 #include <sys/prctl.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
-#include <chrono>
-#include <cstring>
-#include <cstdio>
-#include <filesystem>
-#include <fstream>
 #include <iostream>
-#include <map>
-#include <nlohmann/json.hpp>
 #include <sstream>
-#include <thread>
+#include <string>
+#include <vector>
 
-#include "bin/ablation_figures.h"
+#include "bin/ablation_study.h"
 #include "bin/ablation_worker.h"
 #include "bin/command.h"
 #include "bin/common_flags.h"
-#include "io/atomic_file.h"
-#include "io/progress.h"
-#include "solver/ablation_curve.h"
 #include "solver/ablation_plan.h"
-#include "solver/ablation_tables.h"
-
-extern char** environ;
 
 DEFINE_string(nonint, "", "labeled non-interactive validation cache (ni-minFDE_6); empty: none");
 DEFINE_int32(seeds, 3, "seeds per variant (1..seeds)");
@@ -66,9 +49,6 @@ DEFINE_string(worker, "", "(internal) run only this run key, e.g. dm.seed2");
 
 namespace ssli {
 namespace {
-
-namespace fs = std::filesystem;
-using Json = nlohmann::ordered_json;
 
 std::vector<std::string> SplitCommas(const std::string& text) {
   std::vector<std::string> parts;
@@ -95,63 +75,7 @@ solver::AblationOptions OptionsFromFlags() {
   return o;
 }
 
-// The arguments that make a child run `key` with the same options.
-std::string Exact(double v) {
-  char text[40];
-  std::snprintf(text, sizeof text, "%.17g", v);
-  return text;
-}
-
-std::vector<std::string> WorkerArguments(const solver::AblationOptions& o, const std::string& key) {
-  return {"ssli",
-          "ablate",
-          "--train=" + o.train_cache,
-          "--val=" + o.val_cache,
-          "--nonint=" + o.nonint_cache,
-          "--out=" + o.out_dir,
-          "--variants=" + FLAGS_variants,
-          "--seeds=" + std::to_string(o.seeds),
-          "--budget=" + std::to_string(o.budget_steps),
-          "--batch_size=" + std::to_string(o.batch_size),
-          "--net_width=" + std::to_string(o.net_width),
-          "--lr=" + Exact(o.learning_rate),
-          "--lr_decayed=" + Exact(o.decayed_learning_rate),
-          "--val_points=" + std::to_string(o.validation_points),
-          "--worker=" + key};
-}
-
-bool SpawnWorker(const std::vector<std::string>& arguments, const std::string& log_path, pid_t* pid,
-                 std::string* error) {
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log_path.c_str(),
-                                   O_WRONLY | O_CREAT | O_APPEND, 0644);
-  posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
-  std::vector<char*> argv;
-  for (const std::string& a : arguments) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  const int rc = posix_spawn(pid, "/proc/self/exe", &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  if (rc != 0) {
-    *error = std::string("cannot start a worker: ") + std::strerror(rc);
-    return false;
-  }
-  return true;
-}
-
-// The step of a run's latest train_log.jsonl record (0 if none yet).
-int64_t LatestStep(const std::string& run_dir) {
-  std::ifstream in(run_dir + "/train_log.jsonl", std::ios::ate);
-  if (!in) return 0;
-  const std::streamoff size = in.tellg();
-  in.seekg(std::max<std::streamoff>(0, size - 4096));
-  std::string line, last;
-  while (std::getline(in, line))
-    if (!line.empty() && line.back() == '}') last = line;
-  const size_t at = last.find("\"step\":");
-  return at == std::string::npos ? 0 : std::atoll(last.c_str() + at + 7);
-}
-
+// A child of the study (bin/ablation_study.h): one run.
 int RunWorker(const solver::AblationOptions& options) {
   prctl(PR_SET_PDEATHSIG, SIGTERM);  // a killed study takes its workers along
   for (const solver::AblationRun& run : solver::PlanRuns(options)) {
@@ -167,237 +91,31 @@ int RunWorker(const solver::AblationOptions& options) {
   return 2;
 }
 
-// plan.json: written by the first session, every later one must match it.
-bool CheckPlan(const solver::AblationOptions& options, std::string* error) {
-  const std::string path = options.out_dir + "/plan.json";
-  const std::string plan = options.PlanJson();
-  if (fs::exists(path)) {
-    std::string existing;
-    if (!ReadFileToString(path, &existing, error)) return false;
-    if (existing != plan) {
-      *error = path + ": this study was started with other options:\n" + existing +
-               "now:\n" + plan + "(use another --out, or the same options)";
-      return false;
-    }
-    return true;
-  }
-  return WriteFileAtomically(path, plan, error) &&
-         WriteFileAtomically(options.out_dir + "/.gitignore",
-                             "# checkpoints, logs and evaluations; results/ and the tables are "
-                             "the committed record\nruns/\n.lock\n",
-                             error);
-}
-
-struct Worker {
-  solver::AblationRun run;
-  pid_t pid = -1;
-  int64_t first_step = 0;
-};
-
-// Runs the pending runs, `parallel` at a time; false if any failed.
-bool RunPending(const solver::AblationOptions& options, const std::vector<solver::AblationRun>& pending,
-                int parallel, std::string* failures) {
-  long long total = 0;
-  for (const auto& run : pending) total += options.budget_steps - LatestStep(run.run_dir);
-  ProgressLine progress("ablate", total, "steps", true, ::isatty(STDERR_FILENO) ? 1.0 : 60.0);
-  std::vector<Worker> active;
-  size_t next = 0;
-  long long finished_steps = 0;
-  int done = 0;
-  bool ok = true;
-  while (next < pending.size() || !active.empty()) {
-    while (next < pending.size() && static_cast<int>(active.size()) < parallel) {
-      Worker w;
-      w.run = pending[next++];
-      w.first_step = LatestStep(w.run.run_dir);
-      std::error_code ec;
-      fs::create_directories(w.run.run_dir, ec);
-      std::string error;
-      if (!SpawnWorker(WorkerArguments(options, w.run.key), w.run.run_dir + "/worker.log", &w.pid,
-                       &error)) {
-        *failures += w.run.key + ": " + error + "\n";
-        ok = false;
-        continue;
-      }
-      active.push_back(w);
-    }
-    std::this_thread::sleep_for(std::chrono::seconds(2));
-    long long running_steps = 0;
-    std::string tail;
-    for (size_t i = 0; i < active.size();) {
-      int status = 0;
-      const pid_t r = waitpid(active[i].pid, &status, WNOHANG);
-      if (r == active[i].pid) {
-        const bool success = WIFEXITED(status) && WEXITSTATUS(status) == 0 &&
-                             fs::exists(active[i].run.result_path);
-        if (!success) {
-          ok = false;
-          *failures += active[i].run.key + ": worker " +
-                       (WIFEXITED(status) ? "exited with code " + std::to_string(WEXITSTATUS(status))
-                                          : std::string("was killed")) +
-                       " (see " + active[i].run.run_dir + "/worker.log)\n";
-        }
-        finished_steps += options.budget_steps - active[i].first_step;
-        ++done;
-        active.erase(active.begin() + i);
-        continue;
-      }
-      const int64_t step = LatestStep(active[i].run.run_dir);
-      running_steps += std::max<int64_t>(0, step - active[i].first_step);
-      tail += " " + active[i].run.key + "@" + std::to_string(step);
-      ++i;
-    }
-    progress.Update(finished_steps + running_steps,
-                    std::to_string(done) + "/" + std::to_string(pending.size()) + " runs |" + tail);
-  }
-  progress.Finish(finished_steps, std::to_string(done) + "/" + std::to_string(pending.size()) + " runs");
-  return ok;
-}
-
-// The results files present, in plan order.
-std::vector<Json> LoadResults(const std::vector<solver::AblationRun>& runs, std::string* error) {
-  std::vector<Json> results;
-  for (const auto& run : runs) {
-    std::string text;
-    if (!fs::exists(run.result_path) || !ReadFileToString(run.result_path, &text, error)) continue;
-    try {
-      results.push_back(Json::parse(text));
-    } catch (const std::exception& e) {
-      LOG(ERROR) << run.result_path << ": not JSON: " << e.what();
-    }
-  }
-  return results;
-}
-
-// The pretext variant with the lowest mean curated minFDE_6 ("" if none).
-std::string BestPretextVariant(const solver::AblationTables& tables) {
-  std::string best;
-  double best_value = 0;
-  for (const auto& row : tables.table1["rows"]) {
-    if (row["a2a"] != "yes" || row["pretext"] == "none" || !row["minFDE_6"]["mean"].is_number())
-      continue;
-    const double v = row["minFDE_6"]["mean"].get<double>();
-    if (best.empty() || v < best_value) best = row["variant"], best_value = v;
-  }
-  return best;
-}
-
-bool WriteOutputs(const solver::AblationOptions& options,
-                  const std::vector<solver::AblationRun>& runs, std::string* error) {
-  const std::vector<Json> results = LoadResults(runs, error);
-  if (results.empty()) {
-    *error = options.out_dir + ": no finished run to tabulate";
-    return false;
-  }
-  const solver::AblationTables tables = solver::MakeAblationTables(results);
-  Json table1 = tables.table1;
-  table1["control"] = tables.control;
-  table1["plan"] = Json::parse(options.PlanJson());
-  const std::string dir = options.out_dir;
-  if (!WriteFileAtomically(dir + "/table1.md", tables.table1_markdown, error) ||
-      !WriteFileAtomically(dir + "/table1.json", table1.dump(2) + "\n", error) ||
-      !WriteFileAtomically(dir + "/table2.md", tables.table2_markdown, error) ||
-      !WriteFileAtomically(dir + "/table2.json", tables.table2.dump(2) + "\n", error) ||
-      !WriteFileAtomically(dir + "/val_curve.svg", solver::LearningCurveSvg(results), error) ||
-      (!tables.per_class_markdown.empty() &&
-       (!WriteFileAtomically(dir + "/per_class.md", tables.per_class_markdown, error) ||
-        !WriteFileAtomically(dir + "/per_class.json", tables.per_class.dump(2) + "\n", error)))) {
-    return false;
-  }
-  std::cout << "\n" << tables.table1_markdown << "\n" << tables.table2_markdown << "\n";
-  if (!tables.per_class_markdown.empty()) std::cout << tables.per_class_markdown << "\n";
-  if (tables.control["checked"] == true) {
-    std::cout << "stop-gradient control (SPEC §6): no_a2a and no_a2a_all "
-              << (tables.control["identical"] == true ? "bit-identical" : "DIFFER") << " on seeds "
-              << tables.control["seeds"].size() << "\n";
-  }
-  std::cout << "wrote " << dir << "/table1.md, table1.json, table2.md, table2.json, val_curve.svg\n";
-
-  const std::string best = BestPretextVariant(tables);
-  if (FLAGS_data.empty() || best.empty() || !fs::exists(dir + "/results/baseline.seed1.json") ||
-      !fs::exists(dir + "/results/" + best + ".seed1.json")) {
-    std::cout << "qualitative figure: skipped (needs --data, and seed 1 of baseline and of a "
-                 "pretext variant)\n";
-    return true;
-  }
-  QualitativeFigureOptions figure;
-  figure.baseline_run = dir + "/runs/baseline/seed1";
-  figure.pretext_run = dir + "/runs/" + best + "/seed1";
-  solver::AblationVariant variant;
-  solver::FindAblationVariant(best, &variant);
-  figure.pretext_label = variant.label;
-  figure.val_cache = options.val_cache;
-  figure.scene_dir = FLAGS_data;
-  figure.map = FLAGS_map;
-  figure.scenes = FLAGS_figure_scenes;
-  std::string svg;
-  if (!MakeQualitativeFigure(figure, &svg, error) ||
-      !WriteFileAtomically(dir + "/qualitative.svg", svg, error)) {
-    return false;
-  }
-  std::cout << "wrote " << dir << "/qualitative.svg (baseline vs " << best << ", seed 1)\n";
-  return true;
-}
-
 int RunAblate(const std::vector<std::string>& args) {
   if (!args.empty()) {
     std::cerr << "ssli ablate: unexpected argument '" << args[0] << "'\n";
     return 2;
   }
-  const solver::AblationOptions options = OptionsFromFlags();
+  AblationStudyOptions study;
+  study.plan = OptionsFromFlags();
+  study.parallel = FLAGS_parallel;
+  study.scene_dir = FLAGS_data;
+  study.map = FLAGS_map;
+  study.figure_scenes = FLAGS_figure_scenes;
   std::string error;
-  if (!options.IsValid(&error)) {
+  if (!study.plan.IsValid(&error)) {
     std::cerr << "ssli ablate: " << error << "\n";
     return 2;
   }
-  if (FLAGS_parallel < 1) {
+  if (study.parallel < 1) {
     std::cerr << "ssli ablate: --parallel must be >= 1\n";
     return 2;
   }
-  if (!FLAGS_worker.empty()) return RunWorker(options);
-
-  if (FLAGS_tables_only) {
-    if (!fs::exists(options.out_dir + "/plan.json") || !CheckPlan(options, &error) ||
-        !WriteOutputs(options, solver::PlanRuns(options), &error)) {
-      std::cerr << "ssli ablate: " << (error.empty() ? options.out_dir + ": no study here" : error)
-                << "\n";
-      return 1;
-    }
-    return 0;
-  }
-  std::error_code ec;
-  fs::create_directories(options.out_dir + "/results", ec);
-  if (ec) {
-    std::cerr << "ssli ablate: " << options.out_dir << ": " << ec.message() << "\n";
-    return 1;
-  }
-  if (!CheckPlan(options, &error)) {
-    std::cerr << "ssli ablate: " << error << "\n";
-    return 1;
-  }
-  // One study process per directory (the lock goes with the process).
-  const std::string lock_path = options.out_dir + "/.lock";
-  const int lock = ::open(lock_path.c_str(), O_RDWR | O_CREAT, 0644);
-  if (lock < 0 || ::flock(lock, LOCK_EX | LOCK_NB) != 0) {
-    std::cerr << "ssli ablate: " << lock_path << ": another study is running in this directory\n";
-    return 1;
-  }
-  const std::vector<solver::AblationRun> runs = solver::PlanRuns(options);
-  std::vector<solver::AblationRun> pending;
-  for (const auto& run : runs)
-    if (!fs::exists(run.result_path)) pending.push_back(run);
-  std::cout << "ablation study " << options.out_dir << ": " << runs.size() << " runs ("
-            << runs.size() - pending.size() << " done, " << pending.size() << " to run, "
-            << FLAGS_parallel << " at a time), " << options.budget_steps << " steps of "
-            << options.batch_size << " scenes each, width " << options.net_width << std::endl;
-  std::string failures;
-  const bool all_ran = RunPending(options, pending, FLAGS_parallel, &failures);
-  if (!all_ran) std::cerr << "ssli ablate: failed runs:\n" << failures;
-  if (!WriteOutputs(options, runs, &error)) {
-    std::cerr << "ssli ablate: " << error << "\n";
-    return 1;
-  }
-  return all_ran ? 0 : 1;
+  if (!FLAGS_worker.empty()) return RunWorker(study.plan);
+  const bool ok = FLAGS_tables_only ? WriteAblationTables(study, &error)
+                                    : RunAblationStudy(study, &error);
+  if (!ok) std::cerr << "ssli ablate: " << error << "\n";
+  return ok ? 0 : 1;
 }
 
 }  // namespace

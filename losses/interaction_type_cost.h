@@ -10,43 +10,16 @@
 //   cost(logits, &value);   // (P, K * kNumClasses): mode k at columns [k C, (k + 1) C)
 #pragma once
 
-#include <vector>
-
 #include "interact/label_classes.h"
-#include "losses/pretext_cross_entropy.h"
+#include "losses/pretext_class_cost.h"
 
 namespace ssli::losses {
 
-class InteractionTypeCost final {
- public:
+struct InteractionTypeTask {
   static constexpr const char* kName = "interaction_type";
-  static constexpr int kNumClasses = kNumInteractions;  // SPEC §4 TI: close-lead, close-follow,
-                                                        // left-turn-lead, left-turn-follow, weak
-
-  // Every scored pair's mode is < num_modes and its label < kNumClasses.
-  InteractionTypeCost(const std::vector<ClassPair>& pairs, int num_modes)
-      : impl_(pairs, num_modes) {}
-
-  // logits: (num_pairs, num_modes * kNumClasses), pair p's mode k class c at
-  // logits[(p * num_modes + k) * kNumClasses + c]. cost: one scalar. False
-  // iff an input or the cost is not finite.
-  template <typename T>
-  bool operator()(const T* logits, T* cost) const {
-    return impl_(logits, cost);
-  }
-
-  // The cost and its analytic gradient d_logits (same shape, overwritten):
-  // weight * (softmax - one-hot) on each scored pair's mode, in double or
-  // float; agrees with operator() and its Jet gradient (tests).
-  template <typename T>
-  bool Gradient(const T* logits, T* cost, T* d_logits) const {
-    return impl_.Gradient(logits, cost, d_logits);
-  }
-
-  int num_scored_pairs() const { return impl_.num_scored_pairs(); }
-
- private:
-  internal::PretextCrossEntropy<kNumClasses> impl_;
+  // SPEC §4 TI: close-lead, close-follow, left-turn-lead, left-turn-follow, weak
+  static constexpr int kNumClasses = kNumInteractions;
 };
+using InteractionTypeCost = PretextClassCost<InteractionTypeTask>;
 
 }  // namespace ssli::losses

@@ -13,7 +13,10 @@
 //                    [--actors=15] [--nodes=600] [--scales=1] [--pretext]
 //                    [--mode=train,infer] [--cache=FILE] [--export_batch=FILE]
 //                    [--gemm_rate] [--profile] [--parallel=intra,shards] [--shards_per_thread=1]
+//                    [--map_rows=read|all]
 //
+// --map_rows=all runs MapNet on every lane node (the reference order)
+// instead of only the rows M2A reads (nets/map_rows.h, the default).
 // --scales=1,2,4 multiplies actors and lane nodes per scene (and the box
 // area, so densities and neighbour counts stay those of a real scene).
 // --cache reads the first --batch scenes of a dataset cache instead of
@@ -69,6 +72,7 @@ struct Flags {
   // batch split over --threads tapes run in parallel (nets/sharded_step.h).
   std::vector<std::string> parallel = {"intra", "shards"};
   int shards_per_thread = 1;
+  MapNetRows map_rows = MapNetRows::kReadByM2A;
 };
 
 std::vector<std::string> Split(const std::string& s) {
@@ -107,6 +111,8 @@ bool ParseFlags(int argc, char** argv, Flags* f) {
     else if (key == "--profile") f->profile = true;
     else if (key == "--parallel") f->parallel = Split(value);
     else if (key == "--shards_per_thread") f->shards_per_thread = std::stoi(value);
+    else if (key == "--map_rows" && (value == "read" || value == "all"))
+      f->map_rows = value == "all" ? MapNetRows::kAll : MapNetRows::kReadByM2A;
     else {
       std::fprintf(stderr, "nets_train_bench: unknown flag %s (see the header of %s)\n",
                    arg.c_str(), __FILE__);
@@ -325,6 +331,8 @@ void Run(const Flags& flags, int scale, const Batch& b) {
   NetConfig config;
   if (flags.pretext) config.pretext = {true, true, true, true};
   SsliNet net(config);
+  net.set_map_net_rows(flags.map_rows);
+  std::printf("ssli map_rows=%s\n", flags.map_rows == MapNetRows::kAll ? "all" : "read");
   Parameters<float> params(net.layout());
   params.Initialize(1);
   int edges = 0;

@@ -57,12 +57,11 @@ void* Arena::Allocate(size_t bytes) {
 }
 
 void Arena::Reset() {
-  if (blocks_.size() > 1) {
-    const size_t total = bytes_reserved();
-    for (Block& block : blocks_) std::free(block.data);
-    blocks_.clear();
-    AddBlock(total);
-  }
+  // The blocks are kept as they are: replacing them by one block of their
+  // total size would hand the next step fresh pages, i.e. a page fault and
+  // a page clear per 4 KiB (2 MiB with huge pages) of the whole step again
+  // every time a step grows (an eval chunk with more lane nodes than any
+  // before). Kept, only the new block's memory is first-touched.
   current_ = 0;
   offset_ = 0;
   used_before_current_ = 0;

@@ -1,11 +1,13 @@
 // A bump allocator freed in bulk: the memory of one training step.
 //
-// Allocate() hands out 64-byte aligned pieces of large blocks; Reset() makes
-// all of them invalid at once and keeps the memory, so a training loop that
-// repeats the same step allocates nothing after its first step. When a step
-// needed more than one block, Reset() replaces them by a single block of
-// their total size, so the next step fits in one block. Objects placed with
-// New() are never destroyed: they must be trivially destructible.
+// Allocate() hands out 64-byte aligned pieces of large blocks (each new
+// block at least twice the last); Reset() makes all of them invalid at once
+// and keeps every block, so a training loop that repeats the same step
+// allocates nothing after its first step, and a step that outgrows the
+// blocks first-touches only the block it adds. A piece that does not fit
+// in the rest of a block starts the next one (the rest is left unused).
+// Objects placed with New() are never destroyed: they must be trivially
+// destructible.
 //
 //   Arena arena;
 //   float* buffer = arena.AllocateArray<float>(1024);

@@ -3,19 +3,24 @@
 #include "nets/ops_basic.h"
 #include "nets/ops_linear.h"
 #include "nets/ops_norm.h"
+#include "nets/ops_rows.h"
 
 namespace ssli::nets {
 
-template <typename T>
-GraphRelations MakeLaneRelations(Tape<T>* tape, const LaneGraph& graph) {
-  const EdgeList* relations[kNumLaneRelations];
+std::array<const EdgeList*, kNumLaneRelations> LaneRelationEdges(const LaneGraph& graph) {
+  std::array<const EdgeList*, kNumLaneRelations> relations;
   for (int i = 0; i < kNumDilations; ++i) {
     relations[i] = &graph.pre[i];
     relations[kNumDilations + i] = &graph.suc[i];
   }
   relations[2 * kNumDilations] = &graph.left;
   relations[2 * kNumDilations + 1] = &graph.right;
-  return MakeGraphRelations(tape, graph.num_nodes(), relations);
+  return relations;
+}
+
+template <typename T>
+GraphRelations MakeLaneRelations(Tape<T>* tape, const LaneGraph& graph) {
+  return MakeGraphRelations(tape, graph.num_nodes(), LaneRelationEdges(graph));
 }
 
 MapNet::MapNet(ParameterLayout* layout, const std::string& name, const NetConfig& config)
@@ -44,19 +49,31 @@ MapNet::MapNet(ParameterLayout* layout, const std::string& name, const NetConfig
 template <typename T>
 Var<T> MapNet::Forward(const Parameters<T>& p, const Var<T>& ctrs, const Var<T>& feats,
                        const GraphRelations& relations) const {
-  CHECK_EQ(ctrs.rows(), relations.num_nodes);
-  CHECK_EQ(feats.rows(), relations.num_nodes);
+  const std::vector<GraphRelations> same(blocks_.size(), relations);
+  return Forward(p, ctrs, feats, std::span<const GraphRelations>(same));
+}
+
+template <typename T>
+Var<T> MapNet::Forward(const Parameters<T>& p, const Var<T>& ctrs, const Var<T>& feats,
+                       std::span<const GraphRelations> block_relations) const {
+  CHECK_EQ(block_relations.size(), blocks_.size()) << "one graph per MapNet block";
   Tape<T>* tape = ctrs.tape();
   const Var<T> input = input2_.Forward(p, input0_.ForwardRelu(p, ctrs));
   Var<T> feat = seg2_.Forward(p, seg0_.ForwardRelu(p, feats), input);
   GroupNormOptions relu;
   relu.relu = true;
-  for (const Block& block : blocks_) {
+  for (size_t i = 0; i < blocks_.size(); ++i) {
+    const Block& block = blocks_[i];
+    const GraphRelations& relations = block_relations[i];
+    CHECK_EQ(feat.rows(), relations.num_nodes) << "MapNet block " << i;
     SumTerms<T> conv;
     conv.Graph(feat, p.OnTape(tape, block.relations), relations);
     const Var<T> h =
         NormalizedSum(conv, p.OnTape(tape, block.norm_gamma), p.OnTape(tape, block.norm_beta), relu);
-    feat = block.ctr2->Forward(p, h, feat);
+    // The residual of the rows this block outputs (a prefix of its inputs).
+    const Var<T> residual =
+        relations.num_targets == feat.rows() ? feat : SliceRows(feat, 0, relations.num_targets);
+    feat = block.ctr2->Forward(p, h, residual);
   }
   return feat;
 }
@@ -67,5 +84,9 @@ template Var<float> MapNet::Forward(const Parameters<float>&, const Var<float>&,
                                     const GraphRelations&) const;
 template Var<double> MapNet::Forward(const Parameters<double>&, const Var<double>&,
                                      const Var<double>&, const GraphRelations&) const;
+template Var<float> MapNet::Forward(const Parameters<float>&, const Var<float>&, const Var<float>&,
+                                    std::span<const GraphRelations>) const;
+template Var<double> MapNet::Forward(const Parameters<double>&, const Var<double>&,
+                                     const Var<double>&, std::span<const GraphRelations>) const;
 
 }  // namespace ssli::nets

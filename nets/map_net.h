@@ -12,9 +12,14 @@
 //   MapNet map(&layout, "map_net", config);
 //   GraphRelations rel = MakeLaneRelations(&tape, batch.graph);
 //   Var<float> nodes = map.Forward(params, ctrs, feats, rel);   // (M, 128)
+//
+// With a MapRowPlan (map_rows.h) each block computes only the rows a later
+// block or M2A reads.
 #pragma once
 
+#include <array>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -28,6 +33,7 @@ namespace ssli::nets {
 // The 14 relations of a lane graph in weight-block order: pre at 1..32 hops,
 // suc at 1..32 hops, left, right.
 inline constexpr int kNumLaneRelations = 2 * kNumDilations + 2;
+std::array<const EdgeList*, kNumLaneRelations> LaneRelationEdges(const LaneGraph& graph);
 template <typename T>
 GraphRelations MakeLaneRelations(Tape<T>* tape, const LaneGraph& graph);
 
@@ -38,6 +44,13 @@ class MapNet : public Layer {
   template <typename T>
   Var<T> Forward(const Parameters<T>& p, const Var<T>& ctrs, const Var<T>& feats,
                  const GraphRelations& relations) const;
+  // The same with one graph per block (map_rows.h): block k maps
+  // relations[k].num_nodes rows to its first relations[k].num_targets, so
+  // the output has relations.back().num_targets rows.
+  template <typename T>
+  Var<T> Forward(const Parameters<T>& p, const Var<T>& ctrs, const Var<T>& feats,
+                 std::span<const GraphRelations> block_relations) const;
+  int num_blocks() const { return static_cast<int>(blocks_.size()); }
 
  private:
   struct Block {

@@ -228,7 +228,7 @@ SumTerms<T>& SumTerms<T>::Graph(const Var<T>& x, const Var<T>& weight,
   CHECK(weight.valid());
   CHECK_EQ(x.rows(), relations.num_nodes);
   CHECK_EQ(weight.cols(), (relations.num_relations + 1) * x.cols());
-  SumTerm<T>& t = Add(x, x.rows(), weight.rows());
+  SumTerm<T>& t = Add(x, relations.num_targets, weight.rows());
   t.kind = SumTerm<T>::Kind::kGraph;
   t.weight = weight.record();
   t.weight_rows = weight.rows();

@@ -41,7 +41,7 @@ RelationSplit SplitRelations(const GraphRelations& rel, bool backward) {
   RelationSplit split;
   for (int k = 0; k < rel.num_relations; ++k) {
     const RelationIndex& ri = rel.relations[k];
-    if (backward ? SparseBackward(ri, rel.num_nodes) : SparseForward(ri, rel.num_nodes)) {
+    if (backward ? SparseBackward(ri, rel.num_nodes) : SparseForward(ri, rel.num_targets)) {
       split.sparse[split.num_sparse++] = k;
       split.max_sparse_rows = std::max(split.max_sparse_rows,
                                        backward ? ri.num_source_rows : ri.num_target_rows);
@@ -60,13 +60,19 @@ int64_t DenseBlock(const RelationSplit& split, int j) {
 
 // Rows [r0, r0 + rows) of [x | A_d1 x | ... | A_dn x] for the dense
 // relations d (A_r sums over the compressed rows of relation r, reversed:
-// over its transpose) into `out` (rows x (n+1)*cols).
+// over its transpose) into `out` (rows x (n+1)*cols). x has `x_rows` rows;
+// the self block of a row past them is zero (reversed on a rectangular
+// graph: the input nodes that are not outputs).
 template <typename T>
-void GatherRelations(const T* x, int64_t cols, const GraphRelations& rel,
+void GatherRelations(const T* x, int64_t x_rows, int64_t cols, const GraphRelations& rel,
                      const RelationSplit& split, bool reversed, int64_t r0, int64_t rows, T* out) {
   const int64_t width = (split.num_dense + 1) * cols;
   for (int64_t r = 0; r < rows; ++r) {
-    std::memcpy(out + r * width, x + (r0 + r) * cols, sizeof(T) * cols);
+    if (r0 + r < x_rows) {
+      std::memcpy(out + r * width, x + (r0 + r) * cols, sizeof(T) * cols);
+    } else {
+      std::memset(out + r * width, 0, sizeof(T) * cols);
+    }
   }
   for (int j = 0; j < split.num_dense; ++j) {
     const RelationIndex& ri = rel.relations[split.dense[j]];
@@ -154,7 +160,7 @@ void RowSparseBackward(Tape<T>* tape, const T* dy, const T* x, int64_t in, const
 template <typename T>
 void GraphConvForward(Tape<T>* tape, const T* x, int64_t in, const T* w, int64_t out,
                       const GraphRelations& relations, T* y, bool accumulate) {
-  const int64_t m = relations.num_nodes;
+  const int64_t m = relations.num_targets;  // output rows, a prefix of x's
   const int64_t blocks = relations.num_relations + 1;
   const RelationSplit split = SplitRelations(relations, /*backward=*/false);
   const int64_t width = (split.num_dense + 1) * in;
@@ -177,7 +183,7 @@ void GraphConvForward(Tape<T>* tape, const T* x, int64_t in, const T* w, int64_t
   T* chunk = tape->template Scratch<T>(2, std::min(m, kChunkRows) * width);
   for (int64_t r0 = 0; r0 < m; r0 += kChunkRows) {
     const int64_t rows = std::min(kChunkRows, m - r0);
-    GatherRelations(x, in, relations, split, /*reversed=*/false, r0, rows, chunk);
+    GatherRelations(x, m, in, relations, split, /*reversed=*/false, r0, rows, chunk);
     kernels::Gemm(false, true, rows, out, width, T(1), chunk, width, dense_w, ldw, T(accumulate),
                   y + r0 * out, out);
   }
@@ -206,13 +212,14 @@ void GraphConvBackward(Tape<T>* tape, const T* dy, const T* x, int64_t in, const
   // so one gather of Y per chunk serves both products (dense relations).
   // A sparse relation r computes Z = (A_r^T dy) on the v with outgoing
   // edges only: dx[v] += Z W_r and dW_r += Z^T x[v].
-  const int64_t m = relations.num_nodes;
+  const int64_t m = relations.num_nodes;       // rows of x and dx
+  const int64_t m_out = relations.num_targets;  // rows of dy
   const int64_t blocks = relations.num_relations + 1;
   if (dx == nullptr && dw == nullptr) return;
   // An adjoint that is zero on most rows costs only its non-zero rows.
-  int32_t* nonzero = tape->template NewArray<int32_t>(m);
-  const int64_t n = NonZeroRows(dy, m, out, nonzero);
-  if (static_cast<double>(n) < kSparseRelationFraction * static_cast<double>(m)) {
+  int32_t* nonzero = tape->template NewArray<int32_t>(m_out);
+  const int64_t n = NonZeroRows(dy, m_out, out, nonzero);
+  if (static_cast<double>(n) < kSparseRelationFraction * static_cast<double>(m_out)) {
     RowSparseBackward(tape, dy, x, in, w, out, relations, nonzero, n, dx, accumulate_dx, dw);
     return;
   }
@@ -237,7 +244,7 @@ void GraphConvBackward(Tape<T>* tape, const T* dy, const T* x, int64_t in, const
   T* chunk = tape->template Scratch<T>(2, std::min(m, kChunkRows) * width);
   for (int64_t r0 = 0; r0 < m; r0 += kChunkRows) {
     const int64_t rows = std::min(kChunkRows, m - r0);
-    GatherRelations(dy, out, relations, split, /*reversed=*/true, r0, rows, chunk);
+    GatherRelations(dy, m_out, out, relations, split, /*reversed=*/true, r0, rows, chunk);
     if (dx) {
       kernels::Gemm(false, false, rows, in, width, T(1), chunk, width, stacked, in,
                     T(accumulate_dx), dx + r0 * in, in);
@@ -358,25 +365,34 @@ struct GraphConvStep final : BackwardStep<T> {
 template <typename T>
 GraphRelations MakeGraphRelations(Tape<T>* tape, int num_nodes,
                                   std::span<const EdgeList* const> relations) {
+  return MakeGraphRelations(tape, num_nodes, num_nodes, relations);
+}
+
+template <typename T>
+GraphRelations MakeGraphRelations(Tape<T>* tape, int num_nodes, int num_targets,
+                                  std::span<const EdgeList* const> relations) {
   CHECK_GE(num_nodes, 0);
+  CHECK(num_targets >= 0 && num_targets <= num_nodes)
+      << "graph of " << num_nodes << " nodes with " << num_targets << " targets";
   GraphRelations g;
   g.num_nodes = num_nodes;
+  g.num_targets = num_targets;
   g.num_relations = static_cast<int>(relations.size());
   RelationIndex* out = tape->template NewArray<RelationIndex>(g.num_relations);
   for (int k = 0; k < g.num_relations; ++k) {
     const EdgeList& edges = *relations[k];
     CHECK_EQ(edges.u.size(), edges.v.size()) << "relation " << k << ": u and v sizes differ";
     for (int e = 0; e < edges.size(); ++e) {
-      CHECK(edges.u[e] >= 0 && edges.u[e] < num_nodes && edges.v[e] >= 0 &&
+      CHECK(edges.u[e] >= 0 && edges.u[e] < num_targets && edges.v[e] >= 0 &&
             edges.v[e] < num_nodes)
           << "relation " << k << " edge " << e << " (" << edges.u[e] << " <- " << edges.v[e]
-          << ") outside [0, " << num_nodes << ")";
+          << ") outside [0, " << num_targets << ") <- [0, " << num_nodes << ")";
     }
     RelationIndex ri;
     ri.edges = edges.size();
-    BuildCsr(tape, num_nodes, edges.u, edges.v, &ri.target_offsets, &ri.sources);
+    BuildCsr(tape, num_targets, edges.u, edges.v, &ri.target_offsets, &ri.sources);
     BuildCsr(tape, num_nodes, edges.v, edges.u, &ri.source_offsets, &ri.targets);
-    BuildCompactRows(tape, num_nodes, ri.target_offsets, &ri.num_target_rows, &ri.target_rows,
+    BuildCompactRows(tape, num_targets, ri.target_offsets, &ri.num_target_rows, &ri.target_rows,
                      &ri.target_row_offsets);
     BuildCompactRows(tape, num_nodes, ri.source_offsets, &ri.num_source_rows, &ri.source_rows,
                      &ri.source_row_offsets);
@@ -397,7 +413,7 @@ Var<T> GraphConv(const Var<T>& x, const Var<T>& weight, const GraphRelations& re
                                        << weight.cols() << " for " << blocks << " blocks of " << in;
   const int64_t out = weight.rows();
   Tape<T>* tape = x.tape();
-  Var<T> y = tape->NewResult(x.rows(), static_cast<int>(out),
+  Var<T> y = tape->NewResult(relations.num_targets, static_cast<int>(out),
                              x.requires_grad() || weight.requires_grad());
   internal::GraphConvForward(tape, x.value(), in, weight.value(), out, relations,
                              y.mutable_value(), false);
@@ -409,6 +425,8 @@ Var<T> GraphConv(const Var<T>& x, const Var<T>& weight, const GraphRelations& re
 
 #define SSLI_INSTANTIATE_GRAPH_OPS(T)                                                         \
   template GraphRelations MakeGraphRelations(Tape<T>*, int, std::span<const EdgeList* const>); \
+  template GraphRelations MakeGraphRelations(Tape<T>*, int, int,                               \
+                                             std::span<const EdgeList* const>);                \
   template Var<T> GraphConv(const Var<T>&, const Var<T>&, const GraphRelations&);
 
 SSLI_INSTANTIATE_GRAPH_OPS(float)

@@ -3,6 +3,9 @@
 //   y = x W_0^T + sum_r sum_{(u <- v) in E_r} e_u x[v] W_{r+1}^T
 //
 // for relations E_1..E_R (pre/suc at 6 dilations, left, right) over M nodes.
+// The output may cover only the first M_out <= M nodes (`num_targets`): a
+// rectangular graph whose edges all end in [0, M_out), so that MapNet can
+// compute a block only on the rows a later block or M2A reads (map_rows.h).
 // All R + 1 weights are one stored matrix W = [W_0 | W_1 | ... | W_R]
 // (out x (R+1)*in), and the op runs as *one* GEMM over all relations: each
 // chunk of nodes gathers [x_u | sum_{v in E_1(u)} x_v | ...] (a compressed-row
@@ -36,7 +39,7 @@ namespace ssli::nets {
 // One relation's edges u <- v in compressed form both ways.
 struct RelationIndex {
   int64_t edges = 0;
-  const int32_t* target_offsets = nullptr;  // (M+1) by u
+  const int32_t* target_offsets = nullptr;  // (num_targets+1) by u
   const int32_t* sources = nullptr;         // (edges) the v of each edge, grouped by u
   const int32_t* source_offsets = nullptr;  // (M+1) by v
   const int32_t* targets = nullptr;         // (edges) the u of each edge, grouped by v
@@ -59,17 +62,22 @@ struct RelationIndex {
 inline constexpr double kSparseRelationFraction = 0.75;
 
 struct GraphRelations {
-  int num_nodes = 0;
+  int num_nodes = 0;    // input rows M
+  int num_targets = 0;  // output rows: the first num_targets <= M nodes
   int num_relations = 0;
   const RelationIndex* relations = nullptr;  // (num_relations)
 };
 
-// CHECKs that every u and v lies in [0, num_nodes). Memory lives until tape->Reset().
+// CHECKs that every u lies in [0, num_targets) and every v in [0, num_nodes).
+// Memory lives until tape->Reset(). Without num_targets the graph is square.
 template <typename T>
 GraphRelations MakeGraphRelations(Tape<T>* tape, int num_nodes,
                                   std::span<const EdgeList* const> relations);
+template <typename T>
+GraphRelations MakeGraphRelations(Tape<T>* tape, int num_nodes, int num_targets,
+                                  std::span<const EdgeList* const> relations);
 
-// x (M x in), weight (out x (R+1)*in) -> (M x out), see above.
+// x (M x in), weight (out x (R+1)*in) -> (num_targets x out), see above.
 template <typename T>
 Var<T> GraphConv(const Var<T>& x, const Var<T>& weight, const GraphRelations& relations);
 

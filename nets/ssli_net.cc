@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "nets/map_rows.h"
 #include "nets/ops_basic.h"
 
 #include "io/scene.h"
@@ -154,6 +155,35 @@ SSLI_INSTANTIATE_PRETEXT_WEIGHTING(double)
 #undef SSLI_INSTANTIATE_PRETEXT_WEIGHTING
 
 template <typename T>
+Var<T> SsliNet::ReadMapRows(const Parameters<T>& params, const SceneBatch& batch, Tape<T>* tape,
+                            AttentionPairs<T>* m2a_pairs) const {
+  const std::span<const int32_t> read(m2a_pairs->used_context.index,
+                                      static_cast<size_t>(m2a_pairs->used_context.size));
+  const MapRowPlan plan = PlanMapRows(tape, batch.graph, read, map_net_->num_blocks());
+  const int input_rows = plan.rows.front();
+  Var<T> ctrs = tape->Constant(input_rows, 2);
+  Var<T> feats = tape->Constant(input_rows, 2);
+  for (int i = 0; i < input_rows; ++i) {
+    for (int c = 0; c < 2; ++c) {
+      ctrs.mutable_value()[2 * i + c] = static_cast<T>(batch.graph.ctrs(plan.order[i], c));
+      feats.mutable_value()[2 * i + c] = static_cast<T>(batch.graph.feats(plan.order[i], c));
+    }
+  }
+  const Var<T> lanes =
+      map_net_->Forward(params, ctrs, feats, std::span<const GraphRelations>(plan.relations));
+  // Output row i is used_context[i] (read rows come first, ascending), so
+  // a pair's context row becomes its position among the used rows.
+  const int used = static_cast<int>(read.size());
+  CHECK_EQ(lanes.rows(), used);
+  std::vector<int32_t> identity(used), context(m2a_pairs->size);
+  for (int i = 0; i < used; ++i) identity[i] = i;
+  for (int64_t i = 0; i < m2a_pairs->size; ++i) context[i] = m2a_pairs->pair_to_used.index[i];
+  m2a_pairs->context = MakeRowIndex(tape, std::span<const int32_t>(context), used);
+  m2a_pairs->used_context = MakeRowIndex(tape, std::span<const int32_t>(identity), used);
+  return lanes;
+}
+
+template <typename T>
 NetOutputs<T> SsliNet::Forward(const Parameters<T>& params, const SceneBatch& batch,
                                std::span<const ActorPair> pairs, Tape<T>* tape) const {
   const int actors = batch.num_actors();
@@ -182,19 +212,23 @@ NetOutputs<T> SsliNet::Forward(const Parameters<T>& params, const SceneBatch& ba
     }
     features = actor_net_->Forward(params, past);
   }
+  AttentionPairs<T> m2a_pairs =
+      BuildAttentionPairs(tape, batch.ctrs, std::span<const int>(batch.actor_offset),
+                          batch.graph.ctrs, std::span<const int>(batch.node_offset),
+                          config_.m2a_distance);
   Var<T> lanes;
   {
     typename Tape<T>::BlockScope scope(tape, kMapNetBlock);
-    lanes = map_net_->Forward(params, tape->Constant(nodes, 2, batch.graph.ctrs.data()),
-                              tape->Constant(nodes, 2, batch.graph.feats.data()),
-                              MakeLaneRelations(tape, batch.graph));
+    if (map_net_rows_ == MapNetRows::kAll) {
+      lanes = map_net_->Forward(params, tape->Constant(nodes, 2, batch.graph.ctrs.data()),
+                                tape->Constant(nodes, 2, batch.graph.feats.data()),
+                                MakeLaneRelations(tape, batch.graph));
+    } else {
+      lanes = ReadMapRows(params, batch, tape, &m2a_pairs);
+    }
   }
   {
     typename Tape<T>::BlockScope scope(tape, kM2ABlock);
-    const AttentionPairs<T> m2a_pairs =
-        BuildAttentionPairs(tape, batch.ctrs, std::span<const int>(batch.actor_offset),
-                            batch.graph.ctrs, std::span<const int>(batch.node_offset),
-                            config_.m2a_distance);
     for (const Attention& att : m2a_) features = att.Forward(params, features, lanes, m2a_pairs);
   }
   if (!a2a_.empty()) {

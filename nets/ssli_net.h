@@ -92,6 +92,13 @@ struct NetOutputs {
   std::array<Var<T>, kNumPretextTasks> pretext;
 };
 
+// Which lane nodes MapNet computes. Its output is read only by M2A, so
+// kReadByM2A (the default) runs each block on the rows that reach a node
+// within m2a_distance of an actor (map_rows.h) and gives the same outputs
+// up to float rounding; kAll runs every node (the reference order, for
+// tests and benchmarks).
+enum class MapNetRows { kReadByM2A, kAll };
+
 class SsliNet {
  public:
   // CHECKs config.IsValid().
@@ -101,6 +108,8 @@ class SsliNet {
 
   const NetConfig& config() const { return config_; }
   const ParameterLayout& layout() const { return layout_; }
+  MapNetRows map_net_rows() const { return map_net_rows_; }
+  void set_map_net_rows(MapNetRows rows) { map_net_rows_ = rows; }
 
   // Runs the network on `batch` (its scene tensors must outlive the tape's
   // use). `pairs` are needed only for enabled pretext heads. Every op is
@@ -158,6 +167,13 @@ class SsliNet {
   std::optional<Header> header_;
   std::array<std::optional<PretextHead>, kNumPretextTasks> pretext_;
   std::array<ParameterId, kNumPretextTasks> log_variance_;
+  MapNetRows map_net_rows_ = MapNetRows::kReadByM2A;
+
+  // MapNet's output on the rows M2A reads, and the M2A pairs renumbered
+  // to those rows.
+  template <typename T>
+  Var<T> ReadMapRows(const Parameters<T>& params, const SceneBatch& batch, Tape<T>* tape,
+                     AttentionPairs<T>* m2a_pairs) const;
 };
 
 }  // namespace ssli::nets

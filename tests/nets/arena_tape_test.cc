@@ -24,8 +24,8 @@ TEST(ArenaTest, AlignsAndReusesMemoryAfterReset) {
   EXPECT_EQ(arena.bytes_reserved(), 256u + 512u + 1024u);
   arena.Reset();
   EXPECT_EQ(arena.bytes_used(), 0u);
-  // The three blocks were merged into one of their total size, so the same
-  // sequence now fits without adding a block.
+  // The three blocks are kept (their pages stay touched), so the same
+  // sequence fits again without adding a block.
   EXPECT_EQ(arena.bytes_reserved(), 1792u);
   for (int i = 0; i < 10; ++i) arena.Allocate(100 + i);
   EXPECT_EQ(arena.bytes_reserved(), 1792u);

@@ -43,6 +43,38 @@ EdgeList RandomEdges(int nodes, int edges, std::mt19937_64* rng) {
   return e;
 }
 
+// The edge-loop reference of y = GraphConv(x, w) on m_out outputs and its
+// gradients for the output adjoint dy: y_u = W_0 x_u + sum over edges
+// (u <- v) of relation r of W_{r+1} x_v, and the transposes.
+struct EdgeLoop {
+  std::vector<double> y, gx, gw;
+};
+
+EdgeLoop EdgeLoopReference(const test::TestMatrix& x, const test::TestMatrix& w,
+                           const test::TestMatrix& dy, const std::vector<EdgeList>& edges,
+                           int m_out, int in, int out) {
+  const int width = (static_cast<int>(edges.size()) + 1) * in;
+  EdgeLoop ref{std::vector<double>(static_cast<size_t>(m_out) * out, 0.0),
+               std::vector<double>(x.values.size(), 0.0), std::vector<double>(w.values.size(), 0.0)};
+  auto add_term = [&](int block, int u, int v) {
+    for (int o = 0; o < out; ++o) {
+      for (int i = 0; i < in; ++i) {
+        const double wv = w.values[o * width + block * in + i];
+        ref.y[u * out + o] += wv * x.values[v * in + i];
+        ref.gx[v * in + i] += wv * dy.values[u * out + o];
+        ref.gw[o * width + block * in + i] += dy.values[u * out + o] * x.values[v * in + i];
+      }
+    }
+  };
+  for (int u = 0; u < m_out; ++u) add_term(0, u, u);
+  for (size_t r = 0; r < edges.size(); ++r) {
+    for (int e = 0; e < edges[r].size(); ++e) {
+      add_term(static_cast<int>(r) + 1, edges[r].u[e], edges[r].v[e]);
+    }
+  }
+  return ref;
+}
+
 TEST(OpsGraphTest, MatchesEdgeLoopAcrossChunksForwardAndBackward) {
   const int m = 5000, in = 3, out = 2, relations = 3;  // 5000 nodes: three 2048-row chunks
   std::mt19937_64 rng(3);
@@ -57,23 +89,10 @@ TEST(OpsGraphTest, MatchesEdgeLoopAcrossChunksForwardAndBackward) {
                                            (relations + 1) * in),
                             MakeGraphRelations(&tape, m, rel));
   tape.BackwardFrom(y, dy.values.data());
-  // Reference: y_u = W_0 x_u + sum over edges (u <- v) of W_r x_v, and its transpose.
-  const int width = (relations + 1) * in;
-  std::vector<double> ey(static_cast<size_t>(m) * out, 0.0), egx(gx.size(), 0.0), egw(gw.size(), 0.0);
-  auto add_term = [&](int block, int u, int v) {
-    for (int o = 0; o < out; ++o) {
-      for (int i = 0; i < in; ++i) {
-        const double wv = w.values[o * width + block * in + i];
-        ey[u * out + o] += wv * x.values[v * in + i];
-        egx[v * in + i] += wv * dy.values[u * out + o];
-        egw[o * width + block * in + i] += dy.values[u * out + o] * x.values[v * in + i];
-      }
-    }
-  };
-  for (int u = 0; u < m; ++u) add_term(0, u, u);
-  for (int r = 0; r < relations; ++r) {
-    for (int e = 0; e < edges[r].size(); ++e) add_term(r + 1, edges[r].u[e], edges[r].v[e]);
-  }
+  const EdgeLoop ref = EdgeLoopReference(x, w, dy, edges, m, in, out);
+  const std::vector<double>& ey = ref.y;
+  const std::vector<double>& egx = ref.gx;
+  const std::vector<double>& egw = ref.gw;
   for (size_t i = 0; i < ey.size(); ++i) ASSERT_NEAR(y.value()[i], ey[i], 1e-12) << i;
   for (size_t i = 0; i < egx.size(); ++i) ASSERT_NEAR(gx[i], egx[i], 1e-12) << i;
   for (size_t i = 0; i < egw.size(); ++i) ASSERT_NEAR(gw[i], egw[i], 1e-9) << i;
@@ -126,22 +145,10 @@ TEST(OpsGraphTest, SparseAndDenseRelationsMatchEdgeLoop) {
   const int width = (relations + 1) * in;
   const auto x = RandomMatrix(m, in, 21), w = RandomMatrix(out, width, 22),
              dy = RandomMatrix(m, out, 23);
-  std::vector<double> ey(static_cast<size_t>(m) * out, 0.0), egx(x.values.size(), 0.0),
-      egw(w.values.size(), 0.0);
-  auto add_term = [&](int block, int u, int v) {
-    for (int o = 0; o < out; ++o) {
-      for (int i = 0; i < in; ++i) {
-        const double wv = w.values[o * width + block * in + i];
-        ey[u * out + o] += wv * x.values[v * in + i];
-        egx[v * in + i] += wv * dy.values[u * out + o];
-        egw[o * width + block * in + i] += dy.values[u * out + o] * x.values[v * in + i];
-      }
-    }
-  };
-  for (int u = 0; u < m; ++u) add_term(0, u, u);
-  for (int r = 0; r < relations; ++r) {
-    for (int e = 0; e < edges[r].size(); ++e) add_term(r + 1, edges[r].u[e], edges[r].v[e]);
-  }
+  const EdgeLoop ref = EdgeLoopReference(x, w, dy, edges, m, in, out);
+  const std::vector<double>& ey = ref.y;
+  const std::vector<double>& egx = ref.gx;
+  const std::vector<double>& egw = ref.gw;
   for (const bool reversed_edge_order : {false, true}) {
     std::vector<EdgeList> order = edges;
     if (reversed_edge_order) {
@@ -192,19 +199,9 @@ TEST(OpsGraphTest, RowSparseAdjointMatchesEdgeLoop) {
       xv, tape.Parameter(const_cast<double*>(w.values.data()), gw.data(), out, width),
       MakeGraphRelations(&tape, m, rel));
   tape.BackwardFrom(y, dy.values.data());
-  std::vector<double> egx(gx.size(), 0.0), egw(gw.size(), 0.0);
-  auto add_term = [&](int block, int u, int v) {
-    for (int o = 0; o < out; ++o) {
-      for (int i = 0; i < in; ++i) {
-        egx[v * in + i] += w.values[o * width + block * in + i] * dy.values[u * out + o];
-        egw[o * width + block * in + i] += dy.values[u * out + o] * x.values[v * in + i];
-      }
-    }
-  };
-  for (int u = 0; u < m; ++u) add_term(0, u, u);
-  for (int r = 0; r < relations; ++r) {
-    for (int e = 0; e < edges[r].size(); ++e) add_term(r + 1, edges[r].u[e], edges[r].v[e]);
-  }
+  const EdgeLoop ref = EdgeLoopReference(x, w, dy, edges, m, in, out);
+  const std::vector<double>& egx = ref.gx;
+  const std::vector<double>& egw = ref.gw;
   for (size_t i = 0; i < egx.size(); ++i) ASSERT_NEAR(gx[i], egx[i], 1e-12) << i;
   for (size_t i = 0; i < egw.size(); ++i) ASSERT_NEAR(gw[i], egw[i], 1e-10) << i;
 }
@@ -247,6 +244,82 @@ TEST(OpsGraphTest, SparseRelationGradients) {
         return GraphConv(in[0], in[1], MakeGraphRelations(t, 10, rel));
       },
       {x, w}));
+}
+
+// A rectangular graph (outputs = the first m_out of m_in nodes, as MapNet's
+// blocks on the rows M2A reads): values and both gradients against the edge
+// loop, with a dense and a row-sparse output adjoint, and relations on both
+// sides of kSparseRelationFraction.
+TEST(OpsGraphTest, RectangularGraphMatchesEdgeLoop) {
+  const int m_in = 1500, m_out = 700, in = 3, out = 2;
+  std::mt19937_64 rng(61);
+  std::vector<EdgeList> edges(4);
+  for (int e = 0; e < 2 * m_out; ++e) {  // dense: into most of the outputs
+    edges[0].u.push_back(static_cast<int32_t>(rng() % m_out));
+    edges[0].v.push_back(static_cast<int32_t>(rng() % m_in));
+  }
+  for (int e = 0; e < 50; ++e) {  // sparse both ways
+    edges[1].u.push_back(static_cast<int32_t>(rng() % m_out));
+    edges[1].v.push_back(static_cast<int32_t>(m_out + rng() % (m_in - m_out)));
+  }
+  for (int u = 0; u < m_out; ++u) {  // fan-out from an input-only node
+    edges[2].u.push_back(u);
+    edges[2].v.push_back(m_in - 1);
+  }
+  const int relations = static_cast<int>(edges.size());
+  const int width = (relations + 1) * in;
+  const auto x = RandomMatrix(m_in, in, 62), w = RandomMatrix(out, width, 63);
+  for (const bool row_sparse : {false, true}) {
+    auto dy = RandomMatrix(m_out, out, 64);
+    if (row_sparse) {
+      for (int u = 0; u < m_out; ++u) {
+        if (u % 4 != 0) std::fill_n(dy.values.begin() + u * out, out, 0.0);
+      }
+    }
+    const EdgeLoop ref = EdgeLoopReference(x, w, dy, edges, m_out, in, out);
+    const std::vector<double>& ey = ref.y;
+    const std::vector<double>& egx = ref.gx;
+    const std::vector<double>& egw = ref.gw;
+    const EdgeList* rel[4] = {&edges[0], &edges[1], &edges[2], &edges[3]};
+    std::vector<double> gx(x.values.size(), 0.0), gw(w.values.size(), 0.0);
+    Tape<double> tape;
+    const GraphRelations g = MakeGraphRelations(&tape, m_in, m_out, rel);
+    const Var<double> y = GraphConv(
+        tape.Parameter(const_cast<double*>(x.values.data()), gx.data(), m_in, in),
+        tape.Parameter(const_cast<double*>(w.values.data()), gw.data(), out, width), g);
+    ASSERT_EQ(y.rows(), m_out);
+    tape.BackwardFrom(y, dy.values.data());
+    for (size_t i = 0; i < ey.size(); ++i) ASSERT_NEAR(y.value()[i], ey[i], 1e-12) << i;
+    for (size_t i = 0; i < egx.size(); ++i) ASSERT_NEAR(gx[i], egx[i], 1e-11) << row_sparse << i;
+    for (size_t i = 0; i < egw.size(); ++i) ASSERT_NEAR(gw[i], egw[i], 1e-9) << row_sparse << i;
+  }
+}
+
+TEST(OpsGraphTest, RectangularGraphGradients) {
+  // 9 inputs, 5 outputs; edges from output and input-only nodes, a repeated
+  // edge, an empty relation.
+  std::vector<EdgeList> edges(3);
+  edges[0].u = {0, 0, 2, 4, 4, 1};
+  edges[0].v = {8, 3, 6, 0, 0, 7};
+  edges[1].u = {3};
+  edges[1].v = {5};
+  const auto x = RandomMatrix(9, 2, 71), w = RandomMatrix(3, 8, 72);
+  EXPECT_TRUE(CheckTapeGradients(
+      [&](Tape<double>* t, In in) {
+        const EdgeList* rel[3] = {&edges[0], &edges[1], &edges[2]};
+        return GraphConv(in[0], in[1], MakeGraphRelations(t, 9, 5, rel));
+      },
+      {x, w}));
+}
+
+TEST(OpsGraphDeathTest, RectangularGraphRejectsEdgeIntoNonOutput) {
+  Tape<double> tape;
+  EdgeList e;
+  e.u = {3};
+  e.v = {0};
+  const EdgeList* rel[1] = {&e};
+  EXPECT_DEATH(MakeGraphRelations(&tape, 5, 3, rel), "outside \\[0, 3\\) <- \\[0, 5\\)");
+  EXPECT_DEATH(MakeGraphRelations(&tape, 5, 6, rel), "5 nodes with 6 targets");
 }
 
 }  // namespace

@@ -191,6 +191,72 @@ Var<double> WeightedOutputs(const NetOutputs<double>& out, const SceneBatch& bat
   return total;
 }
 
+// MapNet on the rows M2A reads (the default) against every row: the same
+// outputs and parameter gradients, on scenes where M2A reads part of the
+// map, a lane-less scene, and a batch whose actors are all far from lanes.
+TEST(SsliNetTest, MapNetOnReadRowsMatchesAllRows) {
+  SyntheticSceneOptions spread;
+  spread.actors = 3;
+  spread.lane_nodes = 80;
+  spread.box = 60.0;
+  spread.nodes_per_lane = 4;
+  SceneTensors lonely = test::SmallScene(1, 1, 33);
+  lonely.graph = LaneGraph();
+  SceneTensors far = test::SmallScene(2, 30, 34);
+  for (int i = 0; i < far.graph.num_nodes(); ++i) far.graph.ctrs(i, 0) += 500.0f;
+  test::TestBatch mixed, distant;
+  mixed.Add(MakeSyntheticScene(spread, 31));
+  mixed.Add(lonely);
+  mixed.Add(MakeSyntheticScene(spread, 32));
+  mixed.Collate();
+  distant.Add(far);
+  distant.Collate();
+  SsliNet net(test::SmallConfig());
+  Parameters<double> params(net.layout());
+  test::RandomizeParameters(35, &params);
+  for (const test::TestBatch* tb : {&mixed, &distant}) {
+    {  // M2A reads part of the map only (none of the distant one).
+      Tape<double> tape;
+      const AttentionPairs<double> pairs = BuildAttentionPairs(
+          &tape, tb->batch.ctrs, std::span<const int>(tb->batch.actor_offset),
+          tb->batch.graph.ctrs, std::span<const int>(tb->batch.node_offset), 12.0);
+      EXPECT_LT(pairs.used_context.size, tb->batch.graph.num_nodes() * 3 / 4);
+      if (tb == &distant) EXPECT_EQ(pairs.size, 0);
+    }
+    std::vector<double> values[2], gradients[2];
+    for (const MapNetRows rows : {MapNetRows::kAll, MapNetRows::kReadByM2A}) {
+      net.set_map_net_rows(rows);
+      Tape<double> tape;
+      params.ZeroGradients();
+      const NetOutputs<double> out = net.Forward(params, tb->batch, tb->pairs, &tape);
+      tape.Backward(WeightedOutputs(out, tb->batch, &tape, true, true, true));
+      const int k = rows == MapNetRows::kAll ? 0 : 1;
+      for (const Var<double>& v : {out.reg, out.cls, out.pretext[0], out.pretext[3]}) {
+        values[k].insert(values[k].end(), v.value(), v.value() + v.size());
+      }
+      gradients[k].assign(params.gradients(), params.gradients() + params.size());
+    }
+    net.set_map_net_rows(MapNetRows::kReadByM2A);
+    ASSERT_EQ(values[0].size(), values[1].size());
+    for (size_t i = 0; i < values[0].size(); ++i) ASSERT_NEAR(values[0][i], values[1][i], 1e-11) << i;
+    double map_gradient = 0;
+    const ParameterBlock& map_block = net.layout().blocks().at(kMapNetBlock);
+    for (size_t i = 0; i < gradients[0].size(); ++i) {
+      ASSERT_NEAR(gradients[0][i], gradients[1][i], 1e-11) << i;
+      if (static_cast<int64_t>(i) >= map_block.offset &&
+          static_cast<int64_t>(i) < map_block.offset + map_block.size) {
+        map_gradient += std::abs(gradients[1][i]);
+      }
+    }
+    // The map reaches the loss only through M2A pairs.
+    if (tb == &distant) {
+      EXPECT_EQ(map_gradient, 0.0);
+    } else {
+      EXPECT_GT(map_gradient, 0.0);
+    }
+  }
+}
+
 TEST(SsliNetTest, WholeModelGradientMatchesFiniteDifferences) {
   test::TestBatch tb;
   tb.Add(test::SmallScene(3, 30, 21));

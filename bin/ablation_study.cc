@@ -232,17 +232,27 @@ bool WriteOutputs(const AblationStudyOptions& study, const std::vector<solver::A
       !WriteFileAtomically(dir + "/val_curve.svg", solver::LearningCurveSvg(results), error) ||
       (!tables.per_class_markdown.empty() &&
        (!WriteFileAtomically(dir + "/per_class.md", tables.per_class_markdown, error) ||
-        !WriteFileAtomically(dir + "/per_class.json", tables.per_class.dump(2) + "\n", error)))) {
+        !WriteFileAtomically(dir + "/per_class.json", tables.per_class.dump(2) + "\n", error))) ||
+      (!tables.paired_markdown.empty() &&
+       (!WriteFileAtomically(dir + "/paired.md", tables.paired_markdown, error) ||
+        !WriteFileAtomically(dir + "/paired.json", tables.paired.dump(2) + "\n", error)))) {
     return false;
   }
   std::cout << "\n" << tables.table1_markdown << "\n" << tables.table2_markdown << "\n";
   if (!tables.per_class_markdown.empty()) std::cout << tables.per_class_markdown << "\n";
+  if (!tables.paired_markdown.empty()) std::cout << tables.paired_markdown << "\n";
   if (tables.control["checked"] == true) {
+    std::string seeds;
+    for (const auto& s : tables.control["seeds"]) {
+      seeds += (seeds.empty() ? "" : ", ") + std::to_string(s["seed"].get<int>());
+    }
     std::cout << "stop-gradient control (SPEC §6): no_a2a and no_a2a_all "
               << (tables.control["identical"] == true ? "bit-identical" : "DIFFER") << " on seeds "
-              << tables.control["seeds"].size() << "\n";
+              << seeds << "\n";
   }
-  std::cout << "wrote " << dir << "/table1.md, table1.json, table2.md, table2.json, val_curve.svg\n";
+  std::cout << "wrote " << dir
+            << "/table1.md, table1.json, table2.md, table2.json, paired.md, paired.json, "
+               "val_curve.svg\n";
 
   const std::string best = BestPretextVariant(tables);
   if (study.scene_dir.empty() || best.empty() || !fs::exists(dir + "/results/baseline.seed1.json") ||

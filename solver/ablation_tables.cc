@@ -1,6 +1,7 @@
 #include "solver/ablation_tables.h"
 
 #include <cmath>
+#include <algorithm>
 #include <cstdio>
 #include <limits>
 #include <map>
@@ -84,6 +85,22 @@ struct Table {
   Json json;
 };
 
+// A row's variant, label, A2A and pretext columns, from its first result.
+Json RowIdentity(const std::string& variant, const Json& first) {
+  Json row;
+  row["variant"] = variant;
+  row["label"] = first.value("label", variant);
+  row["a2a"] = first.value("a2a", "");
+  row["pretext"] = first.value("pretext", "");
+  return row;
+}
+
+// "| label | a2a | pretext | seeds |" of a Markdown row.
+std::string RowStart(const Json& row, int seeds) {
+  return "| " + row["label"].get<std::string>() + " | " + row["a2a"].get<std::string>() + " | " +
+         row["pretext"].get<std::string>() + " | " + std::to_string(seeds) + " |";
+}
+
 
 // One table: a row per variant, a column per metric (with the improvement
 // over the baseline after every column in `improve_all`, else only after
@@ -116,16 +133,9 @@ Table MakeTable(const VariantRows& rows, const std::vector<MetricColumn>& column
   t.json["baseline"] = has_baseline ? Json("baseline") : Json(nullptr);
   t.json["rows"] = Json::array();
   for (const std::string& v : rows.order) {
-    const Json& first = *rows.runs.at(v).front();
-    Json row;
-    row["variant"] = v;
-    row["label"] = first.value("label", v);
-    row["a2a"] = first.value("a2a", "");
-    row["pretext"] = first.value("pretext", "");
+    Json row = RowIdentity(v, *rows.runs.at(v).front());
     row["seeds"] = rows.runs.at(v).size();
-    t.markdown += "| " + row["label"].get<std::string>() + " | " + row["a2a"].get<std::string>() +
-                  " | " + row["pretext"].get<std::string>() + " | " +
-                  std::to_string(rows.runs.at(v).size()) + " |";
+    t.markdown += RowStart(row, static_cast<int>(rows.runs.at(v).size()));
     for (size_t c = 0; c < columns.size(); ++c) {
       const SeedStatistic& s = stats[v][c];
       const double base = has_baseline ? stats["baseline"][c].mean : kNaN;
@@ -147,6 +157,59 @@ Table MakeTable(const VariantRows& rows, const std::vector<MetricColumn>& column
       }
     }
     t.markdown += "\n";
+    t.json["rows"].push_back(row);
+  }
+  return t;
+}
+
+// The paired comparison with the baseline (see the header): a row per
+// non-baseline variant, a cell per column "mean ± std % (wins/seeds)".
+Table MakePairedTable(const VariantRows& rows, const std::vector<MetricColumn>& columns) {
+  Table t;
+  t.json["rows"] = Json::array();
+  if (!rows.runs.count("baseline")) return t;
+  std::map<int, const Json*> baseline;
+  for (const Json* r : rows.runs.at("baseline")) baseline[r->value("seed", 0)] = r;
+  t.markdown = "| Model | A2A | Pretext | seeds |";
+  std::string rule = "|---|---|---|---|";
+  for (const MetricColumn& c : columns) {
+    t.markdown += std::string(" ") + c.name + " |";
+    rule += "---|";
+  }
+  t.markdown += "\n" + rule + "\n";
+  for (const std::string& v : rows.order) {
+    if (v == "baseline") continue;
+    Json row = RowIdentity(v, *rows.runs.at(v).front());
+    std::string cells;
+    int paired_seeds = 0;
+    for (const MetricColumn& c : columns) {
+      std::vector<double> gains;
+      Json seeds = Json::array();
+      int wins = 0;
+      for (const Json* r : rows.runs.at(v)) {
+        const int seed = r->value("seed", 0);
+        const auto b = baseline.find(seed);
+        if (b == baseline.end()) continue;
+        const double gain = Improvement(Metric(*r, c.path), Metric(*b->second, c.path));
+        if (!std::isfinite(gain)) continue;
+        gains.push_back(gain);
+        seeds.push_back(seed);
+        wins += gain > 0;
+      }
+      const SeedStatistic s = SummarizeSeeds(gains);
+      Json cell = StatJson(s, gains);
+      cell["seeds"] = seeds;
+      cell["wins"] = wins;
+      row[c.name] = cell;
+      paired_seeds = std::max(paired_seeds, s.n);
+      char mean[32];
+      std::snprintf(mean, sizeof mean, "%+.1f", s.mean);
+      cells += s.n == 0 ? " - |"
+                        : " " + (s.n > 1 ? mean + (" ± " + Fixed(s.std, 1)) : std::string(mean)) +
+                              " % (" + std::to_string(wins) + "/" + std::to_string(s.n) + ") |";
+    }
+    row["seeds"] = paired_seeds;
+    t.markdown += RowStart(row, paired_seeds) + cells + "\n";
     t.json["rows"].push_back(row);
   }
   return t;
@@ -228,6 +291,18 @@ AblationTables MakeAblationTables(const std::vector<Json>& results) {
         classes.markdown;
     tables.per_class = classes.json;
   }
+  const Table paired =
+      MakePairedTable(rows, {{"minFDE_6", {"val", "curated", "minFDE_6"}, 1},
+                             {"i-minFDE_6 all", {"val", "i_minFDE_6_all"}, 1},
+                             {"ni-minFDE_6", {"nonint", "ni_minFDE_6"}, 1},
+                             {"CAM_6", {"val", "curated", "CAM_6"}, 1}});
+  if (!paired.markdown.empty()) {
+    tables.paired_markdown =
+        "Paired by seed: improvement over the same seed's baseline, mean ± std over seeds "
+        "(seeds on which the variant is better)\n\n" +
+        paired.markdown;
+  }
+  tables.paired = paired.json;
   tables.table1 = one.json;
   tables.table2 = two.json;
   tables.control = ControlCheck(rows);

@@ -9,6 +9,12 @@
 //   per class minFDE_6 of all agents of each agent class (car, truck, bus,
 //             bicycle, pedestrian) on the curated validation set, where
 //             the evaluations carry "per_class" (beyond the paper);
+//   paired    each variant against the baseline *of the same seed* (same
+//             initial weights and batch order, so the seed's own luck
+//             cancels): per seed the improvement in percent of that seed's
+//             baseline, then mean +- std over the shared seeds and the
+//             number of seeds on which the variant is better, for
+//             minFDE_6, i-minFDE_6 all, ni-minFDE_6 and CAM_6;
 //   control   SPEC §6's stop-gradient check: per seed, whether no_a2a and
 //             no_a2a_all ended with bit-identical backbones (hash) and
 //             identical metrics.
@@ -40,9 +46,11 @@ struct AblationTables {
   std::string table1_markdown;
   std::string table2_markdown;
   std::string per_class_markdown;  // empty when the results carry no per-class metrics
+  std::string paired_markdown;     // empty without baseline runs
   nlohmann::ordered_json table1;
   nlohmann::ordered_json table2;
   nlohmann::ordered_json per_class;
+  nlohmann::ordered_json paired;
   nlohmann::ordered_json control;  // {"checked": bool, "seeds": [...], "identical": bool}
 };
 

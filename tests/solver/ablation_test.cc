@@ -143,6 +143,26 @@ TEST(AblationTables, MeansImprovementsAndTheControl) {
   EXPECT_EQ(t.control["checked"], true);
   EXPECT_EQ(t.control["identical"], true);
 
+  // Paired by seed: dm gains (1.9 - 1.7) / 1.9 = 10.526 % on seed 1 and
+  // (2.1 - 1.9) / 2.1 = 9.524 % on seed 2: mean 10.025, std 0.709, 2 wins;
+  // no_a2a has seed 1 only: (1.9 - 2.2) / 1.9 = -15.789 %, no win.
+  ASSERT_EQ(t.paired["rows"].size(), 3u);  // every variant but the baseline
+  const Json& dm_paired = t.paired["rows"][2];
+  EXPECT_EQ(dm_paired["variant"], "dm");
+  EXPECT_NEAR(dm_paired["minFDE_6"]["mean"].get<double>(), (20.0 / 1.9 + 20.0 / 2.1) / 2, 1e-9);
+  EXPECT_NEAR(dm_paired["minFDE_6"]["std"].get<double>(),
+              std::abs(20.0 / 1.9 - 20.0 / 2.1) / std::sqrt(2.0), 1e-9);
+  EXPECT_EQ(dm_paired["minFDE_6"]["wins"], 2);
+  EXPECT_EQ(dm_paired["minFDE_6"]["seeds"], Json::array({1, 2}));
+  EXPECT_NEAR(t.paired["rows"][0]["minFDE_6"]["mean"].get<double>(), -30.0 / 1.9, 1e-9);
+  EXPECT_EQ(t.paired["rows"][0]["minFDE_6"]["wins"], 0);
+  // i-minFDE_6 all: 2.2 vs 2.4 and 2.4 vs 2.6; ni-minFDE_6 ties (no win).
+  EXPECT_NE(t.paired_markdown.find("| + dm | yes | dm | 2 | +10.0 ± 0.7 % (2/2) | +8.0 ± 0.5 % (2/2) "
+                                   "| +0.0 ± 0.0 % (0/2) | +25.0 ± 0.0 % (2/2) |"),
+            std::string::npos)
+      << t.paired_markdown;
+  EXPECT_TRUE(MakeAblationTables({results[4]}).paired_markdown.empty());  // no baseline
+
   std::vector<Json> differ = results;
   differ[1]["backbone_fnv1a"] = "cd";
   EXPECT_EQ(MakeAblationTables(differ).control["identical"], false);

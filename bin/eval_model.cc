@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
-#include <condition_variable>
 #include <filesystem>
 #include <latch>
+#include <map>
 #include <mutex>
 #include <thread>
 #include <type_traits>
@@ -87,7 +87,13 @@ bool EvaluateModelOnCache(const EvalModelOptions& options, EvalSummary* summary,
       static_cast<int>(std::min<int64_t>(eval.threads, std::max<int64_t>(num_chunks, 1)));
   std::atomic<int64_t> next_chunk{0};
   std::mutex mutex;
-  std::condition_variable turn;
+  // Chunks are committed in chunk order (the output files and the per-scene
+  // lists do not depend on the thread count). A worker that finishes ahead
+  // parks its scored chunk here and goes on predicting instead of waiting
+  // for the chunk before it; whoever completes the next chunk in order
+  // commits every parked chunk that follows.
+  std::map<int64_t, std::vector<ScoredScene>> parked;  // guarded by mutex
+  std::map<int64_t, double> parked_seconds;              // guarded by mutex
   int64_t next_commit = 0;  // guarded by mutex
   bool failed = false;      // guarded by mutex
   std::string first_error;  // guarded by mutex
@@ -103,7 +109,6 @@ bool EvaluateModelOnCache(const EvalModelOptions& options, EvalSummary* summary,
     }
     ready.arrive_and_wait();
     std::vector<RecordPredictions> predicted;
-    std::vector<ScoredScene> scored;
     solver::PredictOptions predict;
     predict.batch_size = options.batch_size;
     // The worker's tape and batch buffers, reused chunk after chunk.
@@ -124,19 +129,30 @@ bool EvaluateModelOnCache(const EvalModelOptions& options, EvalSummary* summary,
           &workspace, &problem);
       const double predict_seconds =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      std::vector<ScoredScene> scored;
       if (ok) evaluation.ScoreScenes(predicted, /*threads=*/1, &scored);
 
-      std::unique_lock<std::mutex> lock(mutex);
-      turn.wait(lock, [&] { return failed || next_commit == c; });
+      std::lock_guard<std::mutex> lock(mutex);
       if (failed) return;
-      if (ok) evaluation.AddPredictSeconds(predict_seconds);
-      if (!ok || !evaluation.CommitScenes(&scored, &problem)) {
+      if (!ok) {
         failed = true;
         first_error = problem;
+        return;
       }
-      ++next_commit;
-      turn.notify_all();
-      if (failed) return;
+      parked[c] = std::move(scored);
+      parked_seconds[c] = predict_seconds;
+      for (auto next = parked.find(next_commit); next != parked.end();
+           next = parked.find(next_commit)) {
+        evaluation.AddPredictSeconds(parked_seconds[next_commit]);
+        if (!evaluation.CommitScenes(&next->second, &problem)) {
+          failed = true;
+          first_error = problem;
+          return;
+        }
+        parked.erase(next);
+        parked_seconds.erase(next_commit);
+        ++next_commit;
+      }
     }
   };
   std::vector<std::thread> pool;

@@ -15,6 +15,7 @@
 #include "io/dataset_cache.h"
 #include "io/map_catalog.h"
 #include "io/scene_svg.h"
+#include "io/xml_text.h"
 #include "solver/predict.h"
 
 namespace ssli {
@@ -179,7 +180,7 @@ bool MakeQualitativeFigure(const QualitativeFigureOptions& o, std::string* svg,
       << "\" viewBox=\"0 0 " << width << " " << height << "\">\n"
       << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
       << "<text x=\"8\" y=\"16\" font-family=\"sans-serif\" font-size=\"13\">Left: "
-      << o.baseline_label << ". Right: " << o.pretext_label
+      << XmlEscaped(o.baseline_label) << ". Right: " << XmlEscaped(o.pretext_label)
       << ". Rows: the curated validation scenes where the pretext model's target minFDE_6 "
          "improves most, then where it worsens most.</text>\n"
       << "<text x=\"8\" y=\"32\" font-family=\"sans-serif\" font-size=\"12\">Red: interacting "

@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <sstream>
 
+#include "io/xml_text.h"
+
 namespace ssli {
 namespace {
 
@@ -110,8 +112,8 @@ std::string RenderSceneSvg(const Scene& scene, const VectorMap* map, const Scene
         const Eigen::Vector2d p = c.Px(t.xy[kNowStep]);
         out << "<circle cx=\"" << p.x() << "\" cy=\"" << p.y() << "\" r=\"" << (is_target ? 4 : 2.8)
             << "\" fill=\"" << (is_target ? "#ffd200" : hot ? "#d62020" : "#555555")
-            << "\" stroke=\"#111\" stroke-width=\"0.8\"><title>" << t.id << " ("
-            << ObjectTypeName(t.type) << ", " << AgentClassName(t.agent_class)
+            << "\" stroke=\"#111\" stroke-width=\"0.8\"><title>" << XmlEscaped(t.id)
+            << " (" << ObjectTypeName(t.type) << ", " << AgentClassName(t.agent_class)
             << ")</title></circle>\n";
       }
     }
@@ -130,15 +132,16 @@ std::string RenderSceneSvg(const Scene& scene, const VectorMap* map, const Scene
   for (const MarkedPoint& m : options.marks) {
     const Eigen::Vector2d p = c.Px(m.xy);
     out << "<circle cx=\"" << p.x() << "\" cy=\"" << p.y()
-        << "\" r=\"7\" fill=\"none\" stroke=\"#e00000\" stroke-width=\"2\"><title>" << m.label
-        << "</title></circle>\n";
+        << "\" r=\"7\" fill=\"none\" stroke=\"#e00000\" stroke-width=\"2\"><title>"
+        << XmlEscaped(m.label) << "</title></circle>\n";
   }
 
   // Caption, legend and a 10 m scale bar.
   const std::string title =
       options.title.empty() ? "scene " + scene.name + " (" + scene.city + ")" : options.title;
   const double y = size + 16, bar = 10 * options.pixels_per_metre;
-  out << "<text x=\"8\" y=\"" << y << "\" font-size=\"13\">" << title << "</text>\n";
+  out << "<text x=\"8\" y=\"" << y << "\" font-size=\"13\">" << XmlEscaped(title)
+      << "</text>\n";
   out << "<text x=\"8\" y=\"" << y + 18
       << "\" font-size=\"11\" fill=\"#333\">past: black   target future: yellow   "
          "interacting: red   others: grey   predictions: blue</text>\n";

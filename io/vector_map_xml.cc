@@ -24,6 +24,7 @@
 
 #include "io/atomic_file.h"
 #include "io/vector_map.h"
+#include "io/xml_text.h"
 
 namespace ssli {
 namespace {
@@ -311,18 +312,6 @@ void AppendDouble(double value, std::string* out) {
   out->append(buffer, ptr);
 }
 
-void AppendEscaped(std::string_view text, std::string* out) {
-  for (char c : text) {
-    switch (c) {
-      case '&': *out += "&amp;"; break;
-      case '<': *out += "&lt;"; break;
-      case '>': *out += "&gt;"; break;
-      case '"': *out += "&quot;"; break;
-      default: *out += c;
-    }
-  }
-}
-
 void AppendTag(const char* key, std::string_view value, std::string* out) {
   *out += "    <tag k=\"";
   *out += key;
@@ -371,7 +360,7 @@ bool WriteVectorMapXml(const VectorMap& map, const std::string& path, std::strin
   out += kRootName;
   if (!map.city.empty()) {
     out += " city=\"";
-    AppendEscaped(map.city, &out);
+    AppendXmlEscaped(map.city, &out);
     out += "\"";
   }
   out += ">\n";

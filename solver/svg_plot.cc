@@ -7,35 +7,14 @@
 #include <cstdio>
 #include <limits>
 
+#include "io/xml_text.h"
+
 namespace ssli::solver {
 namespace {
 
 constexpr const char* kColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd",
                                     "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#17becf"};
 constexpr int kNumColours = sizeof(kColours) / sizeof(kColours[0]);
-
-std::string Escape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '&':
-        out += "&amp;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
 
 std::string Number(double v) {
   char buffer[32];
@@ -112,7 +91,7 @@ std::string LinePlot::ToSvg() const {
          "\" font-family=\"sans-serif\" font-size=\"12\">\n";
   svg += "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
   svg += "<text x=\"" + Coordinate(left + plot_w / 2) +
-         "\" y=\"22\" text-anchor=\"middle\" font-size=\"15\">" + Escape(title) + "</text>\n";
+         "\" y=\"22\" text-anchor=\"middle\" font-size=\"15\">" + XmlEscaped(title) + "</text>\n";
   // Grid and ticks.
   for (double t : Ticks(x_lo, x_hi, 6)) {
     const std::string x = Coordinate(px(t));
@@ -136,9 +115,9 @@ std::string LinePlot::ToSvg() const {
          Coordinate(plot_w) + "\" height=\"" + Coordinate(plot_h) +
          "\" fill=\"none\" stroke=\"black\"/>\n";
   svg += "<text x=\"" + Coordinate(left + plot_w / 2) + "\" y=\"" + Coordinate(height - 12.0) +
-         "\" text-anchor=\"middle\">" + Escape(x_label) + "</text>\n";
+         "\" text-anchor=\"middle\">" + XmlEscaped(x_label) + "</text>\n";
   svg += "<text transform=\"translate(16," + Coordinate(top + plot_h / 2) +
-         ") rotate(-90)\" text-anchor=\"middle\">" + Escape(y_label + (log_y ? " (log)" : "")) +
+         ") rotate(-90)\" text-anchor=\"middle\">" + XmlEscaped(y_label + (log_y ? " (log)" : "")) +
          "</text>\n";
   // Series and legend.
   for (size_t s = 0; s < series.size(); ++s) {
@@ -165,7 +144,7 @@ std::string LinePlot::ToSvg() const {
            "\" x2=\"" + Coordinate(left + plot_w + 32) + "\" y2=\"" + Coordinate(ly) +
            "\" stroke=\"" + colour + "\" stroke-width=\"2\"/>\n";
     svg += "<text x=\"" + Coordinate(left + plot_w + 36) + "\" y=\"" + Coordinate(ly + 4) + "\">" +
-           Escape(series[s].name) + "</text>\n";
+           XmlEscaped(series[s].name) + "</text>\n";
   }
   if (empty) {
     svg += "<text x=\"" + Coordinate(left + plot_w / 2) + "\" y=\"" + Coordinate(top + plot_h / 2) +

@@ -6,41 +6,12 @@
 #include <glog/logging.h>
 
 namespace ssli {
-namespace {
-
-uint64_t SplitMix64(uint64_t* state) {
-  uint64_t z = (*state += 0x9e3779b97f4a7c15ULL);
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  return z ^ (z >> 31);
-}
-
-uint64_t RotateLeft(uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
-
-}  // namespace
 
 uint64_t MixSeed(uint64_t a, uint64_t b) {
   uint64_t state = a;
   uint64_t mixed_a = SplitMix64(&state);
   state = mixed_a ^ (b * 0xd1342543de82ef95ULL + 0x632be59bd9b4e019ULL);
   return SplitMix64(&state);
-}
-
-RandomStream::RandomStream(uint64_t seed) {
-  uint64_t state = seed;
-  for (uint64_t& s : s_) s = SplitMix64(&state);
-}
-
-uint64_t RandomStream::NextU64() {
-  const uint64_t result = RotateLeft(s_[1] * 5, 7) * 9;
-  const uint64_t t = s_[1] << 17;
-  s_[2] ^= s_[0];
-  s_[3] ^= s_[1];
-  s_[1] ^= s_[2];
-  s_[0] ^= s_[3];
-  s_[2] ^= t;
-  s_[3] = RotateLeft(s_[3], 45);
-  return result;
 }
 
 double RandomStream::Uniform() { return static_cast<double>(NextU64() >> 11) * 0x1.0p-53; }

@@ -2,8 +2,8 @@
 //
 // std::uniform_real_distribution and std::normal_distribution are
 // implementation-defined, so the same seed could give different scenes with
-// another standard library. RandomStream (xoshiro256**, seeded through
-// SplitMix64) defines every draw itself: the same seed gives the same numbers
+// another standard library. RandomStream (xoshiro256**, io/xoshiro256.h)
+// defines every draw itself: the same seed gives the same numbers
 // everywhere, which is what "deterministic by seed" needs.
 //
 //   ssli::RandomStream rng(ssli::MixSeed(seed, scene_index));
@@ -14,6 +14,8 @@
 
 #include <cstdint>
 
+#include "io/xoshiro256.h"
+
 namespace ssli {
 
 // Combines two values into a well-spread 64-bit seed (SplitMix64 of a^b'),
@@ -22,9 +24,9 @@ uint64_t MixSeed(uint64_t a, uint64_t b);
 
 class RandomStream {
  public:
-  explicit RandomStream(uint64_t seed);
+  explicit RandomStream(uint64_t seed) : bits_(seed) {}
 
-  uint64_t NextU64();
+  uint64_t NextU64() { return bits_.Next(); }
   // Uniform on [0, 1) with 53 random bits.
   double Uniform();
   // Standard normal (Box-Muller; one draw per call, the pair's second value
@@ -35,7 +37,7 @@ class RandomStream {
   int Index(int n);
 
  private:
-  uint64_t s_[4];
+  Xoshiro256 bits_;
   bool has_spare_normal_ = false;
   double spare_normal_ = 0.0;
 };

@@ -525,13 +525,23 @@ bool GenerateScenes(const GenerateOptions& options, GenerateSummary* summary, st
       ++number;
       const std::string stem = std::to_string(number);
       const fs::path csv = split_dir / (stem + ".csv");
+      // The side file first, the CSV last: a CSV in the split always has
+      // its classes beside it, even if the process dies between the moves.
+      const fs::path staged_classes = fs::path(s.staged_csv).replace_extension(".classes");
+      if (fs::exists(staged_classes)) {
+        const fs::path classes = split_dir / (stem + ".classes");
+        fs::rename(staged_classes, classes, ec);
+        if (ec) {
+          *error = staged_classes.string() + ": cannot move to " + classes.string() + ": " +
+                   ec.message();
+          return false;
+        }
+      }
       fs::rename(s.staged_csv, csv, ec);
       if (ec) {
         *error = s.staged_csv + ": cannot move to " + csv.string() + ": " + ec.message();
         return false;
       }
-      const fs::path staged_classes = fs::path(s.staged_csv).replace_extension(".classes");
-      if (fs::exists(staged_classes)) fs::rename(staged_classes, split_dir / (stem + ".classes"), ec);
       summary->csv_bytes += s.csv_bytes;
       ++summary->scenes_per_city[city];
       const double m = options.prune_margin;

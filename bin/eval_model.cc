@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
 #include <filesystem>
 #include <latch>
 #include <map>
@@ -91,7 +92,11 @@ bool EvaluateModelOnCache(const EvalModelOptions& options, EvalSummary* summary,
   // lists do not depend on the thread count). A worker that finishes ahead
   // parks its scored chunk here and goes on predicting instead of waiting
   // for the chunk before it; whoever completes the next chunk in order
-  // commits every parked chunk that follows.
+  // commits every parked chunk that follows. At most kMaxParkedChunks wait
+  // (a worker that would run further ahead waits), so memory stays bounded
+  // even when one chunk takes far longer than the others.
+  constexpr int64_t kMaxParkedChunks = 64;
+  std::condition_variable committed;
   std::map<int64_t, std::vector<ScoredScene>> parked;  // guarded by mutex
   std::map<int64_t, double> parked_seconds;              // guarded by mutex
   int64_t next_commit = 0;  // guarded by mutex
@@ -132,11 +137,13 @@ bool EvaluateModelOnCache(const EvalModelOptions& options, EvalSummary* summary,
       std::vector<ScoredScene> scored;
       if (ok) evaluation.ScoreScenes(predicted, /*threads=*/1, &scored);
 
-      std::lock_guard<std::mutex> lock(mutex);
+      std::unique_lock<std::mutex> lock(mutex);
+      committed.wait(lock, [&] { return failed || c - next_commit < kMaxParkedChunks; });
       if (failed) return;
       if (!ok) {
         failed = true;
         first_error = problem;
+        committed.notify_all();
         return;
       }
       parked[c] = std::move(scored);
@@ -147,11 +154,13 @@ bool EvaluateModelOnCache(const EvalModelOptions& options, EvalSummary* summary,
         if (!evaluation.CommitScenes(&next->second, &problem)) {
           failed = true;
           first_error = problem;
+          committed.notify_all();
           return;
         }
         parked.erase(next);
         parked_seconds.erase(next_commit);
         ++next_commit;
+        committed.notify_all();
       }
     }
   };

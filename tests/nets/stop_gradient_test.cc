@@ -3,6 +3,7 @@
 // both losses, and the no-A2A variants keep bit-identical backbones -- also
 // with learned task weights, whose block only the pretext terms reach.
 #include <cmath>
+#include <functional>
 #include <span>
 #include <vector>
 
@@ -123,40 +124,71 @@ TEST_F(StopGradientTest, OneForwardServesBothLosses) {
   EXPECT_GT(params.BlockGradientNorm(kA2ABlock), 0);
 }
 
-TEST(StopGradientVariantTest, NoA2aVariantsKeepBitIdenticalBackbones) {
-  // Ten SGD steps of the no-A2A model with and without all pretext heads.
+// The paper's control (SPEC §6): `steps` SGD steps (lr 0.01) of the no-A2A
+// net without pretext heads (main loss) and of `with_pretext` (main loss,
+// then `pretext_backward`), side by side from the same initialisation on
+// the same two scenes.
+struct SideBySide {
+  SsliNet plain, with_pretext;
+  Parameters<float> pa, pb;
+  SideBySide(const NetConfig& plain_config, const NetConfig& pretext_config, uint64_t seed)
+      : plain(plain_config), with_pretext(pretext_config), pa(plain.layout()),
+        pb(with_pretext.layout()) {
+    pa.Initialize(seed);
+    pb.Initialize(seed);
+  }
+};
+
+using PretextBackward =
+    std::function<void(const SsliNet&, const NetOutputs<float>&, Parameters<float>*, Tape<float>*)>;
+
+void TrainSideBySide(SideBySide* run, uint64_t scene_seed, int steps,
+                     const PretextBackward& pretext_backward) {
   test::TestBatch tb;
-  tb.Add(test::SmallScene(3, 30, 75));
-  tb.Add(test::SmallScene(3, 30, 76));
+  tb.Add(test::SmallScene(3, 30, scene_seed));
+  tb.Add(test::SmallScene(3, 30, scene_seed + 1));
   tb.Collate();
+  Tape<float> ta, tb_tape;
+  for (int step = 0; step < steps; ++step) {
+    run->pa.ZeroGradients();
+    run->pb.ZeroGradients();
+    ta.Reset();
+    tb_tape.Reset();
+    NetOutputs<float> oa = run->plain.Forward(run->pa, tb.batch, tb.pairs, &ta);
+    ta.Backward(MainLoss(oa));
+    NetOutputs<float> ob = run->with_pretext.Forward(run->pb, tb.batch, tb.pairs, &tb_tape);
+    tb_tape.Backward(MainLoss(ob));
+    pretext_backward(run->with_pretext, ob, &run->pb, &tb_tape);
+    for (Parameters<float>* p : {&run->pa, &run->pb}) {
+      for (int64_t i = 0; i < p->size(); ++i) p->values()[i] -= 0.01f * p->gradients()[i];
+    }
+  }
+}
+
+NetConfig NoA2aWithoutPretext() {
   NetConfig plain = test::SmallConfig();
   plain.use_a2a = false;
   plain.pretext = {false, false, false, false};
-  NetConfig with_pretext = plain;
+  return plain;
+}
+
+TEST(StopGradientVariantTest, NoA2aVariantsKeepBitIdenticalBackbones) {
+  // Ten SGD steps of the no-A2A model with and without all pretext heads.
+  NetConfig with_pretext = NoA2aWithoutPretext();
   with_pretext.pretext = {true, true, true, true};
-  SsliNet net_a(plain), net_b(with_pretext);
-  Parameters<float> pa(net_a.layout()), pb(net_b.layout());
-  pa.Initialize(77);
-  pb.Initialize(77);
-  Tape<float> ta, tb_tape;
-  for (int step = 0; step < 10; ++step) {
-    pa.ZeroGradients();
-    pb.ZeroGradients();
-    ta.Reset();
-    tb_tape.Reset();
-    NetOutputs<float> oa = net_a.Forward(pa, tb.batch, tb.pairs, &ta);
-    ta.Backward(MainLoss(oa));
-    NetOutputs<float> ob = net_b.Forward(pb, tb.batch, tb.pairs, &tb_tape);
-    tb_tape.Backward(MainLoss(ob));
-    tb_tape.Backward(PretextLoss(ob), SsliNet::PretextGradientMask());
-    for (int64_t i = 0; i < pa.size(); ++i) pa.values()[i] -= 0.01f * pa.gradients()[i];
-    for (int64_t i = 0; i < pb.size(); ++i) pb.values()[i] -= 0.01f * pb.gradients()[i];
-  }
+  SideBySide run(NoA2aWithoutPretext(), with_pretext, 77);
+  TrainSideBySide(&run, 75, 10,
+                  [](const SsliNet&, const NetOutputs<float>& out, Parameters<float>*,
+                     Tape<float>* tape) {
+                    tape->Backward(PretextLoss(out), SsliNet::PretextGradientMask());
+                  });
   // The backbone blocks come first in both layouts, at the same offsets.
-  ASSERT_EQ(pa.size(), net_a.layout().blocks()[kHeaderBlock].offset +
-                           net_a.layout().blocks()[kHeaderBlock].size);
-  EXPECT_GT(pb.BlockGradientNorm(kPretextRgBlock), 0);
-  for (int64_t i = 0; i < pa.size(); ++i) ASSERT_EQ(pa.values()[i], pb.values()[i]) << i;
+  ASSERT_EQ(run.pa.size(), run.plain.layout().blocks()[kHeaderBlock].offset +
+                               run.plain.layout().blocks()[kHeaderBlock].size);
+  EXPECT_GT(run.pb.BlockGradientNorm(kPretextRgBlock), 0);
+  for (int64_t i = 0; i < run.pa.size(); ++i) {
+    ASSERT_EQ(run.pa.values()[i], run.pb.values()[i]) << i;
+  }
 }
 
 // The pretext terms as BackwardPretext() takes them, lambda = 1.
@@ -233,38 +265,21 @@ TEST(StopGradientLearnedWeightsTest, BackboneGradientIsTheFixedWeightNets) {
 TEST(StopGradientLearnedWeightsTest, NoA2aVariantsKeepBitIdenticalBackbones) {
   // The paper's control with learned weights: ten SGD steps of no-A2A with
   // and without all pretext heads and their task weights.
-  test::TestBatch tb;
-  tb.Add(test::SmallScene(3, 30, 96));
-  tb.Add(test::SmallScene(3, 30, 97));
-  tb.Collate();
-  NetConfig plain = test::SmallConfig();
-  plain.use_a2a = false;
-  plain.pretext = {false, false, false, false};
-  NetConfig with_pretext = LearnedWeights(plain);
+  NetConfig with_pretext = LearnedWeights(NoA2aWithoutPretext());
   with_pretext.pretext = {true, true, true, true};
-  SsliNet net_a(plain), net_b(with_pretext);
-  Parameters<float> pa(net_a.layout()), pb(net_b.layout());
-  pa.Initialize(98);
-  pb.Initialize(98);
-  Tape<float> ta, tb_tape;
-  for (int step = 0; step < 10; ++step) {
-    pa.ZeroGradients();
-    pb.ZeroGradients();
-    ta.Reset();
-    tb_tape.Reset();
-    NetOutputs<float> oa = net_a.Forward(pa, tb.batch, tb.pairs, &ta);
-    ta.Backward(MainLoss(oa));
-    NetOutputs<float> ob = net_b.Forward(pb, tb.batch, tb.pairs, &tb_tape);
-    tb_tape.Backward(MainLoss(ob));
-    const std::vector<PretextTerm<float>> terms = PretextTerms(ob);
-    net_b.BackwardPretext(&pb, std::span<const PretextTerm<float>>(terms), &tb_tape);
-    for (int64_t i = 0; i < pa.size(); ++i) pa.values()[i] -= 0.01f * pa.gradients()[i];
-    for (int64_t i = 0; i < pb.size(); ++i) pb.values()[i] -= 0.01f * pb.gradients()[i];
-  }
-  EXPECT_GT(pb.BlockGradientNorm(kTaskWeightsBlock), 0);
+  SideBySide run(NoA2aWithoutPretext(), with_pretext, 98);
+  TrainSideBySide(&run, 96, 10,
+                  [](const SsliNet& net, const NetOutputs<float>& out, Parameters<float>* params,
+                     Tape<float>* tape) {
+                    const std::vector<PretextTerm<float>> terms = PretextTerms(out);
+                    net.BackwardPretext(params, std::span<const PretextTerm<float>>(terms), tape);
+                  });
+  EXPECT_GT(run.pb.BlockGradientNorm(kTaskWeightsBlock), 0);
   // The learned weights moved away from 1 (s_t away from 0).
-  for (float s : pb.block_values(kTaskWeightsBlock)) EXPECT_NE(s, 0.0f);
-  for (int64_t i = 0; i < pa.size(); ++i) ASSERT_EQ(pa.values()[i], pb.values()[i]) << i;
+  for (float s : run.pb.block_values(kTaskWeightsBlock)) EXPECT_NE(s, 0.0f);
+  for (int64_t i = 0; i < run.pa.size(); ++i) {
+    ASSERT_EQ(run.pa.values()[i], run.pb.values()[i]) << i;
+  }
 }
 
 }  // namespace

@@ -97,8 +97,11 @@ bool EvaluateModelOnCache(const EvalModelOptions& options, EvalSummary* summary,
   // even when one chunk takes far longer than the others.
   constexpr int64_t kMaxParkedChunks = 64;
   std::condition_variable committed;
-  std::map<int64_t, std::vector<ScoredScene>> parked;  // guarded by mutex
-  std::map<int64_t, double> parked_seconds;              // guarded by mutex
+  struct ParkedChunk {
+    std::vector<ScoredScene> scored;
+    double predict_seconds = 0;
+  };
+  std::map<int64_t, ParkedChunk> parked;  // guarded by mutex
   int64_t next_commit = 0;  // guarded by mutex
   bool failed = false;      // guarded by mutex
   std::string first_error;  // guarded by mutex
@@ -146,19 +149,17 @@ bool EvaluateModelOnCache(const EvalModelOptions& options, EvalSummary* summary,
         committed.notify_all();
         return;
       }
-      parked[c] = std::move(scored);
-      parked_seconds[c] = predict_seconds;
+      parked[c] = ParkedChunk{std::move(scored), predict_seconds};
       for (auto next = parked.find(next_commit); next != parked.end();
            next = parked.find(next_commit)) {
-        evaluation.AddPredictSeconds(parked_seconds[next_commit]);
-        if (!evaluation.CommitScenes(&next->second, &problem)) {
+        evaluation.AddPredictSeconds(next->second.predict_seconds);
+        if (!evaluation.CommitScenes(&next->second.scored, &problem)) {
           failed = true;
           first_error = problem;
           committed.notify_all();
           return;
         }
         parked.erase(next);
-        parked_seconds.erase(next_commit);
         ++next_commit;
         committed.notify_all();
       }

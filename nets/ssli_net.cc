@@ -172,13 +172,12 @@ Var<T> SsliNet::ReadMapRows(const Parameters<T>& params, const SceneBatch& batch
   const Var<T> lanes =
       map_net_->Forward(params, ctrs, feats, std::span<const GraphRelations>(plan.relations));
   // Output row i is used_context[i] (read rows come first, ascending), so
-  // a pair's context row becomes its position among the used rows.
+  // a pair's context row is its position among the used rows: pair_to_used.
   const int used = static_cast<int>(read.size());
   CHECK_EQ(lanes.rows(), used);
-  std::vector<int32_t> identity(used), context(m2a_pairs->size);
+  std::vector<int32_t> identity(used);
   for (int i = 0; i < used; ++i) identity[i] = i;
-  for (int64_t i = 0; i < m2a_pairs->size; ++i) context[i] = m2a_pairs->pair_to_used.index[i];
-  m2a_pairs->context = MakeRowIndex(tape, std::span<const int32_t>(context), used);
+  m2a_pairs->context = m2a_pairs->pair_to_used;
   m2a_pairs->used_context = MakeRowIndex(tape, std::span<const int32_t>(identity), used);
   return lanes;
 }

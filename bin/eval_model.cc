@@ -165,10 +165,14 @@ bool EvaluateModelOnCache(const EvalModelOptions& options, EvalSummary* summary,
       }
     }
   };
+  // The GEMM counter is process-wide: the difference is this evaluation's.
+  const int64_t flops_before = nets::kernels::GemmFlops();
   std::vector<std::thread> pool;
   for (int w = 1; w < workers; ++w) pool.emplace_back(work);
   work();
   for (std::thread& t : pool) t.join();
+  evaluation.SetNetworkGemmGflop(static_cast<double>(nets::kernels::GemmFlops() - flops_before) /
+                                 1e9);
   if (failed) {
     if (error) *error = first_error;
     return false;

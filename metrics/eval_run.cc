@@ -285,6 +285,7 @@ bool CacheEvaluation::Finish(EvalSummary* summary, std::string* error) {
   run["seconds"] = s.seconds;
   run["scoring_seconds"] = s.scoring_seconds;
   run["predict_seconds"] = s.predict_seconds;
+  run["network_gemm_gflop"] = s.network_gemm_gflop;
   j["eval"] = std::move(run);
   const std::string metrics_path = JoinPath(options_.out_dir, kMetricsFile);
   if (!WriteFileAtomically(metrics_path, j.dump(2) + "\n", error)) return false;
@@ -310,8 +311,14 @@ bool CacheEvaluation::Finish(EvalSummary* summary, std::string* error) {
 
 std::string EvalSummary::BriefReport() const {
   std::ostringstream out;
-  char rate[160];
-  if (predict_seconds > 0)
+  char rate[200];
+  if (predict_seconds > 0 && network_gemm_gflop > 0)
+    std::snprintf(rate, sizeof rate,
+                  "%.2f s, %.0f scenes/s (thread-seconds: network %.2f, scoring %.2f; network "
+                  "GEMMs %.1f GFLOP, %.1f GFLOP/s per thread)",
+                  seconds, seconds > 0 ? scenes_given / seconds : 0.0, predict_seconds,
+                  scoring_seconds, network_gemm_gflop, network_gemm_gflop / predict_seconds);
+  else if (predict_seconds > 0)
     std::snprintf(rate, sizeof rate,
                   "%.2f s, %.0f scenes/s (thread-seconds: network %.2f, scoring %.2f)", seconds,
                   seconds > 0 ? scenes_given / seconds : 0.0, predict_seconds, scoring_seconds);

@@ -105,6 +105,10 @@ struct EvalSummary {
   // formatting their rows; running the network (AddPredictSeconds).
   double scoring_seconds = 0.0;
   double predict_seconds = 0.0;
+  // Floating-point work of the network's matrix products (its dominant
+  // cost), 0 when no network ran; with predict_seconds it gives the GEMM
+  // rate reached, to compare with the machine's (nets/README.md).
+  double network_gemm_gflop = 0.0;
   std::string tables;                // FormatMetricsTables of the report
   std::string per_class_table;       // FormatPerClassTable of the report
   std::vector<std::string> written;  // files written
@@ -165,6 +169,8 @@ class CacheEvaluation {
 
   // Adds thread-seconds spent running a network (EvalSummary::predict_seconds).
   void AddPredictSeconds(double seconds) { summary_.predict_seconds += seconds; }
+  // Sets EvalSummary::network_gemm_gflop.
+  void SetNetworkGemmGflop(double gflop) { summary_.network_gemm_gflop = gflop; }
   // Whether a scene of that name was among the records committed so far.
   bool HasScene(const std::string& name) const { return scene_names_.count(name) > 0; }
   // Counts a predictions-file scene the cache does not have.

@@ -2,7 +2,9 @@
 // and free to pick its own kernels (about 1.3x Eigen's AVX-512 GEMM on the
 // 128-wide products here), single-threaded: parallelism comes from the
 // caller (shards) or, when NumThreads() > 1 outside a parallel region, from
-// Eigen's OpenMP GEMM instead. Everything else runs Eigen's blocked GEMM.
+// Eigen's OpenMP GEMM instead. Everything else runs Eigen's blocked GEMM,
+// except products with a tiny inner dimension (k <= 4, thin_gemm.h), which
+// neither BLAS handles well.
 //
 // OpenBLAS is loaded at run time (dlopen "libopenblas.so.0", Debian's
 // libopenblas0-pthread): no build dependency, and Eigen when it is absent.
@@ -28,6 +30,7 @@
 #include <Eigen/Core>
 
 #include "nets/kernels/kernels.h"
+#include "nets/kernels/thin_gemm.h"
 
 namespace ssli::nets::kernels {
 namespace {
@@ -124,6 +127,10 @@ void GemmImpl(bool trans_a, bool trans_b, int64_t m, int64_t n, int64_t k, T alp
     } else {
       cv *= beta;
     }
+    return;
+  }
+  if (k <= kThinGemmMaxK) {
+    ThinGemm(trans_a, trans_b, m, n, k, alpha, a, lda, b, ldb, beta, c, ldc);
     return;
   }
   if constexpr (std::is_same_v<T, float>) {

@@ -1,7 +1,8 @@
 # `ssli eval --model` with --eval_threads=1 must write the same
 # predictions.csv (byte for byte) and metrics.json (apart from the "eval"
-# run information) as the run with 2 threads in MODEL_OUT (both with
-# batches of 3 scenes, so the 2 workers interleave 7 batches).
+# run information, of which only the GEMM work must match) as the run with
+# 2 threads in MODEL_OUT (both with batches of 3 scenes, so the 2 workers
+# interleave 7 batches).
 #
 #   cmake -DSSLI=ssli -DMODEL=ckpt -DCACHE=dataset.cache -DMODEL_OUT=dir -DOUT=dir
 #         -P eval_threads.cmake
@@ -16,6 +17,13 @@ if(differ)
 endif()
 eval_read_json(two "${MODEL_OUT}/metrics.json")
 eval_read_json(one "${OUT}/metrics.json")
+# The network's GEMM work is counted exactly: the same batches give the same
+# count whatever the thread count, and a model run has some.
+string(JSON gflop_two GET "${two}" eval network_gemm_gflop)
+string(JSON gflop_one GET "${one}" eval network_gemm_gflop)
+if(NOT gflop_one STREQUAL gflop_two OR NOT gflop_one GREATER 0)
+  message(FATAL_ERROR "network_gemm_gflop: ${gflop_one} (1 thread) vs ${gflop_two} (2 threads)")
+endif()
 string(JSON two REMOVE "${two}" eval)
 string(JSON one REMOVE "${one}" eval)
 string(JSON same EQUAL "${two}" "${one}")

@@ -1,0 +1,74 @@
+// ThinGemm of thin_gemm.h.
+#include "nets/kernels/thin_gemm.h"
+
+#include <omp.h>
+
+#include <cstddef>
+#include <vector>
+
+namespace ssli::nets::kernels {
+namespace {
+
+// c[j] = beta * c[j] + sum_p s[p] * bp[p * n + j] for one output row, with
+// K known at compile time so the p loop unrolls and each c[j] is stored once.
+template <typename T, int K>
+void Row(int64_t n, const T* s, const T* bp, T beta, T* c) {
+  if (beta == T(0)) {
+    for (int64_t j = 0; j < n; ++j) {
+      T sum = s[0] * bp[j];
+      for (int p = 1; p < K; ++p) sum += s[p] * bp[p * n + j];
+      c[j] = sum;
+    }
+  } else {
+    for (int64_t j = 0; j < n; ++j) {
+      T sum = beta * c[j];
+      for (int p = 0; p < K; ++p) sum += s[p] * bp[p * n + j];
+      c[j] = sum;
+    }
+  }
+}
+
+template <typename T, int K>
+void Rows(bool trans_a, int64_t m, int64_t n, T alpha, const T* a, int64_t lda, const T* bp,
+          T beta, T* c, int64_t ldc) {
+  // Rows are independent: split over the kernel threads when called outside
+  // a parallel region (as Eigen's GEMM would be), else one thread per call.
+  const bool parallel = omp_get_max_threads() > 1 && !omp_in_parallel() && m * n >= 65536;
+#pragma omp parallel for schedule(static) if (parallel)
+  for (int64_t i = 0; i < m; ++i) {
+    T s[K];
+    for (int p = 0; p < K; ++p) s[p] = alpha * (trans_a ? a[p * lda + i] : a[i * lda + p]);
+    Row<T, K>(n, s, bp, beta, c + i * ldc);
+  }
+}
+
+}  // namespace
+
+template <typename T>
+void ThinGemm(bool trans_a, bool trans_b, int64_t m, int64_t n, int64_t k, T alpha, const T* a,
+              int64_t lda, const T* b, int64_t ldb, T beta, T* c, int64_t ldc) {
+  // op(B) as a contiguous k x n block: bp[p * n + j] = op(B)_pj.
+  thread_local std::vector<T> packed;
+  packed.resize(static_cast<size_t>(k * n));
+  T* bp = packed.data();
+  for (int64_t p = 0; p < k; ++p)
+    for (int64_t j = 0; j < n; ++j) bp[p * n + j] = trans_b ? b[j * ldb + p] : b[p * ldb + j];
+  static_assert(kThinGemmMaxK == 4, "one case per k below");
+  switch (k) {
+    case 1:
+      return Rows<T, 1>(trans_a, m, n, alpha, a, lda, bp, beta, c, ldc);
+    case 2:
+      return Rows<T, 2>(trans_a, m, n, alpha, a, lda, bp, beta, c, ldc);
+    case 3:
+      return Rows<T, 3>(trans_a, m, n, alpha, a, lda, bp, beta, c, ldc);
+    case 4:
+      return Rows<T, 4>(trans_a, m, n, alpha, a, lda, bp, beta, c, ldc);
+  }
+}
+
+template void ThinGemm<float>(bool, bool, int64_t, int64_t, int64_t, float, const float*, int64_t,
+                              const float*, int64_t, float, float*, int64_t);
+template void ThinGemm<double>(bool, bool, int64_t, int64_t, int64_t, double, const double*,
+                               int64_t, const double*, int64_t, double, double*, int64_t);
+
+}  // namespace ssli::nets::kernels

@@ -1,0 +1,109 @@
+// kernels::Gemm against a plain triple loop, for every path it dispatches to:
+// the thin products (k <= kThinGemmMaxK, thin_gemm.h), OpenBLAS/Eigen for
+// float and Eigen for double; all transposes, strided operands, alpha, beta.
+#include <cmath>
+#include <limits>
+#include <random>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "nets/kernels/kernels.h"
+
+namespace ssli::nets {
+namespace {
+
+struct Shape {
+  int64_t m, n, k;
+};
+
+// op(X)_rc of a row-major X with leading dimension ld.
+template <typename T>
+T At(const std::vector<T>& x, int64_t ld, bool trans, int64_t r, int64_t c) {
+  return trans ? x[c * ld + r] : x[r * ld + c];
+}
+
+template <typename T>
+void CheckAgainstLoop(bool trans_a, bool trans_b, Shape s, T alpha, T beta, T tolerance) {
+  std::mt19937 rng(static_cast<unsigned>(s.m * 131 + s.n * 17 + s.k + trans_a * 2 + trans_b));
+  std::uniform_real_distribution<T> uniform(-1, 1);
+  // Stored shapes with a few padding columns each, so strides are exercised.
+  const int64_t a_rows = trans_a ? s.k : s.m, a_cols = trans_a ? s.m : s.k;
+  const int64_t b_rows = trans_b ? s.n : s.k, b_cols = trans_b ? s.k : s.n;
+  const int64_t lda = a_cols + 3, ldb = b_cols + 2, ldc = s.n + 5;
+  std::vector<T> a(a_rows * lda), b(b_rows * ldb), c(s.m * ldc);
+  for (T& v : a) v = uniform(rng);
+  for (T& v : b) v = uniform(rng);
+  // beta == 0 must never read C: fill it with NaN then.
+  for (T& v : c) v = beta == T(0) ? std::numeric_limits<T>::quiet_NaN() : uniform(rng);
+  std::vector<T> expected = c;
+  for (int64_t i = 0; i < s.m; ++i) {
+    for (int64_t j = 0; j < s.n; ++j) {
+      long double sum = 0;
+      for (int64_t p = 0; p < s.k; ++p)
+        sum += static_cast<long double>(At(a, lda, trans_a, i, p)) * At(b, ldb, trans_b, p, j);
+      const long double old = beta == T(0) ? 0 : static_cast<long double>(beta) * c[i * ldc + j];
+      expected[i * ldc + j] = static_cast<T>(alpha * sum + old);
+    }
+  }
+  kernels::Gemm(trans_a, trans_b, s.m, s.n, s.k, alpha, a.data(), lda, b.data(), ldb, beta,
+                c.data(), ldc);
+  for (int64_t i = 0; i < s.m; ++i) {
+    for (int64_t j = 0; j < ldc; ++j) {
+      const T got = c[i * ldc + j], want = expected[i * ldc + j];
+      if (j >= s.n) {  // padding: untouched
+        if (std::isnan(want)) {
+          EXPECT_TRUE(std::isnan(got)) << "padding written at " << i << "," << j;
+        } else {
+          EXPECT_EQ(got, want) << "padding written at " << i << "," << j;
+        }
+        continue;
+      }
+      ASSERT_NEAR(got, want, tolerance * (1 + std::abs(want)))
+          << "m=" << s.m << " n=" << s.n << " k=" << s.k << " ta=" << trans_a
+          << " tb=" << trans_b << " alpha=" << alpha << " beta=" << beta << " at " << i << ","
+          << j;
+    }
+  }
+}
+
+template <typename T>
+void CheckAllPaths(T tolerance) {
+  // k = 1..4 take ThinGemm, 5, 9 and 130 the blocked GEMM; m = 300 crosses
+  // ThinGemm's OpenMP threshold (m * n >= 65536) with n = 256.
+  const Shape shapes[] = {{7, 5, 1}, {7, 5, 2}, {33, 17, 3}, {9, 128, 4}, {300, 256, 2},
+                          {6, 4, 5}, {20, 32, 9}, {11, 7, 130}, {1, 1, 1}};
+  const T alphas[] = {T(1), T(-0.5)};
+  const T betas[] = {T(0), T(1), T(0.25)};
+  for (const Shape& s : shapes)
+    for (bool ta : {false, true})
+      for (bool tb : {false, true})
+        for (T alpha : alphas)
+          for (T beta : betas) CheckAgainstLoop<T>(ta, tb, s, alpha, beta, tolerance);
+}
+
+TEST(GemmTest, DoubleMatchesTripleLoopOnEveryPath) { CheckAllPaths<double>(1e-13); }
+
+TEST(GemmTest, FloatMatchesTripleLoopOnEveryPath) { CheckAllPaths<float>(2e-5f); }
+
+TEST(GemmTest, ThinProductsUseTheirThreadsOutsideAParallelRegion) {
+  // The same thin product with 1 and 2 kernel threads gives the same bits:
+  // each row is the same sum whichever thread writes it.
+  const int64_t m = 4000, n = 128, k = 2;
+  std::vector<float> a(m * k), b(n * k), c1(m * n), c2(m * n);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> uniform(-1, 1);
+  for (float& v : a) v = uniform(rng);
+  for (float& v : b) v = uniform(rng);
+  const int threads = kernels::NumThreads();
+  kernels::SetNumThreads(1);
+  kernels::Gemm(false, true, m, n, k, 1.0f, a.data(), k, b.data(), k, 0.0f, c1.data(), n);
+  kernels::SetNumThreads(2);
+  kernels::Gemm(false, true, m, n, k, 1.0f, a.data(), k, b.data(), k, 0.0f, c2.data(), n);
+  kernels::SetNumThreads(threads);
+  EXPECT_EQ(c1, c2);
+  EXPECT_FLOAT_EQ(c1[0], a[0] * b[0] + a[1] * b[1]);
+}
+
+}  // namespace
+}  // namespace ssli::nets

@@ -158,9 +158,15 @@ double Median(std::vector<double> v) {
 // GFLOP/s of C (m x 128) = A (m x 128) B^T (B 128 x 128), float32, best of
 // 12: one product on `threads` threads (intra), or `threads` independent
 // products at once, one per thread (shards).
-double GemmRate(int threads, bool sharded) {
+struct GemmShape {
+  int m, n, k;
+};
+
+// GFLOP/s of C (m x n) = A (m x k) B^T, the best of 12 repetitions on the
+// same operands (so a small product runs in cache).
+double GemmRate(int threads, bool sharded, GemmShape shape) {
   kernels::SetNumThreads(sharded ? 1 : threads);
-  const int m = 19200, k = 128, n = 128;
+  const int m = shape.m, k = shape.k, n = shape.n;
   const int copies = sharded ? threads : 1;
   std::vector<std::vector<float>> a(copies), b(copies), c(copies);
   std::mt19937 rng(1);
@@ -451,12 +457,16 @@ int Main(int argc, char** argv) {
   }
   std::printf("ssli cpu_parallelism=%.2f\n", CpuParallelism());
   if (flags.gemm_rate) {
-    for (int threads : flags.threads) {
-      std::printf("ssli gemm m=19200 n=128 k=128 parallel=intra threads=%d gflop_per_s=%.1f\n",
-                  threads, GemmRate(threads, false));
-      if (threads > 1) {
-        std::printf("ssli gemm m=19200 n=128 k=128 parallel=shards threads=%d gflop_per_s=%.1f\n",
-                    threads, GemmRate(threads, true));
+    // A 128-wide layer on a whole batch, and one 512-row chunk of LaneConv's
+    // 12-relation product (the bulk of MapNet's work).
+    for (GemmShape shape : {GemmShape{19200, 128, 128}, GemmShape{512, 128, 1536}}) {
+      for (int threads : flags.threads) {
+        for (bool sharded : {false, true}) {
+          if (sharded && threads == 1) continue;
+          std::printf("ssli gemm m=%d n=%d k=%d parallel=%s threads=%d gflop_per_s=%.1f\n",
+                      shape.m, shape.n, shape.k, sharded ? "shards" : "intra", threads,
+                      GemmRate(threads, sharded, shape));
+        }
       }
     }
   }

@@ -1,12 +1,13 @@
 // Hot numeric kernels of the nets/ tape, compiled for this machine.
 //
 // This header is the raw-array boundary of the ssli_nets_kernels shared
-// library, which is built with -march=native (AVX-512 here) and OpenMP while
-// the rest of the project is built for baseline x86-64 (see
-// ../shared/BUILD_NOTES.md: Eigen objects must never cross between code
-// compiled with different SIMD flags). Only pointers, sizes and flags cross
-// it; the library hides every other symbol (-fvisibility=hidden), so its
-// AVX-512 Eigen instantiations can never be merged with baseline ones.
+// library, which is built with -march=native (AVX-512 or AVX2, whatever the
+// build machine has) and OpenMP while the rest of the project is built for
+// baseline x86-64 (see ../shared/BUILD_NOTES.md: Eigen objects must never
+// cross between code compiled with different SIMD flags). Only pointers,
+// sizes and flags cross it; the library hides every other symbol
+// (-fvisibility=hidden), so its native Eigen instantiations can never be
+// merged with baseline ones.
 //
 // All matrices are row-major with an explicit leading dimension (the stride
 // between rows, in elements). Every kernel exists for float (training) and

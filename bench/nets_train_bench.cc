@@ -155,15 +155,14 @@ double Median(std::vector<double> v) {
   return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
 }
 
-// GFLOP/s of C (m x 128) = A (m x 128) B^T (B 128 x 128), float32, best of
-// 12: one product on `threads` threads (intra), or `threads` independent
-// products at once, one per thread (shards).
 struct GemmShape {
   int m, n, k;
 };
 
-// GFLOP/s of C (m x n) = A (m x k) B^T, the best of 12 repetitions on the
-// same operands (so a small product runs in cache).
+// GFLOP/s of C (m x n) = A (m x k) B^T, float32, the best of 12 repetitions
+// on the same operands (so a small product runs in cache): one product on
+// `threads` threads (intra), or `threads` independent products at once, one
+// per thread (shards).
 double GemmRate(int threads, bool sharded, GemmShape shape) {
   kernels::SetNumThreads(sharded ? 1 : threads);
   const int m = shape.m, k = shape.k, n = shape.n;

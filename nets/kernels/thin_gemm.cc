@@ -10,21 +10,14 @@ namespace ssli::nets::kernels {
 namespace {
 
 // c[j] = beta * c[j] + sum_p s[p] * bp[p * n + j] for one output row, with
-// K known at compile time so the p loop unrolls and each c[j] is stored once.
+// K known at compile time so the p loop unrolls and each c[j] is stored once
+// (beta == 0 never reads c).
 template <typename T, int K>
 void Row(int64_t n, const T* s, const T* bp, T beta, T* c) {
-  if (beta == T(0)) {
-    for (int64_t j = 0; j < n; ++j) {
-      T sum = s[0] * bp[j];
-      for (int p = 1; p < K; ++p) sum += s[p] * bp[p * n + j];
-      c[j] = sum;
-    }
-  } else {
-    for (int64_t j = 0; j < n; ++j) {
-      T sum = beta * c[j];
-      for (int p = 0; p < K; ++p) sum += s[p] * bp[p * n + j];
-      c[j] = sum;
-    }
+  for (int64_t j = 0; j < n; ++j) {
+    T sum = s[0] * bp[j];
+    for (int p = 1; p < K; ++p) sum += s[p] * bp[p * n + j];
+    c[j] = beta == T(0) ? sum : beta * c[j] + sum;
   }
 }
 

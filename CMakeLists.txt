@@ -1,7 +1,7 @@
 # ssli: interactive trajectory prediction with interaction pretext tasks.
 # One library target per top-level folder; a folder depends only on folders
 # below it (io <- interact <- nets <- losses <- solver <- bin; metrics uses io
-# and interact). See ../shared/BUILD_NOTES.md for the Debian stack facts.
+# and interact). See docs/build_stack.md for the Debian stack facts.
 cmake_minimum_required(VERSION 3.25)
 project(ssli LANGUAGES CXX C)
 

@@ -16,7 +16,7 @@
 # ssli runs with 1 and 2 threads, intra-op (OpenMP inside kernels) and
 # sharded (the batch split over threads). PyTorch runs in its plain
 # configuration (system BLAS, default malloc; 1 and 2 torch threads) and in
-# the best one known on this machine (../shared/BUILD_NOTES.md: glibc malloc
+# the best one known on this machine (docs/build_stack.md: glibc malloc
 # tuned against page-fault churn, OpenBLAS with its own AVX-512 kernels,
 # OpenBLAS on 1 or 2 threads, torch on 1 or 2 threads). The last two lines compare the best of each side:
 #   train_step_speedup_vs_pytorch: X.XX

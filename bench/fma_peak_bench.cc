@@ -1,5 +1,5 @@
 // The machine's float32 FMA peak per core: the ceiling every GEMM rate in
-// nets/README.md is compared with, and the bound behind the speed goals
+// bench/README.md is compared with, and the bound behind the speed goals
 // (a step of G GFLOP cannot take less than G / (cores * peak) seconds).
 //
 //   build/bench/fma_peak_bench [--seconds=1]
@@ -8,7 +8,7 @@
 // multiply-adds, enough to cover the FMA latency on two pipes; one thread,
 // then one per core at once. Prints `fma_peak isa=... threads=N gflop_per_s=X`.
 // The function carries its own target attribute, so this file needs no
-// -march flag (the rest of bench/ is baseline x86-64, ../shared/BUILD_NOTES.md).
+// -march flag (the rest of bench/ is baseline x86-64, docs/build_stack.md).
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>

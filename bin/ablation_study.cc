@@ -97,7 +97,7 @@ int64_t LatestStep(const std::string& run_dir) {
   return at == std::string::npos ? 0 : std::atoll(last.c_str() + at + 7);
 }
 
-// plan.json: written by the first session, every later one must match it.
+// plan.json: written by the first invocation, every resuming one must match it.
 bool CheckPlan(const solver::AblationOptions& options, std::string* error) {
   const std::string path = options.out_dir + "/plan.json";
   const std::string plan = options.PlanJson();

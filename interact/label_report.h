@@ -1,4 +1,4 @@
-// Totals over a labeling run (issue 3's `label_report.json` and the summary
+// Totals over a labeling run (`label_report.json`, docs/design.md §4, and the summary
 // table `ssli label` prints): scenes read and skipped by reason,
 // interactive / non-interactive scenes, candidates, kept and
 // oncoming-dropped pairs, intent / CD / DM / TI histograms and the mean and
@@ -51,7 +51,7 @@ struct LabelReport {
   double RgMean() const;  // 0 without RG values
   double RgStd() const;   // population standard deviation
 
-  // JSON object with the issue's keys: scenes_read, scenes_skipped
+  // JSON object with the keys of docs/design.md §4: scenes_read, scenes_skipped
   // (reason -> count), interactive, non_interactive, candidates, pairs_kept,
   // pairs_dropped_oncoming, intent_hist / cd_hist / dm_hist / ti_hist (class
   // name -> count), rg_mean, rg_std, seconds; plus scenes_per_second.

@@ -1,4 +1,4 @@
-// The candidate table of `ssli label --dump_pairs` (issue 3): one CSV row per
+// The candidate table of `ssli label --dump_pairs` (SPEC §2-§4): one CSV row per
 // SPEC §2 candidate, columns exactly
 //   scene,target,other,d_min,oncoming,kept,intent,rg,cd,dm,ti
 // scene = file stem, target/other = TRACK_IDs, d_min in metres with 4

@@ -1,4 +1,4 @@
-// Displacement metrics per agent class (issue 7, "Beyond the paper": the
+// Displacement metrics per agent class (beyond the paper, SPEC §7: the
 // paper evaluates vehicles only; SUMO scenes also hold trucks, buses,
 // bicycles and pedestrians). For each class: minADE_1, minFDE_1, minADE_6,
 // minFDE_6 and MR_6 (SPEC §7, the same EvaluateAgentDisplacement the target

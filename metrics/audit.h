@@ -1,5 +1,5 @@
 // The collision/metric audit of a predictions file against ground truth
-// read from Argoverse CSV scenes (issue 6, `ssli audit`): every metric per
+// read from Argoverse CSV scenes (`ssli audit`, SPEC §7): every metric per
 // scene, every counted CAM event (scene, agents, step, predicted and true
 // distance) for centre distances and for oriented vehicle footprints side by
 // side, the worst N scenes by each metric, SVG pictures of those scenes, and

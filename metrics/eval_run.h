@@ -1,4 +1,4 @@
-// One `ssli eval` run over a dataset cache (issue 6, SPEC §7): predictions
+// One `ssli eval` run over a dataset cache (SPEC §7): predictions
 // for the cache's scenes go in, scene by scene; every SPEC §7 metric comes
 // out, as the paper's Tables I and II, DIR/metrics.json, optionally
 // DIR/predictions.csv (the predictions written back in city coordinates) and
@@ -107,7 +107,7 @@ struct EvalSummary {
   double predict_seconds = 0.0;
   // Floating-point work of the network's matrix products (its dominant
   // cost), 0 when no network ran; with predict_seconds it gives the GEMM
-  // rate reached, to compare with the machine's (nets/README.md).
+  // rate reached, to compare with the machine's (bench/README.md).
   double network_gemm_gflop = 0.0;
   std::string tables;                // FormatMetricsTables of the report
   std::string per_class_table;       // FormatPerClassTable of the report

@@ -30,7 +30,7 @@ enum class TaskWeighting : int {
   // Homoscedastic-uncertainty weights (Kendall, Gal & Cipolla 2018): one
   // learned log-variance s_t per pretext head, a network parameter in the
   // block "task_weights", and the task's term exp(-s_t) lambda_t L_t + s_t.
-  // Beyond the paper (issue 7), which found an unweighted sum of all four
+  // Beyond the paper (SPEC §6), which found an unweighted sum of all four
   // tasks unhelpful.
   kUncertainty,
 };

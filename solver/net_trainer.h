@@ -90,13 +90,15 @@ struct NetTrainingResult {
   CacheScan train, val;
   int64_t num_parameters = 0;
   // The last validation of the run (count 0 if none), and the best score
-  // over the run including earlier sessions (+inf if none).
+  // over the run including the calls it resumed from (+inf if none).
   TargetMetrics last_validation;
   double best_score = 0;
-  double validation_seconds = 0;  // spent in validation this session
-  double checkpoint_seconds = 0;  // writing checkpoints this session
-  double logging_seconds = 0;     // writing train_log.jsonl this session
-  double scenes_per_second = 0;   // training samples / solver time, this session
+  // The rest covers this call only (`ssli report` says "last session": a
+  // resumed run has one session per `ssli train` invocation).
+  double validation_seconds = 0;  // spent in validation
+  double checkpoint_seconds = 0;  // writing checkpoints
+  double logging_seconds = 0;     // writing train_log.jsonl
+  double scenes_per_second = 0;   // training samples / solver time
 };
 
 // See the header comment. True when the run was set up and ran (then

@@ -1,7 +1,8 @@
 // `ssli report RUN_DIR`: what a training run did, read back from the files
 // the trainer leaves (net_trainer.h): options.json, train_log.jsonl (every
-// session of a resumed run), run_summary.json (the last session's end; the
-// run may still be going without it) -- the run's options, how it ended,
+// `ssli train` invocation of a resumed run, each a "session" in the report),
+// run_summary.json (the last session's end; the run may still be going
+// without it) -- the run's options, how it ended,
 // per-epoch means of every cost term with the validation metrics, the cost
 // curves' first / last / best values, the gradient norm per parameter
 // block with the pretext-only sweep's norms (SPEC §6: nonzero only on A2A

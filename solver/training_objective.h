@@ -6,8 +6,8 @@
 // batch; the objective collates those samples, runs the forward and
 // backward passes, and returns the total loss, each named cost term, the
 // gradient and how long each phase took. The network plugs in by
-// implementing this class (see the report of the solver/ issue for the
-// recipe); the tests use small analytic objectives.
+// implementing this class (solver/net_objective.h); the tests use small
+// analytic objectives.
 //
 //   class MyObjective : public TrainingObjective {
 //    public:

@@ -2,7 +2,7 @@
 # compiled with -march=native and OpenMP whose only interface is raw arrays.
 # Hidden visibility keeps its Eigen template instantiations (AVX-512, 64-byte
 # alignment) private, so they never replace the baseline x86-64 copies used by
-# Ceres/FCL-facing code (../shared/BUILD_NOTES.md).
+# Ceres/FCL-facing code (docs/build_stack.md).
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 
 option(SSLI_NATIVE_KERNELS "Compile the nets/ kernels with -march=native" ON)

@@ -10,9 +10,9 @@
 // libopenblas0-pthread): no build dependency, and Eigen when it is absent.
 // It is loaded once, when this library is (before any thread exists), with
 // its own CPU detection: an OPENBLAS_CORETYPE / OPENBLAS_L2_SIZE in the
-// environment (the sessions 1-3 machine pinned Haswell for other programs'
-// BLAS, which made OpenBLAS slower than Eigen there: ~110 vs ~150 GFLOP/s,
-// against ~190 for the AVX-512 kernels it detects) is hidden while it loads
+// environment (the Zen 4 machine of bench/README.md pinned Haswell for other
+// programs' BLAS, which made OpenBLAS slower than Eigen there: ~110 vs ~150
+// GFLOP/s, against ~190 for the AVX-512 kernels it detects) is hidden while it loads
 // and restored right after. SSLI_BLAS=eigen forces Eigen; SSLI_BLAS=openblas-pinned
 // loads OpenBLAS with the environment's pin; SSLI_BLAS=openblas = default.
 #include <dlfcn.h>

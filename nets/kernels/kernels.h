@@ -3,7 +3,7 @@
 // This header is the raw-array boundary of the ssli_nets_kernels shared
 // library, which is built with -march=native (AVX-512 or AVX2, whatever the
 // build machine has) and OpenMP while the rest of the project is built for
-// baseline x86-64 (see ../shared/BUILD_NOTES.md: Eigen objects must never
+// baseline x86-64 (see docs/build_stack.md: Eigen objects must never
 // cross between code compiled with different SIMD flags). Only pointers,
 // sizes and flags cross it; the library hides every other symbol
 // (-fvisibility=hidden), so its native Eigen instantiations can never be

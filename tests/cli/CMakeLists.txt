@@ -141,7 +141,7 @@ set_tests_properties(cli.eval_model_thread_count_invariant PROPERTIES
   PASS_REGULAR_EXPRESSION "1 and 2 threads: identical outputs"
   FIXTURES_REQUIRED "eval_labels;eval_net;eval_model")
 
-# `ssli ablate` (issue 7): a tiny study on the SUMO fixture, resumed once.
+# `ssli ablate` (SPEC §8): a tiny study on the SUMO fixture, resumed once.
 add_test(NAME cli.ablate_study
          COMMAND ${CMAKE_COMMAND} -DSSLI=$<TARGET_FILE:ssli> -DSCENES=${SUMO_FIXTURE}/val
                  -DMAPS=${SUMO_FIXTURE}/maps -DOUT=${CLI_OUT}/ablate

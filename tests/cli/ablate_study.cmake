@@ -1,4 +1,4 @@
-# `ssli ablate` end to end on the SUMO fixture (issue 7): label the curated
+# `ssli ablate` end to end on the SUMO fixture (SPEC §8): label the curated
 # and the non-interactive validation scenes, run a tiny study (4 variants,
 # 1 seed, 4 steps, width 8), check its outputs and the stop-gradient control
 # (SPEC §6), that a second invocation resumes (nothing re-run, identical

@@ -1,5 +1,5 @@
 # Helpers of the `ssli eval` CLI checks (cmake -P scripts): run a command,
-# read metrics.json, check its keys (issue 6 / SPEC §7).
+# read metrics.json, check its keys (SPEC §7).
 
 # Runs the command; fails the script unless it exits with 0.
 function(eval_run)

@@ -68,7 +68,7 @@ TEST_F(LabelingCollectorTest, LabelsCachesAndReports) {
   EXPECT_NEAR(report.RgMean(), 11.183853770114284, 1e-9);
   EXPECT_NEAR(report.RgStd(), 7.172943053858991, 1e-9);
 
-  // The JSON carries the keys with the same numbers.
+  // The JSON carries the keys of docs/design.md §4 with the same numbers.
   const nlohmann::json j = nlohmann::json::parse(report.ToJson());
   for (const char* key : {"scenes_read", "scenes_skipped", "interactive", "non_interactive",
                           "candidates", "pairs_kept", "pairs_dropped_oncoming", "intent_hist",

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Makes the ablation study's SUMO data set (issue 7, README "The study"):
+# Makes the ablation study's SUMO data set (results/README.md):
 #   data/study/train  25000 scenes, seed 11  (~80 % curated interactive)
 #   data/study/val     3000 scenes, seed 12
 #   data/study/maps    SUMO_GRID.xml, SUMO_PRIORITY.xml, SUMO_ARTERIAL.xml

@@ -4,6 +4,11 @@
 //
 // writes DIR/<split>/<n>.csv (+ .classes, scenes.json) and DIR/maps/<CITY>.xml;
 // a scene's CITY_NAME names its map. See tools/scene_generator.h.
+//
+//   ssli generate --synthetic=crossing --out=data/crossing --split=train --scenes=2000 --seed=1
+//
+// writes map-free synthetic scenes instead, in which a crossing agent
+// decides whether the target stops (tools/crossing_scenes.h).
 #include <iostream>
 #include <sstream>
 
@@ -12,6 +17,7 @@
 
 #include "bin/command.h"
 #include "bin/common_flags.h"
+#include "tools/crossing_scenes.h"
 #include "tools/scene_generator.h"
 
 DEFINE_string(network, "all", "grid, priority, arterial, all, or a comma-separated list");
@@ -24,6 +30,9 @@ DEFINE_bool(keep_work, false, "keep <out>/.work (SUMO inputs and logs; FCD is al
 DEFINE_bool(progress, true, "progress line on stderr");
 DEFINE_int32(grid_junctions, 5, "junctions per side of the grid network");
 DEFINE_double(sim_warmup, 200.0, "simulated seconds before the first scene window");
+DEFINE_string(synthetic, "",
+              "crossing: map-free synthetic scenes where a crossing agent decides whether the "
+              "target stops (no SUMO; writes <out>/<split>/<n>.csv)");
 DEFINE_int32(max_scenes_per_run, 400, "scenes per SUMO run at most (more runs, more parallelism)");
 
 namespace ssli {
@@ -45,6 +54,21 @@ bool ParseNetworks(const std::string& text, std::vector<NetworkKind>* kinds) {
   return !kinds->empty();
 }
 
+int RunCrossingScenes() {
+  CrossingSceneOptions options;
+  options.out_dir = FLAGS_out + "/" + FLAGS_split;
+  options.scenes = FLAGS_scenes;
+  options.seed = static_cast<uint64_t>(FLAGS_seed);
+  CrossingSceneSummary summary;
+  std::string error;
+  if (!WriteCrossingScenes(options, &summary, &error)) {
+    std::cerr << "ssli generate: " << error << "\n";
+    return 1;
+  }
+  std::cout << summary.Report();
+  return 0;
+}
+
 int RunGenerate(const std::vector<std::string>&) {
   GenerateOptions options;
   options.out_dir = FLAGS_out;
@@ -55,6 +79,13 @@ int RunGenerate(const std::vector<std::string>&) {
   if (FLAGS_seed < 0) {
     std::cerr << "ssli generate: --seed must be >= 0\n";
     return 2;
+  }
+  if (!FLAGS_synthetic.empty()) {
+    if (FLAGS_synthetic != "crossing") {
+      std::cerr << "ssli generate: --synthetic must be crossing\n";
+      return 2;
+    }
+    return RunCrossingScenes();
   }
   options.seed = static_cast<uint64_t>(FLAGS_seed);
   options.scenes = FLAGS_scenes;

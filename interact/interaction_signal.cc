@@ -1,0 +1,216 @@
+#include "interact/interaction_signal.h"
+
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <limits>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+namespace ssli {
+namespace {
+
+// Below this speed (m/s) the target has no direction: its free-flow
+// forecast stands still and the frame's +x is the city's.
+constexpr double kStaticSpeed = 0.5;
+// An agent moving against the target's direction faster than this (m/s)
+// is oncoming and never holds the target.
+constexpr double kOncomingSpeed = 1.0;
+
+struct Frame {
+  Eigen::Vector2d origin, x_hat, y_hat;
+  Eigen::Vector2d To(const Eigen::Vector2d& p) const {
+    const Eigen::Vector2d d = p - origin;
+    return Eigen::Vector2d(d.dot(x_hat), d.dot(y_hat));
+  }
+};
+
+// The agent's velocity along the frame's +x at `step`, from its nearest
+// earlier valid position (0 if it has none).
+double AlongSpeed(const Track& track, int step, const Scene& scene, const Frame& frame) {
+  for (int s = step - 1; s >= 0; --s) {
+    if (!track.valid[s]) continue;
+    const double dt = scene.timestamps[step] - scene.timestamps[s];
+    return (track.xy[step] - track.xy[s]).dot(frame.x_hat) / dt;
+  }
+  return 0;
+}
+
+double Ratio(double a, double b) { return b > 0 ? a / b : 0; }
+
+}  // namespace
+
+bool InteractionSignalOptions::IsValid(std::string* error) const {
+  if (velocity_window_steps < 1 || velocity_window_steps > kNowStep) {
+    *error = "velocity_window_steps must be in [1, 19]";
+    return false;
+  }
+  if (!(departure_m > 0 && near_m > 0 && leader_range_m > 0 && lane_half_width_m > 0 &&
+        min_gap_m >= 0)) {
+    *error = "distances must be positive (min_gap_m >= 0)";
+    return false;
+  }
+  return true;
+}
+
+TargetSignal MeasureTargetSignal(const Scene& scene, const InteractionSignalOptions& o) {
+  TargetSignal result;
+  const Track& target = scene.target();
+  const int window_start = kNowStep - o.velocity_window_steps;
+  if (!target.valid[kNowStep] || !target.valid[window_start]) return result;
+  int last = -1;
+  for (int s = kNowStep + 1; s < kSceneSteps; ++s) {
+    if (target.valid[s]) last = s;
+  }
+  if (last < 0) return result;
+  result.valid = true;
+
+  const Eigen::Vector2d displacement = target.xy[kNowStep] - target.xy[window_start];
+  const double speed =
+      displacement.norm() / (scene.timestamps[kNowStep] - scene.timestamps[window_start]);
+  Frame frame;
+  frame.origin = target.xy[kNowStep];
+  frame.x_hat = speed >= kStaticSpeed ? Eigen::Vector2d(displacement.normalized())
+                                      : Eigen::Vector2d(1, 0);
+  frame.y_hat = Eigen::Vector2d(-frame.x_hat.y(), frame.x_hat.x());
+  const double v = speed >= kStaticSpeed ? speed : 0.0;
+
+  // Near: SPEC §2 step 1 against every other agent.
+  for (size_t j = 0; j < scene.tracks.size() && !result.near; ++j) {
+    if (static_cast<int>(j) == scene.target_index) continue;
+    const Track& other = scene.tracks[j];
+    for (int t1 = kNowStep + 1; t1 < kSceneSteps && !result.near; ++t1) {
+      if (!target.valid[t1]) continue;
+      for (int t2 = kNowStep + 1; t2 < kSceneSteps; ++t2) {
+        if (other.valid[t2] && (target.xy[t1] - other.xy[t2]).norm() < o.near_m) {
+          result.near = true;
+          break;
+        }
+      }
+    }
+  }
+
+  // Free flow and the oracle, both along +x; the oracle is held behind any
+  // agent inside the lane band ahead of it at each step (true positions).
+  double free_s = 0, held_s = 0;
+  for (int s = kNowStep + 1; s <= last; ++s) {
+    const double dt = scene.timestamps[s] - scene.timestamps[s - 1];
+    free_s += v * dt;
+    double bound = held_s + v * dt;
+    int binding = -1;
+    for (size_t j = 0; j < scene.tracks.size(); ++j) {
+      if (static_cast<int>(j) == scene.target_index) continue;
+      const Track& other = scene.tracks[j];
+      if (!other.valid[s]) continue;
+      const Eigen::Vector2d p = frame.To(other.xy[s]);
+      if (std::abs(p.y()) >= o.lane_half_width_m || p.x() <= held_s) continue;
+      if (AlongSpeed(other, s, scene, frame) < -kOncomingSpeed) continue;
+      if (p.x() - o.min_gap_m < bound) {
+        bound = p.x() - o.min_gap_m;
+        binding = static_cast<int>(j);
+      }
+    }
+    held_s = std::max(held_s, bound);
+    if (binding >= 0) {
+      const Track& other = scene.tracks[binding];
+      bool leader = false;
+      if (other.valid[kNowStep]) {
+        const Eigen::Vector2d p = frame.To(other.xy[kNowStep]);
+        leader = std::abs(p.y()) < o.lane_half_width_m && p.x() > 0 &&
+                 p.x() <= o.leader_range_m;
+      }
+      (leader ? result.has_leader : result.has_crossing) = true;
+    }
+  }
+  const Eigen::Vector2d truth = frame.To(target.xy[last]);
+  result.free_flow_fde = (truth - Eigen::Vector2d(free_s, 0)).norm();
+  result.oracle_fde = (truth - Eigen::Vector2d(held_s, 0)).norm();
+  result.departs = result.free_flow_fde > o.departure_m;
+  return result;
+}
+
+double InteractionSignalSummary::oracle_gain() const {
+  return free_flow_fde > 0 ? 1 - oracle_fde / free_flow_fde : 0;
+}
+
+double InteractionSignalSummary::applies_oracle_gain() const {
+  return applies_free_flow_fde > 0 ? 1 - applies_oracle_fde / applies_free_flow_fde : 0;
+}
+
+std::string InteractionSignalSummary::ToJson() const {
+  nlohmann::ordered_json j;
+  j["scenes"] = scenes;
+  j["measured"] = measured;
+  j["departs_share"] = Ratio(departs, measured);
+  j["near_share"] = Ratio(near, measured);
+  j["departs_and_near_share"] = Ratio(departs_and_near, measured);
+  j["departs_near_share_of_departing"] = Ratio(departs_and_near, departs);
+  j["leader_share"] = Ratio(with_leader, measured);
+  j["crossing_share"] = Ratio(with_crossing, measured);
+  j["oracle_applies_share"] = Ratio(oracle_applies, measured);
+  j["free_flow_fde"] = free_flow_fde;
+  j["oracle_fde"] = oracle_fde;
+  j["oracle_gain"] = oracle_gain();
+  j["applies_free_flow_fde"] = applies_free_flow_fde;
+  j["applies_oracle_fde"] = applies_oracle_fde;
+  j["applies_oracle_gain"] = applies_oracle_gain();
+  return j.dump(2) + "\n";
+}
+
+std::string InteractionSignalSummary::Table() const {
+  std::ostringstream out;
+  out << std::fixed << std::setprecision(1);
+  auto pct = [&](int n, int of) { return 100.0 * Ratio(n, of); };
+  out << "targets measured        " << measured << " of " << scenes << " scenes\n"
+      << "departs from free flow  " << pct(departs, measured) << " %\n"
+      << "agent near its path     " << pct(near, measured) << " %\n"
+      << "departs, agent near     " << pct(departs_and_near, measured) << " % ("
+      << pct(departs_and_near, departs) << " % of departing)\n"
+      << "held by a leader        " << pct(with_leader, measured) << " %\n"
+      << "held by a crossing one  " << pct(with_crossing, measured) << " %\n"
+      << std::setprecision(3) << "mean FDE free flow      " << free_flow_fde << " m, oracle "
+      << oracle_fde << " m (" << std::setprecision(1) << 100 * oracle_gain() << " % lower)\n"
+      << std::setprecision(3) << "  where the oracle acts " << applies_free_flow_fde
+      << " m -> " << applies_oracle_fde << " m (" << std::setprecision(1)
+      << 100 * applies_oracle_gain() << " % lower, " << pct(oracle_applies, measured)
+      << " % of targets)\n";
+  return out.str();
+}
+
+InteractionSignalAccumulator::InteractionSignalAccumulator(const InteractionSignalOptions& options)
+    : options_(options) {}
+
+void InteractionSignalAccumulator::Add(const Scene& scene) {
+  ++sums_.scenes;
+  const TargetSignal t = MeasureTargetSignal(scene, options_);
+  if (!t.valid) return;
+  ++sums_.measured;
+  sums_.departs += t.departs;
+  sums_.near += t.near;
+  sums_.departs_and_near += t.departs && t.near;
+  sums_.with_leader += t.has_leader;
+  sums_.with_crossing += t.has_crossing;
+  sums_.free_flow_fde += t.free_flow_fde;
+  sums_.oracle_fde += t.oracle_fde;
+  if (t.has_leader || t.has_crossing) {
+    ++sums_.oracle_applies;
+    sums_.applies_free_flow_fde += t.free_flow_fde;
+    sums_.applies_oracle_fde += t.oracle_fde;
+  }
+}
+
+InteractionSignalSummary InteractionSignalAccumulator::Summary() const {
+  InteractionSignalSummary s = sums_;
+  if (s.measured > 0) {
+    s.free_flow_fde /= s.measured;
+    s.oracle_fde /= s.measured;
+  }
+  if (s.oracle_applies > 0) {
+    s.applies_free_flow_fde /= s.oracle_applies;
+    s.applies_oracle_fde /= s.oracle_applies;
+  }
+  return s;
+}
+
+}  // namespace ssli

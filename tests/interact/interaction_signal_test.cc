@@ -1,0 +1,123 @@
+#include "interact/interaction_signal.h"
+
+#include <cmath>
+#include <functional>
+
+#include <gtest/gtest.h>
+
+namespace ssli {
+namespace {
+
+// Step s at t = 0.1 (s - 19) s.
+double T(int s) { return 0.1 * (s - kNowStep); }
+
+Track MakeTrack(const std::string& id, ObjectType type,
+                const std::function<Eigen::Vector2d(double)>& position) {
+  Track track;
+  track.id = id;
+  track.type = type;
+  for (int s = 0; s < kSceneSteps; ++s) {
+    track.xy[s] = position(T(s));
+    track.valid[s] = true;
+  }
+  return track;
+}
+
+// Target along +x at 10 m/s until t = 0; afterwards `future(t)`.
+Scene SceneWithTarget(const std::function<double(double)>& future_x) {
+  Scene scene;
+  scene.name = "s";
+  scene.city = "X";
+  for (int s = 0; s < kSceneSteps; ++s) scene.timestamps[s] = 100 + 0.1 * s;
+  scene.tracks.push_back(MakeTrack("t", ObjectType::kAgent, [&](double t) {
+    return Eigen::Vector2d(t <= 0 ? 10 * t : future_x(t), 0);
+  }));
+  scene.target_index = 0;
+  return scene;
+}
+
+// The target stops at x = 16, 4 m behind a car stopped 20 m ahead.
+Scene HeldByStoppedLeader() {
+  Scene scene = SceneWithTarget([](double t) { return std::min(10 * t, 16.0); });
+  scene.tracks.push_back(
+      MakeTrack("lead", ObjectType::kOthers, [](double) { return Eigen::Vector2d(20, 0.5); }));
+  return scene;
+}
+
+TEST(InteractionSignalTest, ALoneCruisingTargetIsFreeFlow) {
+  const Scene scene = SceneWithTarget([](double t) { return 10 * t; });
+  const TargetSignal s = MeasureTargetSignal(scene, InteractionSignalOptions{});
+  ASSERT_TRUE(s.valid);
+  EXPECT_NEAR(s.free_flow_fde, 0, 1e-9);
+  EXPECT_NEAR(s.oracle_fde, 0, 1e-9);
+  EXPECT_FALSE(s.departs);
+  EXPECT_FALSE(s.near);
+  EXPECT_FALSE(s.has_leader || s.has_crossing);
+}
+
+// Behind a stopped leader: free flow ends at 30 m (FDE 14); the oracle may
+// not pass 20 - 6 = 14 m (FDE 2).
+TEST(InteractionSignalTest, AStoppedLeaderHoldsTheOracle) {
+  const TargetSignal s = MeasureTargetSignal(HeldByStoppedLeader(), InteractionSignalOptions{});
+  ASSERT_TRUE(s.valid);
+  EXPECT_NEAR(s.free_flow_fde, 14.0, 1e-9);
+  EXPECT_NEAR(s.oracle_fde, 2.0, 1e-9);
+  EXPECT_TRUE(s.departs);
+  EXPECT_TRUE(s.near);  // 4 m from the target's final position
+  EXPECT_TRUE(s.has_leader);
+  EXPECT_FALSE(s.has_crossing);
+}
+
+// An agent crosses the lane band (|y| < 2) at x = 12, moving +y at 5 m/s
+// from y = -5.25 at t = 0: inside for t in (0.65, 1.45), i.e. at the steps
+// t = 0.7 ... 1.4. The free-flowing oracle is at 6 m at t = 0.6 and may not
+// pass 12 - 6 = 6 m while the agent is inside; it resumes at 10 m/s after
+// t = 1.4 and ends at 6 + 10 * (3.0 - 1.4) = 22 m, 8 m short of the truth.
+TEST(InteractionSignalTest, ACrossingAgentHoldsTheOracleWhileInTheBand) {
+  Scene scene = SceneWithTarget([](double t) { return 10 * t; });
+  scene.tracks.push_back(MakeTrack("cross", ObjectType::kOthers, [](double t) {
+    return Eigen::Vector2d(12, -5.25 + 5 * t);
+  }));
+  const TargetSignal s = MeasureTargetSignal(scene, InteractionSignalOptions{});
+  ASSERT_TRUE(s.valid);
+  EXPECT_NEAR(s.free_flow_fde, 0, 1e-9);
+  EXPECT_NEAR(s.oracle_fde, 8.0, 1e-6);
+  EXPECT_TRUE(s.has_crossing);
+  EXPECT_FALSE(s.has_leader);
+}
+
+TEST(InteractionSignalTest, OncomingAndSideAgentsDoNotHold) {
+  Scene scene = SceneWithTarget([](double t) { return 10 * t; });
+  scene.tracks.push_back(MakeTrack("oncoming", ObjectType::kOthers, [](double t) {
+    return Eigen::Vector2d(60 - 10 * t, 1.0);
+  }));
+  scene.tracks.push_back(MakeTrack("beside", ObjectType::kOthers, [](double t) {
+    return Eigen::Vector2d(15 + 2 * t, 3.5);
+  }));
+  const TargetSignal s = MeasureTargetSignal(scene, InteractionSignalOptions{});
+  ASSERT_TRUE(s.valid);
+  EXPECT_NEAR(s.oracle_fde, 0, 1e-9);
+  EXPECT_FALSE(s.has_leader || s.has_crossing);
+  EXPECT_TRUE(s.near);  // the oncoming car passes within 1 m of the path
+}
+
+TEST(InteractionSignalTest, SummaryAveragesAndSharesOverMeasuredTargets) {
+  InteractionSignalAccumulator acc(InteractionSignalOptions{});
+  acc.Add(SceneWithTarget([](double t) { return 10 * t; }));
+  acc.Add(HeldByStoppedLeader());
+  Scene unmeasured = SceneWithTarget([](double t) { return 10 * t; });
+  for (int s = kNowStep + 1; s < kSceneSteps; ++s) unmeasured.tracks[0].valid[s] = false;
+  acc.Add(unmeasured);
+  const InteractionSignalSummary sum = acc.Summary();
+  EXPECT_EQ(sum.scenes, 3);
+  EXPECT_EQ(sum.measured, 2);
+  EXPECT_EQ(sum.departs, 1);
+  EXPECT_EQ(sum.oracle_applies, 1);
+  EXPECT_NEAR(sum.free_flow_fde, 7.0, 1e-9);  // (0 + 14) / 2
+  EXPECT_NEAR(sum.oracle_fde, 1.0, 1e-9);     // (0 + 2) / 2
+  EXPECT_NEAR(sum.oracle_gain(), 1 - 1.0 / 7.0, 1e-9);
+  EXPECT_NEAR(sum.applies_oracle_gain(), 1 - 2.0 / 14.0, 1e-9);
+}
+
+}  // namespace
+}  // namespace ssli

@@ -1,0 +1,226 @@
+#include "solver/context_sensitivity.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <iomanip>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "io/atomic_file.h"
+#include "io/dataset_cache.h"
+
+namespace ssli::solver {
+namespace {
+
+// Appends actor row `r` of `from` to the actor matrices of `to` (resized by
+// the caller to hold it at row `at`).
+void CopyActorRow(const SceneTensors& from, int r, SceneTensors* to, int at,
+                  const std::string& id_prefix) {
+  to->track_id[at] = id_prefix + from.track_id[r];
+  to->agent_class[at] = from.agent_class[r];
+  to->object_type[at] = from.object_type[r];
+  to->past.row(at) = from.past.row(r);
+  to->ctrs.row(at) = from.ctrs.row(r);
+  to->future.row(at) = from.future.row(r);
+  to->future_valid.row(at) = from.future_valid.row(r);
+}
+
+// `scene` with its target's row only, followed by the non-target rows of
+// `others` (nullptr: none).
+SceneTensors EditedScene(const SceneTensors& scene, const SceneTensors* others) {
+  SceneTensors edited;
+  edited.name = scene.name;
+  edited.city = scene.city;
+  edited.frame = scene.frame;
+  edited.graph = scene.graph;
+  const int n = 1 + (others ? others->num_actors() - 1 : 0);
+  edited.track_id.resize(n);
+  edited.agent_class.resize(n);
+  edited.object_type.resize(n);
+  edited.past.resize(n, scene.past.cols());
+  edited.ctrs.resize(n, scene.ctrs.cols());
+  edited.future.resize(n, scene.future.cols());
+  edited.future_valid.resize(n, scene.future_valid.cols());
+  CopyActorRow(scene, 0, &edited, 0, "");
+  for (int r = 1; r < n; ++r) CopyActorRow(*others, r, &edited, r, "other_scene_");
+  return edited;
+}
+
+double Percentile(std::vector<double> values, double q) {
+  if (values.empty()) return 0;
+  std::sort(values.begin(), values.end());
+  const size_t i = static_cast<size_t>(std::lround(q * (values.size() - 1)));
+  return values[i];
+}
+
+nlohmann::ordered_json MetricsJson(const TargetMetrics& m) {
+  nlohmann::ordered_json j;
+  j["count"] = m.count;
+  j["min_fde_6"] = m.min_fde_6;
+  j["min_fde_1"] = m.min_fde_1;
+  j["min_ade_6"] = m.min_ade_6;
+  j["miss_rate_6"] = m.miss_rate_6;
+  return j;
+}
+
+bool Predict(const TrainedNet& trained, const std::string& cache_path, int count,
+             int batch_size, std::vector<ScenePrediction>* predictions, std::string* error) {
+  DatasetCacheReader cache;
+  if (!cache.Open(cache_path, error)) return false;
+  PredictOptions options;
+  options.batch_size = batch_size;
+  for (int64_t r = 0; r < count; ++r) options.records.push_back(r);
+  return PredictScenes(trained, cache, options, predictions, error);
+}
+
+}  // namespace
+
+const char* ContextEditName(ContextEdit edit) {
+  return edit == ContextEdit::kRemoved ? "removed" : "swapped";
+}
+
+bool ParseContextEdit(const std::string& name, ContextEdit* edit) {
+  if (name == "removed") {
+    *edit = ContextEdit::kRemoved;
+  } else if (name == "swapped") {
+    *edit = ContextEdit::kSwapped;
+  } else {
+    return false;
+  }
+  return true;
+}
+
+bool ContextSensitivityOptions::IsValid(std::string* error) const {
+  if (checkpoint_path.empty()) return (*error = "checkpoint_path is empty", false);
+  if (cache_path.empty()) return (*error = "cache_path is empty", false);
+  if (out_dir.empty()) return (*error = "out_dir is empty", false);
+  if (max_scenes < 0) return (*error = "max_scenes must be >= 0", false);
+  if (batch_size < 1) return (*error = "batch_size must be >= 1", false);
+  return true;
+}
+
+bool MeanEndpointShift(const PredictedActor& a, const PredictedActor& b, double* shift) {
+  if (a.modes.empty() || a.modes.size() != b.modes.size()) return false;
+  double sum = 0;
+  for (size_t k = 0; k < a.modes.size(); ++k) sum += (a.modes[k].back() - b.modes[k].back()).norm();
+  *shift = sum / static_cast<double>(a.modes.size());
+  return true;
+}
+
+std::string ContextSensitivity::ToJson() const {
+  nlohmann::ordered_json j;
+  j["edit"] = ContextEditName(edit);
+  j["scenes"] = scenes;
+  j["endpoint_shift_m"] = {{"mean", mean_shift},
+                           {"median", median_shift},
+                           {"p90", p90_shift},
+                           {"max", max_shift}};
+  j["moved_share"] = moved_share;
+  j["moved_threshold_m"] = kMovedThreshold;
+  j["full"] = MetricsJson(full);
+  j["edited"] = MetricsJson(edited);
+  return j.dump(2) + "\n";
+}
+
+std::string ContextSensitivity::Report() const {
+  std::ostringstream out;
+  out << std::fixed << std::setprecision(3);
+  out << "other agents " << ContextEditName(edit) << ", " << scenes << " scenes\n"
+      << "target endpoint shift (mean over modes): mean " << mean_shift << " m, median "
+      << median_shift << " m, p90 " << p90_shift << " m, max " << max_shift << " m; "
+      << std::setprecision(1) << 100 * moved_share << " % of scenes moved > " << kMovedThreshold
+      << " m\n"
+      << "full scene:   " << full.ToString() << "\n"
+      << "edited scene: " << edited.ToString() << "\n";
+  return out.str();
+}
+
+bool MeasureContextSensitivity(const ContextSensitivityOptions& options,
+                               ContextSensitivity* result, std::string* error) {
+  if (!options.IsValid(error)) return false;
+  TrainedNet trained;
+  if (!LoadTrainedNet(options.checkpoint_path, &trained, error)) return false;
+  DatasetCacheReader cache;
+  if (!cache.Open(options.cache_path, error)) return false;
+  const int count = options.max_scenes > 0 ? std::min(options.max_scenes, cache.size())
+                                           : cache.size();
+  if (options.edit == ContextEdit::kSwapped && count < 2) {
+    *error = options.cache_path + ": swapping other agents needs at least 2 scenes";
+    return false;
+  }
+  std::error_code ec;
+  std::filesystem::create_directories(options.out_dir, ec);
+  if (ec) {
+    *error = options.out_dir + ": cannot create directory: " + ec.message();
+    return false;
+  }
+  // The edited copy: scene i with scene (i + 1) % count's other agents (or none).
+  const std::string edited_path = options.out_dir + "/edited.cache";
+  {
+    DatasetCacheWriter writer;
+    if (!writer.Open(edited_path, "{\"context_edit\": \"" +
+                                      std::string(ContextEditName(options.edit)) + "\"}",
+                     error)) {
+      return false;
+    }
+    CachedScene first, current, next;
+    if (!cache.Read(0, &first, error)) return false;
+    current = first;
+    for (int i = 0; i < count; ++i) {
+      const bool last = i + 1 == count;
+      if (!last && !cache.Read(i + 1, &next, error)) return false;
+      CachedScene edited;
+      edited.tensors = EditedScene(
+          current.tensors,
+          options.edit == ContextEdit::kSwapped ? &(last ? first : next).tensors : nullptr);
+      if (!writer.Append(edited, error)) return false;
+      if (!last) std::swap(current, next);
+    }
+    if (!writer.Finish(error)) return false;
+  }
+  std::vector<ScenePrediction> full, edited;
+  if (!Predict(trained, options.cache_path, count, options.batch_size, &full, error) ||
+      !Predict(trained, edited_path, count, options.batch_size, &edited, error)) {
+    return false;
+  }
+  *result = ContextSensitivity();
+  result->edit = options.edit;
+  std::vector<double> shifts;
+  TargetMetricsAccumulator full_metrics, edited_metrics;
+  for (int i = 0; i < count; ++i) {
+    const ScenePrediction& a = full[i];
+    const ScenePrediction& b = edited[i];
+    if (a.actors.empty() || b.actors.empty()) continue;
+    const bool has_future = std::any_of(a.actors[0].truth_valid.begin(),
+                                        a.actors[0].truth_valid.end(), [](bool v) { return v; });
+    if (!has_future) continue;
+    if (options.edit == ContextEdit::kRemoved && a.actors.size() < 2) continue;
+    double shift = 0;
+    if (!MeanEndpointShift(a.actors[0], b.actors[0], &shift)) continue;
+    shifts.push_back(shift);
+    full_metrics.Add(a);
+    edited_metrics.Add(b);
+  }
+  result->scenes = static_cast<int>(shifts.size());
+  if (!shifts.empty()) {
+    double sum = 0;
+    int moved = 0;
+    for (double s : shifts) {
+      sum += s;
+      moved += s > kMovedThreshold ? 1 : 0;
+    }
+    result->mean_shift = sum / shifts.size();
+    result->median_shift = Percentile(shifts, 0.5);
+    result->p90_shift = Percentile(shifts, 0.9);
+    result->max_shift = *std::max_element(shifts.begin(), shifts.end());
+    result->moved_share = static_cast<double>(moved) / shifts.size();
+  }
+  result->full = full_metrics.Result();
+  result->edited = edited_metrics.Result();
+  return WriteFileAtomically(options.out_dir + "/context_sensitivity.json", result->ToJson(),
+                             error);
+}
+
+}  // namespace ssli::solver

@@ -1,1 +1,1 @@
-ssli_test(ssli_solver_tests DEPS ssli_solver)
+ssli_test(ssli_solver_tests DEPS ssli_solver ssli_tools)

@@ -120,7 +120,11 @@ TargetSignal MeasureTargetSignal(const Scene& scene, const InteractionSignalOpti
         leader = std::abs(p.y()) < o.lane_half_width_m && p.x() > 0 &&
                  p.x() <= o.leader_range_m;
       }
-      (leader ? result.has_leader : result.has_crossing) = true;
+      if (leader) {
+        result.has_leader = true;
+      } else {
+        result.has_crossing = true;
+      }
     }
   }
   const Eigen::Vector2d truth = frame.To(target.xy[last]);

@@ -93,12 +93,14 @@ bool ParseContextEdit(const std::string& name, ContextEdit* edit) {
 }
 
 bool ContextSensitivityOptions::IsValid(std::string* error) const {
-  if (checkpoint_path.empty()) return (*error = "checkpoint_path is empty", false);
-  if (cache_path.empty()) return (*error = "cache_path is empty", false);
-  if (out_dir.empty()) return (*error = "out_dir is empty", false);
-  if (max_scenes < 0) return (*error = "max_scenes must be >= 0", false);
-  if (batch_size < 1) return (*error = "batch_size must be >= 1", false);
-  return true;
+  const char* problem = nullptr;
+  if (checkpoint_path.empty()) problem = "checkpoint_path is empty";
+  else if (cache_path.empty()) problem = "cache_path is empty";
+  else if (out_dir.empty()) problem = "out_dir is empty";
+  else if (max_scenes < 0) problem = "max_scenes must be >= 0";
+  else if (batch_size < 1) problem = "batch_size must be >= 1";
+  if (problem != nullptr) *error = problem;
+  return problem == nullptr;
 }
 
 bool MeanEndpointShift(const PredictedActor& a, const PredictedActor& b, double* shift) {

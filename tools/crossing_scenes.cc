@@ -1,5 +1,6 @@
 #include "tools/crossing_scenes.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <numbers>

@@ -2,6 +2,9 @@
 # calling folder (CONFIGURE_DEPENDS, so new files are picked up on rebuild),
 # with the project root on the include path so headers read "io/scene.h".
 # A folder without sources yet becomes an INTERFACE target with the same deps.
+# Position-independent, so the Python module (python/) can link the same
+# libraries; -fno-semantic-interposition keeps the calls inside a library
+# as direct (and inlinable) as in a plain executable build.
 function(ssli_library name)
   cmake_parse_arguments(ARG "" "" "DEPS" ${ARGN})
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
@@ -9,6 +12,8 @@ function(ssli_library name)
     add_library(${name} STATIC ${sources})
     target_include_directories(${name} PUBLIC ${PROJECT_SOURCE_DIR})
     target_link_libraries(${name} PUBLIC ${ARG_DEPS})
+    set_target_properties(${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+    target_compile_options(${name} PRIVATE -fno-semantic-interposition)
   else()
     add_library(${name} INTERFACE)
     target_include_directories(${name} INTERFACE ${PROJECT_SOURCE_DIR})

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <span>
 
 #include "nets/tape.h"
 #include "solver/checkpoint.h"
@@ -13,21 +14,23 @@
 namespace ssli::solver {
 namespace {
 
-// The forecasts of the batch's scenes from the network outputs.
-bool BatchForecasts(const LabeledBatch& batch, const nets::NetOutputs<float>& out, int num_modes,
-                    const PredictionSink& sink, std::string* error) {
+// The forecasts of the batch's scenes from the network outputs; scene s
+// gets record number records[s].
+bool BatchForecasts(const SceneBatch& batch, std::span<const int64_t> records,
+                    const nets::NetOutputs<float>& out, int num_modes, const PredictionSink& sink,
+                    std::string* error) {
   const int steps = kFutureSteps;
   CHECK_EQ(out.reg.cols(), num_modes * steps * 2);
   for (int s = 0; s < batch.num_scenes(); ++s) {
-    const SceneTensors& tensors = batch.scene(s);
+    const SceneTensors& tensors = *batch.scenes[s];
     const TargetFrame& frame = tensors.frame;
     ScenePrediction scene;
     scene.name = tensors.name;
     scene.city = tensors.city;
-    scene.record = batch.record(s);
+    scene.record = records[s];
     scene.actors.resize(tensors.num_actors());
     for (int a = 0; a < tensors.num_actors(); ++a) {
-      const int row = batch.target_row(s) + a;
+      const int row = batch.actor_offset[s] + a;
       PredictedActor& actor = scene.actors[a];
       actor.track_id = a < static_cast<int>(tensors.track_id.size()) ? tensors.track_id[a] : "";
       if (a < static_cast<int>(tensors.object_type.size()))
@@ -145,7 +148,43 @@ bool PredictScenes(const nets::SsliNet& net, const nets::Parameters<float>& para
     }
     tape.Reset();
     const nets::NetOutputs<float> out = net.Forward(parameters, batch.batch(), {}, &tape);
-    if (!BatchForecasts(batch, out, net.config().num_modes, sink, error)) return false;
+    if (!BatchForecasts(batch.batch(), std::span<const int64_t>(records.data() + first, count),
+                        out, net.config().num_modes, sink, error)) {
+      return false;
+    }
+  }
+  return true;
+}
+
+bool PredictTensors(const nets::SsliNet& net, const nets::Parameters<float>& parameters,
+                    const std::vector<const SceneTensors*>& scenes, int batch_size,
+                    const PredictionSink& sink, PredictWorkspace* workspace, std::string* error) {
+  if (batch_size < 1) {
+    *error = "batch_size = " + std::to_string(batch_size) + ": must be >= 1";
+    return false;
+  }
+  for (size_t i = 0; i < scenes.size(); ++i) {
+    CHECK(scenes[i] != nullptr);
+    if (scenes[i]->num_actors() < 1) {
+      *error = "scene " + std::to_string(i) + " '" + scenes[i]->name + "': no actors";
+      return false;
+    }
+  }
+  nets::Tape<float>& tape = workspace->tape;
+  tape.set_recording(false);
+  tape.set_parameter_gradients(nullptr);
+  std::vector<int64_t> records(scenes.size());
+  for (size_t i = 0; i < scenes.size(); ++i) records[i] = static_cast<int64_t>(i);
+  for (size_t first = 0; first < scenes.size(); first += batch_size) {
+    const size_t count = std::min<size_t>(batch_size, scenes.size() - first);
+    const SceneBatch batch = CollateScenes(
+        std::vector<const SceneTensors*>(scenes.begin() + first, scenes.begin() + first + count));
+    tape.Reset();
+    const nets::NetOutputs<float> out = net.Forward(parameters, batch, {}, &tape);
+    if (!BatchForecasts(batch, std::span<const int64_t>(records.data() + first, count), out,
+                        net.config().num_modes, sink, error)) {
+      return false;
+    }
   }
   return true;
 }

@@ -107,6 +107,16 @@ bool PredictScenes(const nets::SsliNet& net, const nets::Parameters<float>& para
                    const DatasetCacheReader& cache, const PredictOptions& options,
                    const PredictionSink& sink, PredictWorkspace* workspace, std::string* error);
 
+// The same for preprocessed scenes held in memory (io/preprocess.h) rather
+// than read from a cache: batches of batch_size scenes in the order given,
+// ScenePrediction::record = the scene's index in `scenes`. A cache record's
+// tensors predicted this way, in the same batches, give the same numbers as
+// from the cache. False with a message for batch_size < 1 or a scene
+// without actors.
+bool PredictTensors(const nets::SsliNet& net, const nets::Parameters<float>& parameters,
+                    const std::vector<const SceneTensors*>& scenes, int batch_size,
+                    const PredictionSink& sink, PredictWorkspace* workspace, std::string* error);
+
 // The same, collected into a vector (fine for validation-sized sets).
 bool PredictScenes(const TrainedNet& trained, const DatasetCacheReader& cache,
                    const PredictOptions& options, std::vector<ScenePrediction>* predictions,

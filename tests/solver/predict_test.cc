@@ -117,6 +117,48 @@ TEST_F(PredictTest, SelectedRecordsComeInTheirOrder) {
   EXPECT_FALSE(PredictScenes(trained, cache_, options, &predictions, &error));
 }
 
+// Tensors held in memory, in the same batches as the cache's records, give
+// the cache's forecasts bit for bit (the Python binding relies on it).
+TEST_F(PredictTest, TensorsInTheSameBatchesGiveTheCacheForecasts) {
+  TrainedNet trained;
+  std::string error;
+  ASSERT_TRUE(LoadTrainedNet(checkpoint_, &trained, &error)) << error;
+  PredictOptions options;
+  options.batch_size = 2;
+  std::vector<ScenePrediction> from_cache;
+  ASSERT_TRUE(PredictScenes(trained, cache_, options, &from_cache, &error)) << error;
+  std::vector<CachedScene> cached(cache_.size());
+  std::vector<const SceneTensors*> tensors;
+  for (int r = 0; r < cache_.size(); ++r) {
+    ASSERT_TRUE(cache_.Read(r, &cached[r], &error)) << error;
+    tensors.push_back(&cached[r].tensors);
+  }
+  std::vector<ScenePrediction> from_tensors;
+  PredictWorkspace workspace;
+  ASSERT_TRUE(PredictTensors(
+      *trained.net, *trained.parameters, tensors, /*batch_size=*/2,
+      [&](ScenePrediction&& p, std::string*) {
+        from_tensors.push_back(std::move(p));
+        return true;
+      },
+      &workspace, &error))
+      << error;
+  ASSERT_EQ(from_tensors.size(), from_cache.size());
+  for (size_t s = 0; s < from_cache.size(); ++s) {
+    EXPECT_EQ(from_tensors[s].record, static_cast<int64_t>(s));
+    EXPECT_EQ(from_tensors[s].name, from_cache[s].name);
+    ASSERT_EQ(from_tensors[s].actors.size(), from_cache[s].actors.size());
+    for (size_t a = 0; a < from_cache[s].actors.size(); ++a) {
+      EXPECT_EQ(from_tensors[s].actors[a].probabilities, from_cache[s].actors[a].probabilities);
+      EXPECT_EQ(from_tensors[s].actors[a].modes, from_cache[s].actors[a].modes);
+    }
+  }
+  EXPECT_FALSE(PredictTensors(
+      *trained.net, *trained.parameters, tensors, 0,
+      [](ScenePrediction&&, std::string*) { return true; }, &workspace, &error));
+  EXPECT_NE(error.find("batch_size = 0"), std::string::npos) << error;
+}
+
 TEST_F(PredictTest, LoadRejectsCheckpointsOfNoSsliNetwork) {
   Checkpoint foreign;
   foreign.architecture = "toy quadratic";

@@ -37,6 +37,7 @@ add_subdirectory(solver)
 add_subdirectory(metrics)
 add_subdirectory(tools)
 add_subdirectory(bin)
+add_subdirectory(python)
 
 enable_testing()
 add_subdirectory(tests)

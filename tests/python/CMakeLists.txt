@@ -17,3 +17,22 @@ foreach(test_file ${python_tests})
   set_tests_properties(python.${name} PROPERTIES
     ENVIRONMENT "${python_test_env}" TIMEOUT 300 LABELS python)
 endforeach()
+
+# The example and the benchmark run once on the fixture so that they keep working.
+set(example_out ${CMAKE_CURRENT_BINARY_DIR}/example)
+add_test(NAME python.example_labels
+         COMMAND ssli label --data=${PROJECT_SOURCE_DIR}/tests/data/sumo_fixture/val
+                 --map=${PROJECT_SOURCE_DIR}/tests/data/sumo_fixture/maps --out=${example_out} --jobs=2)
+set_tests_properties(python.example_labels PROPERTIES FIXTURES_SETUP python_example_labels)
+add_test(NAME python.example_train_toy_model
+         COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/python/train_toy_model.py
+                 --train=${example_out}/dataset.cache --val=${example_out}/dataset.cache --epochs=2)
+set_tests_properties(python.example_train_toy_model PROPERTIES
+  ENVIRONMENT "${python_test_env}" FIXTURES_REQUIRED python_example_labels
+  PASS_REGULAR_EXPRESSION "epoch 1: mean loss.*minFDE_6 +[0-9.]+.*i_minFDE_6_all +[0-9.]+.*CAM_6 +[0-9.]+.*scenes +20")
+add_test(NAME python.binding_bench_smoke
+         COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/bench/python_binding_bench.py
+                 --ssli=$<TARGET_FILE:ssli> --repeat=1)
+set_tests_properties(python.binding_bench_smoke PROPERTIES
+  ENVIRONMENT "${python_test_env}"
+  PASS_REGULAR_EXPRESSION "ssli.label.*ssli.metrics.*np.load")

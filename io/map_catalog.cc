@@ -1,8 +1,61 @@
 #include "io/map_catalog.h"
 
+#include <algorithm>
 #include <filesystem>
+#include <string_view>
+#include <vector>
 
 namespace ssli {
+namespace {
+
+constexpr std::string_view kReleasePrefix = "pruned_argoverse_";
+constexpr std::string_view kReleaseSuffix = "_vector_map.xml";
+
+// Whether `name` is pruned_argoverse_<city>_<id>_vector_map.xml with a
+// non-empty all-digit <id>.
+bool IsReleaseMapName(std::string_view name, const std::string& city) {
+  const std::string head = std::string(kReleasePrefix) + city + "_";
+  if (name.size() <= head.size() + kReleaseSuffix.size()) return false;
+  if (name.substr(0, head.size()) != head) return false;
+  if (name.substr(name.size() - kReleaseSuffix.size()) != kReleaseSuffix) return false;
+  const std::string_view id =
+      name.substr(head.size(), name.size() - head.size() - kReleaseSuffix.size());
+  return std::all_of(id.begin(), id.end(), [](char c) { return c >= '0' && c <= '9'; });
+}
+
+}  // namespace
+
+bool FindCityMapFile(const std::string& directory, const std::string& city, std::string* path,
+                     std::string* error) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path plain = fs::path(directory) / (city + ".xml");
+  if (!city.empty() && fs::is_regular_file(plain, ec)) {
+    *path = plain.string();
+    return true;
+  }
+  std::vector<std::string> release;
+  if (!city.empty()) {
+    for (fs::directory_iterator it(directory, ec), end; !ec && it != end; it.increment(ec)) {
+      const std::string name = it->path().filename().string();
+      if (IsReleaseMapName(name, city) && it->is_regular_file(ec)) release.push_back(name);
+    }
+  }
+  std::sort(release.begin(), release.end());
+  if (release.size() == 1) {
+    *path = (fs::path(directory) / release[0]).string();
+    return true;
+  }
+  if (release.size() > 1) {
+    std::string names;
+    for (const std::string& n : release) names += (names.empty() ? "" : ", ") + n;
+    *error = directory + ": several maps for city '" + city + "': " + names;
+    return false;
+  }
+  *error = directory + ": no map for city '" + city + "' (looked for " + city + ".xml and " +
+           std::string(kReleasePrefix) + city + "_<id>" + std::string(kReleaseSuffix) + ")";
+  return false;
+}
 
 bool MapCatalog::Open(const std::string& file_or_dir, std::string* error) {
   root_ = file_or_dir;
@@ -17,7 +70,8 @@ bool MapCatalog::Open(const std::string& file_or_dir, std::string* error) {
     return false;
   }
   const VectorMap* map;
-  return ForCity("", &map, error);  // read the single map now: fail early
+  std::lock_guard<std::mutex> lock(mutex_);
+  return Load("", "", &map, error);  // read the single map now: fail early
 }
 
 bool MapCatalog::ForCity(const std::string& city, const VectorMap** map, std::string* error) {
@@ -25,6 +79,18 @@ bool MapCatalog::ForCity(const std::string& city, const VectorMap** map, std::st
   if (root_.empty()) return true;
   const std::string key = is_directory_ ? city : std::string();
   std::lock_guard<std::mutex> lock(mutex_);
+  if (!Load(key, city, map, error)) return false;
+  if (!is_directory_ && !(*map)->city.empty() && (*map)->city != city) {
+    *error = root_ + ": this map is for city '" + (*map)->city + "', the scene's CITY_NAME is '" +
+             city + "' (give --map a directory of per-city maps)";
+    *map = nullptr;
+    return false;
+  }
+  return true;
+}
+
+bool MapCatalog::Load(const std::string& key, const std::string& city, const VectorMap** map,
+                      std::string* error) {
   if (auto it = maps_.find(key); it != maps_.end()) {
     *map = it->second.get();
     return true;
@@ -33,11 +99,15 @@ bool MapCatalog::ForCity(const std::string& city, const VectorMap** map, std::st
     *error = it->second;
     return false;
   }
-  const std::string path = is_directory_ ? root_ + "/" + city + ".xml" : root_;
+  std::string path = root_;
+  std::string problem;
+  if (is_directory_ && !FindCityMapFile(root_, city, &path, &problem)) {
+    failures_[key] = *error = problem;
+    return false;
+  }
   auto loaded = std::make_unique<VectorMap>();
-  std::string read_error;
-  if (!ReadVectorMapXml(path, loaded.get(), &read_error)) {
-    failures_[key] = *error = read_error;
+  if (!ReadVectorMapXml(path, loaded.get(), &problem)) {
+    failures_[key] = *error = problem;
     return false;
   }
   loaded->BuildIndex();

@@ -1,9 +1,16 @@
 #include "bin/common_flags.h"
 
-DEFINE_string(data, "", "directory of Argoverse-format .csv scenes (or one .csv file)");
-DEFINE_string(map, "", "vector-map XML file, or a directory of <CITY_NAME>.xml maps; empty = map-free");
+DEFINE_string(data, "",
+              "directory of Argoverse v1 .csv scenes and/or Argoverse 2 scenario folders "
+              "(scenario_<id>.parquet), or one such file");
+DEFINE_string(map, "",
+              "vector-map XML file, or a directory of <CITY_NAME>.xml or "
+              "pruned_argoverse_<CITY_NAME>_<id>_vector_map.xml maps; empty = map-free (an AV2 "
+              "scenario uses the log_map_archive JSON beside it)");
 DEFINE_string(out, "", "output file or directory");
-DEFINE_string(scene, "", "a scene .csv file, or a scene name / record index inside --cache");
+DEFINE_string(scene, "",
+              "a scene .csv (AV1) or scenario_<id>.parquet (AV2) file, or a scene name / record "
+              "index inside --cache");
 DEFINE_string(cache, "", "dataset cache file");
 DEFINE_int32(jobs, 2, "worker threads");
 DEFINE_int32(seed, 1, "random seed");

@@ -75,7 +75,8 @@ int RunEvalCommand(const std::vector<std::string>&) {
     return 1;
   }
   std::cout << summary.tables << "\n" << summary.per_class_table << "\n" << summary.BriefReport();
-  return summary.report.scenes > 0 ? 0 : 1;
+  // A test split (observation-only scenes) has nothing to score but is a success.
+  return summary.report.scenes > 0 || summary.observation_only_scenes > 0 ? 0 : 1;
 }
 
 }  // namespace

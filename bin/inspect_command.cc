@@ -12,6 +12,7 @@
 #include "io/dataset_cache.h"
 #include "io/map_catalog.h"
 #include "io/preprocess.h"
+#include "io/scene_file.h"
 
 
 namespace ssli {
@@ -62,21 +63,23 @@ int RunInspect(const std::vector<std::string>&) {
     std::cerr << "ssli inspect: no scene '" << FLAGS_scene << "' in " << FLAGS_cache << "\n";
     return 1;
   }
-  Scene scene;
-  if (!ReadArgoverseCsv(FLAGS_scene, &scene, &error)) {
+  MapCatalog maps;
+  SceneFile file;
+  std::string skip_reason;
+  if (!maps.Open(FLAGS_map, &error) ||
+      !LoadSceneFile(FLAGS_scene, &maps, &file, &error, &skip_reason)) {
     std::cerr << "ssli inspect: " << error << "\n";
     return 1;
   }
+  const Scene& scene = file.scene;
+  const VectorMap* map = file.map;
   int observed_now = 0;
   for (const Track& t : scene.tracks) observed_now += t.valid[kNowStep];
-  std::printf("file %s: %zu tracks (%d observed at step 19), %.3f s span\n", FLAGS_scene.c_str(),
-              scene.tracks.size(), observed_now, scene.timestamps[49] - scene.timestamps[0]);
-  MapCatalog maps;
-  const VectorMap* map = nullptr;
-  if (!maps.Open(FLAGS_map, &error) || !maps.ForCity(scene.city, &map, &error)) {
-    std::cerr << "ssli inspect: " << error << "\n";
-    return 1;
-  }
+  std::printf("file %s: %zu tracks (%d observed at step 19), %.3f s span%s\n", FLAGS_scene.c_str(),
+              scene.tracks.size(), observed_now,
+              scene.timestamps[scene.num_steps() - 1] - scene.timestamps[0],
+              scene.observation_only ? ", observation-only (no future)" : "");
+  if (map != nullptr) std::printf("map: %d lanes\n", map->NumLanes());
   SceneTensors t;
   if (!PreprocessScene(scene, map, PreprocessOptions(), &t, &error)) {
     std::cerr << "ssli inspect: " << error << "\n";

@@ -10,6 +10,7 @@
 #include "io/atomic_file.h"
 #include "io/map_catalog.h"
 #include "interact/scene_labels.h"
+#include "io/scene_file.h"
 #include "io/scene_svg.h"
 
 DEFINE_double(radius, 60.0, "view radius in metres around the target");
@@ -22,17 +23,20 @@ namespace {
 
 int RunRender(const std::vector<std::string>&) {
   std::string error;
-  Scene scene;
-  if (FLAGS_scene.empty() || !ReadArgoverseCsv(FLAGS_scene, &scene, &error)) {
-    std::cerr << "ssli render: " << (FLAGS_scene.empty() ? "--scene is required" : error) << "\n";
-    return FLAGS_scene.empty() ? 2 : 1;
+  if (FLAGS_scene.empty()) {
+    std::cerr << "ssli render: --scene is required\n";
+    return 2;
   }
   MapCatalog maps;
-  const VectorMap* map = nullptr;
-  if (!maps.Open(FLAGS_map, &error) || !maps.ForCity(scene.city, &map, &error)) {
+  SceneFile file;
+  std::string skip_reason;
+  if (!maps.Open(FLAGS_map, &error) ||
+      !LoadSceneFile(FLAGS_scene, &maps, &file, &error, &skip_reason)) {
     std::cerr << "ssli render: " << error << "\n";
     return 1;
   }
+  const Scene& scene = file.scene;
+  const VectorMap* map = file.map;
   SceneSvgOptions options;
   options.view_radius = FLAGS_radius;
   std::stringstream ids(FLAGS_highlight);

@@ -40,6 +40,12 @@ SceneProcessor LabelingCollector::Processor() {
 
 bool LabelingCollector::Process(const Scene& scene, const VectorMap* map, CachedScene* cached,
                                 std::string* skip_reason, std::string* error) {
+  if (scene.observation_only) {
+    // SPEC §2-§4 labels are made from the future, which the scene lacks.
+    *error = scene.name + ": observation-only scene (no future): nothing to label";
+    *skip_reason = "observation_only";
+    return false;
+  }
   SceneLabels labels;
   InteractionSection section;
   // The cached frame, so labels and tensors agree on every frame rule.

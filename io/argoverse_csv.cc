@@ -216,17 +216,22 @@ bool ParseInto(std::string_view text, const std::string& path, Scene* scene, std
     return Reject(CsvSkipReason::kEmpty, path + ": header but no data rows", error, reason);
   }
 
-  // SPEC §1: steps are the ranks of the distinct timestamps; exactly 50.
+  // SPEC §1: steps are the ranks of the distinct timestamps; exactly 50, or
+  // 20 for an observation-only (test split) scene.
   std::sort(timestamp_runs.begin(), timestamp_runs.end());
   timestamp_runs.erase(std::unique(timestamp_runs.begin(), timestamp_runs.end()),
                        timestamp_runs.end());
-  if (timestamp_runs.size() != static_cast<size_t>(kSceneSteps)) {
+  if (timestamp_runs.size() != static_cast<size_t>(kSceneSteps) &&
+      timestamp_runs.size() != static_cast<size_t>(kObservedSteps)) {
     return Reject(CsvSkipReason::kWrongStepCount,
                   path + ": " + std::to_string(timestamp_runs.size()) +
-                      " distinct timestamps, expected " + std::to_string(kSceneSteps),
+                      " distinct timestamps, expected " + std::to_string(kSceneSteps) + " (or " +
+                      std::to_string(kObservedSteps) + " for an observation-only test scene)",
                   error, reason);
   }
+  scene->observation_only = timestamp_runs.size() == static_cast<size_t>(kObservedSteps);
   std::copy(timestamp_runs.begin(), timestamp_runs.end(), scene->timestamps.begin());
+  const auto steps_end = scene->timestamps.begin() + scene->num_steps();
 
   int step = 0;
   double step_timestamp = scene->timestamps[0];
@@ -234,7 +239,7 @@ bool ParseInto(std::string_view text, const std::string& path, Scene* scene, std
     const Row& row = rows[i];
     if (row.timestamp != step_timestamp) {
       step = static_cast<int>(
-          std::lower_bound(scene->timestamps.begin(), scene->timestamps.end(), row.timestamp) -
+          std::lower_bound(scene->timestamps.begin(), steps_end, row.timestamp) -
           scene->timestamps.begin());
       step_timestamp = row.timestamp;
     }
@@ -284,7 +289,8 @@ bool CheckWritable(const Scene& scene, const std::string& path, std::string* err
     *error = prefix + "CITY_NAME " + Quoted(scene.city) + " is empty or has ',', CR or LF";
     return false;
   }
-  for (int s = 0; s < kSceneSteps; ++s) {
+  const int steps = scene.num_steps();
+  for (int s = 0; s < steps; ++s) {
     if (!std::isfinite(scene.timestamps[s]) ||
         (s > 0 && !(scene.timestamps[s] > scene.timestamps[s - 1]))) {
       *error = prefix + "timestamps must be finite and strictly increasing (step " +
@@ -312,6 +318,11 @@ bool CheckWritable(const Scene& scene, const std::string& path, std::string* err
     }
     for (int s = 0; s < kSceneSteps; ++s) {
       if (!track.valid[s]) continue;
+      if (s >= steps) {
+        *error = prefix + which + ": position at step " + std::to_string(s) +
+                 " of an observation-only scene";
+        return false;
+      }
       step_has_row[s] = true;
       if (!track.xy[s].allFinite()) {
         *error = prefix + which + ": non-finite position at step " + std::to_string(s);
@@ -335,7 +346,7 @@ bool CheckWritable(const Scene& scene, const std::string& path, std::string* err
     *error = prefix + "AGENT has no position at step " + std::to_string(kNowStep);
     return false;
   }
-  for (int s = 0; s < kSceneSteps; ++s) {
+  for (int s = 0; s < steps; ++s) {
     if (!step_has_row[s]) {
       *error = prefix + "no track is valid at step " + std::to_string(s) +
                ", so its timestamp would be lost";
@@ -352,7 +363,7 @@ std::string FormatArgoverseCsv(const Scene& scene) {
   text.reserve(kHeaderLine.size() + 1 + static_cast<size_t>(rows) * 110);
   text.append(kHeaderLine);
   text.push_back('\n');
-  for (int s = 0; s < kSceneSteps; ++s) {
+  for (int s = 0; s < scene.num_steps(); ++s) {
     std::string timestamp = Shortest(scene.timestamps[s]);
     for (const Track& track : scene.tracks) {
       if (!track.valid[s]) continue;

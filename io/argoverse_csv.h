@@ -1,7 +1,9 @@
 // Argoverse v1.1 forecasting CSV reader and writer (SPEC §1).
 //
 // Columns exactly TIMESTAMP,TRACK_ID,OBJECT_TYPE,X,Y,CITY_NAME. A file must
-// have exactly kSceneSteps distinct timestamps; steps are their ranks.
+// have exactly kSceneSteps distinct timestamps, or kObservedSteps for an
+// observation-only scene of the test split (Scene::observation_only); steps
+// are their ranks.
 // Exactly one AGENT track; at most one AV track.
 //
 // Text: fields are never quoted; "\n" or "\r\n" line endings, with or without
@@ -37,7 +39,7 @@ enum class CsvSkipReason {
   kBadRow,              // wrong field count in a row, empty TRACK_ID or CITY_NAME
   kBadNumber,           // non-numeric or non-finite TIMESTAMP/X/Y
   kBadObjectType,       // OBJECT_TYPE not AV/AGENT/OTHERS, or changing within a track
-  kWrongStepCount,      // other than 50 distinct timestamps
+  kWrongStepCount,      // other than 50 (or 20, observation-only) distinct timestamps
   kDuplicateRow,        // two rows with the same (timestamp, track)
   kNoAgent,
   kMultipleAgents,

@@ -14,6 +14,7 @@
 #include "io/argoverse_csv.h"
 #include "io/map_catalog.h"
 #include "io/progress.h"
+#include "io/scene_file.h"
 
 namespace ssli {
 
@@ -46,6 +47,7 @@ std::string CacheBuildSummary::Json() const {
   j["lane_nodes"] = lane_nodes;
   j["lane_edges"] = edges;
   j["map_free_scenes"] = map_free_scenes;
+  j["observation_only_scenes"] = observation_only_scenes;
   j["actor_classes"] = actor_classes;
   j["errors"] = errors;
   return j.dump(2);
@@ -73,6 +75,11 @@ std::string CacheBuildSummary::Table() const {
   out << line;
   std::snprintf(line, sizeof line, "  %-26s %10d\n", "map-free scenes", map_free_scenes);
   out << line;
+  if (observation_only_scenes > 0) {
+    std::snprintf(line, sizeof line, "  %-26s %10d\n", "observation-only scenes",
+                  observation_only_scenes);
+    out << line;
+  }
   for (const auto& [cls, count] : actor_classes) {
     std::snprintf(line, sizeof line, "    actors: %-16s %10lld\n", cls.c_str(), count);
     out << line;
@@ -96,9 +103,20 @@ std::vector<std::string> ListSceneFiles(const std::string& file_or_dir, std::str
   }
   for (const auto& entry : fs::directory_iterator(file_or_dir, ec)) {
     if (entry.path().extension() == ".csv") files.push_back(entry.path().string());
+    // Argoverse 2: one folder per scenario, holding scenario_<id>.parquet.
+    if (entry.is_directory(ec)) {
+      for (const auto& inner : fs::directory_iterator(entry.path(), ec)) {
+        const std::string name = inner.path().filename().string();
+        if (name.rfind("scenario_", 0) == 0 && inner.path().extension() == ".parquet")
+          files.push_back(inner.path().string());
+      }
+    } else if (entry.path().extension() == ".parquet") {
+      files.push_back(entry.path().string());
+    }
   }
   std::sort(files.begin(), files.end());
-  if (files.empty()) *error = file_or_dir + ": no .csv scene files";
+  if (files.empty())
+    *error = file_or_dir + ": no scene files (.csv, or Argoverse 2 scenario_<id>.parquet)";
   return files;
 }
 
@@ -115,18 +133,10 @@ struct SceneResult {
 SceneResult ProcessOne(const std::string& path, const CacheBuildOptions& options,
                        MapCatalog* maps) {
   SceneResult result;
-  Scene scene;
-  CsvSkipReason csv_reason = CsvSkipReason::kNone;
-  if (!ReadArgoverseCsv(path, &scene, &result.error, &csv_reason)) {
-    result.skip_reason = CsvSkipReasonName(csv_reason);
-    return result;
-  }
-  const VectorMap* map = nullptr;
-  if (!maps->ForCity(scene.city, &map, &result.error)) {
-    result.skip_reason = "no_map_for_city";
-    result.error = path + ": " + result.error;
-    return result;
-  }
+  SceneFile file;
+  if (!LoadSceneFile(path, maps, &file, &result.error, &result.skip_reason)) return result;
+  const Scene& scene = file.scene;
+  const VectorMap* map = file.map;
   PreprocessSkipReason pre_reason;
   if (!PreprocessScene(scene, map, options.preprocess, &result.cached.tensors, &result.error,
                        &pre_reason)) {
@@ -134,6 +144,7 @@ SceneResult ProcessOne(const std::string& path, const CacheBuildOptions& options
     result.error = path + ": " + result.error;
     return result;
   }
+  if (scene.observation_only) result.cached.sections[kSectionObservationOnly] = "";
   if (options.processor &&
       !options.processor(scene, map, &result.cached, &result.skip_reason, &result.error)) {
     if (result.skip_reason.empty()) result.skip_reason = "processor";
@@ -208,6 +219,7 @@ bool BuildDatasetCache(const CacheBuildOptions& options, CacheBuildSummary* summ
         summary->edges += t.graph.pre[d].size() + t.graph.suc[d].size();
       summary->edges += t.graph.left.size() + t.graph.right.size();
       if (t.graph.num_nodes() == 0) ++summary->map_free_scenes;
+      if (IsObservationOnly(r.cached)) ++summary->observation_only_scenes;
       for (AgentClass c : t.agent_class) ++summary->actor_classes[AgentClassName(c)];
       write_ok = writer.Append(r.cached, error);
       if (write_ok) ++summary->scenes_written;

@@ -56,6 +56,7 @@ struct CacheBuildSummary {
   // Dataset facts over written scenes.
   long long actors = 0, lane_nodes = 0, edges = 0;
   int map_free_scenes = 0;
+  int observation_only_scenes = 0;  // test-split scenes: no future (io/scene.h)
   std::map<std::string, long long> actor_classes;  // AgentClassName -> count
 
   int scenes_skipped() const;
@@ -63,7 +64,9 @@ struct CacheBuildSummary {
   std::string Json() const;   // same figures as JSON
 };
 
-// *.csv files of a directory, sorted by name (or the file itself).
+// *.csv files of a directory and Argoverse 2 scenario_<id>.parquet files in
+// it or in its subdirectories (one folder per scenario), sorted by path; or
+// the file itself.
 std::vector<std::string> ListSceneFiles(const std::string& file_or_dir, std::string* error);
 
 bool BuildDatasetCache(const CacheBuildOptions& options, CacheBuildSummary* summary,

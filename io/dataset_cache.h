@@ -33,6 +33,9 @@ namespace ssli {
 inline constexpr uint32_t kDatasetCacheVersion = 1;
 // Section tags of CachedScene::sections.
 inline constexpr uint32_t kSectionInteractionLabels = 1;  // written by interact/
+// Present (empty) on an observation-only scene (io/scene.h: the test split,
+// no future): its future tensors are all invalid, so nothing can be scored.
+inline constexpr uint32_t kSectionObservationOnly = 2;
 
 struct CachedScene {
   SceneTensors tensors;
@@ -41,6 +44,10 @@ struct CachedScene {
 
 void EncodeCachedScene(const CachedScene& scene, std::string* bytes);
 bool DecodeCachedScene(std::string_view bytes, CachedScene* scene, std::string* error);
+
+inline bool IsObservationOnly(const CachedScene& scene) {
+  return scene.sections.count(kSectionObservationOnly) > 0;
+}
 
 uint32_t Crc32(std::string_view bytes, uint32_t seed = 0);
 

@@ -5,6 +5,9 @@
 // timestamps of the file, never t * 0.1 (real Argoverse steps are uneven).
 // Every track stores all 50 slots; `valid[s]` says whether the file has a row
 // for that track at step s (late, early, gappy and one-row tracks are normal).
+// An observation-only scene (the Argoverse v1 test split: 20 timestamps, no
+// future) has steps 0..19 only: no track is valid at 20..49 and those
+// timestamps are 0.
 //
 //   ssli::Scene scene;
 //   std::string error;
@@ -66,6 +69,9 @@ struct Scene {
   std::vector<Track> tracks;                     // file order of first appearance
   int target_index = -1;                         // the AGENT track
   int av_index = -1;                             // the AV track, -1 if absent
+  bool observation_only = false;                 // kObservedSteps steps, no future
+
+  int num_steps() const { return observation_only ? kObservedSteps : kSceneSteps; }
 
   const Track& target() const { return tracks[target_index]; }
 };

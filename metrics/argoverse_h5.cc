@@ -63,7 +63,11 @@ bool WriteRows(const std::string& file, const std::vector<double>& rows, hsize_t
   if (!space.ok() || !props.ok()) return false;
   // gzip needs a chunked layout; 180 sequences of 6 x 30 rows per chunk.
   const hsize_t chunk[2] = {std::clamp<hsize_t>(n, 1, 180 * 6 * kFutureSteps), cols};
-  if (H5Pset_chunk(props.get(), 2, chunk) < 0 || H5Pset_deflate(props.get(), 9) < 0) return false;
+  // No modification times in the object header: the same rows give the same
+  // bytes (deterministic outputs; the observation-only test compares files).
+  if (H5Pset_chunk(props.get(), 2, chunk) < 0 || H5Pset_deflate(props.get(), 9) < 0 ||
+      H5Pset_obj_track_times(props.get(), false) < 0)
+    return false;
   Handle set(H5Dcreate2(f.get(), kArgoverseH5Dataset, H5T_IEEE_F64LE, space.get(), H5P_DEFAULT,
                         props.get(), H5P_DEFAULT),
              H5Dclose);

@@ -50,6 +50,7 @@ bool ReadCachedSceneTruth(const CachedScene& cached, CachedSceneTruth* truth, st
     }
   }
 
+  out.observation_only = IsObservationOnly(cached);
   auto section = cached.sections.find(kSectionInteractionLabels);
   if (section != cached.sections.end()) {
     InteractionSection labels;

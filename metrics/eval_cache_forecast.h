@@ -61,6 +61,7 @@ struct CachedSceneTruth {
   std::string city;
   std::vector<CachedActorTruth> actors;  // the cache's actor rows, [0] = target
   bool labels_available = false;         // the scene has the label section
+  bool observation_only = false;         // test split: no future, nothing to score
   bool interactive = false;              // SPEC §2: A_T non-empty
   std::vector<int> interacting;          // actor rows of A_T, increasing
   std::vector<bool> interacting_weak;    // TI weak or missing (SPEC §4), parallel

@@ -21,6 +21,9 @@ namespace {
 constexpr char kMetricsFile[] = "metrics.json";
 constexpr char kPredictionsFile[] = "predictions.csv";
 constexpr char kH5File[] = "argoverse_forecasting.h5";
+constexpr char kObservationOnlyNote[] =
+    "no future (test split), so every metric (minADE, minFDE, MR, brier-minFDE, i-/ni-minFDE, "
+    "CAM) is skipped for them; their targets are in predictions.csv and the HDF5 file";
 // Records scored per parallel round when reading a predictions file.
 constexpr size_t kRecordsPerRound = 256;
 // Skip reasons printed by BriefReport (all of them are in metrics.json).
@@ -95,6 +98,7 @@ void CacheEvaluation::ScoreOne(int64_t record, size_t index, const TracksOf& tra
   scored->tracks_ignored = 0;
   scored->csv_rows.clear();
   scored->target.reset();
+  scored->observation_only = false;
   auto done = [&] {
     scored->seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -160,6 +164,10 @@ void CacheEvaluation::ScoreOne(int64_t record, size_t index, const TracksOf& tra
     target.probabilities = rows[0].probabilities;
     scored->target = std::move(target);
   }
+  if (truth.observation_only) {
+    scored->observation_only = true;
+    return done();
+  }
   if (!EvaluateCachedScene(truth, std::move(rows), metrics_options_, &scored->evaluation, &problem))
     scored->error = problem;
   done();
@@ -216,6 +224,15 @@ bool CacheEvaluation::CommitOne(ScoredScene* s, std::string* error) {
   summary_.tracks_ignored += s->tracks_ignored;
   if (!s->csv_rows.empty() && !csv_.Append(s->csv_rows, error)) return false;
   s->csv_rows.clear();
+  if (s->target) {
+    target_track_[s->scene] = s->target->track;
+    targets_.push_back(std::move(*s->target));
+    s->target.reset();
+  }
+  if (s->observation_only) {
+    ++summary_.observation_only_scenes;
+    return true;
+  }
   CachedSceneEvaluation& e = s->evaluation;
   if (!e.scored) {
     ++summary_.scenes_skipped;
@@ -224,11 +241,6 @@ bool CacheEvaluation::CommitOne(ScoredScene* s, std::string* error) {
   }
   summary_.actors_unpredicted += e.actors_unpredicted;
   summary_.pairs_unpredicted += e.pairs_unpredicted;
-  if (s->target) {
-    target_track_[s->scene] = s->target->track;
-    targets_.push_back(std::move(*s->target));
-    s->target.reset();
-  }
   per_scene_.push_back(std::move(e.metrics));
   return true;
 }
@@ -276,6 +288,9 @@ bool CacheEvaluation::Finish(EvalSummary* summary, std::string* error) {
   run["cache_scenes"] = s.cache_scenes;
   run["scenes_given"] = s.scenes_given;
   run["scenes_skipped"] = s.scenes_skipped;
+  run["observation_only_scenes"] = s.observation_only_scenes;
+  if (s.observation_only_scenes > 0)
+    run["observation_only_note"] = kObservationOnlyNote;
   run["skipped"] = s.skipped;
   run["actors_unpredicted"] = s.actors_unpredicted;
   run["pairs_unpredicted"] = s.pairs_unpredicted;
@@ -334,6 +349,9 @@ std::string EvalSummary::BriefReport() const {
       out << "  " << skipped[i] << "\n";
     if (skipped.size() > kReasonsShown) out << "  ... (all under eval.skipped in metrics.json)\n";
   }
+  if (observation_only_scenes > 0)
+    out << observation_only_scenes << " observation-only scene(s) predicted but not scored: "
+        << kObservationOnlyNote << "\n";
   if (cache_scenes > scenes_given)
     out << (cache_scenes - scenes_given) << " cached scene(s) not evaluated\n";
   if (actors_unpredicted > 0)

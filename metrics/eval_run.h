@@ -95,6 +95,10 @@ struct EvalSummary {
   int64_t cache_scenes = 0;          // records of the cache
   int64_t scenes_given = 0;          // records predictions were given for
   int64_t scenes_skipped = 0;        // of which not scored (target without prediction)
+  // Of scenes_given, observation-only ones (test split): predicted (into
+  // predictions.csv and the HDF5 file) but not scored, as every SPEC §7
+  // metric needs the future they lack.
+  int64_t observation_only_scenes = 0;
   std::vector<std::string> skipped;  // their reasons, in record order
   int64_t actors_unpredicted = 0;    // non-target actor rows without prediction (out of CAM)
   int64_t pairs_unpredicted = 0;     // of which interacting agents (out of i-minFDE_6)
@@ -127,7 +131,8 @@ struct ScoredScene {
   CachedSceneEvaluation evaluation;
   int tracks_ignored = 0;
   std::string csv_rows;                   // EvalOptions::write_predictions
-  std::optional<TrackPrediction> target;  // EvalOptions::write_h5, scored scenes
+  std::optional<TrackPrediction> target;  // EvalOptions::write_h5, predicted targets
+  bool observation_only = false;          // predicted, not scored (no future)
   double seconds = 0.0;                   // time taken to score it
 };
 

@@ -146,3 +146,22 @@ add_test(NAME cli.ablate_study
          COMMAND ${CMAKE_COMMAND} -DSSLI=$<TARGET_FILE:ssli> -DSCENES=${SUMO_FIXTURE}/val
                  -DMAPS=${SUMO_FIXTURE}/maps -DOUT=${CLI_OUT}/ablate
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/ablate_study.cmake)
+
+# The observation-only test split (real scenes cut to 20 timestamps): cache,
+# eval --model --h5 with every metric skipped, forecasts equal to the full
+# scenes'.
+add_test(NAME cli.test_split_leaderboard_file
+         COMMAND ${CMAKE_COMMAND} -DSSLI=$<TARGET_FILE:ssli> -DMODEL=${CLI_OUT}/train_run/last.ckpt
+                 -DFULL=${SAMPLE} -DCUT=${PROJECT_SOURCE_DIR}/tests/data/argoverse_test_split/data
+                 -DOUT=${CLI_OUT}/test_split -P ${CMAKE_CURRENT_SOURCE_DIR}/test_split.cmake)
+set_tests_properties(cli.test_split_leaderboard_file PROPERTIES
+  PASS_REGULAR_EXPRESSION "test split of 5 scenes: forecasts identical to the full scenes"
+  FIXTURES_REQUIRED train_run)
+
+# The real Argoverse 2 scenario through inspect, render, cache, label, train
+# and eval; a bad .parquet's error.
+add_test(NAME cli.av2_scenario_pipeline
+         COMMAND ${CMAKE_COMMAND} -DSSLI=$<TARGET_FILE:ssli> -DAV2=${PROJECT_SOURCE_DIR}/tests/data/av2
+                 -DOUT=${CLI_OUT}/av2 -P ${CMAKE_CURRENT_SOURCE_DIR}/av2_pipeline.cmake)
+set_tests_properties(cli.av2_scenario_pipeline PROPERTIES
+  PASS_REGULAR_EXPRESSION "AV2 scenario: inspect, render, cache, label, train, eval OK")

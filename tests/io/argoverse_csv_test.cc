@@ -270,7 +270,8 @@ TEST(ArgoverseCsvReadTest, ApiFixtureWithTwoTimestampsIsRejected) {
   CsvSkipReason reason = CsvSkipReason::kNone;
   EXPECT_FALSE(ReadArgoverseCsv(path, &scene, &error, &reason));
   EXPECT_EQ(reason, CsvSkipReason::kWrongStepCount);
-  EXPECT_EQ(error, path + ": 2 distinct timestamps, expected 50");
+  EXPECT_EQ(error, path + ": 2 distinct timestamps, expected 50 (or 20 for an "
+                   "observation-only test scene)");
 }
 
 TEST(ArgoverseCsvReadTest, StepsAreTimestampRanksNotRowOrder) {
@@ -536,12 +537,14 @@ TEST_F(ArgoverseCsvRejectTest, AgentMissingNowStep) {
 
 TEST_F(ArgoverseCsvRejectTest, FewerThanFiftyTimestamps) {
   lines_.erase(lines_.begin() + 178, lines_.end());  // lines 179-181: all of step 49
-  ExpectRejected(CsvSkipReason::kWrongStepCount, ": 49 distinct timestamps, expected 50");
+  ExpectRejected(CsvSkipReason::kWrongStepCount,
+                 ": 49 distinct timestamps, expected 50 (or 20 for an observation-only test scene)");
 }
 
 TEST_F(ArgoverseCsvRejectTest, MoreThanFiftyTimestamps) {
   Line(30) = WithField(Line(30), 0, "315971399.5");  // after the last one
-  ExpectRejected(CsvSkipReason::kWrongStepCount, ": 51 distinct timestamps, expected 50");
+  ExpectRejected(CsvSkipReason::kWrongStepCount,
+                 ": 51 distinct timestamps, expected 50 (or 20 for an observation-only test scene)");
 }
 
 TEST_F(ArgoverseCsvRejectTest, DuplicateTimestampAndTrack) {
@@ -848,6 +851,77 @@ TEST(ArgoverseCsvWriteTest, RefusesScenesTheReaderCouldNotGiveBack) {
   Scene back = ReadOrDie(path);
   back.name = "synthetic";
   ExpectSameScene(back, SyntheticScene());
+}
+
+}  // namespace
+}  // namespace ssli
+
+namespace ssli {
+namespace {
+
+using ::testing::HasSubstr;
+
+// The test split's shape: the real scene 3700 cut to its first 20 timestamps
+// (tests/data/argoverse_test_split/LICENSE.md says how).
+TEST(ArgoverseCsvObservationOnlyTest, CutSceneIsTheFullSceneUpToStep19) {
+  Scene full, cut;
+  std::string error;
+  ASSERT_TRUE(ReadArgoverseCsv(kSampleDir + "data/3700.csv", &full, &error)) << error;
+  CsvSkipReason reason = CsvSkipReason::kBadRow;
+  ASSERT_TRUE(ReadArgoverseCsv(std::string(SSLI_TEST_DATA_DIR) +
+                                   "/argoverse_test_split/data/3700.csv",
+                               &cut, &error, &reason))
+      << error;
+  EXPECT_EQ(reason, CsvSkipReason::kNone);
+  EXPECT_FALSE(full.observation_only);
+  EXPECT_EQ(full.num_steps(), 50);
+  EXPECT_TRUE(cut.observation_only);
+  EXPECT_EQ(cut.num_steps(), 20);
+  EXPECT_EQ(cut.name, "3700");
+  EXPECT_EQ(cut.city, "PIT");
+  for (int s = 0; s < 20; ++s) EXPECT_EQ(cut.timestamps[s], full.timestamps[s]) << s;
+  for (int s = 20; s < 50; ++s) EXPECT_EQ(cut.timestamps[s], 0.0) << s;
+  EXPECT_EQ(cut.target().id, full.target().id);
+  // Tracks that start after step 19 are absent; the others keep steps 0..19.
+  int tracks_observed = 0;
+  for (const Track& t : full.tracks) tracks_observed += t.FirstValid() <= 19;
+  ASSERT_EQ(static_cast<int>(cut.tracks.size()), tracks_observed);
+  for (const Track& c : cut.tracks) {
+    const auto same = std::find_if(full.tracks.begin(), full.tracks.end(),
+                                   [&](const Track& f) { return f.id == c.id; });
+    ASSERT_NE(same, full.tracks.end()) << c.id;
+    EXPECT_EQ(c.type, same->type);
+    for (int s = 0; s < 50; ++s) {
+      EXPECT_EQ(c.valid[s], s < 20 && same->valid[s]) << c.id << " step " << s;
+      if (c.valid[s]) {
+        EXPECT_EQ(c.xy[s], same->xy[s]) << c.id << " step " << s;
+      }
+    }
+  }
+}
+
+TEST(ArgoverseCsvObservationOnlyTest, WriterRoundTripsAnObservationOnlyScene) {
+  Scene cut, back;
+  std::string error;
+  ASSERT_TRUE(ReadArgoverseCsv(std::string(SSLI_TEST_DATA_DIR) +
+                                   "/argoverse_test_split/data/2645.csv",
+                               &cut, &error))
+      << error;
+  const std::string path = FreshTestDir() + "/2645.csv";
+  ASSERT_TRUE(WriteArgoverseCsv(cut, path, &error)) << error;
+  ASSERT_TRUE(ReadArgoverseCsv(path, &back, &error)) << error;
+  EXPECT_TRUE(back.observation_only);
+  EXPECT_EQ(back.timestamps, cut.timestamps);
+  ASSERT_EQ(back.tracks.size(), cut.tracks.size());
+  for (size_t i = 0; i < cut.tracks.size(); ++i) {
+    EXPECT_EQ(back.tracks[i].id, cut.tracks[i].id);
+    EXPECT_EQ(back.tracks[i].valid, cut.tracks[i].valid);
+    EXPECT_EQ(back.tracks[i].xy, cut.tracks[i].xy);
+  }
+  // A position in the future of an observation-only scene cannot be written.
+  cut.tracks[0].valid[30] = true;
+  EXPECT_FALSE(WriteArgoverseCsv(cut, path, &error));
+  EXPECT_THAT(error, HasSubstr("position at step 30 of an observation-only scene"));
 }
 
 }  // namespace

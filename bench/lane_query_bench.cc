@@ -17,6 +17,7 @@
 #include <benchmark/benchmark.h>
 #include <glog/logging.h>
 
+#include "bench/random_city_map.h"
 #include "io/vector_map.h"
 
 namespace ssli {
@@ -26,39 +27,8 @@ constexpr int kNumLanes = 10000;
 constexpr double kCitySize = 5000.0;
 constexpr double kQueryHalfSize = 100.0;
 
-// Lanes with every attribute kind so the XML reader does its full work.
 VectorMap RandomCityMap(int num_lanes, uint64_t seed) {
-  std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> position(0.0, kCitySize), length(10.0, 40.0),
-      heading(-M_PI, M_PI), bend(-0.3, 0.3), unit(0.0, 1.0);
-  std::uniform_int_distribution<int> segments(1, 6), turn(0, 2), lane_index(0, num_lanes - 1);
-  const int64_t first_id = 9000000;
-  VectorMap map;
-  map.city = "PIT";
-  for (int i = 0; i < num_lanes; ++i) {
-    Lane lane;
-    lane.id = first_id + i;
-    Eigen::Vector2d p(position(rng), position(rng));
-    double theta = heading(rng);
-    const int n = segments(rng);
-    const double step = length(rng) / n;
-    lane.centerline.push_back(p);
-    for (int s = 0; s < n; ++s) {
-      p += step * Eigen::Vector2d(std::cos(theta), std::sin(theta));
-      lane.centerline.push_back(p);
-      theta += bend(rng);
-    }
-    lane.turn_direction = static_cast<TurnDirection>(turn(rng));
-    lane.has_traffic_control = unit(rng) < 0.2;
-    lane.is_intersection = unit(rng) < 0.2;
-    if (unit(rng) < 0.5) lane.l_neighbor_id = first_id + lane_index(rng);
-    if (unit(rng) < 0.5) lane.r_neighbor_id = first_id + lane_index(rng);
-    lane.predecessors = {first_id + (i + num_lanes - 1) % num_lanes};
-    lane.successors = {first_id + (i + 1) % num_lanes};
-    if (unit(rng) < 0.3) lane.successors.push_back(first_id + lane_index(rng));
-    map.AddLane(std::move(lane));
-  }
-  return map;
+  return bench::RandomCityMap(num_lanes, kCitySize, seed);
 }
 
 const VectorMap& UnindexedCity() {

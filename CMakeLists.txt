@@ -24,6 +24,9 @@ find_package(Threads REQUIRED)
 find_package(pugixml REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(ZLIB REQUIRED)
+# Optional: data-parallel training and evaluation under mpirun (solver/rank_group.h).
+find_package(MPI COMPONENTS C)
+set(SSLI_HAVE_MPI ${MPI_C_FOUND})
 
 include(cmake/SsliLibrary.cmake)
 

@@ -8,3 +8,8 @@ endforeach()
 if(TARGET cam_bench)
   target_link_libraries(cam_bench PRIVATE ssli_metrics)
 endif()
+# allreduce_bench calls MPI directly too (Open MPI's MPI_Allreduce, for comparison).
+if(TARGET allreduce_bench AND SSLI_HAVE_MPI)
+  target_link_libraries(allreduce_bench PRIVATE MPI::MPI_C)
+  target_compile_definitions(allreduce_bench PRIVATE SSLI_HAVE_MPI OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX)
+endif()

@@ -21,11 +21,17 @@
 # OpenBLAS on 1 or 2 threads, torch on 1 or 2 threads). The last two lines compare the best of each side:
 #   train_step_speedup_vs_pytorch: X.XX
 #   inference_speedup_vs_pytorch: X.XX
+# With CACHE, the step `ssli train --threads=1|2` itself runs too
+# (bench/train_command_bench: the trainer's objective, real losses, batch
+# read from the cache, the sharded step for 2 threads), and one more line
+# compares what users run:
+#   ssli_train_command_speedup_vs_pytorch: X.XX
 set -euo pipefail
 
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
 BUILD_DIR=${BUILD_DIR:-$ROOT/build}
 BENCH=$BUILD_DIR/bench/nets_train_bench
+COMMAND_BENCH=$BUILD_DIR/bench/train_command_bench
 PYTHON=/usr/bin/python3  # Debian's python3-torch is importable only by the system python
 STEPS=${STEPS:-4}
 WARMUP=${WARMUP:-2}
@@ -74,6 +80,10 @@ for round in $(seq "$ROUNDS"); do
   echo "== round $round: ssli"
   env "${free_blas[@]}" "$BENCH" "${common[@]}" "${pretext[@]}" --threads=1,2 \
     --parallel=intra,shards $([[ $round == 1 ]] && echo --gemm_rate) | tee -a "$log"
+  if [[ -n "${CACHE:-}" && -x "$COMMAND_BENCH" ]]; then
+    env "${free_blas[@]}" "$COMMAND_BENCH" --cache="$CACHE" --batch=32 --steps="$STEPS" \
+      --warmup="$WARMUP" "${pretext[@]}" --threads=1,2 | tee -a "$log"
+  fi
   echo "== round $round: pytorch"
   # The plain configuration is slow and far from PyTorch's best: once.
   [[ $round == 1 ]] && twin plain "${plain_env[@]}" -- --threads 1,2
@@ -122,10 +132,15 @@ for r in rows:
         merged[key] = r
 rows = list(merged.values())
 best = {}
+command = None  # the fastest `ssli train` step (train_command_bench)
 for r in rows:
     mem = r.get("tape_peak_mb") if r["side"] == "ssli" else r.get("step_rss_mb")
     print(f"{r['mode']:6} {label(r):34} {r['best_scenes_per_s']:9.2f} {float(r['scenes_per_s']):9.2f} "
           f"{float(r['min_step_ms']):8.1f} {float(r['cpu_ms']):8.1f} {float(mem):8.1f}")
+    if r.get("parallel") == "ssli_train":
+        if command is None or r["best_scenes_per_s"] > command["best_scenes_per_s"]:
+            command = r
+        continue
     key = (r["side"], r["mode"])
     if key not in best or r["best_scenes_per_s"] > best[key]["best_scenes_per_s"]:
         best[key] = r
@@ -145,4 +160,10 @@ for mode, name in (("train", "train_step"), ("infer", "inference")):
     s, t = best.get(("ssli", mode)), best.get(("torch", mode))
     if s and t:
         print(f"{name}_speedup_vs_pytorch: {s['best_scenes_per_s'] / t['best_scenes_per_s']:.2f}")
+t = best.get(("torch", "train"))
+if command and t:
+    print(f"best ssli train command: {label(command)} {command['best_scenes_per_s']:.2f} scenes/s "
+          f"vs {label(t)} {t['best_scenes_per_s']:.2f} scenes/s")
+    print(f"ssli_train_command_speedup_vs_pytorch: "
+          f"{command['best_scenes_per_s'] / t['best_scenes_per_s']:.2f}")
 PYEOF

@@ -1,19 +1,62 @@
 #include "bin/common_flags.h"
 
+#include <algorithm>
+#include <cstdio>
+
 DEFINE_string(data, "", "directory of Argoverse-format .csv scenes (or one .csv file)");
-DEFINE_string(map, "", "vector-map XML file, or a directory of <CITY_NAME>.xml maps; empty = map-free");
+DEFINE_string(map, "",
+              "vector-map XML file, or a directory of <CITY_NAME>.xml maps; "
+              "empty = map-free");
 DEFINE_string(out, "", "output file or directory");
 DEFINE_string(scene, "", "a scene .csv file, or a scene name / record index inside --cache");
 DEFINE_string(cache, "", "dataset cache file");
 DEFINE_int32(jobs, 2, "worker threads");
 DEFINE_int32(seed, 1, "random seed");
-DEFINE_string(frame, "robust", "target frame: robust (SPEC §1 default: smoothed observed heading) or paper (raw p19 - p18)");
+DEFINE_string(frame, "robust",
+              "target frame: robust (SPEC §1 default: smoothed observed "
+              "heading) or paper (raw p19 - p18)");
 // Training (`ssli train`, `ssli ablate`).
 DEFINE_string(train, "", "labeled training cache (`ssli label`'s OUT/dataset.cache)");
 DEFINE_string(val, "",
-              "labeled validation cache (train: target minFDE_6 / MR_6 each --val_every epochs, "
+              "labeled validation cache (train: target minFDE_6 / MR_6 each "
+              "--val_every epochs, "
               "empty: none, best.ckpt by training loss)");
 DEFINE_int32(batch_size, 32, "scenes per batch (adam; paper: 32); the fixed batch size (lbfgs)");
 DEFINE_double(lr, 1e-3, "Adam learning rate (paper: 1e-3)");
 DEFINE_double(lr_decayed, 1e-4, "learning rate after the decay point (paper: 1e-4)");
 DEFINE_int32(net_width, 128, "network width (SPEC §5: 128; smaller for quick experiments)");
+
+DEFINE_string(shard, "",
+              "K/N: do only part K of N (0-based) of the run, for a cluster job array; "
+              "join the parts' --out directories with --merge");
+DEFINE_string(merge, "",
+              "comma list of --shard output directories, in part order: joined "
+              "into --out "
+              "(the unsharded run's outputs)");
+
+namespace ssli {
+
+bool ParseShardFlag(const std::string& text, int* shard, int* num_shards, std::string* error) {
+  int k = -1, n = -1;
+  char tail = 0;
+  if (std::sscanf(text.c_str(), "%d/%d%c", &k, &n, &tail) != 2 || n < 1 || k < 0 || k >= n) {
+    *error = "--shard=" + text + ": must be K/N with 0 <= K < N (e.g. 0/4)";
+    return false;
+  }
+  *shard = k;
+  *num_shards = n;
+  return true;
+}
+
+std::vector<std::string> SplitCommas(const std::string& text) {
+  std::vector<std::string> parts;
+  size_t start = 0;
+  while (start <= text.size()) {
+    const size_t comma = std::min(text.find(',', start), text.size());
+    if (comma > start) parts.push_back(text.substr(start, comma - start));
+    start = comma + 1;
+  }
+  return parts;
+}
+
+}  // namespace ssli

@@ -19,4 +19,18 @@ DECLARE_string(val);        // a labeled validation cache
 DECLARE_int32(batch_size);  // scenes per training batch
 DECLARE_double(lr);         // Adam learning rate ...
 DECLARE_double(lr_decayed);  // ... after the decay point
-DECLARE_int32(net_width);   // network width (SPEC §5: 128)
+DECLARE_int32(net_width);    // network width (SPEC §5: 128)
+DECLARE_string(shard);       // K/N: one part of a job array
+DECLARE_string(merge);       // comma list of part outputs to join
+
+#include <string>
+#include <vector>
+
+namespace ssli {
+
+// "K/N" (--shard) -> part K of N, 0 <= K < N; false with a message otherwise.
+bool ParseShardFlag(const std::string& text, int* shard, int* num_shards, std::string* error);
+// "a,b,,c" -> {"a", "b", "c"} (--merge).
+std::vector<std::string> SplitCommas(const std::string& text);
+
+}  // namespace ssli

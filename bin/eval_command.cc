@@ -5,6 +5,10 @@
 //             [--eval_threads=2] [--h5]
 //   ssli eval --predictions=other/predictions.csv --data=out/val_labels/dataset.cache
 //             --out=out/eval_other
+//   ssli eval --model=... --data=... --out=out/eval/part0 --shard=0/4   (one of
+//   4 tasks) ssli eval --merge=out/eval/part0,...,out/eval/part3 --data=...
+//   --out=out/eval mpirun -np 4 ssli eval --model=... --data=... --out=out/eval
+//   (both at once)
 //
 // Prints the metric tables (the layout of the paper's Tables I and II, then
 // the metrics per agent class) and writes OUT/metrics.json; with --model
@@ -12,33 +16,75 @@
 // OUT/argoverse_forecasting.h5 (the Argoverse competition file of the
 // targets). Labels come from the cache (`ssli label`); a cache without them
 // gives no interactive metrics.
-#include <iostream>
-
 #include <gflags/gflags.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <iostream>
 
 #include "bin/command.h"
 #include "bin/common_flags.h"
 #include "bin/eval_model.h"
 #include "metrics/eval_run.h"
+#include "solver/rank_group.h"
 
 DEFINE_string(model, "", "checkpoint of `ssli train` to evaluate (RUN_DIR/best.ckpt)");
 DEFINE_string(predictions, "",
-              "instead of --model: score this predictions.csv (scene,track,mode,prob,step,x,y; "
-              "city coordinates); scenes without a prediction for their target are skipped, "
+              "instead of --model: score this predictions.csv "
+              "(scene,track,mode,prob,step,x,y; "
+              "city coordinates); scenes without a prediction for their target "
+              "are skipped, "
               "other actors without one are left out of CAM and i-minFDE_6");
 DEFINE_int32(eval_threads, 2, "threads: network kernels and scene scoring");
 DEFINE_int32(eval_batch_size, 8,
-             "scenes per forward pass of the network (--model); 8 needs ~300 MB per thread for "
-             "the paper model, 32 ~800 MB and more CPU time here (fresh pages are costly)");
+             "scenes per forward pass of the network (--model); 8 needs ~300 "
+             "MB per thread for "
+             "the paper model, 32 ~800 MB and more CPU time here (fresh pages "
+             "are costly)");
 DEFINE_bool(h5, false, "also write OUT/argoverse_forecasting.h5 (targets; integer scene names)");
 DEFINE_bool(eval_scenes, true, "per-scene values in metrics.json (\"scenes\")");
 
 namespace ssli {
 namespace {
 
+// `mpirun -np N ssli eval --model=...`: rank r evaluates shard r/N into
+// OUT/.rank<r>, then rank 0 merges the parts into OUT and removes them.
+bool EvaluateOnRanks(EvalModelOptions options, solver::RankGroup& ranks, EvalSummary* summary,
+                     std::string* error) {
+  const std::string out = options.eval.out_dir;
+  auto part = [&out](int r) { return out + "/.rank" + std::to_string(r); };
+  options.shard = ranks.rank();
+  options.num_shards = ranks.size();
+  options.eval.out_dir = part(ranks.rank());
+  options.eval.progress = options.eval.progress && ranks.is_root();
+  EvalSummary mine;
+  if (!ranks.ExchangeStatus(EvaluateModelOnCache(options, &mine, error), error)) return false;
+  bool merged = true;
+  if (ranks.is_root()) {
+    std::vector<std::string> parts;
+    for (int r = 0; r < ranks.size(); ++r) parts.push_back(part(r));
+    EvalOptions eval = options.eval;
+    eval.out_dir = out;
+    eval.source =
+        "model " + options.checkpoint_path + " (" + std::to_string(ranks.size()) + " ranks)";
+    merged = MergeEvalShards(parts, eval, summary, error);
+    for (const std::string& p : parts) {
+      std::error_code ec;
+      std::filesystem::remove_all(p, ec);
+    }
+  }
+  return ranks.ExchangeStatus(merged, error);
+}
+
 int RunEvalCommand(const std::vector<std::string>&) {
-  if (FLAGS_model.empty() == FLAGS_predictions.empty()) {
-    std::cerr << "ssli eval: give exactly one of --model and --predictions\n";
+  if (!FLAGS_merge.empty()) {
+    if (!FLAGS_model.empty() || !FLAGS_predictions.empty() || !FLAGS_shard.empty()) {
+      std::cerr << "ssli eval: --merge takes no --model, --predictions or --shard\n";
+      return 2;
+    }
+  } else if (FLAGS_model.empty() == FLAGS_predictions.empty()) {
+    std::cerr << "ssli eval: give exactly one of --model and --predictions (or "
+                 "--merge)\n";
     return 2;
   }
   EvalOptions eval;
@@ -50,16 +96,34 @@ int RunEvalCommand(const std::vector<std::string>&) {
   std::string error;
   EvalSummary summary;
   bool ok = false;
-  if (!FLAGS_model.empty()) {
+  solver::RankGroup& ranks = solver::RankGroup::World();
+  if (!FLAGS_merge.empty()) {
+    if (!eval.IsValid(&error)) {
+      std::cerr << "ssli eval: " << error << " (--data=CACHE --out=DIR)\n";
+      return 2;
+    }
+    ok = MergeEvalShards(SplitCommas(FLAGS_merge), eval, &summary, &error);
+  } else if (!FLAGS_model.empty()) {
     EvalModelOptions options;
     options.checkpoint_path = FLAGS_model;
     options.batch_size = FLAGS_eval_batch_size;
     options.eval = eval;
+    if (!FLAGS_shard.empty() &&
+        !ParseShardFlag(FLAGS_shard, &options.shard, &options.num_shards, &error)) {
+      std::cerr << "ssli eval: " << error << "\n";
+      return 2;
+    }
     if (!options.IsValid(&error)) {
       std::cerr << "ssli eval: " << error << " (--data=CACHE --out=DIR)\n";
       return 2;
     }
-    ok = EvaluateModelOnCache(options, &summary, &error);
+    if (ranks.size() > 1 && options.num_shards > 1) {
+      std::cerr << "ssli eval: --shard and mpirun are two ways to split one "
+                   "run; use one\n";
+      return 2;
+    }
+    ok = ranks.size() > 1 ? EvaluateOnRanks(options, ranks, &summary, &error)
+                          : EvaluateModelOnCache(options, &summary, &error);
   } else {
     EvalPredictionsOptions options;
     options.predictions_path = FLAGS_predictions;
@@ -75,12 +139,15 @@ int RunEvalCommand(const std::vector<std::string>&) {
     return 1;
   }
   std::cout << summary.tables << "\n" << summary.per_class_table << "\n" << summary.BriefReport();
+  // Under mpirun the merged summary is rank 0's.
+  if (!ranks.is_root()) return 0;
   return summary.report.scenes > 0 ? 0 : 1;
 }
 
 }  // namespace
 }  // namespace ssli
 
-SSLI_REGISTER_COMMAND(
-    eval, "SPEC §7 metrics of a model or a predictions.csv on a dataset cache (--data=CACHE)",
-    "data,out", ssli::RunEvalCommand);
+SSLI_REGISTER_COMMAND(eval,
+                      "SPEC §7 metrics of a model or a predictions.csv on a "
+                      "dataset cache (--data=CACHE)",
+                      "data,out,shard,merge", ssli::RunEvalCommand);

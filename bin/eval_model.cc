@@ -4,7 +4,10 @@
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
+#include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <latch>
 #include <map>
 #include <mutex>
@@ -13,6 +16,7 @@
 #include <utility>
 #include <vector>
 
+#include "io/atomic_file.h"
 #include "nets/kernels/kernels.h"
 #include "nets/net_config.h"
 #include "solver/predict.h"
@@ -63,6 +67,13 @@ bool EvalModelOptions::IsValid(std::string* error) const {
     if (error) *error = "EvalModelOptions: batch_size must be >= 1";
     return false;
   }
+  if (num_shards < 1 || shard < 0 || shard >= num_shards) {
+    if (error) {
+      *error = "EvalModelOptions: shard " + std::to_string(shard) + " of " +
+               std::to_string(num_shards) + " (must be 0 <= K < N)";
+    }
+    return false;
+  }
   return eval.IsValid(error);
 }
 
@@ -83,10 +94,13 @@ bool EvaluateModelOnCache(const EvalModelOptions& options, EvalSummary* summary,
   // the thread count (so are the results, bit for bit).
   const int64_t chunk = options.batch_size;
   const int64_t num_records = evaluation.cache().size();
-  const int64_t num_chunks = (num_records + chunk - 1) / chunk;
-  const int workers =
-      static_cast<int>(std::min<int64_t>(eval.threads, std::max<int64_t>(num_chunks, 1)));
-  std::atomic<int64_t> next_chunk{0};
+  const int64_t all_chunks = (num_records + chunk - 1) / chunk;
+  // This shard's chunks: [first_chunk, num_chunks).
+  const int64_t first_chunk = all_chunks * options.shard / options.num_shards;
+  const int64_t num_chunks = all_chunks * (options.shard + 1) / options.num_shards;
+  const int workers = static_cast<int>(
+      std::min<int64_t>(eval.threads, std::max<int64_t>(num_chunks - first_chunk, 1)));
+  std::atomic<int64_t> next_chunk{first_chunk};
   std::mutex mutex;
   // Chunks are committed in chunk order (the output files and the per-scene
   // lists do not depend on the thread count). A worker that finishes ahead
@@ -102,9 +116,9 @@ bool EvaluateModelOnCache(const EvalModelOptions& options, EvalSummary* summary,
     double predict_seconds = 0;
   };
   std::map<int64_t, ParkedChunk> parked;  // guarded by mutex
-  int64_t next_commit = 0;  // guarded by mutex
-  bool failed = false;      // guarded by mutex
-  std::string first_error;  // guarded by mutex
+  int64_t next_commit = first_chunk;      // guarded by mutex
+  bool failed = false;                    // guarded by mutex
+  std::string first_error;                // guarded by mutex
   std::latch ready(workers);
 
   auto work = [&] {
@@ -178,6 +192,47 @@ bool EvaluateModelOnCache(const EvalModelOptions& options, EvalSummary* summary,
     return false;
   }
   return evaluation.Finish(summary, error);
+}
+
+bool MergeEvalShards(const std::vector<std::string>& shard_dirs, const EvalOptions& eval,
+                     EvalSummary* summary, std::string* error) {
+  if (shard_dirs.empty()) {
+    *error = "no shard directories to merge";
+    return false;
+  }
+  std::error_code ec;
+  std::filesystem::create_directories(eval.out_dir, ec);
+  if (ec) {
+    *error = eval.out_dir + ": " + ec.message();
+    return false;
+  }
+  // predictions.csv: the first part whole, the header of the others dropped.
+  std::string merged;
+  for (size_t i = 0; i < shard_dirs.size(); ++i) {
+    const std::string path = shard_dirs[i] + "/predictions.csv";
+    std::ifstream in(path, std::ios::binary);
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const size_t header_end = text.find('\n');
+    if (!in.good() && !in.eof()) {
+      *error = path + ": cannot read";
+      return false;
+    }
+    if (header_end == std::string::npos) {
+      *error = path + ": missing or empty (not an `ssli eval --shard` output)";
+      return false;
+    }
+    if (i > 0 && text.compare(0, header_end + 1, merged, 0, merged.find('\n') + 1) != 0) {
+      *error = path + ": header differs from " + shard_dirs[0] + "/predictions.csv";
+      return false;
+    }
+    merged.append(text, i == 0 ? 0 : header_end + 1, std::string::npos);
+  }
+  const std::string merged_path = eval.out_dir + "/predictions.csv";
+  if (!WriteFileAtomically(merged_path, merged, error)) return false;
+  EvalPredictionsOptions rescore;
+  rescore.eval = eval;
+  rescore.predictions_path = merged_path;
+  return EvaluatePredictionsOnCache(rescore, summary, error);
 }
 
 }  // namespace ssli

@@ -24,6 +24,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "metrics/eval_run.h"
 
@@ -33,6 +34,12 @@ struct EvalModelOptions {
   std::string checkpoint_path;  // an `ssli train` checkpoint (best.ckpt / last.ckpt)
   EvalOptions eval;
   int batch_size = 8;  // scenes per forward pass (memory grows with it)
+  // Evaluate only part `shard` of `num_shards` (`--shard=K/N`, one task of
+  // a cluster job array, or one MPI rank): a contiguous run of whole
+  // chunks of batch_size records, so each forecast is the one the
+  // unsharded run makes. MergeEvalShards() joins the parts.
+  int shard = 0;
+  int num_shards = 1;
 
   bool IsValid(std::string* error) const;
 };
@@ -41,5 +48,13 @@ struct EvalModelOptions {
 // cache, a non-finite network output, or an output that cannot be written.
 bool EvaluateModelOnCache(const EvalModelOptions& options, EvalSummary* summary,
                           std::string* error);
+
+// Joins the shards' outputs: their predictions.csv files (in shard order,
+// contiguous record runs) into eval.out_dir/predictions.csv, byte for byte
+// the unsharded run's, then scores that file against the cache (as `ssli
+// eval --predictions`), which reproduces the unsharded metrics.json (its
+// "eval" run information apart).
+bool MergeEvalShards(const std::vector<std::string>& shard_dirs, const EvalOptions& eval,
+                     EvalSummary* summary, std::string* error);
 
 }  // namespace ssli

@@ -4,14 +4,16 @@
 //
 //   ssli label --data=data/train --map=data/maps --out=out/train_labels --jobs=2
 //              --dump_pairs=out/train_pairs.csv [--select=interactive]
+//   ssli label ... --out=out/part3 --shard=3/8      (one task of a job array)
+//   ssli label --merge=out/part0,...,out/part7 --out=out/train_labels
 //
 // Writes OUT/dataset.cache (each scene flagged interactive or not in its
 // kSectionInteractionLabels section) and OUT/label_report.json.
-#include <filesystem>
-#include <iostream>
-
 #include <gflags/gflags.h>
 #include <glog/logging.h>
+
+#include <filesystem>
+#include <iostream>
 
 #include "bin/command.h"
 #include "bin/common_flags.h"
@@ -19,30 +21,70 @@
 #include "interact/labeling_collector.h"
 #include "io/atomic_file.h"
 #include "io/cache_builder.h"
+#include "io/cache_merge.h"
 
 DEFINE_string(dump_pairs, "",
               "write one CSV row per SPEC §2 candidate here "
               "(scene,target,other,d_min,oncoming,kept,intent,rg,cd,dm,ti)");
 
 DEFINE_string(select, "all",
-              "scenes written to the cache: all, interactive (the curated set, SPEC §2) or "
-              "non_interactive (for ni-minFDE_6); the others are labeled, counted, left out");
+              "scenes written to the cache: all, interactive (the curated set, "
+              "SPEC §2) or "
+              "non_interactive (for ni-minFDE_6); the others are labeled, "
+              "counted, left out");
 
 namespace ssli {
 namespace {
 
+// --merge: the parts' dataset caches joined into OUT/dataset.cache.
+int MergeLabelShards() {
+  std::vector<std::string> parts;
+  for (const std::string& dir : SplitCommas(FLAGS_merge)) parts.push_back(dir + "/dataset.cache");
+  std::error_code ec;
+  std::filesystem::create_directories(FLAGS_out, ec);
+  std::string error;
+  int64_t records = 0;
+  const std::string output = FLAGS_out + "/dataset.cache";
+  if (ec) error = FLAGS_out + ": " + ec.message();
+  if (ec || !MergeDatasetCaches(parts, output, &records, &error)) {
+    std::cerr << "ssli label: " << error << "\n";
+    return 1;
+  }
+  std::cout << "labeled dataset cache " << output << ": " << records << " scenes from "
+            << parts.size() << " parts (each part's label_report.json stays in its directory)\n";
+  return records > 0 ? 0 : 1;
+}
+
 int RunLabel(const std::vector<std::string>&) {
-  if (FLAGS_data.empty() || FLAGS_out.empty()) {
+  if (FLAGS_out.empty()) {
+    std::cerr << "ssli label: --out is required\n";
+    return 2;
+  }
+  if (!FLAGS_merge.empty()) {
+    if (!FLAGS_data.empty() || !FLAGS_shard.empty()) {
+      std::cerr << "ssli label: --merge takes no --data or --shard\n";
+      return 2;
+    }
+    return MergeLabelShards();
+  }
+  if (FLAGS_data.empty()) {
     std::cerr << "ssli label: --data and --out are required\n";
     return 2;
   }
   std::string error;
+  int shard = 0, num_shards = 1;
+  if (!FLAGS_shard.empty() && !ParseShardFlag(FLAGS_shard, &shard, &num_shards, &error)) {
+    std::cerr << "ssli label: " << error << "\n";
+    return 2;
+  }
   CacheBuildOptions build;
   build.inputs = ListSceneFiles(FLAGS_data, &error);
   if (build.inputs.empty()) {
     std::cerr << "ssli label: " << error << "\n";
     return 1;
   }
+  // Part K of N: a contiguous run of the sorted files (io/cache_merge.h).
+  build.inputs = ShardOfFiles(build.inputs, shard, num_shards);
   std::error_code ec;
   std::filesystem::create_directories(FLAGS_out, ec);
   if (ec) {
@@ -92,4 +134,4 @@ int RunLabel(const std::vector<std::string>&) {
 }  // namespace ssli
 
 SSLI_REGISTER_COMMAND(label, "label interacting pairs and pretext labels; write a labeled cache",
-                      "data,map,out,jobs,frame", ssli::RunLabel);
+                      "data,map,out,jobs,frame,shard,merge", ssli::RunLabel);

@@ -1,15 +1,17 @@
 // ssli: one command with subcommands. `ssli help` lists them;
 // `ssli <command> --help` prints that command's flags.
+#include <gflags/gflags.h>
+#include <glog/logging.h>
+
 #include <algorithm>
+#include <cstdio>
 #include <cstring>
 #include <iostream>
 #include <string>
 #include <vector>
 
-#include <gflags/gflags.h>
-#include <glog/logging.h>
-
 #include "bin/command.h"
+#include "solver/rank_group.h"
 
 namespace ssli {
 
@@ -52,7 +54,26 @@ void PrintCommandHelp(const Command& command) {
 }  // namespace
 }  // namespace ssli
 
+namespace {
+
+int RunMain(int argc, char** argv);
+
+}  // namespace
+
+// Under mpirun every rank runs the command (solver/rank_group.h); only
+// rank 0 prints its results, every rank its errors.
 int main(int argc, char** argv) {
+  ssli::solver::RankGroup::Init(&argc, &argv);
+  if (!ssli::solver::RankGroup::World().is_root()) std::freopen("/dev/null", "w", stdout);
+  const int code = RunMain(argc, argv);
+  std::fflush(stdout);
+  ssli::solver::RankGroup::Finalize();
+  return code;
+}
+
+namespace {
+
+int RunMain(int argc, char** argv) {
   using ssli::CommandRegistry;
   FLAGS_logtostderr = true;
   google::InitGoogleLogging(argv[0]);
@@ -89,3 +110,5 @@ int main(int argc, char** argv) {
   std::vector<std::string> positional(p + 1, p + n);
   return it->run(positional);
 }
+
+}  // namespace

@@ -5,11 +5,14 @@
 //              --out=runs/rg --variant=baseline --pretext=rg --epochs=36
 //              [--task_weighting=uncertainty]
 //              --batch_size=32 --seed=1 --threads=2 [--solver=lbfgs] [--resume]
+//   mpirun -np 4 ssli train ... --threads=1     (data-parallel,
+//   solver/rank_group.h)
 //
 // Exit code 0 when the run completed (or was stopped by --max_steps), 1 when
 // it could not start or ended with a failure, 2 for bad flags.
 #include <gflags/gflags.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <iostream>
 
@@ -26,7 +29,19 @@ DEFINE_string(task_weighting, "fixed",
               "pretext loss weights: fixed (lambda = 1, the paper) or uncertainty "
               "(learned per task, Kendall et al. 2018; shown as weight_* in the logs)");
 DEFINE_int32(epochs, 36, "epochs to train (counted over resumes)");
-DEFINE_int32(threads, 1, "kernel threads; a resumed run is bit-identical with the same count");
+DEFINE_int32(threads, 1,
+             "threads of this process (at most 256; more than its CPUs are capped). "
+             "With "
+             "several, the batch is split in one shard per thread (see --shards)");
+DEFINE_int32(shards, 0,
+             "shards per batch on this process (0: one per thread); results "
+             "depend on the "
+             "total shard count (x the mpirun ranks) only: a resumed run is "
+             "bit-identical "
+             "with the same count");
+DEFINE_int64(check_replicas_every, 0,
+             "under mpirun: compare a hash of every rank's parameters and Adam moments "
+             "every this many steps, stop if they differ (0: never)");
 DEFINE_string(solver, "adam", "adam, or lbfgs (Ceres, one fixed batch; fine-tuning)");
 DEFINE_bool(resume, false, "continue the run in --out from its last.ckpt");
 DEFINE_int32(val_every, 1, "validate every this many epochs (0: only at the end)");
@@ -78,6 +93,8 @@ int RunTrain(const std::vector<std::string>& args) {
     options.adam.max_iterations = FLAGS_max_steps;
   }
   options.threads = FLAGS_threads;
+  options.shards = FLAGS_shards;
+  options.check_replicas_every = FLAGS_check_replicas_every;
   options.resume = FLAGS_resume;
   options.validate_every_epochs = FLAGS_val_every;
   options.checkpoint_every_iterations = FLAGS_checkpoint_every;
@@ -97,11 +114,22 @@ int RunTrain(const std::vector<std::string>& args) {
   if (result.last_validation.count > 0) {
     std::cout << "validation     " << result.last_validation.ToString() << "\n";
   }
-  std::printf("throughput     %.2f scenes/s (%d threads, %lld parameters)\n",
-              result.scenes_per_second, options.threads,
-              static_cast<long long>(result.num_parameters));
+  std::printf(
+      "throughput     %.2f scenes/s (%s, %d shards per batch, %lld "
+      "parameters)\n",
+      result.scenes_per_second, result.parallel.c_str(), result.total_shards,
+      static_cast<long long>(result.num_parameters));
+  if (result.communication_seconds > 0) {
+    const size_t steps = std::max<size_t>(1, result.summary.records.size());
+    std::printf(
+        "communication  %.3f s (%.1f ms per step, %.1f MB sent per "
+        "step by rank 0)\n",
+        result.communication_seconds, 1e3 * result.communication_seconds / steps,
+        result.bytes_sent / 1e6 / steps);
+  }
   std::cout << "run            " << options.run_dir
-            << " (last.ckpt, best.ckpt, train_log.jsonl, solver_report.txt; `ssli report "
+            << " (last.ckpt, best.ckpt, train_log.jsonl, solver_report.txt; "
+               "`ssli report "
             << options.run_dir << "`)\n";
   return result.summary.IsSolutionUsable() ? 0 : 1;
 }

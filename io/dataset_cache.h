@@ -77,6 +77,11 @@ class DatasetCacheReader {
   int size() const { return offsets_.empty() ? 0 : static_cast<int>(offsets_.size()) - 1; }
   const std::string& metadata() const { return metadata_; }
   const std::string& path() const { return path_; }
+  // Size in bytes of record i, from the offset table (nothing is read): a
+  // proxy for the scene's work when a batch is split (solver/batch_split.h).
+  int64_t record_bytes(int index) const {
+    return static_cast<int64_t>(offsets_.at(index + 1) - offsets_.at(index));
+  }
   // Reads record i, verifying its checksum. Thread-safe.
   bool Read(int index, CachedScene* scene, std::string* error) const;
 

@@ -58,7 +58,8 @@ Var<T> TrajectoryRegressionLoss(const Var<T>& reg, const FutureTruth& truth, int
 
 template <typename T>
 Var<T> ModeConfidenceLoss(const Var<T>& reg, const Var<T>& cls, const FutureTruth& truth,
-                          int num_modes, double margin, double error_threshold, double ignore_gap) {
+                          int num_modes, double margin, double error_threshold, double ignore_gap,
+                          int64_t* active_terms) {
   CHECK_EQ(reg.rows(), truth.num_actors());
   CHECK_EQ(reg.cols(), num_modes * truth.num_steps() * 2);
   CHECK_EQ(cls.rows(), truth.num_actors());
@@ -85,6 +86,7 @@ Var<T> ModeConfidenceLoss(const Var<T>& reg, const Var<T>& cls, const FutureTrut
       other_cols.push_back(k);
     }
   }
+  if (active_terms != nullptr) *active_terms = static_cast<int64_t>(rows.size());
   if (rows.empty()) return ZeroLoss(cls);
   const Var<T> positive = nets::PickElements<T>(cls, rows, best_cols);
   const Var<T> negative = nets::PickElements<T>(cls, rows, other_cols);
@@ -142,7 +144,7 @@ Var<T> PretextClassLoss(const Var<T>& logits, const std::vector<ClassPair>& pair
 #define SSLI_INSTANTIATE_TAPE_LOSSES(T)                                                       \
   template Var<T> TrajectoryRegressionLoss(const Var<T>&, const FutureTruth&, int, double);   \
   template Var<T> ModeConfidenceLoss(const Var<T>&, const Var<T>&, const FutureTruth&, int,   \
-                                     double, double, double);                                 \
+                                     double, double, double, int64_t*);                       \
   template Var<T> RangeGapLoss(const Var<T>&, const std::vector<RangeGapPair>&, int, double); \
   template Var<T> PretextClassLoss(const Var<T>&, const std::vector<ClassPair>&, int, int);
 

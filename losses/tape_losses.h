@@ -19,6 +19,7 @@
 //   tape.Backward(rg, SsliNet::PretextGradientMask(), /*seed=*/lambda_rg);
 #pragma once
 
+#include <cstdint>
 #include <vector>
 
 #include "losses/future_truth.h"
@@ -37,12 +38,15 @@ nets::Var<T> TrajectoryRegressionLoss(const nets::Var<T>& reg, const FutureTruth
 
 // ModeConfidenceCost on the tape. reg as above (only its values are read:
 // the cost has no derivative with respect to it); cls: (num_actors, num_modes).
+// `active_terms` (optional) receives the number of active hinge terms, the
+// cost's normaliser (a batch split in shards renormalises by the total).
 template <typename T>
 nets::Var<T> ModeConfidenceLoss(const nets::Var<T>& reg, const nets::Var<T>& cls,
                                 const FutureTruth& truth, int num_modes,
                                 double margin = kConfidenceMargin,
                                 double error_threshold = kConfidenceErrorThreshold,
-                                double ignore_gap = kConfidenceIgnoreGap);
+                                double ignore_gap = kConfidenceIgnoreGap,
+                                int64_t* active_terms = nullptr);
 
 // RangeGapCost on the tape. rg: (pairs.size(), num_modes).
 template <typename T>

@@ -90,15 +90,42 @@ void ShardedStep<T>::Forward(const Parameters<T>& params,
   for (int s = 0; s < count; ++s) {
     Shard& shard = shards_[s];
     shard.first_scene = bounds[s];
-    std::vector<const SceneTensors*> part(scenes.begin() + bounds[s], scenes.begin() + bounds[s + 1]);
-    shard.batch = CollateScenes(part);
+    std::vector<const SceneTensors*> part(scenes.begin() + bounds[s],
+                                          scenes.begin() + bounds[s + 1]);
+    shard.own_batch = CollateScenes(part);
     for (int i = bounds[s]; i < bounds[s + 1] && !scene_pairs.empty(); ++i) {
-      const int offset = shard.batch.actor_offset[i - bounds[s]];
+      const int offset = shard.own_batch.actor_offset[i - bounds[s]];
       for (const ActorPair& p : scene_pairs[i]) {
-        shard.pairs.push_back({p.target + offset, p.other + offset});
+        shard.own_pairs.push_back({p.target + offset, p.other + offset});
       }
     }
+    shard.batch = &shard.own_batch;
+    shard.pairs = &shard.own_pairs;
   }
+  RunForward(params, recording);
+}
+
+template <typename T>
+void ShardedStep<T>::Forward(const Parameters<T>& params,
+                             std::span<const SceneBatch* const> batches,
+                             std::span<const std::vector<ActorPair>* const> pairs, bool recording) {
+  CHECK_EQ(batches.size(), pairs.size()) << "one pair list per shard";
+  CHECK(!batches.empty() && static_cast<int>(batches.size()) <= max_shards_)
+      << batches.size() << " shards for a step of " << max_shards_;
+  shards_.assign(batches.size(), Shard());
+  int first_scene = 0;
+  for (size_t s = 0; s < batches.size(); ++s) {
+    shards_[s].first_scene = first_scene;
+    shards_[s].batch = batches[s];
+    shards_[s].pairs = pairs[s];
+    first_scene += batches[s]->num_scenes();
+  }
+  RunForward(params, recording);
+}
+
+template <typename T>
+void ShardedStep<T>::RunForward(const Parameters<T>& params, bool recording) {
+  const int count = num_shards();
   seconds_.assign(count, 0.0);
   omp_set_max_active_levels(1);  // kernels run single-threaded inside a shard
 #pragma omp parallel for num_threads(std::min(threads_, count)) schedule(dynamic, 1)
@@ -108,14 +135,14 @@ void ShardedStep<T>::Forward(const Parameters<T>& params,
     tape.Reset();
     tape.set_recording(recording);
     tape.set_parameter_gradients(gradients_[s].data());
-    shards_[s].outputs = net_.Forward(params, shards_[s].batch, shards_[s].pairs, &tape);
+    shards_[s].outputs = net_.Forward(params, *shards_[s].batch, *shards_[s].pairs, &tape);
     seconds_[s] += ThreadSeconds() - t0;
   }
 }
 
 template <typename T>
-void ShardedStep<T>::Backward(Parameters<T>* params,
-                              const std::function<std::vector<ShardLoss<T>>(int shard)>& make_losses) {
+void ShardedStep<T>::Backward(
+    Parameters<T>* params, const std::function<std::vector<ShardLoss<T>>(int shard)>& make_losses) {
   const int count = num_shards();
   CHECK_GT(count, 0) << "Backward before Forward";
   omp_set_max_active_levels(1);
@@ -126,6 +153,7 @@ void ShardedStep<T>::Backward(Parameters<T>* params,
     for (const ShardLoss<T>& l : make_losses(s)) tapes_[s]->Backward(l.loss, l.mask);
     seconds_[s] += ThreadSeconds() - t0;
   }
+  if (params == nullptr) return;
   T* g = params->gradients();
   const int64_t n = params->size();
   for (int s = 0; s < count; ++s) {

@@ -49,20 +49,30 @@ class ShardedStep {
   // nothing (inference). Scenes must outlive the step's use of them.
   void Forward(const Parameters<T>& params, std::span<const SceneTensors* const> scenes,
                std::span<const std::vector<ActorPair>> scene_pairs, bool recording = true);
+  // Runs net.Forward on shards the caller has split and collated: shard s
+  // is batches[s] with pairs[s] (batch rows). Both must outlive the step's
+  // use of them; first_scene() counts the scenes of the shards before.
+  void Forward(const Parameters<T>& params, std::span<const SceneBatch* const> batches,
+               std::span<const std::vector<ActorPair>* const> pairs, bool recording = true);
 
   int num_shards() const { return static_cast<int>(shards_.size()); }
   // Scenes [first_scene(s), first_scene(s + 1)) form shard s.
   int first_scene(int shard) const { return shards_.at(shard).first_scene; }
-  const SceneBatch& batch(int shard) const { return shards_.at(shard).batch; }
-  const std::vector<ActorPair>& pairs(int shard) const { return shards_.at(shard).pairs; }
+  const SceneBatch& batch(int shard) const { return *shards_.at(shard).batch; }
+  const std::vector<ActorPair>& pairs(int shard) const { return *shards_.at(shard).pairs; }
   const NetOutputs<T>& outputs(int shard) const { return shards_.at(shard).outputs; }
   Tape<T>& tape(int shard) { return *tapes_.at(shard); }
 
   // Runs make_losses(shard) on each shard's thread (it records the losses on
   // tape(shard)), sweeps every loss back with its mask into the shard's
-  // gradient vector, then adds those to params->gradients() in shard order.
+  // gradient vector, then adds those to params->gradients() in shard order
+  // (with params null, the caller sums gradient(s) itself).
   void Backward(Parameters<T>* params,
                 const std::function<std::vector<ShardLoss<T>>(int shard)>& make_losses);
+
+  // Shard s's parameter gradient of the last Backward (zeroed before
+  // make_losses(s) runs, so make_losses may sweep into it too).
+  std::vector<T>& gradient(int shard) { return gradients_.at(shard); }
 
   // Peak tape memory summed over the shards.
   size_t peak_bytes() const;
@@ -72,13 +82,17 @@ class ShardedStep {
  private:
   struct Shard {
     int first_scene = 0;
-    SceneBatch batch;
-    std::vector<ActorPair> pairs;
+    SceneBatch own_batch;  // collated by the step (scene-list Forward)
+    std::vector<ActorPair> own_pairs;
+    const SceneBatch* batch = nullptr;  // own_batch or the caller's
+    const std::vector<ActorPair>* pairs = nullptr;
     NetOutputs<T> outputs;
   };
   const SsliNet& net_;
   int threads_;
   int max_shards_;
+  void RunForward(const Parameters<T>& params, bool recording);
+
   std::vector<Shard> shards_;
   std::vector<std::unique_ptr<Tape<T>>> tapes_;
   std::vector<std::vector<T>> gradients_;

@@ -2,6 +2,7 @@
 
 #include <vector>
 
+#include "solver/batch_split.h"
 #include "solver/labeled_batch.h"
 
 namespace ssli::solver {
@@ -36,9 +37,45 @@ std::string CacheScan::ToString() const {
 
 bool ScanCache(const DatasetCacheReader& cache, bool need_labels, CacheScan* scan,
                std::string* error) {
+  return ScanRecords(cache, need_labels, 0, cache.size(), scan, error);
+}
+
+bool ScanCacheOnRanks(const DatasetCacheReader& cache, bool need_labels, RankGroup& ranks,
+                      CacheScan* scan, std::string* error) {
+  if (ranks.size() == 1) return ScanCache(cache, need_labels, scan, error);
+  int64_t first, last;
+  RankRange(cache.size(), ranks.rank(), ranks.size(), &first, &last);
+  const bool ok = ScanRecords(cache, need_labels, first, last, scan, error);
+  if (!ranks.ExchangeStatus(ok, error)) return false;
+  const std::vector<double> mine = {static_cast<double>(scan->scenes),
+                                    static_cast<double>(scan->actors),
+                                    static_cast<double>(scan->actors_with_future),
+                                    static_cast<double>(scan->targets_with_future),
+                                    static_cast<double>(scan->lane_nodes),
+                                    static_cast<double>(scan->map_free_scenes),
+                                    static_cast<double>(scan->interactive_scenes),
+                                    static_cast<double>(scan->interacting_pairs)};
+  std::vector<double> all;
+  std::vector<int64_t> offsets;
+  if (!ranks.AllGather(mine, &all, &offsets, error)) return false;
+  std::vector<double> sum(mine.size(), 0.0);
+  for (size_t i = 0; i < all.size(); ++i) sum[i % mine.size()] += all[i];
+  scan->scenes = static_cast<int>(sum[0]);
+  scan->actors = static_cast<int64_t>(sum[1]);
+  scan->actors_with_future = static_cast<int64_t>(sum[2]);
+  scan->targets_with_future = static_cast<int>(sum[3]);
+  scan->lane_nodes = static_cast<int64_t>(sum[4]);
+  scan->map_free_scenes = static_cast<int>(sum[5]);
+  scan->interactive_scenes = static_cast<int>(sum[6]);
+  scan->interacting_pairs = static_cast<int64_t>(sum[7]);
+  return true;
+}
+
+bool ScanRecords(const DatasetCacheReader& cache, bool need_labels, int64_t first, int64_t last,
+                 CacheScan* scan, std::string* error) {
   *scan = CacheScan();
   LabeledBatch batch;
-  for (int64_t record = 0; record < cache.size(); ++record) {
+  for (int64_t record = first; record < last; ++record) {
     const int64_t one[1] = {record};
     if (!batch.Read(cache, one, need_labels, error)) return false;
     const SceneTensors& scene = batch.scene(0);

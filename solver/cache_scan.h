@@ -14,6 +14,7 @@
 #include <string>
 
 #include "io/dataset_cache.h"
+#include "solver/rank_group.h"
 
 namespace ssli::solver {
 
@@ -34,5 +35,13 @@ struct CacheScan {
 // False with "<cache>: record <i>: <problem>" at the first bad record.
 bool ScanCache(const DatasetCacheReader& cache, bool need_labels, CacheScan* scan,
                std::string* error);
+// ScanCache of records [first, last) only.
+bool ScanRecords(const DatasetCacheReader& cache, bool need_labels, int64_t first, int64_t last,
+                 CacheScan* scan, std::string* error);
+// ScanCache of the job: each rank reads only its RankRange of the records
+// (batch_split.h) and the counts are summed; a bad record on any rank
+// fails every rank with that rank's message.
+bool ScanCacheOnRanks(const DatasetCacheReader& cache, bool need_labels, RankGroup& ranks,
+                      CacheScan* scan, std::string* error);
 
 }  // namespace ssli::solver

@@ -8,11 +8,11 @@
 #include <cmath>
 
 #include "losses/best_mode.h"
-#include "losses/pretext_pair.h"
 #include "losses/tape_losses.h"
 #include "nets/ops_basic.h"
 #include "solver/gradient_norms.h"
 #include "solver/net_architecture.h"
+#include "solver/pretext_loss.h"
 
 namespace ssli::solver {
 namespace {
@@ -40,50 +40,6 @@ Var<float> SumOf(const std::vector<Var<float>>& parts) {
   return total;
 }
 
-// The loss of pretext task `task` on its head's output: each pair scored on
-// its target's best mode, with the task's label and mask.
-// `any_scored`: whether some pair counts (otherwise the loss is the constant 0).
-Var<float> PretextLoss(int task, const Var<float>& output,
-                       const std::vector<nets::ActorPair>& pairs,
-                       const std::vector<PretextLabels>& labels,
-                       const std::vector<losses::BestMode>& best, int num_modes,
-                       bool* any_scored) {
-  auto scored_somewhere = [](const auto& scored) {
-    return std::any_of(scored.begin(), scored.end(),
-                       [](const auto& p) { return losses::IsScored(p); });
-  };
-  if (task == static_cast<int>(nets::PretextTask::kRangeGap)) {
-    std::vector<losses::RangeGapPair> scored(pairs.size());
-    for (size_t p = 0; p < pairs.size(); ++p) {
-      scored[p] = {pairs[p].target, best[pairs[p].target].mode, labels[p].rg_valid, labels[p].rg};
-    }
-    *any_scored = scored_somewhere(scored);
-    return losses::RangeGapLoss(output, scored, num_modes);
-  }
-  std::vector<losses::ClassPair> scored(pairs.size());
-  for (size_t p = 0; p < pairs.size(); ++p) {
-    const PretextLabels& l = labels[p];
-    losses::ClassPair& c = scored[p];
-    c.target = pairs[p].target;
-    c.mode = best[pairs[p].target].mode;
-    switch (static_cast<nets::PretextTask>(task)) {
-      case nets::PretextTask::kClosestDistance:
-        c.valid = l.cd_valid;
-        c.label = l.cd;
-        break;
-      case nets::PretextTask::kDirectionOfMovement:
-        c.valid = l.dm_valid;
-        c.label = l.dm;
-        break;
-      default:
-        c.valid = l.ti_valid;
-        c.label = static_cast<int>(l.ti);
-    }
-  }
-  *any_scored = scored_somewhere(scored);
-  return losses::PretextClassLoss(output, scored, num_modes, nets::kPretextOutputs[task]);
-}
-
 }  // namespace
 
 NetObjective::NetObjective(const nets::SsliNet* net, const DatasetCacheReader* cache,
@@ -107,12 +63,23 @@ NetObjective::NetObjective(const nets::SsliNet* net, const DatasetCacheReader* c
   num_loss_terms_ = static_cast<int>(term_names_.size());
   if (net_->has_task_weights()) {
     for (int t = 2; t < num_loss_terms_; ++t) {
-      term_names_.push_back(
-          std::string("weight_") +
-          nets::PretextTaskName(static_cast<nets::PretextTask>(term_tasks_[t])));
+      term_names_.push_back(std::string("weight_") +
+                            nets::PretextTaskName(static_cast<nets::PretextTask>(term_tasks_[t])));
     }
   }
   blocks_ = NetParameterBlocks(*net_);
+  CHECK(options_.shards >= 1 && options_.threads >= 1)
+      << options_.shards << " shards, " << options_.threads << " threads";
+  if (total_shards() > 1) {
+    step_ = std::make_unique<nets::ShardedStep<float>>(*net_, options_.threads, options_.shards);
+    for (int s = 0; s < options_.shards; ++s) {
+      shard_batches_.push_back(std::make_unique<LabeledBatch>());
+    }
+  }
+}
+
+int NetObjective::total_shards() const {
+  return options_.shards * (options_.ranks != nullptr ? options_.ranks->size() : 1);
 }
 
 bool NetObjective::Evaluate(std::span<const int64_t> samples, const float* parameters,
@@ -127,6 +94,9 @@ bool NetObjective::EvaluateTerms(std::span<const int64_t> samples, const float* 
   CHECK_EQ(gradient_terms.size(), term_names_.size());
   *evaluation = ObjectiveEvaluation();
   data_error_.clear();
+  if (total_shards() > 1) {
+    return EvaluateSharded(samples, parameters, gradient_terms, evaluation, gradient);
+  }
 
   // Data.
   Clock::time_point start = Clock::now();
@@ -167,7 +137,7 @@ bool NetObjective::EvaluateTerms(std::span<const int64_t> samples, const float* 
       term.task = term_tasks_[t];
       term.lambda = options_.weights.lambda[term.task];
       term.loss = PretextLoss(term.task, out.pretext[term.task], batch_.pairs(),
-                              batch_.pair_labels(), best, num_modes, &term.scored);
+                              batch_.pair_labels(), best, num_modes, &term.scored, nullptr);
       pretext_terms.push_back(term);
     }
   }
@@ -176,9 +146,9 @@ bool NetObjective::EvaluateTerms(std::span<const int64_t> samples, const float* 
     evaluation->terms.push_back(net_->WeightedPretextTerm(params_, term));
   }
   if (net_->has_task_weights()) {
-    evaluation->total = evaluation->terms[0] + evaluation->terms[1] +
-                        net_->PretextTotal(
-                            params_, std::span<const nets::PretextTerm<float>>(pretext_terms));
+    evaluation->total =
+        evaluation->terms[0] + evaluation->terms[1] +
+        net_->PretextTotal(params_, std::span<const nets::PretextTerm<float>>(pretext_terms));
     for (const nets::PretextTerm<float>& term : pretext_terms) {
       evaluation->terms.push_back(net_->TaskWeight(params_, term.task));
     }

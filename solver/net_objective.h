@@ -41,6 +41,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <string>
 #include <vector>
@@ -48,9 +49,11 @@
 #include "io/dataset_cache.h"
 #include "losses/loss_weights.h"
 #include "nets/parameters.h"
+#include "nets/sharded_step.h"
 #include "nets/ssli_net.h"
 #include "nets/tape.h"
 #include "solver/labeled_batch.h"
+#include "solver/rank_group.h"
 #include "solver/training_objective.h"
 
 namespace ssli::solver {
@@ -64,6 +67,19 @@ struct NetObjectiveOptions {
   // non-empty block), the evidence that it is confined to A2A and the
   // pretext heads. One pass over the gradient per evaluation.
   bool pretext_block_norms = true;
+
+  // Data parallelism (solver/batch_split.h, nets/sharded_step.h). The batch
+  // is split into ranks->size() x shards parts; this rank runs its `shards`
+  // parts, each on its own tape, `threads` at a time (kernels single-
+  // threaded inside a shard), and the parts' gradients are summed in order
+  // (RankGroup::SumInRankOrder across ranks). Each loss term is normalised
+  // by its count over the whole batch, so the loss is the unsharded one up
+  // to rounding; its value and gradient depend on the total part count
+  // only, so N ranks x 1 shard reproduce 1 rank x N shards bit for bit.
+  // One part in all (the default) is the plain single-tape pass.
+  int shards = 1;              // parts on this rank, >= 1
+  int threads = 1;             // shard threads on this rank, >= 1
+  RankGroup* ranks = nullptr;  // not owned; null: this process alone
 };
 
 class NetObjective final : public TrainingObjective {
@@ -100,10 +116,18 @@ class NetObjective final : public TrainingObjective {
                      const std::vector<bool>& gradient_terms, ObjectiveEvaluation* evaluation,
                      float* gradient);
 
-  // Why the last Evaluate() could not read its batch; empty otherwise.
+  // Why the last Evaluate() could not read its batch (on any rank); empty
+  // otherwise.
   const std::string& data_error() const { return data_error_; }
+  // Shards of the whole batch (all ranks).
+  int total_shards() const;
 
  private:
+  // EvaluateTerms over more than one shard (net_objective_sharded.cc).
+  bool EvaluateSharded(std::span<const int64_t> samples, const float* parameters,
+                       const std::vector<bool>& gradient_terms, ObjectiveEvaluation* evaluation,
+                       float* gradient);
+
   const nets::SsliNet* net_;
   const DatasetCacheReader* cache_;
   NetObjectiveOptions options_;
@@ -118,6 +142,10 @@ class NetObjective final : public TrainingObjective {
   nets::Tape<float> tape_;
   LabeledBatch batch_;
   std::string data_error_;
+  // The sharded pass: this rank's parts, their tapes, pretext gradients.
+  std::vector<std::unique_ptr<LabeledBatch>> shard_batches_;
+  std::unique_ptr<nets::ShardedStep<float>> step_;
+  std::vector<std::vector<float>> shard_pretext_gradients_;
 };
 
 }  // namespace ssli::solver

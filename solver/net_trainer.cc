@@ -20,11 +20,15 @@
 #include "nets/parameters.h"
 #include "nets/ssli_net.h"
 #include "solver/adam_solver.h"
+#include "solver/batch_split.h"
 #include "solver/checkpoint.h"
 #include "solver/checkpoint_callback.h"
+#include "solver/cpu_budget.h"
 #include "solver/net_architecture.h"
 #include "solver/net_objective.h"
 #include "solver/predict.h"
+#include "solver/replica_check.h"
+#include "solver/root_callbacks.h"
 #include "solver/shuffle_rng.h"
 #include "solver/solver_report.h"
 #include "solver/train_log.h"
@@ -68,8 +72,9 @@ class DataErrorCallback final : public IterationCallback {
 class ValidationCallback final : public IterationCallback {
  public:
   ValidationCallback(const nets::SsliNet* net, const DatasetCacheReader* cache, int every_epochs,
-                     int64_t every_iterations, int batch_size)
-      : net_(net),
+                     int64_t every_iterations, int batch_size, RankGroup* ranks)
+      : ranks_(ranks),
+        net_(net),
         cache_(cache),
         every_(every_epochs),
         every_iterations_(every_iterations),
@@ -90,22 +95,47 @@ class ValidationCallback final : public IterationCallback {
     return CallbackReturnType::kContinue;
   }
 
-  // Validates `parameters` now; sets metrics() and fresh().
+  // Validates `parameters` now; sets metrics() and fresh(). Each rank
+  // predicts a contiguous run of whole batches (the batches a single
+  // process forms, so every forecast is the same), and the targets'
+  // values are summed in record order on every rank: the metrics equal a
+  // single process's.
   bool Validate(const float* parameters, std::string* error) {
     const Clock::time_point start = Clock::now();
     std::copy(parameters, parameters + params_.size(), params_.values());
-    TargetMetricsAccumulator accumulator;
     PredictOptions options;
     options.batch_size = batch_size_;
-    const bool ok = PredictScenes(
-        *net_, params_, *cache_, options,
-        [&accumulator](ScenePrediction&& p, std::string*) {
-          accumulator.Add(p);
-          return true;
-        },
-        error);
+    const int64_t batches = (cache_->size() + batch_size_ - 1) / batch_size_;
+    int64_t first, last;
+    RankRange(batches, ranks_->rank(), ranks_->size(), &first, &last);
+    for (int64_t r = first * batch_size_; r < std::min<int64_t>(last * batch_size_, cache_->size());
+         ++r) {
+      options.records.push_back(r);
+    }
+    std::vector<double> values;  // per target: finite, minADE_6, minFDE_6, minFDE_1
+    bool ok = options.records.empty() ||
+              PredictScenes(
+                  *net_, params_, *cache_, options,
+                  [&values](ScenePrediction&& p, std::string*) {
+                    double ade6, fde6, ade1, fde1;
+                    if (p.actors.empty() || !ActorMinDisplacement(p.actors[0], 6, &ade6, &fde6)) {
+                      return true;
+                    }
+                    ActorMinDisplacement(p.actors[0], 1, &ade1, &fde1);
+                    values.insert(values.end(), {p.finite ? 1.0 : 0.0, ade6, fde6, fde1});
+                    return true;
+                  },
+                  error);
+    ok = ranks_->ExchangeStatus(ok, error);
+    std::vector<double> all;
+    std::vector<int64_t> offsets;
+    ok = ok && ranks_->AllGather(values, &all, &offsets, error);
     seconds_ += SecondsSince(start);
     if (!ok) return false;
+    TargetMetricsAccumulator accumulator;
+    for (size_t i = 0; i + 3 < all.size(); i += 4) {
+      accumulator.AddTarget(all[i] == 1.0, all[i + 1], all[i + 2], all[i + 3]);
+    }
     metrics_ = accumulator.Result();
     fresh_ = true;
     return true;
@@ -118,6 +148,7 @@ class ValidationCallback final : public IterationCallback {
   double seconds() const { return seconds_; }
 
  private:
+  RankGroup* ranks_;
   const nets::SsliNet* net_;
   const DatasetCacheReader* cache_;
   int every_;
@@ -234,7 +265,14 @@ bool CheckResumable(const std::string& stored_json, const std::string& current_j
       return false;
     }
   }
-  if (stored.value("threads", 0) != current.value("threads", 0)) {
+  // Only the shard count changes the arithmetic (one shard: the kernel
+  // thread count too); older runs stored threads alone.
+  const int stored_shards = stored.value("shards", stored.value("threads", 1));
+  const int current_shards = current.value("shards", 1);
+  if (stored_shards != current_shards) {
+    LOG(WARNING) << "resuming with " << current_shards << " shards per batch instead of "
+                 << stored_shards << ": not bit-identical to an uninterrupted run";
+  } else if (current_shards == 1 && stored.value("threads", 0) != current.value("threads", 0)) {
     LOG(WARNING) << "resuming with " << current.value("threads", 0) << " threads instead of "
                  << stored.value("threads", 0) << ": not bit-identical to an uninterrupted run";
   }
@@ -257,6 +295,9 @@ bool WriteRunSummary(const std::string& path, const NetTrainingResult& result,
   j["accepted"] = s.num_accepted;
   j["rejected"] = s.num_rejected;
   j["scenes_per_second"] = result.scenes_per_second;
+  j["parallel"] = result.parallel;
+  j["bytes_sent"] = result.bytes_sent;
+  j["shards_per_batch"] = result.total_shards;
   j["time"] = {{"data", s.total_times.data},
                {"forward", s.total_times.forward},
                {"backward", s.total_times.backward},
@@ -264,11 +305,42 @@ bool WriteRunSummary(const std::string& path, const NetTrainingResult& result,
                {"validation", result.validation_seconds},
                {"checkpoints", result.checkpoint_seconds},
                {"logging", result.logging_seconds},
+               {"communication", result.communication_seconds},
                {"total", s.total_time_in_seconds}};
   j["last_validation"] = MetricsJson(result.last_validation);
   j["best_score"] = JsonNumber(result.best_score);
   if (result.ran_lbfgs) j["lbfgs"] = result.lbfgs.ceres.BriefReport();
   return WriteFileAtomically(path, j.dump(2) + "\n", error);
+}
+
+// The run directory's state against --resume: `resumed` is last.ckpt when
+// resuming. False with the reason.
+bool CheckRunDirectory(const NetTrainingOptions& o, bool has_last, const std::string& last_path,
+                       const std::string& architecture, const std::string& options_json,
+                       Checkpoint* resumed, std::string* error) {
+  if (o.resume) {
+    if (!has_last) {
+      *error = last_path + ": no checkpoint to resume from";
+      return false;
+    }
+    if (!ReadCheckpoint(last_path, architecture, resumed, error) ||
+        !CheckResumable(resumed->options_json, options_json, last_path, error)) {
+      return false;
+    }
+    if (o.solver == "adam" && !resumed->state.initialized && resumed->state.iteration > 0) {
+      *error = last_path +
+               ": written by the LBFGS solver, it holds no Adam "
+               "state to continue (resume it "
+               "with --solver=lbfgs, or start a new run)";
+      return false;
+    }
+  } else if (has_last) {
+    *error = o.run_dir +
+             " already holds a run (last.ckpt): pass --resume to continue it, or "
+             "choose another --out";
+    return false;
+  }
+  return true;
 }
 
 double ScenesPerSecond(const TrainingSummary& s) {
@@ -303,7 +375,15 @@ bool NetTrainingOptions::IsValid(std::string* error) const {
     return fail("AdamOptions.callbacks must be empty (the trainer sets them)");
   if (lbfgs_max_iterations < 0) return fail("lbfgs_max_iterations must be >= 0");
   if (lbfgs_batch_size < 1) return fail("lbfgs_batch_size must be >= 1");
-  if (threads < 1) return fail("threads = " + std::to_string(threads) + ": must be >= 1");
+  if (threads < 1 || threads > kMaxThreads) {
+    return fail("threads = " + std::to_string(threads) + ": must be in [1, " +
+                std::to_string(kMaxThreads) + "] (more than the CPUs are capped at run time)");
+  }
+  if (shards < 0 || shards > kMaxThreads) {
+    return fail("shards = " + std::to_string(shards) + ": must be in [0, " +
+                std::to_string(kMaxThreads) + "]");
+  }
+  if (check_replicas_every < 0) return fail("check_replicas_every must be >= 0");
   if (validate_every_epochs < 0) return fail("validate_every_epochs must be >= 0");
   if (validate_every_iterations < 0) return fail("validate_every_iterations must be >= 0");
   if (validation_batch_size < 1) return fail("validation_batch_size must be >= 1");
@@ -329,6 +409,9 @@ std::string NetTrainingOptionsToJson(const NetTrainingOptions& o, const CacheSca
   j["adam"] = Json::parse(AdamOptionsToJson(o.adam));
   j["lbfgs"] = {{"max_iterations", o.lbfgs_max_iterations}, {"batch_size", o.lbfgs_batch_size}};
   j["threads"] = o.threads;
+  // What determines the arithmetic: the batch's shard count over all ranks
+  // (not how the shards are spread over ranks and threads).
+  j["shards"] = (o.shards > 0 ? o.shards : o.threads) * RankGroup::World().size();
   j["validate_every_epochs"] = o.validate_every_epochs;
   j["validation_batch_size"] = o.validation_batch_size;
   j["validate_every_iterations"] = o.validate_every_iterations;
@@ -338,15 +421,49 @@ std::string NetTrainingOptionsToJson(const NetTrainingOptions& o, const CacheSca
   return j.dump();
 }
 
+NetObjectiveOptions PrepareTrainingObjective(const NetTrainingOptions& o, RankGroup* ranks) {
+  NetObjectiveOptions options;
+  options.weights = o.weights;
+  options.shards = o.shards > 0 ? o.shards : o.threads;
+  options.threads = CapThreads(o.threads, nullptr);
+  options.ranks = ranks;
+  nets::kernels::SetNumThreads(options.shards == 1 ? options.threads : 1);
+  return options;
+}
+
 bool TrainNetwork(const NetTrainingOptions& o, NetTrainingResult* result, std::string* error) {
   CHECK(result != nullptr && error != nullptr);
   *result = NetTrainingResult();
   if (!o.IsValid(error)) return false;
+  RankGroup& ranks = RankGroup::World();
+  const bool root = ranks.is_root();
+  const double communication_start = ranks.communication_seconds();
+  const int64_t bytes_start = ranks.bytes_sent();
+  const bool lbfgs = o.solver == "lbfgs";
+  if (lbfgs && ranks.size() > 1) {
+    *error = "--solver=lbfgs runs in one process, not under mpirun (" +
+             std::to_string(ranks.size()) + " ranks)";
+    return false;
+  }
+  std::string thread_note;
+  const int threads = CapThreads(o.threads, &thread_note);
+  const int local_shards = o.shards > 0 ? o.shards : o.threads;
+  result->total_shards = local_shards * ranks.size();
+  result->parallel = RanksAndThreads(ranks.size(), threads);
+  if (root && o.show_progress) {
+    std::cout << "parallel       " << result->parallel << ", " << result->total_shards
+              << (result->total_shards == 1 ? " shard" : " shards") << " per batch ("
+              << RankGroup::Description() << ")" << std::endl;
+    if (!thread_note.empty()) std::cout << "               " << thread_note << std::endl;
+  }
+  LOG_IF(INFO, root) << "training with " << result->parallel << ", " << result->total_shards
+                     << " shards per batch";
 
   // Everything is checked before RUN_DIR is touched.
   const bool need_labels = AnyEnabled(o.weights);
   DatasetCacheReader train;
-  if (!train.Open(o.train_cache, error) || !ScanCache(train, need_labels, &result->train, error)) {
+  if (!ranks.ExchangeStatus(train.Open(o.train_cache, error), error) ||
+      !ScanCacheOnRanks(train, need_labels, ranks, &result->train, error)) {
     return false;
   }
   if (result->train.scenes == 0) {
@@ -360,7 +477,10 @@ bool TrainNetwork(const NetTrainingOptions& o, NetTrainingResult* result, std::s
   DatasetCacheReader val;
   const bool has_val = !o.val_cache.empty();
   if (has_val) {
-    if (!val.Open(o.val_cache, error) || !ScanCache(val, false, &result->val, error)) return false;
+    if (!ranks.ExchangeStatus(val.Open(o.val_cache, error), error) ||
+        !ScanCacheOnRanks(val, false, ranks, &result->val, error)) {
+      return false;
+    }
     if (result->val.targets_with_future == 0) {
       *error = o.val_cache + ": no validation target has a valid future step";
       return false;
@@ -374,34 +494,18 @@ bool TrainNetwork(const NetTrainingOptions& o, NetTrainingResult* result, std::s
   std::error_code ec;
   const bool has_last = std::filesystem::exists(last_path, ec);
   Checkpoint resumed;
-  if (o.resume) {
-    if (!has_last) {
-      *error = last_path + ": no checkpoint to resume from";
-      return false;
-    }
-    if (!ReadCheckpoint(last_path, architecture, &resumed, error) ||
-        !CheckResumable(resumed.options_json, options_json, last_path, error)) {
-      return false;
-    }
-    if (o.solver == "adam" && !resumed.state.initialized && resumed.state.iteration > 0) {
-      *error = last_path +
-               ": written by the LBFGS solver, it holds no Adam state to continue (resume it "
-               "with --solver=lbfgs, or start a new run)";
-      return false;
-    }
-  } else if (has_last) {
-    *error = o.run_dir +
-             " already holds a run (last.ckpt): pass --resume to continue it, or "
-             "choose another --out";
+  if (!ranks.ExchangeStatus(
+          CheckRunDirectory(o, has_last, last_path, architecture, options_json, &resumed, error),
+          error)) {
     return false;
   }
-  std::filesystem::create_directories(o.run_dir, ec);
-  if (ec) {
-    *error = o.run_dir + ": " + ec.message();
-    return false;
+  bool created = true;
+  if (root) {
+    std::filesystem::create_directories(o.run_dir, ec);
+    if (ec) *error = o.run_dir + ": " + ec.message(), created = false;
   }
+  if (!ranks.ExchangeStatus(created, error)) return false;
 
-  nets::kernels::SetNumThreads(o.threads);
   nets::Parameters<float> params(net.layout());
   AdamState state;
   if (o.resume) {
@@ -411,24 +515,21 @@ bool TrainNetwork(const NetTrainingOptions& o, NetTrainingResult* result, std::s
     params.Initialize(o.adam.seed);
   }
   result->num_parameters = params.size();
-  NetObjectiveOptions objective_options;
-  objective_options.weights = o.weights;
-  NetObjective objective(&net, &train, objective_options);
+  NetObjective objective(&net, &train, PrepareTrainingObjective(o, &ranks));
 
   // Steps already logged are those the checkpoint includes; LBFGS steps
   // continue that numbering.
   const int64_t first_step = o.resume ? state.iteration : 0;
   TrainLogWriter log;
-  if (!log.Open(o.run_dir + "/train_log.jsonl", o.resume ? first_step : -1, error)) return false;
-  if (!WriteFileAtomically(o.run_dir + "/options.json", Json::parse(options_json).dump(2) + "\n",
-                           error)) {
-    return false;
-  }
+  const bool opened =
+      !root || (log.Open(o.run_dir + "/train_log.jsonl", o.resume ? first_step : -1, error) &&
+                WriteFileAtomically(o.run_dir + "/options.json",
+                                    Json::parse(options_json).dump(2) + "\n", error));
+  if (!ranks.ExchangeStatus(opened, error)) return false;
 
   DataErrorCallback data_errors(&objective);
   ValidationCallback validation(&net, has_val ? &val : nullptr, o.validate_every_epochs,
-                                o.validate_every_iterations, o.validation_batch_size);
-  const bool lbfgs = o.solver == "lbfgs";
+                                o.validate_every_iterations, o.validation_batch_size, &ranks);
   TrainLogCallback log_callback(
       &log, o.log_every_iterations,
       [&validation, lbfgs, first_step](const IterationContext& c, Json* record) {
@@ -450,7 +551,7 @@ bool TrainNetwork(const NetTrainingOptions& o, NetTrainingResult* result, std::s
     if (o.adam.max_iterations >= 0) planned = std::min(planned, o.adam.max_iterations);
     planned = std::max<int64_t>(0, planned - state.iteration);
   }
-  ProgressCallback progress(&validation, planned, o.show_progress);
+  ProgressCallback progress(&validation, planned, o.show_progress && root);
   TimedCallback timed_log(&log_callback);
   if (!lbfgs) {
     AdamOptions adam = o.adam;
@@ -470,7 +571,9 @@ bool TrainNetwork(const NetTrainingOptions& o, NetTrainingResult* result, std::s
     CheckpointCallback checkpoints(checkpoint_options, scorer);
     checkpoints.set_best_score(best_score);
     TimedCallback timed_checkpoints(&checkpoints);
-    adam.callbacks = {&data_errors, &validation, &timed_checkpoints, &timed_log, &progress};
+    RootCallbacks root_callbacks(&ranks, {&timed_checkpoints, &timed_log, &progress});
+    ReplicaCheck replicas(&ranks, o.check_replicas_every);
+    adam.callbacks = {&data_errors, &validation, &root_callbacks, &replicas};
     SolveAdam(adam, &objective, params.values(), &state, &result->summary);
     best_score = checkpoints.best_score();
     result->checkpoint_seconds = timed_checkpoints.seconds();
@@ -509,10 +612,9 @@ bool TrainNetwork(const NetTrainingOptions& o, NetTrainingResult* result, std::s
     const Checkpoint last{architecture, options_json, best_score,
                           std::vector<float>(params.values(), params.values() + params.size()),
                           state};
-    if (!WriteCheckpoint(last_path, last, error) ||
-        (improved && !WriteCheckpoint(best_path, last, error))) {
-      return false;
-    }
+    const bool written = !root || (WriteCheckpoint(last_path, last, error) &&
+                                   (!improved || WriteCheckpoint(best_path, last, error)));
+    if (!ranks.ExchangeStatus(written, error)) return false;
     result->checkpoint_seconds += SecondsSince(checkpoint_start);
   }
   progress.Finish(TerminationTypeName(result->summary.termination_type));
@@ -521,10 +623,14 @@ bool TrainNetwork(const NetTrainingOptions& o, NetTrainingResult* result, std::s
   if (validation.fresh()) result->last_validation = validation.metrics();
   result->validation_seconds = validation.seconds();
   result->scenes_per_second = ScenesPerSecond(result->summary);
-  return WriteSolverReport(o.run_dir + "/solver_report.txt",
-                           result->ran_lbfgs ? nullptr : &result->summary,
-                           result->ran_lbfgs ? &result->lbfgs : nullptr, error) &&
-         WriteRunSummary(o.run_dir + "/run_summary.json", *result, o.solver, error);
+  result->communication_seconds = ranks.communication_seconds() - communication_start;
+  result->bytes_sent = ranks.bytes_sent() - bytes_start;
+  const bool reported =
+      !root || (WriteSolverReport(o.run_dir + "/solver_report.txt",
+                                  result->ran_lbfgs ? nullptr : &result->summary,
+                                  result->ran_lbfgs ? &result->lbfgs : nullptr, error) &&
+                WriteRunSummary(o.run_dir + "/run_summary.json", *result, o.solver, error));
+  return ranks.ExchangeStatus(reported, error);
 }
 
 }  // namespace ssli::solver

@@ -18,7 +18,16 @@
 // corrupted or other-architecture checkpoint, or resume options that
 // change the run -- returns false with the reason before anything in
 // RUN_DIR is written. Resuming continues from last.ckpt and reproduces the
-// uninterrupted run bit for bit (same options and threads).
+// uninterrupted run bit for bit (same options and shard count).
+//
+// Under `mpirun -np N` (solver/rank_group.h) every rank runs this call: each
+// reads only its own records (its part of each batch, of the scan and of
+// validation), the gradients are summed across ranks every step, all ranks
+// apply the same Adam step, and rank 0 alone writes RUN_DIR. A rank that
+// cannot read its data, or a failed write on rank 0, stops every rank at
+// the same step with that message; the last checkpoint stays as it was.
+// Resuming with another N continues the same step count, optimizer state
+// and epoch permutation (only the rounding of the sums changes).
 //
 //   NetTrainingOptions options;
 //   options.train_cache = "train/dataset.cache";  options.val_cache = "val/dataset.cache";
@@ -37,6 +46,8 @@
 #include "solver/adam_options.h"
 #include "solver/cache_scan.h"
 #include "solver/lbfgs_solver.h"
+#include "solver/net_objective.h"
+#include "solver/rank_group.h"
 #include "solver/target_metrics.h"
 #include "solver/training_summary.h"
 
@@ -68,7 +79,18 @@ struct NetTrainingOptions {
   int lbfgs_max_iterations = 50;
   int lbfgs_batch_size = 32;
 
-  int threads = 1;                // kernel threads (nets/kernels SetNumThreads)
+  // Threads of this process (capped at its CPUs, cpu_budget.h). With one
+  // shard they run the kernels (intra-op); with more, the shards.
+  int threads = 1;
+  // The batch is split into ranks x shards parts (solver/batch_split.h),
+  // each run on its own tape (net_objective.h); 0: one shard per thread.
+  // Results depend on the total part count only: the same command with the
+  // same count gives the same bytes, and N ranks x 1 shard equal one
+  // process with N shards.
+  int shards = 0;
+  // Every this many steps, compare a hash of the parameters and Adam
+  // moments across ranks and stop the run if they differ (0: never).
+  int64_t check_replicas_every = 0;
   bool resume = false;            // continue the run in run_dir from last.ckpt
   int validate_every_epochs = 1;  // validation every this many epochs (and at the end)
   // Also validate after every this many steps (0: epoch ends only), for
@@ -97,7 +119,23 @@ struct NetTrainingResult {
   double checkpoint_seconds = 0;  // writing checkpoints this session
   double logging_seconds = 0;     // writing train_log.jsonl this session
   double scenes_per_second = 0;   // training samples / solver time, this session
+  // "2 ranks x 1 thread": how the run was parallelised, and its shards per
+  // step.
+  std::string parallel;
+  int total_shards = 1;
+  // Rank 0's time inside MPI collectives this session (gradient sums, the
+  // exchanges of counts and decisions; waiting for slower ranks included),
+  // and the bytes it sent.
+  double communication_seconds = 0;
+  int64_t bytes_sent = 0;
 };
+
+// The objective options `ssli train` runs with for `options` on `ranks`,
+// with the kernels' thread count set to match (the threads capped at the
+// CPUs, cpu_budget.h): one shard on this rank, the kernels use the
+// threads; several, the shards do and the kernels run single-threaded.
+// Benchmarks call it to time exactly the path of the command.
+NetObjectiveOptions PrepareTrainingObjective(const NetTrainingOptions& options, RankGroup* ranks);
 
 // See the header comment. True when the run was set up and ran (then
 // result->summary says how it ended: a run that stopped on non-finite

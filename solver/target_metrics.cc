@@ -13,7 +13,8 @@ namespace ssli::solver {
 std::string TargetMetrics::ToString() const {
   char buffer[200];
   std::snprintf(buffer, sizeof(buffer),
-                "minFDE_6 %.3f m  MR_6 %.1f %%  minADE_6 %.3f m  minFDE_1 %.3f m  (%d targets",
+                "minFDE_6 %.3f m  MR_6 %.1f %%  minADE_6 %.3f m  minFDE_1 %.3f "
+                "m  (%d targets",
                 min_fde_6, 100.0 * miss_rate_6, min_ade_6, min_fde_1, count);
   std::string s = buffer;
   if (non_finite > 0) s += ", " + std::to_string(non_finite) + " non-finite";
@@ -55,8 +56,12 @@ void TargetMetricsAccumulator::Add(const ScenePrediction& scene) {
   double ade6, fde6, ade1, fde1;
   if (!ActorMinDisplacement(scene.actors[0], 6, &ade6, &fde6)) return;
   CHECK(ActorMinDisplacement(scene.actors[0], 1, &ade1, &fde1));
+  AddTarget(scene.finite, ade6, fde6, fde1);
+}
+
+void TargetMetricsAccumulator::AddTarget(bool finite, double ade6, double fde6, double fde1) {
   ++count_;
-  if (!scene.finite) ++non_finite_;
+  if (!finite) ++non_finite_;
   ade_6_ += ade6;
   fde_6_ += fde6;
   misses_6_ += fde6 > kMissThreshold ? 1.0 : 0.0;

@@ -47,6 +47,9 @@ class TargetMetricsAccumulator {
   // target has no valid future step is skipped. A scene whose forecast is
   // not finite counts in `non_finite` (and makes the means NaN).
   void Add(const ScenePrediction& scene);
+  // Adds one target's values, as Add() computes them (for sums over
+  // targets scored elsewhere, e.g. on other ranks).
+  void AddTarget(bool finite, double min_ade_6, double min_fde_6, double min_fde_1);
   TargetMetrics Result() const;
 
  private:

@@ -1,0 +1,86 @@
+// The processes of one data-parallel job (docs: README "Training on a
+// cluster"): under `mpirun -np N ssli ...` the N MPI ranks of
+// MPI_COMM_WORLD, otherwise a single rank. Built on Open MPI when CMake
+// finds it (SSLI_HAVE_MPI); without MPI every call is the one-rank case, so
+// the same code runs with or without a launcher.
+//
+// Every collective here is deterministic: results depend on the values and
+// the rank count only, never on timing, so a run is the same bytes run to
+// run. SumInRankOrder() adds the ranks' vectors element by element in rank
+// order, ((0 + v_0) + v_1) + ... + v_{N-1}, exactly the order a single
+// process uses for N shards (nets/sharded_step.h), which is what makes an
+// N-rank run bit-identical to a one-process run with N shards. It moves
+// the ring-allreduce volume, 2 (N-1)/N x bytes per rank: a reduce-scatter
+// (each rank sums one 1/N chunk of the vector from every rank's copy, in
+// rank order) then an all-gather of the summed chunks.
+//
+// A collective that fails (a rank died: Open MPI then ends the job; or a
+// transport error) returns false with MPI's message. Ranks that must stop
+// for a reason of their own (a bad record, a non-finite step) say so in
+// the data they exchange (see ExchangeStatus), so that all ranks stop at
+// the same step with the same message instead of waiting on each other.
+//
+//   RankGroup::Init(&argc, &argv);            // main(), before flags
+//   RankGroup& ranks = RankGroup::World();
+//   std::vector<float> g = LocalGradient();
+//   if (!ranks.SumInRankOrder(g.data(), g.size(), &error)) ...
+//   RankGroup::Finalize();                    // main(), at exit
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace ssli::solver {
+
+class RankGroup {
+ public:
+  // Starts MPI when the process was launched by mpirun (and MPI is built
+  // in); a no-op otherwise. Call once, first thing in main().
+  static void Init(int* argc, char*** argv);
+  // Ends MPI cleanly (all ranks must call it).
+  static void Finalize();
+  // Ends every rank of the job at once with `exit_code` (after printing a
+  // message): for a rank that cannot continue while the others may be
+  // inside a collective. With one rank, std::exit(exit_code).
+  [[noreturn]] static void AbortAll(int exit_code);
+  // The job's ranks (MPI_COMM_WORLD, or one rank).
+  static RankGroup& World();
+  // Whether this build has MPI ("Open MPI 4.1.4" or "no MPI").
+  static std::string Description();
+
+  int rank() const { return rank_; }
+  int size() const { return size_; }
+  bool is_root() const { return rank_ == 0; }
+
+  // values[0, n) of every rank become, on every rank, their sum in rank
+  // order (see the header comment). n must be equal on all ranks.
+  bool SumInRankOrder(float* values, int64_t n, std::string* error);
+  // Every rank's `local` (any length), concatenated in rank order, on every
+  // rank; offsets (size() + 1 entries) delimit rank r's part.
+  bool AllGather(const std::vector<double>& local, std::vector<double>* all,
+                 std::vector<int64_t>* offsets, std::string* error);
+  // The root's `bytes` on every rank (for a message or a small blob).
+  bool Broadcast(std::string* bytes, std::string* error);
+  // Agrees on whether every rank can go on: true on all ranks iff `ok` on
+  // all; otherwise false everywhere and *message is the lowest failing
+  // rank's `message`, prefixed "rank R: " when there are several ranks.
+  bool ExchangeStatus(bool ok, std::string* message);
+
+  // Wall seconds spent inside the collectives above (waiting for the other
+  // ranks included) and bytes this rank sent, since the start.
+  double communication_seconds() const { return communication_seconds_; }
+  int64_t bytes_sent() const { return bytes_sent_; }
+
+ private:
+  RankGroup(int rank, int size) : rank_(rank), size_(size) {}
+  int rank_ = 0;
+  int size_ = 1;
+  double communication_seconds_ = 0;
+  int64_t bytes_sent_ = 0;
+};
+
+// "2 ranks x 1 thread", the first line of a run's output and log.
+std::string RanksAndThreads(int ranks, int threads);
+
+}  // namespace ssli::solver

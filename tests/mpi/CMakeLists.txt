@@ -1,0 +1,31 @@
+# Split runs (job-array parts, --shard/--merge) and multi-rank runs of the
+# data-parallel commands (solver/rank_group.h), on the labeled real samples
+# and the short training run of tests/cli (fixtures train_labels, train_run).
+set(SHARD_SAMPLE ${PROJECT_SOURCE_DIR}/tests/data/argoverse_sample/data)
+set(SHARD_CACHE ${CMAKE_BINARY_DIR}/tests/cli/train_labels/dataset.cache)
+set(SHARD_MODEL ${CMAKE_BINARY_DIR}/tests/cli/train_run/last.ckpt)
+foreach(case label eval)
+  add_test(NAME shards.${case}
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/shards_test.sh $<TARGET_FILE:ssli> ${SHARD_SAMPLE}
+                   ${SHARD_CACHE} ${SHARD_MODEL} ${CMAKE_CURRENT_BINARY_DIR} ${case})
+  set_tests_properties(shards.${case} PROPERTIES FIXTURES_REQUIRED "train_labels;train_run")
+endforeach()
+
+# Multi-rank tests: only where Open MPI was built in and mpirun is on PATH.
+find_program(SSLI_MPIRUN mpirun)
+if(NOT SSLI_HAVE_MPI OR NOT SSLI_MPIRUN)
+  message(STATUS "MPI tests skipped (Open MPI or mpirun not found)")
+  return()
+endif()
+foreach(case identity resume killed_rank bad_record)
+  add_test(NAME mpi.train_${case}
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mpi_train_test.sh $<TARGET_FILE:ssli>
+                   ${SHARD_CACHE} ${CMAKE_CURRENT_BINARY_DIR} ${case})
+  set_tests_properties(mpi.train_${case} PROPERTIES
+    FIXTURES_REQUIRED train_labels TIMEOUT 300 RUN_SERIAL TRUE)
+endforeach()
+add_test(NAME mpi.eval_ranks
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/shards_test.sh $<TARGET_FILE:ssli> ${SHARD_SAMPLE}
+                 ${SHARD_CACHE} ${SHARD_MODEL} ${CMAKE_CURRENT_BINARY_DIR} eval_ranks)
+set_tests_properties(mpi.eval_ranks PROPERTIES
+  FIXTURES_REQUIRED "train_labels;train_run" TIMEOUT 300 RUN_SERIAL TRUE)

@@ -13,7 +13,7 @@
 namespace ssli::solver {
 namespace {
 
-bool mpi_started = false;
+[[maybe_unused]] bool mpi_started = false;  // MPI_Init was called (MPI builds only)
 
 // Adds the wall time of its scope to *seconds.
 class ScopedTimer {

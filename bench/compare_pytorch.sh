@@ -6,6 +6,7 @@
 #   BUILD_DIR=build-nets bench/compare_pytorch.sh            # synthetic scenes
 #   CACHE=/path/train.cache bench/compare_pytorch.sh         # SUMO scenes from a dataset cache
 #   STEPS=4 WARMUP=2 ROUNDS=2 PRETEXT=1 bench/compare_pytorch.sh
+#   PRECISIONS="f32 bf16" bench/compare_pytorch.sh           # default: bf16 too where native
 #
 # The machine is shared by the team, so each side's configurations are run
 # ROUNDS times, alternating ssli and PyTorch, and every configuration is
@@ -18,9 +19,15 @@
 # configuration (system BLAS, default malloc; 1 and 2 torch threads) and in
 # the best one known on this machine (../shared/BUILD_NOTES.md: glibc malloc
 # tuned against page-fault churn, OpenBLAS with its own AVX-512 kernels,
-# OpenBLAS on 1 or 2 threads, torch on 1 or 2 threads). The last two lines compare the best of each side:
-#   train_step_speedup_vs_pytorch: X.XX
-#   inference_speedup_vs_pytorch: X.XX
+# OpenBLAS on 1 or 2 threads, torch on 1 or 2 threads), plus oneDNN (mkldnn)
+# layout for inference. Each precision is run on both sides: f32, and bf16
+# (ssli --precision=bf16; PyTorch under torch.autocast("cpu", bfloat16)) when
+# the CPU has native bf16. The last lines compare the best of each side at
+# each precision:
+#   train_step_speedup_vs_pytorch: X.XX        (f32)
+#   inference_speedup_vs_pytorch: X.XX         (f32)
+#   bf16_train_step_speedup_vs_pytorch: X.XX
+#   bf16_inference_speedup_vs_pytorch: X.XX
 set -euo pipefail
 
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
@@ -52,6 +59,10 @@ pretext=()
 
 echo "== batch"
 "$BENCH" "${common[@]}" --steps=0 --export_batch="$batch" | tee -a "$log"
+if [[ -z "${PRECISIONS:-}" ]]; then
+  PRECISIONS=f32
+  grep -q "bf16 native" "$log" && PRECISIONS="f32 bf16"
+fi
 
 # Both sides get the same BLAS environment: OpenBLAS may pick its own kernels.
 free_blas=(-u OPENBLAS_CORETYPE -u OPENBLAS_L2_SIZE)
@@ -71,20 +82,26 @@ twin() {  # twin <label> <env arguments...> -- <twin_bench arguments...>
 }
 
 for round in $(seq "$ROUNDS"); do
-  echo "== round $round: ssli"
-  env "${free_blas[@]}" "$BENCH" "${common[@]}" "${pretext[@]}" --threads=1,2 \
-    --parallel=intra,shards $([[ $round == 1 ]] && echo --gemm_rate) | tee -a "$log"
-  echo "== round $round: pytorch"
-  # The plain configuration is slow and far from PyTorch's best: once.
-  [[ $round == 1 ]] && twin plain "${plain_env[@]}" -- --threads 1,2
-  if [[ -e "$OPENBLAS_DIR/libblas.so.3" ]]; then
-    twin tuned-openblas1 "${tuned_env[@]}" OPENBLAS_NUM_THREADS=1 -- --threads 1
-    twin tuned-openblas2 "${tuned_env[@]}" OPENBLAS_NUM_THREADS=2 -- --threads 1,2
-  else
-    echo "compare_pytorch.sh: no OpenBLAS in $OPENBLAS_DIR (apt-get install libopenblas0-pthread)"
-    twin tuned MALLOC_MMAP_MAX_=0 MALLOC_TRIM_THRESHOLD_=68719476736 MALLOC_TOP_PAD_=1073741824 \
-      -- --threads 1,2
-  fi
+  for precision in $PRECISIONS; do
+    echo "== round $round: ssli precision=$precision"
+    env "${free_blas[@]}" "$BENCH" "${common[@]}" "${pretext[@]}" --threads=1,2 \
+      --parallel=intra,shards --precision="$precision" \
+      $([[ $round == 1 && $precision == f32 ]] && echo --gemm_rate) | tee -a "$log"
+    echo "== round $round: pytorch precision=$precision"
+    p=(--precision "$precision")
+    # The plain configuration is slow and far from PyTorch's best: once.
+    [[ $round == 1 ]] && twin plain "${plain_env[@]}" -- --threads 1,2 "${p[@]}"
+    if [[ -e "$OPENBLAS_DIR/libblas.so.3" ]]; then
+      twin tuned-openblas1 "${tuned_env[@]}" OPENBLAS_NUM_THREADS=1 -- --threads 1 "${p[@]}"
+      twin tuned-openblas2 "${tuned_env[@]}" OPENBLAS_NUM_THREADS=2 -- --threads 1,2 "${p[@]}"
+      twin tuned-mkldnn "${tuned_env[@]}" OPENBLAS_NUM_THREADS=1 -- --threads 1,2 --mode infer \
+        --mkldnn "${p[@]}"
+    else
+      echo "compare_pytorch.sh: no OpenBLAS in $OPENBLAS_DIR (apt-get install libopenblas0-pthread)"
+      twin tuned MALLOC_MMAP_MAX_=0 MALLOC_TRIM_THRESHOLD_=68719476736 MALLOC_TOP_PAD_=1073741824 \
+        -- --threads 1,2 "${p[@]}"
+    fi
+  done
 done
 
 "$PYTHON" - "$log" <<'PYEOF'
@@ -99,12 +116,13 @@ for line in open(sys.argv[1]):
         parallelism.append(fields["cpu_parallelism"])
     if line.startswith(("ssli mode=", "torch config=")) and "scenes_per_s" in fields:
         fields["side"] = line.split()[0]
+        fields.setdefault("precision", "f32")
         rows.append(fields)
 
 def label(r):
     if r["side"] == "ssli":
-        return f"ssli {r['parallel']} threads={r['threads']}"
-    return f"torch {r['config']} threads={r['threads']}"
+        return f"ssli {r['precision']} {r['parallel']} threads={r['threads']}"
+    return f"torch {r['precision']} {r['config']} threads={r['threads']}"
 
 print()
 # The machine is shared: the fastest step of each run is the least disturbed
@@ -112,7 +130,7 @@ print()
 for r in rows:
     r["best_scenes_per_s"] = int(r["batch"]) / (float(r["min_step_ms"]) / 1e3)
 print("cpu_parallelism at each ssli start (2.0 = both cores free): " + " ".join(parallelism))
-print(f"{'mode':6} {'configuration':34} {'scenes/s':>9} {'median/s':>9} {'min ms':>8} {'cpu ms':>8} "
+print(f"{'mode':6} {'configuration':39} {'scenes/s':>9} {'median/s':>9} {'min ms':>8} {'cpu ms':>8} "
       f"{'peak MB':>8}")
 # One row per configuration: its fastest step over all rounds.
 merged = {}
@@ -124,25 +142,31 @@ rows = list(merged.values())
 best = {}
 for r in rows:
     mem = r.get("tape_peak_mb") if r["side"] == "ssli" else r.get("step_rss_mb")
-    print(f"{r['mode']:6} {label(r):34} {r['best_scenes_per_s']:9.2f} {float(r['scenes_per_s']):9.2f} "
+    print(f"{r['mode']:6} {label(r):39} {r['best_scenes_per_s']:9.2f} {float(r['scenes_per_s']):9.2f} "
           f"{float(r['min_step_ms']):8.1f} {float(r['cpu_ms']):8.1f} {float(mem):8.1f}")
-    key = (r["side"], r["mode"])
+    key = (r["side"], r["mode"], r["precision"])
     if key not in best or r["best_scenes_per_s"] > best[key]["best_scenes_per_s"]:
         best[key] = r
 print()
 print("scenes/s from the fastest step, median/s from the median step; peak MB: ssli = tape "
       "arenas (values, adjoints, statistics), torch = process RSS growth during the steps")
-for mode in ("train", "infer"):
-    s, t = best.get(("ssli", mode)), best.get(("torch", mode))
-    if s and t:
-        print(f"best {mode}: {label(s)} {s['best_scenes_per_s']:.2f} scenes/s vs "
-              f"{label(t)} {t['best_scenes_per_s']:.2f} scenes/s")
-s, t = best.get(("ssli", "train")), best.get(("torch", "train"))
+precisions = sorted({r["precision"] for r in rows}, key=lambda p: p != "f32")
+for precision in precisions:
+    for mode in ("train", "infer"):
+        s, t = best.get(("ssli", mode, precision)), best.get(("torch", mode, precision))
+        if s and t:
+            print(f"best {precision} {mode}: {label(s)} {s['best_scenes_per_s']:.2f} scenes/s vs "
+                  f"{label(t)} {t['best_scenes_per_s']:.2f} scenes/s")
+s, t = best.get(("ssli", "train", "f32")), best.get(("torch", "train", "f32"))
 if s and t:
     print(f"train_peak_memory_ratio_ssli_over_pytorch: "
           f"{float(s['tape_peak_mb']) / max(float(t['step_rss_mb']), 1e-9):.2f}")
-for mode, name in (("train", "train_step"), ("infer", "inference")):
-    s, t = best.get(("ssli", mode)), best.get(("torch", mode))
-    if s and t:
-        print(f"{name}_speedup_vs_pytorch: {s['best_scenes_per_s'] / t['best_scenes_per_s']:.2f}")
+# Best against best at the same precision (f32 lines keep their old names).
+for precision in precisions:
+    prefix = "" if precision == "f32" else precision + "_"
+    for mode, name in (("train", "train_step"), ("infer", "inference")):
+        s, t = best.get(("ssli", mode, precision)), best.get(("torch", mode, precision))
+        if s and t:
+            print(f"{prefix}{name}_speedup_vs_pytorch: "
+                  f"{s['best_scenes_per_s'] / t['best_scenes_per_s']:.2f}")
 PYEOF

@@ -13,7 +13,7 @@
 //                    [--actors=15] [--nodes=600] [--scales=1] [--pretext]
 //                    [--mode=train,infer] [--cache=FILE] [--export_batch=FILE]
 //                    [--gemm_rate] [--profile] [--parallel=intra,shards] [--shards_per_thread=1]
-//                    [--map_rows=read|all]
+//                    [--map_rows=read|all] [--precision=f32|bf16]
 //
 // --map_rows=all runs MapNet on every lane node (the reference order)
 // instead of only the rows M2A reads (nets/map_rows.h, the default).
@@ -44,9 +44,11 @@
 #include "bench/nets_batch_file.h"
 #include "io/dataset_cache.h"
 #include "io/scene_tensors.h"
+#include "nets/isa.h"
 #include "nets/kernels/kernels.h"
 #include "nets/map_net.h"
 #include "nets/ops_basic.h"
+#include "nets/precision.h"
 #include "nets/sharded_step.h"
 #include "nets/ssli_net.h"
 #include "nets/synthetic_scene.h"
@@ -73,6 +75,7 @@ struct Flags {
   std::vector<std::string> parallel = {"intra", "shards"};
   int shards_per_thread = 1;
   MapNetRows map_rows = MapNetRows::kReadByM2A;
+  Precision precision = Precision::kFloat32;
 };
 
 std::vector<std::string> Split(const std::string& s) {
@@ -111,7 +114,13 @@ bool ParseFlags(int argc, char** argv, Flags* f) {
     else if (key == "--profile") f->profile = true;
     else if (key == "--parallel") f->parallel = Split(value);
     else if (key == "--shards_per_thread") f->shards_per_thread = std::stoi(value);
-    else if (key == "--map_rows" && (value == "read" || value == "all"))
+    else if (key == "--precision") {
+      std::string error;
+      if (!ParsePrecision(value, &f->precision, &error)) {
+        std::fprintf(stderr, "nets_train_bench: --precision: %s\n", error.c_str());
+        return false;
+      }
+    } else if (key == "--map_rows" && (value == "read" || value == "all"))
       f->map_rows = value == "all" ? MapNetRows::kAll : MapNetRows::kReadByM2A;
     else {
       std::fprintf(stderr, "nets_train_bench: unknown flag %s (see the header of %s)\n",
@@ -405,11 +414,12 @@ void Run(const Flags& flags, int scale, const Batch& b) {
         const TapeMemory mem = tape.memory();
         const double peak_mb = (sharded ? step.peak_bytes() : mem.peak_bytes) / 1048576.0;
         std::printf(
-            "ssli mode=%s parallel=%s threads=%d batch=%d scale=%d actors=%d nodes=%d edges=%d "
+            "ssli mode=%s precision=%s parallel=%s threads=%d batch=%d scale=%d actors=%d nodes=%d edges=%d "
             "pretext=%d step_ms=%.1f min_step_ms=%.1f cpu_ms=%.1f scenes_per_s=%.2f "
             "gemm_gflop_per_step=%.2f gemm_gflop_per_s=%.1f tape_peak_mb=%.1f rss_peak_mb=%.1f "
             "page_faults_per_step=%ld\n",
-            mode.c_str(), parallel.c_str(), threads, b.batch.num_scenes(), scale,
+            mode.c_str(), PrecisionName(flags.precision), parallel.c_str(), threads,
+            b.batch.num_scenes(), scale,
             b.batch.num_actors(), b.batch.graph.num_nodes(), edges, flags.pretext ? 1 : 0,
             1e3 * step_s, 1e3 * *std::min_element(times.begin(), times.end()),
             1e3 * Median(cpu_times), b.batch.num_scenes() / step_s, flops / 1e9,
@@ -445,8 +455,12 @@ void Run(const Flags& flags, int scale, const Batch& b) {
 int Main(int argc, char** argv) {
   Flags flags;
   if (!ParseFlags(argc, argv, &flags)) return 2;
-  std::printf("ssli kernels=\"%s\" gemm=%s params=%lld\n", kernels::BuildDescription(),
-              kernels::GemmBackend(),
+  std::string error;
+  if (!UsePrecision(flags.precision, &error)) {
+    std::fprintf(stderr, "nets_train_bench: --precision: %s\n", error.c_str());
+    return 2;
+  }
+  std::printf("ssli isa=\"%s\" params=%lld\n", DescribeIsa().c_str(),
               static_cast<long long>(SsliNet(NetConfig{}).layout().size()));
   {
     NetConfig config;
@@ -471,7 +485,6 @@ int Main(int argc, char** argv) {
   }
   for (int scale : flags.scales) {
     Batch b;
-    std::string error;
     if (!LoadScenes(flags, scale, &b, &error)) {
       std::fprintf(stderr, "nets_train_bench: %s\n", error.c_str());
       return 1;

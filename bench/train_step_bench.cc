@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "io/dataset_cache.h"
+#include "nets/isa.h"
 #include "nets/kernels/kernels.h"
 #include "nets/ssli_net.h"
 #include "solver/adam_solver.h"
@@ -156,12 +157,12 @@ int Run(const Flags& flags) {
     std::printf(
         "ssli threads=%d batch=%d variant=%s pretext=%s params=%lld steps=%zu step_ms=%.1f "
         "min_step_ms=%.1f cpu_ms=%.1f data_ms=%.1f forward_ms=%.1f backward_ms=%.1f update_ms=%.1f "
-        "scenes_per_s=%.2f kernels=\"%s\"\n",
+        "scenes_per_s=%.2f isa=\"%s\"\n",
         threads, flags.batch, flags.variant.c_str(), flags.pretext.c_str(),
         static_cast<long long>(params.size()), step.size(), 1e3 * Median(step),
         1e3 * *std::min_element(step.begin(), step.end()), 1e3 * Median(cpu_step),
         1e3 * Median(data), 1e3 * Median(forward), 1e3 * Median(backward), 1e3 * Median(update),
-        flags.batch / Median(step), nets::kernels::BuildDescription());
+        flags.batch / Median(step), nets::DescribeIsa().c_str());
     std::fflush(stdout);
   }
   return 0;

@@ -31,6 +31,7 @@
 #include "bin/ablation_worker.h"
 #include "bin/command.h"
 #include "bin/common_flags.h"
+#include "bin/precision_flag.h"
 #include "solver/ablation_plan.h"
 
 DEFINE_string(nonint, "", "labeled non-interactive validation cache (ni-minFDE_6); empty: none");
@@ -72,6 +73,7 @@ solver::AblationOptions OptionsFromFlags() {
   o.decayed_learning_rate = FLAGS_lr_decayed;
   o.net_width = FLAGS_net_width;
   o.validation_points = FLAGS_val_points;
+  o.precision = FLAGS_precision;
   return o;
 }
 
@@ -103,7 +105,7 @@ int RunAblate(const std::vector<std::string>& args) {
   study.map = FLAGS_map;
   study.figure_scenes = FLAGS_figure_scenes;
   std::string error;
-  if (!study.plan.IsValid(&error)) {
+  if (!study.plan.IsValid(&error) || !ApplyPrecisionFlag(&error)) {
     std::cerr << "ssli ablate: " << error << "\n";
     return 2;
   }
@@ -124,4 +126,4 @@ int RunAblate(const std::vector<std::string>& args) {
 SSLI_REGISTER_COMMAND(ablate,
                       "the paper's ablation study: train and evaluate every variant and seed, "
                       "write Tables I and II (resumable)",
-                      "out,data,map,train,val,batch_size,net_width,lr,lr_decayed", ssli::RunAblate);
+                      "out,data,map,train,val,batch_size,net_width,lr,lr_decayed,precision", ssli::RunAblate);

@@ -60,6 +60,7 @@ std::vector<std::string> AblationWorkerArguments(const solver::AblationOptions& 
           "--lr=" + Exact(o.learning_rate),
           "--lr_decayed=" + Exact(o.decayed_learning_rate),
           "--val_points=" + std::to_string(o.validation_points),
+          "--precision=" + o.precision,
           "--worker=" + key};
 }
 

@@ -16,4 +16,7 @@ DEFINE_string(val, "",
 DEFINE_int32(batch_size, 32, "scenes per batch (adam; paper: 32); the fixed batch size (lbfgs)");
 DEFINE_double(lr, 1e-3, "Adam learning rate (paper: 1e-3)");
 DEFINE_double(lr_decayed, 1e-4, "learning rate after the decay point (paper: 1e-4)");
+DEFINE_string(precision, "f32",
+              "products: f32, or bf16 (bfloat16 operands; float32 accumulation, weights and "
+              "optimiser state; needs a CPU with AVX512_BF16)");
 DEFINE_int32(net_width, 128, "network width (SPEC §5: 128; smaller for quick experiments)");

@@ -20,3 +20,4 @@ DECLARE_int32(batch_size);  // scenes per training batch
 DECLARE_double(lr);         // Adam learning rate ...
 DECLARE_double(lr_decayed);  // ... after the decay point
 DECLARE_int32(net_width);   // network width (SPEC §5: 128)
+DECLARE_string(precision);  // f32 or bf16 products (nets/precision.h; bin/precision_flag.h)

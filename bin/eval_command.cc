@@ -18,6 +18,7 @@
 
 #include "bin/command.h"
 #include "bin/common_flags.h"
+#include "bin/precision_flag.h"
 #include "bin/eval_model.h"
 #include "metrics/eval_run.h"
 
@@ -41,13 +42,17 @@ int RunEvalCommand(const std::vector<std::string>&) {
     std::cerr << "ssli eval: give exactly one of --model and --predictions\n";
     return 2;
   }
+  std::string error;
+  if (!ApplyPrecisionFlag(&error)) {
+    std::cerr << "ssli eval: " << error << "\n";
+    return 2;
+  }
   EvalOptions eval;
   eval.cache_path = FLAGS_data;
   eval.out_dir = FLAGS_out;
   eval.threads = FLAGS_eval_threads;
   eval.write_h5 = FLAGS_h5;
   eval.per_scene_json = FLAGS_eval_scenes;
-  std::string error;
   EvalSummary summary;
   bool ok = false;
   if (!FLAGS_model.empty()) {
@@ -83,4 +88,4 @@ int RunEvalCommand(const std::vector<std::string>&) {
 
 SSLI_REGISTER_COMMAND(
     eval, "SPEC §7 metrics of a model or a predictions.csv on a dataset cache (--data=CACHE)",
-    "data,out", ssli::RunEvalCommand);
+    "data,out,precision", ssli::RunEvalCommand);

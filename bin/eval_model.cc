@@ -13,6 +13,7 @@
 #include <utility>
 #include <vector>
 
+#include "nets/isa.h"
 #include "nets/kernels/kernels.h"
 #include "nets/net_config.h"
 #include "solver/predict.h"
@@ -74,6 +75,7 @@ bool EvaluateModelOnCache(const EvalModelOptions& options, EvalSummary* summary,
 
   EvalOptions eval = options.eval;
   if (eval.source.empty()) eval.source = "model " + options.checkpoint_path;
+  eval.isa = nets::DescribeIsa();
   eval.table_model = std::filesystem::path(options.checkpoint_path).stem().string();
   DescribeNet(trained.net->config(), &eval);
   CacheEvaluation evaluation;

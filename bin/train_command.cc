@@ -15,6 +15,7 @@
 
 #include "bin/command.h"
 #include "bin/common_flags.h"
+#include "bin/precision_flag.h"
 #include "solver/net_trainer.h"
 #include "solver/net_variant.h"
 
@@ -52,6 +53,10 @@ int RunTrain(const std::vector<std::string>& args) {
     return 2;
   }
   std::string error;
+  if (!ApplyPrecisionFlag(&error)) {
+    std::cerr << "ssli train: " << error << "\n";
+    return 2;
+  }
   solver::NetTrainingOptions options;
   options.train_cache = FLAGS_train;
   options.val_cache = FLAGS_val;
@@ -110,4 +115,4 @@ int RunTrain(const std::vector<std::string>& args) {
 }  // namespace ssli
 
 SSLI_REGISTER_COMMAND(train, "train the network on a labeled cache (checkpoints, logs, reports)",
-                      "out,seed,train,val,batch_size,net_width,lr,lr_decayed", ssli::RunTrain);
+                      "out,seed,train,val,batch_size,net_width,lr,lr_decayed,precision", ssli::RunTrain);

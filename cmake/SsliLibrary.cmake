@@ -31,3 +31,13 @@ function(ssli_test name)
     SSLI_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
+
+# ssli_test_avx2_path(NAME): runs the test executable NAME once more, whole,
+# on the AVX2 path -- the nets kernels and oneDNN capped at AVX2
+# (nets/kernels/kernels.h), as on an AVX2-only node. For the tests that run
+# the network's kernels.
+function(ssli_test_avx2_path name)
+  add_test(NAME ${name}.avx2_path COMMAND ${name} --gtest_brief=1)
+  set_tests_properties(${name}.avx2_path PROPERTIES TIMEOUT 600
+    ENVIRONMENT "SSLI_MAX_CPU_ISA=AVX2;ONEDNN_MAX_CPU_ISA=AVX2")
+endfunction()

@@ -286,6 +286,7 @@ bool CacheEvaluation::Finish(EvalSummary* summary, std::string* error) {
   run["scoring_seconds"] = s.scoring_seconds;
   run["predict_seconds"] = s.predict_seconds;
   run["network_gemm_gflop"] = s.network_gemm_gflop;
+  if (!options_.isa.empty()) run["isa"] = options_.isa;
   j["eval"] = std::move(run);
   const std::string metrics_path = JoinPath(options_.out_dir, kMetricsFile);
   if (!WriteFileAtomically(metrics_path, j.dump(2) + "\n", error)) return false;

@@ -76,6 +76,9 @@ struct EvalOptions {
   double cam_distance = kDefaultCamDistance;      // d_CAM (SPEC §7)
   // What is evaluated, for metrics.json: e.g. "model runs/base/best.ckpt".
   std::string source;
+  // What a model ran on, for metrics.json ("eval": "isa"): nets::DescribeIsa()
+  // (CPU, instruction sets, precision); empty for predictions files.
+  std::string isa;
   // The row of the printed tables (MetricsTableRow): model, A2A, pretext.
   std::string table_model = "predictions";
   std::string table_a2a = "-";

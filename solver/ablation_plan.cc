@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
+#include "nets/precision.h"
 #include "solver/adam_solver.h"
 #include "solver/net_variant.h"
 
@@ -60,6 +61,9 @@ bool AblationOptions::IsValid(std::string* error) const {
   }
   if (!(decay_fraction > 0 && decay_fraction <= 1)) return fail("decay_fraction must be in (0, 1]");
   if (net_width < 4 || net_width % 4 != 0) return fail("net_width must be a multiple of 4, >= 4");
+  nets::Precision parsed;
+  std::string precision_error;
+  if (!nets::ParsePrecision(precision, &parsed, &precision_error)) return fail(precision_error);
   if (validation_points < 1) return fail("validation_points must be >= 1");
   if (checkpoint_every < 0) return fail("checkpoint_every must be >= 0");
   return true;
@@ -77,6 +81,8 @@ std::string AblationOptions::PlanJson() const {
   j["decay_fraction"] = decay_fraction;
   j["net_width"] = net_width;
   j["validation_points"] = validation_points;
+  // Only when not the default, so that f32 studies keep their plan.json.
+  if (precision != "f32") j["precision"] = precision;
   return j.dump(2) + "\n";
 }
 

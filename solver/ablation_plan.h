@@ -61,6 +61,7 @@ struct AblationOptions {
   double decay_fraction = 32.0 / 36.0;
   int net_width = 128;                // SPEC §5: 128
   int validation_points = 5;          // learning-curve validations per run (>= 1)
+  std::string precision = "f32";      // products: f32 or bf16 (nets/precision.h)
   int64_t checkpoint_every = 100;     // steps between last.ckpt writes (resumability)
 
   // False with the first invalid field (unknown variant names included).

@@ -6,11 +6,18 @@ optimiser. Inference is the forward pass under torch.no_grad().
 
     /usr/bin/python3 bench/pytorch/twin_bench.py BATCH_FILE [--threads 1,2]
         [--steps 6] [--warmup 2] [--mode train,infer] [--pretext] [--flops]
+        [--precision f32|bf16] [--mkldnn]
 
 Prints one line per measurement starting with "torch", key=value pairs.
 Thread count = torch.set_num_threads; the BLAS and its own threads come from
 the environment (LD_LIBRARY_PATH, OPENBLAS_NUM_THREADS), reported as blas=.
+--precision bf16 runs forward under torch.autocast("cpu", dtype=torch.bfloat16)
+(bf16 products through oneDNN, float32 master weights; the backward follows
+the autocast graph), the counterpart of ssli's --precision=bf16. --mkldnn
+(inference only) converts the Linear and Conv1d layers to oneDNN's blocked
+layout (torch.utils.mkldnn.to_mkldnn) and reports mkldnn=1.
 """
+import contextlib
 import argparse
 import json
 import os
@@ -22,6 +29,7 @@ import time
 
 import numpy as np
 import torch
+import torch.utils.mkldnn
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import ssli_twin  # noqa: E402
@@ -95,7 +103,25 @@ def main():
     parser.add_argument("--mode", default="train,infer")
     parser.add_argument("--pretext", action="store_true")
     parser.add_argument("--flops", action="store_true", help="count FLOPs with torch.profiler")
+    parser.add_argument("--precision", default="f32", choices=("f32", "bf16"))
+    parser.add_argument("--mkldnn", action="store_true",
+                        help="inference with oneDNN-layout Linear/Conv1d weights")
     args = parser.parse_args()
+    if args.mkldnn and args.mode != "infer":
+        parser.error("--mkldnn is for --mode infer only (oneDNN-layout modules have no backward)")
+    if args.precision == "bf16" and not torch.backends.mkldnn.is_available():
+        parser.error("--precision bf16 needs PyTorch built with oneDNN (mkldnn)")
+
+    if args.precision == "bf16":
+        # PyTorch 1.13's CPU autocast leaves group_norm out of its float32 list, and then
+        # refuses bf16 inputs with float32 weights: normalise in float32, as ssli does.
+        group_norm = torch.nn.GroupNorm.forward
+        torch.nn.GroupNorm.forward = lambda self, x: group_norm(self, x.float())
+
+    def autocast():
+        if args.precision == "bf16":
+            return torch.autocast("cpu", dtype=torch.bfloat16)
+        return contextlib.nullcontext()
 
     scenes = read_batch_file(args.batch)
     batch = ssli_twin.batch_from_arrays(scenes, dtype=torch.float32)
@@ -105,6 +131,9 @@ def main():
     torch.manual_seed(1)
     net = ssli_twin.Net(cfg)
     params = sum(p.numel() for p in net.parameters())
+    if args.mkldnn:
+        net.eval()
+        net = torch.utils.mkldnn.to_mkldnn(net)
     actors = len(batch["ctrs"])
     nodes = len(batch["graph"]["ctrs"])
     weights = {}
@@ -112,7 +141,8 @@ def main():
     print(f"torch version={torch.__version__} params={params} blas={blas_in_use()} "
           f"openblas_threads={os.environ.get('OPENBLAS_NUM_THREADS', 'default')} "
           f"coretype={os.environ.get('OPENBLAS_CORETYPE', 'auto')} "
-          f"malloc_tuned={int('MALLOC_TOP_PAD_' in os.environ)} base_rss_mb={base_rss:.1f}",
+          f"malloc_tuned={int('MALLOC_TOP_PAD_' in os.environ)} base_rss_mb={base_rss:.1f} "
+          f"precision={args.precision} mkldnn={int(args.mkldnn)}",
           flush=True)
     for mode in args.mode.split(","):
         train = mode == "train"
@@ -123,10 +153,12 @@ def main():
                 t0, c0 = time.perf_counter(), time.process_time()
                 if train:
                     net.zero_grad(set_to_none=True)
-                    out = net(batch)
-                    weighted_loss(out, weights, cfg["pretext"]).backward()
+                    with autocast():
+                        out = net(batch)
+                        loss = weighted_loss(out, weights, cfg["pretext"])
+                    loss.backward()
                 else:
-                    with torch.no_grad():
+                    with torch.no_grad(), autocast():
                         net(batch)
                 if step >= args.warmup:
                     times.append(time.perf_counter() - t0)
@@ -138,13 +170,16 @@ def main():
                 with profile(activities=[ProfilerActivity.CPU], with_flops=True) as prof:
                     if train:
                         net.zero_grad(set_to_none=True)
-                        weighted_loss(net(batch), weights, cfg["pretext"]).backward()
+                        with autocast():
+                            loss = weighted_loss(net(batch), weights, cfg["pretext"])
+                        loss.backward()
                     else:
-                        with torch.no_grad():
+                        with torch.no_grad(), autocast():
                             net(batch)
                 total = sum(e.flops for e in prof.key_averages() if e.flops)
                 gflop = f" profiler_gflop_per_step={total / 1e9:.2f}"
-            print(f"torch mode={mode} threads={threads} batch={len(scenes)} actors={actors} "
+            print(f"torch mode={mode} precision={args.precision} mkldnn={int(args.mkldnn)} "
+                  f"threads={threads} batch={len(scenes)} actors={actors} "
                   f"nodes={nodes} pretext={int(args.pretext)} step_ms={1e3 * step_s:.1f} "
                   f"min_step_ms={1e3 * min(times):.1f} cpu_ms={1e3 * statistics.median(cpu):.1f} "
                   f"scenes_per_s={len(scenes) / step_s:.2f} rss_peak_mb={peak_rss_mb():.1f} "

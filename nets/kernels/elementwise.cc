@@ -3,10 +3,10 @@
 
 #include <cstring>
 
-#include "nets/kernels/kernels.h"
+#include "nets/kernels/isa_kernels.h"
 #include "nets/kernels/partial_sums.h"
 
-namespace ssli::nets::kernels {
+namespace ssli::nets::kernels::SSLI_KERNEL_ISA {
 namespace {
 
 using internal::Parallel;
@@ -165,4 +165,4 @@ void SegmentSumRowsImpl(int64_t rows, int64_t cols, const T* src, int64_t lds,
 SSLI_DEFINE_ELEMENTWISE(float)
 SSLI_DEFINE_ELEMENTWISE(double)
 
-}  // namespace ssli::nets::kernels
+}  // namespace ssli::nets::kernels::SSLI_KERNEL_ISA

@@ -10,10 +10,10 @@
 #include <cmath>
 #include <vector>
 
-#include "nets/kernels/kernels.h"
+#include "nets/kernels/isa_kernels.h"
 #include "nets/kernels/partial_sums.h"
 
-namespace ssli::nets::kernels {
+namespace ssli::nets::kernels::SSLI_KERNEL_ISA {
 namespace {
 
 struct Blocks {
@@ -180,4 +180,4 @@ void BackwardImpl(const GroupNormShape& s, const T* dy, const T* y, const T* xha
 SSLI_DEFINE_GROUP_NORM(float)
 SSLI_DEFINE_GROUP_NORM(double)
 
-}  // namespace ssli::nets::kernels
+}  // namespace ssli::nets::kernels::SSLI_KERNEL_ISA

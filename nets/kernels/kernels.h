@@ -1,13 +1,21 @@
-// Hot numeric kernels of the nets/ tape, compiled for this machine.
+// Hot numeric kernels of the nets/ tape: the raw-array boundary of the
+// ssli_nets_kernels shared library.
 //
-// This header is the raw-array boundary of the ssli_nets_kernels shared
-// library, which is built with -march=native (AVX-512 or AVX2, whatever the
-// build machine has) and OpenMP while the rest of the project is built for
-// baseline x86-64 (see ../shared/BUILD_NOTES.md: Eigen objects must never
-// cross between code compiled with different SIMD flags). Only pointers,
-// sizes and flags cross it; the library hides every other symbol
-// (-fvisibility=hidden), so its native Eigen instantiations can never be
-// merged with baseline ones.
+// The rest of the project is built for baseline x86-64 and must never share
+// Eigen objects with code compiled with other SIMD flags (see
+// ../shared/BUILD_NOTES.md), so only pointers, sizes and flags cross this
+// header, and the library hides every other symbol (-fvisibility=hidden).
+//
+// One binary runs on every x86-64-v3 (AVX2 + FMA) CPU and uses AVX-512
+// where the CPU has it (README.md, "Kernels and precision"):
+//  - float products go to oneDNN (dnnl_sgemm, or the matmul primitive for
+//    bf16 inputs), which picks its instruction set at run time;
+//  - our own kernels (GroupNorm, element-wise, im2col, thin products) are
+//    compiled twice, for x86-64-v3 and x86-64-v4 (AVX-512), into two hidden
+//    libraries; the first call picks one for the CPU (isa_dispatch.cc).
+// SSLI_MAX_CPU_ISA=AVX2 in the environment forces the x86-64-v3 kernels and
+// caps oneDNN at AVX2 too (as ONEDNN_MAX_CPU_ISA=AVX2 would), to test the
+// AVX2 path on an AVX-512 machine.
 //
 // All matrices are row-major with an explicit leading dimension (the stride
 // between rows, in elements). Every kernel exists for float (training) and
@@ -25,18 +33,34 @@
 
 namespace ssli::nets::kernels {
 
-// Threads used by every kernel (OpenMP and Eigen's parallel GEMM). >= 1.
+// Threads used by every kernel (OpenMP, oneDNN and Eigen's parallel GEMM,
+// which all run on the one OpenMP runtime: a kernel called inside a parallel
+// region runs on its calling thread only). >= 1.
 SSLI_KERNEL_API void SetNumThreads(int threads);
 SSLI_KERNEL_API int NumThreads();
 // Floating-point operations (2 m n k per product) of all Gemm calls since
 // the last reset: the dominant work of a training step, for benchmarks.
 SSLI_KERNEL_API int64_t GemmFlops();
-// "eigen", or "openblas+eigen" when float products may go to OpenBLAS (gemm.cc).
-SSLI_KERNEL_API const char* GemmBackend();
 SSLI_KERNEL_API void ResetGemmFlops();
-// The instruction set and threading the library was built with, e.g.
-// "AVX512F AVX2 FMA, OpenMP".
-SSLI_KERNEL_API const char* BuildDescription();
+// Where float products go: "onednn" (default) or "eigen" (SSLI_GEMM=eigen in
+// the environment, a reference for benchmarks); gemm.cc.
+SSLI_KERNEL_API const char* GemmBackend();
+
+// Inputs of the float products with k > 4 (gemm.cc). kBfloat16 rounds both
+// operands to bfloat16 (round to nearest even) and accumulates in float32
+// into a float32 C: the mixed precision of `--precision=bf16`. Weights,
+// gradients and optimiser state stay float32; double products (gradient
+// checks) are never affected. Process-wide; set it before starting threads.
+enum class GemmPrecision { kFloat32, kBfloat16 };
+SSLI_KERNEL_API void SetGemmPrecision(GemmPrecision precision);
+SSLI_KERNEL_API GemmPrecision CurrentGemmPrecision();
+// True when the CPU multiplies bfloat16 natively (AVX512_BF16, or AMX) and
+// no ISA cap hides it: oneDNN would otherwise emulate it, slower than float32.
+SSLI_KERNEL_API bool CpuHasBfloat16();
+
+// The instruction sets in use, e.g. "kernels x86-64-v4 (AVX-512), oneDNN
+// 2.6.3 avx512_core_bf16, bf16 native" (isa_dispatch.cc).
+SSLI_KERNEL_API const char* IsaDescription();
 
 // Shape of a GroupNorm input: `rows` x `cols` values; a *sample* is
 // `rows_per_sample` consecutive rows (1 for an (N, C) input, L for the
@@ -51,59 +75,64 @@ struct GroupNormShape {
   int64_t groups = 1;
 };
 
-#define SSLI_DECLARE_KERNELS(T)                                                                   \
-  /* C = alpha * op(A) * op(B) + beta * C; op(A) is m x k, op(B) is k x n. beta == 0 never     \
-     reads C (it may hold garbage). */                                                          \
-  SSLI_KERNEL_API void Gemm(bool trans_a, bool trans_b, int64_t m, int64_t n, int64_t k,        \
-                            T alpha, const T* a, int64_t lda, const T* b, int64_t ldb, T beta,  \
-                            T* c, int64_t ldc);                                                 \
-  /* y = act(gamma * xhat + beta + residual), xhat = (x - mean) * inv_std per (sample, group),   \
-     inv_std = 1 / sqrt(var + eps) (biased variance). residual may be null; act is ReLU when     \
-     `relu`. Stores xhat (rows x cols) and inv_std (one per sample and group) for backward;     \
-     xhat may alias x. */                                                                       \
-  SSLI_KERNEL_API void GroupNormForward(const GroupNormShape& shape, const T* x, const T* gamma, \
-                                        const T* beta, const T* residual, bool relu, T eps,     \
-                                        T* xhat, T* inv_std, T* y);                             \
-  /* Adjoints of GroupNormForward given dy. dx and dresidual may be null (not needed);         \
-     dgamma and dbeta always accumulate. y is only read when `relu`. */                         \
-  SSLI_KERNEL_API void GroupNormBackward(                                                       \
-      const GroupNormShape& shape, const T* dy, const T* y, const T* xhat, const T* inv_std,   \
-      const T* gamma, bool relu, T* dx, bool accumulate_dx, T* dresidual,                       \
-      bool accumulate_residual, T* dgamma, T* dbeta);                                           \
-  /* y = max(x, 0); NaN -> NaN. */                                                              \
-  SSLI_KERNEL_API void Relu(int64_t n, const T* x, T* y);                                       \
-  /* dx (+)= dy where y > 0. */                                                                 \
-  SSLI_KERNEL_API void ReluBackward(int64_t n, const T* y, const T* dy, T* dx, bool accumulate); \
-  /* dst (+)= scale * src. */                                                                   \
-  SSLI_KERNEL_API void Scale(int64_t n, T scale, const T* src, T* dst, bool accumulate);        \
-  /* y = a + b. */                                                                              \
-  SSLI_KERNEL_API void Add(int64_t n, const T* a, const T* b, T* y);                            \
-  /* y (rows x cols) = x + b broadcast over rows (b has cols entries). y may alias x. */        \
-  SSLI_KERNEL_API void AddRowVector(int64_t rows, int64_t cols, const T* x, const T* b, T* y);  \
-  /* out[c] (+)= sum_r x[r][c]. */                                                              \
-  SSLI_KERNEL_API void ColumnSums(int64_t rows, int64_t cols, const T* x, int64_t ldx, T* out,   \
-                                  bool accumulate);                                             \
-  /* dst row i (+)= src row index[i], i < n; rows have `cols` values, strides lds / ldd. */     \
-  SSLI_KERNEL_API void GatherRows(int64_t n, int64_t cols, const T* src, int64_t lds,           \
-                                  const int32_t* index, T* dst, int64_t ldd, bool accumulate);  \
-  /* dst row index[i] += src row i, i < n (serial: repeated indices are summed in order). */    \
-  SSLI_KERNEL_API void ScatterAddRows(int64_t n, int64_t cols, const T* src, int64_t lds,       \
-                                      const int32_t* index, T* dst, int64_t ldd);               \
-  /* Compressed-row sum: dst row r (+)= sum over e in [offsets[r], offsets[r+1]) of src row    \
-     index[e], r < rows. Rows are independent, so this runs in parallel; a row with an empty    \
-     range gets 0 (or is left unchanged when accumulating). */                                  \
-  SSLI_KERNEL_API void SegmentSumRows(int64_t rows, int64_t cols, const T* src, int64_t lds,    \
-                                      const int32_t* offsets, const int32_t* index, T* dst,     \
-                                      int64_t ldd, bool accumulate);                            \
-  /* Conv1d columns in the time-major layout (nets/ops_sequence.h): x is (n*steps, c), cols    \
-     (n*out_steps, c*kernel) with column ci*kernel + k of row (s, l) = x[s*steps + l*stride +  \
+// The kernels compiled once per instruction set (isa_kernels.h declares
+// the per-ISA copies with this list).
+#define SSLI_DECLARE_ISA_KERNELS(T)                                                                \
+  /* y = act(gamma * xhat + beta + residual), xhat = (x - mean) * inv_std per (sample, group),     \
+     inv_std = 1 / sqrt(var + eps) (biased variance). residual may be null; act is ReLU when       \
+     `relu`. Stores xhat (rows x cols) and inv_std (one per sample and group) for backward;        \
+     xhat may alias x. */                                                                          \
+  SSLI_KERNEL_API void GroupNormForward(const GroupNormShape& shape, const T* x, const T* gamma,   \
+                                        const T* beta, const T* residual, bool relu, T eps,        \
+                                        T* xhat, T* inv_std, T* y);                                \
+  /* Adjoints of GroupNormForward given dy. dx and dresidual may be null (not needed);             \
+     dgamma and dbeta always accumulate. y is only read when `relu`. */                            \
+  SSLI_KERNEL_API void GroupNormBackward(const GroupNormShape& shape, const T* dy, const T* y,     \
+                                         const T* xhat, const T* inv_std, const T* gamma,          \
+                                         bool relu, T* dx, bool accumulate_dx, T* dresidual,       \
+                                         bool accumulate_residual, T* dgamma, T* dbeta);           \
+  /* y = max(x, 0); NaN -> NaN. */                                                                 \
+  SSLI_KERNEL_API void Relu(int64_t n, const T* x, T* y);                                          \
+  /* dx (+)= dy where y > 0. */                                                                    \
+  SSLI_KERNEL_API void ReluBackward(int64_t n, const T* y, const T* dy, T* dx, bool accumulate);   \
+  /* dst (+)= scale * src. */                                                                      \
+  SSLI_KERNEL_API void Scale(int64_t n, T scale, const T* src, T* dst, bool accumulate);           \
+  /* y = a + b. */                                                                                 \
+  SSLI_KERNEL_API void Add(int64_t n, const T* a, const T* b, T* y);                               \
+  /* y (rows x cols) = x + b broadcast over rows (b has cols entries). y may alias x. */           \
+  SSLI_KERNEL_API void AddRowVector(int64_t rows, int64_t cols, const T* x, const T* b, T* y);     \
+  /* out[c] (+)= sum_r x[r][c]. */                                                                 \
+  SSLI_KERNEL_API void ColumnSums(int64_t rows, int64_t cols, const T* x, int64_t ldx, T* out,     \
+                                  bool accumulate);                                                \
+  /* dst row i (+)= src row index[i], i < n; rows have `cols` values, strides lds / ldd. */        \
+  SSLI_KERNEL_API void GatherRows(int64_t n, int64_t cols, const T* src, int64_t lds,              \
+                                  const int32_t* index, T* dst, int64_t ldd, bool accumulate);     \
+  /* dst row index[i] += src row i, i < n (serial: repeated indices are summed in order). */       \
+  SSLI_KERNEL_API void ScatterAddRows(int64_t n, int64_t cols, const T* src, int64_t lds,          \
+                                      const int32_t* index, T* dst, int64_t ldd);                  \
+  /* Compressed-row sum: dst row r (+)= sum over e in [offsets[r], offsets[r+1]) of src row        \
+     index[e], r < rows. Rows are independent, so this runs in parallel; a row with an empty       \
+     range gets 0 (or is left unchanged when accumulating). */                                     \
+  SSLI_KERNEL_API void SegmentSumRows(int64_t rows, int64_t cols, const T* src, int64_t lds,       \
+                                      const int32_t* offsets, const int32_t* index, T* dst,        \
+                                      int64_t ldd, bool accumulate);                               \
+  /* Conv1d columns in the time-major layout (nets/ops_sequence.h): x is (n*steps, c), cols        \
+     (n*out_steps, c*kernel) with column ci*kernel + k of row (s, l) = x[s*steps + l*stride +      \
      k - padding][ci], zero outside the sequence. Col2Im1d adds the columns back (its adjoint). */ \
-  SSLI_KERNEL_API void Im2Col1d(int64_t n, int64_t steps, int64_t c, int64_t kernel,           \
-                                int64_t stride, int64_t padding, int64_t out_steps, const T* x, \
-                                T* cols);                                                       \
-  SSLI_KERNEL_API void Col2Im1d(int64_t n, int64_t steps, int64_t c, int64_t kernel,           \
-                                int64_t stride, int64_t padding, int64_t out_steps,             \
-                                const T* cols, T* dx, bool accumulate);
+  SSLI_KERNEL_API void Im2Col1d(int64_t n, int64_t steps, int64_t c, int64_t kernel,               \
+                                int64_t stride, int64_t padding, int64_t out_steps, const T* x,    \
+                                T* cols);                                                          \
+  SSLI_KERNEL_API void Col2Im1d(int64_t n, int64_t steps, int64_t c, int64_t kernel,               \
+                                int64_t stride, int64_t padding, int64_t out_steps, const T* cols, \
+                                T* dx, bool accumulate);
+
+#define SSLI_DECLARE_KERNELS(T)                                                                   \
+  /* C = alpha * op(A) * op(B) + beta * C; op(A) is m x k, op(B) is k x n. beta == 0 never        \
+     reads C (it may hold garbage). */                                                            \
+  SSLI_KERNEL_API void Gemm(bool trans_a, bool trans_b, int64_t m, int64_t n, int64_t k, T alpha, \
+                            const T* a, int64_t lda, const T* b, int64_t ldb, T beta, T* c,       \
+                            int64_t ldc);                                                         \
+  SSLI_DECLARE_ISA_KERNELS(T)
 
 SSLI_DECLARE_KERNELS(float)
 SSLI_DECLARE_KERNELS(double)

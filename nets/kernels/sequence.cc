@@ -1,10 +1,10 @@
 // Im2Col1d / Col2Im1d of kernels.h.
 #include <cstring>
 
-#include "nets/kernels/kernels.h"
+#include "nets/kernels/isa_kernels.h"
 #include "nets/kernels/partial_sums.h"
 
-namespace ssli::nets::kernels {
+namespace ssli::nets::kernels::SSLI_KERNEL_ISA {
 namespace {
 
 template <typename T>
@@ -63,4 +63,4 @@ void Col2ImImpl(int64_t n, int64_t steps, int64_t c, int64_t kernel, int64_t str
 SSLI_DEFINE_SEQUENCE(float)
 SSLI_DEFINE_SEQUENCE(double)
 
-}  // namespace ssli::nets::kernels
+}  // namespace ssli::nets::kernels::SSLI_KERNEL_ISA

@@ -1,4 +1,4 @@
-// ThinGemm of thin_gemm.h.
+// ThinGemm of thin_gemm.h, one copy per instruction set (isa_kernels.h).
 #include "nets/kernels/thin_gemm.h"
 
 #include <omp.h>
@@ -6,7 +6,9 @@
 #include <cstddef>
 #include <vector>
 
-namespace ssli::nets::kernels {
+#include "nets/kernels/isa_kernels.h"
+
+namespace ssli::nets::kernels::SSLI_KERNEL_ISA {
 namespace {
 
 // c[j] = beta * c[j] + sum_p s[p] * bp[p * n + j] for one output row, with
@@ -22,8 +24,8 @@ void Row(int64_t n, const T* s, const T* bp, T beta, T* c) {
 }
 
 template <typename T, int K>
-void Rows(bool trans_a, int64_t m, int64_t n, T alpha, const T* a, int64_t lda, const T* bp,
-          T beta, T* c, int64_t ldc) {
+void Rows(bool trans_a, int64_t m, int64_t n, T alpha, const T* a, int64_t lda, const T* bp, T beta,
+          T* c, int64_t ldc) {
   // Rows are independent: split over the kernel threads when called outside
   // a parallel region (as Eigen's GEMM would be), else one thread per call.
   const bool parallel = omp_get_max_threads() > 1 && !omp_in_parallel() && m * n >= 65536;
@@ -35,11 +37,9 @@ void Rows(bool trans_a, int64_t m, int64_t n, T alpha, const T* a, int64_t lda, 
   }
 }
 
-}  // namespace
-
 template <typename T>
-void ThinGemm(bool trans_a, bool trans_b, int64_t m, int64_t n, int64_t k, T alpha, const T* a,
-              int64_t lda, const T* b, int64_t ldb, T beta, T* c, int64_t ldc) {
+void ThinGemmImpl(bool trans_a, bool trans_b, int64_t m, int64_t n, int64_t k, T alpha, const T* a,
+                  int64_t lda, const T* b, int64_t ldb, T beta, T* c, int64_t ldc) {
   // op(B) as a contiguous k x n block: bp[p * n + j] = op(B)_pj.
   thread_local std::vector<T> packed;
   packed.resize(static_cast<size_t>(k * n));
@@ -59,9 +59,18 @@ void ThinGemm(bool trans_a, bool trans_b, int64_t m, int64_t n, int64_t k, T alp
   }
 }
 
-template void ThinGemm<float>(bool, bool, int64_t, int64_t, int64_t, float, const float*, int64_t,
-                              const float*, int64_t, float, float*, int64_t);
-template void ThinGemm<double>(bool, bool, int64_t, int64_t, int64_t, double, const double*,
-                               int64_t, const double*, int64_t, double, double*, int64_t);
+}  // namespace
 
-}  // namespace ssli::nets::kernels
+void ThinGemm(bool trans_a, bool trans_b, int64_t m, int64_t n, int64_t k, float alpha,
+              const float* a, int64_t lda, const float* b, int64_t ldb, float beta, float* c,
+              int64_t ldc) {
+  ThinGemmImpl(trans_a, trans_b, m, n, k, alpha, a, lda, b, ldb, beta, c, ldc);
+}
+
+void ThinGemm(bool trans_a, bool trans_b, int64_t m, int64_t n, int64_t k, double alpha,
+              const double* a, int64_t lda, const double* b, int64_t ldb, double beta, double* c,
+              int64_t ldc) {
+  ThinGemmImpl(trans_a, trans_b, m, n, k, alpha, a, lda, b, ldb, beta, c, ldc);
+}
+
+}  // namespace ssli::nets::kernels::SSLI_KERNEL_ISA

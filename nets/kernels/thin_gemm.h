@@ -20,10 +20,9 @@ namespace ssli::nets::kernels {
 // The largest k that ThinGemm takes; beyond it a blocked GEMM is faster.
 inline constexpr int64_t kThinGemmMaxK = 4;
 
-// C = alpha * op(A) * op(B) + beta * C, row-major, for 1 <= k <= kThinGemmMaxK
-// (the contract of kernels.h's Gemm: beta == 0 never reads C).
-template <typename T>
-void ThinGemm(bool trans_a, bool trans_b, int64_t m, int64_t n, int64_t k, T alpha, const T* a,
-              int64_t lda, const T* b, int64_t ldb, T beta, T* c, int64_t ldc);
+// ThinGemm(trans_a, trans_b, m, n, k, alpha, a, lda, b, ldb, beta, c, ldc) of
+// isa_kernels.h: C = alpha * op(A) * op(B) + beta * C, row-major, for
+// 1 <= k <= kThinGemmMaxK (the contract of kernels.h's Gemm: beta == 0 never
+// reads C). Reached through ThinGemm of isa_dispatch.h.
 
 }  // namespace ssli::nets::kernels

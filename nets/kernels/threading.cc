@@ -1,4 +1,4 @@
-// Thread count and build description of the nets kernels (kernels.h).
+// Thread count of the nets kernels (kernels.h).
 #include <omp.h>
 
 #include <Eigen/Core>
@@ -7,6 +7,7 @@
 
 namespace ssli::nets::kernels {
 
+// oneDNN reads omp_get_max_threads() at each call (OpenMP runtime build).
 void SetNumThreads(int threads) {
   if (threads < 1) threads = 1;
   omp_set_num_threads(threads);
@@ -14,23 +15,5 @@ void SetNumThreads(int threads) {
 }
 
 int NumThreads() { return omp_get_max_threads(); }
-
-const char* BuildDescription() {
-  return ""
-#if defined(__AVX512F__)
-         "AVX512F "
-#endif
-#if defined(__AVX2__)
-         "AVX2 "
-#endif
-#if defined(__FMA__)
-         "FMA "
-#endif
-#if !defined(__AVX2__)
-         "SSE2 "
-#endif
-         "Eigen " EIGEN_MAKESTRING(EIGEN_WORLD_VERSION) "." EIGEN_MAKESTRING(
-             EIGEN_MAJOR_VERSION) "." EIGEN_MAKESTRING(EIGEN_MINOR_VERSION) ", OpenMP";
-}
 
 }  // namespace ssli::nets::kernels

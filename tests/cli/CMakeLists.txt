@@ -146,3 +146,13 @@ add_test(NAME cli.ablate_study
          COMMAND ${CMAKE_COMMAND} -DSSLI=$<TARGET_FILE:ssli> -DSCENES=${SUMO_FIXTURE}/val
                  -DMAPS=${SUMO_FIXTURE}/maps -DOUT=${CLI_OUT}/ablate
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/ablate_study.cmake)
+
+# The AVX2 path (kernels and oneDNN capped at AVX2) and bf16 products give
+# the metrics of the default run within float tolerance (nets/kernels/kernels.h).
+add_test(NAME cli.eval_isa_and_precision
+         COMMAND ${CMAKE_COMMAND} -DSSLI=$<TARGET_FILE:ssli> -DMODEL=${CLI_OUT}/eval_net/last.ckpt
+                 -DCACHE=${EVAL_CACHE} -DMODEL_OUT=${CLI_OUT}/eval_model
+                 -DOUT=${CLI_OUT}/eval_isa -P ${CMAKE_CURRENT_SOURCE_DIR}/eval_isa_precision.cmake)
+set_tests_properties(cli.eval_isa_and_precision PROPERTIES
+  PASS_REGULAR_EXPRESSION "AVX2 path.*metrics agree"
+  FIXTURES_REQUIRED "eval_labels;eval_net;eval_model")

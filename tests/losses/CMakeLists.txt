@@ -1,1 +1,2 @@
 ssli_test(ssli_losses_tests DEPS ssli_losses)
+ssli_test_avx2_path(ssli_losses_tests)

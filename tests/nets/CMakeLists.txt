@@ -1,1 +1,2 @@
 ssli_test(ssli_nets_tests DEPS ssli_nets)
+ssli_test_avx2_path(ssli_nets_tests)

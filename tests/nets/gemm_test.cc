@@ -1,9 +1,11 @@
 // kernels::Gemm against a plain triple loop, for every path it dispatches to:
-// the thin products (k <= kThinGemmMaxK, thin_gemm.h), OpenBLAS/Eigen for
-// float and Eigen for double; all transposes, strided operands, alpha, beta.
+// the thin products (k <= kThinGemmMaxK, thin_gemm.h), oneDNN for float
+// (dnnl_sgemm; the bf16 matmul on bfloat16-rounded operands) and Eigen for
+// double; all transposes, strided operands, alpha, beta.
 #include <cmath>
 #include <limits>
 #include <random>
+#include <type_traits>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -23,8 +25,29 @@ T At(const std::vector<T>& x, int64_t ld, bool trans, int64_t r, int64_t c) {
   return trans ? x[c * ld + r] : x[r * ld + c];
 }
 
+// x rounded to bfloat16 (8 significant bits), to nearest with ties to even:
+// frexp puts x in [0.5, 1) * 2^e, so 8 bits are the integer part of x * 2^8,
+// and nearbyint rounds ties to even in the default rounding mode.
+float RoundedToBfloat16(float x) {
+  int exponent;
+  const double mantissa = std::frexp(static_cast<double>(x), &exponent);
+  return static_cast<float>(std::ldexp(std::nearbyint(std::ldexp(mantissa, 8)), exponent - 8));
+}
+
+// Identity, or the operand rounding of GemmPrecision::kBfloat16 for the
+// products that take it (k > kThinGemmMaxK).
 template <typename T>
-void CheckAgainstLoop(bool trans_a, bool trans_b, Shape s, T alpha, T beta, T tolerance) {
+T AsMultiplied(T x, bool bfloat16) {
+  if constexpr (std::is_same_v<T, float>) {
+    if (bfloat16) return RoundedToBfloat16(x);
+  }
+  return x;
+}
+
+template <typename T>
+void CheckAgainstLoop(bool trans_a, bool trans_b, Shape s, T alpha, T beta, T tolerance,
+                      bool bfloat16 = false) {
+  const bool rounded = bfloat16 && s.k > 4;
   std::mt19937 rng(static_cast<unsigned>(s.m * 131 + s.n * 17 + s.k + trans_a * 2 + trans_b));
   std::uniform_real_distribution<T> uniform(-1, 1);
   // Stored shapes with a few padding columns each, so strides are exercised.
@@ -41,7 +64,8 @@ void CheckAgainstLoop(bool trans_a, bool trans_b, Shape s, T alpha, T beta, T to
     for (int64_t j = 0; j < s.n; ++j) {
       long double sum = 0;
       for (int64_t p = 0; p < s.k; ++p)
-        sum += static_cast<long double>(At(a, lda, trans_a, i, p)) * At(b, ldb, trans_b, p, j);
+        sum += static_cast<long double>(AsMultiplied(At(a, lda, trans_a, i, p), rounded)) *
+               AsMultiplied(At(b, ldb, trans_b, p, j), rounded);
       const long double old = beta == T(0) ? 0 : static_cast<long double>(beta) * c[i * ldc + j];
       expected[i * ldc + j] = static_cast<T>(alpha * sum + old);
     }
@@ -60,31 +84,92 @@ void CheckAgainstLoop(bool trans_a, bool trans_b, Shape s, T alpha, T beta, T to
         continue;
       }
       ASSERT_NEAR(got, want, tolerance * (1 + std::abs(want)))
-          << "m=" << s.m << " n=" << s.n << " k=" << s.k << " ta=" << trans_a
-          << " tb=" << trans_b << " alpha=" << alpha << " beta=" << beta << " at " << i << ","
-          << j;
+          << "m=" << s.m << " n=" << s.n << " k=" << s.k << " ta=" << trans_a << " tb=" << trans_b
+          << " alpha=" << alpha << " beta=" << beta << " at " << i << "," << j;
     }
   }
 }
 
 template <typename T>
-void CheckAllPaths(T tolerance) {
+void CheckAllPaths(T tolerance, bool bfloat16 = false) {
   // k = 1..4 take ThinGemm, 5, 9 and 130 the blocked GEMM; m = 300 crosses
   // ThinGemm's OpenMP threshold (m * n >= 65536) with n = 256.
-  const Shape shapes[] = {{7, 5, 1}, {7, 5, 2}, {33, 17, 3}, {9, 128, 4}, {300, 256, 2},
+  const Shape shapes[] = {{7, 5, 1}, {7, 5, 2},   {33, 17, 3},  {9, 128, 4}, {300, 256, 2},
                           {6, 4, 5}, {20, 32, 9}, {11, 7, 130}, {1, 1, 1}};
   const T alphas[] = {T(1), T(-0.5)};
   const T betas[] = {T(0), T(1), T(0.25)};
-  for (const Shape& s : shapes)
+  for (const Shape& s : shapes) {
+    if (bfloat16 && s.k <= 4) continue;  // thin products stay float32 (the float test)
     for (bool ta : {false, true})
       for (bool tb : {false, true})
         for (T alpha : alphas)
-          for (T beta : betas) CheckAgainstLoop<T>(ta, tb, s, alpha, beta, tolerance);
+          for (T beta : betas) CheckAgainstLoop<T>(ta, tb, s, alpha, beta, tolerance, bfloat16);
+  }
 }
 
 TEST(GemmTest, DoubleMatchesTripleLoopOnEveryPath) { CheckAllPaths<double>(1e-13); }
 
 TEST(GemmTest, FloatMatchesTripleLoopOnEveryPath) { CheckAllPaths<float>(2e-5f); }
+
+// Sets a GEMM precision for one test.
+class ScopedGemmPrecision {
+ public:
+  explicit ScopedGemmPrecision(kernels::GemmPrecision p) : saved_(kernels::CurrentGemmPrecision()) {
+    kernels::SetGemmPrecision(p);
+  }
+  ~ScopedGemmPrecision() { kernels::SetGemmPrecision(saved_); }
+
+ private:
+  kernels::GemmPrecision saved_;
+};
+
+TEST(GemmTest, Bfloat16ProductsMatchTheLoopOnRoundedOperands) {
+  if (!kernels::CpuHasBfloat16()) GTEST_SKIP() << "no native bf16: " << kernels::IsaDescription();
+  ScopedGemmPrecision bf16(kernels::GemmPrecision::kBfloat16);
+  // The products of rounded operands are exact in float32; only the float32
+  // accumulation order differs from the long double loop.
+  CheckAllPaths<float>(2e-5f, /*bfloat16=*/true);
+}
+
+TEST(GemmTest, Bfloat16RoundsToNearestEven) {
+  if (!kernels::CpuHasBfloat16()) GTEST_SKIP() << "no native bf16: " << kernels::IsaDescription();
+  ScopedGemmPrecision bf16(kernels::GemmPrecision::kBfloat16);
+  // C (1 x 1) = a . b over k = 5 with b = e_0: C = bf16(a_0). 1 + 2^-8 is
+  // halfway between 1 and 1 + 2^-7 (ties to the even 1); 1 + 3 * 2^-8 is
+  // halfway between 1 + 2^-7 and 1 + 2^-6 (ties to the even 1 + 2^-6).
+  const float tie_down = 1.0f + std::ldexp(1.0f, -8), tie_up = 1.0f + 3 * std::ldexp(1.0f, -8);
+  const float just_above = 1.0f + std::ldexp(1.0f, -8) + std::ldexp(1.0f, -20);
+  const float cases[][2] = {{tie_down, 1.0f},
+                            {tie_up, 1.0f + std::ldexp(1.0f, -6)},
+                            {just_above, 1.0f + std::ldexp(1.0f, -7)},
+                            {-tie_up, -(1.0f + std::ldexp(1.0f, -6))},
+                            {3.0f, 3.0f}};
+  for (const auto& [x, want] : cases) {
+    const std::vector<float> a = {x, 7.0f, 7.0f, 7.0f, 7.0f}, b = {1.0f, 0.0f, 0.0f, 0.0f, 0.0f};
+    float c = std::numeric_limits<float>::quiet_NaN();
+    kernels::Gemm(false, false, 1, 1, 5, 1.0f, a.data(), 5, b.data(), 1, 0.0f, &c, 1);
+    EXPECT_EQ(c, want) << "x = " << x;
+    EXPECT_EQ(c, RoundedToBfloat16(x));
+  }
+}
+
+TEST(GemmTest, OneDnnProductsGiveTheSameBitsOnEveryRun) {
+  // Fixed shape and thread count: oneDNN's blocking and summation order are
+  // fixed too, so the same inputs give the same bits (determinism of
+  // training with a seed).
+  const int64_t m = 700, n = 128, k = 300;
+  std::vector<float> a(m * k), b(n * k), c1(m * n), c2(m * n);
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<float> uniform(-1, 1);
+  for (float& v : a) v = uniform(rng);
+  for (float& v : b) v = uniform(rng);
+  const int threads = kernels::NumThreads();
+  kernels::SetNumThreads(2);
+  kernels::Gemm(false, true, m, n, k, 1.0f, a.data(), k, b.data(), k, 0.0f, c1.data(), n);
+  kernels::Gemm(false, true, m, n, k, 1.0f, a.data(), k, b.data(), k, 0.0f, c2.data(), n);
+  kernels::SetNumThreads(threads);
+  EXPECT_EQ(c1, c2);
+}
 
 TEST(GemmTest, ThinProductsUseTheirThreadsOutsideAParallelRegion) {
   // The same thin product with 1 and 2 kernel threads gives the same bits:

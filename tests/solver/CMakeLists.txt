@@ -1,1 +1,2 @@
 ssli_test(ssli_solver_tests DEPS ssli_solver)
+ssli_test_avx2_path(ssli_solver_tests)

@@ -126,4 +126,5 @@ int RunAblate(const std::vector<std::string>& args) {
 SSLI_REGISTER_COMMAND(ablate,
                       "the paper's ablation study: train and evaluate every variant and seed, "
                       "write Tables I and II (resumable)",
-                      "out,data,map,train,val,batch_size,net_width,lr,lr_decayed,precision", ssli::RunAblate);
+                      "out,data,map,train,val,batch_size,net_width,lr,lr_decayed,precision",
+                      ssli::RunAblate);

@@ -115,4 +115,5 @@ int RunTrain(const std::vector<std::string>& args) {
 }  // namespace ssli
 
 SSLI_REGISTER_COMMAND(train, "train the network on a labeled cache (checkpoints, logs, reports)",
-                      "out,seed,train,val,batch_size,net_width,lr,lr_decayed,precision", ssli::RunTrain);
+                      "out,seed,train,val,batch_size,net_width,lr,lr_decayed,precision",
+                      ssli::RunTrain);

@@ -24,6 +24,7 @@
 
 #include "bin/command.h"
 #include "bin/common_flags.h"
+#include "bin/precision_flag.h"
 #include "bin/eval_model.h"
 #include "metrics/eval_run.h"
 #include "solver/rank_group.h"
@@ -87,13 +88,17 @@ int RunEvalCommand(const std::vector<std::string>&) {
                  "--merge)\n";
     return 2;
   }
+  std::string error;
+  if (!ApplyPrecisionFlag(&error)) {
+    std::cerr << "ssli eval: " << error << "\n";
+    return 2;
+  }
   EvalOptions eval;
   eval.cache_path = FLAGS_data;
   eval.out_dir = FLAGS_out;
   eval.threads = FLAGS_eval_threads;
   eval.write_h5 = FLAGS_h5;
   eval.per_scene_json = FLAGS_eval_scenes;
-  std::string error;
   EvalSummary summary;
   bool ok = false;
   solver::RankGroup& ranks = solver::RankGroup::World();
@@ -148,7 +153,6 @@ int RunEvalCommand(const std::vector<std::string>&) {
 }  // namespace
 }  // namespace ssli
 
-SSLI_REGISTER_COMMAND(eval,
-                      "SPEC §7 metrics of a model or a predictions.csv on a "
-                      "dataset cache (--data=CACHE)",
-                      "data,out,shard,merge", ssli::RunEvalCommand);
+SSLI_REGISTER_COMMAND(
+    eval, "SPEC §7 metrics of a model or a predictions.csv on a dataset cache (--data=CACHE)",
+    "data,out,shard,merge,precision", ssli::RunEvalCommand);

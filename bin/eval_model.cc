@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "io/atomic_file.h"
+#include "nets/isa.h"
 #include "nets/kernels/kernels.h"
 #include "nets/net_config.h"
 #include "solver/predict.h"
@@ -85,6 +86,7 @@ bool EvaluateModelOnCache(const EvalModelOptions& options, EvalSummary* summary,
 
   EvalOptions eval = options.eval;
   if (eval.source.empty()) eval.source = "model " + options.checkpoint_path;
+  eval.isa = nets::DescribeIsa();
   eval.table_model = std::filesystem::path(options.checkpoint_path).stem().string();
   DescribeNet(trained.net->config(), &eval);
   CacheEvaluation evaluation;

@@ -165,3 +165,13 @@ add_test(NAME cli.av2_scenario_pipeline
                  -DOUT=${CLI_OUT}/av2 -P ${CMAKE_CURRENT_SOURCE_DIR}/av2_pipeline.cmake)
 set_tests_properties(cli.av2_scenario_pipeline PROPERTIES
   PASS_REGULAR_EXPRESSION "AV2 scenario: inspect, render, cache, label, train, eval OK")
+
+# The AVX2 path (kernels and oneDNN capped at AVX2) and bf16 products give
+# the metrics of the default run within float tolerance (nets/kernels/kernels.h).
+add_test(NAME cli.eval_isa_and_precision
+         COMMAND ${CMAKE_COMMAND} -DSSLI=$<TARGET_FILE:ssli> -DMODEL=${CLI_OUT}/eval_net/last.ckpt
+                 -DCACHE=${EVAL_CACHE} -DMODEL_OUT=${CLI_OUT}/eval_model
+                 -DOUT=${CLI_OUT}/eval_isa -P ${CMAKE_CURRENT_SOURCE_DIR}/eval_isa_precision.cmake)
+set_tests_properties(cli.eval_isa_and_precision PROPERTIES
+  PASS_REGULAR_EXPRESSION "AVX2 path.*metrics agree"
+  FIXTURES_REQUIRED "eval_labels;eval_net;eval_model")

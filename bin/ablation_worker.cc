@@ -43,10 +43,13 @@ bool Train(const solver::AblationOptions& options, const solver::AblationRun& ru
   solver::NetTrainingOptions training;
   if (!solver::MakeRunTrainingOptions(options, run, &training, train.size(), error)) return false;
   training.resume = fs::exists(run.run_dir + "/last.ckpt");
+  // Killed before its first checkpoint, a run has nothing worth keeping.
+  training.overwrite = !training.resume;
+  training.caller_files = {"worker.log"};
   LOG(INFO) << run.key << (training.resume ? ": resuming training" : ": training");
   solver::NetTrainingResult result;
   if (!solver::TrainNetwork(training, &result, error)) return false;
-  if (!result.summary.IsSolutionUsable()) {
+  if (!result.already_complete && !result.summary.IsSolutionUsable()) {
     *error = run.key + ": training failed: " + result.summary.BriefReport();
     return false;
   }

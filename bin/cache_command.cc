@@ -9,6 +9,7 @@
 #include "bin/common_flags.h"
 #include "io/atomic_file.h"
 #include "io/cache_builder.h"
+#include "io/output_files.h"
 
 DEFINE_string(summary_json, "", "also write the build summary as JSON here");
 
@@ -27,6 +28,12 @@ int RunCache(const std::vector<std::string>&) {
     std::cerr << "ssli cache: " << error << "\n";
     return 1;
   }
+  // Every output path is checked before the (long) build.
+  if (!CheckWritableFilePath(FLAGS_out, &error) ||
+      (!FLAGS_summary_json.empty() && !CheckWritableFilePath(FLAGS_summary_json, &error))) {
+    std::cerr << "ssli cache: " << error << "\n";
+    return 1;
+  }
   options.output_path = FLAGS_out;
   options.map = FLAGS_map;
   options.jobs = FLAGS_jobs;
@@ -37,6 +44,7 @@ int RunCache(const std::vector<std::string>&) {
   options.metadata_json = "{\"frame\":\"" + FLAGS_frame + "\",\"map\":\"" + FLAGS_map + "\"}";
   CacheBuildSummary summary;
   if (!BuildDatasetCache(options, &summary, &error)) {
+    if (summary.scenes_read > 0) std::cout << summary.Table();
     std::cerr << "ssli cache: " << error << "\n";
     return 1;
   }

@@ -3,6 +3,9 @@
 DEFINE_string(data, "", "directory of Argoverse-format .csv scenes (or one .csv file)");
 DEFINE_string(map, "", "vector-map XML file, or a directory of <CITY_NAME>.xml maps; empty = map-free");
 DEFINE_string(out, "", "output file or directory");
+DEFINE_bool(overwrite, false,
+            "replace a non-empty --out (generate: <out>/<split>; train: removes an earlier run's "
+            "files)");
 DEFINE_string(scene, "", "a scene .csv file, or a scene name / record index inside --cache");
 DEFINE_string(cache, "", "dataset cache file");
 DEFINE_int32(jobs, 2, "worker threads");

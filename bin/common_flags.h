@@ -9,6 +9,7 @@
 DECLARE_string(data);   // scenes: a directory of .csv files (or one file)
 DECLARE_string(map);    // a vector-map XML file or a directory of <CITY_NAME>.xml
 DECLARE_string(out);    // output file or directory
+DECLARE_bool(overwrite);  // replace a non-empty output (generate, train)
 DECLARE_string(scene);  // one scene: .csv path, or name / index inside --cache
 DECLARE_string(cache);  // a dataset cache file
 DECLARE_int32(jobs);    // worker threads

@@ -18,7 +18,6 @@ DEFINE_string(network, "all", "grid, priority, arterial, all, or a comma-separat
 DEFINE_int32(scenes, 100, "scenes to write (split over the networks)");
 DEFINE_string(split, "train", "output subdirectory (train, val, test; use different --seed each)");
 DEFINE_double(noise, 0.0, "sigma (m) of Gaussian noise added to positions; 0.1-0.3 is realistic");
-DEFINE_bool(overwrite, false, "replace an existing non-empty <out>/<split> directory");
 DEFINE_bool(prune_maps, false, "keep only map lanes near the written scenes (small fixtures)");
 DEFINE_bool(keep_work, false, "keep <out>/.work (SUMO inputs and logs; FCD is always deleted)");
 DEFINE_bool(progress, true, "progress line on stderr");
@@ -81,5 +80,5 @@ int RunGenerate(const std::vector<std::string>&) {
 }  // namespace
 }  // namespace ssli
 
-SSLI_REGISTER_COMMAND(generate, "make Argoverse-format scenes and maps with SUMO", "out,seed,jobs",
+SSLI_REGISTER_COMMAND(generate, "make Argoverse-format scenes and maps with SUMO", "out,seed,jobs,overwrite",
                       ssli::RunGenerate);

@@ -15,10 +15,12 @@
 
 #include "bin/command.h"
 #include "bin/common_flags.h"
+#include "bin/output_directory.h"
 #include "interact/label_options.h"
 #include "interact/labeling_collector.h"
 #include "io/atomic_file.h"
 #include "io/cache_builder.h"
+#include "io/output_files.h"
 
 DEFINE_string(dump_pairs, "",
               "write one CSV row per SPEC §2 candidate here "
@@ -43,15 +45,20 @@ int RunLabel(const std::vector<std::string>&) {
     std::cerr << "ssli label: " << error << "\n";
     return 1;
   }
-  std::error_code ec;
-  std::filesystem::create_directories(FLAGS_out, ec);
-  if (ec) {
-    std::cerr << "ssli label: " << FLAGS_out << ": " << ec.message() << "\n";
-    return 1;
-  }
   if (!ParseFrameMode(FLAGS_frame, &build.preprocess.frame_mode)) {
     std::cerr << "ssli label: --frame must be robust or paper\n";
     return 2;
+  }
+  if (!FLAGS_dump_pairs.empty() && !CheckWritableFilePath(FLAGS_dump_pairs, &error)) {
+    std::cerr << "ssli label: " << error << "\n";
+    return 1;
+  }
+  // Created (and locked) only now that the inputs and flags are known good;
+  // removed again if this run fails before writing anything into it.
+  OutputDirectory out_dir;
+  if (!out_dir.Open(FLAGS_out, &error)) {
+    std::cerr << "ssli label: " << error << "\n";
+    return 1;
   }
   build.progress_label = "label";
   LabelOptions label_options;
@@ -72,13 +79,16 @@ int RunLabel(const std::vector<std::string>&) {
                         "\",\"labels\":1,\"select\":\"" + FLAGS_select + "\"}";
   CacheBuildSummary summary;
   if (!BuildDatasetCache(build, &summary, &error)) {
+    if (summary.scenes_read > 0) std::cout << summary.Table();
     std::cerr << "ssli label: " << error << "\n";
     return 1;
   }
+  out_dir.Keep();
   const LabelReport report = collector.Report(summary);
   std::cout << "labeled dataset cache " << build.output_path << "\n" << report.SummaryTable();
   for (const auto& e : summary.errors) std::cout << "  skipped: " << e << "\n";
   const std::string report_path = FLAGS_out + "/label_report.json";
+  RemoveStaleTemporaryFiles(report_path);
   if (!WriteFileAtomically(report_path, report.ToJson(), &error) ||
       (!FLAGS_dump_pairs.empty() &&
        !WriteFileAtomically(FLAGS_dump_pairs, collector.PairTable(build.inputs), &error))) {

@@ -1,5 +1,7 @@
 // ssli: one command with subcommands. `ssli help` lists them;
-// `ssli <command> --help` prints that command's flags.
+// `ssli <command> --help` prints that command's flags. Exit status: 0
+// success, 1 the run failed (bad input data, I/O), 2 usage (no command, an
+// unknown command or flag, a bad flag value, a missing required flag).
 #include <algorithm>
 #include <cstring>
 #include <iostream>
@@ -10,6 +12,8 @@
 #include <glog/logging.h>
 
 #include "bin/command.h"
+#include "bin/flag_check.h"
+#include "io/echo_text.h"
 
 namespace ssli {
 
@@ -20,16 +24,16 @@ std::vector<Command>& CommandRegistry() {
 
 namespace {
 
-void PrintCommands() {
+void PrintCommands(std::ostream& out = std::cout) {
   auto commands = CommandRegistry();
   std::sort(commands.begin(), commands.end(),
             [](const Command& a, const Command& b) { return a.name < b.name; });
-  std::cout << "usage: ssli <command> [--flags]\n\ncommands:\n";
+  out << "usage: ssli <command> [--flags]\n\ncommands:\n";
   for (const Command& c : commands) {
-    std::cout << "  " << c.name << std::string(c.name.size() < 12 ? 12 - c.name.size() : 1, ' ')
+    out << "  " << c.name << std::string(c.name.size() < 12 ? 12 - c.name.size() : 1, ' ')
               << c.summary << "\n";
   }
-  std::cout << "\n`ssli <command> --help` lists a command's flags.\n";
+  out << "\n`ssli <command> --help` lists a command's flags.\n";
 }
 
 void PrintCommandHelp(const Command& command) {
@@ -56,7 +60,11 @@ int main(int argc, char** argv) {
   using ssli::CommandRegistry;
   FLAGS_logtostderr = true;
   google::InitGoogleLogging(argv[0]);
-  if (argc < 2 || !std::strcmp(argv[1], "help") || !std::strcmp(argv[1], "--help") ||
+  if (argc < 2) {
+    ssli::PrintCommands(std::cerr);
+    return 2;
+  }
+  if (!std::strcmp(argv[1], "help") || !std::strcmp(argv[1], "--help") ||
       !std::strcmp(argv[1], "-h")) {
     if (argc >= 3) argv[1] = argv[2], argv[2] = const_cast<char*>("--help");
     else {
@@ -69,8 +77,8 @@ int main(int argc, char** argv) {
   auto it = std::find_if(registry.begin(), registry.end(),
                          [&](const ssli::Command& c) { return c.name == name; });
   if (it == registry.end()) {
-    std::cerr << "ssli: unknown command '" << name << "'\n\n";
-    ssli::PrintCommands();
+    std::cerr << "ssli: unknown command " << ssli::QuotedExcerpt(name) << "\n\n";
+    ssli::PrintCommands(std::cerr);
     return 2;
   }
   for (int i = 2; i < argc; ++i) {
@@ -78,6 +86,12 @@ int main(int argc, char** argv) {
       ssli::PrintCommandHelp(*it);
       return 0;
     }
+  }
+  std::string flag_error;
+  if (!ssli::CheckCommandFlags(std::vector<std::string>(argv + 2, argv + argc), &flag_error)) {
+    std::cerr << "ssli " << name << ": " << flag_error << " (`ssli " << name
+              << " --help` lists its flags)\n";
+    return 2;
   }
   // Parse the command's flags; argv[1] (the command name) is skipped.
   std::vector<char*> args = {argv[0]};

@@ -9,6 +9,7 @@
 #include "io/argoverse_csv.h"
 #include "io/atomic_file.h"
 #include "io/map_catalog.h"
+#include "io/output_files.h"
 #include "interact/scene_labels.h"
 #include "io/scene_svg.h"
 
@@ -53,6 +54,7 @@ int RunRender(const std::vector<std::string>&) {
                     IntentName(labels.intent) + ", " + std::to_string(labels.num_kept) +
                     " interacting";
   }
+  RemoveStaleTemporaryFiles(out);
   if (!WriteFileAtomically(out, RenderSceneSvg(scene, map, options), &error)) {
     std::cerr << "ssli render: " << error << "\n";
     return 1;

@@ -79,6 +79,7 @@ int RunTrain(const std::vector<std::string>& args) {
   }
   options.threads = FLAGS_threads;
   options.resume = FLAGS_resume;
+  options.overwrite = FLAGS_overwrite;
   options.validate_every_epochs = FLAGS_val_every;
   options.checkpoint_every_iterations = FLAGS_checkpoint_every;
   options.log_every_iterations = FLAGS_log_every;
@@ -90,6 +91,12 @@ int RunTrain(const std::vector<std::string>& args) {
   if (!solver::TrainNetwork(options, &result, &error)) {
     std::cerr << "ssli train: " << error << "\n";
     return 1;
+  }
+  if (result.already_complete) {
+    std::cout << "run            " << options.run_dir << " is complete (" << result.completed_steps
+              << " steps): nothing to do, nothing changed (raise --epochs or --max_steps to "
+                 "train further)\n";
+    return 0;
   }
   std::cout << "training set   " << result.train.ToString() << "\n";
   if (result.val.scenes > 0) std::cout << "validation set " << result.val.ToString() << "\n";
@@ -110,4 +117,4 @@ int RunTrain(const std::vector<std::string>& args) {
 }  // namespace ssli
 
 SSLI_REGISTER_COMMAND(train, "train the network on a labeled cache (checkpoints, logs, reports)",
-                      "out,seed,train,val,batch_size,net_width,lr,lr_decayed", ssli::RunTrain);
+                      "out,seed,train,val,batch_size,net_width,lr,lr_decayed,overwrite", ssli::RunTrain);

@@ -13,8 +13,11 @@
 #include <vector>
 
 #include "io/atomic_file.h"
+#include "io/coordinate_range.h"
 #include "io/csv_agent_classes.h"
 #include "io/csv_text.h"
+#include "io/echo_text.h"
+#include "io/regular_file.h"
 
 namespace ssli {
 namespace {
@@ -45,14 +48,7 @@ std::string At(const std::string& path, int line) {
   return path + ":" + std::to_string(line) + ": ";
 }
 
-std::string Quoted(std::string_view text) {
-  std::string quoted;
-  quoted.reserve(text.size() + 2);
-  quoted.push_back('\'');
-  quoted.append(text);
-  quoted.push_back('\'');
-  return quoted;
-}
+std::string Quoted(std::string_view text) { return QuotedExcerpt(text); }
 
 std::string Shortest(double value) {
   std::string text;
@@ -99,17 +95,35 @@ std::string HeaderProblem(std::string_view line) {
 bool ParseNumberField(std::string_view text, Column column, const std::string& path, int line,
                       double* value, std::string* error, CsvSkipReason* reason) {
   const NumberStatus status = ParseFiniteDouble(text, value);
-  if (status == NumberStatus::kOk) return true;
-  return Reject(CsvSkipReason::kBadNumber,
-                At(path, line) + std::string(kColumnNames[column]) + " " + Quoted(text) + " " +
-                    NumberStatusProblem(status),
-                error, reason);
+  if (status != NumberStatus::kOk) {
+    return Reject(CsvSkipReason::kBadNumber,
+                  At(path, line) + std::string(kColumnNames[column]) + " " + Quoted(text) + " " +
+                      NumberStatusProblem(status),
+                  error, reason);
+  }
+  if ((column == kX || column == kY) && !(std::abs(*value) <= kMaxAbsCoordinate)) {
+    return Reject(CsvSkipReason::kCoordinateOutOfRange,
+                  At(path, line) + std::string(kColumnNames[column]) + " " + Quoted(text) +
+                      " is outside the accepted range [-" + Shortest(kMaxAbsCoordinate) + ", " +
+                      Shortest(kMaxAbsCoordinate) + "] m",
+                  error, reason);
+  }
+  return true;
 }
 
 // Parses into *scene, which must be a fresh Scene; the public entry points
 // move it out only on success.
 bool ParseInto(std::string_view text, const std::string& path, Scene* scene, std::string* error,
                CsvSkipReason* reason) {
+  // The stem names the scene in predictions.csv and metrics.json, plain CSV
+  // fields: refuse here what every later writer would refuse.
+  const std::string name = std::filesystem::path(path).stem().string();
+  if (name.empty() || name.find_first_of(",\r\n") != std::string::npos) {
+    return Reject(CsvSkipReason::kBadFileName,
+                  path + ": scene name " + Quoted(name) +
+                      " (the file stem) is empty or has ',', CR or LF",
+                  error, reason);
+  }
   CsvLineScanner lines(text);
   std::string_view line;
   if (!lines.Next(&line)) {
@@ -268,7 +282,7 @@ bool ParseInto(std::string_view text, const std::string& path, Scene* scene, std
                   error, reason);
   }
   scene->city = std::string(city);
-  scene->name = std::filesystem::path(path).stem().string();
+  scene->name = name;
   if (reason) *reason = CsvSkipReason::kNone;
   return true;
 }
@@ -315,6 +329,12 @@ bool CheckWritable(const Scene& scene, const std::string& path, std::string* err
       step_has_row[s] = true;
       if (!track.xy[s].allFinite()) {
         *error = prefix + which + ": non-finite position at step " + std::to_string(s);
+        return false;
+      }
+      if (!(track.xy[s].cwiseAbs().maxCoeff() <= kMaxAbsCoordinate)) {
+        *error = prefix + which + ": position at step " + std::to_string(s) +
+                 " is outside the accepted range [-" + Shortest(kMaxAbsCoordinate) + ", " +
+                 Shortest(kMaxAbsCoordinate) + "] m";
         return false;
       }
     }
@@ -379,10 +399,13 @@ const char* CsvSkipReasonName(CsvSkipReason reason) {
   switch (reason) {
     case CsvSkipReason::kNone: return "none";
     case CsvSkipReason::kUnreadable: return "unreadable";
+    case CsvSkipReason::kNotRegularFile: return "not_regular_file";
+    case CsvSkipReason::kTooLarge: return "too_large";
     case CsvSkipReason::kEmpty: return "empty";
     case CsvSkipReason::kBadHeader: return "bad_header";
     case CsvSkipReason::kBadRow: return "bad_row";
     case CsvSkipReason::kBadNumber: return "bad_number";
+    case CsvSkipReason::kCoordinateOutOfRange: return "coordinate_out_of_range";
     case CsvSkipReason::kBadObjectType: return "bad_object_type";
     case CsvSkipReason::kWrongStepCount: return "wrong_step_count";
     case CsvSkipReason::kDuplicateRow: return "duplicate_row";
@@ -392,6 +415,7 @@ const char* CsvSkipReasonName(CsvSkipReason reason) {
     case CsvSkipReason::kAgentIncomplete: return "agent_incomplete";
     case CsvSkipReason::kMixedCity: return "mixed_city";
     case CsvSkipReason::kBadClassFile: return "bad_class_file";
+    case CsvSkipReason::kBadFileName: return "bad_file_name";
   }
   LOG(FATAL) << "unhandled CsvSkipReason " << static_cast<int>(reason);
   return "";
@@ -402,8 +426,13 @@ bool ReadArgoverseCsv(const std::string& path, Scene* scene, std::string* error,
   CHECK(scene != nullptr);
   CHECK(error != nullptr);
   std::string text;
-  if (!ReadTextFile(path, &text, error)) {
-    if (reason) *reason = CsvSkipReason::kUnreadable;
+  const FileReadStatus status = ReadRegularFile(path, kMaxSceneCsvBytes, &text, error);
+  if (status != FileReadStatus::kOk) {
+    if (reason) {
+      *reason = status == FileReadStatus::kNotRegularFile ? CsvSkipReason::kNotRegularFile
+                : status == FileReadStatus::kTooLarge     ? CsvSkipReason::kTooLarge
+                                                          : CsvSkipReason::kUnreadable;
+    }
     return false;
   }
   Scene parsed;

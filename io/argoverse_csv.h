@@ -32,10 +32,13 @@ namespace ssli {
 enum class CsvSkipReason {
   kNone = 0,
   kUnreadable,          // cannot open or read
+  kNotRegularFile,      // a directory, FIFO, device or socket (symlinks followed)
+  kTooLarge,            // over kMaxSceneCsvBytes
   kEmpty,               // no header or no rows
   kBadHeader,           // missing, extra or misnamed columns
   kBadRow,              // wrong field count in a row, empty TRACK_ID or CITY_NAME
   kBadNumber,           // non-numeric or non-finite TIMESTAMP/X/Y
+  kCoordinateOutOfRange,  // |X| or |Y| over kMaxAbsCoordinate
   kBadObjectType,       // OBJECT_TYPE not AV/AGENT/OTHERS, or changing within a track
   kWrongStepCount,      // other than 50 distinct timestamps
   kDuplicateRow,        // two rows with the same (timestamp, track)
@@ -45,6 +48,7 @@ enum class CsvSkipReason {
   kAgentIncomplete,     // AGENT misses step 19 (preprocessing needs it)
   kMixedCity,           // more than one CITY_NAME
   kBadClassFile,        // side file malformed or unreadable
+  kBadFileName,         // file stem (the scene name) empty or with ',', CR or LF
 };
 const char* CsvSkipReasonName(CsvSkipReason reason);  // e.g. "wrong_step_count"
 
@@ -70,7 +74,7 @@ bool ParseArgoverseCsv(const std::string& text, const std::string& display_path,
 // Refuses (false, "<path>: cannot write scene '<name>': <why>") a scene that
 // could not be read back as itself: empty or ','/CR/LF-containing city or
 // track ids, repeated ids, a track without valid steps, non-finite valid
-// positions, timestamps not finite and strictly increasing, a step no track
+// positions or ones beyond kMaxAbsCoordinate, timestamps not finite and strictly increasing, a step no track
 // is valid at, AGENT/AV tracks not matching target_index/av_index, or an
 // AGENT without step 19. Read back, tracks come in order of (first valid
 // step, track order) -- the scene's own order for any scene read from a

@@ -7,8 +7,8 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
+
+#include "io/regular_file.h"
 
 namespace ssli {
 
@@ -63,24 +63,7 @@ bool WriteFileAtomically(const std::string& path, std::string_view contents, std
 }
 
 bool ReadFileToString(const std::string& path, std::string* contents, std::string* error) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) {
-    *error = path + ": is a directory";
-    return false;
-  }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    *error = path + ": cannot open: " + std::strerror(errno);
-    return false;
-  }
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  if (in.bad()) {
-    *error = path + ": read error";
-    return false;
-  }
-  *contents = std::move(buffer).str();
-  return true;
+  return ReadRegularFile(path, kMaxInputFileBytes, contents, error) == FileReadStatus::kOk;
 }
 
 }  // namespace ssli

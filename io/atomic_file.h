@@ -13,7 +13,8 @@ namespace ssli {
 
 bool WriteFileAtomically(const std::string& path, std::string_view contents, std::string* error);
 
-// Reads a whole file; false with "<path>: <reason>" on failure.
+// Reads a whole regular file (at most kMaxInputFileBytes, io/regular_file.h);
+// false with "<path>: <reason>" on failure.
 bool ReadFileToString(const std::string& path, std::string* contents, std::string* error);
 
 // Temporary name used for `path` by this process (same directory, so the

@@ -23,6 +23,9 @@ bool ByteReader::GetString(std::string* s) {
 bool ByteReader::GetMatrix(MatrixXfR* m) {
   uint64_t rows, cols;
   if (!GetU64(&rows) || !GetU64(&cols)) return false;
+  // Eigen::Index is signed: a huge dimension of an empty matrix must not wrap.
+  constexpr uint64_t kMaxDimension = uint64_t{1} << 31;
+  if (rows > kMaxDimension || cols > kMaxDimension) return false;
   if (cols != 0 && rows > remaining() / sizeof(float) / cols) return false;
   m->resize(static_cast<Eigen::Index>(rows), static_cast<Eigen::Index>(cols));
   return GetBytes(m->data(), sizeof(float) * rows * cols);

@@ -19,7 +19,9 @@ namespace ssli {
 
 class ByteWriter {
  public:
-  void PutBytes(const void* data, size_t n) { bytes_.append(static_cast<const char*>(data), n); }
+  void PutBytes(const void* data, size_t n) {
+    if (n > 0) bytes_.append(static_cast<const char*>(data), n);
+  }
   template <typename T>
   void PutPod(const T& value) {
     static_assert(std::is_trivially_copyable_v<T>);
@@ -47,8 +49,10 @@ class ByteWriter {
 class ByteReader {
  public:
   explicit ByteReader(std::string_view bytes) : bytes_(bytes) {}
+  // `out` may be null when n == 0 (an empty vector's data()).
   bool GetBytes(void* out, size_t n) {
     if (n > bytes_.size() - pos_) return false;
+    if (n == 0) return true;  // memcpy's arguments must be non-null even for 0 bytes
     std::memcpy(out, bytes_.data() + pos_, n);
     pos_ += n;
     return true;

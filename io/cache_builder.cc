@@ -1,6 +1,7 @@
 #include "io/cache_builder.h"
 
 #include <algorithm>
+#include <cmath>
 #include <atomic>
 #include <condition_variable>
 #include <filesystem>
@@ -13,6 +14,7 @@
 
 #include "io/argoverse_csv.h"
 #include "io/map_catalog.h"
+#include "io/output_lock.h"
 #include "io/progress.h"
 
 namespace ssli {
@@ -112,6 +114,18 @@ struct SceneResult {
   std::string error;
 };
 
+// Whether every float a training step reads from the scene is finite. The
+// readers bound coordinates (kMaxAbsCoordinate), so this is the last guard:
+// a non-finite tensor in a cache would make `train` reject the whole cache.
+bool AllTensorsFinite(const SceneTensors& t) {
+  const LaneGraph& g = t.graph;
+  return t.past.allFinite() && t.ctrs.allFinite() && t.future.allFinite() &&
+         t.future_valid.allFinite() && g.ctrs.allFinite() && g.feats.allFinite() &&
+         g.turn.allFinite() && g.control.allFinite() && g.intersect.allFinite() &&
+         std::isfinite(t.frame.origin.x()) && std::isfinite(t.frame.origin.y()) &&
+         std::isfinite(t.frame.heading);
+}
+
 SceneResult ProcessOne(const std::string& path, const CacheBuildOptions& options,
                        MapCatalog* maps) {
   SceneResult result;
@@ -134,6 +148,11 @@ SceneResult ProcessOne(const std::string& path, const CacheBuildOptions& options
     result.error = path + ": " + result.error;
     return result;
   }
+  if (!AllTensorsFinite(result.cached.tensors)) {
+    result.skip_reason = "non_finite_tensors";
+    result.error = path + ": preprocessing gave a non-finite tensor value";
+    return result;
+  }
   if (options.processor &&
       !options.processor(scene, map, &result.cached, &result.skip_reason, &result.error)) {
     if (result.skip_reason.empty()) result.skip_reason = "processor";
@@ -144,6 +163,16 @@ SceneResult ProcessOne(const std::string& path, const CacheBuildOptions& options
   return result;
 }
 
+std::string FirstSkipReasons(const CacheBuildSummary& summary) {
+  std::string text;
+  for (const auto& [reason, count] : summary.skipped) {
+    if (!text.empty()) text += ", ";
+    text += reason + " " + std::to_string(count);
+  }
+  if (!summary.errors.empty()) text += "; e.g. " + summary.errors.front();
+  return text;
+}
+
 }  // namespace
 
 bool BuildDatasetCache(const CacheBuildOptions& options, CacheBuildSummary* summary,
@@ -152,6 +181,8 @@ bool BuildDatasetCache(const CacheBuildOptions& options, CacheBuildSummary* summ
   if (!options.IsValid(error)) return false;
   MapCatalog maps;
   if (!maps.Open(options.map, error)) return false;
+  OutputLock lock;  // a second writer of the same cache fails here, at once
+  if (!lock.Acquire(options.output_path, OutputKind::kFile, error)) return false;
   DatasetCacheWriter writer;
   if (!writer.Open(options.output_path, options.metadata_json, error)) return false;
 
@@ -219,6 +250,14 @@ bool BuildDatasetCache(const CacheBuildOptions& options, CacheBuildSummary* summ
   summary->seconds = progress.ElapsedSeconds();
   progress.Finish(summary->scenes_read, "skipped " + std::to_string(summary->scenes_skipped()));
   if (!write_ok) return false;
+  if (summary->scenes_written == 0) {
+    // Replacing a good cache with an empty one loses data and helps nobody;
+    // the writer's destructor removes the temporary.
+    *error = options.output_path + ": all " + std::to_string(summary->scenes_read) +
+             " scenes were skipped, nothing written (an existing file is left unchanged); " +
+             "first reasons: " + FirstSkipReasons(*summary);
+    return false;
+  }
   return writer.Finish(error);
 }
 

@@ -66,6 +66,9 @@ struct CacheBuildSummary {
 // *.csv files of a directory, sorted by name (or the file itself).
 std::vector<std::string> ListSceneFiles(const std::string& file_or_dir, std::string* error);
 
+// False (with *summary filled) if the output cannot be written or if every
+// input was skipped: then nothing is written and an existing output_path is
+// left as it was.
 bool BuildDatasetCache(const CacheBuildOptions& options, CacheBuildSummary* summary,
                        std::string* error);
 

@@ -9,6 +9,8 @@
 #include <unordered_map>
 
 #include "io/csv_text.h"
+#include "io/echo_text.h"
+#include "io/regular_file.h"
 
 namespace ssli {
 namespace {
@@ -63,20 +65,20 @@ bool ParseAgentClassText(const std::string& text, const std::string& display_pat
     }
     const auto track = track_of_id.find(fields[0]);
     if (track == track_of_id.end()) {
-      *error = At(display_path, line_number) + "track '" + std::string(fields[0]) +
-               "' is not in the scene";
+      *error = At(display_path, line_number) + "track " + QuotedExcerpt(fields[0]) +
+               " is not in the scene";
       return false;
     }
     AgentClass cls;
     if (!ParseAgentClass(std::string(fields[1]), &cls)) {
-      *error = At(display_path, line_number) + "unknown class '" + std::string(fields[1]) +
-               "' (expected one of " + ClassNameList() + ")";
+      *error = At(display_path, line_number) + "unknown class " + QuotedExcerpt(fields[1]) +
+               " (expected one of " + ClassNameList() + ")";
       return false;
     }
     const auto [previous, inserted] = listed_at_line.emplace(track->second, line_number);
     if (!inserted) {
-      *error = At(display_path, line_number) + "track '" + std::string(fields[0]) +
-               "' listed twice (first at line " + std::to_string(previous->second) + ")";
+      *error = At(display_path, line_number) + "track " + QuotedExcerpt(fields[0]) +
+               " listed twice (first at line " + std::to_string(previous->second) + ")";
       return false;
     }
     scene->tracks[track->second].agent_class = cls;
@@ -94,7 +96,7 @@ bool ReadAgentClassFile(const std::string& path, Scene* scene, bool* found, std:
   }
   *found = true;
   std::string text;
-  if (!ReadTextFile(path, &text, error)) return false;
+  if (ReadRegularFile(path, kMaxSceneCsvBytes, &text, error) != FileReadStatus::kOk) return false;
   return ParseAgentClassText(text, path, scene, error);
 }
 

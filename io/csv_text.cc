@@ -1,14 +1,12 @@
 #include "io/csv_text.h"
 
-#include <fcntl.h>
-#include <sys/stat.h>
-#include <unistd.h>
-
 #include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstring>
 #include <system_error>
+
+#include "io/regular_file.h"
 
 namespace ssli {
 
@@ -77,40 +75,7 @@ void AppendShortestDouble(double value, std::string* out) {
 }
 
 bool ReadTextFile(const std::string& path, std::string* contents, std::string* error) {
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) {
-    *error = path + ": cannot open: " + std::strerror(errno);
-    return false;
-  }
-  struct stat info;
-  if (::fstat(fd, &info) != 0) {
-    *error = path + ": cannot stat: " + std::strerror(errno);
-    ::close(fd);
-    return false;
-  }
-  if (S_ISDIR(info.st_mode)) {
-    *error = path + ": is a directory, not a file";
-    ::close(fd);
-    return false;
-  }
-  // st_size is only a hint (pipes report 0, a file may grow): read to EOF.
-  contents->resize(info.st_size > 0 ? static_cast<size_t>(info.st_size) + 1 : 4096);
-  size_t used = 0;
-  while (true) {
-    if (used == contents->size()) contents->resize(contents->size() * 2);
-    const ssize_t n = ::read(fd, contents->data() + used, contents->size() - used);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      *error = path + ": read error: " + std::strerror(errno);
-      ::close(fd);
-      return false;
-    }
-    if (n == 0) break;
-    used += static_cast<size_t>(n);
-  }
-  ::close(fd);
-  contents->resize(used);
-  return true;
+  return ReadRegularFile(path, kMaxInputFileBytes, contents, error) == FileReadStatus::kOk;
 }
 
 }  // namespace ssli

@@ -58,8 +58,9 @@ const char* NumberStatusProblem(NumberStatus status);
 // (std::to_chars round-trip guarantee).
 void AppendShortestDouble(double value, std::string* out);
 
-// Reads a whole regular file into *contents. False with "<path>: <reason>"
-// for a missing or unreadable file or a directory.
+// Reads a whole regular file (at most kMaxInputFileBytes, io/regular_file.h)
+// into *contents. False with "<path>: <reason>" for a missing or unreadable
+// file, a directory, FIFO or device, or a file over the limit.
 bool ReadTextFile(const std::string& path, std::string* contents, std::string* error);
 
 }  // namespace ssli

@@ -11,6 +11,7 @@
 #include <glog/logging.h>
 
 #include "io/atomic_file.h"
+#include "io/output_files.h"
 #include "io/byte_stream.h"
 
 namespace ssli {
@@ -170,6 +171,7 @@ bool DatasetCacheWriter::Open(const std::string& path, const std::string& metada
                               std::string* error) {
   CHECK_LT(fd_, 0) << "DatasetCacheWriter opened twice";
   path_ = path;
+  RemoveStaleTemporaryFiles(path);
   tmp_path_ = TemporaryPathFor(path);
   fd_ = ::open(tmp_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   if (fd_ < 0) {
@@ -180,6 +182,7 @@ bool DatasetCacheWriter::Open(const std::string& path, const std::string& metada
   w.PutBytes(kHeaderMagic, 8);
   w.PutU32(kDatasetCacheVersion);
   w.PutString(metadata_json);
+  w.PutU32(Crc32(metadata_json));
   return WriteAll(w.bytes(), error);
 }
 
@@ -233,17 +236,20 @@ bool DatasetCacheReader::Open(const std::string& path, std::string* error) {
   char magic[8];
   uint32_t version;
   uint64_t meta_size;
-  if (file_size_ < 8 + 4 + 8 + kFooterTail || !PRead(fd_, 0, 8, magic) ||
+  if (file_size_ < 8 + 4 + 8 + 4 + kFooterTail || !PRead(fd_, 0, 8, magic) ||
       std::memcmp(magic, kHeaderMagic, 8) != 0)
     return fail("not an ssli dataset cache (bad magic)");
   if (!PRead(fd_, 8, 4, &version) || version != kDatasetCacheVersion)
     return fail("cache version " + std::to_string(version) + ", this build reads " +
                 std::to_string(kDatasetCacheVersion) + ": rebuild the cache");
-  if (!PRead(fd_, 12, 8, &meta_size) || meta_size > file_size_ - 20 - kFooterTail)
+  if (!PRead(fd_, 12, 8, &meta_size) || meta_size > file_size_ - 24 - kFooterTail)
     return fail("truncated header");
   metadata_.resize(meta_size);
-  if (!PRead(fd_, 20, meta_size, metadata_.data())) return fail("truncated header");
-  const uint64_t records_begin = 20 + meta_size;
+  uint32_t meta_crc;
+  if (!PRead(fd_, 20, meta_size, metadata_.data()) || !PRead(fd_, 20 + meta_size, 4, &meta_crc))
+    return fail("truncated header");
+  if (Crc32(metadata_) != meta_crc) return fail("corrupted metadata (checksum mismatch)");
+  const uint64_t records_begin = 24 + meta_size;
 
   char tail[kFooterTail];
   if (!PRead(fd_, file_size_ - kFooterTail, kFooterTail, tail) ||
@@ -268,6 +274,21 @@ bool DatasetCacheReader::Open(const std::string& path, std::string* error) {
     if (expect > table_begin) return fail("corrupted record table");
   }
   offsets_.push_back(table_begin);
+  return true;
+}
+
+bool DatasetCacheReader::ContentDigest(uint32_t* digest, std::string* error) const {
+  std::string crcs;
+  crcs.reserve(4 * static_cast<size_t>(size()));
+  for (int i = 0; i < size(); ++i) {
+    char crc[4];
+    if (!PRead(fd_, offsets_[i] + 4, 4, crc)) {
+      *error = path_ + ": record " + std::to_string(i) + ": truncated";
+      return false;
+    }
+    crcs.append(crc, 4);
+  }
+  *digest = Crc32(crcs);
   return true;
 }
 

@@ -2,11 +2,10 @@
 // sections such as interaction labels) in one binary file.
 //
 // Layout (little-endian):
-//   header  "SSLICACH" | u32 version | string metadata (JSON)
+//   header  "SSLICACH" | u32 version | string metadata (JSON) | u32 crc32(metadata)
 //   records u32 'SREC' | u32 crc32(payload) | u64 size | payload   (one per scene)
 //   footer  u64 offset[n] | u64 n | u32 crc32(offsets, n) | "SSLIEND1"
-// Every record carries its own checksum and the footer's offsets are
-// checksummed, so a truncated or corrupted file is detected and reported,
+// The metadata, every record and the footer's offsets carry checksums, so a truncated or corrupted file is detected and reported,
 // never read as data. The writer streams records to "<path>.tmp.<pid>" and
 // renames it over `path` in Finish() (atomic); the reader reads one record at
 // a time with pread (memory does not grow with the dataset; concurrent Read
@@ -30,7 +29,7 @@
 
 namespace ssli {
 
-inline constexpr uint32_t kDatasetCacheVersion = 1;
+inline constexpr uint32_t kDatasetCacheVersion = 2;  // 2: metadata checksum
 // Section tags of CachedScene::sections.
 inline constexpr uint32_t kSectionInteractionLabels = 1;  // written by interact/
 
@@ -79,6 +78,10 @@ class DatasetCacheReader {
   const std::string& path() const { return path_; }
   // Reads record i, verifying its checksum. Thread-safe.
   bool Read(int index, CachedScene* scene, std::string* error) const;
+  // A checksum of the records' contents in order (the CRC32 of their CRCs):
+  // equal for two caches holding the same scenes, whatever their metadata
+  // or format version; reads only the record headers.
+  bool ContentDigest(uint32_t* digest, std::string* error) const;
 
  private:
   std::string path_;

@@ -2,6 +2,8 @@
 
 #include <filesystem>
 
+#include "io/echo_text.h"
+
 namespace ssli {
 
 bool MapCatalog::Open(const std::string& file_or_dir, std::string* error) {
@@ -24,6 +26,13 @@ bool MapCatalog::ForCity(const std::string& city, const VectorMap** map, std::st
   *map = nullptr;
   if (root_.empty()) return true;
   const std::string key = is_directory_ ? city : std::string();
+  // The city comes from a scene file and names a file in root_: it must not
+  // reach outside it.
+  if (is_directory_ && (city.empty() || city == "." || city == ".." ||
+                        city.find_first_of(std::string_view("/\0", 2)) != std::string::npos)) {
+    *error = root_ + ": CITY_NAME " + QuotedExcerpt(city) + " cannot name a map file";
+    return false;
+  }
   std::lock_guard<std::mutex> lock(mutex_);
   if (auto it = maps_.find(key); it != maps_.end()) {
     *map = it->second.get();

@@ -23,7 +23,11 @@
 #include <pugixml.hpp>
 
 #include "io/atomic_file.h"
+#include "io/csv_text.h"
+#include "io/echo_text.h"
+#include "io/coordinate_range.h"
 #include "io/vector_map.h"
+#include "io/vector_map_xml.h"
 #include "io/xml_text.h"
 
 namespace ssli {
@@ -97,7 +101,7 @@ class VectorMapXmlReader {
     }
     const pugi::xml_node root = doc.document_element();
     if (std::string_view(root.name()) != kRootName) {
-      return Fail(root, "root element is <" + std::string(root.name()) + ">, expected <" +
+      return Fail(root, "root element is <" + EscapedExcerpt(root.name()) + ">, expected <" +
                             std::string(kRootName) + ">");
     }
     VectorMap result;
@@ -111,7 +115,7 @@ class VectorMapXmlReader {
       if (name == "node") {
         if (!ReadNode(child)) return false;
       } else if (name != "way") {
-        return Fail(child, "unexpected element <" + std::string(name) + ">");
+        return Fail(child, "unexpected element <" + EscapedExcerpt(name) + ">");
       }
     }
     std::vector<Lane> lanes;
@@ -161,7 +165,7 @@ class VectorMapXmlReader {
 
   static std::string ElementName(const pugi::xml_node& element) {
     std::string name = "<";
-    name += element.name();
+    name += EscapedExcerpt(element.name());
     name += ">";
     return name;
   }
@@ -179,7 +183,7 @@ class VectorMapXmlReader {
     std::string_view text;
     if (!Attribute(element, name, &text)) return false;
     if (!ParseInt64(text, value)) {
-      return Fail(element, ElementName(element) + " attribute " + name + "=\"" + std::string(text) +
+      return Fail(element, ElementName(element) + " attribute " + name + "=\"" + EscapedExcerpt(text) +
                                "\" is not a 64-bit integer");
     }
     return true;
@@ -188,7 +192,7 @@ class VectorMapXmlReader {
     std::string_view text;
     if (!Attribute(element, name, &text)) return false;
     if (!ParseFiniteDouble(text, value)) {
-      return Fail(element, ElementName(element) + " attribute " + name + "=\"" + std::string(text) +
+      return Fail(element, ElementName(element) + " attribute " + name + "=\"" + EscapedExcerpt(text) +
                                "\" is not a finite number");
     }
     return true;
@@ -200,6 +204,17 @@ class VectorMapXmlReader {
     if (!IntAttribute(element, "id", &id) || !DoubleAttribute(element, "x", &node.position.x()) ||
         !DoubleAttribute(element, "y", &node.position.y())) {
       return false;
+    }
+    if (!(node.position.cwiseAbs().maxCoeff() <= kMaxAbsCoordinate)) {
+      std::string problem = "node " + std::to_string(id) + " position (";
+      AppendShortestDouble(node.position.x(), &problem);
+      problem += ", ";
+      AppendShortestDouble(node.position.y(), &problem);
+      problem += ") is outside the accepted range [-";
+      AppendShortestDouble(kMaxAbsCoordinate, &problem);
+      problem += ", ";
+      AppendShortestDouble(kMaxAbsCoordinate, &problem);
+      return Fail(element, problem + "] m");
     }
     if (element.attribute("height")) {  // optional, not part of the 2-D lane model
       double height = 0.0;
@@ -233,13 +248,13 @@ class VectorMapXmlReader {
         continue;
       }
       if (name != "tag")
-        return Fail(child, lane_name + ": unexpected element <" + std::string(name) + ">");
+        return Fail(child, lane_name + ": unexpected element <" + EscapedExcerpt(name) + ">");
       std::string_view key, value;
       if (!Attribute(child, "k", &key) || !Attribute(child, "v", &value)) return false;
       if (key == "predecessor" || key == "successor") {
         int64_t id = 0;
         if (!ParseInt64(value, &id)) {
-          return Fail(child, lane_name + ": " + std::string(key) + " v=\"" + std::string(value) +
+          return Fail(child, lane_name + ": " + EscapedExcerpt(key) + " v=\"" + EscapedExcerpt(value) +
                                  "\" is not a 64-bit integer lane id");
         }
         (key == "predecessor" ? lane->predecessors : lane->successors).push_back(id);
@@ -250,7 +265,7 @@ class VectorMapXmlReader {
       if (!ReadSingleValuedTag(child, key, value, lane_name, lane, references)) return false;
       auto [it, inserted] = seen.emplace(key, child);
       if (!inserted) {
-        return Fail(child, lane_name + ": tag " + std::string(key) +
+        return Fail(child, lane_name + ": tag " + EscapedExcerpt(key) +
                                " given twice (first at line " + std::to_string(LineOf(it->second)) +
                                ")");
       }
@@ -272,7 +287,7 @@ class VectorMapXmlReader {
                            const std::string& lane_name, Lane* lane,
                            std::vector<LaneReference>* references) {
     auto bad_value = [&](const std::string& expected) {
-      return Fail(tag, lane_name + ": tag " + std::string(key) + " v=\"" + std::string(value) +
+      return Fail(tag, lane_name + ": tag " + EscapedExcerpt(key) + " v=\"" + EscapedExcerpt(value) +
                            "\" is not " + expected);
     };
     if (key == "has_traffic_control") {
@@ -295,7 +310,7 @@ class VectorMapXmlReader {
         references->push_back({lane->id, left ? "l_neighbor_id" : "r_neighbor_id", id, tag});
       }
     } else {
-      return Fail(tag, lane_name + ": unknown tag k=\"" + std::string(key) + "\"");
+      return Fail(tag, lane_name + ": unknown tag k=\"" + EscapedExcerpt(key) + "\"");
     }
     return true;
   }
@@ -334,7 +349,12 @@ bool ReadVectorMapXml(const std::string& path, VectorMap* map, std::string* erro
   }
   std::string contents;
   if (!ReadFileToString(path, &contents, error)) return false;
-  return VectorMapXmlReader(path, contents).Read(map, error);
+  return ParseVectorMapXml(contents, path, map, error);
+}
+
+bool ParseVectorMapXml(const std::string& contents, const std::string& display_path,
+                       VectorMap* map, std::string* error) {
+  return VectorMapXmlReader(display_path, contents).Read(map, error);
 }
 
 bool WriteVectorMapXml(const VectorMap& map, const std::string& path, std::string* error) {

@@ -9,6 +9,7 @@
 #include <unordered_map>
 
 #include "io/atomic_file.h"
+#include "io/output_files.h"
 
 namespace ssli {
 
@@ -102,6 +103,7 @@ bool WriteArgoverseForecastingH5(const std::vector<CompetitionForecast>& forecas
         if (with_prob) rows.push_back(f.probabilities[m]);
       }
   }
+  RemoveStaleTemporaryFiles(path);
   const std::string temporary = TemporaryPathFor(path);
   bool written;
   {

@@ -11,6 +11,7 @@
 #include <glog/logging.h>
 
 #include "io/atomic_file.h"
+#include "io/output_files.h"
 
 namespace ssli {
 
@@ -48,6 +49,7 @@ void PredictionsCsvStream::Abandon() {
 bool PredictionsCsvStream::Open(const std::string& path, std::string* error) {
   CHECK(fd_ < 0) << "PredictionsCsvStream opened twice";
   path_ = path;
+  RemoveStaleTemporaryFiles(path);
   tmp_path_ = TemporaryPathFor(path);
   fd_ = ::open(tmp_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   if (fd_ < 0) {

@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "io/atomic_file.h"
+#include "io/output_files.h"
 #include "metrics/argoverse_h5.h"
 
 namespace ssli {
@@ -72,6 +73,11 @@ bool CacheEvaluation::Open(const EvalOptions& options, std::string* error) {
   std::filesystem::create_directories(options.out_dir, ec);
   if (ec) {
     if (error) *error = options.out_dir + ": cannot create directory: " + ec.message();
+    return false;
+  }
+  std::string lock_error;
+  if (!out_lock_.Acquire(options.out_dir, OutputKind::kDirectory, &lock_error)) {
+    if (error) *error = lock_error;
     return false;
   }
   if (options.write_predictions && !csv_.Open(JoinPath(options.out_dir, kPredictionsFile), error))
@@ -288,6 +294,7 @@ bool CacheEvaluation::Finish(EvalSummary* summary, std::string* error) {
   run["network_gemm_gflop"] = s.network_gemm_gflop;
   j["eval"] = std::move(run);
   const std::string metrics_path = JoinPath(options_.out_dir, kMetricsFile);
+  RemoveStaleTemporaryFiles(metrics_path);
   if (!WriteFileAtomically(metrics_path, j.dump(2) + "\n", error)) return false;
   s.written.push_back(metrics_path);
 

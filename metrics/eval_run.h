@@ -48,6 +48,7 @@
 #include <vector>
 
 #include "io/dataset_cache.h"
+#include "io/output_lock.h"
 #include "io/progress.h"
 #include "metrics/eval_cache_forecast.h"
 #include "metrics/eval_predictions_stream.h"
@@ -198,6 +199,7 @@ class CacheEvaluation {
   std::vector<TrackPrediction> targets_;             // the targets' predictions (HDF5)
   EvalSummary summary_;
   PredictionsCsvStream csv_;
+  OutputLock out_lock_;  // out_dir, held while open
   std::vector<ScoredScene> scored_;  // AddScenes / AddRecords' reused round
   std::unique_ptr<ProgressLine> progress_;
   bool open_ = false;

@@ -16,8 +16,14 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 void AddScene(const SceneMetrics& s, TargetSetMetrics* set) {
-  if (set->scenes == 0) set->box_cam = true;
+  if (set->scenes == 0) {
+    set->box_cam = true;
+    set->min_target_modes = set->max_target_modes = s.target_modes;
+  }
+  set->min_target_modes = std::min(set->min_target_modes, s.target_modes);
+  set->max_target_modes = std::max(set->max_target_modes, s.target_modes);
   ++set->scenes;
+  if (s.num_cam_agents >= 2) ++set->cam_scenes;
   if (s.target_k1.evaluated) set->k1.Add(s.target_k1);
   if (s.target_k6.evaluated) set->k6.Add(s.target_k6);
   set->cam_1_events += s.cam_1;
@@ -44,6 +50,7 @@ void TargetKeys(const TargetSetMetrics& set, nlohmann::json* j) {
   (*j)["brier_minFDE_1"] = Number(set.k1.BrierMinFde());
   (*j)["p_minFDE_6"] = Number(set.k6.PMinFde());
   (*j)["p_MR_6"] = Number(set.k6.PMissRate());
+  (*j)["target_modes"] = {{"min", set.min_target_modes}, {"max", set.max_target_modes}};
   (*j)["CAM_1"] = Number(set.Cam1());
   (*j)["CAM_6"] = Number(set.Cam6());
   if (set.box_cam) {
@@ -231,6 +238,18 @@ std::string FormatMetricsTables(const std::vector<MetricsTableRow>& rows, int ba
       << Table(t3);
   if (!first.labels_available())
     out << "(no interaction labels: the curated set and i-/ni-minFDE_6 are unavailable)\n";
+  for (const auto& row : rows) {
+    const TargetSetMetrics& all = row.report->all;
+    if (all.scenes > 0 && all.min_target_modes < 6) {
+      out << "(" << row.model << ": targets have " << all.min_target_modes;
+      if (all.max_target_modes != all.min_target_modes) out << "-" << all.max_target_modes;
+      out << " predicted modes, fewer than 6: every \"_6\" figure is over those modes)\n";
+    }
+    if (all.scenes > 0 && all.cam_scenes == 0) {
+      out << "(" << row.model << ": no scene has two agents with predictions and ground truth: "
+          << "CAM is not available)\n";
+    }
+  }
   return out.str();
 }
 

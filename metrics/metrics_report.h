@@ -40,6 +40,13 @@ struct TargetSetMetrics {
   int64_t cam_1_events = 0, cam_6_events = 0;
   int64_t box_cam_1_events = 0, box_cam_6_events = 0;
   bool box_cam = false;  // every scene of the set has the box variant
+  // Scenes where CAM can happen at all: >= 2 agents with predictions and
+  // ground truth. With none, CAM is "not available" (NaN, JSON null), not 0.
+  int cam_scenes = 0;
+  // Fewest and most modes predicted for a target of the set (0 if none):
+  // with fewer than 6, the "_6" metrics are over those modes, and the
+  // report says so.
+  int min_target_modes = 0, max_target_modes = 0;
 
   double Cam1() const { return PerScene(cam_1_events); }
   double Cam6() const { return PerScene(cam_6_events); }
@@ -49,7 +56,7 @@ struct TargetSetMetrics {
  private:
   static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
   double PerScene(int64_t events) const {
-    return scenes > 0 ? static_cast<double>(events) / scenes : kNaN;
+    return scenes > 0 && cam_scenes > 0 ? static_cast<double>(events) / scenes : kNaN;
   }
 };
 

@@ -6,7 +6,9 @@
 #include <unordered_map>
 
 #include "io/atomic_file.h"
+#include "io/coordinate_range.h"
 #include "io/csv_text.h"
+#include "io/echo_text.h"
 
 namespace ssli {
 
@@ -35,14 +37,7 @@ bool ParseInt(std::string_view text, int* value) {
   return ec == std::errc() && ptr == end;
 }
 
-std::string Quote(std::string_view s) {
-  std::string q;  // appends, not operator+: GCC 12 gives a false -Wrestrict on "'" + s
-  q.reserve(s.size() + 2);
-  q.push_back('\'');
-  q.append(s);
-  q.push_back('\'');
-  return q;
-}
+std::string Quote(std::string_view s) { return QuotedExcerpt(s); }
 
 std::string TrackName(const std::string& scene, const std::string& track) {
   return "track " + Quote(track) + " of scene " + Quote(scene);
@@ -102,6 +97,11 @@ bool ParsePredictionsCsv(const std::string& text, const std::string& display_pat
       return fail(ln, "x " + Quote(f[5]) + " " + NumberStatusProblem(status));
     if ((status = ParseFiniteDouble(f[6], &y)) != NumberStatus::kOk)
       return fail(ln, "y " + Quote(f[6]) + " " + NumberStatusProblem(status));
+    if (!(std::abs(x) <= kMaxAbsCoordinate && std::abs(y) <= kMaxAbsCoordinate))
+      return fail(ln, "x, y " + Quote(f[5]) + ", " + Quote(f[6]) +
+                          " outside the accepted range [-" +
+                          ShortestText(kMaxAbsCoordinate) + ", " +
+                          ShortestText(kMaxAbsCoordinate) + "] m");
 
     std::string key(f[0]);
     key += '\n';
@@ -150,8 +150,16 @@ bool ParsePredictionsCsv(const std::string& text, const std::string& display_pat
       p.probabilities.push_back(m.prob);
       sum += m.prob;
     }
+    // A missing mode is a mode-count error, not a probability-sum one.
+    if (!out.empty() && p.modes.size() != out.front().modes.size())
+      return fail(t.first_line, TrackName(t.scene, t.track) + " has " +
+                                    std::to_string(p.modes.size()) + " modes, the first track (line " +
+                                    std::to_string(out.front().line) + ") has " +
+                                    std::to_string(out.front().modes.size()) +
+                                    ": every track needs the same mode count K");
     if (!(std::abs(sum - 1.0) <= kProbabilitySumTolerance))
-      return fail(t.first_line, "the probabilities of " + TrackName(t.scene, t.track) + " sum to " +
+      return fail(t.first_line, "the probabilities of the " + std::to_string(p.modes.size()) +
+                                    " modes of " + TrackName(t.scene, t.track) + " sum to " +
                                     ShortestText(sum) + ", not 1");
     out.push_back(std::move(p));
   }

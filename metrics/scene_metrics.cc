@@ -52,6 +52,7 @@ bool EvaluateScene(const SceneForecast& scene, const SceneMetricsOptions& option
   m.interactive = scene.interactive;
   m.num_agents = static_cast<int>(scene.agents.size());
   m.target_track = scene.agents[scene.target].track_id;
+  m.target_modes = scene.agents[scene.target].num_modes();
 
   DisplacementOptions k1, k6;
   k1.k = 1;

@@ -57,6 +57,7 @@ struct SceneMetrics {
   int num_cam_agents = 0;      // agents with >= 1 valid ground-truth step (CAM takes part)
   int64_t cam_pair_steps = 0;  // (step, pair) combinations CAM examined
   std::string target_track;
+  int target_modes = 0;  // modes predicted for the target (the _6 metrics use min(6, this))
   AgentDisplacement target_k1;
   AgentDisplacement target_k6;
   AgentClass target_class = AgentClass::kUnknown;

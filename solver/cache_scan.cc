@@ -37,6 +37,7 @@ std::string CacheScan::ToString() const {
 bool ScanCache(const DatasetCacheReader& cache, bool need_labels, CacheScan* scan,
                std::string* error) {
   *scan = CacheScan();
+  if (!cache.ContentDigest(&scan->content_digest, error)) return false;
   LabeledBatch batch;
   for (int64_t record = 0; record < cache.size(); ++record) {
     const int64_t one[1] = {record};

@@ -26,6 +26,7 @@ struct CacheScan {
   int map_free_scenes = 0;
   int interactive_scenes = 0;     // with labels: k_T >= 1 (SPEC §2)
   int64_t interacting_pairs = 0;  // with labels: sum of k_T
+  uint32_t content_digest = 0;    // DatasetCacheReader::ContentDigest
 
   // "5 scenes (0 with a map), 73 actors (70 with a future), 4 interactive, 7 pairs".
   std::string ToString() const;

@@ -5,6 +5,8 @@
 #include "io/atomic_file.h"
 #include "io/byte_stream.h"
 #include "io/dataset_cache.h"
+#include "io/echo_text.h"
+#include "io/output_files.h"
 
 namespace ssli::solver {
 namespace {
@@ -77,6 +79,7 @@ bool WriteCheckpoint(const std::string& path, const Checkpoint& checkpoint, std:
   file.PutU64(payload.bytes().size());
   file.PutU32(Crc32(payload.bytes()));
   file.PutBytes(payload.bytes().data(), payload.bytes().size());
+  RemoveStaleTemporaryFiles(path);  // a checkpoint's temporary is as big as the model
   return WriteFileAtomically(path, file.bytes(), error);
 }
 
@@ -84,6 +87,12 @@ bool ReadCheckpoint(const std::string& path, const std::string& expected_archite
                     Checkpoint* checkpoint, std::string* error) {
   std::string bytes;
   if (!ReadFileToString(path, &bytes, error)) return false;
+  return ParseCheckpoint(bytes, path, expected_architecture, checkpoint, error);
+}
+
+bool ParseCheckpoint(std::string_view bytes, const std::string& path,
+                     const std::string& expected_architecture, Checkpoint* checkpoint,
+                     std::string* error) {
   auto fail = [&](const std::string& reason) {
     *error = path + ": " + reason;
     return false;
@@ -94,7 +103,7 @@ bool ReadCheckpoint(const std::string& path, const std::string& expected_archite
   if (bytes.size() < kHeaderBytes) {
     return fail("truncated checkpoint header (" + std::to_string(bytes.size()) + " bytes)");
   }
-  ByteReader header(std::string_view(bytes).substr(sizeof(kMagic)));
+  ByteReader header(bytes.substr(sizeof(kMagic)));
   uint32_t version, crc;
   uint64_t size;
   header.GetU32(&version);
@@ -111,15 +120,15 @@ bool ReadCheckpoint(const std::string& path, const std::string& expected_archite
                 ": header says " + std::to_string(size) + " payload bytes, file has " +
                 std::to_string(bytes.size() - kHeaderBytes));
   }
-  const std::string_view payload = std::string_view(bytes).substr(kHeaderBytes);
+  const std::string_view payload = bytes.substr(kHeaderBytes);
   if (Crc32(payload) != crc) return fail("checkpoint checksum mismatch (corrupted file)");
   ByteReader reader(payload);
   if (!DecodePayload(&reader, checkpoint) || !reader.AtEnd()) {
     return fail("malformed checkpoint payload");
   }
   if (!expected_architecture.empty() && checkpoint->architecture != expected_architecture) {
-    return fail("checkpoint is for architecture '" + checkpoint->architecture +
-                "', not this model's '" + expected_architecture + "'");
+    return fail("checkpoint is for architecture " + QuotedExcerpt(checkpoint->architecture, 400) +
+                ", not this model's " + QuotedExcerpt(expected_architecture, 400));
   }
   const size_t n = checkpoint->parameters.size();
   const AdamState& s = checkpoint->state;

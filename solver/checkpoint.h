@@ -25,6 +25,7 @@
 #include <cstdint>
 #include <limits>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "solver/adam_state.h"
@@ -52,5 +53,10 @@ bool WriteCheckpoint(const std::string& path, const Checkpoint& checkpoint, std:
 // leaving *checkpoint unspecified.
 bool ReadCheckpoint(const std::string& path, const std::string& expected_architecture,
                     Checkpoint* checkpoint, std::string* error);
+
+// The same for the file's bytes in memory; `display_path` names it in messages.
+bool ParseCheckpoint(std::string_view bytes, const std::string& display_path,
+                     const std::string& expected_architecture, Checkpoint* checkpoint,
+                     std::string* error);
 
 }  // namespace ssli::solver

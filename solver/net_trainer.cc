@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "io/atomic_file.h"
+#include "io/output_lock.h"
 #include "io/progress.h"
 #include "nets/kernels/kernels.h"
 #include "nets/parameters.h"
@@ -222,6 +223,8 @@ bool CheckResumable(const std::string& stored_json, const std::string& current_j
     return false;
   }
   std::vector<std::string> keys = {"loss", "train_scenes"};
+  // Runs from before the digest was recorded are checked by size only.
+  if (stored.contains("train_digest")) keys.push_back("train_digest");
   if (current.value("solver", "") == "adam") keys.push_back("adam");
   for (const std::string& key : keys) {
     Json a = stored.value(key, Json()), b = current.value(key, Json());
@@ -229,8 +232,12 @@ bool CheckResumable(const std::string& stored_json, const std::string& current_j
       for (const char* free : {"max_epochs", "max_iterations"}) a.erase(free), b.erase(free);
     }
     if (a != b) {
-      *error = path + ": --resume with different \"" + key + "\" options: the run has " + a.dump() +
-               ", now " + b.dump() + " (only epochs and max_steps may change)";
+      *error = key == "train_digest"
+                   ? path + ": --resume with another training cache: the run was trained on "
+                            "scenes with content digest " + a.dump() + ", " +
+                            current.value("train_cache", "") + " has " + b.dump()
+                   : path + ": --resume with different \"" + key + "\" options: the run has " +
+                         a.dump() + ", now " + b.dump() + " (only epochs and max_steps may change)";
       return false;
     }
   }
@@ -239,6 +246,52 @@ bool CheckResumable(const std::string& stored_json, const std::string& current_j
                  << stored.value("threads", 0) << ": not bit-identical to an uninterrupted run";
   }
   return true;
+}
+
+int64_t PlannedAdamSteps(const AdamOptions& adam, int64_t train_scenes) {
+  int64_t planned = static_cast<int64_t>(adam.max_epochs) * BatchesPerEpoch(adam, train_scenes);
+  if (adam.max_iterations >= 0) planned = std::min(planned, adam.max_iterations);
+  return planned;
+}
+
+// A new run starts in an empty directory (the lock file aside), so that no
+// file of an earlier run (a best.ckpt, a longer log) is mistaken for this
+// one's; with `overwrite` the run files of an earlier run are removed first.
+bool PrepareFreshRunDirectory(const std::string& run_dir, bool overwrite,
+                              const std::vector<std::string>& caller_files, std::string* error) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (overwrite) {
+    for (const char* name : kRunFiles) {
+      fs::remove(run_dir + "/" + name, ec);
+      if (ec) {
+        *error = run_dir + "/" + name + ": cannot remove for --overwrite: " + ec.message();
+        return false;
+      }
+    }
+  }
+  std::vector<std::string> others;
+  for (fs::directory_iterator it(run_dir, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (name != OutputLock::kDirectoryLockName &&
+        std::find(caller_files.begin(), caller_files.end(), name) == caller_files.end()) {
+      others.push_back(name);
+    }
+  }
+  if (ec) {
+    *error = run_dir + ": cannot list: " + ec.message();
+    return false;
+  }
+  if (others.empty()) return true;
+  std::sort(others.begin(), others.end());
+  std::string listed;
+  for (size_t i = 0; i < others.size() && i < 5; ++i) listed += (i ? ", " : "") + others[i];
+  if (others.size() > 5) listed += ", ...";
+  *error = run_dir + ": not empty (" + listed + ")" +
+           (overwrite ? ": --overwrite removes only a run's own files"
+                      : ": pass --resume to continue a run, --overwrite to replace it, or "
+                        "choose another --out");
+  return false;
 }
 
 bool WriteRunSummary(const std::string& path, const NetTrainingResult& result,
@@ -335,6 +388,7 @@ std::string NetTrainingOptionsToJson(const NetTrainingOptions& o, const CacheSca
   j["checkpoint_every_iterations"] = o.checkpoint_every_iterations;
   j["log_every_iterations"] = o.log_every_iterations;
   j["train_scenes"] = train.scenes;
+  j["train_digest"] = train.content_digest;
   return j.dump();
 }
 
@@ -389,15 +443,28 @@ bool TrainNetwork(const NetTrainingOptions& o, NetTrainingResult* result, std::s
                "with --solver=lbfgs, or start a new run)";
       return false;
     }
-  } else if (has_last) {
+    if (o.solver == "adam" &&
+        resumed.state.iteration >= PlannedAdamSteps(o.adam, train.size())) {
+      result->already_complete = true;
+      result->completed_steps = resumed.state.iteration;
+      return true;  // nothing to do: the run's files stay as they are
+    }
+  } else if (has_last && !o.overwrite) {
     *error = o.run_dir +
-             " already holds a run (last.ckpt): pass --resume to continue it, or "
-             "choose another --out";
+             " already holds a run (last.ckpt): pass --resume to continue it, --overwrite to "
+             "replace it, or choose another --out";
     return false;
   }
   std::filesystem::create_directories(o.run_dir, ec);
   if (ec) {
     *error = o.run_dir + ": " + ec.message();
+    return false;
+  }
+  // From here on this process owns RUN_DIR; a rival fails here, before
+  // writing anything.
+  OutputLock lock;
+  if (!lock.Acquire(o.run_dir, OutputKind::kDirectory, error)) return false;
+  if (!o.resume && !PrepareFreshRunDirectory(o.run_dir, o.overwrite, o.caller_files, error)) {
     return false;
   }
 
@@ -443,12 +510,9 @@ bool TrainNetwork(const NetTrainingOptions& o, NetTrainingResult* result, std::s
       [&validation](const IterationContext&) { return validation.fresh(); });
   double best_score = o.resume ? resumed.best_score : std::numeric_limits<double>::infinity();
 
-  const int64_t batches_per_epoch = BatchesPerEpoch(o.adam, train.size());
   int64_t planned = o.lbfgs_max_iterations + 1;  // LBFGS: iteration 0 is the start point
   if (!lbfgs) {
-    planned = static_cast<int64_t>(o.adam.max_epochs) * batches_per_epoch;
-    if (o.adam.max_iterations >= 0) planned = std::min(planned, o.adam.max_iterations);
-    planned = std::max<int64_t>(0, planned - state.iteration);
+    planned = std::max<int64_t>(0, PlannedAdamSteps(o.adam, train.size()) - state.iteration);
   }
   ProgressCallback progress(&validation, planned, o.show_progress);
   TimedCallback timed_log(&log_callback);
@@ -470,7 +534,9 @@ bool TrainNetwork(const NetTrainingOptions& o, NetTrainingResult* result, std::s
     CheckpointCallback checkpoints(checkpoint_options, scorer);
     checkpoints.set_best_score(best_score);
     TimedCallback timed_checkpoints(&checkpoints);
-    adam.callbacks = {&data_errors, &validation, &timed_checkpoints, &timed_log, &progress};
+    // The log line before the checkpoint: a checkpoint never covers a step
+    // whose line is missing (TrainLogWriter::Open drops lines past it).
+    adam.callbacks = {&data_errors, &validation, &timed_log, &timed_checkpoints, &progress};
     SolveAdam(adam, &objective, params.values(), &state, &result->summary);
     best_score = checkpoints.best_score();
     result->checkpoint_seconds = timed_checkpoints.seconds();

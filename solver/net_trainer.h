@@ -14,11 +14,16 @@
 //
 // Bad input -- a missing or corrupted cache (every record is read and
 // checked first, cache_scan.h), an unlabeled cache for pretext training, an
-// empty training set, a RUN_DIR holding a run without resume, a missing,
-// corrupted or other-architecture checkpoint, or resume options that
+// empty training set, a non-empty RUN_DIR without resume or overwrite, a
+// RUN_DIR another process is writing (OutputLock), a missing, corrupted or
+// other-architecture checkpoint, or resume options or a training cache that
 // change the run -- returns false with the reason before anything in
 // RUN_DIR is written. Resuming continues from last.ckpt and reproduces the
-// uninterrupted run bit for bit (same options and threads).
+// uninterrupted run bit for bit (same options and threads); resuming a run
+// that already did all its steps changes nothing (result->already_complete).
+// Each step's log line is written before its checkpoint, so a kill between
+// the two loses nothing: the resumed run drops log lines past its checkpoint
+// and writes them again.
 //
 //   NetTrainingOptions options;
 //   options.train_cache = "train/dataset.cache";  options.val_cache = "val/dataset.cache";
@@ -31,6 +36,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "losses/loss_weights.h"
 #include "nets/net_config.h"
@@ -70,6 +76,12 @@ struct NetTrainingOptions {
 
   int threads = 1;                // kernel threads (nets/kernels SetNumThreads)
   bool resume = false;            // continue the run in run_dir from last.ckpt
+  // Start afresh in a run_dir that holds files: the files a run writes
+  // (kRunFiles) are removed first, so nothing of the old run stays.
+  bool overwrite = false;
+  // Files in run_dir that belong to the caller, not to a run (`ssli ablate`
+  // keeps its worker.log there): allowed in a fresh run_dir.
+  std::vector<std::string> caller_files;
   int validate_every_epochs = 1;  // validation every this many epochs (and at the end)
   // Also validate after every this many steps (0: epoch ends only), for
   // learning curves of runs shorter than a few epochs (`ssli ablate`).
@@ -79,6 +91,11 @@ struct NetTrainingOptions {
   int64_t log_every_iterations = 1;  // train_log.jsonl (rejected steps and epoch ends always)
   bool show_progress = true;         // the progress line on stderr, epoch lines on stdout
 };
+
+// The files a run writes into run_dir (removed by `overwrite`).
+inline constexpr const char* kRunFiles[] = {"last.ckpt",        "best.ckpt",
+                                            "train_log.jsonl",  "options.json",
+                                            "solver_report.txt", "run_summary.json"};
 
 // The options as JSON (options.json and the checkpoints' options_json).
 std::string NetTrainingOptionsToJson(const NetTrainingOptions& options, const CacheScan& train);
@@ -97,6 +114,10 @@ struct NetTrainingResult {
   double checkpoint_seconds = 0;  // writing checkpoints this session
   double logging_seconds = 0;     // writing train_log.jsonl this session
   double scenes_per_second = 0;   // training samples / solver time, this session
+  // Resume of a run that had already done every planned step: nothing was
+  // trained or written; summary is empty.
+  bool already_complete = false;
+  int64_t completed_steps = 0;    // last.ckpt's step count when already_complete
 };
 
 // See the header comment. True when the run was set up and ran (then

@@ -146,3 +146,77 @@ add_test(NAME cli.ablate_study
          COMMAND ${CMAKE_COMMAND} -DSSLI=$<TARGET_FILE:ssli> -DSCENES=${SUMO_FIXTURE}/val
                  -DMAPS=${SUMO_FIXTURE}/maps -DOUT=${CLI_OUT}/ablate
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/ablate_study.cmake)
+
+# Fault injection (README "Reliability"): kill -9 at seeded random points and
+# a full disk (a small tmpfs, root only) for each subcommand that writes.
+find_program(SSLI_PYTHON3 NAMES python3 REQUIRED)
+foreach(command cache label train eval render)
+  add_test(NAME cli.fault_injection.${command}
+           COMMAND ${SSLI_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/fault_injection.py
+                   --ssli=$<TARGET_FILE:ssli> --command=${command}
+                   --work=${CLI_OUT}/fault_${command} --kills=6 --seed=1)
+  set_tests_properties(cli.fault_injection.${command} PROPERTIES
+    PASS_REGULAR_EXPRESSION "${command}: kill -9 x6 and ENOSPC"
+    TIMEOUT 600)
+endforeach()
+
+# Reliability of `ssli train` runs (README "Reliability").
+set(TRAIN_FEW_STEPS_FLAGS "--train=${CLI_OUT}/train_labels/dataset.cache \
+    --val=${CLI_OUT}/train_labels/dataset.cache --out=${CLI_OUT}/train_run --variant=baseline \
+    --pretext=all --epochs=2 --batch_size=2 --max_steps=3 --seed=1 --threads=1 --net_width=32")
+add_test(NAME cli.train_resume_of_complete_run_changes_nothing
+         COMMAND sh -c "before=$(cat '${CLI_OUT}/train_run/run_summary.json' | cksum) && \
+             '$<TARGET_FILE:ssli>' train ${TRAIN_FEW_STEPS_FLAGS} --resume && \
+             test \"$before\" = \"$(cat '${CLI_OUT}/train_run/run_summary.json' | cksum)\" && \
+             echo summary unchanged")
+set_tests_properties(cli.train_resume_of_complete_run_changes_nothing PROPERTIES
+  PASS_REGULAR_EXPRESSION "is complete \\(3 steps\\): nothing to do, nothing changed.*summary unchanged"
+  FIXTURES_REQUIRED train_run)
+
+# The same number of scenes (5), other scenes: the content digest tells them apart.
+add_test(NAME cli.train_resume_with_other_cache_refused
+         COMMAND sh -c "rm -rf '${CLI_OUT}/other5' && mkdir -p '${CLI_OUT}/other5' && \
+             for s in 1 2 3 4 5; do cp '${SUMO_FIXTURE}/val/'$s.* '${CLI_OUT}/other5/'; done && \
+             '$<TARGET_FILE:ssli>' label --data='${CLI_OUT}/other5' --map='${SUMO_FIXTURE}/maps' \
+                 --out='${CLI_OUT}/other5_labels' --jobs=1 >/dev/null && \
+             '$<TARGET_FILE:ssli>' train ${TRAIN_FEW_STEPS_FLAGS} --max_steps=4 --resume \
+                 --train='${CLI_OUT}/other5_labels/dataset.cache'")
+set_tests_properties(cli.train_resume_with_other_cache_refused PROPERTIES
+  PASS_REGULAR_EXPRESSION "--resume with another training cache"
+  FIXTURES_REQUIRED train_run)
+
+add_test(NAME cli.train_into_nonempty_dir_refused
+         COMMAND sh -c "rm -rf '${CLI_OUT}/nonempty' && mkdir -p '${CLI_OUT}/nonempty' && \
+             touch '${CLI_OUT}/nonempty/notes.txt' && \
+             '$<TARGET_FILE:ssli>' train --train='${CLI_OUT}/train_labels/dataset.cache' \
+                 --out='${CLI_OUT}/nonempty' --max_steps=1 --net_width=16; \
+             test $? -eq 1 && test ! -e '${CLI_OUT}/nonempty/options.json' && echo refused")
+set_tests_properties(cli.train_into_nonempty_dir_refused PROPERTIES
+  PASS_REGULAR_EXPRESSION "nonempty: not empty \\(notes.txt\\).*--overwrite.*refused"
+  FIXTURES_REQUIRED train_labels)
+
+# One exit-status rule: 0 success, 1 the run failed, 2 usage.
+add_test(NAME cli.exit_status_rule
+         COMMAND sh -c "s=$<TARGET_FILE:ssli>; \
+             $s >/dev/null 2>&1; a=$?; $s cache --bogus=1 >/dev/null 2>&1; b=$?; \
+             $s cache --jobs=abc >/dev/null 2>&1; c=$?; $s cache >/dev/null 2>&1; d=$?; \
+             $s frobnicate >/dev/null 2>&1; e=$?; \
+             $s cache --data=/nonexistent --out=${CLI_OUT}/x.cache >/dev/null 2>&1; f=$?; \
+             $s help >/dev/null 2>&1; g=$?; echo \"statuses $a $b $c $d $e $f $g\"")
+set_tests_properties(cli.exit_status_rule PROPERTIES
+  PASS_REGULAR_EXPRESSION "statuses 2 2 2 2 2 1 0")
+
+add_test(NAME cli.cache_bad_summary_path_fails_before_building
+         COMMAND sh -c "rm -f '${CLI_OUT}/early.cache' && '$<TARGET_FILE:ssli>' cache \
+             --data=${SAMPLE} --out='${CLI_OUT}/early.cache' --summary_json=/nonexistent/s.json; \
+             test $? -eq 1 && test ! -e '${CLI_OUT}/early.cache' && echo nothing built")
+set_tests_properties(cli.cache_bad_summary_path_fails_before_building PROPERTIES
+  PASS_REGULAR_EXPRESSION "/nonexistent/s.json: directory /nonexistent does not exist.*nothing built")
+
+add_test(NAME cli.label_failure_leaves_no_empty_dir
+         COMMAND sh -c "rm -rf '${CLI_OUT}/label_bad' '${CLI_OUT}/label_bad_out' && \
+             mkdir -p '${CLI_OUT}/label_bad' && echo 'not,a,scene' > '${CLI_OUT}/label_bad/x.csv' && \
+             '$<TARGET_FILE:ssli>' label --data='${CLI_OUT}/label_bad' --out='${CLI_OUT}/label_bad_out'; \
+             test $? -eq 1 && test ! -e '${CLI_OUT}/label_bad_out' && echo no directory left")
+set_tests_properties(cli.label_failure_leaves_no_empty_dir PROPERTIES
+  PASS_REGULAR_EXPRESSION "all 1 scenes were skipped.*no directory left")

@@ -2,7 +2,7 @@
 # scene's AGENT future (steps 20..49 of the CSV, 1 mode, p = 1) written as a
 # predictions.csv, scored against the labeled cache of the same scenes.
 # Expected: minFDE ~ 0 (the cache keeps the truth as float32 in the target
-# frame), no miss, no CAM event (one agent per scene), every scene scored,
+# frame), no miss, CAM not available (null: one agent per scene), every scene scored,
 # every interacting agent counted as unpredicted (so i-minFDE_6 is null);
 # per agent class, the targets alone, each ~0.
 #
@@ -41,8 +41,8 @@ eval_expect("${json}" ${num_scenes} counts agents)
 eval_expect("${json}" 0 eval scenes_skipped)
 eval_expect("${json}" 0.0 MR_6)
 eval_expect("${json}" 0.0 MR_1)
-eval_expect("${json}" 0.0 CAM_6)
-eval_expect("${json}" 0.0 curated CAM_6)
+eval_expect("${json}" "" CAM_6)  # null: one agent per scene, so CAM is not available
+eval_expect("${json}" "" curated CAM_6)
 eval_expect("${json}" "" i_minFDE_6_all)  # null: no interacting agent predicted
 string(JSON pairs GET "${json}" counts pairs)
 eval_expect("${json}" ${pairs} eval pairs_unpredicted)

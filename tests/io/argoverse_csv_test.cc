@@ -30,7 +30,9 @@
 #include <string>
 #include <vector>
 
+#include "io/coordinate_range.h"
 #include "io/csv_agent_classes.h"
+#include "io/csv_text.h"
 #include "io/scene.h"
 
 namespace ssli {
@@ -152,10 +154,13 @@ TEST(CsvSkipReasonNameTest, GivesSnakeCaseNameOfEveryReason) {
   const std::vector<std::pair<CsvSkipReason, std::string>> expected = {
       {CsvSkipReason::kNone, "none"},
       {CsvSkipReason::kUnreadable, "unreadable"},
+      {CsvSkipReason::kNotRegularFile, "not_regular_file"},
+      {CsvSkipReason::kTooLarge, "too_large"},
       {CsvSkipReason::kEmpty, "empty"},
       {CsvSkipReason::kBadHeader, "bad_header"},
       {CsvSkipReason::kBadRow, "bad_row"},
       {CsvSkipReason::kBadNumber, "bad_number"},
+      {CsvSkipReason::kCoordinateOutOfRange, "coordinate_out_of_range"},
       {CsvSkipReason::kBadObjectType, "bad_object_type"},
       {CsvSkipReason::kWrongStepCount, "wrong_step_count"},
       {CsvSkipReason::kDuplicateRow, "duplicate_row"},
@@ -165,8 +170,9 @@ TEST(CsvSkipReasonNameTest, GivesSnakeCaseNameOfEveryReason) {
       {CsvSkipReason::kAgentIncomplete, "agent_incomplete"},
       {CsvSkipReason::kMixedCity, "mixed_city"},
       {CsvSkipReason::kBadClassFile, "bad_class_file"},
+      {CsvSkipReason::kBadFileName, "bad_file_name"},
   };
-  ASSERT_EQ(expected.size(), static_cast<size_t>(CsvSkipReason::kBadClassFile) + 1);
+  ASSERT_EQ(expected.size(), static_cast<size_t>(CsvSkipReason::kBadFileName) + 1);
   for (const auto& [reason, name] : expected) EXPECT_EQ(CsvSkipReasonName(reason), name);
 }
 
@@ -580,7 +586,8 @@ TEST_F(ArgoverseCsvRejectTest, NonexistentPath) {
 }
 
 TEST_F(ArgoverseCsvRejectTest, DirectoryInsteadOfFile) {
-  ExpectFileRejected(dir_, CsvSkipReason::kUnreadable, dir_ + ": is a directory, not a file");
+  ExpectFileRejected(dir_, CsvSkipReason::kNotRegularFile,
+                     dir_ + ": is a directory, not a regular file");
 }
 
 // ---------------------------------------------------------------------------
@@ -668,7 +675,7 @@ TEST_F(ArgoverseCsvClassesTest, DirectoryInPlaceOfSideFile) {
   CsvSkipReason reason = CsvSkipReason::kNone;
   EXPECT_FALSE(ReadArgoverseCsv(csv_path_, &scene, &error, &reason));
   EXPECT_EQ(reason, CsvSkipReason::kBadClassFile);
-  EXPECT_EQ(error, classes_path_ + ": is a directory, not a file");
+  EXPECT_EQ(error, classes_path_ + ": is a directory, not a regular file");
 }
 
 // ---------------------------------------------------------------------------
@@ -787,12 +794,12 @@ TEST(ArgoverseCsvWriteTest, ExtremeDoublesRoundTripBitExactly) {
                                       5e-324 /* smallest subnormal */,
                                       2.2250738585072014e-308,
                                       1e-300,
-                                      1e22,
-                                      std::numeric_limits<double>::max(),
-                                      -std::numeric_limits<double>::max(),
+                                      std::nextafter(kMaxAbsCoordinate, 0.0),
+                                      kMaxAbsCoordinate,
+                                      -kMaxAbsCoordinate,
                                       1.0 / 3.0,
                                       -1e-7,
-                                      123456789.12345679};
+                                      1234567.1234567891};
   for (size_t i = 0; i < values.size(); ++i) {
     scene.tracks[0].xy[i] = Eigen::Vector2d(values[i], -values[values.size() - 1 - i]);
   }
@@ -801,6 +808,19 @@ TEST(ArgoverseCsvWriteTest, ExtremeDoublesRoundTripBitExactly) {
   std::string error;
   ASSERT_TRUE(WriteArgoverseCsv(scene, path, &error)) << error;
   ExpectSameScene(ReadOrDie(path), scene);
+  // Beyond the accepted coordinate range the number text still round-trips,
+  // but the writer refuses a scene the reader would reject.
+  for (double huge : {1e22, std::numeric_limits<double>::max(),
+                      -std::numeric_limits<double>::max()}) {
+    std::string text;
+    AppendShortestDouble(huge, &text);
+    double back = 0;
+    ASSERT_EQ(ParseFiniteDouble(text, &back), NumberStatus::kOk) << text;
+    EXPECT_TRUE(SameBits(back, huge)) << text;
+  }
+  scene.tracks[0].xy[3] = Eigen::Vector2d(1e22, 0.0);
+  EXPECT_FALSE(WriteArgoverseCsv(scene, path, &error));
+  EXPECT_NE(error.find("outside the accepted range"), std::string::npos) << error;
 }
 
 TEST(ArgoverseCsvWriteTest, RefusesScenesTheReaderCouldNotGiveBack) {

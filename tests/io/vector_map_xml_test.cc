@@ -185,7 +185,8 @@ VectorMap EveryAttributeMap() {
   map.city = "PIT & \"friends\" <test>";
   Lane a;
   a.id = INT64_MIN;
-  a.centerline = {{0.1 + 0.2, 1.0 / 3.0}, {-123456.78901234567, 5e-324}, {1e300, -0.0}};
+  // 1e7: kMaxAbsCoordinate, the largest coordinate the reader accepts.
+  a.centerline = {{0.1 + 0.2, 1.0 / 3.0}, {-123456.78901234567, 5e-324}, {1e7, -0.0}};
   a.has_traffic_control = true;
   a.turn_direction = TurnDirection::kLeft;
   a.is_intersection = true;

@@ -145,7 +145,7 @@ TEST(PredictionsCsvTest, InconsistentTracksGiveFileAndLine) {
   std::string sum = TwoModes();
   for (size_t at; (at = sum.find(",0.75,")) != std::string::npos;) sum.replace(at, 6, ",0.5,");
   EXPECT_EQ(ErrorOf(sum),
-            "p.csv:2: the probabilities of track 't' of scene 's' sum to 0.75, not 1");
+            "p.csv:2: the probabilities of the 2 modes of track 't' of scene 's' sum to 0.75, not 1");
   // A third mode with one row only.
   EXPECT_EQ(ErrorOf(TwoModes("s,t,2,0,1,0,0\n")),
             "p.csv:2: mode 2 of track 't' of scene 's' lacks step 2");
@@ -160,6 +160,23 @@ TEST(PredictionsCsvTest, InconsistentTracksGiveFileAndLine) {
   std::string gap = TwoModes();
   for (size_t at; (at = gap.find("s,t,1,")) != std::string::npos;) gap.replace(at, 6, "s,t,2,");
   EXPECT_EQ(ErrorOf(gap), "p.csv:2: track 't' of scene 's' lacks mode 1 (modes must be 0..K-1)");
+}
+
+TEST(PredictionsCsvTest, WrongModeCountIsNamedAsSuchNotAsAProbabilitySum) {
+  // A second track with one mode of probability 0.25 (its 0.75 mode lost):
+  // the count differs from the first track's 2, which is the error named.
+  std::string text = TwoModes();
+  for (int k = 1; k <= 30; ++k) text += "s,u,0,0.25," + std::to_string(k) + ",1,1\n";
+  EXPECT_EQ(ErrorOf(text),
+            "p.csv:62: track 'u' of scene 's' has 1 modes, the first track (line 2) has 2: "
+            "every track needs the same mode count K");
+}
+
+TEST(PredictionsCsvTest, HugeCoordinatesAndControlBytesAreRejectedEscaped) {
+  EXPECT_EQ(ErrorOf(TwoModes("s,t,0,0.25,1,1e300,0\n")),
+            "p.csv:62: x, y '1e300', '0' outside the accepted range [-1e+07, 1e+07] m");
+  EXPECT_EQ(ErrorOf(TwoModes("s,t,\x1b[2J,0.25,1,0,0\n")),
+            "p.csv:62: mode '\\x1b[2J' is not a non-negative integer");
 }
 
 TEST(PredictionsCsvTest, MissingFileIsAnError) {

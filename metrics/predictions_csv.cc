@@ -150,13 +150,6 @@ bool ParsePredictionsCsv(const std::string& text, const std::string& display_pat
       p.probabilities.push_back(m.prob);
       sum += m.prob;
     }
-    // A missing mode is a mode-count error, not a probability-sum one.
-    if (!out.empty() && p.modes.size() != out.front().modes.size())
-      return fail(t.first_line, TrackName(t.scene, t.track) + " has " +
-                                    std::to_string(p.modes.size()) + " modes, the first track (line " +
-                                    std::to_string(out.front().line) + ") has " +
-                                    std::to_string(out.front().modes.size()) +
-                                    ": every track needs the same mode count K");
     if (!(std::abs(sum - 1.0) <= kProbabilitySumTolerance))
       return fail(t.first_line, "the probabilities of the " + std::to_string(p.modes.size()) +
                                     " modes of " + TrackName(t.scene, t.track) + " sum to " +
@@ -208,6 +201,8 @@ bool FormatPredictionsCsv(const std::vector<TrackPrediction>& predictions, std::
       for (int k = 1; k <= kFutureSteps; ++k) {
         const Eigen::Vector2d& xy = p.modes[m][k - 1];
         if (!xy.allFinite()) return fail("non-finite position in mode " + std::to_string(m));
+        if (!(xy.cwiseAbs().maxCoeff() <= kMaxAbsCoordinate))
+          return fail("position outside [-1e+07, 1e+07] m in mode " + std::to_string(m));
         out += mode_prefix;
         out += std::to_string(k);
         out += ',';

@@ -7,7 +7,7 @@
 // mode = 0..K-1, prob = that mode's probability (the same on all of its
 // rows; the K probabilities of a track sum to 1 within
 // kProbabilitySumTolerance), step = future step 1..30, x, y = city metres.
-// Every mode has all 30 steps; every track has the same K. Rows may come in any order; tracks are kept
+// Every mode has all 30 steps. Rows may come in any order; tracks are kept
 // in the order of their first row. Plain CSV without quoting (as io/csv_text.h):
 // scene and track names cannot contain commas. Any violation is an error
 // "<file>:<line>: <problem>" (the line of the offending row; for a track that

@@ -32,7 +32,8 @@ std::vector<TrackPrediction> Sample() {
       out.push_back(p);
     }
   out[0].modes[0][0] = Eigen::Vector2d(1e-300, -0.0);
-  out[0].modes[0][1] = Eigen::Vector2d(1e300, 0.1);
+  // The largest coordinate below the accepted bound (1e7 m), shortest-printed.
+  out[0].modes[0][1] = Eigen::Vector2d(std::nextafter(1e7, 0.0), 0.1);
   out.push_back({"7", "single", {out[0].modes[2]}, {1.0}, 0});
   return out;
 }
@@ -162,14 +163,13 @@ TEST(PredictionsCsvTest, InconsistentTracksGiveFileAndLine) {
   EXPECT_EQ(ErrorOf(gap), "p.csv:2: track 't' of scene 's' lacks mode 1 (modes must be 0..K-1)");
 }
 
-TEST(PredictionsCsvTest, WrongModeCountIsNamedAsSuchNotAsAProbabilitySum) {
-  // A second track with one mode of probability 0.25 (its 0.75 mode lost):
-  // the count differs from the first track's 2, which is the error named.
+TEST(PredictionsCsvTest, ProbabilitySumErrorStatesTheModeCount) {
+  // A track whose 0.75 mode was lost: the message says it has 1 mode.
   std::string text = TwoModes();
   for (int k = 1; k <= 30; ++k) text += "s,u,0,0.25," + std::to_string(k) + ",1,1\n";
   EXPECT_EQ(ErrorOf(text),
-            "p.csv:62: track 'u' of scene 's' has 1 modes, the first track (line 2) has 2: "
-            "every track needs the same mode count K");
+            "p.csv:62: the probabilities of the 1 modes of track 'u' of scene 's' sum to 0.25, "
+            "not 1");
 }
 
 TEST(PredictionsCsvTest, HugeCoordinatesAndControlBytesAreRejectedEscaped) {

@@ -102,7 +102,9 @@ TEST_F(NetResumeTest, ResumeAfterACompletedRunChangesNothing) {
   const Checkpoint before = Read(dir_ + "/run/last.ckpt");
   o.resume = true;
   ASSERT_TRUE(TrainNetwork(o, &result, &error)) << error;
-  EXPECT_EQ(result.summary.termination_type, TerminationType::kCompleted);
+  // Nothing is trained or written: the run says it is complete.
+  EXPECT_TRUE(result.already_complete);
+  EXPECT_EQ(result.completed_steps, before.state.iteration);
   EXPECT_TRUE(result.summary.records.empty());
   EXPECT_TRUE(SameBits(Read(dir_ + "/run/last.ckpt").parameters, before.parameters));
 }

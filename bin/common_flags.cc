@@ -11,6 +11,9 @@ DEFINE_string(map, "",
               "pruned_argoverse_<CITY_NAME>_<id>_vector_map.xml maps; empty = map-free (an AV2 "
               "scenario uses the log_map_archive JSON beside it)");
 DEFINE_string(out, "", "output file or directory");
+DEFINE_bool(overwrite, false,
+            "replace a non-empty --out (generate: <out>/<split>; train: removes an earlier run's "
+            "files)");
 DEFINE_string(scene, "",
               "a scene .csv (AV1) or scenario_<id>.parquet (AV2) file, or a scene name / record "
               "index inside --cache");

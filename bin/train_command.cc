@@ -101,6 +101,7 @@ int RunTrain(const std::vector<std::string>& args) {
   options.shards = FLAGS_shards;
   options.check_replicas_every = FLAGS_check_replicas_every;
   options.resume = FLAGS_resume;
+  options.overwrite = FLAGS_overwrite;
   options.validate_every_epochs = FLAGS_val_every;
   options.checkpoint_every_iterations = FLAGS_checkpoint_every;
   options.log_every_iterations = FLAGS_log_every;
@@ -112,6 +113,12 @@ int RunTrain(const std::vector<std::string>& args) {
   if (!solver::TrainNetwork(options, &result, &error)) {
     std::cerr << "ssli train: " << error << "\n";
     return 1;
+  }
+  if (result.already_complete) {
+    std::cout << "run            " << options.run_dir << " is complete (" << result.completed_steps
+              << " steps): nothing to do, nothing changed (raise --epochs or --max_steps to "
+                 "train further)\n";
+    return 0;
   }
   std::cout << "training set   " << result.train.ToString() << "\n";
   if (result.val.scenes > 0) std::cout << "validation set " << result.val.ToString() << "\n";
@@ -143,5 +150,5 @@ int RunTrain(const std::vector<std::string>& args) {
 }  // namespace ssli
 
 SSLI_REGISTER_COMMAND(train, "train the network on a labeled cache (checkpoints, logs, reports)",
-                      "out,seed,train,val,batch_size,net_width,lr,lr_decayed,precision",
+                      "out,seed,train,val,batch_size,net_width,lr,lr_decayed,precision,overwrite",
                       ssli::RunTrain);

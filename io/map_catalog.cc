@@ -5,6 +5,8 @@
 #include <string_view>
 #include <vector>
 
+#include "io/echo_text.h"
+
 namespace ssli {
 namespace {
 
@@ -78,6 +80,13 @@ bool MapCatalog::ForCity(const std::string& city, const VectorMap** map, std::st
   *map = nullptr;
   if (root_.empty()) return true;
   const std::string key = is_directory_ ? city : std::string();
+  // The city comes from a scene file and names a file in root_: it must not
+  // reach outside it.
+  if (is_directory_ && (city.empty() || city == "." || city == ".." ||
+                        city.find_first_of(std::string_view("/\0", 2)) != std::string::npos)) {
+    *error = root_ + ": CITY_NAME " + QuotedExcerpt(city) + " cannot name a map file";
+    return false;
+  }
   std::lock_guard<std::mutex> lock(mutex_);
   if (!Load(key, city, map, error)) return false;
   if (!is_directory_ && !(*map)->city.empty() && (*map)->city != city) {

@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "io/atomic_file.h"
+#include "io/output_files.h"
 #include "metrics/argoverse_h5.h"
 
 namespace ssli {
@@ -75,6 +76,11 @@ bool CacheEvaluation::Open(const EvalOptions& options, std::string* error) {
   std::filesystem::create_directories(options.out_dir, ec);
   if (ec) {
     if (error) *error = options.out_dir + ": cannot create directory: " + ec.message();
+    return false;
+  }
+  std::string lock_error;
+  if (!out_lock_.Acquire(options.out_dir, OutputKind::kDirectory, &lock_error)) {
+    if (error) *error = lock_error;
     return false;
   }
   if (options.write_predictions && !csv_.Open(JoinPath(options.out_dir, kPredictionsFile), error))
@@ -304,6 +310,7 @@ bool CacheEvaluation::Finish(EvalSummary* summary, std::string* error) {
   if (!options_.isa.empty()) run["isa"] = options_.isa;
   j["eval"] = std::move(run);
   const std::string metrics_path = JoinPath(options_.out_dir, kMetricsFile);
+  RemoveStaleTemporaryFiles(metrics_path);
   if (!WriteFileAtomically(metrics_path, j.dump(2) + "\n", error)) return false;
   s.written.push_back(metrics_path);
 

@@ -74,6 +74,7 @@ bool ScanCacheOnRanks(const DatasetCacheReader& cache, bool need_labels, RankGro
 bool ScanRecords(const DatasetCacheReader& cache, bool need_labels, int64_t first, int64_t last,
                  CacheScan* scan, std::string* error) {
   *scan = CacheScan();
+  if (!cache.ContentDigest(&scan->content_digest, error)) return false;
   LabeledBatch batch;
   for (int64_t record = first; record < last; ++record) {
     const int64_t one[1] = {record};

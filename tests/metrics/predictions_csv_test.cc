@@ -32,7 +32,8 @@ std::vector<TrackPrediction> Sample() {
       out.push_back(p);
     }
   out[0].modes[0][0] = Eigen::Vector2d(1e-300, -0.0);
-  out[0].modes[0][1] = Eigen::Vector2d(1e300, 0.1);
+  // The largest coordinate below the accepted bound (1e7 m), shortest-printed.
+  out[0].modes[0][1] = Eigen::Vector2d(std::nextafter(1e7, 0.0), 0.1);
   out.push_back({"7", "single", {out[0].modes[2]}, {1.0}, 0});
   return out;
 }
@@ -145,7 +146,7 @@ TEST(PredictionsCsvTest, InconsistentTracksGiveFileAndLine) {
   std::string sum = TwoModes();
   for (size_t at; (at = sum.find(",0.75,")) != std::string::npos;) sum.replace(at, 6, ",0.5,");
   EXPECT_EQ(ErrorOf(sum),
-            "p.csv:2: the probabilities of track 't' of scene 's' sum to 0.75, not 1");
+            "p.csv:2: the probabilities of the 2 modes of track 't' of scene 's' sum to 0.75, not 1");
   // A third mode with one row only.
   EXPECT_EQ(ErrorOf(TwoModes("s,t,2,0,1,0,0\n")),
             "p.csv:2: mode 2 of track 't' of scene 's' lacks step 2");
@@ -160,6 +161,22 @@ TEST(PredictionsCsvTest, InconsistentTracksGiveFileAndLine) {
   std::string gap = TwoModes();
   for (size_t at; (at = gap.find("s,t,1,")) != std::string::npos;) gap.replace(at, 6, "s,t,2,");
   EXPECT_EQ(ErrorOf(gap), "p.csv:2: track 't' of scene 's' lacks mode 1 (modes must be 0..K-1)");
+}
+
+TEST(PredictionsCsvTest, ProbabilitySumErrorStatesTheModeCount) {
+  // A track whose 0.75 mode was lost: the message says it has 1 mode.
+  std::string text = TwoModes();
+  for (int k = 1; k <= 30; ++k) text += "s,u,0,0.25," + std::to_string(k) + ",1,1\n";
+  EXPECT_EQ(ErrorOf(text),
+            "p.csv:62: the probabilities of the 1 modes of track 'u' of scene 's' sum to 0.25, "
+            "not 1");
+}
+
+TEST(PredictionsCsvTest, HugeCoordinatesAndControlBytesAreRejectedEscaped) {
+  EXPECT_EQ(ErrorOf(TwoModes("s,t,0,0.25,1,1e300,0\n")),
+            "p.csv:62: x, y '1e300', '0' outside the accepted range [-1e+07, 1e+07] m");
+  EXPECT_EQ(ErrorOf(TwoModes("s,t,\x1b[2J,0.25,1,0,0\n")),
+            "p.csv:62: mode '\\x1b[2J' is not a non-negative integer");
 }
 
 TEST(PredictionsCsvTest, MissingFileIsAnError) {

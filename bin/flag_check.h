@@ -1,8 +1,8 @@
 // Checks a command's flags before gflags parses them, so that every usage
 // error ends the same way. gflags itself exits with status 1 on an unknown
 // flag or a bad value, the code ssli keeps for a run that failed; here both
-// are reported as usage errors (exit status 2, docs in README
-// "Reliability": 0 success, 1 the run failed, 2 usage).
+// are reported as usage errors (exit status 2, docs in
+// docs/reliability.md: 0 success, 1 the run failed, 2 usage).
 //
 //   std::string error;
 //   if (!ssli::CheckCommandFlags(args, &error)) { std::cerr << error; return 2; }

@@ -1,5 +1,5 @@
 // Is there interaction signal in the data? A statistic of raw scenes that
-// needs no network and no map (README "Does interaction pay?"):
+// needs no network and no map (results/interaction/README.md):
 //
 //   free flow   the target's constant-velocity forecast from step 19 (the
 //               velocity over the last velocity_window_steps observed

@@ -6,7 +6,7 @@
 //         its two operands to bfloat16 and accumulates in float32 (oneDNN's
 //         bf16 matmul); weights, activations, gradients and Adam's state
 //         stay float32. About 2x the GEMM rate of f32 on CPUs with
-//         AVX512_BF16 (README.md, "Kernels and precision"); refused on other CPUs, where oneDNN
+//         AVX512_BF16 (docs/kernels.md); refused on other CPUs, where oneDNN
 //         would emulate it more slowly than f32.
 // Gradient checks run in double and are never affected.
 //

@@ -1,4 +1,4 @@
-# The `ssli` Python package (README "From Python"): the extension module
+# The `ssli` Python package (python/README.md): the extension module
 # _ssli built from the same static libraries as the command line, and the
 # pure-Python package around it, laid out as ${CMAKE_BINARY_DIR}/python/ssli
 # so that `PYTHONPATH=build/python /usr/bin/python3 -c "import ssli"` works.

@@ -2,8 +2,7 @@
 // exception type every C++ failure becomes, numpy views that keep their
 // owner alive, and the registration function of each bound concept.
 //
-// Ownership rule of every array the module returns (docs: README "From
-// Python"): an array is either a *view* of memory a bound C++ object owns
+// Ownership rule of every array the module returns (docs: python/README.md): an array is either a *view* of memory a bound C++ object owns
 // (SceneTensors, SceneBatch, Map centerlines, Scene timestamps) or a fresh
 // *copy*. A view holds a reference to its owner, so the owner lives at least
 // as long as the array, and is read-only, because the owner is immutable

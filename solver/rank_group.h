@@ -1,5 +1,4 @@
-// The processes of one data-parallel job (docs: README "Training on a
-// cluster"): under `mpirun -np N ssli ...` the N MPI ranks of
+// The processes of one data-parallel job (docs: docs/cluster.md): under `mpirun -np N ssli ...` the N MPI ranks of
 // MPI_COMM_WORLD, otherwise a single rank. Built on Open MPI when CMake
 // finds it (SSLI_HAVE_MPI); without MPI every call is the one-rank case, so
 // the same code runs with or without a launcher.

@@ -1,6 +1,6 @@
 // Synthetic map-free scenes in which the target's future is, by
 // construction, a function of another agent's observed state: the
-// "can A2A learn interaction at all" probe (README "Does interaction pay?").
+// "can A2A learn interaction at all" probe (results/interaction/README.md).
 //
 // Each scene (in a target frame: target at the origin at step 19, heading +x;
 // the whole scene is then rotated by a random heading and moved to a random

@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """A toy PyTorch forecaster trained on an ssli dataset cache and scored with
-ssli.metrics (README "From Python").
+ssli.metrics (python/README.md).
 
 Every actor row of every scene (SPEC §1 tensors, target frame) goes through a
 small MLP: its 20-step past (dx, dy, mask) -> K = 6 futures of 30 steps

@@ -2,7 +2,7 @@
 //
 // float: products with k <= kThinGemmMaxK go to ThinGemm (thin_gemm.h); the
 // rest to oneDNN, which picks its kernels for the CPU at run time:
-//  - float32 inputs: dnnl_sgemm. Measured on Zen 5 (README.md, "Kernels and precision") it is
+//  - float32 inputs: dnnl_sgemm. Measured on Zen 5 (docs/kernels.md) it is
 //    within 10 % of a matmul primitive made for the exact shape, and needs
 //    no primitive: the row counts change with every batch, and creating a
 //    primitive costs 0.4-2.8 ms, longer than most products here take.

@@ -7,7 +7,7 @@
 // header, and the library hides every other symbol (-fvisibility=hidden).
 //
 // One binary runs on every x86-64-v3 (AVX2 + FMA) CPU and uses AVX-512
-// where the CPU has it (README.md, "Kernels and precision"):
+// where the CPU has it (docs/kernels.md):
 //  - float products go to oneDNN (dnnl_sgemm, or the matmul primitive for
 //    bf16 inputs), which picks its instruction set at run time;
 //  - our own kernels (GroupNorm, element-wise, im2col, thin products) are

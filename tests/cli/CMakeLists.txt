@@ -176,7 +176,7 @@ set_tests_properties(cli.eval_isa_and_precision PROPERTIES
   PASS_REGULAR_EXPRESSION "AVX2 path.*metrics agree"
   FIXTURES_REQUIRED "eval_labels;eval_net;eval_model")
 
-# Fault injection (README "Reliability"): kill -9 at seeded random points and
+# Fault injection (docs/reliability.md): kill -9 at seeded random points and
 # a full disk (a small tmpfs, root only) for each subcommand that writes.
 find_program(SSLI_PYTHON3 NAMES python3 REQUIRED)
 foreach(command cache label train eval render)
@@ -189,7 +189,7 @@ foreach(command cache label train eval render)
     TIMEOUT 600)
 endforeach()
 
-# Reliability of `ssli train` runs (README "Reliability").
+# Reliability of `ssli train` runs (docs/reliability.md).
 set(TRAIN_FEW_STEPS_FLAGS "--train=${CLI_OUT}/train_labels/dataset.cache \
     --val=${CLI_OUT}/train_labels/dataset.cache --out=${CLI_OUT}/train_run --variant=baseline \
     --pretext=all --epochs=2 --batch_size=2 --max_steps=3 --seed=1 --threads=1 --net_width=32")

@@ -1,6 +1,5 @@
 #!/usr/bin/env python3
-"""Fault injection for the ssli subcommands that write files (README
-"Reliability"): kill -9 at random points, and a full disk (ENOSPC on a
+"""Fault injection for the ssli subcommands that write files (docs/reliability.md): kill -9 at random points, and a full disk (ENOSPC on a
 small tmpfs).
 
   fault_injection.py --ssli=build/ssli --command=cache --work=DIR [--kills=6 --seed=1]

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Data-parallel training under Open MPI (README "Training on a cluster"),
+# Data-parallel training under Open MPI (docs/cluster.md),
 # on the labeled real samples (5 map-free scenes, batches of 4).
 #
 #   mpi_train_test.sh SSLI CACHE WORKDIR identity|resume|killed_rank|bad_record

@@ -1,6 +1,5 @@
 #!/usr/bin/env bash
-# Split runs join into the unsharded run's outputs (README "Training on a
-# cluster"): job-array parts (--shard=K/N, then --merge) and MPI ranks.
+# Split runs join into the unsharded run's outputs (docs/cluster.md): job-array parts (--shard=K/N, then --merge) and MPI ranks.
 #
 #   shards_test.sh SSLI SAMPLE_DIR CACHE MODEL WORKDIR label|eval|eval_ranks
 #

@@ -1,4 +1,4 @@
-# The Python binding (python/, README "From Python"): each test file is one
+# The Python binding (python/, python/README.md): each test file is one
 # pytest run against the built module and the `ssli` command line. pytest's
 # exit status 5 ("no tests collected") fails the test like any other, so a
 # file whose tests vanish cannot pass silently.

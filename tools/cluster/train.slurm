@@ -1,6 +1,5 @@
 #!/usr/bin/env bash
-# Data-parallel training of ssli on a Slurm cluster (README "Training on a
-# cluster"): one MPI rank per node with all its cores as shard threads, the
+# Data-parallel training of ssli on a Slurm cluster (docs/cluster.md): one MPI rank per node with all its cores as shard threads, the
 # global batch split over ranks x threads. Submit from the repository root:
 #
 #   sbatch --nodes=32 tools/cluster/train.slurm

@@ -1,0 +1,14 @@
+<?xml version="1.0"?>
+<ArgoverseVectorMap city="FUZZ">
+  <node id="1" x="1e300" y="0" />
+  <node id="2" x="10" y="0" />
+  <way lane_id="7">
+    <tag k="has_traffic_control" v="False" />
+    <tag k="turn_direction" v="NONE" />
+    <tag k="is_intersection" v="False" />
+    <tag k="l_neighbor_id" v="None" />
+    <tag k="r_neighbor_id" v="None" />
+    <nd ref="1" />
+    <nd ref="2" />
+  </way>
+</ArgoverseVectorMap>

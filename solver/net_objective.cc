@@ -10,6 +10,7 @@
 #include "losses/best_mode.h"
 #include "losses/tape_losses.h"
 #include "nets/ops_basic.h"
+#include "solver/finite_var.h"
 #include "solver/gradient_norms.h"
 #include "solver/net_architecture.h"
 #include "solver/pretext_loss.h"
@@ -22,15 +23,6 @@ using nets::Var;
 
 double SecondsSince(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
-}
-
-bool AllFinite(const Var<float>& v) {
-  if (!v.valid()) return true;
-  const float* x = v.value();
-  for (int64_t i = 0; i < v.size(); ++i) {
-    if (!std::isfinite(x[i])) return false;
-  }
-  return true;
 }
 
 // Sum of `parts` (valid Vars), or an invalid Var when there is none.

@@ -21,6 +21,7 @@
 #include "losses/tape_losses.h"
 #include "nets/ops_basic.h"
 #include "solver/batch_split.h"
+#include "solver/finite_var.h"
 #include "solver/gradient_norms.h"
 #include "solver/net_objective.h"
 #include "solver/pretext_loss.h"
@@ -33,11 +34,6 @@ using nets::Var;
 
 double SecondsSince(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
-}
-
-bool AllFinite(const Var<float>& v) {
-  if (!v.valid()) return true;
-  return std::all_of(v.value(), v.value() + v.size(), [](float x) { return std::isfinite(x); });
 }
 
 // One loss term of one shard: its locally normalised value and its count.

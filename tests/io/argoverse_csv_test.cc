@@ -34,6 +34,7 @@
 #include "io/csv_agent_classes.h"
 #include "io/csv_text.h"
 #include "io/scene.h"
+#include "tests/io/file_text.h"
 
 namespace ssli {
 namespace {
@@ -46,18 +47,8 @@ const std::string kHeader = "TIMESTAMP,TRACK_ID,OBJECT_TYPE,X,Y,CITY_NAME";
 
 std::string SamplePath(const std::string& stem) { return kSampleDir + "data/" + stem + ".csv"; }
 
-std::string Slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-void Spit(const std::string& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  out << text;
-  ASSERT_TRUE(out.good()) << path;
-}
+using testing_io::Slurp;
+using testing_io::Spit;
 
 // Lines without their "\n" (the files have no CR).
 std::vector<std::string> SplitLines(const std::string& text) {

@@ -28,6 +28,7 @@
 #include "io/output_lock.h"
 #include "io/regular_file.h"
 #include "io/vector_map.h"
+#include "tests/io/file_text.h"
 
 namespace ssli {
 namespace {
@@ -45,16 +46,8 @@ std::string FreshDir() {
   return dir.string();
 }
 
-std::string Slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-void Spit(const std::string& path, const std::string& text) {
-  std::ofstream(path, std::ios::binary | std::ios::trunc) << text;
-}
+using testing_io::Slurp;
+using testing_io::Spit;
 
 // The sample with line `line` (1-based) given `value` in column `column`.
 std::string SampleWithField(int line, int column, const std::string& value) {

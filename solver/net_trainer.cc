@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "io/atomic_file.h"
+#include "io/output_files.h"
 #include "io/output_lock.h"
 #include "io/progress.h"
 #include "nets/kernels/kernels.h"
@@ -575,7 +576,13 @@ bool TrainNetwork(const NetTrainingOptions& o, NetTrainingResult* result, std::s
   OutputLock lock;
   bool prepared = true;
   if (root) {
-    prepared = lock.Acquire(o.run_dir, OutputKind::kDirectory, error) &&
+    prepared = lock.Acquire(o.run_dir, OutputKind::kDirectory, error);
+    // Temporaries of runs killed mid-write (io/output_files.h) would survive
+    // a resume and make a fresh run's directory look non-empty.
+    if (prepared) {
+      for (const char* name : kRunFiles) RemoveStaleTemporaryFiles(o.run_dir + "/" + name);
+    }
+    prepared = prepared &&
                (o.resume || PrepareFreshRunDirectory(o.run_dir, o.overwrite, o.caller_files, error));
   }
   if (!ranks.ExchangeStatus(prepared, error)) return false;

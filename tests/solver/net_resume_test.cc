@@ -4,6 +4,8 @@
 // log (same seed, same threads). The stop falls mid-epoch, so the resumed
 // run continues an epoch's sample order from the checkpoint.
 #include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstring>
 #include <fstream>
@@ -107,6 +109,36 @@ TEST_F(NetResumeTest, ResumeAfterACompletedRunChangesNothing) {
   EXPECT_EQ(result.completed_steps, before.state.iteration);
   EXPECT_TRUE(result.summary.records.empty());
   EXPECT_TRUE(SameBits(Read(dir_ + "/run/last.ckpt").parameters, before.parameters));
+}
+
+// The pid of a process that has exited (so no live process owns a temporary
+// named after it).
+pid_t DeadPid() {
+  const pid_t child = ::fork();
+  if (child == 0) ::_exit(0);
+  ::waitpid(child, nullptr, 0);
+  return child;
+}
+
+bool Exists(const std::string& path) { return std::ifstream(path).good(); }
+
+TEST_F(NetResumeTest, ResumeRemovesTemporariesOfAKilledRunButNotOfALiveOne) {
+  NetTrainingOptions o = test::QuickTraining(cache_path_, dir_ + "/run");
+  o.adam.max_iterations = 2;
+  std::string error;
+  NetTrainingResult result;
+  ASSERT_TRUE(TrainNetwork(o, &result, &error)) << error;
+  // What kill -9 in the middle of writing the report or the options leaves.
+  const std::string dead = dir_ + "/run/solver_report.txt.tmp." + std::to_string(DeadPid());
+  const std::string dead_options = dir_ + "/run/options.json.tmp." + std::to_string(DeadPid());
+  const std::string live = dir_ + "/run/solver_report.txt.tmp.1";  // pid 1 is always alive
+  for (const std::string& path : {dead, dead_options, live}) std::ofstream(path) << "partial";
+  o.adam.max_iterations = 4;
+  o.resume = true;
+  ASSERT_TRUE(TrainNetwork(o, &result, &error)) << error;
+  EXPECT_FALSE(Exists(dead));
+  EXPECT_FALSE(Exists(dead_options));
+  EXPECT_TRUE(Exists(live));
 }
 
 }  // namespace

@@ -1,7 +1,8 @@
 # ssli: interactive trajectory prediction with interaction pretext tasks.
 # One library target per top-level folder; a folder depends only on folders
-# below it (io <- interact <- nets <- losses <- solver <- bin; metrics uses io
-# and interact). See docs/build_stack.md for the Debian stack facts.
+# below it (io <- interact <- nets <- losses <- solver <- study <- bin; metrics
+# uses io and interact; study uses solver and metrics). See
+# docs/build_stack.md for the Debian stack facts.
 cmake_minimum_required(VERSION 3.25)
 project(ssli LANGUAGES CXX C)
 
@@ -38,6 +39,7 @@ add_subdirectory(nets)
 add_subdirectory(losses)
 add_subdirectory(solver)
 add_subdirectory(metrics)
+add_subdirectory(study)
 add_subdirectory(tools)
 add_subdirectory(bin)
 add_subdirectory(python)

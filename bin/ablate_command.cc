@@ -1,5 +1,5 @@
 // ssli ablate: the paper's ablation study (Tables I and II, SPEC §8) --
-// every variant of solver/ablation_plan.h for each seed, trained and
+// every variant of study/ablation_plan.h for each seed, trained and
 // evaluated, then the tables, the learning curves and the qualitative
 // figure.
 //
@@ -8,8 +8,8 @@
 //               --budget=2000 [--variants=baseline,dm] [--parallel=2]
 //               [--data=data/study/val --map=data/study/maps]   (the qualitative figure)
 //
-// The study itself is bin/ablation_study.h: each run is one child process
-// (`ssli ablate ... --worker=<run>`, one kernel thread, bin/ablation_worker.h),
+// The study itself is study/ablation_study.h: each run is one child process
+// (`ssli ablate ... --worker=<run>`, one kernel thread, study/ablation_worker.h),
 // --parallel of them at a time; its output goes to
 // DIR/runs/<variant>/seed<k>/worker.log. Resumable: kill the study at any
 // moment and run the same command again -- finished runs (their
@@ -27,12 +27,12 @@
 #include <string>
 #include <vector>
 
-#include "bin/ablation_study.h"
-#include "bin/ablation_worker.h"
+#include "study/ablation_study.h"
+#include "study/ablation_worker.h"
 #include "bin/command.h"
 #include "bin/common_flags.h"
 #include "bin/precision_flag.h"
-#include "solver/ablation_plan.h"
+#include "study/ablation_plan.h"
 
 DEFINE_string(nonint, "", "labeled non-interactive validation cache (ni-minFDE_6); empty: none");
 DEFINE_int32(seeds, 3, "seeds per variant (1..seeds)");
@@ -77,7 +77,7 @@ solver::AblationOptions OptionsFromFlags() {
   return o;
 }
 
-// A child of the study (bin/ablation_study.h): one run.
+// A child of the study (study/ablation_study.h): one run.
 int RunWorker(const solver::AblationOptions& options) {
   prctl(PR_SET_PDEATHSIG, SIGTERM);  // a killed study takes its workers along
   for (const solver::AblationRun& run : solver::PlanRuns(options)) {

@@ -25,7 +25,7 @@
 #include "bin/command.h"
 #include "bin/common_flags.h"
 #include "bin/precision_flag.h"
-#include "bin/eval_model.h"
+#include "study/eval_model.h"
 #include "metrics/eval_run.h"
 #include "solver/rank_group.h"
 

@@ -1,4 +1,4 @@
-// ssli report: what a training run did (solver/run_report.h), printed, with
+// ssli report: what a training run did (study/run_report.h), printed, with
 // SVG plots of its curves written into the run directory.
 //
 //   ssli report runs/rg
@@ -7,7 +7,7 @@
 #include <iostream>
 
 #include "bin/command.h"
-#include "solver/run_report.h"
+#include "study/run_report.h"
 
 DEFINE_bool(report_plots, true, "write the SVG plots (loss_curves.svg, ...) into RUN_DIR");
 

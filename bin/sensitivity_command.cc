@@ -1,6 +1,6 @@
 // ssli sensitivity: is A2A used? The change of the target's predicted modes
 // when the other agents are removed from each scene (or replaced by those
-// of the next scene), see solver/context_sensitivity.h.
+// of the next scene), see study/context_sensitivity.h.
 //
 //   ssli sensitivity --checkpoint=runs/base/last.ckpt --data=out/val_int/dataset.cache
 //                    --out=out/sensitivity [--others=removed|swapped] [--max_scenes=500]
@@ -14,7 +14,7 @@
 #include "bin/command.h"
 #include "bin/common_flags.h"
 #include "nets/kernels/kernels.h"
-#include "solver/context_sensitivity.h"
+#include "study/context_sensitivity.h"
 
 DEFINE_string(checkpoint, "", "checkpoint of `ssli train` (RUN_DIR/last.ckpt)");
 DEFINE_string(others, "removed",

@@ -12,7 +12,7 @@
 // the 100 m box or not observed at step 19) is ignored and counted.
 //
 // Two ways in:
-//   - a model (bin/eval_model.h) streams its forecasts through AddScenes;
+//   - a model (study/eval_model.h) streams its forecasts through AddScenes;
 //   - EvaluatePredictionsOnCache scores an existing predictions.csv
 //     (scenes of the cache without a prediction for their target are
 //     skipped and counted; scenes of the file not in the cache are counted).

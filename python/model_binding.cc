@@ -95,7 +95,7 @@ class ModelObject {
     {
       py::gil_scoped_release release;
       std::lock_guard<std::mutex> lock(mutex_);
-      // As each `ssli eval` worker (bin/eval_model.h): single-threaded kernels,
+      // As each `ssli eval` worker (study/eval_model.h): single-threaded kernels,
       // so the numbers are those of eval's predictions.csv.
       nets::kernels::SetNumThreads(1);
       ok = predict(

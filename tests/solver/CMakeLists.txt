@@ -1,2 +1,2 @@
-ssli_test(ssli_solver_tests DEPS ssli_solver ssli_tools)
+ssli_test(ssli_solver_tests DEPS ssli_solver ssli_study ssli_tools)
 ssli_test_avx2_path(ssli_solver_tests)

@@ -13,7 +13,7 @@
 
 #include "solver/adam_solver.h"
 #include "solver/checkpoint.h"
-#include "solver/run_report.h"
+#include "study/run_report.h"
 #include "tests/solver/net_test_util.h"
 
 namespace ssli::solver {

@@ -1,4 +1,4 @@
-#include "solver/context_sensitivity.h"
+#include "study/context_sensitivity.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,5 +1,5 @@
-// The ablation study's bookkeeping (solver/ablation_plan.h), tables
-// (solver/ablation_tables.h) and learning curves (solver/ablation_curve.h)
+// The ablation study's bookkeeping (study/ablation_plan.h), tables
+// (study/ablation_tables.h) and learning curves (study/ablation_curve.h)
 // on hand-made results files whose means, deviations and improvements are
 // worked out by hand below.
 #include <gtest/gtest.h>
@@ -7,9 +7,9 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
-#include "solver/ablation_curve.h"
-#include "solver/ablation_plan.h"
-#include "solver/ablation_tables.h"
+#include "study/ablation_curve.h"
+#include "study/ablation_plan.h"
+#include "study/ablation_tables.h"
 
 namespace ssli::solver {
 namespace {

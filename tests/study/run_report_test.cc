@@ -1,9 +1,9 @@
-// `ssli report` (solver/run_report.h) on real training runs: the facts it
+// `ssli report` (study/run_report.h) on real training runs: the facts it
 // states are those of the run's files (throughput recomputed here from
 // train_log.jsonl), the pretext gradients are shown confined to A2A and
 // the heads, the plots are well-formed SVG; broken inputs are errors with
 // the file and line.
-#include "solver/run_report.h"
+#include "study/run_report.h"
 
 #include <gtest/gtest.h>
 

@@ -1,9 +1,9 @@
-// One run of the ablation study (`ssli ablate`, solver/ablation_plan.h):
+// One run of the ablation study (`ssli ablate`, study/ablation_plan.h):
 // trains the run's variant with its seed, evaluates the final weights
 // (last.ckpt: the tables score no checkpoint chosen on the evaluation set)
 // on the curated validation cache and on the non-interactive one, and
 // writes the run's small results file. Lives in bin/ because it joins
-// solver/ (training) and metrics/ (bin/eval_model.h).
+// solver/ (training) and metrics/ (study/eval_model.h).
 //
 // Resumable at every stage: a results file means the run is done; a run
 // directory with last.ckpt but no trained.json continues training from it
@@ -23,7 +23,7 @@
 
 #include <string>
 
-#include "solver/ablation_plan.h"
+#include "study/ablation_plan.h"
 
 namespace ssli {
 

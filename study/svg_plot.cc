@@ -1,4 +1,4 @@
-#include "solver/svg_plot.h"
+#include "study/svg_plot.h"
 
 #include <glog/logging.h>
 

@@ -1,4 +1,4 @@
-#include "bin/ablation_worker.h"
+#include "study/ablation_worker.h"
 
 #include <glog/logging.h>
 
@@ -8,7 +8,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "bin/eval_model.h"
+#include "study/eval_model.h"
 #include "io/atomic_file.h"
 #include "io/dataset_cache.h"
 #include "solver/net_architecture.h"

@@ -1,4 +1,4 @@
-#include "bin/ablation_study.h"
+#include "study/ablation_study.h"
 
 #include <fcntl.h>
 #include <glog/logging.h>
@@ -16,11 +16,11 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
-#include "bin/ablation_figures.h"
+#include "study/ablation_figures.h"
 #include "io/atomic_file.h"
 #include "io/progress.h"
-#include "solver/ablation_curve.h"
-#include "solver/ablation_tables.h"
+#include "study/ablation_curve.h"
+#include "study/ablation_tables.h"
 
 extern char** environ;
 

@@ -1,9 +1,9 @@
-// The ablation study's orchestration (`ssli ablate`, solver/ablation_plan.h):
+// The ablation study's orchestration (`ssli ablate`, study/ablation_plan.h):
 // runs every pending (variant, seed) as a child process `ssli ablate ...
-// --worker=<run>` (bin/ablation_worker.h), `parallel` at a time, with a
+// --worker=<run>` (study/ablation_worker.h), `parallel` at a time, with a
 // progress line (steps/s, ETA, each worker's step), then writes the tables
-// (solver/ablation_tables.h), the learning curves and the qualitative
-// figure (bin/ablation_figures.h) and prints the tables.
+// (study/ablation_tables.h), the learning curves and the qualitative
+// figure (study/ablation_figures.h) and prints the tables.
 //
 // One study per directory: DIR/plan.json fixes the options that define the
 // numbers (a later invocation with others is refused), DIR/.lock (flock)
@@ -17,7 +17,7 @@
 
 #include <string>
 
-#include "solver/ablation_plan.h"
+#include "study/ablation_plan.h"
 
 namespace ssli {
 

@@ -1,7 +1,7 @@
-// LinePlot (solver/svg_plot.h): well-formed SVG with one polyline per series
+// LinePlot (study/svg_plot.h): well-formed SVG with one polyline per series
 // of >= 2 drawable points, points placed by the axis mapping, non-finite
 // and (on a log axis) non-positive points left out, text escaped.
-#include "solver/svg_plot.h"
+#include "study/svg_plot.h"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "solver/ablation_plan.h"
+#include "study/ablation_plan.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "solver/ablation_curve.h"
+#include "study/ablation_curve.h"
 
 #include <map>
 

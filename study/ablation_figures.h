@@ -9,7 +9,7 @@
 // most on the baseline's, then the `scenes / 2` where it worsens most --
 // so the figure shows both directions rather than only the good cases.
 // Per-scene values come from both runs' eval_val/metrics.json
-// (bin/ablation_worker.h), the pictures from the scenes' CSV files and map.
+// (study/ablation_worker.h), the pictures from the scenes' CSV files and map.
 //
 //   QualitativeFigureOptions options;
 //   options.baseline_run = "DIR/runs/baseline/seed1";

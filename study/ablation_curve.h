@@ -1,7 +1,7 @@
 // The ablation study's learning curves: validation minFDE_6 (curated
 // validation scenes) against training steps, one line per variant, the
 // mean over its seeds at each validated step (steps every seed reached),
-// from the runs' results files' "curve" (bin/ablation_worker.h).
+// from the runs' results files' "curve" (study/ablation_worker.h).
 //
 //   std::string svg = LearningCurveSvg(results);
 #pragma once
@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "solver/svg_plot.h"
+#include "study/svg_plot.h"
 
 namespace ssli::solver {
 

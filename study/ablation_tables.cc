@@ -1,4 +1,4 @@
-#include "solver/ablation_tables.h"
+#include "study/ablation_tables.h"
 
 #include <cmath>
 #include <algorithm>

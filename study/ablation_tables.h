@@ -1,5 +1,5 @@
 // The ablation study's tables (paper Tables I and II, SPEC §8) from the
-// runs' results files (bin/ablation_worker.h), as Markdown and JSON:
+// runs' results files (study/ablation_worker.h), as Markdown and JSON:
 //   Table I   target agent on the curated validation set: minFDE_1,
 //             minFDE_6, MR_6 (%), and the minFDE_6 improvement over the
 //             baseline (percent of the baseline's mean; positive = better);

@@ -1,4 +1,4 @@
-#include "bin/ablation_figures.h"
+#include "study/ablation_figures.h"
 
 #include <algorithm>
 #include <cmath>

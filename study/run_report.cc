@@ -1,4 +1,4 @@
-#include "solver/run_report.h"
+#include "study/run_report.h"
 
 #include <algorithm>
 #include <cmath>
@@ -11,7 +11,7 @@
 #include <sstream>
 
 #include "io/atomic_file.h"
-#include "solver/svg_plot.h"
+#include "study/svg_plot.h"
 
 namespace ssli::solver {
 namespace {

@@ -2,7 +2,7 @@
 // network without A2A cannot see the other agents, so taking them away
 // leaves its target forecast unchanged; with A2A (even freshly
 // initialised) the forecast moves.
-#include "solver/context_sensitivity.h"
+#include "study/context_sensitivity.h"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "bin/eval_model.h"
+#include "study/eval_model.h"
 
 #include <algorithm>
 #include <atomic>

@@ -1,0 +1,2 @@
+ssli_test(ssli_study_tests DEPS ssli_study ssli_tools)
+ssli_test_avx2_path(ssli_study_tests)

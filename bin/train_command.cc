@@ -21,6 +21,7 @@
 #include "bin/precision_flag.h"
 #include "solver/net_trainer.h"
 #include "solver/net_variant.h"
+#include "study/target_validation.h"
 
 DEFINE_string(variant, "baseline", "baseline (with A2A) or no_a2a (SPEC §5)");
 DEFINE_string(pretext, "none",
@@ -75,6 +76,7 @@ int RunTrain(const std::vector<std::string>& args) {
   solver::NetTrainingOptions options;
   options.train_cache = FLAGS_train;
   options.val_cache = FLAGS_val;
+  options.validation = solver::TargetValidationScorer();
   options.run_dir = FLAGS_out;
   if (!solver::MakeNetVariant(FLAGS_variant, FLAGS_pretext, FLAGS_task_weighting, &options.net,
                               &options.weights, &error) ||

@@ -47,7 +47,7 @@ double SecondsSince(Clock::time_point start) {
 
 Json JsonNumber(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
 
-Json MetricsJson(const TargetMetrics& m) {
+Json MetricsJson(const ValidationMetrics& m) {
   return Json{{"targets", m.count},
               {"non_finite", m.non_finite},
               {"min_fde_6", JsonNumber(m.min_fde_6)},
@@ -70,14 +70,17 @@ class DataErrorCallback final : public IterationCallback {
   const NetObjective* objective_;
 };
 
-// Target minFDE_6 / MR_6 on the validation cache at the epoch ends due.
+// The scorer's metrics on the validation cache at the epoch ends (and
+// steps) due.
 class ValidationCallback final : public IterationCallback {
  public:
-  ValidationCallback(const nets::SsliNet* net, const DatasetCacheReader* cache, int every_epochs,
-                     int64_t every_iterations, int batch_size, RankGroup* ranks)
+  ValidationCallback(const nets::SsliNet* net, const DatasetCacheReader* cache,
+                     const ValidationScorer* scorer, int every_epochs, int64_t every_iterations,
+                     int batch_size, RankGroup* ranks)
       : ranks_(ranks),
         net_(net),
         cache_(cache),
+        scorer_(scorer),
         every_(every_epochs),
         every_iterations_(every_iterations),
         batch_size_(batch_size),
@@ -100,8 +103,8 @@ class ValidationCallback final : public IterationCallback {
   // Validates `parameters` now; sets metrics() and fresh(). Each rank
   // predicts a contiguous run of whole batches (the batches a single
   // process forms, so every forecast is the same), and the targets'
-  // values are summed in record order on every rank: the metrics equal a
-  // single process's.
+  // numbers are gathered in record order on every rank: the metrics equal
+  // a single process's.
   bool Validate(const float* parameters, std::string* error) {
     const Clock::time_point start = Clock::now();
     std::copy(parameters, parameters + params_.size(), params_.values());
@@ -114,17 +117,12 @@ class ValidationCallback final : public IterationCallback {
          ++r) {
       options.records.push_back(r);
     }
-    std::vector<double> values;  // per target: finite, minADE_6, minFDE_6, minFDE_1
+    std::vector<double> values;  // the scorer's numbers per target
     bool ok = options.records.empty() ||
               PredictScenes(
                   *net_, params_, *cache_, options,
-                  [&values](ScenePrediction&& p, std::string*) {
-                    double ade6, fde6, ade1, fde1;
-                    if (p.actors.empty() || !ActorMinDisplacement(p.actors[0], 6, &ade6, &fde6)) {
-                      return true;
-                    }
-                    ActorMinDisplacement(p.actors[0], 1, &ade1, &fde1);
-                    values.insert(values.end(), {p.finite ? 1.0 : 0.0, ade6, fde6, fde1});
+                  [this, &values](ScenePrediction&& p, std::string*) {
+                    scorer_->ScoreScene(p, &values);
                     return true;
                   },
                   error);
@@ -134,11 +132,7 @@ class ValidationCallback final : public IterationCallback {
     ok = ok && ranks_->AllGather(values, &all, &offsets, error);
     seconds_ += SecondsSince(start);
     if (!ok) return false;
-    TargetMetricsAccumulator accumulator;
-    for (size_t i = 0; i + 3 < all.size(); i += 4) {
-      accumulator.AddTarget(all[i] == 1.0, all[i + 1], all[i + 2], all[i + 3]);
-    }
-    metrics_ = accumulator.Result();
+    metrics_ = scorer_->Summarize(all);
     fresh_ = true;
     return true;
   }
@@ -146,18 +140,19 @@ class ValidationCallback final : public IterationCallback {
   bool enabled() const { return cache_ != nullptr; }
   // Whether metrics() were computed at the latest iteration.
   bool fresh() const { return fresh_; }
-  const TargetMetrics& metrics() const { return metrics_; }
+  const ValidationMetrics& metrics() const { return metrics_; }
   double seconds() const { return seconds_; }
 
  private:
   RankGroup* ranks_;
   const nets::SsliNet* net_;
   const DatasetCacheReader* cache_;
+  const ValidationScorer* scorer_;
   int every_;
   int64_t every_iterations_;
   int batch_size_;
   nets::Parameters<float> params_;
-  TargetMetrics metrics_;
+  ValidationMetrics metrics_;
   bool fresh_ = false;
   double seconds_ = 0;
 };
@@ -417,6 +412,9 @@ bool NetTrainingOptions::IsValid(std::string* error) const {
   };
   if (train_cache.empty()) return fail("no training cache (--train)");
   if (run_dir.empty()) return fail("no run directory (--out)");
+  if (!val_cache.empty() && validation == nullptr) {
+    return fail("a validation cache needs a validation scorer (NetTrainingOptions::validation)");
+  }
   if (!net.IsValid(error)) return false;
   if (!weights.IsValid(error)) return false;
   for (int t = 0; t < nets::kNumPretextTasks; ++t) {
@@ -609,8 +607,9 @@ bool TrainNetwork(const NetTrainingOptions& o, NetTrainingResult* result, std::s
   if (!ranks.ExchangeStatus(opened, error)) return false;
 
   DataErrorCallback data_errors(&objective);
-  ValidationCallback validation(&net, has_val ? &val : nullptr, o.validate_every_epochs,
-                                o.validate_every_iterations, o.validation_batch_size, &ranks);
+  ValidationCallback validation(&net, has_val ? &val : nullptr, o.validation,
+                                o.validate_every_epochs, o.validate_every_iterations,
+                                o.validation_batch_size, &ranks);
   TrainLogCallback log_callback(
       &log, o.log_every_iterations,
       [&validation, lbfgs, first_step](const IterationContext& c, Json* record) {

@@ -37,6 +37,7 @@
 //   NetTrainingOptions options;
 //   options.train_cache = "train/dataset.cache";  options.val_cache = "val/dataset.cache";
 //   options.run_dir = "runs/baseline";
+//   TargetValidation validation;  options.validation = &validation;  // study/
 //   options.adam.max_epochs = 36;
 //   NetTrainingResult result;
 //   if (!TrainNetwork(options, &result, &error)) LOG(FATAL) << error;
@@ -54,8 +55,8 @@
 #include "solver/lbfgs_solver.h"
 #include "solver/net_objective.h"
 #include "solver/rank_group.h"
-#include "solver/target_metrics.h"
 #include "solver/training_summary.h"
+#include "solver/validation_scorer.h"
 
 namespace ssli::solver {
 
@@ -65,6 +66,9 @@ struct NetTrainingOptions {
 
   std::string train_cache;  // a labeled dataset cache (`ssli label`)
   std::string val_cache;    // optional (empty: no validation)
+  // How validation forecasts are scored (not owned; required with a
+  // val_cache): study/target_validation.h, on metrics/ (SPEC §7).
+  const ValidationScorer* validation = nullptr;
   std::string run_dir;      // created if missing
 
   // The network (variant: use_a2a; pretext heads) and which pretext losses
@@ -130,7 +134,7 @@ struct NetTrainingResult {
   int64_t num_parameters = 0;
   // The last validation of the run (count 0 if none), and the best score
   // over the run including the calls it resumed from (+inf if none).
-  TargetMetrics last_validation;
+  ValidationMetrics last_validation;
   double best_score = 0;
   // The rest covers this call only (`ssli report` says "last session": a
   // resumed run has one session per `ssli train` invocation).

@@ -3,7 +3,7 @@
 // predicted future trajectories in city coordinates and their
 // probabilities (SPEC §7: the softmax of the confidence scores), next to the
 // ground truth the cache holds. `ssli eval` and the trainer's validation
-// (target_metrics.h) are built on it.
+// (validation_scorer.h) are built on it.
 //
 //   TrainedNet trained;
 //   if (!LoadTrainedNet(run_dir + "/best.ckpt", &trained, &error)) ...

@@ -8,6 +8,7 @@
 #include "nets/precision.h"
 #include "solver/adam_solver.h"
 #include "solver/net_variant.h"
+#include "study/target_validation.h"
 
 namespace ssli::solver {
 
@@ -113,6 +114,7 @@ bool MakeRunTrainingOptions(const AblationOptions& options, const AblationRun& r
   NetTrainingOptions t;
   t.train_cache = options.train_cache;
   t.val_cache = options.val_cache;
+  t.validation = TargetValidationScorer();
   t.run_dir = run.run_dir;
   if (!MakeNetVariant(run.variant.variant, run.variant.pretext, run.variant.task_weighting, &t.net,
                       &t.weights, error) ||

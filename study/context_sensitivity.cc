@@ -10,6 +10,7 @@
 
 #include "io/atomic_file.h"
 #include "io/dataset_cache.h"
+#include "study/target_validation.h"
 
 namespace ssli::solver {
 namespace {
@@ -55,7 +56,7 @@ double Percentile(std::vector<double> values, double q) {
   return values[i];
 }
 
-nlohmann::ordered_json MetricsJson(const TargetMetrics& m) {
+nlohmann::ordered_json MetricsJson(const ValidationMetrics& m) {
   nlohmann::ordered_json j;
   j["count"] = m.count;
   j["min_fde_6"] = m.min_fde_6;
@@ -190,7 +191,8 @@ bool MeasureContextSensitivity(const ContextSensitivityOptions& options,
   *result = ContextSensitivity();
   result->edit = options.edit;
   std::vector<double> shifts;
-  TargetMetricsAccumulator full_metrics, edited_metrics;
+  const TargetValidation validation;
+  std::vector<double> full_values, edited_values;
   for (int i = 0; i < count; ++i) {
     const ScenePrediction& a = full[i];
     const ScenePrediction& b = edited[i];
@@ -202,8 +204,8 @@ bool MeasureContextSensitivity(const ContextSensitivityOptions& options,
     double shift = 0;
     if (!MeanEndpointShift(a.actors[0], b.actors[0], &shift)) continue;
     shifts.push_back(shift);
-    full_metrics.Add(a);
-    edited_metrics.Add(b);
+    validation.ScoreScene(a, &full_values);
+    validation.ScoreScene(b, &edited_values);
   }
   result->scenes = static_cast<int>(shifts.size());
   if (!shifts.empty()) {
@@ -219,8 +221,8 @@ bool MeasureContextSensitivity(const ContextSensitivityOptions& options,
     result->max_shift = *std::max_element(shifts.begin(), shifts.end());
     result->moved_share = static_cast<double>(moved) / shifts.size();
   }
-  result->full = full_metrics.Result();
-  result->edited = edited_metrics.Result();
+  result->full = validation.Summarize(full_values);
+  result->edited = validation.Summarize(edited_values);
   return WriteFileAtomically(options.out_dir + "/context_sensitivity.json", result->ToJson(),
                              error);
 }

@@ -33,7 +33,7 @@
 #include <string>
 #include <vector>
 
-#include "solver/target_metrics.h"
+#include "solver/validation_scorer.h"
 
 namespace ssli::solver {
 
@@ -60,7 +60,7 @@ struct ContextSensitivity {
   int scenes = 0;  // measured
   double mean_shift = 0, median_shift = 0, p90_shift = 0, max_shift = 0;  // metres
   double moved_share = 0;  // of measured scenes, endpoint shift > kMovedThreshold
-  TargetMetrics full, edited;  // over the measured scenes
+  ValidationMetrics full, edited;  // over the measured scenes (target_validation.h)
 
   std::string ToJson() const;
   std::string Report() const;

@@ -47,11 +47,12 @@ std::string CrossingCache(const std::string& dir, const std::string& split, int 
   return cache_options.output_path;
 }
 
-TargetMetrics TrainAndValidate(const std::string& variant, const std::string& train,
+ValidationMetrics TrainAndValidate(const std::string& variant, const std::string& train,
                                const std::string& val, const std::string& run_dir) {
   NetTrainingOptions o;
   o.train_cache = train;
   o.val_cache = val;
+  o.validation = TargetValidationScorer();
   o.run_dir = run_dir;
   o.net = test::VariantConfig(variant, "none", kWidth);
   o.adam.batch_size = 32;
@@ -72,8 +73,8 @@ TEST(A2aLearnsInteractionTest, BaselineReadsTheCrossingAgentAndNoA2aCannot) {
   const std::string dir = test::TestDir();
   const std::string train = CrossingCache(dir, "train", kTrainScenes, 1);
   const std::string val = CrossingCache(dir, "val", kValScenes, 2);
-  const TargetMetrics baseline = TrainAndValidate("baseline", train, val, dir + "/baseline");
-  const TargetMetrics no_a2a = TrainAndValidate("no_a2a", train, val, dir + "/no_a2a");
+  const ValidationMetrics baseline = TrainAndValidate("baseline", train, val, dir + "/baseline");
+  const ValidationMetrics no_a2a = TrainAndValidate("no_a2a", train, val, dir + "/no_a2a");
   std::cout << "baseline " << baseline.ToString() << "\nno_a2a   " << no_a2a.ToString() << "\n";
   ASSERT_EQ(baseline.count, kValScenes);
   ASSERT_EQ(no_a2a.count, kValScenes);

@@ -16,6 +16,7 @@
 #include "solver/net_objective.h"
 #include "solver/net_trainer.h"
 #include "solver/net_variant.h"
+#include "study/target_validation.h"
 #include "tests/solver/labeled_cache_fixture.h"
 #include "tests/solver/test_dir.h"
 
@@ -74,6 +75,7 @@ inline NetTrainingOptions QuickTraining(const std::string& cache, const std::str
   NetTrainingOptions o;
   o.train_cache = cache;
   o.val_cache = cache;
+  o.validation = TargetValidationScorer();
   o.run_dir = run_dir;
   o.net = VariantConfig("baseline", pretext);
   o.weights = AllHeads(o.net);

@@ -76,6 +76,16 @@ TEST_F(NetTrainerInputTest, MissingCache) {
   EXPECT_FALSE(fs::exists(dir_ + "/run"));
 }
 
+TEST_F(NetTrainerInputTest, ValidationCacheWithoutScorer) {
+  NetTrainingOptions o = test::QuickTraining(cache_path_, dir_ + "/run");
+  o.validation = nullptr;
+  ExpectRejected(o, "validation scorer");
+  EXPECT_FALSE(fs::exists(dir_ + "/run"));
+  o.val_cache.clear();  // no validation: no scorer needed
+  std::string error;
+  EXPECT_TRUE(o.IsValid(&error)) << error;
+}
+
 TEST_F(NetTrainerInputTest, TruncatedOrCorruptedCache) {
   std::string bytes, error;
   ASSERT_TRUE(ReadFileToString(cache_path_, &bytes, &error));

@@ -16,22 +16,11 @@
 #include "metrics/forecast.h"
 #include "solver/net_trainer.h"
 #include "solver/predict.h"
+#include "study/target_validation.h"
 #include "tests/solver/net_test_util.h"
 
 namespace ssli::solver {
 namespace {
-
-// The target of `p` as metrics/ sees it (city coordinates both sides).
-AgentForecast TargetForecast(const ScenePrediction& p) {
-  const PredictedActor& target = p.actors[0];
-  AgentForecast agent;
-  agent.track_id = target.track_id;
-  agent.modes = target.modes;
-  agent.probabilities = target.probabilities;
-  agent.truth = target.truth;
-  agent.truth_valid = target.truth_valid;
-  return agent;
-}
 
 struct DirectMeans {
   DisplacementMeans k6, k1;
@@ -46,7 +35,7 @@ DirectMeans MetricsOf(const std::vector<ScenePrediction>& predictions) {
   for (const ScenePrediction& p : predictions) {
     EXPECT_TRUE(p.finite) << p.name;
     if (p.actors.empty()) continue;
-    const AgentForecast agent = TargetForecast(p);
+    const AgentForecast agent = PredictedActorForecast(p.actors[0]);
     const AgentDisplacement d6 = EvaluateAgentDisplacement(agent, six);
     if (!d6.evaluated) continue;
     means.k6.Add(d6);

@@ -1,12 +1,15 @@
-// The trainer's validation metrics (solver/target_metrics.h) on forecasts
+// The trainer's validation metrics (study/target_validation.h) on forecasts
 // built by hand, with every expected value worked out from the geometry:
 // straight ground truth x = 1..30, y = 0, and modes offset from it.
-#include "solver/target_metrics.h"
-
-#include <gtest/gtest.h>
+#include "study/target_validation.h"
 
 #include <cmath>
 #include <functional>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "metrics/displacement.h"
 
 namespace ssli::solver {
 namespace {
@@ -33,13 +36,34 @@ void AddMode(PredictedActor* a, double probability,
 
 Eigen::Vector2d Constant(double dx, double dy) { return Eigen::Vector2d(dx, dy); }
 
+// minADE_k / minFDE_k of `actor` by metrics/displacement; false if the
+// actor has no valid future step.
+bool ActorMinDisplacement(const PredictedActor& actor, int k, double* ade, double* fde) {
+  if (actor.modes.empty()) return false;  // metrics/ needs K >= 1 modes
+  DisplacementOptions options;
+  options.k = k;
+  const AgentDisplacement d = EvaluateAgentDisplacement(PredictedActorForecast(actor), options);
+  *ade = d.ade;
+  *fde = d.fde;
+  return d.evaluated;
+}
+
+// The scorer's numbers over `scenes`, summarised.
+ValidationMetrics Validate(const std::vector<ScenePrediction>& scenes) {
+  const TargetValidation validation;
+  std::vector<double> values;
+  for (const ScenePrediction& s : scenes) validation.ScoreScene(s, &values);
+  EXPECT_EQ(values.size() % validation.values_per_target(), 0u);
+  return validation.Summarize(values);
+}
+
 ScenePrediction SceneOf(const PredictedActor& target) {
   ScenePrediction s;
   s.actors = {target};
   return s;
 }
 
-TEST(TargetMetricsTest, MinDisplacementIsThatOfTheModeWithTheSmallestFde) {
+TEST(TargetValidationTest, MinDisplacementIsThatOfTheModeWithTheSmallestFde) {
   PredictedActor a = Target(kFutureSteps);
   AddMode(&a, 0.5, [](int) { return Constant(0, 3); });                // FDE 3, ADE 3
   AddMode(&a, 0.2, [](int) { return Constant(1.5, 0); });              // FDE 1.5, ADE 1.5
@@ -59,7 +83,7 @@ TEST(TargetMetricsTest, MinDisplacementIsThatOfTheModeWithTheSmallestFde) {
   EXPECT_DOUBLE_EQ(ade, 3.0);
 }
 
-TEST(TargetMetricsTest, TiesGoToTheMoreProbableModeAndTheAdeIsItsOwn) {
+TEST(TargetValidationTest, TiesGoToTheMoreProbableModeAndTheAdeIsItsOwn) {
   for (const bool constant_first : {true, false}) {
     PredictedActor a = Target(kFutureSteps);
     // Both end 1 m off: constant offset (ADE 1) and a growing one (ADE 15.5 / 30).
@@ -72,7 +96,7 @@ TEST(TargetMetricsTest, TiesGoToTheMoreProbableModeAndTheAdeIsItsOwn) {
   }
 }
 
-TEST(TargetMetricsTest, MissingFutureStepsEndTheTrajectoryEarly) {
+TEST(TargetValidationTest, MissingFutureStepsEndTheTrajectoryEarly) {
   PredictedActor a = Target(20);                                              // steps 1..20 valid
   AddMode(&a, 0.3, [](int t) { return Constant(0, t < 20 ? 1.0 : 100.0); });  // FDE 1 at step 20
   AddMode(&a, 0.7, [](int) { return Constant(0, 2.5); });
@@ -80,24 +104,26 @@ TEST(TargetMetricsTest, MissingFutureStepsEndTheTrajectoryEarly) {
   ASSERT_TRUE(ActorMinDisplacement(a, 6, &ade, &fde));
   EXPECT_DOUBLE_EQ(fde, 1.0);
   EXPECT_DOUBLE_EQ(ade, 1.0);  // over the 20 valid steps only
-  EXPECT_FALSE(ActorMinDisplacement(Target(0), 6, &ade, &fde));
+  PredictedActor no_truth = Target(0);
+  AddMode(&no_truth, 1.0, [](int) { return Constant(0, 1.0); });
+  EXPECT_FALSE(ActorMinDisplacement(no_truth, 6, &ade, &fde));
 }
 
-TEST(TargetMetricsTest, MeansOverTargetsWithAStrictMissThreshold) {
-  TargetMetricsAccumulator acc;
+TEST(TargetValidationTest, MeansOverTargetsWithAStrictMissThreshold) {
+  std::vector<ScenePrediction> scenes;
   PredictedActor a = Target(kFutureSteps);  // minFDE 1.5, minADE 1.5, minFDE_1 3
   AddMode(&a, 0.5, [](int) { return Constant(0, 3); });
   AddMode(&a, 0.2, [](int) { return Constant(1.5, 0); });
-  acc.Add(SceneOf(a));
+  scenes.push_back(SceneOf(a));
   PredictedActor b = Target(kFutureSteps);  // exactly 2.0 m: not a miss
   AddMode(&b, 1.0, [](int) { return Constant(0, 2.0); });
-  acc.Add(SceneOf(b));
+  scenes.push_back(SceneOf(b));
   PredictedActor c = Target(kFutureSteps);  // 2.5 m: a miss
   AddMode(&c, 1.0, [](int) { return Constant(2.5, 0); });
-  acc.Add(SceneOf(c));
-  acc.Add(SceneOf(Target(0)));  // no ground truth: skipped
-  acc.Add(ScenePrediction());   // no actors: skipped
-  const TargetMetrics m = acc.Result();
+  scenes.push_back(SceneOf(c));
+  scenes.push_back(SceneOf(Target(0)));  // no ground truth: skipped
+  scenes.push_back(ScenePrediction());   // no actors: skipped
+  const ValidationMetrics m = Validate(scenes);
   EXPECT_EQ(m.count, 3);
   EXPECT_EQ(m.non_finite, 0);
   EXPECT_DOUBLE_EQ(m.min_fde_6, (1.5 + 2.0 + 2.5) / 3);
@@ -108,22 +134,19 @@ TEST(TargetMetricsTest, MeansOverTargetsWithAStrictMissThreshold) {
             "minFDE_6 2.000 m  MR_6 33.3 %  minADE_6 2.000 m  minFDE_1 2.500 m  (3 targets)");
 }
 
-TEST(TargetMetricsTest, NonFiniteForecastsMakeTheMeansNan) {
-  TargetMetricsAccumulator acc;
+TEST(TargetValidationTest, NonFiniteForecastsMakeTheMeansNan) {
   PredictedActor a = Target(kFutureSteps);
   AddMode(&a, 1.0, [](int) { return Constant(0, 1.0); });
-  acc.Add(SceneOf(a));
   ScenePrediction bad = SceneOf(a);
   bad.finite = false;
-  acc.Add(bad);
-  const TargetMetrics m = acc.Result();
+  const ValidationMetrics m = Validate({SceneOf(a), bad});
   EXPECT_EQ(m.count, 2);
   EXPECT_EQ(m.non_finite, 1);
   EXPECT_TRUE(std::isnan(m.min_fde_6));
   EXPECT_TRUE(std::isnan(m.miss_rate_6));
   EXPECT_NE(m.ToString().find("(2 targets, 1 non-finite)"), std::string::npos) << m.ToString();
-  EXPECT_EQ(TargetMetricsAccumulator().Result().count, 0);
-  EXPECT_TRUE(std::isnan(TargetMetricsAccumulator().Result().min_fde_6));
+  EXPECT_EQ(Validate({}).count, 0);
+  EXPECT_TRUE(std::isnan(Validate({}).min_fde_6));
 }
 
 }  // namespace

@@ -23,7 +23,6 @@
 #include <sys/prctl.h>
 
 #include <iostream>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -50,14 +49,6 @@ DEFINE_string(worker, "", "(internal) run only this run key, e.g. dm.seed2");
 
 namespace ssli {
 namespace {
-
-std::vector<std::string> SplitCommas(const std::string& text) {
-  std::vector<std::string> parts;
-  std::stringstream in(text);
-  for (std::string part; std::getline(in, part, ',');)
-    if (!part.empty()) parts.push_back(part);
-  return parts;
-}
 
 solver::AblationOptions OptionsFromFlags() {
   solver::AblationOptions o;

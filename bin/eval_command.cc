@@ -18,8 +18,6 @@
 // gives no interactive metrics.
 #include <gflags/gflags.h>
 
-#include <algorithm>
-#include <filesystem>
 #include <iostream>
 
 #include "bin/command.h"
@@ -47,35 +45,6 @@ DEFINE_bool(eval_scenes, true, "per-scene values in metrics.json (\"scenes\")");
 
 namespace ssli {
 namespace {
-
-// `mpirun -np N ssli eval --model=...`: rank r evaluates shard r/N into
-// OUT/.rank<r>, then rank 0 merges the parts into OUT and removes them.
-bool EvaluateOnRanks(EvalModelOptions options, solver::RankGroup& ranks, EvalSummary* summary,
-                     std::string* error) {
-  const std::string out = options.eval.out_dir;
-  auto part = [&out](int r) { return out + "/.rank" + std::to_string(r); };
-  options.shard = ranks.rank();
-  options.num_shards = ranks.size();
-  options.eval.out_dir = part(ranks.rank());
-  options.eval.progress = options.eval.progress && ranks.is_root();
-  EvalSummary mine;
-  if (!ranks.ExchangeStatus(EvaluateModelOnCache(options, &mine, error), error)) return false;
-  bool merged = true;
-  if (ranks.is_root()) {
-    std::vector<std::string> parts;
-    for (int r = 0; r < ranks.size(); ++r) parts.push_back(part(r));
-    EvalOptions eval = options.eval;
-    eval.out_dir = out;
-    eval.source =
-        "model " + options.checkpoint_path + " (" + std::to_string(ranks.size()) + " ranks)";
-    merged = MergeEvalShards(parts, eval, summary, error);
-    for (const std::string& p : parts) {
-      std::error_code ec;
-      std::filesystem::remove_all(p, ec);
-    }
-  }
-  return ranks.ExchangeStatus(merged, error);
-}
 
 int RunEvalCommand(const std::vector<std::string>&) {
   if (!FLAGS_merge.empty()) {
@@ -127,8 +96,7 @@ int RunEvalCommand(const std::vector<std::string>&) {
                    "run; use one\n";
       return 2;
     }
-    ok = ranks.size() > 1 ? EvaluateOnRanks(options, ranks, &summary, &error)
-                          : EvaluateModelOnCache(options, &summary, &error);
+    ok = EvaluateModel(options, ranks, &summary, &error);
   } else {
     EvalPredictionsOptions options;
     options.predictions_path = FLAGS_predictions;

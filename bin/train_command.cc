@@ -12,14 +12,13 @@
 // it could not start or ended with a failure, 2 for bad flags.
 #include <gflags/gflags.h>
 
-#include <algorithm>
-#include <cstdio>
 #include <iostream>
 
 #include "bin/command.h"
 #include "bin/common_flags.h"
 #include "bin/precision_flag.h"
 #include "solver/net_trainer.h"
+#include "solver/net_training_report.h"
 #include "solver/net_variant.h"
 #include "study/target_validation.h"
 
@@ -116,36 +115,8 @@ int RunTrain(const std::vector<std::string>& args) {
     std::cerr << "ssli train: " << error << "\n";
     return 1;
   }
-  if (result.already_complete) {
-    std::cout << "run            " << options.run_dir << " is complete (" << result.completed_steps
-              << " steps): nothing to do, nothing changed (raise --epochs or --max_steps to "
-                 "train further)\n";
-    return 0;
-  }
-  std::cout << "training set   " << result.train.ToString() << "\n";
-  if (result.val.scenes > 0) std::cout << "validation set " << result.val.ToString() << "\n";
-  std::cout << result.summary.BriefReport() << "\n";
-  if (result.last_validation.count > 0) {
-    std::cout << "validation     " << result.last_validation.ToString() << "\n";
-  }
-  std::printf(
-      "throughput     %.2f scenes/s (%s, %d shards per batch, %lld "
-      "parameters)\n",
-      result.scenes_per_second, result.parallel.c_str(), result.total_shards,
-      static_cast<long long>(result.num_parameters));
-  if (result.communication_seconds > 0) {
-    const size_t steps = std::max<size_t>(1, result.summary.records.size());
-    std::printf(
-        "communication  %.3f s (%.1f ms per step, %.1f MB sent per "
-        "step by rank 0)\n",
-        result.communication_seconds, 1e3 * result.communication_seconds / steps,
-        result.bytes_sent / 1e6 / steps);
-  }
-  std::cout << "run            " << options.run_dir
-            << " (last.ckpt, best.ckpt, train_log.jsonl, solver_report.txt; "
-               "`ssli report "
-            << options.run_dir << "`)\n";
-  return result.summary.IsSolutionUsable() ? 0 : 1;
+  std::cout << solver::NetTrainingReport(options, result);
+  return result.already_complete || result.summary.IsSolutionUsable() ? 0 : 1;
 }
 
 }  // namespace

@@ -2,7 +2,7 @@
 // trains the run's variant with its seed, evaluates the final weights
 // (last.ckpt: the tables score no checkpoint chosen on the evaluation set)
 // on the curated validation cache and on the non-interactive one, and
-// writes the run's small results file. Lives in bin/ because it joins
+// writes the run's small results file. Lives in study/ because it joins
 // solver/ (training) and metrics/ (study/eval_model.h).
 //
 // Resumable at every stage: a results file means the run is done; a run

@@ -237,4 +237,37 @@ bool MergeEvalShards(const std::vector<std::string>& shard_dirs, const EvalOptio
   return EvaluatePredictionsOnCache(rescore, summary, error);
 }
 
+bool EvaluateModel(const EvalModelOptions& model_options, solver::RankGroup& ranks,
+                   EvalSummary* summary, std::string* error) {
+  if (ranks.size() == 1) return EvaluateModelOnCache(model_options, summary, error);
+  if (model_options.num_shards != 1) {
+    *error = "EvalModelOptions: shards and several ranks are two ways to split one run";
+    return false;
+  }
+  EvalModelOptions options = model_options;
+  const std::string out = options.eval.out_dir;
+  auto part = [&out](int r) { return out + "/.rank" + std::to_string(r); };
+  options.shard = ranks.rank();
+  options.num_shards = ranks.size();
+  options.eval.out_dir = part(ranks.rank());
+  options.eval.progress = options.eval.progress && ranks.is_root();
+  EvalSummary mine;
+  if (!ranks.ExchangeStatus(EvaluateModelOnCache(options, &mine, error), error)) return false;
+  bool merged = true;
+  if (ranks.is_root()) {
+    std::vector<std::string> parts;
+    for (int r = 0; r < ranks.size(); ++r) parts.push_back(part(r));
+    EvalOptions eval = options.eval;
+    eval.out_dir = out;
+    eval.source =
+        "model " + options.checkpoint_path + " (" + std::to_string(ranks.size()) + " ranks)";
+    merged = MergeEvalShards(parts, eval, summary, error);
+    for (const std::string& p : parts) {
+      std::error_code ec;
+      std::filesystem::remove_all(p, ec);
+    }
+  }
+  return ranks.ExchangeStatus(merged, error);
+}
+
 }  // namespace ssli

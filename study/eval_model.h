@@ -1,7 +1,7 @@
 // `ssli eval --model`: runs a trained network (solver/predict.h) over the
 // scenes of a dataset cache and scores its forecasts with
 // metrics/eval_run.h (metrics.json, predictions.csv of every actor, the
-// optional Argoverse HDF5 file). Lives in bin/ because it joins solver/
+// optional Argoverse HDF5 file). Lives in study/ because it joins solver/
 // (the network) and metrics/, which must not depend on each other.
 //
 //   ssli::EvalModelOptions options;
@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "metrics/eval_run.h"
+#include "solver/rank_group.h"
 
 namespace ssli {
 
@@ -48,6 +49,15 @@ struct EvalModelOptions {
 // cache, a non-finite network output, or an output that cannot be written.
 bool EvaluateModelOnCache(const EvalModelOptions& options, EvalSummary* summary,
                           std::string* error);
+
+// EvaluateModelOnCache on every rank of `ranks` (`mpirun -np N ssli eval
+// --model`): rank r evaluates shard r/N into OUT/.rank<r>, then rank 0
+// merges the parts into OUT (MergeEvalShards: the single process's files)
+// and removes them; `summary` is the merged one on rank 0. With one rank,
+// EvaluateModelOnCache itself. Under several ranks options.num_shards
+// must be 1. False on every rank with the first failure's message.
+bool EvaluateModel(const EvalModelOptions& options, solver::RankGroup& ranks,
+                   EvalSummary* summary, std::string* error);
 
 // Joins the shards' outputs: their predictions.csv files (in shard order,
 // contiguous record runs) into eval.out_dir/predictions.csv, byte for byte

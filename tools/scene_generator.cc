@@ -351,113 +351,163 @@ std::string GenerateSummary::FullReport() const {
   return out.str();
 }
 
-bool GenerateScenes(const GenerateOptions& options, GenerateSummary* summary, std::string* error) {
-  if (!options.IsValid(error)) return false;
-  const auto started = Clock::now();
-  *summary = GenerateSummary();
-  std::string sumo_home = options.sumo_home;
-  if (sumo_home.empty()) {
-    const char* env = std::getenv("SUMO_HOME");
-    sumo_home = env != nullptr && *env ? env : "/usr/share/sumo";
-  }
-  NetworkOptions network_options = options.network;
-  network_options.sumo_home = sumo_home;
+namespace {
 
-  const fs::path out_dir = fs::absolute(options.out_dir);
-  const fs::path split_dir = out_dir / options.split;
-  const fs::path maps_dir = out_dir / "maps";
-  const fs::path work_root = out_dir / ".work" / options.split;
-  const fs::path staging_root = split_dir / ".staging";
+// The directories of one split: DIR/<split> (scenes), DIR/maps, the work
+// files DIR/.work/<split> and the staging area DIR/<split>/.staging.
+struct SplitDirectories {
+  fs::path out, split, maps, work_root, staging_root;
+};
+
+std::string ResolveSumoHome(const GenerateOptions& options) {
+  if (!options.sumo_home.empty()) return options.sumo_home;
+  const char* env = std::getenv("SUMO_HOME");
+  return env != nullptr && *env ? env : "/usr/share/sumo";
+}
+
+// Clears (with `overwrite`) and creates the split's directories. False for
+// a non-empty split without `overwrite` or a directory that cannot be made.
+bool PrepareSplitDirectories(const GenerateOptions& options, SplitDirectories* dirs,
+                             std::string* error) {
+  dirs->out = fs::absolute(options.out_dir);
+  dirs->split = dirs->out / options.split;
+  dirs->maps = dirs->out / "maps";
+  dirs->work_root = dirs->out / ".work" / options.split;
+  dirs->staging_root = dirs->split / ".staging";
   std::error_code ec;
-  if (fs::exists(split_dir) && !fs::is_empty(split_dir)) {
+  if (fs::exists(dirs->split) && !fs::is_empty(dirs->split)) {
     if (!options.overwrite) {
-      *error = split_dir.string() + ": exists and is not empty (remove it or pass --overwrite)";
+      *error = dirs->split.string() + ": exists and is not empty (remove it or pass --overwrite)";
       return false;
     }
-    fs::remove_all(split_dir, ec);
+    fs::remove_all(dirs->split, ec);
   }
-  fs::remove_all(work_root, ec);
-  for (const fs::path& dir : {split_dir, maps_dir, work_root, staging_root}) {
+  fs::remove_all(dirs->work_root, ec);
+  for (const fs::path& dir : {dirs->split, dirs->maps, dirs->work_root, dirs->staging_root}) {
     fs::create_directories(dir, ec);
     if (ec) {
       *error = dir.string() + ": cannot create directory: " + ec.message();
       return false;
     }
   }
-  // Whatever happens, staged scenes and (unless asked to keep them) the
-  // work files do not outlive the call.
-  struct Cleanup {
-    fs::path staging, work, work_parent;
-    bool keep_work;
-    ~Cleanup() {
-      std::error_code ec;
-      fs::remove_all(staging, ec);
-      if (keep_work) return;
-      fs::remove_all(work, ec);
-      if (fs::is_empty(work_parent, ec)) fs::remove(work_parent, ec);
-    }
-  } cleanup{staging_root, work_root, out_dir / ".work", options.keep_work};
+  return true;
+}
 
-  // Networks and their maps.
+// One SUMO network and its Argoverse vector map.
+struct BuiltNetwork {
+  std::string net_path;
+  VectorMap map;
+  std::vector<SumoLaneMapping> lane_mappings;
+};
+
+// The selected networks in AllNetworkKinds() order.
+std::vector<NetworkKind> SelectedNetworks(const GenerateOptions& options) {
   std::vector<NetworkKind> kinds;
   for (NetworkKind k : AllNetworkKinds())
     if (std::find(options.networks.begin(), options.networks.end(), k) != options.networks.end())
       kinds.push_back(k);
-  std::map<NetworkKind, std::string> net_paths;
-  std::map<NetworkKind, VectorMap> maps;
-  std::map<NetworkKind, std::vector<SumoLaneMapping>> lane_mappings;
+  return kinds;
+}
+
+bool BuildNetworks(const std::vector<NetworkKind>& kinds, const GenerateOptions& options,
+                   const std::string& sumo_home, const fs::path& work_root,
+                   std::map<NetworkKind, BuiltNetwork>* networks, std::string* error) {
+  NetworkOptions network_options = options.network;
+  network_options.sumo_home = sumo_home;
   for (NetworkKind k : kinds) {
-    std::string net_path;
-    if (!BuildSumoNetwork(k, network_options, (work_root / ("net-" + std::string(NetworkKindName(k)))).string(),
-                          &net_path, error)) {
+    BuiltNetwork& built = (*networks)[k];
+    if (!BuildSumoNetwork(k, network_options,
+                          (work_root / ("net-" + std::string(NetworkKindName(k)))).string(),
+                          &built.net_path, error)) {
       return false;
     }
-    net_paths[k] = net_path;
-    if (!ConvertSumoNetToVectorMap(net_path, options.map, NetworkCityName(k), &maps[k],
-                                   &lane_mappings[k], error)) {
+    if (!ConvertSumoNetToVectorMap(built.net_path, options.map, NetworkCityName(k), &built.map,
+                                   &built.lane_mappings, error)) {
       return false;
     }
   }
+  return true;
+}
 
-  // Scene quotas per network.
-  std::vector<double> weights;
-  for (NetworkKind k : kinds) {
-    auto share = options.network_shares.find(k);
-    weights.push_back(share != options.network_shares.end() ? share->second : 1.0);
-  }
-  const std::vector<int> split_quota = SplitByShares(options.scenes, weights);
-  std::map<NetworkKind, int> quota, made, next_index;
-  std::map<NetworkKind, double> rate;
-  for (size_t i = 0; i < kinds.size(); ++i) {
-    quota[kinds[i]] = split_quota[i];
-    rate[kinds[i]] = options.expected_scene_rate.at(kinds[i]);
-  }
-
-  ProgressPrinter progress(options.progress, options.scenes);
-  progress.Start();
-  std::vector<RunResult> results;
-  double planned_seconds = 0.0;
-  for (int round = 0; round < options.max_rounds; ++round) {
-    std::vector<RunPlan> plans;
+// Runs the simulations, round after round: each round plans runs for the
+// scenes still missing per network (sized with the latest measured scene
+// rate), executes them `jobs` at a time, longest first, and counts what
+// they made. The results come back in completion-independent order.
+class SimulationRounds {
+ public:
+  SimulationRounds(const GenerateOptions& options, const std::vector<NetworkKind>& kinds,
+                   const std::string& sumo_home,
+                   const std::map<NetworkKind, BuiltNetwork>& networks,
+                   const SplitDirectories& dirs, ProgressPrinter* progress)
+      : options_(options),
+        kinds_(kinds),
+        sumo_home_(sumo_home),
+        networks_(networks),
+        dirs_(dirs),
+        progress_(progress) {
+    std::vector<double> weights;
     for (NetworkKind k : kinds) {
-      const int need = quota[k] - made[k];
+      auto share = options.network_shares.find(k);
+      weights.push_back(share != options.network_shares.end() ? share->second : 1.0);
+    }
+    const std::vector<int> split_quota = SplitByShares(options.scenes, weights);
+    for (size_t i = 0; i < kinds.size(); ++i) {
+      quota_[kinds[i]] = split_quota[i];
+      rate_[kinds[i]] = options.expected_scene_rate.at(kinds[i]);
+    }
+  }
+
+  // False with the first failed run's message.
+  bool Run(std::vector<RunResult>* results, std::string* error) {
+    for (int round = 0; round < options_.max_rounds; ++round) {
+      const std::vector<RunPlan> plans = PlanRound();
+      if (plans.empty()) break;
+      progress_->SetPlanned(planned_seconds_);
+      if (!ExecuteRound(plans, results, error)) return false;
+    }
+    return true;
+  }
+
+  // Networks that got fewer scenes than their quota, logged.
+  void WarnShortNetworks() const {
+    for (NetworkKind k : kinds_) {
+      if (made(k) < quota_.at(k)) {
+        LOG(WARNING) << NetworkKindName(k) << ": " << made(k) << " of " << quota_.at(k)
+                     << " scenes after " << options_.max_rounds << " rounds";
+      }
+    }
+  }
+
+ private:
+  int made(NetworkKind k) const {
+    auto it = made_.find(k);
+    return it == made_.end() ? 0 : it->second;
+  }
+
+  std::vector<RunPlan> PlanRound() {
+    std::vector<RunPlan> plans;
+    for (NetworkKind k : kinds_) {
+      const int need = quota_[k] - made_[k];
       if (need <= 0) continue;
-      const int runs = (need + options.max_scenes_per_run - 1) / options.max_scenes_per_run;
+      const int runs = (need + options_.max_scenes_per_run - 1) / options_.max_scenes_per_run;
       for (int r = 0; r < runs; ++r) {
         RunPlan plan;
         plan.network = k;
-        plan.index = next_index[k]++;
+        plan.index = next_index_[k]++;
         plan.ordinal = static_cast<int>(k) * 1000 + plan.index;
         plan.quota = need / runs + (r < need % runs ? 1 : 0);
-        plan.end_time = SizeRun(plan.quota, rate[k], options);
-        plan.seed = MixSeed(MixSeed(options.seed, static_cast<uint64_t>(k) + 1),
+        plan.end_time = SizeRun(plan.quota, rate_[k], options_);
+        plan.seed = MixSeed(MixSeed(options_.seed, static_cast<uint64_t>(k) + 1),
                             static_cast<uint64_t>(plan.index));
-        planned_seconds += plan.end_time;
+        planned_seconds_ += plan.end_time;
         plans.push_back(plan);
       }
     }
-    if (plans.empty()) break;
-    progress.SetPlanned(planned_seconds);
+    return plans;
+  }
+
+  bool ExecuteRound(const std::vector<RunPlan>& plans, std::vector<RunResult>* results,
+                    std::string* error) {
     // Longest runs first keeps both workers busy to the end.
     std::vector<size_t> order(plans.size());
     for (size_t i = 0; i < order.size(); ++i) order[i] = i;
@@ -470,51 +520,64 @@ bool GenerateScenes(const GenerateOptions& options, GenerateSummary* summary, st
     auto worker = [&] {
       for (size_t i; !failed && (i = next++) < order.size();) {
         const RunPlan& plan = plans[order[i]];
-        round_results[order[i]] = ExecuteRun(plan, options, sumo_home, net_paths[plan.network],
-                                             work_root.string(), staging_root.string(), &progress);
+        round_results[order[i]] =
+            ExecuteRun(plan, options_, sumo_home_, networks_.at(plan.network).net_path,
+                       dirs_.work_root.string(), dirs_.staging_root.string(), progress_);
         if (!round_results[order[i]].ok) failed = true;
       }
     };
     std::vector<std::thread> workers;
-    const int threads = std::min<int>(options.jobs, static_cast<int>(plans.size()));
+    const int threads = std::min<int>(options_.jobs, static_cast<int>(plans.size()));
     for (int t = 0; t < threads; ++t) workers.emplace_back(worker);
     for (std::thread& t : workers) t.join();
     for (size_t i = 0; i < plans.size(); ++i) {
       RunResult& r = round_results[i];
       if (!r.ok && !r.error.empty()) {
-        progress.Stop();
         *error = r.error;
         return false;
       }
       if (!r.ok) continue;  // not started because another run failed
-      made[plans[i].network] += r.report.scenes;
+      made_[plans[i].network] += r.report.scenes;
       // Measured rate for sizing top-up runs.
-      const double usable = plans[i].end_time - options.warmup_seconds;
+      const double usable = plans[i].end_time - options_.warmup_seconds;
       if (r.report.scenes > 0 && r.report.scenes < plans[i].quota && usable > 0) {
-        rate[plans[i].network] = std::max(0.05, r.report.scenes / usable);
+        rate_[plans[i].network] = std::max(0.05, r.report.scenes / usable);
       }
-      results.push_back(std::move(r));
+      results->push_back(std::move(r));
     }
     if (failed) {
-      progress.Stop();
       *error = "a run failed";
       return false;
     }
+    return true;
   }
-  progress.Stop();
 
-  // Final names in (network, run, window) order.
+  const GenerateOptions& options_;
+  const std::vector<NetworkKind>& kinds_;
+  const std::string& sumo_home_;
+  const std::map<NetworkKind, BuiltNetwork>& networks_;
+  const SplitDirectories& dirs_;
+  ProgressPrinter* progress_;
+  std::map<NetworkKind, int> quota_, made_, next_index_;
+  std::map<NetworkKind, double> rate_;
+  double planned_seconds_ = 0.0;
+};
+
+// Moves the staged scenes of `results` to their final names 1..N in
+// (network, run, window) order, each .classes side file before its CSV
+// (a CSV in the split always has its classes beside it, even if the
+// process dies between the moves). Fills the summary's scene counts, the
+// index entries and, per network, the area around the scenes' targets
+// (for pruned maps).
+bool PublishScenes(std::vector<RunResult> results, const GenerateOptions& options,
+                   const fs::path& split_dir, GenerateSummary* summary, nlohmann::json* scene_list,
+                   std::map<NetworkKind, std::vector<Box2d>>* used_area, std::string* error) {
   std::stable_sort(results.begin(), results.end(), [](const RunResult& a, const RunResult& b) {
     if (a.report.network != b.report.network) return a.report.network < b.report.network;
     return a.report.index < b.report.index;
   });
-  nlohmann::json index;
-  index["split"] = options.split;
-  index["seed"] = options.seed;
-  index["noise"] = options.noise;
-  index["map_lookup"] = "maps/<CITY_NAME>.xml, relative to the data set root (the parent of this directory)";
-  nlohmann::json scene_list = nlohmann::json::array();
-  std::map<NetworkKind, std::vector<Box2d>> used_area;
+  *scene_list = nlohmann::json::array();
+  std::error_code ec;
   int number = 0;
   for (const RunResult& r : results) {
     summary->runs.push_back(r.report);
@@ -525,8 +588,6 @@ bool GenerateScenes(const GenerateOptions& options, GenerateSummary* summary, st
       ++number;
       const std::string stem = std::to_string(number);
       const fs::path csv = split_dir / (stem + ".csv");
-      // The side file first, the CSV last: a CSV in the split always has
-      // its classes beside it, even if the process dies between the moves.
       const fs::path staged_classes = fs::path(s.staged_csv).replace_extension(".classes");
       if (fs::exists(staged_classes)) {
         const fs::path classes = split_dir / (stem + ".classes");
@@ -545,37 +606,62 @@ bool GenerateScenes(const GenerateOptions& options, GenerateSummary* summary, st
       summary->csv_bytes += s.csv_bytes;
       ++summary->scenes_per_city[city];
       const double m = options.prune_margin;
-      used_area[r.report.network].push_back(
+      (*used_area)[r.report.network].push_back(
           Box2d{s.target_now.array() - m, s.target_now.array() + m});
-      scene_list.push_back({{"file", stem + ".csv"},
-                            {"city", city},
-                            {"map", "../maps/" + city + ".xml"},
-                            {"network", NetworkKindName(r.report.network)},
-                            {"run", r.report.index},
-                            {"start_time", s.start_time},
-                            {"target_sumo_id", s.target_sumo_id},
-                            {"target_near", s.near},
-                            {"target_left_turn", s.left},
-                            {"target_lane_change", s.lane_change}});
+      scene_list->push_back({{"file", stem + ".csv"},
+                             {"city", city},
+                             {"map", "../maps/" + city + ".xml"},
+                             {"network", NetworkKindName(r.report.network)},
+                             {"run", r.report.index},
+                             {"start_time", s.start_time},
+                             {"target_sumo_id", s.target_sumo_id},
+                             {"target_near", s.near},
+                             {"target_left_turn", s.left},
+                             {"target_lane_change", s.lane_change}});
     }
   }
   summary->scenes_written = number;
+  return true;
+}
 
-  // Maps.
+// DIR/maps/<CITY>.xml and <CITY>.lanes.csv of each network, pruned to the
+// scenes' areas with `prune_maps`.
+bool WriteMaps(const std::vector<NetworkKind>& kinds,
+               const std::map<NetworkKind, BuiltNetwork>& networks,
+               const std::map<NetworkKind, std::vector<Box2d>>& used_area,
+               const GenerateOptions& options, const fs::path& maps_dir, GenerateSummary* summary,
+               std::string* error) {
   for (NetworkKind k : kinds) {
     const std::string city = NetworkCityName(k);
-    VectorMap map = options.prune_maps ? PruneVectorMap(maps[k], used_area[k]) : maps[k];
+    const BuiltNetwork& built = networks.at(k);
+    auto area = used_area.find(k);
+    VectorMap map = options.prune_maps
+                        ? PruneVectorMap(built.map, area != used_area.end() ? area->second
+                                                                            : std::vector<Box2d>())
+                        : built.map;
     summary->map_lanes[city] = map.NumLanes();
     if (!WriteVectorMapXml(map, (maps_dir / (city + ".xml")).string(), error)) return false;
     std::vector<SumoLaneMapping> kept;
-    for (const SumoLaneMapping& m : lane_mappings[k])
+    for (const SumoLaneMapping& m : built.lane_mappings)
       if (map.IndexOf(m.lane_id) >= 0) kept.push_back(m);
-    if (!WriteLaneMappingCsv(kept, (maps_dir / (city + ".lanes.csv")).string(), error)) return false;
+    if (!WriteLaneMappingCsv(kept, (maps_dir / (city + ".lanes.csv")).string(), error))
+      return false;
   }
+  return true;
+}
 
-  summary->wall_seconds = SecondsSince(started);
+// DIR/<split>/scenes.json: the options that made the split, its runs, its
+// scenes and the summary.
+bool WriteSceneIndex(const GenerateOptions& options, const GenerateSummary& summary,
+                     nlohmann::json scene_list, const fs::path& split_dir, std::string* error) {
+  nlohmann::json index;
+  index["split"] = options.split;
+  index["seed"] = options.seed;
+  index["noise"] = options.noise;
+  index["map_lookup"] =
+      "maps/<CITY_NAME>.xml, relative to the data set root (the parent of this directory)";
   nlohmann::json runs = nlohmann::json::array();
-  for (const GenerateRunReport& r : summary->runs) {
+  for (const GenerateRunReport& r : summary.runs) {
     runs.push_back({{"network", NetworkKindName(r.network)},
                     {"index", r.index},
                     {"seed", r.seed},
@@ -586,27 +672,71 @@ bool GenerateScenes(const GenerateOptions& options, GenerateSummary* summary, st
                     {"teleport_warnings", r.teleports}});
   }
   index["runs"] = runs;
-  index["scenes"] = scene_list;
-  index["summary"] = {{"scenes", summary->scenes_written},
-                      {"rejected", summary->cutter.rejected},
-                      {"windows", summary->cutter.windows},
-                      {"windows_without_target", summary->cutter.windows_without_target},
-                      {"targets_near", summary->cutter.targets_near},
-                      {"targets_left_turn", summary->cutter.targets_left_turn},
-                      {"targets_lane_change", summary->cutter.targets_lane_change},
-                      {"tracks", summary->cutter.tracks},
-                      {"track_classes", summary->cutter.track_classes},
-                      {"target_classes", summary->cutter.target_classes},
-                      {"simulated_seconds", summary->simulated_seconds}};
-  if (!WriteFileAtomically((split_dir / "scenes.json").string(), index.dump(1) + "\n", error)) {
+  index["scenes"] = std::move(scene_list);
+  index["summary"] = {{"scenes", summary.scenes_written},
+                      {"rejected", summary.cutter.rejected},
+                      {"windows", summary.cutter.windows},
+                      {"windows_without_target", summary.cutter.windows_without_target},
+                      {"targets_near", summary.cutter.targets_near},
+                      {"targets_left_turn", summary.cutter.targets_left_turn},
+                      {"targets_lane_change", summary.cutter.targets_lane_change},
+                      {"tracks", summary.cutter.tracks},
+                      {"track_classes", summary.cutter.track_classes},
+                      {"target_classes", summary.cutter.target_classes},
+                      {"simulated_seconds", summary.simulated_seconds}};
+  return WriteFileAtomically((split_dir / "scenes.json").string(), index.dump(1) + "\n", error);
+}
+
+// Whatever happens, staged scenes and (unless asked to keep them) the work
+// files do not outlive GenerateScenes.
+struct WorkCleanup {
+  fs::path staging, work, work_parent;
+  bool keep_work;
+  ~WorkCleanup() {
+    std::error_code ec;
+    fs::remove_all(staging, ec);
+    if (keep_work) return;
+    fs::remove_all(work, ec);
+    if (fs::is_empty(work_parent, ec)) fs::remove(work_parent, ec);
+  }
+};
+
+}  // namespace
+
+// The stages in order: directories, networks and maps, simulations,
+// scenes published under their final names, maps, the index.
+bool GenerateScenes(const GenerateOptions& options, GenerateSummary* summary, std::string* error) {
+  if (!options.IsValid(error)) return false;
+  const auto started = Clock::now();
+  *summary = GenerateSummary();
+  const std::string sumo_home = ResolveSumoHome(options);
+  SplitDirectories dirs;
+  if (!PrepareSplitDirectories(options, &dirs, error)) return false;
+  const WorkCleanup cleanup{dirs.staging_root, dirs.work_root, dirs.out / ".work",
+                            options.keep_work};
+
+  const std::vector<NetworkKind> kinds = SelectedNetworks(options);
+  std::map<NetworkKind, BuiltNetwork> networks;
+  if (!BuildNetworks(kinds, options, sumo_home, dirs.work_root, &networks, error)) return false;
+
+  ProgressPrinter progress(options.progress, options.scenes);
+  progress.Start();
+  SimulationRounds rounds(options, kinds, sumo_home, networks, dirs, &progress);
+  std::vector<RunResult> results;
+  const bool simulated = rounds.Run(&results, error);
+  progress.Stop();
+  if (!simulated) return false;
+
+  nlohmann::json scene_list;
+  std::map<NetworkKind, std::vector<Box2d>> used_area;
+  if (!PublishScenes(std::move(results), options, dirs.split, summary, &scene_list, &used_area,
+                     error) ||
+      !WriteMaps(kinds, networks, used_area, options, dirs.maps, summary, error)) {
     return false;
   }
-  for (NetworkKind k : kinds) {
-    if (made[k] < quota[k]) {
-      LOG(WARNING) << NetworkKindName(k) << ": " << made[k] << " of " << quota[k]
-                   << " scenes after " << options.max_rounds << " rounds";
-    }
-  }
+  summary->wall_seconds = SecondsSince(started);
+  if (!WriteSceneIndex(options, *summary, std::move(scene_list), dirs.split, error)) return false;
+  rounds.WarnShortNetworks();
   return true;
 }
 

@@ -32,6 +32,22 @@ include(cmake/SsliLibrary.cmake)
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
+# scripts/sanitize: io/ (every reader of untrusted files) and its tests under
+# AddressSanitizer + UBSan, plus the libFuzzer targets of tests/fuzz (clang;
+# docs/reliability.md). Only io/ is configured: it fits the CI budget.
+option(SSLI_SANITIZE "ASan+UBSan build of io/ and its tests, with libFuzzer targets (clang)" OFF)
+if(SSLI_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer -fsanitize=fuzzer-no-link)
+  add_link_options(-fsanitize=address,undefined)
+  add_subdirectory(io)
+  enable_testing()
+  include(GoogleTest)
+  add_subdirectory(tests/io)
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
+
 add_subdirectory(io)
 add_subdirectory(interact)
 add_subdirectory(nets)

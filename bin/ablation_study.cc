@@ -18,6 +18,7 @@
 
 #include "bin/ablation_figures.h"
 #include "io/atomic_file.h"
+#include "io/echo_text.h"
 #include "io/progress.h"
 #include "solver/ablation_curve.h"
 #include "solver/ablation_tables.h"
@@ -98,6 +99,19 @@ int64_t LatestStep(const std::string& run_dir) {
   return at == std::string::npos ? 0 : std::atoll(last.c_str() + at + 7);
 }
 
+// The last non-empty line of a worker's log (its error message, as a rule),
+// at most 300 bytes of it, escaped.
+std::string LastLogLine(const std::string& path) {
+  std::ifstream in(path, std::ios::ate);
+  if (!in) return "";
+  const std::streamoff size = in.tellg();
+  in.seekg(std::max<std::streamoff>(0, size - 4096));
+  std::string line, last;
+  while (std::getline(in, line))
+    if (!line.empty()) last = line;
+  return EscapedExcerpt(last, 300);
+}
+
 // plan.json: written by the first invocation, every resuming one must match it.
 bool CheckPlan(const solver::AblationOptions& options, std::string* error) {
   const std::string path = options.out_dir + "/plan.json";
@@ -163,10 +177,12 @@ bool RunPending(const solver::AblationOptions& options, const std::vector<solver
                              fs::exists(active[i].run.result_path);
         if (!success) {
           ok = false;
+          const std::string log = active[i].run.run_dir + "/worker.log";
+          const std::string last = LastLogLine(log);
           *failures += active[i].run.key + ": worker " +
                        (WIFEXITED(status) ? "exited with code " + std::to_string(WEXITSTATUS(status))
                                           : std::string("was killed")) +
-                       " (see " + active[i].run.run_dir + "/worker.log)\n";
+                       (last.empty() ? "" : ": " + last) + " (see " + log + ")\n";
         }
         finished_steps += options.budget_steps - active[i].first_step;
         ++done;

@@ -51,7 +51,7 @@ int RemoveStaleTemporaryFiles(const std::string& path) {
     if (pid <= 0 || pid == ::getpid()) continue;
     if (::kill(pid, 0) == 0 || errno != ESRCH) continue;  // alive (or not ours to signal)
     std::error_code remove_error;
-    if (fs::remove(it->path(), remove_error)) ++removed;
+    if (fs::remove_all(it->path(), remove_error) > 0) ++removed;  // a file or a staged directory
   }
   return removed;
 }

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "io/atomic_file.h"
+#include "io/output_files.h"
 #include "solver/svg_plot.h"
 
 namespace ssli::solver {
@@ -382,6 +383,7 @@ bool WritePlots(const std::string& run_dir, const RunLog& log, std::vector<std::
   }
   for (const auto& [name, plot] : plots) {
     const std::string path = run_dir + "/" + name;
+    RemoveStaleTemporaryFiles(path);  // of a killed earlier report
     if (!WriteFileAtomically(path, plot.ToSvg(), error)) return false;
     written->push_back(path);
   }

@@ -9,6 +9,9 @@
 #include <glog/logging.h>
 
 #include "io/argoverse_csv.h"
+#include "io/atomic_directory.h"
+#include "io/atomic_file.h"
+#include "io/output_files.h"
 #include "io/scene_tensors.h"
 #include "tools/random_stream.h"
 
@@ -141,23 +144,30 @@ Scene MakeCrossingScene(const CrossingSceneOptions& o, int index, bool* crossing
 bool WriteCrossingScenes(const CrossingSceneOptions& options, CrossingSceneSummary* summary,
                          std::string* error) {
   if (!options.IsValid(error)) return false;
+  // Written under a temporary name and published whole (io/atomic_directory.h):
+  // a killed run leaves the previous split as it was.
+  RemoveStaleTemporaryFiles(options.out_dir);
+  RemoveStaleTemporaryFiles(options.out_dir + ".old");
+  const std::string staged = TemporaryPathFor(options.out_dir);
   std::error_code ec;
-  std::filesystem::create_directories(options.out_dir, ec);
+  std::filesystem::remove_all(staged, ec);
+  std::filesystem::create_directories(staged, ec);
   if (ec) {
-    *error = options.out_dir + ": cannot create directory: " + ec.message();
+    *error = options.out_dir + ": cannot create directory " + staged + ": " + ec.message();
     return false;
   }
   *summary = CrossingSceneSummary();
   for (int n = 0; n < options.scenes; ++n) {
     bool crossing_first = false;
     const Scene scene = MakeCrossingScene(options, n, &crossing_first);
-    if (!WriteArgoverseCsv(scene, options.out_dir + "/" + scene.name + ".csv", error)) {
+    if (!WriteArgoverseCsv(scene, staged + "/" + scene.name + ".csv", error)) {
+      std::filesystem::remove_all(staged, ec);
       return false;
     }
     ++summary->scenes_written;
     summary->crossing_first += crossing_first ? 1 : 0;
   }
-  return true;
+  return PublishDirectory(staged, options.out_dir, error);
 }
 
 }  // namespace ssli

@@ -36,7 +36,7 @@
 namespace ssli {
 
 struct CrossingSceneOptions {
-  std::string out_dir;     // receives <n>.csv (n = 0..scenes-1); created if missing
+  std::string out_dir;     // replaced whole by <n>.csv (n = 0..scenes-1); created if missing
   int scenes = 1000;       // >= 1
   uint64_t seed = 1;       // scene n is drawn from MixSeed(seed, n)
   double min_target_speed = 8.0, max_target_speed = 12.0;    // m/s

@@ -1,5 +1,6 @@
 #include "tools/scene_generator.h"
 
+#include <sys/statvfs.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -20,7 +21,9 @@
 #include <nlohmann/json.hpp>
 
 #include "io/argoverse_csv.h"
+#include "io/atomic_directory.h"
 #include "io/atomic_file.h"
+#include "io/output_files.h"
 #include "io/vector_map.h"
 #include "tools/random_stream.h"
 #include "tools/sumo_incidents.h"
@@ -351,7 +354,21 @@ std::string GenerateSummary::FullReport() const {
   return out.str();
 }
 
+namespace {
+
+// Whether the file system holding `dir` (or its nearest existing parent) has
+// no free block left.
+bool FileSystemIsFull(fs::path dir) {
+  std::error_code ec;
+  while (!dir.empty() && !fs::exists(dir, ec)) dir = dir.parent_path();
+  struct statvfs s;
+  return !dir.empty() && ::statvfs(dir.c_str(), &s) == 0 && s.f_bavail == 0;
+}
+
+}  // namespace
+
 bool GenerateScenes(const GenerateOptions& options, GenerateSummary* summary, std::string* error) {
+  error->clear();  // non-empty at the end = failed (see Cleanup)
   if (!options.IsValid(error)) return false;
   const auto started = Clock::now();
   *summary = GenerateSummary();
@@ -364,18 +381,23 @@ bool GenerateScenes(const GenerateOptions& options, GenerateSummary* summary, st
   network_options.sumo_home = sumo_home;
 
   const fs::path out_dir = fs::absolute(options.out_dir);
-  const fs::path split_dir = out_dir / options.split;
+  const fs::path final_split_dir = out_dir / options.split;
+  // The split is filled under a temporary name and published whole at the
+  // end (io/atomic_directory.h): a killed or failed run leaves the previous
+  // split (or none) as it was, never a partial one.
+  const fs::path split_dir = TemporaryPathFor(final_split_dir.string());
   const fs::path maps_dir = out_dir / "maps";
   const fs::path work_root = out_dir / ".work" / options.split;
   const fs::path staging_root = split_dir / ".staging";
   std::error_code ec;
-  if (fs::exists(split_dir) && !fs::is_empty(split_dir)) {
-    if (!options.overwrite) {
-      *error = split_dir.string() + ": exists and is not empty (remove it or pass --overwrite)";
-      return false;
-    }
-    fs::remove_all(split_dir, ec);
+  if (fs::exists(final_split_dir) && !fs::is_empty(final_split_dir) && !options.overwrite) {
+    *error =
+        final_split_dir.string() + ": exists and is not empty (remove it or pass --overwrite)";
+    return false;
   }
+  RemoveStaleTemporaryFiles(final_split_dir.string());
+  RemoveStaleTemporaryFiles(final_split_dir.string() + ".old");
+  fs::remove_all(split_dir, ec);
   fs::remove_all(work_root, ec);
   for (const fs::path& dir : {split_dir, maps_dir, work_root, staging_root}) {
     fs::create_directories(dir, ec);
@@ -387,16 +409,22 @@ bool GenerateScenes(const GenerateOptions& options, GenerateSummary* summary, st
   // Whatever happens, staged scenes and (unless asked to keep them) the
   // work files do not outlive the call.
   struct Cleanup {
-    fs::path staging, work, work_parent;
+    fs::path staged_split, work, work_parent;
     bool keep_work;
+    std::string* error;
     ~Cleanup() {
+      // SUMO's tools do not all fail on a short write: a truncated network
+      // or FCD file then shows up as a parse error. Name the cause while the
+      // disk is still full.
+      if (!error->empty() && FileSystemIsFull(work_parent))
+        *error += " (" + work_parent.parent_path().string() + ": No space left on device)";
       std::error_code ec;
-      fs::remove_all(staging, ec);
+      fs::remove_all(staged_split, ec);  // gone already once published
       if (keep_work) return;
       fs::remove_all(work, ec);
       if (fs::is_empty(work_parent, ec)) fs::remove(work_parent, ec);
     }
-  } cleanup{staging_root, work_root, out_dir / ".work", options.keep_work};
+  } cleanup{split_dir, work_root, out_dir / ".work", options.keep_work, error};
 
   // Networks and their maps.
   std::vector<NetworkKind> kinds;
@@ -601,6 +629,8 @@ bool GenerateScenes(const GenerateOptions& options, GenerateSummary* summary, st
   if (!WriteFileAtomically((split_dir / "scenes.json").string(), index.dump(1) + "\n", error)) {
     return false;
   }
+  fs::remove_all(staging_root, ec);
+  if (!PublishDirectory(split_dir.string(), final_split_dir.string(), error)) return false;
   for (NetworkKind k : kinds) {
     if (made[k] < quota[k]) {
       LOG(WARNING) << NetworkKindName(k) << ": " << made[k] << " of " << quota[k]

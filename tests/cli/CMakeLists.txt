@@ -179,7 +179,7 @@ set_tests_properties(cli.eval_isa_and_precision PROPERTIES
 # Fault injection (docs/reliability.md): kill -9 at seeded random points and
 # a full disk (a small tmpfs, root only) for each subcommand that writes.
 find_program(SSLI_PYTHON3 NAMES python3 REQUIRED)
-foreach(command cache label train eval render)
+foreach(command cache label train eval render generate audit report ablate)
   add_test(NAME cli.fault_injection.${command}
            COMMAND ${SSLI_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/fault_injection.py
                    --ssli=$<TARGET_FILE:ssli> --command=${command}

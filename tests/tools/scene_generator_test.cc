@@ -2,6 +2,8 @@
 // grid, ~50 simulated seconds and ~2 s of CPU per run).
 #include "tools/scene_generator.h"
 
+#include <unistd.h>
+
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -112,6 +114,29 @@ TEST(SceneGeneratorTest, RefusesANonEmptySplitWithoutOverwrite) {
   EXPECT_EQ(error, (root / "val").string() +
                        ": exists and is not empty (remove it or pass --overwrite)");
   EXPECT_TRUE(fs::exists(root / "val" / "old.csv"));
+  fs::remove_all(root);
+}
+
+TEST(SceneGeneratorTest, AFailedOverwriteKeepsThePreviousSplitWhole) {
+  // The split is published whole at the end (io/atomic_directory.h): a run
+  // that fails (here: SUMO's tools are not where SUMO_HOME says) leaves the
+  // previous split as it was and no staged directory behind.
+  if (!SumoInstalled()) GTEST_SKIP() << "SUMO not installed";
+  const fs::path root = fs::path(::testing::TempDir()) /
+                        ("ssli_generate_failed_overwrite." + std::to_string(::getpid()));
+  fs::remove_all(root);
+  fs::create_directories(root / "val");
+  std::ofstream(root / "val" / "old.csv") << "keep me\n";
+  GenerateOptions options = TinyRun(root.string(), 1);
+  options.sumo_home = (root / "no_sumo_home").string();
+  GenerateSummary summary;
+  std::string error;
+  EXPECT_FALSE(GenerateScenes(options, &summary, &error));
+  EXPECT_FALSE(error.empty());
+  EXPECT_TRUE(fs::exists(root / "val" / "old.csv"));
+  EXPECT_EQ(std::distance(fs::directory_iterator(root / "val"), fs::directory_iterator()), 1);
+  for (const fs::directory_entry& e : fs::directory_iterator(root))
+    EXPECT_EQ(e.path().filename().string().find("val.tmp."), std::string::npos) << e.path();
   fs::remove_all(root);
 }
 

@@ -8,7 +8,6 @@
 #include <cstring>
 #include <filesystem>
 
-
 #include "io/atomic_file.h"
 
 namespace ssli {

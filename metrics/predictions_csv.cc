@@ -129,12 +129,12 @@ bool ParsePredictionsCsv(const std::string& text, const std::string& display_pat
 
   std::vector<TrackPrediction> out;
   out.reserve(tracks.size());
+  const TrackRows* most_modes = nullptr;  // the reference for a lost mode
   for (TrackRows& t : tracks) {
     TrackPrediction p;
     p.scene = t.scene;
     p.track = t.track;
     p.line = t.first_line;
-    double sum = 0.0;
     int expected = 0;
     for (auto& [mode, m] : t.modes) {
       if (mode != expected)
@@ -148,13 +148,31 @@ bool ParsePredictionsCsv(const std::string& text, const std::string& display_pat
                                         std::to_string(k));
       p.modes.push_back(m.xy);
       p.probabilities.push_back(m.prob);
-      sum += m.prob;
     }
-    if (!(std::abs(sum - 1.0) <= kProbabilitySumTolerance))
-      return fail(t.first_line, "the probabilities of the " + std::to_string(p.modes.size()) +
-                                    " modes of " + TrackName(t.scene, t.track) + " sum to " +
-                                    ShortestText(sum) + ", not 1");
+    if (!most_modes || t.modes.size() > most_modes->modes.size()) most_modes = &t;
     out.push_back(std::move(p));
+  }
+  for (size_t i = 0; i < out.size(); ++i) {
+    const TrackPrediction& p = out[i];
+    double sum = 0.0;
+    for (double q : p.probabilities) sum += q;
+    if (std::abs(sum - 1.0) <= kProbabilitySumTolerance) continue;
+    const std::string sum_text = "sum to " + ShortestText(sum) + ", not 1";
+    const int k = static_cast<int>(p.modes.size()), most = static_cast<int>(most_modes->modes.size());
+    if (k < most) {
+      // Fewer modes than another track and a short sum: a mode was lost
+      // (its rows dropped), not a mis-scaled probability (docs/reliability.md).
+      const std::string lost = k + 1 == most ? "mode " + std::to_string(k)
+                                             : "modes " + std::to_string(k) + ".." +
+                                                   std::to_string(most - 1);
+      return fail(p.line, TrackName(p.scene, p.track) + " lacks " + lost + ": it has " +
+                              std::to_string(k) + " of the " + std::to_string(most) +
+                              " modes of " + TrackName(most_modes->scene, most_modes->track) +
+                              " (line " + std::to_string(most_modes->first_line) +
+                              ") and its probabilities " + sum_text);
+    }
+    return fail(p.line, "the probabilities of the " + std::to_string(k) + " modes of " +
+                            TrackName(p.scene, p.track) + " " + sum_text);
   }
   *predictions = std::move(out);
   return true;

@@ -164,12 +164,49 @@ TEST(PredictionsCsvTest, InconsistentTracksGiveFileAndLine) {
 }
 
 TEST(PredictionsCsvTest, ProbabilitySumErrorStatesTheModeCount) {
-  // A track whose 0.75 mode was lost: the message says it has 1 mode.
+  // Every track has the same mode count: a plain probability-sum error.
+  std::string text = TwoModes();
+  for (int m = 0; m < 2; ++m)
+    for (int k = 1; k <= 30; ++k)
+      text += "s,u," + std::to_string(m) + ",0.25," + std::to_string(k) + ",1,1\n";
+  EXPECT_EQ(ErrorOf(text),
+            "p.csv:62: the probabilities of the 2 modes of track 'u' of scene 's' sum to 0.5, "
+            "not 1");
+}
+
+TEST(PredictionsCsvTest, LostModeIsReportedAsSuch) {
+  // Track 'u' kept only its 0.25 mode (the 0.75 one's 30 rows are gone):
+  // it has fewer modes than track 't' and a short sum.
   std::string text = TwoModes();
   for (int k = 1; k <= 30; ++k) text += "s,u,0,0.25," + std::to_string(k) + ",1,1\n";
   EXPECT_EQ(ErrorOf(text),
-            "p.csv:62: the probabilities of the 1 modes of track 'u' of scene 's' sum to 0.25, "
-            "not 1");
+            "p.csv:62: track 'u' of scene 's' lacks mode 1: it has 1 of the 2 modes of track 't' "
+            "of scene 's' (line 2) and its probabilities sum to 0.25, not 1");
+
+  // Six-mode tracks (probabilities 1/6 each); the second lost its last two
+  // modes, the widest track comes after it in the file.
+  auto six = [](const std::string& track, int modes) {
+    std::string rows;
+    for (int m = 0; m < modes; ++m)
+      for (int k = 1; k <= 30; ++k)
+        rows += "s," + track + "," + std::to_string(m) + ",0.16666666666666666," +
+                std::to_string(k) + ",0,0\n";
+    return rows;
+  };
+  text = "scene,track,mode,prob,step,x,y\n" + six("a", 4) + six("b", 6);
+  EXPECT_EQ(ErrorOf(text),
+            "p.csv:2: track 'a' of scene 's' lacks modes 4..5: it has 4 of the 6 modes of track "
+            "'b' of scene 's' (line 122) and its probabilities sum to 0.6666666666666666, not 1");
+
+  // Fewer modes whose probabilities sum to 1 are a valid prediction (the
+  // set's mode counts are reported with the metrics), not a lost mode.
+  text = TwoModes();
+  for (int k = 1; k <= 30; ++k) text += "s,u,0,1," + std::to_string(k) + ",1,1\n";
+  std::vector<TrackPrediction> out;
+  std::string error;
+  ASSERT_TRUE(ParsePredictionsCsv(text, "p.csv", &out, &error)) << error;
+  ASSERT_EQ(out.size(), 2u);
+  EXPECT_EQ(out[1].modes.size(), 1u);
 }
 
 TEST(PredictionsCsvTest, HugeCoordinatesAndControlBytesAreRejectedEscaped) {

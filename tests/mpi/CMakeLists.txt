@@ -11,6 +11,16 @@ foreach(case label eval)
   set_tests_properties(shards.${case} PROPERTIES FIXTURES_REQUIRED "train_labels;train_run")
 endforeach()
 
+# A build without MPI, beside this one (so that ccache serves its objects):
+# `ssli` only, trained as one rank.
+add_test(NAME mpi.no_mpi_build
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/no_mpi_build_test.sh $<TARGET_FILE:ssli>
+                 ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}-nompi ${SHARD_CACHE}
+                 "${CMAKE_CXX_COMPILER_LAUNCHER}")
+set_tests_properties(mpi.no_mpi_build PROPERTIES
+  FIXTURES_REQUIRED train_labels TIMEOUT 1500 PROCESSORS 2
+  PASS_REGULAR_EXPRESSION "no-MPI build: ssli links no libmpi")
+
 # Multi-rank tests: only where Open MPI was built in and mpirun is on PATH.
 find_program(SSLI_MPIRUN mpirun)
 if(NOT SSLI_HAVE_MPI OR NOT SSLI_MPIRUN)

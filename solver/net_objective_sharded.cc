@@ -23,6 +23,7 @@
 #include "solver/batch_split.h"
 #include "solver/finite_var.h"
 #include "solver/gradient_norms.h"
+#include "solver/gradient_sum.h"
 #include "solver/net_objective.h"
 #include "solver/pretext_loss.h"
 
@@ -226,8 +227,9 @@ bool NetObjective::EvaluateSharded(std::span<const int64_t> samples, const float
     }
   }
   if (ranks != nullptr) {
-    if (!ranks->SumInRankOrder(gradient, n, &error) ||
-        (norms && !ranks->SumInRankOrder(pretext.data(), n, &error))) {
+    if (norms ? !SumGradientAndPretext(ranks, net_->layout().blocks(), gradient, n, &pretext,
+                                       &error)
+              : !ranks->SumInRankOrder(gradient, n, &error)) {
       LOG(ERROR) << error;
       data_error_ = error;
       return false;

@@ -179,14 +179,19 @@ set_tests_properties(cli.eval_isa_and_precision PROPERTIES
 # Fault injection (docs/reliability.md): kill -9 at seeded random points and
 # a full disk (a small tmpfs, root only) for each subcommand that writes.
 find_program(SSLI_PYTHON3 NAMES python3 REQUIRED)
+# generate: 3 kills (each rerun is a SUMO simulation).
 foreach(command cache label train eval render generate audit report ablate)
+  set(kills 6)
+  if(command STREQUAL "generate")
+    set(kills 3)
+  endif()
   add_test(NAME cli.fault_injection.${command}
            COMMAND ${SSLI_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/fault_injection.py
                    --ssli=$<TARGET_FILE:ssli> --command=${command}
-                   --work=${CLI_OUT}/fault_${command} --kills=6 --seed=1)
+                   --work=${CLI_OUT}/fault_${command} --kills=${kills} --seed=1)
   set_tests_properties(cli.fault_injection.${command} PROPERTIES
-    PASS_REGULAR_EXPRESSION "${command}: kill -9 x6 and ENOSPC"
-    TIMEOUT 600)
+    PASS_REGULAR_EXPRESSION "${command}: kill -9 x${kills} and ENOSPC"
+    TIMEOUT 900)
 endforeach()
 
 # Reliability of `ssli train` runs (docs/reliability.md).

@@ -1,5 +1,6 @@
 #include "tools/scene_generator.h"
 
+#include <sys/statvfs.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -20,7 +21,9 @@
 #include <nlohmann/json.hpp>
 
 #include "io/argoverse_csv.h"
+#include "io/atomic_directory.h"
 #include "io/atomic_file.h"
+#include "io/output_files.h"
 #include "io/vector_map.h"
 #include "tools/random_stream.h"
 #include "tools/sumo_incidents.h"
@@ -353,11 +356,24 @@ std::string GenerateSummary::FullReport() const {
 
 namespace {
 
-// The directories of one split: DIR/<split> (scenes), DIR/maps, the work
-// files DIR/.work/<split> and the staging area DIR/<split>/.staging.
+// The directories of one split: DIR/<split> (final_split, the published
+// scenes), the split being filled (`split`, a temporary name beside it), DIR/maps,
+// the work files DIR/.work/<split> and the staging area <split>/.staging.
+// The split is filled under its temporary name and published whole at the
+// end (io/atomic_directory.h): a killed or failed run leaves the previous
+// split (or none) as it was, never a partial one.
 struct SplitDirectories {
-  fs::path out, split, maps, work_root, staging_root;
+  fs::path out, final_split, split, maps, work_root, staging_root;
 };
+
+// Whether the file system holding `dir` (or its nearest existing parent) has
+// no free block left.
+bool FileSystemIsFull(fs::path dir) {
+  std::error_code ec;
+  while (!dir.empty() && !fs::exists(dir, ec)) dir = dir.parent_path();
+  struct statvfs s;
+  return !dir.empty() && ::statvfs(dir.c_str(), &s) == 0 && s.f_bavail == 0;
+}
 
 std::string ResolveSumoHome(const GenerateOptions& options) {
   if (!options.sumo_home.empty()) return options.sumo_home;
@@ -365,23 +381,26 @@ std::string ResolveSumoHome(const GenerateOptions& options) {
   return env != nullptr && *env ? env : "/usr/share/sumo";
 }
 
-// Clears (with `overwrite`) and creates the split's directories. False for
-// a non-empty split without `overwrite` or a directory that cannot be made.
+// Creates the split's directories (the published split is replaced only at
+// the end). False for a non-empty split without `overwrite` or a directory
+// that cannot be made.
 bool PrepareSplitDirectories(const GenerateOptions& options, SplitDirectories* dirs,
                              std::string* error) {
   dirs->out = fs::absolute(options.out_dir);
-  dirs->split = dirs->out / options.split;
+  dirs->final_split = dirs->out / options.split;
+  dirs->split = TemporaryPathFor(dirs->final_split.string());
   dirs->maps = dirs->out / "maps";
   dirs->work_root = dirs->out / ".work" / options.split;
   dirs->staging_root = dirs->split / ".staging";
   std::error_code ec;
-  if (fs::exists(dirs->split) && !fs::is_empty(dirs->split)) {
-    if (!options.overwrite) {
-      *error = dirs->split.string() + ": exists and is not empty (remove it or pass --overwrite)";
-      return false;
-    }
-    fs::remove_all(dirs->split, ec);
+  if (fs::exists(dirs->final_split) && !fs::is_empty(dirs->final_split) && !options.overwrite) {
+    *error =
+        dirs->final_split.string() + ": exists and is not empty (remove it or pass --overwrite)";
+    return false;
   }
+  RemoveStaleTemporaryFiles(dirs->final_split.string());
+  RemoveStaleTemporaryFiles(dirs->final_split.string() + ".old");
+  fs::remove_all(dirs->split, ec);
   fs::remove_all(dirs->work_root, ec);
   for (const fs::path& dir : {dirs->split, dirs->maps, dirs->work_root, dirs->staging_root}) {
     fs::create_directories(dir, ec);
@@ -687,14 +706,20 @@ bool WriteSceneIndex(const GenerateOptions& options, const GenerateSummary& summ
   return WriteFileAtomically((split_dir / "scenes.json").string(), index.dump(1) + "\n", error);
 }
 
-// Whatever happens, staged scenes and (unless asked to keep them) the work
-// files do not outlive GenerateScenes.
+// Whatever happens, the split being filled and (unless asked to keep them)
+// the work files do not outlive GenerateScenes.
 struct WorkCleanup {
-  fs::path staging, work, work_parent;
+  fs::path staged_split, work, work_parent;
   bool keep_work;
+  std::string* error;  // non-empty at the end = failed
   ~WorkCleanup() {
+    // SUMO's tools do not all fail on a short write: a truncated network
+    // or FCD file then shows up as a parse error. Name the cause while the
+    // disk is still full.
+    if (!error->empty() && FileSystemIsFull(work_parent))
+      *error += " (" + work_parent.parent_path().string() + ": No space left on device)";
     std::error_code ec;
-    fs::remove_all(staging, ec);
+    fs::remove_all(staged_split, ec);  // gone already once published
     if (keep_work) return;
     fs::remove_all(work, ec);
     if (fs::is_empty(work_parent, ec)) fs::remove(work_parent, ec);
@@ -706,14 +731,15 @@ struct WorkCleanup {
 // The stages in order: directories, networks and maps, simulations,
 // scenes published under their final names, maps, the index.
 bool GenerateScenes(const GenerateOptions& options, GenerateSummary* summary, std::string* error) {
+  error->clear();  // non-empty at the end = failed (WorkCleanup)
   if (!options.IsValid(error)) return false;
   const auto started = Clock::now();
   *summary = GenerateSummary();
   const std::string sumo_home = ResolveSumoHome(options);
   SplitDirectories dirs;
   if (!PrepareSplitDirectories(options, &dirs, error)) return false;
-  const WorkCleanup cleanup{dirs.staging_root, dirs.work_root, dirs.out / ".work",
-                            options.keep_work};
+  const WorkCleanup cleanup{dirs.split, dirs.work_root, dirs.out / ".work", options.keep_work,
+                            error};
 
   const std::vector<NetworkKind> kinds = SelectedNetworks(options);
   std::map<NetworkKind, BuiltNetwork> networks;
@@ -736,6 +762,9 @@ bool GenerateScenes(const GenerateOptions& options, GenerateSummary* summary, st
   }
   summary->wall_seconds = SecondsSince(started);
   if (!WriteSceneIndex(options, *summary, std::move(scene_list), dirs.split, error)) return false;
+  std::error_code ec;
+  fs::remove_all(dirs.staging_root, ec);
+  if (!PublishDirectory(dirs.split.string(), dirs.final_split.string(), error)) return false;
   rounds.WarnShortNetworks();
   return true;
 }

@@ -3,7 +3,7 @@
 # below it (io <- interact <- nets <- losses <- solver <- bin; metrics uses io
 # and interact). See docs/build_stack.md for the Debian stack facts.
 cmake_minimum_required(VERSION 3.25)
-project(ssli LANGUAGES CXX C)
+project(ssli VERSION 0.1.0 LANGUAGES CXX C)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)

@@ -39,7 +39,7 @@ for split in train val; do
   if [ "$split" = val ]; then n=$val_scenes; s=102; fi
   if [ ! -f "$out/$split.cache" ]; then
     "$ssli" generate --synthetic=crossing --out="$out/data" --split="$split" --scenes="$n" --seed="$s"
-    "$ssli" cache --data="$out/data/$split" --out="$out/$split.cache" --jobs=1
+    "$ssli" cache --data="$out/data/$split" --out="$out/$split.cache" --threads=1
   fi
 done
 decay=$((steps * 8 / 9))
@@ -56,7 +56,7 @@ for variant in baseline no_a2a; do
   fi
   mkdir -p "$out/eval"
   "$ssli" eval --model="$run/last.ckpt" --data="$out/val.cache" --out="$out/eval/$variant" \
-    --eval_threads=1 --eval_scenes=false > "$out/eval/$variant.txt" 2>&1 || { cat "$out/eval/$variant.txt"; exit 1; }
+    --threads=1 --eval_scenes=false > "$out/eval/$variant.txt" 2>&1 || { cat "$out/eval/$variant.txt"; exit 1; }
   for edit in removed swapped; do
     "$ssli" sensitivity --checkpoint="$run/last.ckpt" --data="$out/val.cache" \
       --out="$out/sensitivity/$variant.$edit" --others="$edit" > /dev/null

@@ -7,9 +7,9 @@ iteration against reading the same tensors from .npy files with numpy.
 
 Three comparisons on the same scenes (default: the 20-scene SUMO fixture):
   1. ssli.label over every scene in one Python loop against `ssli label
-     --jobs=1 --dump_pairs` (the command also writes its cache and report);
+     --threads=1 --dump_pairs` (the command also writes its cache and report);
   2. ssli.metrics over every actor of every scene against `ssli eval
-     --predictions --eval_threads=1` on the same forecasts (the command also
+     --predictions --threads=1` on the same forecasts (the command also
      reads the cache and the CSV);
   3. one pass over ssli.Cache (records as SceneTensors, and as batches of 32)
      against np.load of the same arrays saved one .npy file per array.
@@ -112,14 +112,14 @@ def main():
         # 1. label
         def cli_label():
             run(args.ssli, "label", f"--data={args.data}", f"--map={args.map}",
-                f"--out={tmp / 'labels'}", "--jobs=1", f"--dump_pairs={tmp / 'pairs.csv'}")
+                f"--out={tmp / 'labels'}", "--threads=1", f"--dump_pairs={tmp / 'pairs.csv'}")
         cli = best_time(cli_label, args.repeat)
         scenes = [ssli.read_scene(str(p)) for p in scenes_paths]
         maps = {s.city: ssli.read_map(str(args.map / f"{s.city}.xml")) for s in scenes}
         py = best_time(lambda: [ssli.label(s, maps[s.city]) for s in scenes], args.repeat)
         n = len(scenes)
         print(f"label, {n} scenes:   ssli.label {py * 1e3:8.1f} ms ({py / n * 1e3:.2f} ms/scene)"
-              f"   ssli label --jobs=1 {cli * 1e3:8.1f} ms ({cli / n * 1e3:.2f} ms/scene)")
+              f"   ssli label --threads=1 {cli * 1e3:8.1f} ms ({cli / n * 1e3:.2f} ms/scene)")
 
         # 2. metrics
         cache = ssli.Cache(tmp / "labels" / "dataset.cache")
@@ -129,7 +129,7 @@ def main():
         py = best_time(lambda: ssli.metrics(*positional, **keywords), args.repeat)
         cli = best_time(lambda: run(args.ssli, "eval", f"--predictions={tmp / 'predictions.csv'}",
                                     f"--data={cache.path}", f"--out={tmp / 'eval'}",
-                                    "--eval_threads=1"), args.repeat)
+                                    "--threads=1"), args.repeat)
         print(f"metrics, {len(forecasts)} scenes / {agents} agents:   ssli.metrics "
               f"{py * 1e3:8.1f} ms   ssli eval --predictions {cli * 1e3:8.1f} ms")
 

@@ -5,12 +5,12 @@
 //
 //   ssli ablate --train=study/train_int/dataset.cache --val=study/val_int/dataset.cache
 //               --nonint=study/val_nonint/dataset.cache --out=results/ablate --seeds=3
-//               --budget=2000 [--variants=baseline,dm] [--parallel=2]
+//               --max_steps=2000 [--variants=baseline,dm] [--threads=2]
 //               [--data=data/study/val --map=data/study/maps]   (the qualitative figure)
 //
 // The study itself is bin/ablation_study.h: each run is one child process
 // (`ssli ablate ... --worker=<run>`, one kernel thread, bin/ablation_worker.h),
-// --parallel of them at a time; its output goes to
+// --threads of them at a time; its output goes to
 // DIR/runs/<variant>/seed<k>/worker.log. Resumable: kill the study at any
 // moment and run the same command again -- finished runs (their
 // DIR/results/<run>.json) are kept, stopped ones continue from their last
@@ -36,11 +36,9 @@
 
 DEFINE_string(nonint, "", "labeled non-interactive validation cache (ni-minFDE_6); empty: none");
 DEFINE_int32(seeds, 3, "seeds per variant (1..seeds)");
-DEFINE_int64(budget, 2000, "Adam steps per run (lr decays at 32/36 of it, as LaneGCN's schedule)");
 DEFINE_string(variants, "",
               "comma list of variants (no_a2a, no_a2a_all, baseline, rg, cd, dm, ti, all, "
               "all_learned); empty: all");
-DEFINE_int32(parallel, 2, "runs trained at the same time (one kernel thread each)");
 DEFINE_int32(val_points, 5, "validations per run for the learning curve");
 DEFINE_int32(figure_scenes, 4, "scenes of the qualitative figure where the pretext model gains most");
 DEFINE_bool(tables_only, false,
@@ -67,7 +65,7 @@ solver::AblationOptions OptionsFromFlags() {
   o.out_dir = FLAGS_out;
   o.variants = SplitCommas(FLAGS_variants);
   o.seeds = FLAGS_seeds;
-  o.budget_steps = FLAGS_budget;
+  o.budget_steps = FLAGS_max_steps;
   o.batch_size = FLAGS_batch_size;
   o.learning_rate = FLAGS_lr;
   o.decayed_learning_rate = FLAGS_lr_decayed;
@@ -100,7 +98,7 @@ int RunAblate(const std::vector<std::string>& args) {
   }
   AblationStudyOptions study;
   study.plan = OptionsFromFlags();
-  study.parallel = FLAGS_parallel;
+  study.parallel = FLAGS_threads;
   study.scene_dir = FLAGS_data;
   study.map = FLAGS_map;
   study.figure_scenes = FLAGS_figure_scenes;
@@ -110,7 +108,7 @@ int RunAblate(const std::vector<std::string>& args) {
     return 2;
   }
   if (study.parallel < 1) {
-    std::cerr << "ssli ablate: --parallel must be >= 1\n";
+    std::cerr << "ssli ablate: --threads must be >= 1\n";
     return 2;
   }
   if (!FLAGS_worker.empty()) return RunWorker(study.plan);
@@ -126,5 +124,13 @@ int RunAblate(const std::vector<std::string>& args) {
 SSLI_REGISTER_COMMAND(ablate,
                       "the paper's ablation study: train and evaluate every variant and seed, "
                       "write Tables I and II (resumable)",
-                      "out,data,map,train,val,batch_size,net_width,lr,lr_decayed,precision",
+                      "out,data,map,train,val,batch_size,net_width,lr,lr_decayed,precision,threads,max_steps",
                       ssli::RunAblate);
+SSLI_COMMAND_FLAG(ablate, threads, "",
+                  "runs trained at the same time (one kernel thread each)");
+SSLI_COMMAND_FLAG(ablate, max_steps, "2000",
+                  "Adam steps per run (lr decays at 32/36 of it, as LaneGCN's schedule)");
+SSLI_COMMAND_FLAG(ablate, data, "",
+                  "the validation CSV scenes (<scene>.csv) for the qualitative figure; empty: no "
+                  "figure");
+SSLI_COMMAND_FLAG(ablate, out, "", "the study directory (plan.json, runs/, tables, figures)");

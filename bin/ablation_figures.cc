@@ -3,11 +3,14 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
 #include <vector>
+
+#include <unistd.h>
 
 #include "interact/interaction_section.h"
 #include "io/argoverse_csv.h"
@@ -16,7 +19,9 @@
 #include "io/map_catalog.h"
 #include "io/scene_svg.h"
 #include "io/xml_text.h"
+#include "metrics/displacement.h"
 #include "solver/predict.h"
+#include "solver/scene_edit.h"
 
 namespace ssli {
 namespace {
@@ -73,6 +78,36 @@ std::vector<PredictedMode> DrawnModes(const solver::ScenePrediction& p,
   return modes;
 }
 
+// The SPEC §7 target minFDE_6 of a prediction (NaN without ground truth).
+double TargetMinFde6(const solver::PredictedActor& target) {
+  AgentForecast f;
+  f.modes.assign(target.modes.begin(), target.modes.end());
+  f.probabilities = target.probabilities;
+  f.truth = target.truth;
+  f.truth_valid = target.truth_valid;
+  const AgentDisplacement d = EvaluateAgentDisplacement(f, DisplacementOptions());
+  return d.evaluated ? d.fde : std::nan("");
+}
+
+// The chosen records with their interacting agents removed (solver/scene_edit.h),
+// written to `path` in the order of `records`.
+bool WriteCutCache(const DatasetCacheReader& cache, const std::vector<int64_t>& records,
+                   const std::map<int64_t, std::set<int>>& interacting_rows,
+                   const std::string& path, std::string* error) {
+  DatasetCacheWriter writer;
+  if (!writer.Open(path, "{\"context_edit\": \"interacting agents removed\"}", error))
+    return false;
+  for (int64_t record : records) {
+    CachedScene scene, cut;
+    if (!cache.Read(record, &scene, error)) return false;
+    const auto it = interacting_rows.find(record);
+    cut.tensors = solver::WithoutActors(
+        scene.tensors, it == interacting_rows.end() ? std::set<int>() : it->second);
+    if (!writer.Append(cut, error)) return false;
+  }
+  return writer.Finish(error);
+}
+
 // An <svg> document as a group at (x, y) of a larger one.
 std::string Placed(const std::string& svg, double x, double y) {
   std::string body = svg;
@@ -114,6 +149,7 @@ bool MakeQualitativeFigure(const QualitativeFigureOptions& o, std::string* svg,
   const std::set<std::string> wanted(chosen.begin(), chosen.end());
   std::map<std::string, int64_t> record_of;
   std::map<std::string, std::set<std::string>> drawn_tracks;
+  std::map<int64_t, std::set<int>> interacting_rows;
   for (int i = 0; i < cache.size() && record_of.size() < wanted.size(); ++i) {
     CachedScene cached;
     if (!cache.Read(i, &cached, error)) return false;
@@ -124,8 +160,11 @@ bool MakeQualitativeFigure(const QualitativeFigureOptions& o, std::string* svg,
     InteractionSection section;
     auto it = cached.sections.find(kSectionInteractionLabels);
     if (it != cached.sections.end() && DecodeInteractionSection(it->second, &section, error)) {
-      for (const InteractionPair& p : section.pairs)
-        if (p.kept) drawn.insert(cached.tensors.track_id[p.actor]);
+      for (const InteractionPair& p : section.pairs) {
+        if (!p.kept) continue;
+        drawn.insert(cached.tensors.track_id[p.actor]);
+        interacting_rows[i].insert(p.actor);
+      }
     }
   }
   solver::PredictOptions predict;
@@ -137,7 +176,7 @@ bool MakeQualitativeFigure(const QualitativeFigureOptions& o, std::string* svg,
     predict.records.push_back(record_of[name]);
   }
   predict.batch_size = 1;
-  std::vector<solver::ScenePrediction> base_pred, pretext_pred;
+  std::vector<solver::ScenePrediction> base_pred, pretext_pred, cut_pred;
   for (auto [run, out] : {std::pair{&o.baseline_run, &base_pred}, {&o.pretext_run, &pretext_pred}}) {
     solver::TrainedNet trained;
     if (!solver::LoadTrainedNet(*run + "/last.ckpt", &trained, error) ||
@@ -145,11 +184,40 @@ bool MakeQualitativeFigure(const QualitativeFigureOptions& o, std::string* svg,
       return false;
     }
   }
+  // The fourth column: the pretext model on the same scenes with the
+  // interacting agents taken out, i.e. every A2A connection between them and
+  // the target cut (paper Fig. 4, last column). A temporary cache, removed.
+  {
+    const std::string cut_path =
+        (std::filesystem::temp_directory_path() /
+         ("ssli_qualitative_cut." + std::to_string(::getpid()) + ".cache"))
+            .string();
+    solver::TrainedNet trained;
+    solver::PredictOptions all = predict;
+    all.records.clear();
+    const bool ok = WriteCutCache(cache, predict.records, interacting_rows, cut_path, error) &&
+                    solver::LoadTrainedNet(o.pretext_run + "/last.ckpt", &trained, error) && [&] {
+                      DatasetCacheReader cut;
+                      return cut.Open(cut_path, error) &&
+                             solver::PredictScenes(trained, cut, all, &cut_pred, error);
+                    }();
+    std::error_code ec;
+    std::filesystem::remove(cut_path, ec);
+    if (!ok) return false;
+  }
 
   MapCatalog maps;
   if (!o.map.empty() && !maps.Open(o.map, error)) return false;
+  constexpr int kColumns = 4;
+  const std::string columns[kColumns][2] = {
+      {"Ground truth", "past, future and interacting agents"},
+      {o.baseline_label, "its K = 6 modes"},
+      {o.pretext_label, "its K = 6 modes"},
+      {o.pretext_label, "interacting agents cut (not seen by the network)"}};
   const double panel = 2 * kPanelRadius * kPixelsPerMetre;
-  const double row_height = panel + 40 + 16;
+  const double gap = 16, header = 84;
+  // A panel: the map square, its title and up to two legend lines.
+  const double row_height = panel + 40 + 16 + gap;
   std::ostringstream body;
   for (size_t r = 0; r < chosen.size(); ++r) {
     Scene scene;
@@ -158,35 +226,48 @@ bool MakeQualitativeFigure(const QualitativeFigureOptions& o, std::string* svg,
     const VectorMap* map = nullptr;
     if (!o.map.empty() && !maps.ForCity(scene.city, &map, error)) return false;
     const bool worse = base_fde[chosen[r]] < pretext_fde[chosen[r]];
-    for (int side = 0; side < 2; ++side) {
+    const std::set<std::string>& drawn = drawn_tracks[chosen[r]];
+    const std::string target_id = base_pred[r].actors[0].track_id;
+    for (int column = 0; column < kColumns; ++column) {
       SceneSvgOptions s;
       s.view_radius = kPanelRadius;
       s.pixels_per_metre = kPixelsPerMetre;
-      s.highlight = drawn_tracks[chosen[r]];
-      s.highlight.erase(base_pred[r].actors[0].track_id);  // the target keeps its colour
-      const solver::ScenePrediction& p = side == 0 ? base_pred[r] : pretext_pred[r];
-      s.predictions = DrawnModes(p, drawn_tracks[chosen[r]]);
-      const double fde = side == 0 ? base_fde[chosen[r]] : pretext_fde[chosen[r]];
-      s.title = chosen[r] + (worse ? " (worse)" : "") + " | " +
-                (side == 0 ? o.baseline_label : o.pretext_label) + " | target minFDE_6 " +
-                Fixed(fde) + " m";
-      body << Placed(RenderSceneSvg(scene, map, s), side * (panel + 16), 40 + r * row_height);
+      s.highlight = drawn;
+      s.highlight.erase(target_id);  // the target keeps its colour
+      double fde = NAN;
+      if (column == 0) {
+        s.title = "scene " + chosen[r] + " (" + scene.city + ")" + (worse ? ", pretext worse" : "");
+      } else {
+        if (column == 1) s.predictions = DrawnModes(base_pred[r], drawn);
+        if (column == 2) s.predictions = DrawnModes(pretext_pred[r], drawn);
+        if (column == 3) s.predictions = DrawnModes(cut_pred[r], {target_id});
+        fde = column == 1   ? base_fde[chosen[r]]
+              : column == 2 ? pretext_fde[chosen[r]]
+                            : TargetMinFde6(cut_pred[r].actors[0]);
+        s.title = "target minFDE_6 " + (std::isnan(fde) ? std::string("n/a") : Fixed(fde) + " m");
+      }
+      if (column == 3) s.highlight_legend = "interacting (cut): red";
+      body << Placed(RenderSceneSvg(scene, map, s), column * (panel + gap), header + r * row_height);
     }
   }
   std::ostringstream out;
-  const double width = 2 * panel + 16;
-  const double height = 40 + chosen.size() * row_height;
+  const double width = kColumns * panel + (kColumns - 1) * gap;
+  const double height = header + chosen.size() * row_height;
   out << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << width << "\" height=\"" << height
-      << "\" viewBox=\"0 0 " << width << " " << height << "\">\n"
+      << "\" viewBox=\"0 0 " << width << " " << height << "\" font-family=\"sans-serif\">\n"
       << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
-      << "<text x=\"8\" y=\"16\" font-family=\"sans-serif\" font-size=\"13\">Left: "
-      << XmlEscaped(o.baseline_label) << ". Right: " << XmlEscaped(o.pretext_label)
-      << ". Rows: the curated validation scenes where the pretext model's target minFDE_6 "
-         "improves most, then where it worsens most.</text>\n"
-      << "<text x=\"8\" y=\"32\" font-family=\"sans-serif\" font-size=\"12\">Red: interacting "
-         "agents (SPEC §2); the K = 6 modes of the target and its interacting agents, opacity "
-         "by probability.</text>\n"
-      << body.str() << "</svg>\n";
+      << "<text x=\"8\" y=\"16\" font-size=\"13\">Rows: the curated validation scenes where the "
+         "pretext model's target minFDE_6 improves most on the baseline's, then where it worsens "
+         "most. Red: the interacting agents (SPEC §2); blue: the K = 6 modes of the target and "
+         "its interacting agents, opacity by probability.</text>\n";
+  for (int column = 0; column < kColumns; ++column) {
+    const double x = column * (panel + gap) + 4;
+    out << "<text x=\"" << x << "\" y=\"48\" font-size=\"14\" font-weight=\"bold\">"
+        << XmlEscaped(columns[column][0]) << "</text>\n<text x=\"" << x
+        << "\" y=\"66\" font-size=\"12\" fill=\"#333\">" << XmlEscaped(columns[column][1])
+        << "</text>\n";
+  }
+  out << body.str() << "</svg>\n";
   *svg = out.str();
   return true;
 }

@@ -1,8 +1,12 @@
 // The ablation study's qualitative figure (paper Fig. 4): for a few
-// interactive validation scenes, the baseline's and a pretext model's
-// predictions side by side -- lanes, past, ground truth, the interacting
-// agents in red, and the K modes of the target and its interacting agents
-// (opacity by probability).
+// interactive validation scenes, four columns -- the ground truth; the
+// baseline's predictions; a pretext model's; and the same pretext model's
+// with the interacting agents taken out of its input, so that every A2A
+// connection between them and the target is cut (solver/scene_edit.h) --
+// each with lanes, past, ground truth, the interacting agents in red, and
+// the K modes of the target (and its interacting agents, where the network
+// saw them), opacity by probability. Each panel's legend lists only what it
+// draws.
 //
 // Scene choice (stated in the figure's caption): the `scenes` curated
 // validation scenes where the pretext model's target minFDE_6 improves

@@ -54,7 +54,7 @@ std::vector<std::string> AblationWorkerArguments(const solver::AblationOptions& 
           "--out=" + o.out_dir,
           "--variants=" + JoinCommas(o.variants),
           "--seeds=" + std::to_string(o.seeds),
-          "--budget=" + std::to_string(o.budget_steps),
+          "--max_steps=" + std::to_string(o.budget_steps),
           "--batch_size=" + std::to_string(o.batch_size),
           "--net_width=" + std::to_string(o.net_width),
           "--lr=" + Exact(o.learning_rate),

@@ -1,7 +1,7 @@
 // ssli audit: score a predictions.csv against the ground truth of Argoverse
 // CSV scenes and list what every metric counted (metrics/audit.h).
 //
-//   ssli audit --audit_predictions=out/predictions.csv --data=val/ --out=out/audit
+//   ssli audit --predictions=out/predictions.csv --data=val/ --out=out/audit
 //       [--map=maps/] [--audit_label]
 #include <iostream>
 
@@ -11,8 +11,6 @@
 #include "bin/common_flags.h"
 #include "metrics/audit.h"
 
-// Prefixed: `ssli eval` has its own --predictions (gflags names are global).
-DEFINE_string(audit_predictions, "", "predictions.csv to audit (scene,track,mode,prob,step,x,y)");
 DEFINE_int32(audit_worst, 10, "length of the worst-scenes lists; their scenes get SVG pictures");
 DEFINE_bool(audit_pictures, true, "write svg/<scene>.svg for the worst scenes");
 DEFINE_double(audit_miss_threshold, 2.0, "miss threshold of MR, metres (SPEC §7)");
@@ -26,7 +24,7 @@ namespace {
 
 int RunAuditCommand(const std::vector<std::string>&) {
   AuditOptions options;
-  options.predictions_path = FLAGS_audit_predictions;
+  options.predictions_path = FLAGS_predictions;
   options.data_path = FLAGS_data;
   options.map_path = FLAGS_map;
   options.out_dir = FLAGS_out.empty() ? "audit" : FLAGS_out;
@@ -53,4 +51,14 @@ int RunAuditCommand(const std::vector<std::string>&) {
 }  // namespace ssli
 
 SSLI_REGISTER_COMMAND(audit, "score a predictions.csv against CSV scenes and list every CAM event",
-                      "data,map,out", ssli::RunAuditCommand);
+                      "data,map,out,predictions", ssli::RunAuditCommand);
+SSLI_COMMAND_USAGE(audit, "ssli audit --predictions=FILE.csv --data=DIR [--map=...] [--out=audit]");
+SSLI_COMMAND_FLAG(audit, data, "",
+                  "the scenes the predictions are scored against: a directory of Argoverse v1 "
+                  "<scene>.csv files, or one such file");
+SSLI_COMMAND_FLAG(audit, predictions, "",
+                  "the predictions.csv to audit (scene,track,mode,prob,step,x,y; city "
+                  "coordinates), e.g. `ssli eval`'s OUT/predictions.csv");
+SSLI_COMMAND_FLAG(audit, out, "audit",
+                  "output directory: audit_report.json, metrics.json, summary.txt, report.html, "
+                  "svg/");

@@ -36,7 +36,7 @@ int RunCache(const std::vector<std::string>&) {
   }
   options.output_path = FLAGS_out;
   options.map = FLAGS_map;
-  options.jobs = FLAGS_jobs;
+  options.jobs = FLAGS_threads;
   if (!ParseFrameMode(FLAGS_frame, &options.preprocess.frame_mode)) {
     std::cerr << "ssli cache: --frame must be robust or paper\n";
     return 2;
@@ -61,5 +61,5 @@ int RunCache(const std::vector<std::string>&) {
 }  // namespace
 }  // namespace ssli
 
-SSLI_REGISTER_COMMAND(cache, "build a dataset cache from scenes (AV1 CSV, AV2 parquet; + map)", "data,map,out,jobs,frame",
+SSLI_REGISTER_COMMAND(cache, "build a dataset cache from scenes (AV1 CSV, AV2 parquet; + map)", "data,map,out,threads,frame",
                       ssli::RunCache);

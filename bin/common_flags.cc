@@ -18,7 +18,7 @@ DEFINE_string(scene, "",
               "a scene .csv (AV1) or scenario_<id>.parquet (AV2) file, or a scene name / record "
               "index inside --cache");
 DEFINE_string(cache, "", "dataset cache file");
-DEFINE_int32(jobs, 2, "worker threads");
+DEFINE_int32(threads, 2, "threads of this process");
 DEFINE_int32(seed, 1, "random seed");
 DEFINE_string(frame, "robust",
               "target frame: robust (SPEC §1 default: smoothed observed "
@@ -44,6 +44,10 @@ DEFINE_string(merge, "",
               "comma list of --shard output directories, in part order: joined "
               "into --out "
               "(the unsharded run's outputs)");
+
+DEFINE_string(predictions, "",
+              "a predictions.csv (scene,track,mode,prob,step,x,y; city coordinates)");
+DEFINE_int64(max_steps, -1, "stop after this many steps");
 
 namespace ssli {
 

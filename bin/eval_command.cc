@@ -2,7 +2,7 @@
 // predictions file, on the scenes of a (labeled) dataset cache.
 //
 //   ssli eval --model=runs/base/best.ckpt --data=out/val_labels/dataset.cache --out=out/eval
-//             [--eval_threads=2] [--h5]
+//             [--threads=2] [--h5]
 //   ssli eval --predictions=other/predictions.csv --data=out/val_labels/dataset.cache
 //             --out=out/eval_other
 //   ssli eval --model=... --data=... --out=out/eval/part0 --shard=0/4   (one of
@@ -26,17 +26,11 @@
 #include "bin/common_flags.h"
 #include "bin/precision_flag.h"
 #include "bin/eval_model.h"
+#include "metrics/eval_html_report.h"
 #include "metrics/eval_run.h"
 #include "solver/rank_group.h"
 
 DEFINE_string(model, "", "checkpoint of `ssli train` to evaluate (RUN_DIR/best.ckpt)");
-DEFINE_string(predictions, "",
-              "instead of --model: score this predictions.csv "
-              "(scene,track,mode,prob,step,x,y; "
-              "city coordinates); scenes without a prediction for their target "
-              "are skipped, "
-              "other actors without one are left out of CAM and i-minFDE_6");
-DEFINE_int32(eval_threads, 2, "threads: network kernels and scene scoring");
 DEFINE_int32(eval_batch_size, 8,
              "scenes per forward pass of the network (--model); 8 needs ~300 "
              "MB per thread for "
@@ -44,6 +38,9 @@ DEFINE_int32(eval_batch_size, 8,
              "are costly)");
 DEFINE_bool(h5, false, "also write OUT/argoverse_forecasting.h5 (targets; integer scene names)");
 DEFINE_bool(eval_scenes, true, "per-scene values in metrics.json (\"scenes\")");
+DEFINE_bool(report, false,
+            "also write OUT/report.html: the metric tables, sortable metric and per-scene tables, "
+            "the worst scenes per metric (docs/reports.md; needs --eval_scenes)");
 
 namespace ssli {
 namespace {
@@ -93,10 +90,14 @@ int RunEvalCommand(const std::vector<std::string>&) {
     std::cerr << "ssli eval: " << error << "\n";
     return 2;
   }
+  if (FLAGS_report && !FLAGS_eval_scenes) {
+    std::cerr << "ssli eval: --report needs the per-scene values (--eval_scenes)\n";
+    return 2;
+  }
   EvalOptions eval;
   eval.cache_path = FLAGS_data;
   eval.out_dir = FLAGS_out;
-  eval.threads = FLAGS_eval_threads;
+  eval.threads = FLAGS_threads;
   eval.write_h5 = FLAGS_h5;
   eval.per_scene_json = FLAGS_eval_scenes;
   EvalSummary summary;
@@ -143,6 +144,17 @@ int RunEvalCommand(const std::vector<std::string>&) {
     std::cerr << "ssli eval: " << error << "\n";
     return 1;
   }
+  if (FLAGS_report && ranks.is_root()) {
+    const std::string html = FLAGS_out + "/report.html";
+    EvalOptions described = eval;
+    if (FLAGS_merge.empty())
+      described.source = FLAGS_model.empty() ? "predictions " + FLAGS_predictions : "model " + FLAGS_model;
+    if (!WriteEvalHtmlReport(summary, described, html, &error)) {
+      std::cerr << "ssli eval: " << error << "\n";
+      return 1;
+    }
+    summary.written.push_back(html);
+  }
   std::cout << summary.tables << "\n" << summary.per_class_table << "\n" << summary.BriefReport();
   // Under mpirun the merged summary is rank 0's. A test split (observation-only
   // scenes) has nothing to score but is a success.
@@ -155,4 +167,15 @@ int RunEvalCommand(const std::vector<std::string>&) {
 
 SSLI_REGISTER_COMMAND(
     eval, "SPEC §7 metrics of a model or a predictions.csv on a dataset cache (--data=CACHE)",
-    "data,out,shard,merge,precision", ssli::RunEvalCommand);
+    "data,out,shard,merge,precision,threads,predictions", ssli::RunEvalCommand);
+SSLI_COMMAND_USAGE(eval,
+                   "ssli eval --model=CKPT | --predictions=FILE.csv --data=CACHE --out=DIR "
+                   "[--h5] [--report] [--shard=K/N | --merge=DIR,...]");
+SSLI_COMMAND_FLAG(eval, data, "",
+                  "the dataset cache to evaluate on (`ssli cache` or `ssli label` output, e.g. "
+                  "OUT/dataset.cache); a labeled cache adds i-/ni-minFDE_6");
+SSLI_COMMAND_FLAG(eval, threads, "", "threads: network kernels and scene scoring");
+SSLI_COMMAND_FLAG(eval, predictions, "",
+                  "instead of --model: score this predictions.csv (scene,track,mode,prob,step,x,y; "
+                  "city coordinates); scenes without a prediction for their target are skipped, "
+                  "other actors without one are left out of CAM and i-minFDE_6");

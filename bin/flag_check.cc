@@ -6,7 +6,8 @@
 
 namespace ssli {
 
-bool CheckCommandFlags(const std::vector<std::string>& args, std::string* error) {
+bool CheckCommandFlags(const std::vector<std::string>& args, const std::set<std::string>& accepted,
+                       std::string* error) {
   for (size_t i = 0; i < args.size(); ++i) {
     const std::string& arg = args[i];
     if (arg == "--") return true;
@@ -20,9 +21,15 @@ bool CheckCommandFlags(const std::vector<std::string>& args, std::string* error)
       if (equals == std::string::npos && name.starts_with("no") &&
           gflags::GetCommandLineFlagInfo(name.substr(2).c_str(), &negated) &&
           negated.type == "bool") {
-        continue;
+        if (accepted.count(name.substr(2))) continue;
+        *error = "--" + name.substr(2) + " is not a flag of this command";
+        return false;
       }
       *error = "unknown flag " + QuotedExcerpt(arg);
+      return false;
+    }
+    if (!accepted.count(name)) {
+      *error = "--" + name + " is not a flag of this command";
       return false;
     }
     std::string value;

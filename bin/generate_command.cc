@@ -89,7 +89,7 @@ int RunGenerate(const std::vector<std::string>&) {
   options.seed = static_cast<uint64_t>(FLAGS_seed);
   options.scenes = FLAGS_scenes;
   options.split = FLAGS_split;
-  options.jobs = FLAGS_jobs;
+  options.jobs = FLAGS_threads;
   options.noise = FLAGS_noise;
   options.overwrite = FLAGS_overwrite;
   options.prune_maps = FLAGS_prune_maps;
@@ -111,5 +111,5 @@ int RunGenerate(const std::vector<std::string>&) {
 }  // namespace
 }  // namespace ssli
 
-SSLI_REGISTER_COMMAND(generate, "make Argoverse-format scenes and maps with SUMO", "out,seed,jobs,overwrite",
+SSLI_REGISTER_COMMAND(generate, "make Argoverse-format scenes and maps with SUMO", "out,seed,threads,overwrite",
                       ssli::RunGenerate);

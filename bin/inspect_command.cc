@@ -10,6 +10,7 @@
 #include "bin/common_flags.h"
 #include "io/argoverse_csv.h"
 #include "io/dataset_cache.h"
+#include "io/echo_text.h"
 #include "io/map_catalog.h"
 #include "io/preprocess.h"
 #include "io/scene_file.h"
@@ -40,7 +41,18 @@ int RunInspect(const std::vector<std::string>&) {
     std::cerr << "ssli inspect: --scene is required\n";
     return 2;
   }
+  PreprocessOptions preprocess;
+  if (!ParseFrameMode(FLAGS_frame, &preprocess.frame_mode)) {
+    std::cerr << "ssli inspect: --frame=" << QuotedExcerpt(FLAGS_frame)
+              << ": must be robust or paper\n";
+    return 2;
+  }
   if (!FLAGS_cache.empty()) {
+    if (!gflags::GetCommandLineFlagInfoOrDie("frame").is_default) {
+      std::cerr << "ssli inspect: --frame applies to a scene file; a cache record keeps the "
+                   "frame `ssli cache --frame` built it with\n";
+      return 2;
+    }
     DatasetCacheReader reader;
     if (!reader.Open(FLAGS_cache, &error)) {
       std::cerr << "ssli inspect: " << error << "\n";
@@ -60,7 +72,7 @@ int RunInspect(const std::vector<std::string>&) {
         return 0;
       }
     }
-    std::cerr << "ssli inspect: no scene '" << FLAGS_scene << "' in " << FLAGS_cache << "\n";
+    std::cerr << "ssli inspect: no scene " << QuotedExcerpt(FLAGS_scene) << " in " << FLAGS_cache << "\n";
     return 1;
   }
   MapCatalog maps;
@@ -81,7 +93,7 @@ int RunInspect(const std::vector<std::string>&) {
               scene.observation_only ? ", observation-only (no future)" : "");
   if (map != nullptr) std::printf("map: %d lanes\n", map->NumLanes());
   SceneTensors t;
-  if (!PreprocessScene(scene, map, PreprocessOptions(), &t, &error)) {
+  if (!PreprocessScene(scene, map, preprocess, &t, &error)) {
     std::cerr << "ssli inspect: " << error << "\n";
     return 1;
   }
@@ -92,5 +104,8 @@ int RunInspect(const std::vector<std::string>&) {
 }  // namespace
 }  // namespace ssli
 
-SSLI_REGISTER_COMMAND(inspect, "print one scene's summary (tracks, lanes, nodes, edges)", "scene,cache,map",
+SSLI_REGISTER_COMMAND(inspect, "print one scene's summary (tracks, lanes, nodes, edges)", "scene,cache,map,frame",
                       ssli::RunInspect);
+SSLI_COMMAND_USAGE(inspect,
+                   "ssli inspect --scene=FILE [--map=...] [--frame=robust|paper] | --cache=FILE "
+                   "--scene=NAME|INDEX");

@@ -2,7 +2,7 @@
 // with interaction labels (SPEC §2-§4), label_report.json, a summary table,
 // and optionally the candidate table (--dump_pairs).
 //
-//   ssli label --data=data/train --map=data/maps --out=out/train_labels --jobs=2
+//   ssli label --data=data/train --map=data/maps --out=out/train_labels --threads=2
 //              --dump_pairs=out/train_pairs.csv [--select=interactive]
 //   ssli label ... --out=out/part3 --shard=3/8      (one task of a job array)
 //   ssli label --merge=out/part0,...,out/part7 --out=out/train_labels
@@ -115,7 +115,7 @@ int RunLabel(const std::vector<std::string>&) {
                               selection);
   build.output_path = FLAGS_out + "/dataset.cache";
   build.map = FLAGS_map;
-  build.jobs = FLAGS_jobs;
+  build.jobs = FLAGS_threads;
   build.processor = collector.Processor();
   build.metadata_json = "{\"frame\":\"" + FLAGS_frame + "\",\"map\":\"" + FLAGS_map +
                         "\",\"labels\":1,\"select\":\"" + FLAGS_select + "\"}";
@@ -144,4 +144,4 @@ int RunLabel(const std::vector<std::string>&) {
 }  // namespace ssli
 
 SSLI_REGISTER_COMMAND(label, "label interacting pairs and pretext labels; write a labeled cache",
-                      "data,map,out,jobs,frame,shard,merge", ssli::RunLabel);
+                      "data,map,out,threads,frame,shard,merge", ssli::RunLabel);

@@ -1,4 +1,5 @@
 // ssli render: draw a scene (CSV + optional map) as SVG.
+#include <algorithm>
 #include <iostream>
 #include <sstream>
 
@@ -8,6 +9,7 @@
 #include "bin/common_flags.h"
 #include "io/argoverse_csv.h"
 #include "io/atomic_file.h"
+#include "io/echo_text.h"
 #include "io/map_catalog.h"
 #include "io/output_files.h"
 #include "interact/scene_labels.h"
@@ -15,7 +17,8 @@
 #include "io/scene_svg.h"
 
 DEFINE_double(radius, 60.0, "view radius in metres around the target");
-DEFINE_string(highlight, "", "comma-separated TRACK_IDs drawn red");
+DEFINE_string(highlight, "",
+              "comma-separated TRACK_IDs drawn red; an id that is not in the scene is an error");
 DEFINE_bool(interacting, false,
             "label the scene (SPEC §2) and draw its interacting agents red, as in the paper's figure");
 
@@ -41,8 +44,17 @@ int RunRender(const std::vector<std::string>&) {
   SceneSvgOptions options;
   options.view_radius = FLAGS_radius;
   std::stringstream ids(FLAGS_highlight);
-  for (std::string id; std::getline(ids, id, ',');)
-    if (!id.empty()) options.highlight.insert(id);
+  for (std::string id; std::getline(ids, id, ',');) {
+    if (id.empty()) continue;
+    const bool in_scene = std::any_of(scene.tracks.begin(), scene.tracks.end(),
+                                      [&id](const Track& t) { return t.id == id; });
+    if (!in_scene) {
+      std::cerr << "ssli render: --highlight: no track " << QuotedExcerpt(id) << " in "
+                << FLAGS_scene << "\n";
+      return 2;
+    }
+    options.highlight.insert(id);
+  }
   const std::string out = FLAGS_out.empty() ? "scene.svg" : FLAGS_out;
   if (FLAGS_interacting) {
     SceneLabels labels;
@@ -72,3 +84,8 @@ int RunRender(const std::vector<std::string>&) {
 
 SSLI_REGISTER_COMMAND(render, "draw a scene (lanes, past, futures) as SVG", "scene,map,out,frame",
                       ssli::RunRender);
+SSLI_COMMAND_USAGE(render, "ssli render --scene=FILE [--map=...] [--out=scene.svg] [--interacting]");
+SSLI_COMMAND_FLAG(render, scene, "",
+                  "the scene to draw: an Argoverse v1 .csv or an Argoverse 2 scenario_<id>.parquet "
+                  "file (a cache record cannot be drawn: its tracks are not stored)");
+SSLI_COMMAND_FLAG(render, frame, "", "target frame of --interacting's labeling: robust or paper");

@@ -16,7 +16,7 @@ namespace {
 
 int RunReport(const std::vector<std::string>& args) {
   if (args.size() != 1) {
-    std::cerr << "usage: ssli report RUN_DIR\n";
+    std::cerr << "usage: ssli report RUN_DIR [--report_plots=false]\n";
     return 2;
   }
   solver::RunReport report;
@@ -34,3 +34,4 @@ int RunReport(const std::vector<std::string>& args) {
 
 SSLI_REGISTER_COMMAND(report, "summarise a training run (options, curves, gradients, time, plots)",
                       "", ssli::RunReport);
+SSLI_COMMAND_USAGE(report, "ssli report RUN_DIR [--report_plots=false]   (RUN_DIR: `ssli train --out`)");

@@ -20,7 +20,6 @@ DEFINE_string(checkpoint, "", "checkpoint of `ssli train` (RUN_DIR/last.ckpt)");
 DEFINE_string(others, "removed",
               "removed: keep only the target; swapped: the other agents of the next scene");
 DEFINE_int32(max_scenes, 0, "measure the first this many scenes of --data (0: all)");
-DEFINE_int32(sensitivity_threads, 1, "network kernel threads");
 
 namespace ssli {
 namespace {
@@ -36,12 +35,12 @@ int RunSensitivity(const std::vector<std::string>&) {
     return 2;
   }
   std::string error;
-  if (!options.IsValid(&error) || FLAGS_sensitivity_threads < 1) {
+  if (!options.IsValid(&error) || FLAGS_threads < 1) {
     std::cerr << "ssli sensitivity: " << (error.empty() ? "threads must be >= 1" : error)
               << " (--checkpoint=CKPT --data=CACHE --out=DIR)\n";
     return 2;
   }
-  nets::kernels::SetNumThreads(FLAGS_sensitivity_threads);
+  nets::kernels::SetNumThreads(FLAGS_threads);
   solver::ContextSensitivity result;
   if (!solver::MeasureContextSensitivity(options, &result, &error)) {
     std::cerr << "ssli sensitivity: " << error << "\n";
@@ -56,4 +55,9 @@ int RunSensitivity(const std::vector<std::string>&) {
 
 SSLI_REGISTER_COMMAND(sensitivity,
                       "is A2A used: target forecast change when other agents are removed",
-                      "data,out", ssli::RunSensitivity);
+                      "data,out,threads", ssli::RunSensitivity);
+SSLI_COMMAND_FLAG(sensitivity, threads, "1", "network kernel threads");
+SSLI_COMMAND_FLAG(sensitivity, data, "",
+                  "the dataset cache to measure on (`ssli cache` or `ssli label` output)");
+SSLI_COMMAND_FLAG(sensitivity, out, "",
+                  "output directory (edited.cache, context_sensitivity.json)");

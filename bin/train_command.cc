@@ -30,10 +30,6 @@ DEFINE_string(task_weighting, "fixed",
               "pretext loss weights: fixed (lambda = 1, the paper) or uncertainty "
               "(learned per task, Kendall et al. 2018; shown as weight_* in the logs)");
 DEFINE_int32(epochs, 36, "epochs to train (counted over resumes)");
-DEFINE_int32(threads, 1,
-             "threads of this process (at most 256; more than its CPUs are capped). "
-             "With "
-             "several, the batch is split in one shard per thread (see --shards)");
 DEFINE_int32(shards, 0,
              "shards per batch on this process (0: one per thread); results "
              "depend on the "
@@ -48,9 +44,6 @@ DEFINE_bool(resume, false, "continue the run in --out from its last.ckpt");
 DEFINE_int32(val_every, 1, "validate every this many epochs (0: only at the end)");
 DEFINE_int32(lr_decay_epoch, -1, "0-based epoch from which --lr_decayed is used; -1: never");
 DEFINE_int64(lr_decay_step, -1, "0-based step from which --lr_decayed is used; -1: never");
-DEFINE_int64(max_steps, -1,
-             "stop after this many steps in total (adam); LBFGS iterations "
-             "(lbfgs, default 50); -1: no limit");
 DEFINE_int64(checkpoint_every, 0, "also write last.ckpt every this many steps (0: epoch ends)");
 DEFINE_int64(log_every, 1, "train_log.jsonl every this many steps (epoch ends always)");
 DEFINE_int32(max_nonfinite, 5, "stop after this many non-finite steps in a row");
@@ -123,6 +116,10 @@ int RunTrain(const std::vector<std::string>& args) {
   std::cout << "training set   " << result.train.ToString() << "\n";
   if (result.val.scenes > 0) std::cout << "validation set " << result.val.ToString() << "\n";
   std::cout << result.summary.BriefReport() << "\n";
+  if (result.lbfgs_memory_restarted) {
+    std::cout << "note           resumed LBFGS run: a fresh Ceres solve from last.ckpt's parameters; "
+                 "its LBFGS memory (curvature pairs) is not checkpointed and restarts\n";
+  }
   if (result.last_validation.count > 0) {
     std::cout << "validation     " << result.last_validation.ToString() << "\n";
   }
@@ -150,5 +147,13 @@ int RunTrain(const std::vector<std::string>& args) {
 }  // namespace ssli
 
 SSLI_REGISTER_COMMAND(train, "train the network on a labeled cache (checkpoints, logs, reports)",
-                      "out,seed,train,val,batch_size,net_width,lr,lr_decayed,precision,overwrite",
+                      "out,seed,train,val,batch_size,net_width,lr,lr_decayed,precision,overwrite,threads,max_steps",
                       ssli::RunTrain);
+SSLI_COMMAND_USAGE(train,
+                   "ssli train --train=CACHE [--val=CACHE] --out=RUN_DIR [--resume | --overwrite]");
+SSLI_COMMAND_FLAG(train, threads, "1",
+                  "threads of this process (at most 256; more than its CPUs are capped). With "
+                  "several, the batch is split in one shard per thread (see --shards)");
+SSLI_COMMAND_FLAG(train, max_steps, "",
+                  "stop after this many steps in total (adam); LBFGS iterations (lbfgs, default "
+                  "50); -1: no limit");

@@ -70,6 +70,17 @@ bool ParseObjectType(std::string_view text, ObjectType* type) {
 // repeated or reordered columns); empty if it matches.
 std::string HeaderProblem(std::string_view line) {
   if (line == kHeaderLine) return "";
+  // Binary content (a NUL or a control byte other than tab / CR): summarised
+  // rather than listed column by column.
+  const bool binary = std::any_of(line.begin(), line.end(), [](char c) {
+    const unsigned char u = static_cast<unsigned char>(c);
+    return u < 0x20 && c != '\t' && c != '\r';
+  });
+  if (binary) {
+    return "not a text CSV: binary content from the first line on (it starts " +
+           Quoted(line.substr(0, 16)) + (line.starts_with("PAR1") ? ", a Parquet file" : "") +
+           "), expected the header " + std::string(kHeaderLine);
+  }
   std::vector<std::string_view> names(SplitCsvFields(line, nullptr, 0));
   SplitCsvFields(line, names.data(), static_cast<int>(names.size()));
   std::string missing, unexpected;

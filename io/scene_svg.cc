@@ -1,5 +1,7 @@
 #include "io/scene_svg.h"
 
+#include <algorithm>
+
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -62,9 +64,6 @@ std::string RenderSceneSvg(const Scene& scene, const VectorMap* map, const Scene
   Canvas c(centre, options.view_radius, options.pixels_per_metre);
   std::ostringstream out;
   const double size = c.size();
-  out << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << size << "\" height=\"" << size + 40
-      << "\" viewBox=\"0 0 " << size << " " << size + 40 << "\" font-family=\"sans-serif\">\n";
-  out << "<rect width=\"100%\" height=\"100%\" fill=\"#fbfbf8\"/>\n";
 
   if (map) {
     const double r = options.view_radius + 10;
@@ -92,7 +91,8 @@ std::string RenderSceneSvg(const Scene& scene, const VectorMap* map, const Scene
     out << "</g>\n";
   }
 
-  // Others first, target last (on top).
+  // Others first, target last (on top). Which kinds were drawn, for the legend.
+  bool any_hot = false, any_other = false;
   for (int pass = 0; pass < 2; ++pass) {
     for (int i = 0; i < static_cast<int>(scene.tracks.size()); ++i) {
       const Track& t = scene.tracks[i];
@@ -100,6 +100,7 @@ std::string RenderSceneSvg(const Scene& scene, const VectorMap* map, const Scene
       if (is_target != (pass == 1)) continue;
       if (t.valid[kNowStep] && !c.Visible(t.xy[kNowStep], 20)) continue;
       const bool hot = options.highlight.count(t.id) > 0;
+      if (!is_target) (hot ? any_hot : any_other) = true;
       const auto future = Steps(t, kNowStep, kSceneSteps - 1);
       if (is_target) {
         Polyline(out, c, future, "#7a6300", 5.0);
@@ -129,11 +130,23 @@ std::string RenderSceneSvg(const Scene& scene, const VectorMap* map, const Scene
           << extra << "/>\n";
     }
   }
+  // (legend text, colour) of each kind of mark drawn, in first-drawn order.
+  std::vector<std::pair<std::string, std::string>> mark_kinds;
   for (const MarkedPoint& m : options.marks) {
     const Eigen::Vector2d p = c.Px(m.xy);
-    out << "<circle cx=\"" << p.x() << "\" cy=\"" << p.y()
-        << "\" r=\"7\" fill=\"none\" stroke=\"#e00000\" stroke-width=\"2\"><title>"
-        << XmlEscaped(m.label) << "</title></circle>\n";
+    const std::string style = "fill=\"none\" stroke=\"" + XmlEscaped(m.colour) +
+                              "\" stroke-width=\"2\"><title>" + XmlEscaped(m.label) + "</title>";
+    if (m.shape == MarkShape::kSquare) {
+      out << "<rect x=\"" << p.x() - 5.5 << "\" y=\"" << p.y() - 5.5
+          << "\" width=\"11\" height=\"11\" " << style << "</rect>\n";
+    } else {
+      out << "<circle cx=\"" << p.x() << "\" cy=\"" << p.y() << "\" r=\"7\" " << style
+          << "</circle>\n";
+    }
+    const std::pair<std::string, std::string> kind(
+        m.legend + (m.shape == MarkShape::kSquare ? " (square)" : " (ring)"), m.colour);
+    if (std::find(mark_kinds.begin(), mark_kinds.end(), kind) == mark_kinds.end())
+      mark_kinds.push_back(kind);
   }
 
   // Caption, legend and a 10 m scale bar.
@@ -142,14 +155,39 @@ std::string RenderSceneSvg(const Scene& scene, const VectorMap* map, const Scene
   const double y = size + 16, bar = 10 * options.pixels_per_metre;
   out << "<text x=\"8\" y=\"" << y << "\" font-size=\"13\">" << XmlEscaped(title)
       << "</text>\n";
-  out << "<text x=\"8\" y=\"" << y + 18
-      << "\" font-size=\"11\" fill=\"#333\">past: black   target future: yellow   "
-         "interacting: red   others: grey   predictions: blue</text>\n";
+  // The legend names only what the picture draws.
+  std::vector<std::pair<std::string, std::string>> legend = {{"past: black", "#333"},
+                                                             {"target future: yellow", "#333"}};
+  if (any_hot) legend.push_back({options.highlight_legend, "#333"});
+  if (any_other) legend.push_back({"others: grey", "#333"});
+  if (!options.predictions.empty()) legend.push_back({"predictions: blue", "#333"});
+  for (const auto& kind : mark_kinds) legend.push_back(kind);
+  // Greedy lines at ~6.2 px per character of the 11 px font, 12 px apart,
+  // left of the scale bar's label (no text over another).
+  double x = 0;
+  int line = 0;
+  out << "<text x=\"8\" y=\"" << y + 18 << "\" font-size=\"11\">";
+  for (size_t i = 0; i < legend.size(); ++i) {
+    const double width = 6.2 * legend[i].first.size();
+    const bool wrap = i > 0 && x + 12 + width > size - bar - 28;
+    if (wrap) ++line, x = 0;
+    out << "<tspan fill=\"" << XmlEscaped(legend[i].second) << "\""
+        << (wrap ? " x=\"8\" dy=\"16\"" : i ? " dx=\"12\"" : "") << ">"
+        << XmlEscaped(legend[i].first) << "</tspan>";
+    x += (x > 0 ? 12 : 0) + width;
+  }
+  out << "</text>\n";
   out << "<line x1=\"" << size - bar - 10 << "\" y1=\"" << y << "\" x2=\"" << size - 10 << "\" y2=\""
       << y << "\" stroke=\"#111\" stroke-width=\"2\"/><text x=\"" << size - bar - 10 << "\" y=\""
       << y + 14 << "\" font-size=\"11\">10 m</text>\n";
   out << "</svg>\n";
-  return out.str();
+  // The header last: the height depends on the legend's lines.
+  const double height = size + 40 + 16 * line;
+  std::ostringstream head;
+  head << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << size << "\" height=\"" << height
+       << "\" viewBox=\"0 0 " << size << " " << height << "\" font-family=\"sans-serif\">\n"
+       << "<rect width=\"100%\" height=\"100%\" fill=\"#fbfbf8\"/>\n";
+  return head.str() + out.str();
 }
 
 }  // namespace ssli

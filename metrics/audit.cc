@@ -4,9 +4,11 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <set>
 #include <sstream>
 #include <tuple>
+#include <type_traits>
 
 #include <glog/logging.h>
 #include <nlohmann/json.hpp>
@@ -18,6 +20,8 @@
 #include "io/atomic_file.h"
 #include "io/map_catalog.h"
 #include "io/scene_svg.h"
+#include "metrics/cam_contact.h"
+#include "metrics/html_report.h"
 #include "metrics/predictions_csv.h"
 #include "metrics/scene_forecast_builder.h"
 #include "metrics/scene_labels_adapter.h"
@@ -109,27 +113,38 @@ void ExplainPairs(const Scene& scene, const SceneLabels& labels, nlohmann::json*
   }
 }
 
-nlohmann::json EventJson(const std::string& scene, int k, const SceneForecast& f,
-                         const CamEvent& e) {
-  return {{"scene", scene},
-          {"K", k},
-          {"track_a", f.agents[e.agent_a].track_id},
-          {"track_b", f.agents[e.agent_b].track_id},
-          {"step", e.step},
-          {"predicted_distance", e.predicted_distance},
-          {"true_distance", e.true_distance}};
+// The true relative speed (JSON null if unknown) and the contact kind
+// (metrics/cam_contact.h) of an event; counts the kind into `counts`.
+void AddContact(const SceneForecast& f, int a, int b, int step, ContactCounts* counts,
+                nlohmann::json* j) {
+  const double speed = TrueRelativeSpeed(f.agents[a], f.agents[b], step);
+  const ContactKind kind = ClassifyContact(speed);
+  (*j)["true_relative_speed"] = std::isnan(speed) ? nlohmann::json() : nlohmann::json(speed);
+  (*j)["contact"] = ContactKindName(kind);
+  counts->queued += kind == ContactKind::kQueued;
+  counts->near_collision += kind == ContactKind::kNearCollision;
+  counts->unknown += kind == ContactKind::kUnknown;
 }
 
-nlohmann::json BoxEventJson(const std::string& scene, int k, const SceneForecast& f,
-                            const BoxCamEvent& e) {
-  return {{"scene", scene},
-          {"K", k},
-          {"track_a", f.agents[e.agent_a].track_id},
-          {"track_b", f.agents[e.agent_b].track_id},
-          {"step", e.step},
-          {"predicted_distance", e.predicted_distance},
-          {"true_distance", e.true_distance},
-          {"true_gap", e.true_gap}};
+// An event of either definition (CamEvent or BoxCamEvent) as JSON, with its
+// contact kind; a box event also has the true footprints' gap.
+template <typename Event>
+nlohmann::json EventJson(const std::string& scene, int k, const SceneForecast& f, const Event& e,
+                         ContactCounts* counts) {
+  nlohmann::json j = {{"scene", scene},
+                      {"K", k},
+                      {"track_a", f.agents[e.agent_a].track_id},
+                      {"track_b", f.agents[e.agent_b].track_id},
+                      {"step", e.step},
+                      {"predicted_distance", e.predicted_distance},
+                      {"true_distance", e.true_distance}};
+  if constexpr (std::is_same_v<Event, BoxCamEvent>) j["true_gap"] = e.true_gap;
+  AddContact(f, e.agent_a, e.agent_b, e.step, counts, &j);
+  return j;
+}
+
+nlohmann::json ContactCountsJson(const ContactCounts& c) {
+  return {{"queued", c.queued}, {"near_collision", c.near_collision}, {"unknown", c.unknown}};
 }
 
 CamComparison Compare(const std::vector<SceneMetrics>& scenes, int k) {
@@ -150,6 +165,106 @@ CamComparison Compare(const std::vector<SceneMetrics>& scenes, int k) {
   c.box_only = c.box_events - c.both;
   return c;
 }
+
+
+std::string Fixed(double v, int digits = 3) {
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), "%.*f", digits, v);
+  return buf;
+}
+
+// The picture of one audited scene: every predicted mode, the CAM_6 events
+// marked at both agents' predicted positions: centre-distance events as red
+// rings, box (footprint) events as purple squares.
+std::string ScenePicture(const Scene& scene, const SceneForecast& f, const SceneMetrics& m,
+                         const VectorMap* map) {
+  SceneSvgOptions o;
+  for (const AgentForecast& a : f.agents)
+    for (int mode = 0; mode < a.num_modes(); ++mode) {
+      PredictedMode p;
+      p.track_id = a.track_id;
+      p.probability = a.probabilities.empty() ? 1.0 : a.probabilities[mode];
+      p.xy.assign(a.modes[mode].begin(), a.modes[mode].end());
+      o.predictions.push_back(std::move(p));
+    }
+  const AgentDisplacement& t = m.target_k6;
+  o.title = scene.name + " (" + scene.city + ")" +
+            (t.evaluated ? "  minFDE_6 " + Fixed(t.fde) : std::string()) + "  CAM_6 " +
+            std::to_string(m.cam_6) + "  box CAM_6 " + std::to_string(std::max(0, m.box_cam_6));
+  for (int j : f.interacting) o.highlight.insert(f.agents[j].track_id);
+  o.highlight_legend = "interacting or in a CAM event: red";
+  // The positions CAM_6 judged: each agent's minFDE_6 mode.
+  std::vector<int> mode6;
+  for (const AgentForecast& a : f.agents) {
+    const AgentDisplacement d = EvaluateAgentDisplacement(a, DisplacementOptions());
+    mode6.push_back(d.evaluated ? d.mode : 0);
+  }
+  auto mark = [&](const char* kind, MarkShape shape, const char* colour, int a, int b, int step,
+                  double pred, double truth) {
+    const std::string label = std::string(kind) + " step " + std::to_string(step) + ": " +
+                              f.agents[a].track_id + " / " + f.agents[b].track_id + ", predicted " +
+                              Fixed(pred, 2) + " m, true " + Fixed(truth, 2) + " m";
+    o.highlight.insert(f.agents[a].track_id);
+    o.highlight.insert(f.agents[b].track_id);
+    const std::string legend = std::string(kind) + " event";
+    for (int agent : {a, b})
+      o.marks.push_back(
+          {f.agents[agent].modes[mode6[agent]][step - 1], label, shape, colour, legend});
+  };
+  for (const CamEvent& e : m.cam_6_events)
+    mark("centre-distance CAM_6", MarkShape::kRing, "#e00000", e.agent_a, e.agent_b, e.step,
+         e.predicted_distance, e.true_distance);
+  for (const BoxCamEvent& e : m.box_cam_6_events)
+    mark("box CAM_6", MarkShape::kSquare, "#7b2fbf", e.agent_a, e.agent_b, e.step,
+         e.predicted_distance, e.true_distance);
+  return RenderSceneSvg(scene, map, o);
+}
+
+std::string SummaryText(const AuditSummary& s, const AuditOptions& o) {
+  std::ostringstream out;
+  out << "ssli audit of " << o.predictions_path << " against " << o.data_path << "\n\n";
+  out << FormatMetricsTables({{"predictions", "-", "-", &s.report}}) << "\n";
+  out << "CAM: centre distance < " << Fixed(o.cam_distance, 1)
+      << " m vs oriented footprints overlapping (events summed over scenes)\n";
+  out << "  K  centre   box   both  centre-only  box-only\n";
+  for (const CamComparison& c : s.cam_comparison) {
+    char line[160];
+    std::snprintf(line, sizeof(line), "  %d  %6lld %5lld %6lld  %11lld  %8lld\n", c.k,
+                  static_cast<long long>(c.centre_events), static_cast<long long>(c.box_events),
+                  static_cast<long long>(c.both), static_cast<long long>(c.centre_only),
+                  static_cast<long long>(c.box_only));
+    out << line;
+  }
+  out << "Contacts by the pair's true relative speed (queued: below "
+      << Fixed(kQueuedRelativeSpeed, 1) << " m/s, a stopped queue or close following)\n";
+  out << "  K  kind    queued  near-collision  unknown\n";
+  for (const CamComparison& c : s.cam_comparison) {
+    for (const auto& [kind, n] : {std::pair<const char*, const ContactCounts&>{"centre", c.centre_contacts},
+                                  std::pair<const char*, const ContactCounts&>{"box", c.box_contacts}}) {
+      char line[160];
+      std::snprintf(line, sizeof(line), "  %d  %-6s  %6lld  %14lld  %7lld\n", c.k, kind,
+                    static_cast<long long>(n.queued), static_cast<long long>(n.near_collision),
+                    static_cast<long long>(n.unknown));
+      out << line;
+    }
+  }
+  out << "\nWorst " << o.worst_scenes << " scenes per metric\n";
+  for (const WorstList& w : s.worst) {
+    out << "  " << w.metric << ":";
+    if (w.scenes.empty()) out << " (none)";
+    for (const RankedScene& r : w.scenes) out << " " << r.scene << " (" << Fixed(r.value) << ")";
+    out << "\n";
+  }
+  if (!s.skipped.empty()) {
+    out << "\nSkipped " << s.skipped.size() << " scene(s):\n";
+    for (size_t i = 0; i < s.skipped.size() && i < 20; ++i)
+      out << "  " << s.skipped[i].scene << ": " << s.skipped[i].reason << "\n";
+    if (s.skipped.size() > 20) out << "  ... (all in audit_report.json)\n";
+  }
+  return out.str();
+}
+
+}  // namespace
 
 std::vector<WorstList> WorstScenes(const std::vector<SceneMetrics>& scenes, int n) {
   struct Metric {
@@ -196,92 +311,25 @@ std::vector<WorstList> WorstScenes(const std::vector<SceneMetrics>& scenes, int 
   return lists;
 }
 
-std::string Fixed(double v, int digits = 3) {
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), "%.*f", digits, v);
-  return buf;
+nlohmann::json WorstScenesJson(const std::vector<WorstList>& lists) {
+  nlohmann::json worst = nlohmann::json::object();
+  for (const WorstList& w : lists) {
+    nlohmann::json list = nlohmann::json::array();
+    for (const RankedScene& r : w.scenes) list.push_back({{"scene", r.scene}, {"value", r.value}});
+    worst[w.metric] = list;
+  }
+  return worst;
 }
-
-// The picture of one audited scene: every predicted mode, the CAM_6 events
-// (centre and box) marked at both agents' predicted positions.
-std::string ScenePicture(const Scene& scene, const SceneForecast& f, const SceneMetrics& m,
-                         const VectorMap* map) {
-  SceneSvgOptions o;
-  for (const AgentForecast& a : f.agents)
-    for (int mode = 0; mode < a.num_modes(); ++mode) {
-      PredictedMode p;
-      p.track_id = a.track_id;
-      p.probability = a.probabilities.empty() ? 1.0 : a.probabilities[mode];
-      p.xy.assign(a.modes[mode].begin(), a.modes[mode].end());
-      o.predictions.push_back(std::move(p));
-    }
-  const AgentDisplacement& t = m.target_k6;
-  o.title = scene.name + " (" + scene.city + ")" +
-            (t.evaluated ? "  minFDE_6 " + Fixed(t.fde) : std::string()) + "  CAM_6 " +
-            std::to_string(m.cam_6) + "  box CAM_6 " + std::to_string(std::max(0, m.box_cam_6));
-  for (int j : f.interacting) o.highlight.insert(f.agents[j].track_id);
-  // The positions CAM_6 judged: each agent's minFDE_6 mode.
-  std::vector<int> mode6;
-  for (const AgentForecast& a : f.agents) {
-    const AgentDisplacement d = EvaluateAgentDisplacement(a, DisplacementOptions());
-    mode6.push_back(d.evaluated ? d.mode : 0);
-  }
-  auto mark = [&](const char* kind, int a, int b, int step, double pred, double truth) {
-    const std::string label = std::string(kind) + " step " + std::to_string(step) + ": " +
-                              f.agents[a].track_id + " / " + f.agents[b].track_id + ", predicted " +
-                              Fixed(pred, 2) + " m, true " + Fixed(truth, 2) + " m";
-    o.highlight.insert(f.agents[a].track_id);
-    o.highlight.insert(f.agents[b].track_id);
-    for (int agent : {a, b})
-      o.marks.push_back({f.agents[agent].modes[mode6[agent]][step - 1], label});
-  };
-  for (const CamEvent& e : m.cam_6_events)
-    mark("CAM_6", e.agent_a, e.agent_b, e.step, e.predicted_distance, e.true_distance);
-  for (const BoxCamEvent& e : m.box_cam_6_events)
-    mark("box CAM_6", e.agent_a, e.agent_b, e.step, e.predicted_distance, e.true_distance);
-  return RenderSceneSvg(scene, map, o);
-}
-
-std::string SummaryText(const AuditSummary& s, const AuditOptions& o) {
-  std::ostringstream out;
-  out << "ssli audit of " << o.predictions_path << " against " << o.data_path << "\n\n";
-  out << FormatMetricsTables({{"predictions", "-", "-", &s.report}}) << "\n";
-  out << "CAM: centre distance < " << Fixed(o.cam_distance, 1)
-      << " m vs oriented footprints overlapping (events summed over scenes)\n";
-  out << "  K  centre   box   both  centre-only  box-only\n";
-  for (const CamComparison& c : s.cam_comparison) {
-    char line[160];
-    std::snprintf(line, sizeof(line), "  %d  %6lld %5lld %6lld  %11lld  %8lld\n", c.k,
-                  static_cast<long long>(c.centre_events), static_cast<long long>(c.box_events),
-                  static_cast<long long>(c.both), static_cast<long long>(c.centre_only),
-                  static_cast<long long>(c.box_only));
-    out << line;
-  }
-  out << "\nWorst " << o.worst_scenes << " scenes per metric\n";
-  for (const WorstList& w : s.worst) {
-    out << "  " << w.metric << ":";
-    if (w.scenes.empty()) out << " (none)";
-    for (const RankedScene& r : w.scenes) out << " " << r.scene << " (" << Fixed(r.value) << ")";
-    out << "\n";
-  }
-  if (!s.skipped.empty()) {
-    out << "\nSkipped " << s.skipped.size() << " scene(s):\n";
-    for (size_t i = 0; i < s.skipped.size() && i < 20; ++i)
-      out << "  " << s.skipped[i].scene << ": " << s.skipped[i].reason << "\n";
-    if (s.skipped.size() > 20) out << "  ... (all in audit_report.json)\n";
-  }
-  return out.str();
-}
-
-}  // namespace
 
 std::string AuditSummary::BriefReport() const {
   std::ostringstream out;
   out << "audited " << report.scenes << " scenes (" << report.agents << " agents), skipped "
       << skipped.size() << "\n";
   for (const CamComparison& c : cam_comparison)
-    out << "CAM_" << c.k << " events: centre " << c.centre_events << ", box " << c.box_events
-        << " (both " << c.both << ")\n";
+    out << "CAM_" << c.k << " events: centre " << c.centre_events << " ("
+        << c.centre_contacts.near_collision << " near-collisions, " << c.centre_contacts.queued
+        << " queued), box " << c.box_events << " (" << c.box_contacts.near_collision
+        << " near-collisions, " << c.box_contacts.queued << " queued), both " << c.both << "\n";
   for (const std::string& f : written) out << "wrote " << f << "\n";
   return out.str();
 }
@@ -313,6 +361,7 @@ bool RunAudit(const AuditOptions& options, AuditSummary* summary, std::string* e
   std::vector<std::string> path_of;
   nlohmann::json cam_events = nlohmann::json::array(), box_events = nlohmann::json::array();
   nlohmann::json pairs = nlohmann::json::array();
+  ContactCounts centre_contacts[2], box_contacts[2];  // K = 1, K = 6
   for (size_t g = 0; g < groups.size(); ++g) {
     std::string reason;
     const std::string path = ScenePath(options, data_is_dir, groups[g].scene, &reason);
@@ -329,19 +378,24 @@ bool RunAudit(const AuditOptions& options, AuditSummary* summary, std::string* e
     if (options.label_scenes) ExplainPairs(scene, labels, &pairs);
     for (int k : {1, 6}) {
       for (const CamEvent& e : k == 1 ? m.cam_1_events : m.cam_6_events)
-        cam_events.push_back(EventJson(m.name, k, forecast, e));
+        cam_events.push_back(EventJson(m.name, k, forecast, e, &centre_contacts[k == 6]));
       for (const BoxCamEvent& e : k == 1 ? m.box_cam_1_events : m.box_cam_6_events)
-        box_events.push_back(BoxEventJson(m.name, k, forecast, e));
+        box_events.push_back(EventJson(m.name, k, forecast, e, &box_contacts[k == 6]));
     }
     per_scene.push_back(std::move(m));
     group_of.push_back(g);
     path_of.push_back(path);
   }
   s.cam_comparison = {Compare(per_scene, 1), Compare(per_scene, 6)};
+  for (int i = 0; i < 2; ++i) {
+    s.cam_comparison[i].centre_contacts = centre_contacts[i];
+    s.cam_comparison[i].box_contacts = box_contacts[i];
+  }
   s.worst = WorstScenes(per_scene, options.worst_scenes);
 
   // Pictures of the worst scenes (each once).
   nlohmann::json pictures = nlohmann::json::array();
+  std::map<std::string, std::string> picture_svg;  // for report.html
   if (options.pictures && options.worst_scenes > 0) {
     std::set<std::string> drawn;
     const fs::path dir = fs::path(options.out_dir) / "svg";
@@ -364,8 +418,9 @@ bool RunAudit(const AuditOptions& options, AuditSummary* summary, std::string* e
         }
         fs::create_directories(dir, ec);
         const std::string file = (dir / (r.scene + ".svg")).string();
-        if (!WriteFileAtomically(file, ScenePicture(scene, forecast, per_scene[i], map), error))
-          return false;
+        std::string svg = ScenePicture(scene, forecast, per_scene[i], map);
+        if (!WriteFileAtomically(file, svg, error)) return false;
+        picture_svg[r.scene] = std::move(svg);
         pictures.push_back(file);
         s.written.push_back(file);
       }
@@ -383,20 +438,18 @@ bool RunAudit(const AuditOptions& options, AuditSummary* summary, std::string* e
   audit["box_cam_events"] = std::move(box_events);
   nlohmann::json comparison = nlohmann::json::array();
   for (const CamComparison& c : s.cam_comparison)
-    comparison.push_back({{"K", c.k},
-                          {"centre_events", c.centre_events},
-                          {"box_events", c.box_events},
-                          {"both", c.both},
-                          {"centre_only", c.centre_only},
-                          {"box_only", c.box_only}});
+    comparison.push_back(
+        {{"K", c.k},
+         {"centre_events", c.centre_events},
+         {"box_events", c.box_events},
+         {"both", c.both},
+         {"centre_only", c.centre_only},
+         {"box_only", c.box_only},
+         {"centre_contacts", ContactCountsJson(c.centre_contacts)},
+         {"box_contacts", ContactCountsJson(c.box_contacts)},
+         {"queued_relative_speed", kQueuedRelativeSpeed}});
   audit["cam_comparison"] = comparison;
-  nlohmann::json worst;
-  for (const WorstList& w : s.worst) {
-    nlohmann::json list = nlohmann::json::array();
-    for (const RankedScene& r : w.scenes) list.push_back({{"scene", r.scene}, {"value", r.value}});
-    worst[w.metric] = list;
-  }
-  audit["worst_scenes"] = worst;
+  audit["worst_scenes"] = WorstScenesJson(s.worst);
   nlohmann::json skipped = nlohmann::json::array();
   for (const SkippedScene& k : s.skipped)
     skipped.push_back({{"scene", k.scene}, {"reason", k.reason}});
@@ -410,11 +463,28 @@ bool RunAudit(const AuditOptions& options, AuditSummary* summary, std::string* e
   const std::string report_path = (fs::path(options.out_dir) / "audit_report.json").string();
   const std::string metrics_path = (fs::path(options.out_dir) / "metrics.json").string();
   const std::string summary_path = (fs::path(options.out_dir) / "summary.txt").string();
+  const std::string html_path = (fs::path(options.out_dir) / "report.html").string();
+  const std::string summary_text = SummaryText(s, options);
+  HtmlReportInput page;
+  page.title = "ssli audit of " + options.predictions_path;
+  page.facts = {{"predictions", options.predictions_path},
+                {"scenes", options.data_path},
+                {"audited", std::to_string(s.report.scenes) + " scenes, " +
+                                std::to_string(s.report.agents) + " agents"},
+                {"skipped", std::to_string(s.skipped.size()) + " scenes (reasons in audit_report.json)"}};
+  page.tables_text = summary_text;
+  page.metrics = audit["metrics"];
+  page.cam_events = audit["cam_events"];
+  page.box_cam_events = audit["box_cam_events"];
+  page.worst = audit["worst_scenes"];
+  page.pictures = std::move(picture_svg);
+  if (audit.contains("note")) page.notes.push_back(audit["note"].get<std::string>());
   if (!WriteFileAtomically(report_path, audit.dump(2) + "\n", error) ||
       !WriteMetricsJson(s.report, metrics_path, MetricsJsonOptions(), error) ||
-      !WriteFileAtomically(summary_path, SummaryText(s, options), error))
+      !WriteFileAtomically(summary_path, summary_text, error) ||
+      !WriteFileAtomically(html_path, RenderHtmlReport(page), error))
     return false;
-  s.written.insert(s.written.begin(), {report_path, metrics_path, summary_path});
+  s.written.insert(s.written.begin(), {report_path, metrics_path, summary_path, html_path});
   *summary = std::move(s);
   return true;
 }

@@ -3,7 +3,7 @@
 // scene, every counted CAM event (scene, agents, step, predicted and true
 // distance) for centre distances and for oriented vehicle footprints side by
 // side, the worst N scenes by each metric, SVG pictures of those scenes, and
-// the files audit_report.json, metrics.json and summary.txt.
+// the files audit_report.json, metrics.json, summary.txt and report.html.
 //
 // Scenes are the ones the predictions name: "<data>/<scene>.csv" when
 // `data_path` is a directory, or the single scene file `data_path`. Plain
@@ -13,7 +13,9 @@
 // audit_report.json then also explains every candidate pair (d_min, its
 // steps, oncoming, kept, the target's intent, RG / CD / DM / TI). A scene
 // that cannot be read, joined or labeled is listed as skipped with its
-// reason, not fatal.
+// reason, not fatal. Every CAM event is also classed as a queued contact or
+// a near-collision by the pair's true relative speed (metrics/cam_contact.h).
+// OUT/report.html shows all of it on one page (metrics/html_report.h).
 //
 //   ssli::AuditOptions options;
 //   options.predictions_path = "out/predictions.csv";
@@ -64,6 +66,13 @@ struct WorstList {
   std::vector<RankedScene> scenes;  // descending value, ties by scene name
 };
 
+// CAM events by contact kind (metrics/cam_contact.h).
+struct ContactCounts {
+  int64_t queued = 0;          // true relative speed < kQueuedRelativeSpeed
+  int64_t near_collision = 0;  // at least that
+  int64_t unknown = 0;         // a true position missing
+};
+
 // Events of one kind (centre or box CAM) for one K compared with the other kind.
 struct CamComparison {
   int k = 6;
@@ -72,6 +81,7 @@ struct CamComparison {
   int64_t both = 0;  // same scene, pair and step in both
   int64_t centre_only = 0;
   int64_t box_only = 0;
+  ContactCounts centre_contacts, box_contacts;
 };
 
 struct AuditSummary {
@@ -82,6 +92,12 @@ struct AuditSummary {
   std::vector<std::string> written;           // files written
   std::string BriefReport() const;            // counts, the CAM comparison, the files
 };
+
+// The n worst scenes by each metric (minFDE_6, minADE_6, minFDE_1, CAM_6,
+// CAM_1, box_CAM_6, i_minFDE_6); CAM lists hold only scenes with events.
+std::vector<WorstList> WorstScenes(const std::vector<SceneMetrics>& scenes, int n);
+// {"minFDE_6": [{"scene", "value"}, ...], ...}
+nlohmann::json WorstScenesJson(const std::vector<WorstList>& lists);
 
 // Reads, scores, writes. False only for fatal problems (options, an
 // unreadable predictions file, an output that cannot be written), with the

@@ -10,39 +10,16 @@
 
 #include "io/atomic_file.h"
 #include "io/dataset_cache.h"
+#include "solver/scene_edit.h"
 
 namespace ssli::solver {
 namespace {
 
-// Appends actor row `r` of `from` to the actor matrices of `to` (resized by
-// the caller to hold it at row `at`).
-void CopyActorRow(const SceneTensors& from, int r, SceneTensors* to, int at,
-                  const std::string& id_prefix) {
-  to->track_id[at] = id_prefix + from.track_id[r];
-  to->agent_class[at] = from.agent_class[r];
-  to->object_type[at] = from.object_type[r];
-  to->past.row(at) = from.past.row(r);
-  to->ctrs.row(at) = from.ctrs.row(r);
-  to->future.row(at) = from.future.row(r);
-  to->future_valid.row(at) = from.future_valid.row(r);
-}
-
 // `scene` with its target's row only, followed by the non-target rows of
 // `others` (nullptr: none).
 SceneTensors EditedScene(const SceneTensors& scene, const SceneTensors* others) {
-  SceneTensors edited;
-  edited.name = scene.name;
-  edited.city = scene.city;
-  edited.frame = scene.frame;
-  edited.graph = scene.graph;
   const int n = 1 + (others ? others->num_actors() - 1 : 0);
-  edited.track_id.resize(n);
-  edited.agent_class.resize(n);
-  edited.object_type.resize(n);
-  edited.past.resize(n, scene.past.cols());
-  edited.ctrs.resize(n, scene.ctrs.cols());
-  edited.future.resize(n, scene.future.cols());
-  edited.future_valid.resize(n, scene.future_valid.cols());
+  SceneTensors edited = WithActorRows(scene, n);
   CopyActorRow(scene, 0, &edited, 0, "");
   for (int r = 1; r < n; ++r) CopyActorRow(*others, r, &edited, r, "other_scene_");
   return edited;

@@ -4,7 +4,7 @@
 // for a core, and with threads that meet at every pass the whole step then
 // waits for the slowest; hundreds of them make no progress at all. So a
 // requested count is capped at the available CPUs (the run says so), and
-// counts above kMaxThreads are refused as the --jobs flags are.
+// counts above kMaxThreads are refused as `--threads` is elsewhere.
 //
 //   std::string note;
 //   const int threads = CapThreads(requested, &note);   // 2 on a 2-CPU machine

@@ -239,6 +239,25 @@ class TimedCallback final : public IterationCallback {
   double seconds_ = 0;
 };
 
+// Ceres calls its callbacks at iteration 0 too, with the starting point (no
+// step taken). A step is an LBFGS iteration >= 1, so `--max_steps=5` logs,
+// shows and counts 5 steps: iteration 0 is passed to none of `inner`.
+class LbfgsStepsOnly final : public IterationCallback {
+ public:
+  explicit LbfgsStepsOnly(std::vector<IterationCallback*> inner) : inner_(std::move(inner)) {}
+  CallbackReturnType operator()(const IterationContext& context) override {
+    if (context.record.iteration == 0) return CallbackReturnType::kContinue;
+    for (IterationCallback* callback : inner_) {
+      const CallbackReturnType action = (*callback)(context);
+      if (action != CallbackReturnType::kContinue) return action;
+    }
+    return CallbackReturnType::kContinue;
+  }
+
+ private:
+  std::vector<IterationCallback*> inner_;
+};
+
 bool AnyEnabled(const losses::LossWeights& w) {
   return std::any_of(w.enabled.begin(), w.enabled.end(), [](bool b) { return b; });
 }
@@ -364,6 +383,10 @@ bool WriteRunSummary(const std::string& path, const NetTrainingResult& result,
   j["last_validation"] = MetricsJson(result.last_validation);
   j["best_score"] = JsonNumber(result.best_score);
   if (result.ran_lbfgs) j["lbfgs"] = result.lbfgs.ceres.BriefReport();
+  if (result.lbfgs_memory_restarted) {
+    j["lbfgs_memory"] = "restarted: a resumed LBFGS run starts a fresh Ceres solve from the "
+                        "checkpoint's parameters (the curvature pairs are not checkpointed)";
+  }
   return WriteFileAtomically(path, j.dump(2) + "\n", error);
 }
 
@@ -534,6 +557,11 @@ bool TrainNetwork(const NetTrainingOptions& o, NetTrainingResult* result, std::s
     *error = o.train_cache + ": no actor has a valid future step: nothing to train on";
     return false;
   }
+  // Labels are present (ScanCache checked them) but may label no pair.
+  LOG_IF(WARNING, root && need_labels && result->train.interactive_scenes == 0)
+      << o.train_cache << ": no interactive scene (k_T >= 1, SPEC §2) among "
+      << result->train.scenes << ": the pretext tasks have no pair to learn from and add "
+      << "nothing to the loss";
   DatasetCacheReader val;
   const bool has_val = !o.val_cache.empty();
   if (has_val) {
@@ -584,6 +612,17 @@ bool TrainNetwork(const NetTrainingOptions& o, NetTrainingResult* result, std::s
     }
     prepared = prepared &&
                (o.resume || PrepareFreshRunDirectory(o.run_dir, o.overwrite, o.caller_files, error));
+    // A checkpoint records the options of the run that wrote it; a best.ckpt
+    // of the run before a resume (a raised --max_steps or --epochs, the only
+    // options that may change) gets this run's, as the uninterrupted run's has.
+    if (prepared && o.resume && std::filesystem::exists(best_path, ec)) {
+      Checkpoint best;
+      prepared = ReadCheckpoint(best_path, architecture, &best, error);
+      if (prepared && best.options_json != options_json) {
+        best.options_json = options_json;
+        prepared = WriteCheckpoint(best_path, best, error);
+      }
+    }
   }
   if (!ranks.ExchangeStatus(prepared, error)) return false;
 
@@ -615,8 +654,9 @@ bool TrainNetwork(const NetTrainingOptions& o, NetTrainingResult* result, std::s
       &log, o.log_every_iterations,
       [&validation, lbfgs, first_step](const IterationContext& c, Json* record) {
         if (lbfgs) {
-          // Ceres' iteration 0 (the starting point) is the run's next step.
-          (*record)["step"] = first_step + c.record.iteration + 1;
+          // Ceres' iteration k >= 1 is the run's step first_step + k - 1
+          // (0-based, as Adam's steps); iteration 0 is not logged.
+          (*record)["step"] = first_step + c.record.iteration - 1;
           (*record)["solver"] = "lbfgs";
         }
         if (validation.fresh()) (*record)["val"] = MetricsJson(validation.metrics());
@@ -625,7 +665,7 @@ bool TrainNetwork(const NetTrainingOptions& o, NetTrainingResult* result, std::s
       [&validation](const IterationContext&) { return validation.fresh(); });
   double best_score = o.resume ? resumed.best_score : std::numeric_limits<double>::infinity();
 
-  int64_t planned = o.lbfgs_max_iterations + 1;  // LBFGS: iteration 0 is the start point
+  int64_t planned = o.lbfgs_max_iterations;
   if (!lbfgs) {
     planned = std::max<int64_t>(0, PlannedAdamSteps(o.adam, train.size()) - state.iteration);
   }
@@ -665,13 +705,24 @@ bool TrainNetwork(const NetTrainingOptions& o, NetTrainingResult* result, std::s
     LbfgsOptions lbfgs_options;
     lbfgs_options.ceres.max_num_iterations = o.lbfgs_max_iterations;
     lbfgs_options.ceres.logging_type = ceres::SILENT;
-    lbfgs_options.callbacks = {&data_errors, &timed_log, &progress};
+    LbfgsStepsOnly steps({&timed_log, &progress});
+    lbfgs_options.callbacks = {&data_errors, &steps};
     if (!lbfgs_options.IsValid(error)) return false;
     SolveLbfgs(lbfgs_options, &objective, samples, params.values(), &result->lbfgs);
     result->ran_lbfgs = true;
+    result->lbfgs_memory_restarted = o.resume;
+    // Iteration 0 is the starting point, not a step (its cost stays in
+    // Ceres' report as the initial cost).
+    auto& records = result->lbfgs.training.records;
+    if (!records.empty() && records.front().iteration == 0) {
+      result->lbfgs.training.num_accepted -= records.front().accepted;
+      records.erase(records.begin());
+    }
     result->summary = result->lbfgs.training;
     // LBFGS keeps no Adam state, only the step count (so that a resumed
-    // LBFGS run continues the log's numbering).
+    // LBFGS run continues the log's numbering). Ceres' LBFGS memory (the
+    // curvature pairs) is not checkpointed: a resumed LBFGS run starts a
+    // fresh Ceres solve from the checkpoint's parameters (docs/reliability.md).
     state = AdamState();
     state.iteration = first_step + static_cast<int64_t>(result->summary.records.size());
   }
@@ -681,11 +732,25 @@ bool TrainNetwork(const NetTrainingOptions& o, NetTrainingResult* result, std::s
   // keep them in last.ckpt (and in best.ckpt if they are the best).
   if (!result->summary.records.empty()) {
     bool improved = lbfgs && !has_val;
+    // A run stopped by --max_steps before its last epoch is validated for
+    // its report, but that validation is off the schedule (--val_every) and
+    // does not compete for best.ckpt: it keeps the best score, and writes
+    // best.ckpt only as a placeholder when no scheduled validation has (the
+    // next scheduled one replaces it). A resumed run so leaves best.ckpt and
+    // last.ckpt as the uninterrupted run would (docs/reliability.md).
+    AdamOptions all_epochs = o.adam;
+    all_epochs.max_iterations = -1;
+    const bool stopped_early =
+        !lbfgs && state.iteration < PlannedAdamSteps(all_epochs, train.size());
     if (has_val && !validation.fresh()) {
       if (!validation.Validate(params.values(), error)) return false;
       if (validation.metrics().min_fde_6 < best_score) {
-        best_score = validation.metrics().min_fde_6;
-        improved = true;
+        if (!stopped_early) {
+          best_score = validation.metrics().min_fde_6;
+          improved = true;
+        } else {
+          improved = !std::filesystem::exists(best_path, ec);
+        }
       }
     }
     const Clock::time_point checkpoint_start = Clock::now();

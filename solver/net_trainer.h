@@ -126,6 +126,10 @@ struct NetTrainingResult {
   TrainingSummary summary;  // Adam's, or LBFGS's per-iteration summary
   bool ran_lbfgs = false;
   LbfgsSummary lbfgs;  // when ran_lbfgs
+  // A resumed LBFGS run: the parameters and the step count continue, but
+  // Ceres' LBFGS memory (its curvature pairs) is not checkpointed, so the
+  // solve restarts it (stated in run_summary.json and by `ssli train`).
+  bool lbfgs_memory_restarted = false;
   CacheScan train, val;
   int64_t num_parameters = 0;
   // The last validation of the run (count 0 if none), and the best score

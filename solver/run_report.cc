@@ -362,9 +362,13 @@ bool WritePlots(const std::string& run_dir, const RunLog& log, std::vector<std::
     }
     plots.emplace_back("pretext_gradient_norms.svg", pretext);
   }
-  LinePlot val = MakePlot("validation (targets)", "epoch", "metres / fraction", false);
-  PlotSeries fde6{"minFDE_6 (m)", {}, {}}, mr6{"MR_6", {}, {}}, ade6{"minADE_6 (m)", {}, {}},
-      fde1{"minFDE_1 (m)", {}, {}};
+  // Distances on the left axis (metres), the miss rate on its own (a
+  // fraction), so that neither flattens the other.
+  LinePlot val = MakePlot("validation (targets)", "epoch", "metres", false);
+  val.y2_label = "MR_6 (fraction)";
+  val.y2_min = 0, val.y2_max = 1;
+  PlotSeries fde6{"minFDE_6 (m)", {}, {}}, mr6{"MR_6", {}, {}, /*right_axis=*/true},
+      ade6{"minADE_6 (m)", {}, {}}, fde1{"minFDE_1 (m)", {}, {}};
   for (const Step& s : log.steps) {
     if (!s.has_val) continue;
     auto add = [&s](PlotSeries* series, double value) {

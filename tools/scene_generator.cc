@@ -286,7 +286,7 @@ bool GenerateOptions::IsValid(std::string* error) const {
   }
   if (networks.empty()) return fail("no networks");
   if (scenes < 1) return fail("--scenes must be >= 1");
-  if (jobs < 1) return fail("--jobs must be >= 1");
+  if (jobs < 1) return fail("--threads must be >= 1");
   if (noise < 0.0 || noise > 1.0) return fail("--noise must be in [0, 1] m");
   if (max_scenes_per_run < 1 || max_rounds < 1) return fail("run limits must be >= 1");
   if (warmup_seconds < 0.0) return fail("warmup_seconds must be >= 0");

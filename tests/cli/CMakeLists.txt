@@ -6,13 +6,13 @@ add_test(NAME cli.help COMMAND ssli help)
 set_tests_properties(cli.help PROPERTIES PASS_REGULAR_EXPRESSION "cache.*inspect.*render")
 
 add_test(NAME cli.cache_help COMMAND ssli cache --help)
-set_tests_properties(cli.cache_help PROPERTIES PASS_REGULAR_EXPRESSION "--data.*--frame.*--jobs")
+set_tests_properties(cli.cache_help PROPERTIES PASS_REGULAR_EXPRESSION "--data.*--frame.*--threads")
 
 add_test(NAME cli.unknown_command COMMAND ssli frobnicate)
 set_tests_properties(cli.unknown_command PROPERTIES WILL_FAIL TRUE)
 
 add_test(NAME cli.cache_real_sample
-         COMMAND ssli cache --data=${SAMPLE} --out=${CLI_OUT}/sample.cache --jobs=2)
+         COMMAND ssli cache --data=${SAMPLE} --out=${CLI_OUT}/sample.cache --threads=2)
 set_tests_properties(cli.cache_real_sample PROPERTIES
   PASS_REGULAR_EXPRESSION "scenes written +5"
   FIXTURES_SETUP sample_cache)
@@ -35,7 +35,7 @@ set_tests_properties(cli.train_help PROPERTIES
   PASS_REGULAR_EXPRESSION "--batch_size.*--pretext.*--resume.*--train.*--variant")
 
 add_test(NAME cli.train_label_samples
-         COMMAND ssli label --data=${SAMPLE} --out=${CLI_OUT}/train_labels --jobs=2)
+         COMMAND ssli label --data=${SAMPLE} --out=${CLI_OUT}/train_labels --threads=2)
 set_tests_properties(cli.train_label_samples PROPERTIES
   PASS_REGULAR_EXPRESSION "labeled dataset cache"
   FIXTURES_SETUP train_labels)
@@ -78,11 +78,11 @@ set(EVAL_CACHE ${CLI_OUT}/eval_labels/dataset.cache)
 
 add_test(NAME cli.eval_help COMMAND ssli eval --help)
 set_tests_properties(cli.eval_help PROPERTIES
-  PASS_REGULAR_EXPRESSION "--data.*--eval_threads.*--h5.*--model.*--out.*--predictions")
+  PASS_REGULAR_EXPRESSION "--data.*--h5.*--model.*--out.*--predictions.*--threads")
 
 add_test(NAME cli.eval_label_fixture
          COMMAND ssli label --data=${SUMO_FIXTURE}/val --map=${SUMO_FIXTURE}/maps
-                 --out=${CLI_OUT}/eval_labels --jobs=2)
+                 --out=${CLI_OUT}/eval_labels --threads=2)
 set_tests_properties(cli.eval_label_fixture PROPERTIES
   PASS_REGULAR_EXPRESSION "labeled dataset cache"
   FIXTURES_SETUP eval_labels)
@@ -119,7 +119,7 @@ set_tests_properties(cli.eval_train_tiny_net PROPERTIES
 
 add_test(NAME cli.eval_model
          COMMAND ssli eval --model=${CLI_OUT}/eval_net/last.ckpt --data=${EVAL_CACHE}
-                 --out=${CLI_OUT}/eval_model --eval_threads=2 --eval_batch_size=3 --h5)
+                 --out=${CLI_OUT}/eval_model --threads=2 --eval_batch_size=3 --h5)
 set_tests_properties(cli.eval_model PROPERTIES
   PASS_REGULAR_EXPRESSION "Table I.*Table II.*Per agent class.*car.*evaluated 20 of 20 cached scenes.*wrote [^\n]*predictions.csv.*wrote [^\n]*metrics.json.*wrote [^\n]*argoverse_forecasting.h5"
   FIXTURES_REQUIRED "eval_labels;eval_net"
@@ -207,7 +207,7 @@ add_test(NAME cli.train_resume_with_other_cache_refused
          COMMAND sh -c "rm -rf '${CLI_OUT}/other5' && mkdir -p '${CLI_OUT}/other5' && \
              for s in 1 2 3 4 5; do cp '${SUMO_FIXTURE}/val/'$s.* '${CLI_OUT}/other5/'; done && \
              '$<TARGET_FILE:ssli>' label --data='${CLI_OUT}/other5' --map='${SUMO_FIXTURE}/maps' \
-                 --out='${CLI_OUT}/other5_labels' --jobs=1 >/dev/null && \
+                 --out='${CLI_OUT}/other5_labels' --threads=1 >/dev/null && \
              '$<TARGET_FILE:ssli>' train ${TRAIN_FEW_STEPS_FLAGS} --max_steps=4 --resume \
                  --train='${CLI_OUT}/other5_labels/dataset.cache'")
 set_tests_properties(cli.train_resume_with_other_cache_refused PROPERTIES
@@ -228,7 +228,7 @@ set_tests_properties(cli.train_into_nonempty_dir_refused PROPERTIES
 add_test(NAME cli.exit_status_rule
          COMMAND sh -c "s=$<TARGET_FILE:ssli>; \
              $s >/dev/null 2>&1; a=$?; $s cache --bogus=1 >/dev/null 2>&1; b=$?; \
-             $s cache --jobs=abc >/dev/null 2>&1; c=$?; $s cache >/dev/null 2>&1; d=$?; \
+             $s cache --threads=abc >/dev/null 2>&1; c=$?; $s cache >/dev/null 2>&1; d=$?; \
              $s frobnicate >/dev/null 2>&1; e=$?; \
              $s cache --data=/nonexistent --out=${CLI_OUT}/x.cache >/dev/null 2>&1; f=$?; \
              $s help >/dev/null 2>&1; g=$?; echo \"statuses $a $b $c $d $e $f $g\"")
@@ -249,3 +249,122 @@ add_test(NAME cli.label_failure_leaves_no_empty_dir
              test $? -eq 1 && test ! -e '${CLI_OUT}/label_bad_out' && echo no directory left")
 set_tests_properties(cli.label_failure_leaves_no_empty_dir PROPERTIES
   PASS_REGULAR_EXPRESSION "all 1 scenes were skipped.*no directory left")
+
+# Command-line hygiene (README command table, bin/command_flags.h): a flag of
+# another command is a usage error naming it; --help lists only the command's
+# own flags; old flag names are deprecated aliases; --version.
+add_test(NAME cli.flag_of_other_command_refused
+         COMMAND sh -c "'$<TARGET_FILE:ssli>' inspect --scene=${SAMPLE}/3700.csv --solver=lbfgs \
+             --epochs=3; echo \"status $?\"")
+set_tests_properties(cli.flag_of_other_command_refused PROPERTIES
+  PASS_REGULAR_EXPRESSION "ssli inspect: --solver is not a flag of this command.*status 2")
+
+add_test(NAME cli.help_lists_only_own_flags COMMAND ssli inspect --help)
+set_tests_properties(cli.help_lists_only_own_flags PROPERTIES
+  PASS_REGULAR_EXPRESSION "usage: ssli inspect.*--cache.*--frame.*--map.*--scene"
+  FAIL_REGULAR_EXPRESSION "--epochs|--solver|--threads|--out ")
+
+add_test(NAME cli.deprecated_flag_is_an_alias
+         COMMAND sh -c "'$<TARGET_FILE:ssli>' eval --eval_threads=1 --data=x.cache --out=x; \
+             echo \"status $?\"; '$<TARGET_FILE:ssli>' inspect --jobs=2; echo \"status $?\"")
+set_tests_properties(cli.deprecated_flag_is_an_alias PROPERTIES
+  PASS_REGULAR_EXPRESSION "--eval_threads is deprecated: use --threads.*give exactly one of --model and --predictions.*status 2.*unknown flag '--jobs=2'.*status 2")
+
+add_test(NAME cli.version COMMAND ssli --version)
+set_tests_properties(cli.version PROPERTIES
+  PASS_REGULAR_EXPRESSION "ssli [0-9]+\\.[0-9]+\\.[0-9]+ \\(git [0-9a-f]+(-dirty)?, [A-Za-z]+ build\\)\nkernels x86-64-v[34].*oneDNN [0-9.]+ ")
+
+add_test(NAME cli.help_texts_name_what_is_read
+         COMMAND sh -c "s='$<TARGET_FILE:ssli>'; $s report --help; $s eval --help; $s render --help")
+set_tests_properties(cli.help_texts_name_what_is_read PROPERTIES
+  PASS_REGULAR_EXPRESSION "usage: ssli report RUN_DIR.*--data \\(string[^\n]*\n +the dataset cache.*--scene \\(string[^\n]*\n +the scene to draw: an Argoverse v1 \\.csv or an Argoverse 2")
+
+add_test(NAME cli.render_unknown_highlight_refused
+         COMMAND sh -c "rm -f '${CLI_OUT}/hl.svg'; '$<TARGET_FILE:ssli>' render --scene=${SAMPLE}/3700.csv \
+             --highlight=no-such-track --out='${CLI_OUT}/hl.svg'; \
+             echo \"status $?\"; test ! -e '${CLI_OUT}/hl.svg' && echo nothing written")
+set_tests_properties(cli.render_unknown_highlight_refused PROPERTIES
+  PASS_REGULAR_EXPRESSION "--highlight: no track 'no-such-track' in .*status 2.*nothing written")
+
+# --frame on a CSV is honoured (the paper frame's heading is the raw
+# p19 - p18, the robust one a smoothed heading: they differ on real data);
+# on a cache record it is refused.
+add_test(NAME cli.inspect_frame_honoured_or_refused
+         COMMAND sh -c "s='$<TARGET_FILE:ssli>'; \
+             a=$($s inspect --scene=${SAMPLE}/3700.csv --frame=robust | grep heading); \
+             b=$($s inspect --scene=${SAMPLE}/3700.csv --frame=paper | grep heading); \
+             test -n \"$a\" && test \"$a\" != \"$b\" && echo \"frames differ: $a / $b\"; \
+             $s inspect --cache=${CLI_OUT}/sample.cache --scene=3861 --frame=paper; echo \"status $?\"")
+set_tests_properties(cli.inspect_frame_honoured_or_refused PROPERTIES
+  PASS_REGULAR_EXPRESSION "frames differ: .*--frame applies to a scene file.*status 2"
+  FIXTURES_REQUIRED sample_cache)
+
+# A binary file given as a CSV: the error quotes it escaped, never raw bytes.
+add_test(NAME cli.binary_input_never_echoed
+         COMMAND sh -c "cp '${PROJECT_SOURCE_DIR}/tests/data/av2/forecasting_scenarios/0a1e6f0a-1817-4a98-b02e-db8c9327d151/scenario_0a1e6f0a-1817-4a98-b02e-db8c9327d151.parquet' '${CLI_OUT}/binary.csv' && \
+             '$<TARGET_FILE:ssli>' inspect --scene='${CLI_OUT}/binary.csv' > '${CLI_OUT}/binary.err' 2>&1; \
+             echo \"status $?\"; LC_ALL=C grep -c '[^[:print:][:space:]]' '${CLI_OUT}/binary.err'; \
+             head -c 300 '${CLI_OUT}/binary.err'")
+set_tests_properties(cli.binary_input_never_echoed PROPERTIES
+  PASS_REGULAR_EXPRESSION "status 1\n0\n.*binary.csv")
+
+add_test(NAME cli.cache_all_skipped_writes_nothing
+         COMMAND sh -c "rm -rf '${CLI_OUT}/cache_bad' '${CLI_OUT}/cache_bad.cache' && \
+             mkdir -p '${CLI_OUT}/cache_bad' && echo 'not,a,scene' > '${CLI_OUT}/cache_bad/x.csv' && \
+             '$<TARGET_FILE:ssli>' cache --data='${CLI_OUT}/cache_bad' --out='${CLI_OUT}/cache_bad.cache'; \
+             echo \"status $?\"; test ! -e '${CLI_OUT}/cache_bad.cache' && echo no cache left")
+set_tests_properties(cli.cache_all_skipped_writes_nothing PROPERTIES
+  PASS_REGULAR_EXPRESSION "all 1 scenes were skipped.*status 1.*no cache left")
+
+# Pretext tasks need interaction labels: refused on an unlabeled cache.
+add_test(NAME cli.train_pretext_on_unlabeled_cache_refused
+         COMMAND sh -c "'$<TARGET_FILE:ssli>' train --train=${CLI_OUT}/sample.cache \
+             --out='${CLI_OUT}/pretext_unlabeled' --pretext=dm --net_width=16 --max_steps=1; \
+             echo \"status $?\"; test ! -e '${CLI_OUT}/pretext_unlabeled/last.ckpt' && echo no run")
+set_tests_properties(cli.train_pretext_on_unlabeled_cache_refused PROPERTIES
+  PASS_REGULAR_EXPRESSION "interaction labels.*status 1.*no run"
+  FIXTURES_REQUIRED sample_cache)
+
+# Solver edge cases (docs/reliability.md): LBFGS step count and resume;
+# best.ckpt after a stopped and resumed run.
+add_test(NAME cli.train_lbfgs_exact_steps_and_resume
+         COMMAND ${CMAKE_COMMAND} -DSSLI=$<TARGET_FILE:ssli> -DCACHE=${CLI_OUT}/train_labels/dataset.cache
+                 -DOUT=${CLI_OUT}/lbfgs_steps -P ${CMAKE_CURRENT_SOURCE_DIR}/lbfgs_steps.cmake)
+set_tests_properties(cli.train_lbfgs_exact_steps_and_resume PROPERTIES
+  PASS_REGULAR_EXPRESSION "lbfgs: 3 steps, resumed 3 more"
+  FIXTURES_REQUIRED train_labels)
+add_test(NAME cli.train_stopped_and_resumed_outputs_identical
+         COMMAND ${CMAKE_COMMAND} -DSSLI=$<TARGET_FILE:ssli> -DCACHE=${CLI_OUT}/train_labels/dataset.cache
+                 -DVAL=${EVAL_CACHE} -DOUT=${CLI_OUT}/resume_outputs
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/train_resume_outputs.cmake)
+set_tests_properties(cli.train_stopped_and_resumed_outputs_identical PROPERTIES
+  PASS_REGULAR_EXPRESSION "best.ckpt and last.ckpt identical to the uninterrupted run"
+  FIXTURES_REQUIRED "train_labels;eval_labels")
+
+# report.html of `ssli audit` and `ssli eval --report` in headless Chromium
+# (metrics/html_report.h, docs/reports.md): tables, inline pictures, no
+# outside request, sorting; a screenshot beside each report.
+find_program(SSLI_NODE NAMES node nodejs)
+find_program(SSLI_CHROMIUM NAMES chromium chromium-browser)
+set(REPORT_TEST ${PROJECT_SOURCE_DIR}/tests/report/report_browser_test.mjs)
+add_test(NAME cli.audit_report_html
+         COMMAND sh -c "rm -rf '${CLI_OUT}/audit' && '$<TARGET_FILE:ssli>' audit \
+             --predictions='${CLI_OUT}/eval_model/predictions.csv' --data='${SUMO_FIXTURE}/val' \
+             --map='${SUMO_FIXTURE}/maps' --out='${CLI_OUT}/audit' --audit_worst=3 && \
+             grep -q 'near-collision' '${CLI_OUT}/audit/summary.txt' && \
+             '${SSLI_NODE}' '${REPORT_TEST}' --chromium='${SSLI_CHROMIUM}' \
+             --report='${CLI_OUT}/audit/report.html' --screenshot='${CLI_OUT}/audit/report.png' \
+             --min_pictures=1 --events")
+set_tests_properties(cli.audit_report_html PROPERTIES
+  PASS_REGULAR_EXPRESSION "wrote [^\n]*report.html.*report.html in Chromium: OK"
+  FIXTURES_REQUIRED eval_model TIMEOUT 300)
+add_test(NAME cli.eval_report_html
+         COMMAND sh -c "rm -rf '${CLI_OUT}/eval_report' && '$<TARGET_FILE:ssli>' eval \
+             --predictions='${CLI_OUT}/eval_model/predictions.csv' --data='${EVAL_CACHE}' \
+             --out='${CLI_OUT}/eval_report' --report --threads=1 && \
+             '${SSLI_NODE}' '${REPORT_TEST}' --chromium='${SSLI_CHROMIUM}' \
+             --report='${CLI_OUT}/eval_report/report.html' \
+             --screenshot='${CLI_OUT}/eval_report/report.png'")
+set_tests_properties(cli.eval_report_html PROPERTIES
+  PASS_REGULAR_EXPRESSION "wrote [^\n]*report.html.*report.html in Chromium: OK"
+  FIXTURES_REQUIRED "eval_labels;eval_model" TIMEOUT 300)

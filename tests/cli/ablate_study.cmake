@@ -9,11 +9,11 @@ include(${CMAKE_CURRENT_LIST_DIR}/eval_json.cmake)
 
 file(REMOVE_RECURSE "${OUT}")
 eval_run("${SSLI}" label "--data=${SCENES}" "--map=${MAPS}" "--out=${OUT}/int"
-         --select=interactive --jobs=2)
+         --select=interactive --threads=2)
 eval_run("${SSLI}" label "--data=${SCENES}" "--map=${MAPS}" "--out=${OUT}/nonint"
-         --select=non_interactive --jobs=2)
+         --select=non_interactive --threads=2)
 set(study "${SSLI}" ablate "--train=${OUT}/int/dataset.cache" "--val=${OUT}/int/dataset.cache"
-    "--nonint=${OUT}/nonint/dataset.cache" "--out=${OUT}/study" --seeds=1 --budget=4
+    "--nonint=${OUT}/nonint/dataset.cache" "--out=${OUT}/study" --seeds=1 --max_steps=4
     --batch_size=2 --net_width=8 --val_points=2 --variants=no_a2a,no_a2a_all,baseline,dm
     "--data=${SCENES}" "--map=${MAPS}")
 
@@ -27,6 +27,24 @@ foreach(f table1.md table1.json table2.md table2.json val_curve.svg qualitative.
           results/dm.seed1.json)
   if(NOT EXISTS "${OUT}/study/${f}")
     message(FATAL_ERROR "ssli ablate did not write ${f}")
+  endif()
+endforeach()
+# The figures parse as SVG (rsvg-convert renders them, as a person would look
+# at them); the qualitative figure has its four columns (paper Fig. 4).
+find_program(RSVG_CONVERT rsvg-convert REQUIRED)
+foreach(figure val_curve qualitative)
+  execute_process(COMMAND ${RSVG_CONVERT} -o "${OUT}/${figure}.png" "${OUT}/study/${figure}.svg"
+                  RESULT_VARIABLE rc ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "${figure}.svg does not render: ${err}")
+  endif()
+endforeach()
+file(READ "${OUT}/study/qualitative.svg" qualitative)
+foreach(header ">Ground truth<" ">Baseline<" ">+ direction of movement<"
+               ">interacting agents cut (not seen by the network)<")
+  string(FIND "${qualitative}" "${header}" at)
+  if(at EQUAL -1)
+    message(FATAL_ERROR "qualitative.svg lacks the column header '${header}'")
   endif()
 endforeach()
 foreach(row "| No A2A | no | none | 1 |" "| Baseline | yes | none | 1 |"
@@ -72,7 +90,7 @@ endif()
 
 # Other options in the same directory are refused, naming plan.json.
 execute_process(COMMAND "${SSLI}" ablate "--train=${OUT}/int/dataset.cache"
-                        "--val=${OUT}/int/dataset.cache" "--out=${OUT}/study" --seeds=1 --budget=5
+                        "--val=${OUT}/int/dataset.cache" "--out=${OUT}/study" --seeds=1 --max_steps=5
                         --batch_size=2 --net_width=8 --variants=baseline
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 string(FIND "${err}" "plan.json: this study was started with other options" at)

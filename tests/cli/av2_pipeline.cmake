@@ -28,14 +28,14 @@ if(NOT svg MATCHES "<svg" OR NOT svg MATCHES "<polyline")
   message(FATAL_ERROR "av2.svg has no drawing")
 endif()
 expect_output("scenes written +1" "${SSLI}" cache "--data=${AV2}/forecasting_scenarios"
-              "--out=${OUT}/av2.cache" --jobs=1)
+              "--out=${OUT}/av2.cache" --threads=1)
 expect_output("labeled dataset cache" "${SSLI}" label "--data=${AV2}/forecasting_scenarios"
-              "--out=${OUT}/labels" --jobs=1)
+              "--out=${OUT}/labels" --threads=1)
 expect_output("COMPLETED" "${SSLI}" train "--train=${OUT}/labels/dataset.cache"
               "--out=${OUT}/run" --epochs=1 --batch_size=1 --max_steps=2 --val_every=0
               --net_width=16 --threads=1 --seed=1)
 expect_output("evaluated 1 of 1 cached scenes" "${SSLI}" eval "--model=${OUT}/run/last.ckpt"
-              "--data=${OUT}/labels/dataset.cache" "--out=${OUT}/eval" --eval_threads=1)
+              "--data=${OUT}/labels/dataset.cache" "--out=${OUT}/eval" --threads=1)
 eval_read_json(metrics "${OUT}/eval/metrics.json")
 eval_check_keys("${metrics}")
 eval_expect("${metrics}" 1 counts scenes)

@@ -11,7 +11,7 @@
 include(${CMAKE_CURRENT_LIST_DIR}/eval_json.cmake)
 
 set(capped ${CMAKE_COMMAND} -E env SSLI_MAX_CPU_ISA=AVX2 ONEDNN_MAX_CPU_ISA=AVX2)
-set(eval_args eval "--model=${MODEL}" "--data=${CACHE}" --eval_threads=2 --eval_batch_size=3)
+set(eval_args eval "--model=${MODEL}" "--data=${CACHE}" --threads=2 --eval_batch_size=3)
 
 # Fails unless each metric in `a` and `b` agrees within relative * (1 + |a|)
 # (awk does the float arithmetic cmake lacks).

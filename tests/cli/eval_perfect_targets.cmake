@@ -33,7 +33,7 @@ endforeach()
 file(WRITE "${OUT}/perfect_targets.csv" "${rows}")
 
 eval_run("${SSLI}" eval "--predictions=${OUT}/perfect_targets.csv" "--data=${CACHE}"
-         "--out=${OUT}" --eval_threads=2)
+         "--out=${OUT}" --threads=2)
 eval_read_json(json "${OUT}/metrics.json")
 eval_check_keys("${json}")
 eval_expect("${json}" ${num_scenes} counts scenes)

@@ -6,7 +6,7 @@
 include(${CMAKE_CURRENT_LIST_DIR}/eval_json.cmake)
 
 eval_run("${SSLI}" eval "--predictions=${MODEL_OUT}/predictions.csv" "--data=${CACHE}"
-         "--out=${OUT}" --eval_threads=1)
+         "--out=${OUT}" --threads=1)
 eval_read_json(model "${MODEL_OUT}/metrics.json")
 eval_read_json(rescored "${OUT}/metrics.json")
 eval_check_keys("${model}")

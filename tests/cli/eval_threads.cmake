@@ -1,4 +1,4 @@
-# `ssli eval --model` with --eval_threads=1 must write the same
+# `ssli eval --model` with --threads=1 must write the same
 # predictions.csv (byte for byte) and metrics.json (apart from the "eval"
 # run information, of which only the GEMM work must match) as the run with
 # 2 threads in MODEL_OUT (both with batches of 3 scenes, so the 2 workers
@@ -8,7 +8,7 @@
 #         -P eval_threads.cmake
 include(${CMAKE_CURRENT_LIST_DIR}/eval_json.cmake)
 
-eval_run("${SSLI}" eval "--model=${MODEL}" "--data=${CACHE}" "--out=${OUT}" --eval_threads=1
+eval_run("${SSLI}" eval "--model=${MODEL}" "--data=${CACHE}" "--out=${OUT}" --threads=1
          --eval_batch_size=3)
 execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files "${MODEL_OUT}/predictions.csv"
                         "${OUT}/predictions.csv" RESULT_VARIABLE differ)

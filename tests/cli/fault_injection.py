@@ -80,7 +80,7 @@ class Case:
         shutil.copy(scenes[0], self.old_data)  # a smaller, different valid input
         if self.command in ("train", "eval"):
             labels = os.path.join(self.work, "labels")
-            r = run([self.ssli, "label", "--data=" + self.data, "--out=" + labels, "--jobs=1"])
+            r = run([self.ssli, "label", "--data=" + self.data, "--out=" + labels, "--threads=1"])
             check(r.returncode == 0, "label for the fixture: " + r.stderr[-500:])
             self.cache = os.path.join(labels, "dataset.cache")
         if self.command == "eval":
@@ -94,9 +94,9 @@ class Case:
     def argv(self, out, old=False, resume=False):
         data = self.old_data if old else self.data
         if self.command == "cache":
-            return [self.ssli, "cache", "--data=" + data, "--out=" + out, "--jobs=1"]
+            return [self.ssli, "cache", "--data=" + data, "--out=" + out, "--threads=1"]
         if self.command == "label":
-            return [self.ssli, "label", "--data=" + data, "--out=" + out, "--jobs=1"]
+            return [self.ssli, "label", "--data=" + data, "--out=" + out, "--threads=1"]
         if self.command == "train":
             steps = "2" if old else "8"
             return [self.ssli, "train", "--train=" + self.cache, "--out=" + out, "--epochs=4",
@@ -105,7 +105,7 @@ class Case:
                         ["--resume"] if resume else [])
         if self.command == "eval":
             return [self.ssli, "eval", "--model=" + self.model, "--data=" + self.cache,
-                    "--out=" + out, "--eval_threads=1", "--eval_batch_size=2"] + (
+                    "--out=" + out, "--threads=1", "--eval_batch_size=2"] + (
                         ["--eval_scenes=false"] if old else [])
         if self.command == "render":
             # The smallest scene as the old picture, the largest as the new.

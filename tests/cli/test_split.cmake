@@ -11,8 +11,8 @@ include(${CMAKE_CURRENT_LIST_DIR}/eval_json.cmake)
 
 file(REMOVE_RECURSE "${OUT}")
 file(MAKE_DIRECTORY "${OUT}")
-eval_run("${SSLI}" cache "--data=${FULL}" "--out=${OUT}/full.cache" --jobs=2)
-execute_process(COMMAND "${SSLI}" cache "--data=${CUT}" "--out=${OUT}/cut.cache" --jobs=2
+eval_run("${SSLI}" cache "--data=${FULL}" "--out=${OUT}/full.cache" --threads=2)
+execute_process(COMMAND "${SSLI}" cache "--data=${CUT}" "--out=${OUT}/cut.cache" --threads=2
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 message("${out}")
 if(NOT rc EQUAL 0 OR NOT out MATCHES "scenes written +5" OR
@@ -21,9 +21,9 @@ if(NOT rc EQUAL 0 OR NOT out MATCHES "scenes written +5" OR
 endif()
 
 eval_run("${SSLI}" eval "--model=${MODEL}" "--data=${OUT}/full.cache" "--out=${OUT}/eval_full"
-         --eval_threads=1 --h5)
+         --threads=1 --h5)
 execute_process(COMMAND "${SSLI}" eval "--model=${MODEL}" "--data=${OUT}/cut.cache"
-                        "--out=${OUT}/eval_cut" --eval_threads=1 --h5
+                        "--out=${OUT}/eval_cut" --threads=1 --h5
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 message("${out}")
 if(NOT rc EQUAL 0)

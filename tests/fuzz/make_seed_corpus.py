@@ -141,7 +141,7 @@ def cache_seeds(ssli):
         with open(SAMPLE, "rb") as src, open(os.path.join(data, "3861.csv"), "wb") as dst:
             dst.write(src.read())
         out = os.path.join(tmp, "x.cache")
-        subprocess.run([ssli, "cache", "--data=" + data, "--out=" + out, "--jobs=1"], check=True,
+        subprocess.run([ssli, "cache", "--data=" + data, "--out=" + out, "--threads=1"], check=True,
                        stdout=subprocess.DEVNULL)
         cache = open(out, "rb").read()
     # First byte: 1 = a whole cache file, 0 = one record's payload.

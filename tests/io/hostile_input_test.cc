@@ -166,6 +166,20 @@ TEST_F(HostileCsvTest, EchoedFieldsAreEscapedAndCapped) {
   EXPECT_NE(error_.find("... (1048576 bytes)"), std::string::npos) << error_;
 }
 
+TEST_F(HostileCsvTest, BinaryFileIsSummarisedNotListed) {
+  std::string parquet = "PAR1";
+  for (int i = 0; i < 4000; ++i) parquet += static_cast<char>((i * 37) % 256);
+  EXPECT_EQ(Read("p.csv", parquet), CsvSkipReason::kBadHeader);
+  EXPECT_NE(error_.find(":1: not a text CSV: binary content from the first line on (it starts "
+                        "'PAR1\\x00%J"),
+            std::string::npos)
+      << error_;
+  EXPECT_NE(error_.find(", a Parquet file), expected the header TIMESTAMP,"), std::string::npos)
+      << error_;
+  EXPECT_LT(error_.size() - path_.size(), 220u) << error_;
+  for (char c : error_) EXPECT_GE(static_cast<unsigned char>(c), 0x20) << "raw byte in the message";
+}
+
 TEST_F(HostileCsvTest, NonRegularAndOversizedFilesAreSkippedAndCountedByTheBuilder) {
   const std::string data = dir_ + "/data";
   fs::create_directories(data);

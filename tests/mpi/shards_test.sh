@@ -25,14 +25,14 @@ for m in (a, b):
 sys.exit(0 if a == b else 1)
 PY
 }
-EVAL=(--data="$CACHE" --eval_threads=1 --eval_batch_size=2)
+EVAL=(--data="$CACHE" --threads=1 --eval_batch_size=2)
 
 case "$CASE" in
 label)
-  "$SSLI" label --data="$SAMPLE" --out="$D/whole" --jobs=2 > /dev/null
+  "$SSLI" label --data="$SAMPLE" --out="$D/whole" --threads=2 > /dev/null
   parts=()
   for k in 0 1 2; do
-    "$SSLI" label --data="$SAMPLE" --out="$D/part$k" --jobs=1 --shard=$k/3 > /dev/null
+    "$SSLI" label --data="$SAMPLE" --out="$D/part$k" --threads=1 --shard=$k/3 > /dev/null
     parts+=("$D/part$k")
   done
   "$SSLI" label --merge="$(IFS=,; echo "${parts[*]}")" --out="$D/merged" > "$D/merge.txt"

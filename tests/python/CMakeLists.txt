@@ -22,7 +22,7 @@ endforeach()
 set(example_out ${CMAKE_CURRENT_BINARY_DIR}/example)
 add_test(NAME python.example_labels
          COMMAND ssli label --data=${PROJECT_SOURCE_DIR}/tests/data/sumo_fixture/val
-                 --map=${PROJECT_SOURCE_DIR}/tests/data/sumo_fixture/maps --out=${example_out} --jobs=2)
+                 --map=${PROJECT_SOURCE_DIR}/tests/data/sumo_fixture/maps --out=${example_out} --threads=2)
 set_tests_properties(python.example_labels PROPERTIES FIXTURES_SETUP python_example_labels)
 add_test(NAME python.example_train_toy_model
          COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/python/train_toy_model.py

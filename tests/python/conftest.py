@@ -47,7 +47,7 @@ def sumo_labels(work):
     """`ssli label` of the SUMO fixture with its maps: (cache, pairs.csv)."""
     out = work / "sumo_labels"
     run_ssli("label", f"--data={SUMO / 'val'}", f"--map={SUMO_MAPS}", f"--out={out}",
-             f"--dump_pairs={work / 'sumo_pairs.csv'}", "--jobs=2")
+             f"--dump_pairs={work / 'sumo_pairs.csv'}", "--threads=2")
     return out / "dataset.cache", work / "sumo_pairs.csv"
 
 
@@ -56,7 +56,7 @@ def av1_labels(work):
     """`ssli label` of the real Argoverse samples, map-free: (cache, pairs.csv)."""
     out = work / "av1_labels"
     run_ssli("label", f"--data={DATA / 'argoverse_sample' / 'data'}", f"--out={out}",
-             f"--dump_pairs={work / 'av1_pairs.csv'}", "--jobs=2")
+             f"--dump_pairs={work / 'av1_pairs.csv'}", "--threads=2")
     return out / "dataset.cache", work / "av1_pairs.csv"
 
 
@@ -64,7 +64,7 @@ def av1_labels(work):
 def sumo_cache(work):
     """`ssli cache` of the SUMO fixture with its maps."""
     out = work / "sumo.cache"
-    run_ssli("cache", f"--data={SUMO / 'val'}", f"--map={SUMO_MAPS}", f"--out={out}", "--jobs=2")
+    run_ssli("cache", f"--data={SUMO / 'val'}", f"--map={SUMO_MAPS}", f"--out={out}", "--threads=2")
     return out
 
 
@@ -78,7 +78,7 @@ def tiny_model(work, sumo_labels):
              "--max_steps=2", "--val_every=0", "--net_width=16", "--threads=1", "--seed=1")
     evaluation = work / "tiny_eval"
     run_ssli("eval", f"--model={run / 'last.ckpt'}", f"--data={cache}", f"--out={evaluation}",
-             "--eval_threads=1")
+             "--threads=1")
     return run / "last.ckpt", evaluation
 
 

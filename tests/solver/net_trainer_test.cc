@@ -177,8 +177,11 @@ TEST_F(NetTrainerTest, LbfgsThroughCeres) {
   std::string error;
   ASSERT_TRUE(TrainNetwork(o, &result, &error)) << error;
   ASSERT_TRUE(result.ran_lbfgs);
+  // Steps are LBFGS iterations >= 1 (iteration 0, the start point, is not one).
   ASSERT_GE(result.summary.records.size(), 2u);
-  EXPECT_LT(result.summary.records.back().loss, result.summary.records.front().loss);
+  EXPECT_LE(result.summary.records.size(), 6u);
+  EXPECT_EQ(result.summary.records.front().iteration, 1);
+  EXPECT_LT(result.summary.records.back().loss, result.lbfgs.ceres.initial_cost);
   EXPECT_EQ(result.summary.records.front().batch_size, 5);
   const Checkpoint last = ReadCkpt(o.run_dir + "/last.ckpt");
   EXPECT_FALSE(last.state.initialized);  // no Adam state, only the step count
@@ -189,7 +192,7 @@ TEST_F(NetTrainerTest, LbfgsThroughCeres) {
   const std::vector<Json> log = Log(o.run_dir);
   ASSERT_EQ(log.size(), result.summary.records.size());
   for (size_t i = 0; i < log.size(); ++i) {
-    EXPECT_EQ(log[i]["step"], static_cast<int>(i) + 1);
+    EXPECT_EQ(log[i]["step"], static_cast<int>(i));  // 0-based, as Adam's
     EXPECT_EQ(log[i]["solver"], "lbfgs");
   }
 }
@@ -207,16 +210,16 @@ TEST_F(NetTrainerTest, LbfgsFineTunesAnAdamRun) {
   fine.lbfgs_batch_size = 5;
   fine.lbfgs_max_iterations = 3;
   ASSERT_TRUE(TrainNetwork(fine, &result, &error)) << error;
-  // It started from the Adam run's weights: its first evaluation is their loss.
+  // It started from the Adam run's weights: Ceres' initial cost is their loss.
   ObjectiveEvaluation ev;
   test::NetUnderTest t(o.net, &cache_, 1);
   ASSERT_TRUE(t.objective->Evaluate(std::vector<int64_t>{0, 1, 2, 3, 4}, adam.parameters.data(),
                                     &ev, nullptr));
-  EXPECT_NEAR(result.summary.records.front().loss, ev.total, 1e-6 * ev.total);
+  EXPECT_NEAR(result.lbfgs.ceres.initial_cost, ev.total, 1e-6 * ev.total);
   const std::vector<Json> log = Log(o.run_dir);
   const size_t lbfgs_steps = result.summary.records.size();
   ASSERT_EQ(log.size(), 3 + lbfgs_steps);
-  EXPECT_EQ(log[3]["step"], 4);
+  EXPECT_EQ(log[3]["step"], 3);  // the step after Adam's last (2)
   EXPECT_EQ(log[3]["solver"], "lbfgs");
   // Adam cannot continue an LBFGS checkpoint; LBFGS can, and the log goes on.
   NetTrainingOptions adam_again = o;
@@ -227,7 +230,7 @@ TEST_F(NetTrainerTest, LbfgsFineTunesAnAdamRun) {
   ASSERT_TRUE(TrainNetwork(fine, &result, &error)) << error;
   const std::vector<Json> longer = Log(o.run_dir);
   ASSERT_EQ(longer.size(), 3 + lbfgs_steps + result.summary.records.size());
-  EXPECT_EQ(longer[3 + lbfgs_steps]["step"], static_cast<int>(4 + lbfgs_steps));
+  EXPECT_EQ(longer[3 + lbfgs_steps]["step"], static_cast<int>(3 + lbfgs_steps));
 }
 
 }  // namespace

@@ -89,5 +89,41 @@ TEST(SvgPlotTest, AnEmptyPlotIsStillAnImage) {
   EXPECT_NE(plot.ToSvg().find("no data"), std::string::npos);
 }
 
+TEST(SvgPlotTest, RightAxisSeriesSpansThePlotOnItsOwnRange) {
+  // Metres 0..30 on the left, a fraction 0..1 on the right: on one axis the
+  // fraction would be a flat line at the bottom; on its own it spans the
+  // same pixels as the metres.
+  LinePlot plot;
+  plot.y2_label = "MR_6 (fraction)";
+  plot.series.push_back({"minFDE_6 (m)", {1, 2}, {0, 30}});
+  plot.series.push_back({"MR_6", {1, 2}, {0, 1}, /*right_axis=*/true});
+  pugi::xml_document doc;
+  ASSERT_TRUE(doc.load_string(plot.ToSvg().c_str()));
+  std::vector<pugi::xml_node> lines;
+  for (pugi::xml_node n : doc.child("svg").children("polyline")) lines.push_back(n);
+  ASSERT_EQ(lines.size(), 2u);
+  const auto metres = Points(lines[0]), fraction = Points(lines[1]);
+  EXPECT_NEAR(fraction[0].second, metres[0].second, 0.15);
+  EXPECT_NEAR(fraction[1].second, metres[1].second, 0.15);
+  bool label = false;
+  for (pugi::xml_node t : doc.child("svg").children("text"))
+    label = label || std::string(t.child_value()) == "MR_6 (fraction)";
+  EXPECT_TRUE(label);
+}
+
+TEST(SvgPlotTest, LegendIsNeverClipped) {
+  LinePlot plot;
+  const std::string name(64, 'n');
+  plot.series.push_back({"baseline + " + name, {1, 2}, {1, 2}});
+  pugi::xml_document doc;
+  ASSERT_TRUE(doc.load_string(plot.ToSvg().c_str()));
+  const double width = doc.child("svg").attribute("width").as_double();
+  for (pugi::xml_node t : doc.child("svg").children("text")) {
+    if (std::string(t.child_value()).rfind("baseline + ", 0) != 0) continue;
+    // At most ~7 px per character of the 12 px font.
+    EXPECT_LE(t.attribute("x").as_double() + 7.0 * std::string(t.child_value()).size(), width);
+  }
+}
+
 }  // namespace
 }  // namespace ssli::solver

@@ -7,7 +7,7 @@
 # on 2 cores. Needs the ssli binary (default: build/bin/ssli) and SUMO 1.15
 # (scripts/setup).
 #
-#   tools/sumo/make_default_data.sh [--ssli=PATH] [--out=DIR] [--jobs=N] [--test]
+#   tools/sumo/make_default_data.sh [--ssli=PATH] [--out=DIR] [--threads=N] [--test]
 #
 # --test also makes data/generated/test (500 scenes, seed 3).
 set -euo pipefail
@@ -21,9 +21,9 @@ for arg in "$@"; do
   case "$arg" in
     --ssli=*) ssli="${arg#--ssli=}" ;;
     --out=*) out="${arg#--out=}" ;;
-    --jobs=*) jobs="${arg#--jobs=}" ;;
+    --threads=*) jobs="${arg#--threads=}" ;;
     --test) with_test=1 ;;
-    *) echo "usage: $0 [--ssli=PATH] [--out=DIR] [--jobs=N] [--test]" >&2; exit 2 ;;
+    *) echo "usage: $0 [--ssli=PATH] [--out=DIR] [--threads=N] [--test]" >&2; exit 2 ;;
   esac
 done
 if [ ! -x "$ssli" ]; then
@@ -34,7 +34,7 @@ export SUMO_HOME="${SUMO_HOME:-/usr/share/sumo}"
 
 generate() {  # split seed scenes
   "$ssli" generate --out="$out" --network=all --split="$1" --seed="$2" --scenes="$3" \
-    --jobs="$jobs" --overwrite
+    --threads="$jobs" --overwrite
 }
 
 start=$(date +%s)

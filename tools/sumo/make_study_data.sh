@@ -7,7 +7,7 @@
 # split: a finished split leaves <split>/.complete and is not made again.
 # About half an hour on 2 cores (almost all of it inside `sumo`).
 #
-#   tools/sumo/make_study_data.sh [--ssli=PATH] [--out=DIR] [--jobs=N]
+#   tools/sumo/make_study_data.sh [--ssli=PATH] [--out=DIR] [--threads=N]
 #                                 [--train_scenes=N] [--val_scenes=N]
 set -euo pipefail
 
@@ -21,10 +21,10 @@ for arg in "$@"; do
   case "$arg" in
     --ssli=*) ssli="${arg#--ssli=}" ;;
     --out=*) out="${arg#--out=}" ;;
-    --jobs=*) jobs="${arg#--jobs=}" ;;
+    --threads=*) jobs="${arg#--threads=}" ;;
     --train_scenes=*) train_scenes="${arg#--train_scenes=}" ;;
     --val_scenes=*) val_scenes="${arg#--val_scenes=}" ;;
-    *) echo "usage: $0 [--ssli=PATH] [--out=DIR] [--jobs=N] [--train_scenes=N] [--val_scenes=N]" >&2
+    *) echo "usage: $0 [--ssli=PATH] [--out=DIR] [--threads=N] [--train_scenes=N] [--val_scenes=N]" >&2
        exit 2 ;;
   esac
 done
@@ -42,7 +42,7 @@ generate() {  # split seed scenes
     return
   fi
   "$ssli" generate --out="$out" --network=all --split="$1" --seed="$2" --scenes="$3" \
-    --jobs="$jobs" --overwrite
+    --threads="$jobs" --overwrite
   echo "$want" > "$marker"
 }
 

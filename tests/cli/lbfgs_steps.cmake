@@ -1,0 +1,35 @@
+# --solver=lbfgs --max_steps=N takes exactly N steps (Ceres iteration 0, the
+# starting point, is not a step): N log lines, "N iterations"; a resume takes
+# N more, numbered on, and says that Ceres' LBFGS memory restarts.
+#   cmake -DSSLI=... -DCACHE=labeled.cache -DOUT=dir -P lbfgs_steps.cmake
+file(REMOVE_RECURSE ${OUT})
+set(common train "--train=${CACHE}" "--out=${OUT}" --solver=lbfgs --batch_size=4 --seed=1
+    --threads=1 --net_width=16 --max_steps=3)
+function(run expect)
+  execute_process(COMMAND "${SSLI}" ${common} ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out
+                  ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0 OR NOT out MATCHES "${expect}")
+    message(FATAL_ERROR "ssli train ${ARGN}: exit ${rc}, expected /${expect}/ in\n${out}\n${err}")
+  endif()
+endfunction()
+function(log_steps expect)
+  file(STRINGS ${OUT}/train_log.jsonl lines)
+  set(steps "")
+  foreach(line IN LISTS lines)
+    string(JSON step GET "${line}" step)
+    list(APPEND steps ${step})
+  endforeach()
+  if(NOT steps STREQUAL "${expect}")
+    message(FATAL_ERROR "train_log.jsonl steps '${steps}', expected '${expect}'")
+  endif()
+endfunction()
+run("lbfgs[^\n]*3 iterations")
+log_steps("0;1;2")
+run("lbfgs[^\n]*3 iterations.*LBFGS memory \\(curvature pairs\\) is not checkpointed and restarts" --resume)
+log_steps("0;1;2;3;4;5")
+file(READ ${OUT}/run_summary.json summary)
+string(JSON memory GET "${summary}" lbfgs_memory)
+if(NOT memory MATCHES "^restarted")
+  message(FATAL_ERROR "run_summary.json: lbfgs_memory '${memory}'")
+endif()
+message("lbfgs: 3 steps, resumed 3 more (memory restarted, stated)")

@@ -260,7 +260,7 @@ std::string RenderHtmlReport(const HtmlReportInput& in) {
     out << "</dl>\n";
   }
   out << "<p>Click a column header to sort its table (again to reverse). Scene names link to "
-         "their row of the per-scene table and to their picture.</p>\n";
+         "their row of the per-scene table and, when drawn, to their picture.</p>\n";
   out << "<h2 id=\"tables\">Metric tables</h2>\n<pre>" << Escaped(in.tables_text) << "</pre>\n";
   MetricsTable(out, in.metrics);
   for (const std::string& note : in.notes) out << "<p>" << Escaped(note) << "</p>\n";

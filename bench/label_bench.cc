@@ -11,7 +11,7 @@
 // share of labeling time spent in Ceres (whole-track smoothing), the FCL
 // broad-phase, the exact closest approaches, intent and the pair rules.
 // End to end (CSV read + preprocessing + labels + cache write):
-// `ssli label --jobs=2` prints scenes/s.
+// `ssli label --threads=2` prints scenes/s.
 #include <cstdlib>
 #include <string>
 #include <vector>

@@ -4,7 +4,7 @@
 // with maps from $SSLI_BENCH_MAPS (default: the fixture's maps/).
 //
 //   build/bench/preprocess_bench --benchmark_counters_tabular=true
-// End-to-end throughput on both cores: `ssli cache --jobs=2` prints scenes/s.
+// End-to-end throughput on both cores: `ssli cache --threads=2` prints scenes/s.
 #include <cstdlib>
 #include <string>
 #include <vector>

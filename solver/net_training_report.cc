@@ -17,6 +17,10 @@ std::string NetTrainingReport(const NetTrainingOptions& options, const NetTraini
   out << "training set   " << result.train.ToString() << "\n";
   if (result.val.scenes > 0) out << "validation set " << result.val.ToString() << "\n";
   out << result.summary.BriefReport() << "\n";
+  if (result.lbfgs_memory_restarted) {
+    out << "note           resumed LBFGS run: a fresh Ceres solve from last.ckpt's parameters; "
+           "its LBFGS memory (curvature pairs) is not checkpointed and restarts\n";
+  }
   if (result.last_validation.count > 0) {
     out << "validation     " << result.last_validation.ToString() << "\n";
   }

@@ -99,7 +99,7 @@ class Case:
         shutil.copy(scenes[0], self.old_data)  # a smaller, different valid input
         if self.command in ("train", "eval", "audit", "report", "ablate"):
             labels = os.path.join(self.work, "labels")
-            r = run([self.ssli, "label", "--data=" + self.data, "--out=" + labels, "--jobs=1"])
+            r = run([self.ssli, "label", "--data=" + self.data, "--out=" + labels, "--threads=1"])
             check(r.returncode == 0, "label for the fixture: " + r.stderr[-500:])
             self.cache = os.path.join(labels, "dataset.cache")
         if self.command in ("eval", "audit"):
@@ -112,7 +112,7 @@ class Case:
         if self.command == "audit":
             scored = os.path.join(self.work, "scored")
             r = run([self.ssli, "eval", "--model=" + self.model, "--data=" + self.cache,
-                     "--out=" + scored, "--eval_threads=1"])
+                     "--out=" + scored, "--threads=1"])
             check(r.returncode == 0, "eval for the audit fixture: " + r.stderr[-500:])
             self.predictions = os.path.join(scored, "predictions.csv")
         if self.command == "report":
@@ -130,9 +130,9 @@ class Case:
     def argv(self, out, old=False, resume=False):
         data = self.old_data if old else self.data
         if self.command == "cache":
-            return [self.ssli, "cache", "--data=" + data, "--out=" + out, "--jobs=1"]
+            return [self.ssli, "cache", "--data=" + data, "--out=" + out, "--threads=1"]
         if self.command == "label":
-            return [self.ssli, "label", "--data=" + data, "--out=" + out, "--jobs=1"]
+            return [self.ssli, "label", "--data=" + data, "--out=" + out, "--threads=1"]
         if self.command == "train":
             steps = "2" if old else "8"
             return [self.ssli, "train", "--train=" + self.cache, "--out=" + out, "--epochs=4",
@@ -141,7 +141,7 @@ class Case:
                         ["--resume"] if resume else [])
         if self.command == "eval":
             return [self.ssli, "eval", "--model=" + self.model, "--data=" + self.cache,
-                    "--out=" + out, "--eval_threads=1", "--eval_batch_size=2"] + (
+                    "--out=" + out, "--threads=1", "--eval_batch_size=2"] + (
                         ["--eval_scenes=false"] if old else [])
         if self.command == "render":
             # The smallest scene as the old picture, the largest as the new.
@@ -151,10 +151,10 @@ class Case:
             # A 2x2 grid, 40 s of warm-up: one SUMO run of a few seconds.
             return [self.ssli, "generate", "--out=" + out, "--network=grid",
                     "--grid_junctions=2", "--sim_warmup=40", "--scenes=" + ("1" if old else "2"),
-                    "--seed=" + ("2" if old else "1"), "--jobs=1", "--progress=false",
+                    "--seed=" + ("2" if old else "1"), "--threads=1", "--progress=false",
                     "--overwrite"]
         if self.command == "audit":
-            return [self.ssli, "audit", "--audit_predictions=" + self.predictions,
+            return [self.ssli, "audit", "--predictions=" + self.predictions,
                     "--data=" + self.data, "--out=" + out] + (
                         ["--audit_worst=1", "--audit_pictures=false"] if old else
                         ["--audit_worst=3"])
@@ -172,8 +172,8 @@ class Case:
             # Two short runs one after the other; the old output is the
             # tables of the same study with no run finished (--tables_only).
             return [self.ssli, "ablate", "--train=" + self.cache, "--val=" + self.cache,
-                    "--out=" + out, "--variants=baseline", "--seeds=2", "--budget=4",
-                    "--batch_size=2", "--net_width=16", "--parallel=1", "--val_points=1",
+                    "--out=" + out, "--variants=baseline", "--seeds=2", "--max_steps=4",
+                    "--batch_size=2", "--net_width=16", "--threads=1", "--val_points=1",
                     "--lr=0.001"] + (["--tables_only"] if old else [])
         raise ValueError(self.command)
 

@@ -74,6 +74,7 @@ solver::AblationOptions OptionsFromFlags() {
   o.net_width = FLAGS_net_width;
   o.validation_points = FLAGS_val_points;
   o.precision = FLAGS_precision;
+  o.a2a_init = FLAGS_a2a_init;
   return o;
 }
 
@@ -126,5 +127,5 @@ int RunAblate(const std::vector<std::string>& args) {
 SSLI_REGISTER_COMMAND(ablate,
                       "the paper's ablation study: train and evaluate every variant and seed, "
                       "write Tables I and II (resumable)",
-                      "out,data,map,train,val,batch_size,net_width,lr,lr_decayed,precision",
+                      "out,data,map,train,val,batch_size,net_width,a2a_init,lr,lr_decayed,precision",
                       ssli::RunAblate);

@@ -61,6 +61,7 @@ std::vector<std::string> AblationWorkerArguments(const solver::AblationOptions& 
           "--lr_decayed=" + Exact(o.decayed_learning_rate),
           "--val_points=" + std::to_string(o.validation_points),
           "--precision=" + o.precision,
+          "--a2a_init=" + o.a2a_init,
           "--worker=" + key};
 }
 

@@ -36,6 +36,10 @@ DEFINE_string(precision, "f32",
               "products: f32, or bf16 (bfloat16 operands; float32 accumulation, weights and "
               "optimiser state; needs a CPU with AVX512_BF16)");
 DEFINE_int32(net_width, 128, "network width (SPEC §5: 128; smaller for quick experiments)");
+DEFINE_string(a2a_init, "zero",
+              "how the A2A blocks start: zero (each residual branch's last norm scale 0, so "
+              "the net starts as its no-A2A variant) or lanegcn (LaneGCN's init); "
+              "docs/design.md §5");
 
 DEFINE_string(shard, "",
               "K/N: do only part K of N (0-based) of the run, for a cluster job array; "

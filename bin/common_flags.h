@@ -21,6 +21,7 @@ DECLARE_int32(batch_size);  // scenes per training batch
 DECLARE_double(lr);         // Adam learning rate ...
 DECLARE_double(lr_decayed);  // ... after the decay point
 DECLARE_int32(net_width);    // network width (SPEC §5: 128)
+DECLARE_string(a2a_init);    // A2A residual init: zero or lanegcn (nets/net_config.h)
 DECLARE_string(precision);    // f32 or bf16 products (nets/precision.h; bin/precision_flag.h)
 DECLARE_string(shard);       // K/N: one part of a job array
 DECLARE_string(merge);       // comma list of part outputs to join

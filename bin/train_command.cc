@@ -78,7 +78,8 @@ int RunTrain(const std::vector<std::string>& args) {
   options.run_dir = FLAGS_out;
   if (!solver::MakeNetVariant(FLAGS_variant, FLAGS_pretext, FLAGS_task_weighting, &options.net,
                               &options.weights, &error) ||
-      (FLAGS_net_width != 128 && !solver::SetNetWidth(FLAGS_net_width, &options.net, &error))) {
+      (FLAGS_net_width != 128 && !solver::SetNetWidth(FLAGS_net_width, &options.net, &error)) ||
+      !solver::SetA2aInit(FLAGS_a2a_init, &options.net, &error)) {
     std::cerr << "ssli train: " << error << "\n";
     return 2;
   }
@@ -150,5 +151,5 @@ int RunTrain(const std::vector<std::string>& args) {
 }  // namespace ssli
 
 SSLI_REGISTER_COMMAND(train, "train the network on a labeled cache (checkpoints, logs, reports)",
-                      "out,seed,train,val,batch_size,net_width,lr,lr_decayed,precision,overwrite",
+                      "out,seed,train,val,batch_size,net_width,a2a_init,lr,lr_decayed,precision,overwrite",
                       ssli::RunTrain);

@@ -57,7 +57,7 @@ AttentionPairs<T> BuildAttentionPairs(Tape<T>* tape, const MatrixXfR& agent_ctrs
 }
 
 Attention::Attention(ParameterLayout* layout, const std::string& name, int agent_width,
-                     int context_width)
+                     int context_width, bool zero_init_residual)
     : Layer(layout, name),
       agent_width_(agent_width),
       context_width_(context_width),
@@ -71,7 +71,8 @@ Attention::Attention(ParameterLayout* layout, const std::string& name, int agent
       norm_beta_(layout->Add(name + ".norm.bias", 1, agent_width, Init::kZeros)),
       // LaneGCN's `linear` has act=False; its ReLU comes after the residual,
       // which the fused GroupNorm applies in that order.
-      linear_(layout, name + ".linear", agent_width, agent_width, /*relu=*/true) {
+      linear_(layout, name + ".linear", agent_width, agent_width, /*relu=*/true,
+              zero_init_residual ? Init::kZeros : Init::kOnes) {
   Finish(layout);
 }
 

@@ -60,7 +60,11 @@ AttentionPairs<T> BuildAttentionPairs(Tape<T>* tape, const MatrixXfR& agent_ctrs
 
 class Attention : public Layer {
  public:
-  Attention(ParameterLayout* layout, const std::string& name, int agent_width, int context_width);
+  // `zero_init_residual`: the branch's last GroupNorm scale starts at 0, so
+  // the block starts as the identity on its (non-negative) agent features
+  // and the branch grows only as far as it helps (docs/design.md §5).
+  Attention(ParameterLayout* layout, const std::string& name, int agent_width, int context_width,
+            bool zero_init_residual = false);
   // agents (Na x agent_width), context (Nc x context_width) -> (Na x agent_width).
   template <typename T>
   Var<T> Forward(const Parameters<T>& p, const Var<T>& agents, const Var<T>& context,

@@ -28,14 +28,15 @@ Var<T> LinearLayer::ForwardRelu(const Parameters<T>& p, const Var<T>& x) const {
   return LinearRelu(x, p.OnTape(tape, weight_), p.OnTape(tape, bias_));
 }
 
-LinearGn::LinearGn(ParameterLayout* layout, const std::string& name, int in, int out, bool relu)
-    : LinearGn(layout, name + ".linear", name + ".norm", in, out, relu) {}
+LinearGn::LinearGn(ParameterLayout* layout, const std::string& name, int in, int out, bool relu,
+                   Init gamma_init)
+    : LinearGn(layout, name + ".linear", name + ".norm", in, out, relu, gamma_init) {}
 
 LinearGn::LinearGn(ParameterLayout* layout, const std::string& linear, const std::string& norm,
-                   int in, int out, bool relu)
+                   int in, int out, bool relu, Init gamma_init)
     : Layer(layout, linear), relu_(relu) {
   weight_ = layout->Add(linear + ".weight", out, in, Init::kKaimingUniform, in);
-  gamma_ = layout->Add(norm + ".weight", 1, out, Init::kOnes);
+  gamma_ = layout->Add(norm + ".weight", 1, out, gamma_init);
   beta_ = layout->Add(norm + ".bias", 1, out, Init::kZeros);
   Finish(layout);
 }

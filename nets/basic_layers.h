@@ -41,10 +41,13 @@ class LinearLayer : public Layer {
 class LinearGn : public Layer {
  public:
   // Tensors "<name>.linear.weight", "<name>.norm.weight", "<name>.norm.bias".
-  LinearGn(ParameterLayout* layout, const std::string& name, int in, int out, bool relu = true);
+  // `gamma_init` kZeros makes act(GN(x W^T) + residual) start as act(residual):
+  // a residual branch that starts switched off (docs/design.md §5).
+  LinearGn(ParameterLayout* layout, const std::string& name, int in, int out, bool relu = true,
+           Init gamma_init = Init::kOnes);
   // Tensors "<linear>.weight", "<norm>.weight", "<norm>.bias" (LaneGCN's LinearRes naming).
   LinearGn(ParameterLayout* layout, const std::string& linear, const std::string& norm, int in,
-           int out, bool relu);
+           int out, bool relu, Init gamma_init = Init::kOnes);
   // act(GN(x W^T) + residual), one fused op (ops_fused.h).
   template <typename T>
   Var<T> Forward(const Parameters<T>& p, const Var<T>& x, const Var<T>& residual = Var<T>()) const;

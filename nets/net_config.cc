@@ -38,6 +38,26 @@ bool ParseTaskWeighting(const std::string& name, TaskWeighting* weighting) {
   return false;
 }
 
+const char* A2aInitName(A2aInit init) {
+  switch (init) {
+    case A2aInit::kLaneGcn:
+      return "lanegcn";
+    case A2aInit::kZeroResidual:
+      return "zero";
+  }
+  return "?";
+}
+
+bool ParseA2aInit(const std::string& name, A2aInit* init) {
+  for (A2aInit i : {A2aInit::kLaneGcn, A2aInit::kZeroResidual}) {
+    if (name == A2aInitName(i)) {
+      *init = i;
+      return true;
+    }
+  }
+  return false;
+}
+
 bool NetConfig::IsValid(std::string* error) const {
   auto fail = [error](const std::string& message) {
     if (error) *error = "NetConfig: " + message;

@@ -39,6 +39,23 @@ const char* TaskWeightingName(TaskWeighting weighting);
 // The inverse of TaskWeightingName; false for any other name.
 bool ParseTaskWeighting(const std::string& name, TaskWeighting* weighting);
 
+// How the A2A blocks' residual branches start (docs/design.md §5).
+enum class A2aInit : int {
+  // LaneGCN's: every GroupNorm scale 1, so each of the a2a_blocks adds a
+  // unit-variance message of random weights to the actor features at step 0.
+  kLaneGcn = 0,
+  // The last GroupNorm scale of each branch 0 (zero-init residual, Goyal et
+  // al. 2017): the net starts as its no-A2A variant and A2A grows from there.
+  // Without it A2A paid only after ~50-100k scene passes even on scenes whose
+  // futures are a function of another agent (results/interaction/README.md).
+  kZeroResidual,
+};
+
+// "lanegcn", "zero".
+const char* A2aInitName(A2aInit init);
+// The inverse of A2aInitName; false for any other name.
+bool ParseA2aInit(const std::string& name, A2aInit* init);
+
 struct NetConfig {
   // ActorNet: one group of residual blocks per entry (the first at stride 1,
   // the others at stride 2), then an FPN back to the 20 observed steps.
@@ -51,6 +68,7 @@ struct NetConfig {
   double m2a_distance = 12.0;   // metres, lane node -> actor (LaneGCN: 6)
   bool use_a2a = true;          // false: the no-A2A variant
   int a2a_blocks = 4;           // (LaneGCN: 2)
+  A2aInit a2a_init = A2aInit::kZeroResidual;
   double a2a_distance = 100.0;  // metres
   int num_modes = 6;            // K
   int future_steps = 30;        // T_c

@@ -39,7 +39,7 @@ SsliNet::SsliNet(const NetConfig& config) : config_(config) {
       case kA2ABlock:
         for (int i = 0; config_.use_a2a && i < config_.a2a_blocks; ++i) {
           a2a_.emplace_back(&layout_, "a2a.att." + std::to_string(i), config_.actor_width,
-                            config_.actor_width);
+                            config_.actor_width, config_.a2a_init == A2aInit::kZeroResidual);
         }
         break;
       case kHeaderBlock:

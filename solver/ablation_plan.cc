@@ -64,6 +64,10 @@ bool AblationOptions::IsValid(std::string* error) const {
   nets::Precision parsed;
   std::string precision_error;
   if (!nets::ParsePrecision(precision, &parsed, &precision_error)) return fail(precision_error);
+  nets::A2aInit init;
+  if (!nets::ParseA2aInit(a2a_init, &init)) {
+    return fail("a2a init '" + a2a_init + "': must be zero or lanegcn");
+  }
   if (validation_points < 1) return fail("validation_points must be >= 1");
   if (checkpoint_every < 0) return fail("checkpoint_every must be >= 0");
   return true;
@@ -83,6 +87,9 @@ std::string AblationOptions::PlanJson() const {
   j["validation_points"] = validation_points;
   // Only when not the default, so that f32 studies keep their plan.json.
   if (precision != "f32") j["precision"] = precision;
+  // Only when not LaneGCN's, so that the studies made before the option
+  // keep their plan.json (and a resume of one with the new default is refused).
+  if (a2a_init != "lanegcn") j["a2a_init"] = a2a_init;
   return j.dump(2) + "\n";
 }
 
@@ -116,7 +123,8 @@ bool MakeRunTrainingOptions(const AblationOptions& options, const AblationRun& r
   t.run_dir = run.run_dir;
   if (!MakeNetVariant(run.variant.variant, run.variant.pretext, run.variant.task_weighting, &t.net,
                       &t.weights, error) ||
-      (options.net_width != 128 && !SetNetWidth(options.net_width, &t.net, error))) {
+      (options.net_width != 128 && !SetNetWidth(options.net_width, &t.net, error)) ||
+      !SetA2aInit(options.a2a_init, &t.net, error)) {
     return false;
   }
   t.adam.batch_size = options.batch_size;

@@ -62,6 +62,7 @@ struct AblationOptions {
   int net_width = 128;                // SPEC §5: 128
   int validation_points = 5;          // learning-curve validations per run (>= 1)
   std::string precision = "f32";      // products: f32 or bf16 (nets/precision.h)
+  std::string a2a_init = "zero";      // A2A residual init: zero or lanegcn (nets/net_config.h)
   int64_t checkpoint_every = 100;     // steps between last.ckpt writes (resumability)
 
   // False with the first invalid field (unknown variant names included).

@@ -21,6 +21,9 @@ Json ConfigJson(const nets::NetConfig& c) {
   j["use_a2a"] = c.use_a2a;
   j["a2a_blocks"] = c.a2a_blocks;
   j["a2a_distance"] = c.a2a_distance;
+  // Only when not LaneGCN's, so that nets initialised as before keep their
+  // architecture strings (and checkpoints) byte for byte.
+  if (c.a2a_init != nets::A2aInit::kLaneGcn) j["a2a_init"] = nets::A2aInitName(c.a2a_init);
   j["num_modes"] = c.num_modes;
   j["future_steps"] = c.future_steps;
   j["pretext"] = c.pretext;
@@ -70,6 +73,17 @@ bool ConfigFromJson(const Json& j, nets::NetConfig* c, std::string* error) {
       !Field(j, "pretext", &parsed.pretext, error) ||
       !Field(j, "pretext_width", &parsed.pretext_width, error)) {
     return false;
+  }
+  // Optional: absent means LaneGCN's init (every checkpoint written before
+  // the field). Only the initial values depend on it.
+  parsed.a2a_init = nets::A2aInit::kLaneGcn;
+  if (j.contains("a2a_init")) {
+    std::string name;
+    if (!Field(j, "a2a_init", &name, error)) return false;
+    if (!nets::ParseA2aInit(name, &parsed.a2a_init)) {
+      *error = "net config: field \"a2a_init\": unknown init '" + name + "' (lanegcn or zero)";
+      return false;
+    }
   }
   if (j.contains("task_weighting")) {  // optional: absent means fixed
     std::string name;

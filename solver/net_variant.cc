@@ -62,6 +62,14 @@ bool MakeNetVariant(const std::string& variant, const std::string& pretext,
   return true;
 }
 
+bool SetA2aInit(const std::string& name, nets::NetConfig* config, std::string* error) {
+  if (!nets::ParseA2aInit(name, &config->a2a_init)) {
+    *error = "a2a init '" + name + "': must be zero or lanegcn";
+    return false;
+  }
+  return true;
+}
+
 bool SetNetWidth(int width, nets::NetConfig* config, std::string* error) {
   if (width < 4 || width % 4 != 0) {
     *error = "net width " + std::to_string(width) + ": must be a multiple of 4, >= 4";

@@ -40,4 +40,8 @@ bool MakeNetVariant(const std::string& variant, const std::string& pretext,
 // For quick experiments and tests. False unless width >= 4 and width % 4 == 0.
 bool SetNetWidth(int width, nets::NetConfig* config, std::string* error);
 
+// config->a2a_init from its name: "zero" (the default: each A2A block starts
+// as the identity) or "lanegcn" (LaneGCN's init). False for any other name.
+bool SetA2aInit(const std::string& name, nets::NetConfig* config, std::string* error);
+
 }  // namespace ssli::solver

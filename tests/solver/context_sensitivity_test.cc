@@ -18,9 +18,13 @@ namespace {
 
 class ContextSensitivityTest : public test::LabeledSamplesTest {
  protected:
-  // A checkpoint of a freshly initialised width-16 `variant` net.
+  // A checkpoint of a freshly initialised width-16 `variant` net, with
+  // LaneGCN's A2A init: with the default zero init a fresh baseline computes
+  // exactly what no-A2A does (tests/nets/a2a_init_test.cc).
   std::string Checkpoint(const std::string& variant) {
-    nets::SsliNet net(test::VariantConfig(variant, "none"));
+    nets::NetConfig config = test::VariantConfig(variant, "none");
+    config.a2a_init = nets::A2aInit::kLaneGcn;
+    nets::SsliNet net(config);
     nets::Parameters<float> params(net.layout());
     params.Initialize(4);
     solver::Checkpoint ckpt;

@@ -68,8 +68,14 @@ TEST(TaskWeightingVariantTest, SelectedByName) {
 }
 
 TEST(TaskWeightingArchitectureTest, FixedStringsAreUnchangedLearnedOnesSayTheBlock) {
-  const nets::NetConfig fixed = VariantConfig("baseline", "all", 32);
+  // LaneGCN's A2A init: the string every checkpoint before the a2a_init field had.
+  nets::NetConfig fixed = VariantConfig("baseline", "all", 32);
+  fixed.a2a_init = nets::A2aInit::kLaneGcn;
   EXPECT_EQ(NetArchitecture(nets::SsliNet(fixed)), kFixedAllWidth32Architecture);
+  // The default zero init adds one field, and only that.
+  std::string zero = kFixedAllWidth32Architecture;
+  zero.insert(zero.find(R"("num_modes")"), R"("a2a_init":"zero",)");
+  EXPECT_EQ(NetArchitecture(nets::SsliNet(VariantConfig("baseline", "all", 32))), zero);
 
   const std::string learned = NetArchitecture(nets::SsliNet(LearnedConfig("all", 32)));
   EXPECT_NE(learned.find(R"("pretext_width":32,"task_weighting":"uncertainty"})"),
@@ -84,6 +90,13 @@ TEST(TaskWeightingArchitectureTest, FixedStringsAreUnchangedLearnedOnesSayTheBlo
   EXPECT_EQ(NetArchitecture(nets::SsliNet(back)), learned);
   ASSERT_TRUE(NetConfigFromArchitecture(kFixedAllWidth32Architecture, &back, &error)) << error;
   EXPECT_EQ(back.task_weighting, nets::TaskWeighting::kFixed);
+  EXPECT_EQ(back.a2a_init, nets::A2aInit::kLaneGcn);  // absent: an older checkpoint
+  ASSERT_TRUE(NetConfigFromArchitecture(zero, &back, &error)) << error;
+  EXPECT_EQ(back.a2a_init, nets::A2aInit::kZeroResidual);
+  std::string unknown_init = zero;
+  unknown_init.replace(unknown_init.find(R"("zero")"), 6, R"("ones")");
+  EXPECT_FALSE(NetConfigFromArchitecture(unknown_init, &back, &error));
+  EXPECT_NE(error.find("\"a2a_init\": unknown init 'ones'"), std::string::npos) << error;
 
   std::string bad = learned;
   bad.replace(bad.find("uncertainty"), 11, "gradnorm");

@@ -86,8 +86,9 @@ SyntheticScene MakeScene(const std::string& name, int n, uint32_t seed) {
     InteractionPair pair;
     pair.actor = j;
     pair.kept = true;
-    pair.labels.ti_valid = true;
-    pair.labels.ti = j == 1 ? Interaction::kCloseLead : Interaction::kWeak;
+    pair.labels[PretextTask::kTypeOfInteraction].valid = true;
+    pair.labels[PretextTask::kTypeOfInteraction].value =
+        static_cast<int>(j == 1 ? Interaction::kCloseLead : Interaction::kWeak);
     labels.pairs.push_back(pair);
   }
   labels.interactive = !labels.pairs.empty();

@@ -82,7 +82,10 @@ int RunTrain(const std::vector<std::string>& args) {
     std::cerr << "ssli train: " << error << "\n";
     return 2;
   }
-  options.solver = FLAGS_solver;
+  if (!solver::ParseTrainingSolver(FLAGS_solver, &options.solver, &error)) {
+    std::cerr << "ssli train: " << error << "\n";
+    return 2;
+  }
   options.adam.learning_rate = FLAGS_lr;
   options.adam.decayed_learning_rate = FLAGS_lr_decayed;
   options.adam.decay_at_epoch = FLAGS_lr_decay_epoch;
@@ -91,7 +94,7 @@ int RunTrain(const std::vector<std::string>& args) {
   options.adam.seed = static_cast<uint64_t>(FLAGS_seed);
   options.adam.max_epochs = FLAGS_epochs;
   options.adam.max_consecutive_nonfinite = FLAGS_max_nonfinite;
-  if (FLAGS_solver == "lbfgs") {
+  if (options.solver == solver::TrainingSolver::kLbfgs) {
     options.lbfgs_batch_size = FLAGS_batch_size;
     if (FLAGS_max_steps >= 0) options.lbfgs_max_iterations = static_cast<int>(FLAGS_max_steps);
   } else {

@@ -7,13 +7,8 @@
 namespace ssli {
 
 bool InteractionPair::operator==(const InteractionPair& o) const {
-  const PretextLabels& a = labels;
-  const PretextLabels& b = o.labels;
   return actor == o.actor && d_min == o.d_min && d_min_exact == o.d_min_exact && t1 == o.t1 &&
-         t2 == o.t2 && oncoming == o.oncoming && kept == o.kept && a.rg_valid == b.rg_valid &&
-         a.rg == b.rg && a.cd_valid == b.cd_valid && a.cd == b.cd &&
-         a.cd_distance == b.cd_distance && a.dm_valid == b.dm_valid && a.dm == b.dm &&
-         a.dm_change == b.dm_change && a.ti_valid == b.ti_valid && a.ti == b.ti;
+         t2 == o.t2 && oncoming == o.oncoming && kept == o.kept && labels == o.labels;
 }
 
 bool MakeInteractionSection(const Scene& scene, const SceneLabels& labels,
@@ -79,16 +74,28 @@ class Reader {
   size_t pos_ = 0;
 };
 
-// Flag bits of a pair.
+// Flag bits of a pair: three of its own, then one validity bit per
+// pretext task in table order (rg 8, cd 16, dm 32, ti 64).
 enum : uint8_t {
   kExact = 1,
   kOncoming = 2,
   kKept = 4,
-  kRgValid = 8,
-  kCdValid = 16,
-  kDmValid = 32,
-  kTiValid = 64,
 };
+constexpr int kFirstTaskBit = 3;
+static_assert(kFirstTaskBit + kNumPretextTasks <= 8, "the task validity bits fill one byte");
+constexpr uint8_t TaskValidBit(int task) {
+  return static_cast<uint8_t>(1u << (kFirstTaskBit + task));
+}
+
+// The pair layout: actor, flags, t1, t2, one byte per class task (class id),
+// d_min, one double per regression task, cd_distance, dm_change.
+constexpr int CountTasks(LabelKind kind) {
+  int n = 0;
+  for (const PretextTaskInfo& task : kPretextTasks) n += task.label_kind == kind ? 1 : 0;
+  return n;
+}
+constexpr size_t kPairBytes =
+    4 + 3 + CountTasks(LabelKind::kClass) + 8 * (3 + CountTasks(LabelKind::kRegression));
 
 }  // namespace
 
@@ -101,17 +108,25 @@ std::string EncodeInteractionSection(const InteractionSection& section) {
   for (const InteractionPair& p : section.pairs) {
     const PretextLabels& l = p.labels;
     Put<int32_t>(&out, p.actor);
-    Put<uint8_t>(&out, (p.d_min_exact ? kExact : 0) | (p.oncoming ? kOncoming : 0) |
-                           (p.kept ? kKept : 0) | (l.rg_valid ? kRgValid : 0) |
-                           (l.cd_valid ? kCdValid : 0) | (l.dm_valid ? kDmValid : 0) |
-                           (l.ti_valid ? kTiValid : 0));
+    uint8_t flags =
+        (p.d_min_exact ? kExact : 0) | (p.oncoming ? kOncoming : 0) | (p.kept ? kKept : 0);
+    for (int t = 0; t < kNumPretextTasks; ++t) {
+      if (l.by_task[t].valid) flags |= TaskValidBit(t);
+    }
+    Put<uint8_t>(&out, flags);
     Put<uint8_t>(&out, p.t1);
     Put<uint8_t>(&out, p.t2);
-    Put<uint8_t>(&out, static_cast<uint8_t>(l.cd));
-    Put<uint8_t>(&out, static_cast<uint8_t>(l.dm));
-    Put<uint8_t>(&out, static_cast<uint8_t>(l.ti));
+    for (int t = 0; t < kNumPretextTasks; ++t) {
+      if (kPretextTasks[t].label_kind == LabelKind::kClass) {
+        Put<uint8_t>(&out, static_cast<uint8_t>(l.by_task[t].class_id()));
+      }
+    }
     Put<double>(&out, p.d_min);
-    Put<double>(&out, l.rg);
+    for (int t = 0; t < kNumPretextTasks; ++t) {
+      if (kPretextTasks[t].label_kind == LabelKind::kRegression) {
+        Put<double>(&out, l.by_task[t].value);
+      }
+    }
     Put<double>(&out, l.cd_distance);
     Put<double>(&out, l.dm_change);
   }
@@ -134,7 +149,6 @@ bool DecodeInteractionSection(std::string_view bytes, InteractionSection* sectio
   if (!r.Get(&intent) || !r.Get(&interactive) || !r.Get(&n)) return fail("truncated header");
   if (intent >= kNumIntents) return fail("intent " + std::to_string(intent) + " out of range");
   if (interactive > 1) return fail("interactive flag not 0/1");
-  constexpr size_t kPairBytes = 4 + 6 + 4 * 8;
   if (n > bytes.size() / kPairBytes) return fail("pair count " + std::to_string(n) + " too large");
   InteractionSection out;
   out.intent = static_cast<Intent>(intent);
@@ -143,26 +157,33 @@ bool DecodeInteractionSection(std::string_view bytes, InteractionSection* sectio
   for (uint32_t i = 0; i < n; ++i) {
     InteractionPair& p = out.pairs[i];
     PretextLabels& l = p.labels;
-    uint8_t flags = 0, cd = 0, dm = 0, ti = 0;
-    if (!r.Get(&p.actor) || !r.Get(&flags) || !r.Get(&p.t1) || !r.Get(&p.t2) || !r.Get(&cd) ||
-        !r.Get(&dm) || !r.Get(&ti) || !r.Get(&p.d_min) || !r.Get(&l.rg) || !r.Get(&l.cd_distance) ||
-        !r.Get(&l.dm_change)) {
+    uint8_t flags = 0;
+    bool read = r.Get(&p.actor) && r.Get(&flags) && r.Get(&p.t1) && r.Get(&p.t2);
+    bool in_range = true;
+    for (int t = 0; t < kNumPretextTasks && read; ++t) {
+      if (kPretextTasks[t].label_kind != LabelKind::kClass) continue;
+      uint8_t class_id = 0;
+      read = r.Get(&class_id);
+      in_range = in_range && class_id < kPretextTasks[t].outputs;
+      l.by_task[t].value = class_id;
+    }
+    read = read && r.Get(&p.d_min);
+    for (int t = 0; t < kNumPretextTasks && read; ++t) {
+      if (kPretextTasks[t].label_kind == LabelKind::kRegression) read = r.Get(&l.by_task[t].value);
+    }
+    if (!read || !r.Get(&l.cd_distance) || !r.Get(&l.dm_change)) {
       return fail("truncated pair " + std::to_string(i));
     }
-    if (p.actor < 1 || cd >= kNumCdClasses || dm >= kNumDmClasses || ti >= kNumInteractions ||
-        p.t1 > kFutureSteps || p.t2 > kFutureSteps || (flags & 0x80)) {
+    const uint8_t known_flags =
+        static_cast<uint8_t>((1u << (kFirstTaskBit + kNumPretextTasks)) - 1);
+    if (p.actor < 1 || !in_range || p.t1 > kFutureSteps || p.t2 > kFutureSteps ||
+        (flags & ~known_flags)) {
       return fail("pair " + std::to_string(i) + " out of range");
     }
     p.d_min_exact = flags & kExact;
     p.oncoming = flags & kOncoming;
     p.kept = flags & kKept;
-    l.rg_valid = flags & kRgValid;
-    l.cd_valid = flags & kCdValid;
-    l.dm_valid = flags & kDmValid;
-    l.ti_valid = flags & kTiValid;
-    l.cd = cd;
-    l.dm = dm;
-    l.ti = static_cast<Interaction>(ti);
+    for (int t = 0; t < kNumPretextTasks; ++t) l.by_task[t].valid = flags & TaskValidBit(t);
   }
   if (!r.AtEnd()) return fail("trailing bytes");
   *section = std::move(out);

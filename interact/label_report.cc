@@ -18,13 +18,16 @@ void LabelReport::AddScene(const SceneLabels& labels) {
   for (const CandidateLabel& c : labels.candidates) {
     if (!c.kept) continue;
     const PretextLabels& l = c.labels;
-    if (l.cd_valid) ++cd_hist[l.cd];
-    if (l.dm_valid) ++dm_hist[l.dm];
-    if (l.ti_valid) ++ti_hist[static_cast<int>(l.ti)];
-    if (l.rg_valid) {
+    if (l[PretextTask::kClosestDistance].valid)
+      ++cd_hist[l[PretextTask::kClosestDistance].class_id()];
+    if (l[PretextTask::kDirectionOfMovement].valid)
+      ++dm_hist[l[PretextTask::kDirectionOfMovement].class_id()];
+    if (l[PretextTask::kTypeOfInteraction].valid)
+      ++ti_hist[l[PretextTask::kTypeOfInteraction].class_id()];
+    if (l[PretextTask::kRangeGap].valid) {
       ++rg_count;
-      rg_sum += l.rg;
-      rg_sum_squares += l.rg * l.rg;
+      rg_sum += l[PretextTask::kRangeGap].value;
+      rg_sum_squares += l[PretextTask::kRangeGap].value * l[PretextTask::kRangeGap].value;
     }
   }
 }

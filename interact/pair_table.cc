@@ -30,13 +30,16 @@ void AppendPairRows(const Scene& scene, const SceneLabels& labels, std::string* 
     if (c.d_min_exact) AppendFixed4(c.d_min, out);
     out->append(c.oncoming ? ",1" : ",0").append(c.kept ? ",1," : ",0,");
     out->append(IntentName(labels.intent)).append(",");
-    if (l.rg_valid) AppendFixed4(l.rg, out);
+    if (l[PretextTask::kRangeGap].valid) AppendFixed4(l[PretextTask::kRangeGap].value, out);
     out->append(",");
-    if (l.cd_valid) out->append(std::to_string(l.cd));
+    if (l[PretextTask::kClosestDistance].valid)
+      out->append(std::to_string(l[PretextTask::kClosestDistance].class_id()));
     out->append(",");
-    if (l.dm_valid) out->append(std::to_string(l.dm));
+    if (l[PretextTask::kDirectionOfMovement].valid)
+      out->append(std::to_string(l[PretextTask::kDirectionOfMovement].class_id()));
     out->append(",");
-    if (l.ti_valid) out->append(std::to_string(static_cast<int>(l.ti)));
+    if (l[PretextTask::kTypeOfInteraction].valid)
+      out->append(std::to_string(l[PretextTask::kTypeOfInteraction].class_id()));
     out->append("\n");
   }
 }

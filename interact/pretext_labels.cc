@@ -8,9 +8,12 @@ namespace ssli {
 
 void ComputeDistanceLabels(const FutureTrajectory& target, const FutureTrajectory& other,
                            const LabelOptions& options, PretextLabels* labels) {
+  TaskLabel& rg = (*labels)[PretextTask::kRangeGap];
+  TaskLabel& cd = (*labels)[PretextTask::kClosestDistance];
+  TaskLabel& dm = (*labels)[PretextTask::kDirectionOfMovement];
   const int k = options.range_gap_future_step;
-  labels->rg_valid = target.Valid(k) && other.Valid(k);
-  labels->rg = labels->rg_valid ? (target.At(k) - other.At(k)).norm() : 0.0;
+  rg.valid = target.Valid(k) && other.Valid(k);
+  rg.value = rg.valid ? (target.At(k) - other.At(k)).norm() : 0.0;
 
   int first = 0, last = 0;
   double min_d2 = 0.0;
@@ -21,25 +24,25 @@ void ComputeDistanceLabels(const FutureTrajectory& target, const FutureTrajector
     if (first == 0) first = t;
     last = t;
   }
-  labels->cd_valid = first > 0;
-  labels->cd_distance = labels->cd_valid ? std::sqrt(min_d2) : 0.0;
+  cd.valid = first > 0;
+  labels->cd_distance = cd.valid ? std::sqrt(min_d2) : 0.0;
   const double d = labels->cd_distance;
-  labels->cd = d <= options.cd_edge_near  ? 0
-               : d <= options.cd_edge_mid ? 1
-               : d <= options.cd_edge_far ? 2
-                                          : 3;
-  if (!labels->cd_valid) labels->cd = 0;
+  cd.value = d <= options.cd_edge_near  ? 0
+             : d <= options.cd_edge_mid ? 1
+             : d <= options.cd_edge_far ? 2
+                                        : 3;
+  if (!cd.valid) cd.value = 0;
 
-  labels->dm_valid = first > 0 && last > first;
-  if (labels->dm_valid) {
+  dm.valid = first > 0 && last > first;
+  if (dm.valid) {
     labels->dm_change =
         (target.At(last) - other.At(last)).norm() - (target.At(first) - other.At(first)).norm();
-    labels->dm = labels->dm_change >= options.dm_threshold    ? kDmReceding
-                 : labels->dm_change <= -options.dm_threshold ? kDmClosing
-                                                              : kDmSteady;
+    dm.value = labels->dm_change >= options.dm_threshold    ? kDmReceding
+               : labels->dm_change <= -options.dm_threshold ? kDmClosing
+                                                            : kDmSteady;
   } else {
     labels->dm_change = 0.0;
-    labels->dm = kDmSteady;
+    dm.value = kDmSteady;
   }
 }
 

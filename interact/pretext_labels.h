@@ -6,11 +6,14 @@
 //
 //   ssli::PretextLabels labels;
 //   ssli::ComputeDistanceLabels(target_future, other_future, options, &labels);
-//   labels.ti = ssli::TypeOfInteraction(intent, relation, approach, target_future,
-//                                       other_future, frame, options);
-//   labels.ti_valid = true;
+//   TaskLabel& ti = labels[PretextTask::kTypeOfInteraction];
+//   ti.value = static_cast<int>(ssli::TypeOfInteraction(intent, relation, approach,
+//                                                       target_future, other_future, frame,
+//                                                       options));
+//   ti.valid = true;
 #pragma once
 
+#include <array>
 #include <optional>
 
 #include <Eigen/Core>
@@ -18,21 +21,40 @@
 #include "interact/closest_approach.h"
 #include "interact/label_classes.h"
 #include "interact/label_options.h"
+#include "interact/pretext_tasks.h"
 #include "io/scene_tensors.h"
 
 namespace ssli {
 
+// One task's label of a pair.
+struct TaskLabel {
+  bool valid = false;  // false: masked (its steps are missing), never scored
+  double value = 0.0;  // LabelKind::kRegression: the target; kClass: the class id
+
+  int class_id() const { return static_cast<int>(value); }
+  // The class id as the task's class enum (e.g. Interaction for TI).
+  template <typename Enum>
+  Enum As() const {
+    return static_cast<Enum>(class_id());
+  }
+  bool operator==(const TaskLabel&) const = default;
+};
+
+// The labels of one pair, one per pretext task (interact/pretext_tasks.h):
+// RG ||p_T - p_j|| at future step 20 (t = 2 s), metres; CD 0: D <= 5,
+// 1: <= 10, 2: <= 15, 3: > 15; DM kDmReceding / kDmClosing / kDmSteady; TI
+// an Interaction. A label not yet computed holds its task's unset_value.
 struct PretextLabels {
-  bool rg_valid = false;
-  double rg = 0.0;  // ||p_T - p_j|| at future step 20 (t = 2 s), metres
-  bool cd_valid = false;
-  int cd = 0;                // 0: D <= 5, 1: <= 10, 2: <= 15, 3: > 15
+  PretextLabels() {
+    for (const PretextTaskInfo& task : kPretextTasks) (*this)[task.task].value = task.unset_value;
+  }
+  TaskLabel& operator[](PretextTask task) { return by_task[static_cast<int>(task)]; }
+  const TaskLabel& operator[](PretextTask task) const { return by_task[static_cast<int>(task)]; }
+  bool operator==(const PretextLabels&) const = default;
+
+  std::array<TaskLabel, kNumPretextTasks> by_task;
   double cd_distance = 0.0;  // D = min over common steps of ||p_T^t - p_j^t||
-  bool dm_valid = false;
-  int dm = kDmSteady;      // kDmReceding / kDmClosing / kDmSteady
-  double dm_change = 0.0;  // Dir = D(last common) - D(first common)
-  bool ti_valid = false;
-  Interaction ti = Interaction::kWeak;
+  double dm_change = 0.0;    // Dir = D(last common) - D(first common)
 };
 
 // RG (masked if either lacks the step), CD (masked with no common step) and

@@ -18,6 +18,14 @@ namespace {
 
 constexpr double kDegPerRad = 180.0 / std::numbers::pi;
 
+// docs/design.md §4: RG is kept for every candidate, the other labels only
+// for the pairs of A_T.
+void MaskPairOnlyLabels(PretextLabels* labels) {
+  for (const PretextTaskInfo& task : kPretextTasks) {
+    if (task.task != PretextTask::kRangeGap) (*labels)[task.task].valid = false;
+  }
+}
+
 // Adds the seconds since construction (or the last Lap) to a profile field
 // when profiling is on; costs one branch otherwise.
 class StageTimer {
@@ -246,7 +254,7 @@ bool LabelSceneInFrame(const Scene& scene, const VectorMap* map, const TargetFra
     ComputeDistanceLabels(target_future, futures[k], options, &c.labels);
     const bool interacting = c.d_min_exact && c.d_min < options.interaction_distance;
     if (!interacting) {
-      c.labels.cd_valid = c.labels.dm_valid = c.labels.ti_valid = false;
+      MaskPairOnlyLabels(&c.labels);
       continue;
     }
     // j's whole-track smoothing, only if a rule below needs it.
@@ -271,7 +279,7 @@ bool LabelSceneInFrame(const Scene& scene, const VectorMap* map, const TargetFra
     c.kept = !c.oncoming || IsLeftTurn(out.intent);
     if (!c.kept) {
       ++out.num_dropped_oncoming;
-      c.labels.cd_valid = c.labels.dm_valid = c.labels.ti_valid = false;
+      MaskPairOnlyLabels(&c.labels);
       continue;
     }
     ++out.num_kept;
@@ -285,9 +293,9 @@ bool LabelSceneInFrame(const Scene& scene, const VectorMap* map, const TargetFra
                             frame, map, corridors_ptr, options, &scratch);
       if (smooth_failed) return fail(smooth_error);
     }
-    c.labels.ti = TypeOfInteraction(out.intent, relation, approach[k], target_future, futures[k],
-                                    frame, options);
-    c.labels.ti_valid = true;
+    c.labels[PretextTask::kTypeOfInteraction].value = static_cast<int>(TypeOfInteraction(
+        out.intent, relation, approach[k], target_future, futures[k], frame, options));
+    c.labels[PretextTask::kTypeOfInteraction].valid = true;
   }
   timer.Lap(&out.profile.pairs);
   out.interactive = out.num_kept > 0;

@@ -22,6 +22,7 @@ class PretextClassCost final {
  public:
   static constexpr const char* kName = Task::kName;
   static constexpr int kNumClasses = Task::kNumClasses;
+  using Pair = ClassPair;
 
   // Every scored pair's mode is < num_modes and its label < kNumClasses.
   PretextClassCost(const std::vector<ClassPair>& pairs, int num_modes) : impl_(pairs, num_modes) {}

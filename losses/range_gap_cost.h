@@ -24,6 +24,7 @@ namespace ssli::losses {
 class RangeGapCost final {
  public:
   static constexpr const char* kName = "range_gap";
+  using Pair = RangeGapPair;
 
   // Every scored pair's mode is < num_modes.
   RangeGapCost(const std::vector<RangeGapPair>& pairs, int num_modes, double beta = kSmoothL1Beta)

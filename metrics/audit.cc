@@ -101,10 +101,18 @@ void ExplainPairs(const Scene& scene, const SceneLabels& labels, nlohmann::json*
                         {"t2", c.t2},
                         {"oncoming", c.oncoming},
                         {"kept", c.kept}};
-    j["RG"] = l.rg_valid ? nlohmann::json(l.rg) : nlohmann::json();
-    j["CD"] = l.cd_valid ? nlohmann::json(CdClassName(l.cd)) : nlohmann::json();
-    j["DM"] = l.dm_valid ? nlohmann::json(DmClassName(l.dm)) : nlohmann::json();
-    j["TI"] = l.ti_valid ? nlohmann::json(InteractionName(l.ti)) : nlohmann::json();
+    j["RG"] = l[PretextTask::kRangeGap].valid ? nlohmann::json(l[PretextTask::kRangeGap].value)
+                                              : nlohmann::json();
+    j["CD"] = l[PretextTask::kClosestDistance].valid
+                  ? nlohmann::json(CdClassName(l[PretextTask::kClosestDistance].class_id()))
+                  : nlohmann::json();
+    j["DM"] = l[PretextTask::kDirectionOfMovement].valid
+                  ? nlohmann::json(DmClassName(l[PretextTask::kDirectionOfMovement].class_id()))
+                  : nlohmann::json();
+    j["TI"] =
+        l[PretextTask::kTypeOfInteraction].valid
+            ? nlohmann::json(InteractionName(l[PretextTask::kTypeOfInteraction].As<Interaction>()))
+            : nlohmann::json();
     out->push_back(std::move(j));
   }
 }

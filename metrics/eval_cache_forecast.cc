@@ -65,7 +65,9 @@ bool ReadCachedSceneTruth(const CachedScene& cached, CachedSceneTruth* truth, st
                         " (the scene has rows 0.." + std::to_string(n - 1) + ", 0 = target)",
                     error);
       out.interacting.push_back(p.actor);
-      out.interacting_weak.push_back(!p.labels.ti_valid || p.labels.ti == Interaction::kWeak);
+      out.interacting_weak.push_back(!p.labels[PretextTask::kTypeOfInteraction].valid ||
+                                     p.labels[PretextTask::kTypeOfInteraction].As<Interaction>() ==
+                                         Interaction::kWeak);
     }
     if (labels.interactive != !out.interacting.empty())
       return Fail(t.name, "interaction labels: interactive flag disagrees with the kept pairs",

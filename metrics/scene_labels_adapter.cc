@@ -36,7 +36,9 @@ bool AttachSceneLabels(const Scene& scene, const SceneLabels& labels, SceneForec
     auto it = agent_of.find(id);
     if (it == agent_of.end()) return fail("interacting track '" + id + "' has no prediction");
     interacting.push_back(it->second);
-    weak.push_back(!c.labels.ti_valid || c.labels.ti == Interaction::kWeak);
+    weak.push_back(!c.labels[PretextTask::kTypeOfInteraction].valid ||
+                   c.labels[PretextTask::kTypeOfInteraction].As<Interaction>() ==
+                       Interaction::kWeak);
   }
   forecast->labels_available = true;
   forecast->interactive = !interacting.empty();

@@ -4,20 +4,6 @@
 
 namespace ssli::nets {
 
-const char* PretextTaskName(PretextTask task) {
-  switch (task) {
-    case PretextTask::kRangeGap:
-      return "rg";
-    case PretextTask::kClosestDistance:
-      return "cd";
-    case PretextTask::kDirectionOfMovement:
-      return "dm";
-    case PretextTask::kTypeOfInteraction:
-      return "ti";
-  }
-  return "?";
-}
-
 const char* TaskWeightingName(TaskWeighting weighting) {
   switch (weighting) {
     case TaskWeighting::kFixed:

@@ -13,15 +13,15 @@
 #include <string>
 #include <vector>
 
+#include "interact/pretext_tasks.h"
+
 namespace ssli::nets {
 
-// The four pretext tasks (SPEC §4/§5), in this order everywhere.
-enum class PretextTask : int { kRangeGap = 0, kClosestDistance, kDirectionOfMovement, kTypeOfInteraction };
-inline constexpr int kNumPretextTasks = 4;
-// Outputs per mode: RG regresses 1 value, CD / DM / TI classify into 4 / 3 / 5.
-inline constexpr int kPretextOutputs[kNumPretextTasks] = {1, 4, 3, 5};
-// "rg", "cd", "dm", "ti".
-const char* PretextTaskName(PretextTask task);
+// The pretext tasks are declared in interact/pretext_tasks.h (one head per
+// task, in table order); these names keep nets:: spellings working.
+using ::ssli::kNumPretextTasks;
+using ::ssli::PretextTask;
+using ::ssli::PretextTaskName;
 
 // How the pretext losses are weighted in the total (SPEC §6).
 enum class TaskWeighting : int {
@@ -54,7 +54,7 @@ struct NetConfig {
   double a2a_distance = 100.0;  // metres
   int num_modes = 6;            // K
   int future_steps = 30;        // T_c
-  std::array<bool, kNumPretextTasks> pretext = {false, false, false, false};
+  std::array<bool, kNumPretextTasks> pretext = {};  // a head per PretextTask
   int pretext_width = 128;      // residual blocks of the pretext heads
   // kUncertainty adds the task_weights block (one parameter per pretext
   // head) after all others, so the other parameters keep their offsets and

@@ -10,11 +10,12 @@
 namespace ssli::nets {
 
 const char* NetBlockName(NetBlock block) {
-  static const char* const kNames[kNumNetBlocks + 1] = {
-      "actor_net",  "map_net",    "m2a",        "a2a",         "header",
-      "pretext_rg", "pretext_cd", "pretext_dm", "pretext_ti", "task_weights"};
+  static const char* const kNames[kFirstPretextBlock] = {"actor_net", "map_net", "m2a", "a2a",
+                                                         "header"};
   CHECK(block >= 0 && block <= kTaskWeightsBlock) << "block " << static_cast<int>(block);
-  return kNames[block];
+  if (block < kFirstPretextBlock) return kNames[block];
+  if (block == kTaskWeightsBlock) return "task_weights";
+  return kPretextTasks[block - kFirstPretextBlock].head_block;
 }
 
 SsliNet::SsliNet(const NetConfig& config) : config_(config) {
@@ -46,11 +47,11 @@ SsliNet::SsliNet(const NetConfig& config) : config_(config) {
         header_.emplace(&layout_, "header", config_);
         break;
       default: {
-        const int task = b - kPretextRgBlock;
+        const int task = b - kFirstPretextBlock;
         if (config_.pretext[task]) {
           pretext_[task].emplace(&layout_, NetBlockName(static_cast<NetBlock>(b)),
                                  config_.actor_width, config_.pretext_width, config_.num_modes,
-                                 kPretextOutputs[task]);
+                                 kPretextTasks[task].outputs);
         }
       }
     }
@@ -69,8 +70,9 @@ SsliNet::SsliNet(const NetConfig& config) : config_(config) {
 }
 
 BlockMask SsliNet::PretextGradientMask() {
-  return BlockMask::Only({kA2ABlock, kPretextRgBlock, kPretextCdBlock, kPretextDmBlock,
-                          kPretextTiBlock, kTaskWeightsBlock});
+  BlockMask mask = BlockMask::Only({kA2ABlock, kTaskWeightsBlock});
+  for (const PretextTaskInfo& task : kPretextTasks) mask.Add(PretextHeadBlock(task.task));
+  return mask;
 }
 
 ParameterId SsliNet::task_log_variance(int task) const {
@@ -267,7 +269,7 @@ NetOutputs<T> SsliNet::Forward(const Parameters<T>& params, const SceneBatch& ba
   const RowIndex other_index = MakeRowIndex(tape, other, actors);
   for (int task = 0; task < kNumPretextTasks; ++task) {
     if (!pretext_[task]) continue;
-    typename Tape<T>::BlockScope scope(tape, kPretextRgBlock + task);
+    typename Tape<T>::BlockScope scope(tape, PretextHeadBlock(TaskAt(task)));
     out.pretext[task] =
         pretext_[task]->Forward(params, features, target_index, other_index, distance);
   }

@@ -49,16 +49,17 @@ enum NetBlock : int {
   kM2ABlock,
   kA2ABlock,
   kHeaderBlock,
-  kPretextRgBlock,  // kPretextRgBlock + task for PretextTask `task`
-  kPretextCdBlock,
-  kPretextDmBlock,
-  kPretextTiBlock,
-  kNumNetBlocks,  // the blocks every net has
+  kFirstPretextBlock,  // one head block per PretextTask, in table order: PretextHeadBlock()
+  kNumNetBlocks = kFirstPretextBlock + kNumPretextTasks,  // the blocks every net has
   // The learned log-variances s_t (NetConfig::task_weighting =
   // kUncertainty): "task_weights.rg", ... one 1 x 1 parameter per pretext
   // head, initialised to 0 (weight exp(-s_t) = 1). Only such nets have it.
   kTaskWeightsBlock = kNumNetBlocks,
 };
+// The parameter block of `task`'s head (named by its table row's head_block).
+constexpr NetBlock PretextHeadBlock(PretextTask task) {
+  return static_cast<NetBlock>(kFirstPretextBlock + static_cast<int>(task));
+}
 // "actor_net", "map_net", "m2a", "a2a", "header", "pretext_rg", ...,
 // "task_weights".
 const char* NetBlockName(NetBlock block);
@@ -87,7 +88,7 @@ struct NetOutputs {
   Var<T> actor_features;  // (N, actor_width): A2A output (M2A output without A2A)
   Var<T> reg;             // (N, K*T*2), see HeaderOutputs
   Var<T> cls;             // (N, K)
-  // Per PretextTask: (P, K * kPretextOutputs[task]), mode k at columns
+  // Per PretextTask: (P, K * TaskInfo(task).outputs), mode k at columns
   // [k * outputs, (k+1) * outputs); invalid when the task is off.
   std::array<Var<T>, kNumPretextTasks> pretext;
 };

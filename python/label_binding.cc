@@ -52,10 +52,17 @@ py::dict Label(const Scene& scene, const VectorMap* map, const std::string& fram
     d_min.mutable_data()[i] = c.d_min_exact ? c.d_min : kNaN;
     oncoming.mutable_data()[i] = c.oncoming;
     kept.mutable_data()[i] = c.kept;
-    rg.mutable_data()[i] = l.rg_valid ? l.rg : kNaN;
-    cd.mutable_data()[i] = l.cd_valid ? static_cast<int8_t>(l.cd) : int8_t{-1};
-    dm.mutable_data()[i] = l.dm_valid ? static_cast<int8_t>(l.dm) : int8_t{-1};
-    ti.mutable_data()[i] = l.ti_valid ? static_cast<int8_t>(l.ti) : int8_t{-1};
+    rg.mutable_data()[i] = l[PretextTask::kRangeGap].valid ? l[PretextTask::kRangeGap].value : kNaN;
+    cd.mutable_data()[i] = l[PretextTask::kClosestDistance].valid
+                               ? static_cast<int8_t>(l[PretextTask::kClosestDistance].class_id())
+                               : int8_t{-1};
+    dm.mutable_data()[i] =
+        l[PretextTask::kDirectionOfMovement].valid
+            ? static_cast<int8_t>(l[PretextTask::kDirectionOfMovement].class_id())
+            : int8_t{-1};
+    ti.mutable_data()[i] = l[PretextTask::kTypeOfInteraction].valid
+                               ? static_cast<int8_t>(l[PretextTask::kTypeOfInteraction].class_id())
+                               : int8_t{-1};
   }
   py::dict table;
   table["scene"] = std::vector<std::string>(n, scene.name);

@@ -19,6 +19,7 @@ namespace ssli::solver {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+using losses::kNumMainLossTerms;
 using nets::Var;
 
 double SecondsSince(Clock::time_point start) {
@@ -41,22 +42,24 @@ NetObjective::NetObjective(const nets::SsliNet* net, const DatasetCacheReader* c
   std::string error;
   CHECK(options_.weights.IsValid(&error)) << error;
   const auto& names = losses::CostTermNames();
-  term_names_ = {names[0], names[1]};
-  term_tasks_ = {-1, -1};
-  for (int task = 0; task < nets::kNumPretextTasks; ++task) {
+  for (int t = 0; t < kNumMainLossTerms; ++t) {
+    term_names_.push_back(names[t]);
+    term_tasks_.push_back(-1);
+  }
+  for (const PretextTaskInfo& info : kPretextTasks) {
+    const int task = static_cast<int>(info.task);
     if (!options_.weights.enabled[task]) continue;
     CHECK(net_->config().pretext[task])
-        << "pretext task " << nets::PretextTaskName(static_cast<nets::PretextTask>(task))
+        << "pretext task " << info.short_name
         << " is enabled in the loss but the network has no head for it";
-    term_names_.push_back(names[2 + task]);
+    term_names_.push_back(names[losses::PretextTermIndex(info.task)]);
     term_tasks_.push_back(task);
     any_pretext_ = true;
   }
   num_loss_terms_ = static_cast<int>(term_names_.size());
   if (net_->has_task_weights()) {
-    for (int t = 2; t < num_loss_terms_; ++t) {
-      term_names_.push_back(std::string("weight_") +
-                            nets::PretextTaskName(static_cast<nets::PretextTask>(term_tasks_[t])));
+    for (int t = kNumMainLossTerms; t < num_loss_terms_; ++t) {
+      term_names_.push_back(std::string("weight_") + kPretextTasks[term_tasks_[t]].short_name);
     }
   }
   blocks_ = NetParameterBlocks(*net_);
@@ -108,7 +111,7 @@ bool NetObjective::EvaluateTerms(std::span<const int64_t> samples, const float* 
   const nets::NetOutputs<float> out =
       net_->Forward(params_, batch_.batch(), batch_.pairs(), &tape_);
   bool finite = AllFinite(out.reg) && AllFinite(out.cls);
-  for (int t = 2; t < static_cast<int>(term_tasks_.size()); ++t) {
+  for (int t = kNumMainLossTerms; t < static_cast<int>(term_tasks_.size()); ++t) {
     finite = finite && AllFinite(out.pretext[term_tasks_[t]]);
   }
   if (!finite) {
@@ -116,7 +119,8 @@ bool NetObjective::EvaluateTerms(std::span<const int64_t> samples, const float* 
     return false;
   }
   const int num_modes = net_->config().num_modes;
-  Var<float> main_terms[2];
+  Var<float> main_terms[kNumMainLossTerms];
+  static_assert(kNumMainLossTerms == 2, "the main loss is regression + confidence");
   main_terms[0] = losses::TrajectoryRegressionLoss(out.reg, truth, num_modes);
   main_terms[1] = losses::ModeConfidenceLoss(out.reg, out.cls, truth, num_modes);
   std::vector<nets::PretextTerm<float>> pretext_terms;
@@ -124,7 +128,7 @@ bool NetObjective::EvaluateTerms(std::span<const int64_t> samples, const float* 
     // SPEC §6: the target's k* selects which of the K pretext outputs is scored.
     const std::vector<losses::BestMode> best =
         losses::FindBestModes(truth, num_modes, out.reg.value());
-    for (int t = 2; t < num_loss_terms_; ++t) {
+    for (int t = kNumMainLossTerms; t < num_loss_terms_; ++t) {
       nets::PretextTerm<float> term;
       term.task = term_tasks_[t];
       term.lambda = options_.weights.lambda[term.task];
@@ -145,7 +149,7 @@ bool NetObjective::EvaluateTerms(std::span<const int64_t> samples, const float* 
       evaluation->terms.push_back(net_->TaskWeight(params_, term.task));
     }
   } else {
-    std::array<double, losses::kNumPretextCosts> pretext_values = {0, 0, 0, 0};
+    std::array<double, kNumPretextTasks> pretext_values = {};
     for (const nets::PretextTerm<float>& term : pretext_terms) {
       pretext_values[term.task] = term.loss.value()[0];
     }
@@ -160,8 +164,8 @@ bool NetObjective::EvaluateTerms(std::span<const int64_t> samples, const float* 
   start = Clock::now();
   params_.ZeroGradients();
   std::vector<nets::PretextTerm<float>> swept_pretext;
-  for (int t = 2; t < num_loss_terms_; ++t) {
-    if (gradient_terms[t]) swept_pretext.push_back(pretext_terms[t - 2]);
+  for (int t = kNumMainLossTerms; t < num_loss_terms_; ++t) {
+    if (gradient_terms[t]) swept_pretext.push_back(pretext_terms[t - kNumMainLossTerms]);
   }
   if (!swept_pretext.empty()) {
     net_->BackwardPretext(&params_, std::span<const nets::PretextTerm<float>>(swept_pretext),
@@ -174,7 +178,7 @@ bool NetObjective::EvaluateTerms(std::span<const int64_t> samples, const float* 
     }
   }
   std::vector<Var<float>> main_parts;
-  for (int t = 0; t < 2; ++t) {
+  for (int t = 0; t < kNumMainLossTerms; ++t) {
     if (gradient_terms[t] && main_terms[t].requires_grad()) main_parts.push_back(main_terms[t]);
   }
   if (const Var<float> main = SumOf(main_parts); main.valid()) tape_.Backward(main);

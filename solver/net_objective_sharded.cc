@@ -30,6 +30,7 @@ namespace ssli::solver {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+using losses::kNumMainLossTerms;
 using nets::Var;
 
 double SecondsSince(Clock::time_point start) {
@@ -98,7 +99,9 @@ bool NetObjective::EvaluateSharded(std::span<const int64_t> samples, const float
     const LabeledBatch& batch = *shard_batches_[active[a]];
     const nets::NetOutputs<float>& out = step_->outputs(static_cast<int>(a));
     bool finite = AllFinite(out.reg) && AllFinite(out.cls);
-    for (int t = 2; t < num_terms; ++t) finite = finite && AllFinite(out.pretext[term_tasks_[t]]);
+    for (int t = kNumMainLossTerms; t < num_terms; ++t) {
+      finite = finite && AllFinite(out.pretext[term_tasks_[t]]);
+    }
     double* row = &stats[active[a] * stride];
     row[0] = finite ? 1.0 : 0.0;
     if (!finite) continue;
@@ -114,7 +117,7 @@ bool NetObjective::EvaluateSharded(std::span<const int64_t> samples, const float
     if (any_pretext_) {
       const std::vector<losses::BestMode> best =
           losses::FindBestModes(truth, num_modes, out.reg.value());
-      for (int t = 2; t < num_terms; ++t) {
+      for (int t = kNumMainLossTerms; t < num_terms; ++t) {
         bool scored = false;
         int64_t targets = 0;
         shard[t].loss = PretextLoss(term_tasks_[t], out.pretext[term_tasks_[t]], batch.pairs(),
@@ -155,10 +158,10 @@ bool NetObjective::EvaluateSharded(std::span<const int64_t> samples, const float
   }
   // Reported terms and total, as in the single-tape pass.
   evaluation->terms = {values[0], values[1]};
-  std::array<double, losses::kNumPretextCosts> pretext_values = {0, 0, 0, 0};
+  std::array<double, kNumPretextTasks> pretext_values = {};
   double pretext_total = 0;
   std::vector<double> task_weights(num_terms, 1.0);
-  for (int t = 2; t < num_terms; ++t) {
+  for (int t = kNumMainLossTerms; t < num_terms; ++t) {
     const int task = term_tasks_[t];
     const double lambda = options_.weights.lambda[task];
     pretext_values[task] = values[t];
@@ -173,7 +176,8 @@ bool NetObjective::EvaluateSharded(std::span<const int64_t> samples, const float
   }
   if (net_->has_task_weights()) {
     evaluation->total = values[0] + values[1] + pretext_total;
-    for (int t = 2; t < num_terms; ++t) evaluation->terms.push_back(task_weights[t]);
+    for (int t = kNumMainLossTerms; t < num_terms; ++t)
+      evaluation->terms.push_back(task_weights[t]);
   } else {
     evaluation->total = losses::TotalLoss(options_.weights, values[0], values[1], pretext_values);
   }
@@ -195,7 +199,7 @@ bool NetObjective::EvaluateSharded(std::span<const int64_t> samples, const float
       const double* row = &all[(static_cast<int64_t>(rank) * local + active[a]) * stride];
       auto share = [&](int t) { return static_cast<float>(row[1 + 2 * t] / totals[t]); };
       Var<float> sweep;
-      for (int t = 2; t < num_terms; ++t) {
+      for (int t = kNumMainLossTerms; t < num_terms; ++t) {
         if (!gradient_terms[t] || !shard[t].loss.requires_grad() || row[1 + 2 * t] == 0) continue;
         const double seed = task_weights[t] * options_.weights.lambda[term_tasks_[t]];
         const Var<float> part = nets::Scale(shard[t].loss, static_cast<float>(seed) * share(t));
@@ -204,7 +208,7 @@ bool NetObjective::EvaluateSharded(std::span<const int64_t> samples, const float
       if (sweep.valid()) step_->tape(a).Backward(sweep, nets::SsliNet::PretextGradientMask());
       if (norms) shard_pretext_gradients_[a] = step_->gradient(a);
       Var<float> main;
-      for (int t = 0; t < 2; ++t) {
+      for (int t = 0; t < kNumMainLossTerms; ++t) {
         if (!gradient_terms[t] || !shard[t].loss.requires_grad() || row[1 + 2 * t] == 0) continue;
         const Var<float> part = nets::Scale(shard[t].loss, share(t));
         main = main.valid() ? nets::Add(main, part) : part;
@@ -234,7 +238,7 @@ bool NetObjective::EvaluateSharded(std::span<const int64_t> samples, const float
     }
   }
   if (net_->has_task_weights()) {
-    for (int t = 2; t < num_terms; ++t) {
+    for (int t = kNumMainLossTerms; t < num_terms; ++t) {
       if (!gradient_terms[t] || totals[t] == 0) continue;
       const int task = term_tasks_[t];
       const double d = 1.0 - task_weights[t] * options_.weights.lambda[task] * values[t];

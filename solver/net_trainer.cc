@@ -1,6 +1,5 @@
 #include "solver/net_trainer.h"
 
-#include <glog/logging.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -11,9 +10,12 @@
 #include <iostream>
 #include <limits>
 #include <memory>
-#include <nlohmann/json.hpp>
 #include <vector>
 
+#include <glog/logging.h>
+#include <nlohmann/json.hpp>
+
+#include "interact/pretext_tasks.h"
 #include "io/atomic_file.h"
 #include "io/output_files.h"
 #include "io/output_lock.h"
@@ -207,10 +209,9 @@ class ProgressCallback final : public IterationCallback {
   static const char* ShortName(const std::string& term) {
     if (term == "trajectory_regression") return "reg";
     if (term == "mode_confidence") return "cls";
-    if (term == "range_gap") return "rg";
-    if (term == "closest_distance") return "cd";
-    if (term == "direction_of_movement") return "dm";
-    if (term == "interaction_type") return "ti";
+    for (const PretextTaskInfo& task : kPretextTasks) {
+      if (term == task.cost_name) return task.short_name;
+    }
     return term.c_str();
   }
 
@@ -383,7 +384,8 @@ bool CheckRunDirectory(const NetTrainingOptions& o, bool has_last, const std::st
         !CheckResumable(resumed->options_json, options_json, last_path, error)) {
       return false;
     }
-    if (o.solver == "adam" && !resumed->state.initialized && resumed->state.iteration > 0) {
+    if (o.solver == TrainingSolver::kAdam && !resumed->state.initialized &&
+        resumed->state.iteration > 0) {
       *error = last_path +
                ": written by the LBFGS solver, it holds no Adam "
                "state to continue (resume it "
@@ -391,7 +393,7 @@ bool CheckRunDirectory(const NetTrainingOptions& o, bool has_last, const std::st
       return false;
     }
     // A run that already did every planned step: nothing to do.
-    *already_complete = o.solver == "adam" &&
+    *already_complete = o.solver == TrainingSolver::kAdam &&
                         resumed->state.iteration >= PlannedAdamSteps(o.adam, train_scenes);
   } else if (has_last && !o.overwrite) {
     *error = o.run_dir +
@@ -419,15 +421,14 @@ bool NetTrainingOptions::IsValid(std::string* error) const {
   if (run_dir.empty()) return fail("no run directory (--out)");
   if (!net.IsValid(error)) return false;
   if (!weights.IsValid(error)) return false;
-  for (int t = 0; t < nets::kNumPretextTasks; ++t) {
+  for (int t = 0; t < kNumPretextTasks; ++t) {
     if (weights.enabled[t] && !net.pretext[t]) {
-      return fail(std::string("pretext task ") +
-                  nets::PretextTaskName(static_cast<nets::PretextTask>(t)) +
+      return fail(std::string("pretext task ") + kPretextTasks[t].short_name +
                   " is trained but the network has no head for it");
     }
   }
-  if (solver != "adam" && solver != "lbfgs") {
-    return fail("solver '" + solver + "': must be adam or lbfgs");
+  if (!IsKnownTrainingSolver(solver)) {
+    return fail("solver " + std::to_string(static_cast<int>(solver)) + ": must be adam or lbfgs");
   }
   if (!adam.IsValid(error)) return false;
   if (!adam.callbacks.empty())
@@ -456,11 +457,11 @@ std::string NetTrainingOptionsToJson(const NetTrainingOptions& o, const CacheSca
   j["train_cache"] = o.train_cache;
   j["val_cache"] = o.val_cache;
   j["run_dir"] = o.run_dir;
-  j["solver"] = o.solver;
+  j["solver"] = TrainingSolverName(o.solver);
   j["net"] = Json::parse(NetConfigToJson(o.net));
   Json enabled, lambda;
-  for (int t = 0; t < nets::kNumPretextTasks; ++t) {
-    const char* name = nets::PretextTaskName(static_cast<nets::PretextTask>(t));
+  for (int t = 0; t < kNumPretextTasks; ++t) {
+    const char* name = kPretextTasks[t].short_name;
     enabled[name] = o.weights.enabled[t];
     lambda[name] = o.weights.lambda[t];
   }
@@ -499,7 +500,7 @@ bool TrainNetwork(const NetTrainingOptions& o, NetTrainingResult* result, std::s
   const bool root = ranks.is_root();
   const double communication_start = ranks.communication_seconds();
   const int64_t bytes_start = ranks.bytes_sent();
-  const bool lbfgs = o.solver == "lbfgs";
+  const bool lbfgs = o.solver == TrainingSolver::kLbfgs;
   if (lbfgs && ranks.size() > 1) {
     *error = "--solver=lbfgs runs in one process, not under mpirun (" +
              std::to_string(ranks.size()) + " ranks)";
@@ -709,7 +710,8 @@ bool TrainNetwork(const NetTrainingOptions& o, NetTrainingResult* result, std::s
       !root || (WriteSolverReport(o.run_dir + "/solver_report.txt",
                                   result->ran_lbfgs ? nullptr : &result->summary,
                                   result->ran_lbfgs ? &result->lbfgs : nullptr, error) &&
-                WriteRunSummary(o.run_dir + "/run_summary.json", *result, o.solver, error));
+                WriteRunSummary(o.run_dir + "/run_summary.json", *result,
+                                TrainingSolverName(o.solver), error));
   return ranks.ExchangeStatus(reported, error);
 }
 

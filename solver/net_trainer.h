@@ -55,6 +55,7 @@
 #include "solver/net_objective.h"
 #include "solver/rank_group.h"
 #include "solver/target_metrics.h"
+#include "solver/training_solver.h"
 #include "solver/training_summary.h"
 
 namespace ssli::solver {
@@ -73,11 +74,11 @@ struct NetTrainingOptions {
   nets::NetConfig net;
   losses::LossWeights weights;
 
-  // "adam" (epochs of shuffled batches) or "lbfgs" (Ceres LBFGS on one fixed
+  // Adam (epochs of shuffled batches) or LBFGS (Ceres LBFGS on one fixed
   // batch of lbfgs_batch_size scenes drawn with the seed; for fine-tuning,
   // e.g. resuming an Adam run with solver lbfgs). An LBFGS checkpoint holds
   // no Adam state, so only LBFGS can resume it.
-  std::string solver = "adam";
+  TrainingSolver solver = TrainingSolver::kAdam;
   // Learning rates, batch size, epochs, max_iterations, seed (also the
   // parameter initialisation's), decay point. `callbacks` must be empty:
   // the trainer installs its own.

@@ -4,20 +4,25 @@
 
 namespace ssli::solver {
 
-bool ParsePretextTasks(const std::string& spec, std::array<bool, 4>* tasks, std::string* error) {
-  std::array<bool, 4> parsed = {false, false, false, false};
+bool ParsePretextTasks(const std::string& spec, std::array<bool, kNumPretextTasks>* tasks,
+                       std::string* error) {
+  std::array<bool, kNumPretextTasks> parsed = {};
   if (spec == "all") {
-    parsed = {true, true, true, true};
+    parsed.fill(true);
   } else if (!spec.empty() && spec != "none") {
     std::stringstream in(spec);
     for (std::string item; std::getline(in, item, ',');) {
       int task = -1;
-      for (int t = 0; t < nets::kNumPretextTasks; ++t) {
-        if (item == nets::PretextTaskName(static_cast<nets::PretextTask>(t))) task = t;
+      for (int t = 0; t < kNumPretextTasks; ++t) {
+        if (item == kPretextTasks[t].short_name) task = t;
       }
       if (task < 0) {
+        std::string names;
+        for (const PretextTaskInfo& info : kPretextTasks) {
+          names += std::string(names.empty() ? "" : ", ") + info.short_name;
+        }
         *error = "pretext '" + spec + "': unknown task '" + item +
-                 "' (use none, all, or a comma list of rg, cd, dm, ti)";
+                 "' (use none, all, or a comma list of " + names + ")";
         return false;
       }
       if (parsed[task]) {
@@ -48,9 +53,9 @@ bool MakeNetVariant(const std::string& variant, const std::string& pretext,
     *error = "variant '" + variant + "': must be baseline or no_a2a";
     return false;
   }
-  std::array<bool, 4> tasks;
+  std::array<bool, kNumPretextTasks> tasks;
   if (!ParsePretextTasks(pretext, &tasks, error)) return false;
-  if (weighting != nets::TaskWeighting::kFixed && tasks == std::array<bool, 4>{}) {
+  if (weighting != nets::TaskWeighting::kFixed && tasks == std::array<bool, kNumPretextTasks>{}) {
     *error = "task weighting '" + task_weighting + "' learns the pretext tasks' weights: it needs "
              "--pretext with at least one task (pretext is '" + pretext + "')";
     return false;

@@ -19,9 +19,11 @@
 
 namespace ssli::solver {
 
-// "none" (or empty), "all", or a comma list of rg / cd / dm / ti (no
-// repeats) into per-task flags in PretextTask order. False with a message.
-bool ParsePretextTasks(const std::string& spec, std::array<bool, 4>* tasks, std::string* error);
+// "none" (or empty), "all", or a comma list of the tasks' short names
+// (rg / cd / dm / ti, interact/pretext_tasks.h; no repeats) into per-task
+// flags in PretextTask order. False with a message.
+bool ParsePretextTasks(const std::string& spec, std::array<bool, kNumPretextTasks>* tasks,
+                       std::string* error);
 
 // Sets config->use_a2a from `variant` (baseline: A2A; no_a2a: without) and
 // the pretext heads plus weights->enabled from `pretext`; other fields are

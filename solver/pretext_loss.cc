@@ -2,6 +2,7 @@
 
 #include <set>
 
+#include "losses/pretext_costs.h"
 #include "losses/pretext_pair.h"
 #include "losses/tape_losses.h"
 
@@ -24,36 +25,17 @@ Var<float> PretextLoss(int task, const Var<float>& output,
     if (scored_targets != nullptr) *scored_targets = static_cast<int64_t>(targets.size());
     return !targets.empty();
   };
-  if (task == static_cast<int>(nets::PretextTask::kRangeGap)) {
-    std::vector<losses::RangeGapPair> scored(pairs.size());
-    for (size_t p = 0; p < pairs.size(); ++p) {
-      scored[p] = {pairs[p].target, best[pairs[p].target].mode, labels[p].rg_valid, labels[p].rg};
-    }
+  const PretextTaskInfo& info = kPretextTasks[task];
+  if (info.label_kind == LabelKind::kRegression) {
+    const std::vector<losses::RangeGapPair> scored =
+        losses::TaskPairs<losses::RangeGapPair>(info.task, pairs, labels, best);
     *any_scored = scored_somewhere(scored);
     return losses::RangeGapLoss(output, scored, num_modes);
   }
-  std::vector<losses::ClassPair> scored(pairs.size());
-  for (size_t p = 0; p < pairs.size(); ++p) {
-    const PretextLabels& l = labels[p];
-    losses::ClassPair& c = scored[p];
-    c.target = pairs[p].target;
-    c.mode = best[pairs[p].target].mode;
-    switch (static_cast<nets::PretextTask>(task)) {
-      case nets::PretextTask::kClosestDistance:
-        c.valid = l.cd_valid;
-        c.label = l.cd;
-        break;
-      case nets::PretextTask::kDirectionOfMovement:
-        c.valid = l.dm_valid;
-        c.label = l.dm;
-        break;
-      default:
-        c.valid = l.ti_valid;
-        c.label = static_cast<int>(l.ti);
-    }
-  }
+  const std::vector<losses::ClassPair> scored =
+      losses::TaskPairs<losses::ClassPair>(info.task, pairs, labels, best);
   *any_scored = scored_somewhere(scored);
-  return losses::PretextClassLoss(output, scored, num_modes, nets::kPretextOutputs[task]);
+  return losses::PretextClassLoss(output, scored, num_modes, info.outputs);
 }
 
 }  // namespace ssli::solver

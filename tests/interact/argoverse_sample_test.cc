@@ -144,13 +144,22 @@ TEST(ArgoverseSampleTest, MapFreeLabelsMatchTheIndependentLabeler) {
       EXPECT_EQ(c.t2, w.t2);
       EXPECT_EQ(c.oncoming, w.oncoming == 1);
       EXPECT_EQ(c.kept, w.kept == 1);
-      EXPECT_EQ(c.labels.rg_valid, w.rg >= 0);
+      EXPECT_EQ(c.labels[PretextTask::kRangeGap].valid, w.rg >= 0);
       if (w.rg >= 0) {
-        EXPECT_NEAR(c.labels.rg, w.rg, 1e-9);
+        EXPECT_NEAR(c.labels[PretextTask::kRangeGap].value, w.rg, 1e-9);
       }
-      EXPECT_EQ(c.labels.cd_valid ? c.labels.cd : -1, w.cd);
-      EXPECT_EQ(c.labels.dm_valid ? c.labels.dm : -1, w.dm);
-      EXPECT_EQ(c.labels.ti_valid ? static_cast<int>(c.labels.ti) : -1, w.ti);
+      EXPECT_EQ(c.labels[PretextTask::kClosestDistance].valid
+                    ? c.labels[PretextTask::kClosestDistance].class_id()
+                    : -1,
+                w.cd);
+      EXPECT_EQ(c.labels[PretextTask::kDirectionOfMovement].valid
+                    ? c.labels[PretextTask::kDirectionOfMovement].class_id()
+                    : -1,
+                w.dm);
+      EXPECT_EQ(c.labels[PretextTask::kTypeOfInteraction].valid
+                    ? c.labels[PretextTask::kTypeOfInteraction].class_id()
+                    : -1,
+                w.ti);
       kept += c.kept;
     }
   }

@@ -1,5 +1,7 @@
 #include "interact/interaction_section.h"
 
+#include <cstring>
+
 #include <gtest/gtest.h>
 
 namespace ssli {
@@ -17,13 +19,16 @@ InteractionSection Sample() {
   kept.t2 = 1;
   kept.oncoming = true;
   kept.kept = true;
-  kept.labels.rg_valid = kept.labels.cd_valid = kept.labels.dm_valid = kept.labels.ti_valid = true;
-  kept.labels.rg = 7.5;
-  kept.labels.cd = 3;
+  kept.labels[PretextTask::kRangeGap].valid = kept.labels[PretextTask::kClosestDistance].valid =
+      kept.labels[PretextTask::kDirectionOfMovement].valid =
+          kept.labels[PretextTask::kTypeOfInteraction].valid = true;
+  kept.labels[PretextTask::kRangeGap].value = 7.5;
+  kept.labels[PretextTask::kClosestDistance].value = 3;
   kept.labels.cd_distance = 16.0;
-  kept.labels.dm = kDmClosing;
+  kept.labels[PretextTask::kDirectionOfMovement].value = kDmClosing;
   kept.labels.dm_change = -2.0;
-  kept.labels.ti = Interaction::kLeftTurnFollow;
+  kept.labels[PretextTask::kTypeOfInteraction].value =
+      static_cast<int>(Interaction::kLeftTurnFollow);
   InteractionPair far;
   far.actor = 7;
   far.d_min = 42.0;
@@ -42,6 +47,34 @@ TEST(InteractionSectionTest, RoundTripsExactly) {
   InteractionSection empty;
   ASSERT_TRUE(DecodeInteractionSection(EncodeInteractionSection(empty), &back, &error));
   EXPECT_EQ(back, empty);
+}
+
+// The pair layout is a file format: written from the task table, it must
+// stay byte for byte what caches hold (docs/design.md §4).
+TEST(InteractionSectionTest, PairBytesKeepTheCacheLayout) {
+  const std::string bytes = EncodeInteractionSection(Sample());
+  const size_t pair = 7;  // version, intent, interactive, uint32 count
+  int32_t actor = 0;
+  std::memcpy(&actor, bytes.data() + pair, 4);
+  EXPECT_EQ(actor, 3);
+  EXPECT_EQ(static_cast<uint8_t>(bytes[pair + 4]), 1 | 2 | 4 | 8 | 16 | 32 | 64);  // all flags
+  EXPECT_EQ(bytes[pair + 5], 30);                                                  // t1
+  EXPECT_EQ(bytes[pair + 6], 1);                                                   // t2
+  EXPECT_EQ(bytes[pair + 7], 3);                                                   // cd class
+  EXPECT_EQ(bytes[pair + 8], kDmClosing);                                          // dm class
+  EXPECT_EQ(bytes[pair + 9], 3);  // ti: left-turn-follow
+  double d[4];
+  std::memcpy(d, bytes.data() + pair + 10, sizeof d);
+  EXPECT_EQ(d[0], 1.25);  // d_min
+  EXPECT_EQ(d[1], 7.5);   // rg
+  EXPECT_EQ(d[2], 16.0);  // cd_distance
+  EXPECT_EQ(d[3], -2.0);  // dm_change
+  // The far pair: nothing valid, DM steady and TI weak as never computed.
+  const size_t far = pair + 42;
+  EXPECT_EQ(bytes[far + 4], 0);
+  EXPECT_EQ(bytes[far + 7], 0);
+  EXPECT_EQ(bytes[far + 8], kDmSteady);
+  EXPECT_EQ(bytes[far + 9], static_cast<int>(Interaction::kWeak));
 }
 
 TEST(InteractionSectionTest, RejectsTruncatedAndMalformedBytes) {

@@ -117,7 +117,8 @@ TEST_F(LabelingCollectorTest, LabelsCachesAndReports) {
       const InteractionPair& p = section.pairs[1];
       EXPECT_EQ(cached.tensors.track_id[p.actor], "00000000-0000-0000-0000-000000043093");
       EXPECT_NEAR(p.d_min, 0.3854192056, 1e-9);
-      EXPECT_EQ(p.labels.ti, Interaction::kCloseFollow);
+      EXPECT_EQ(p.labels[PretextTask::kTypeOfInteraction].As<Interaction>(),
+                Interaction::kCloseFollow);
     }
   }
   EXPECT_EQ(kept, 7);

@@ -47,9 +47,9 @@ TEST(ClosestDistanceClassTest, BinEdgesBelongToTheLowerClass) {
                {40.0, 3}};
   for (const auto& c : cases) {
     const PretextLabels l = DistanceLabels(t, Beside([&](int) { return c.d; }));
-    ASSERT_TRUE(l.cd_valid);
+    ASSERT_TRUE(l[PretextTask::kClosestDistance].valid);
     EXPECT_EQ(l.cd_distance, c.d);
-    EXPECT_EQ(l.cd, c.cd) << "D = " << c.d;
+    EXPECT_EQ(l[PretextTask::kClosestDistance].class_id(), c.cd) << "D = " << c.d;
   }
 }
 
@@ -60,15 +60,15 @@ TEST(ClosestDistanceClassTest, UsesOnlyCommonStepsAndMasksWithoutThem) {
       "T", [](int s) { return Eigen::Vector2d(s - kNowStep, 0.0); }, 0, 35);
   const FutureTrajectory t_short = FutureTrajectory::FromTrack(partial);  // k = 1..16
   const PretextLabels l = DistanceLabels(t_short, Beside([](int k) { return 20.0 - k; }));
-  EXPECT_TRUE(l.cd_valid);
+  EXPECT_TRUE(l[PretextTask::kClosestDistance].valid);
   EXPECT_EQ(l.cd_distance, 4.0);  // k = 16: |20 - 16|
-  EXPECT_EQ(l.cd, 0);
+  EXPECT_EQ(l[PretextTask::kClosestDistance].class_id(), 0);
   // No common step: masked.
   const FutureTrajectory late = Beside([](int) { return 1.0; }, 40, 49);  // k = 21..30
   const PretextLabels masked = DistanceLabels(t_short, late);
-  EXPECT_FALSE(masked.cd_valid);
-  EXPECT_FALSE(masked.dm_valid);
-  EXPECT_FALSE(masked.rg_valid);
+  EXPECT_FALSE(masked[PretextTask::kClosestDistance].valid);
+  EXPECT_FALSE(masked[PretextTask::kDirectionOfMovement].valid);
+  EXPECT_FALSE(masked[PretextTask::kRangeGap].valid);
 }
 
 TEST(DirectionOfMovementTest, ThresholdsAtExactlyPlusMinusTwo) {
@@ -84,9 +84,9 @@ TEST(DirectionOfMovementTest, ThresholdsAtExactlyPlusMinusTwo) {
                {5, 3.001, kDmSteady}, {4, 4, kDmSteady},  {1, 30, kDmReceding}};
   for (const auto& c : cases) {
     const PretextLabels l = DistanceLabels(t, Beside(ramp(c.first, c.last)));
-    ASSERT_TRUE(l.dm_valid);
+    ASSERT_TRUE(l[PretextTask::kDirectionOfMovement].valid);
     EXPECT_DOUBLE_EQ(l.dm_change, c.last - c.first);
-    EXPECT_EQ(l.dm, c.dm) << c.first << " -> " << c.last;
+    EXPECT_EQ(l[PretextTask::kDirectionOfMovement].class_id(), c.dm) << c.first << " -> " << c.last;
   }
 }
 
@@ -97,27 +97,27 @@ TEST(DirectionOfMovementTest, UsesFirstAndLastCommonStepsAndNeedsTwo) {
       DistanceLabels(t, Beside([](int k) { return k == 5    ? 10.0
                                                   : k == 12 ? 6.0
                                                             : 8.0; }, 24, 31));
-  ASSERT_TRUE(l.dm_valid);
+  ASSERT_TRUE(l[PretextTask::kDirectionOfMovement].valid);
   EXPECT_EQ(l.dm_change, -4.0);
-  EXPECT_EQ(l.dm, kDmClosing);
+  EXPECT_EQ(l[PretextTask::kDirectionOfMovement].class_id(), kDmClosing);
   const PretextLabels one = DistanceLabels(t, Beside([](int) { return 1.0; }, 30, 30));
-  EXPECT_TRUE(one.cd_valid);
-  EXPECT_FALSE(one.dm_valid);
+  EXPECT_TRUE(one[PretextTask::kClosestDistance].valid);
+  EXPECT_FALSE(one[PretextTask::kDirectionOfMovement].valid);
 }
 
 TEST(RangeGapTest, IsTheDistanceAtFutureStep20) {
   const FutureTrajectory t = TargetAlongX();
   // Offset 7 at k = 20 (absolute step 39, t = 2.0 s), 1 elsewhere.
   const PretextLabels l = DistanceLabels(t, Beside([](int k) { return k == 20 ? 7.0 : 1.0; }));
-  ASSERT_TRUE(l.rg_valid);
-  EXPECT_EQ(l.rg, 7.0);
+  ASSERT_TRUE(l[PretextTask::kRangeGap].valid);
+  EXPECT_EQ(l[PretextTask::kRangeGap].value, 7.0);
   // j missing exactly step 39: masked, while CD / DM still exist.
   Track gap = MakeTrack("j", [](int s) { return Eigen::Vector2d(s - kNowStep, 1.0); });
   gap.valid[39] = false;
   const PretextLabels masked = DistanceLabels(t, FutureTrajectory::FromTrack(gap));
-  EXPECT_FALSE(masked.rg_valid);
-  EXPECT_TRUE(masked.cd_valid);
-  EXPECT_TRUE(masked.dm_valid);
+  EXPECT_FALSE(masked[PretextTask::kRangeGap].valid);
+  EXPECT_TRUE(masked[PretextTask::kClosestDistance].valid);
+  EXPECT_TRUE(masked[PretextTask::kDirectionOfMovement].valid);
 }
 
 // TI on hand-set relations, approaches and positions.

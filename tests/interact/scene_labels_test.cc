@@ -63,13 +63,16 @@ TEST(SceneLabelsTest, LeaderFourMetresAheadInTheSameLaneIsCloseLead) {
   EXPECT_EQ(l.num_kept, 1);
   // RG at k = 20: |20 - 24| = 4. CD: D = 4 at every common step -> 0.
   // DM: Dir = 4 - 4 = 0 -> steady. TI: same lane (y = 0, h = 0), d_I = 0.
-  ASSERT_TRUE(c.labels.rg_valid && c.labels.cd_valid && c.labels.dm_valid && c.labels.ti_valid);
-  EXPECT_EQ(c.labels.rg, 4.0);
+  ASSERT_TRUE(c.labels[PretextTask::kRangeGap].valid &&
+              c.labels[PretextTask::kClosestDistance].valid &&
+              c.labels[PretextTask::kDirectionOfMovement].valid &&
+              c.labels[PretextTask::kTypeOfInteraction].valid);
+  EXPECT_EQ(c.labels[PretextTask::kRangeGap].value, 4.0);
   EXPECT_EQ(c.labels.cd_distance, 4.0);
-  EXPECT_EQ(c.labels.cd, 0);
+  EXPECT_EQ(c.labels[PretextTask::kClosestDistance].class_id(), 0);
   EXPECT_EQ(c.labels.dm_change, 0.0);
-  EXPECT_EQ(c.labels.dm, kDmSteady);
-  EXPECT_EQ(c.labels.ti, Interaction::kCloseLead);
+  EXPECT_EQ(c.labels[PretextTask::kDirectionOfMovement].class_id(), kDmSteady);
+  EXPECT_EQ(c.labels[PretextTask::kTypeOfInteraction].As<Interaction>(), Interaction::kCloseLead);
   // Only the target and this candidate were smoothed.
   EXPECT_EQ(l.smoothed_track, (std::vector<int>{0, 1}));
   EXPECT_EQ(c.smoothed, 1);
@@ -80,7 +83,7 @@ TEST(SceneLabelsTest, FollowerFourMetresBehindIsCloseFollow) {
   const CandidateLabel c = Only(Label(TwoAgents(kTargetStraight, Line({-4, 0}, {10, 0}))));
   EXPECT_EQ(c.t1, 1);
   EXPECT_EQ(c.t2, 5);
-  EXPECT_EQ(c.labels.ti, Interaction::kCloseFollow);
+  EXPECT_EQ(c.labels[PretextTask::kTypeOfInteraction].As<Interaction>(), Interaction::kCloseFollow);
 }
 
 TEST(SceneLabelsTest, SameLaneByCorridorWithAMap) {
@@ -98,7 +101,8 @@ TEST(SceneLabelsTest, SameLaneByCorridorWithAMap) {
   EXPECT_EQ(l.intent_evidence.lane_now, 1);
   EXPECT_TRUE(l.intent_evidence.lane_change_by_map);
   EXPECT_EQ(l.intent, Intent::kStraight);
-  EXPECT_EQ(Only(l).labels.ti, Interaction::kCloseLead);
+  EXPECT_EQ(Only(l).labels[PretextTask::kTypeOfInteraction].As<Interaction>(),
+            Interaction::kCloseLead);
 }
 
 TEST(SceneLabelsTest, OncomingCarThreeMetresAwayIsDroppedWhenGoingStraight) {
@@ -116,11 +120,11 @@ TEST(SceneLabelsTest, OncomingCarThreeMetresAwayIsDroppedWhenGoingStraight) {
   EXPECT_FALSE(l.interactive);
   EXPECT_EQ(l.num_dropped_oncoming, 1);
   // RG exists for every candidate: T(20) = (20, 0), j(20) = (0, 3).
-  EXPECT_TRUE(c.labels.rg_valid);
-  EXPECT_DOUBLE_EQ(c.labels.rg, std::sqrt(409.0));
-  EXPECT_FALSE(c.labels.cd_valid);
-  EXPECT_FALSE(c.labels.dm_valid);
-  EXPECT_FALSE(c.labels.ti_valid);
+  EXPECT_TRUE(c.labels[PretextTask::kRangeGap].valid);
+  EXPECT_DOUBLE_EQ(c.labels[PretextTask::kRangeGap].value, std::sqrt(409.0));
+  EXPECT_FALSE(c.labels[PretextTask::kClosestDistance].valid);
+  EXPECT_FALSE(c.labels[PretextTask::kDirectionOfMovement].valid);
+  EXPECT_FALSE(c.labels[PretextTask::kTypeOfInteraction].valid);
 }
 
 TEST(SceneLabelsTest, OncomingCarIsKeptWhenTheTargetTurnsLeft) {
@@ -140,12 +144,13 @@ TEST(SceneLabelsTest, OncomingCarIsKeptWhenTheTargetTurnsLeft) {
   // RG at k = 20: T (10, 10), j (0, 3): sqrt(149). CD: for k >= 11 the
   // offset is (k - 10, k - 13), smallest at k = 11, 12: sqrt(5) -> 0.
   // DM: D(1) = sqrt(18^2 + 9), D(30) = sqrt(20^2 + 17^2) -> +8.0: receding.
-  EXPECT_DOUBLE_EQ(c.labels.rg, std::sqrt(149.0));
+  EXPECT_DOUBLE_EQ(c.labels[PretextTask::kRangeGap].value, std::sqrt(149.0));
   EXPECT_DOUBLE_EQ(c.labels.cd_distance, std::sqrt(5.0));
-  EXPECT_EQ(c.labels.cd, 0);
+  EXPECT_EQ(c.labels[PretextTask::kClosestDistance].class_id(), 0);
   EXPECT_DOUBLE_EQ(c.labels.dm_change, std::sqrt(689.0) - std::sqrt(333.0));
-  EXPECT_EQ(c.labels.dm, kDmReceding);
-  EXPECT_EQ(c.labels.ti, Interaction::kLeftTurnLead);
+  EXPECT_EQ(c.labels[PretextTask::kDirectionOfMovement].class_id(), kDmReceding);
+  EXPECT_EQ(c.labels[PretextTask::kTypeOfInteraction].As<Interaction>(),
+            Interaction::kLeftTurnLead);
 }
 
 TEST(SceneLabelsTest, OncomingCarIsDroppedWhenTheTargetTurnsRight) {
@@ -164,7 +169,8 @@ TEST(SceneLabelsTest, CarInTheRightNeighbourLaneOfALeftTurnIsWeak) {
   EXPECT_EQ(left.intent, Intent::kLeftTurn);
   EXPECT_EQ(Only(left).d_min, 2.5);
   EXPECT_TRUE(Only(left).kept);
-  EXPECT_EQ(Only(left).labels.ti, Interaction::kWeak);
+  EXPECT_EQ(Only(left).labels[PretextTask::kTypeOfInteraction].As<Interaction>(),
+            Interaction::kWeak);
   // Turning right instead, T crosses y = -2.5 between T(12) = (10, -2) and
   // T(13) = (10, -3), both 0.5 from j(10) = (10, -2.5): smallest t1 = 12 >
   // t2 = 10. The right neighbour does not make a right turn weak.
@@ -173,7 +179,8 @@ TEST(SceneLabelsTest, CarInTheRightNeighbourLaneOfALeftTurnIsWeak) {
   EXPECT_EQ(Only(right).d_min, 0.5);
   EXPECT_EQ(Only(right).t1, 12);
   EXPECT_EQ(Only(right).t2, 10);
-  EXPECT_EQ(Only(right).labels.ti, Interaction::kCloseLead);
+  EXPECT_EQ(Only(right).labels[PretextTask::kTypeOfInteraction].As<Interaction>(),
+            Interaction::kCloseLead);
 }
 
 TEST(SceneLabelsTest, RightNeighbourLaneByMapCorridors) {
@@ -194,7 +201,7 @@ TEST(SceneLabelsTest, RightNeighbourLaneByMapCorridors) {
   EXPECT_GE(l.intent_evidence.left_lane_steps, 10);
   EXPECT_EQ(l.intent_evidence.lane_now, 0);
   EXPECT_DOUBLE_EQ(Only(l).d_min, 2.9);
-  EXPECT_EQ(Only(l).labels.ti, Interaction::kWeak);
+  EXPECT_EQ(Only(l).labels[PretextTask::kTypeOfInteraction].As<Interaction>(), Interaction::kWeak);
   // Without the neighbour link j is in no relation to T's lane: not weak.
   VectorMap unlinked;
   a.r_neighbor_id.reset();
@@ -202,7 +209,7 @@ TEST(SceneLabelsTest, RightNeighbourLaneByMapCorridors) {
   unlinked.AddLane(turn);
   unlinked.AddLane(n);
   const SceneLabels u = Label(TwoAgents(TurnAt29(true), Line({0, -2.9}, {10, 0})), &unlinked);
-  EXPECT_NE(Only(u).labels.ti, Interaction::kWeak);
+  EXPECT_NE(Only(u).labels[PretextTask::kTypeOfInteraction].As<Interaction>(), Interaction::kWeak);
 }
 
 TEST(SceneLabelsTest, EqualStepTiesUseTheFrameX) {
@@ -221,8 +228,10 @@ TEST(SceneLabelsTest, EqualStepTiesUseTheFrameX) {
     EXPECT_EQ(c.t1, 1);
     EXPECT_EQ(c.t2, 1);
   }
-  EXPECT_EQ(l.candidates[0].labels.ti, Interaction::kCloseLead);
-  EXPECT_EQ(l.candidates[1].labels.ti, Interaction::kCloseFollow);
+  EXPECT_EQ(l.candidates[0].labels[PretextTask::kTypeOfInteraction].As<Interaction>(),
+            Interaction::kCloseLead);
+  EXPECT_EQ(l.candidates[1].labels[PretextTask::kTypeOfInteraction].As<Interaction>(),
+            Interaction::kCloseFollow);
   EXPECT_EQ(l.num_kept, 2);
 }
 
@@ -257,7 +266,7 @@ TEST(SceneLabelsTest, TargetWithFewFutureStepsAndNoFuture) {
   SceneLabels l = Label(scene);
   // Nearest pair: T(5) = (5, 0) and j(30) = (27, 1): sqrt(22^2 + 1).
   EXPECT_DOUBLE_EQ(Only(l).d_min, std::sqrt(485.0));
-  EXPECT_FALSE(Only(l).labels.rg_valid);  // T has no step 39
+  EXPECT_FALSE(Only(l).labels[PretextTask::kRangeGap].valid);  // T has no step 39
   // T ending at step 19: no future pair at all, no interaction.
   Scene none = EmptyScene();
   AddTrack(&none, MakeTrack("T", kTargetStraight, 0, 19), ObjectType::kAgent);
@@ -286,11 +295,11 @@ TEST(SceneLabelsTest, StationaryTarget) {
   EXPECT_EQ(j.t1, 1);
   EXPECT_EQ(j.t2, 20);
   EXPECT_TRUE(j.kept);
-  EXPECT_EQ(j.labels.ti, Interaction::kCloseFollow);
-  EXPECT_EQ(j.labels.rg, 2.0);
+  EXPECT_EQ(j.labels[PretextTask::kTypeOfInteraction].As<Interaction>(), Interaction::kCloseFollow);
+  EXPECT_EQ(j.labels[PretextTask::kRangeGap].value, 2.0);
   // DM: D(1) = |(-9.5, 2)|, D(30) = |(5, 2)|: -4.32 -> closing.
   EXPECT_DOUBLE_EQ(j.labels.dm_change, std::sqrt(29.0) - std::sqrt(94.25));
-  EXPECT_EQ(j.labels.dm, kDmClosing);
+  EXPECT_EQ(j.labels[PretextTask::kDirectionOfMovement].class_id(), kDmClosing);
   const CandidateLabel& j2 = l.candidates[1];
   EXPECT_EQ(j2.d_min, 1.0);
   EXPECT_FALSE(j2.oncoming);
@@ -323,10 +332,12 @@ TEST(SceneLabelsTest, CandidatesAreSmoothedOnlyWhenARuleNeedsThem) {
   EXPECT_TRUE(l.candidates[0].oncoming);
   EXPECT_EQ(l.candidates[1].smoothed, -1);
   EXPECT_TRUE(l.candidates[1].kept);
-  EXPECT_EQ(l.candidates[1].labels.ti, Interaction::kWeak);
+  EXPECT_EQ(l.candidates[1].labels[PretextTask::kTypeOfInteraction].As<Interaction>(),
+            Interaction::kWeak);
   EXPECT_EQ(l.candidates[2].smoothed, -1);
   EXPECT_GE(l.candidates[3].smoothed, 1);
-  EXPECT_EQ(l.candidates[3].labels.ti, Interaction::kCloseLead);
+  EXPECT_EQ(l.candidates[3].labels[PretextTask::kTypeOfInteraction].As<Interaction>(),
+            Interaction::kCloseLead);
   EXPECT_EQ(l.smoothed_track, (std::vector<int>{0, 1, 4}));
 }
 
@@ -347,8 +358,10 @@ TEST(SceneLabelsTest, MapWithoutNearbyLanesGivesTheMapFreeLabels) {
   const SceneLabels with_map = Label(scene, &far);
   const SceneLabels map_free = Label(scene);
   EXPECT_EQ(with_map.intent, map_free.intent);
-  EXPECT_EQ(Only(with_map).labels.ti, Interaction::kWeak);
-  EXPECT_EQ(Only(map_free).labels.ti, Interaction::kWeak);
+  EXPECT_EQ(Only(with_map).labels[PretextTask::kTypeOfInteraction].As<Interaction>(),
+            Interaction::kWeak);
+  EXPECT_EQ(Only(map_free).labels[PretextTask::kTypeOfInteraction].As<Interaction>(),
+            Interaction::kWeak);
 }
 
 TEST(SceneLabelsTest, ErrorsNameTheScene) {
@@ -404,9 +417,11 @@ TEST(SceneLabelsTest, BroadPhaseChangesNoLabel) {
       }
       EXPECT_EQ(a.kept, b.kept);
       EXPECT_EQ(a.oncoming, b.oncoming);
-      EXPECT_EQ(a.labels.ti_valid, b.labels.ti_valid);
-      EXPECT_EQ(a.labels.ti, b.labels.ti);
-      EXPECT_EQ(a.labels.rg, b.labels.rg);
+      EXPECT_EQ(a.labels[PretextTask::kTypeOfInteraction].valid,
+                b.labels[PretextTask::kTypeOfInteraction].valid);
+      EXPECT_EQ(a.labels[PretextTask::kTypeOfInteraction].As<Interaction>(),
+                b.labels[PretextTask::kTypeOfInteraction].As<Interaction>());
+      EXPECT_EQ(a.labels[PretextTask::kRangeGap].value, b.labels[PretextTask::kRangeGap].value);
       kept += a.kept;
     }
   }

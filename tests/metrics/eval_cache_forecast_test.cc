@@ -90,8 +90,9 @@ TEST(ReadCachedSceneTruthTest, MissingTiCountsAsWeak) {
   InteractionSection s;
   std::string error;
   ASSERT_TRUE(DecodeInteractionSection(scene.sections[kSectionInteractionLabels], &s, &error));
-  s.pairs[0].labels.ti_valid = false;
-  s.pairs[0].labels.ti = Interaction::kCloseLead;
+  s.pairs[0].labels[PretextTask::kTypeOfInteraction].valid = false;
+  s.pairs[0].labels[PretextTask::kTypeOfInteraction].value =
+      static_cast<int>(Interaction::kCloseLead);
   scene.sections[kSectionInteractionLabels] = EncodeInteractionSection(s);
   CachedSceneTruth truth;
   ASSERT_TRUE(ReadCachedSceneTruth(scene, &truth, &error)) << error;

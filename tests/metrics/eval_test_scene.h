@@ -76,12 +76,12 @@ inline CachedScene EvalScene(const std::string& name, bool labels = true) {
     InteractionPair a, b, c_dropped;
     a.actor = 1;
     a.kept = true;
-    a.labels.ti_valid = true;
-    a.labels.ti = Interaction::kCloseLead;
+    a.labels[PretextTask::kTypeOfInteraction].valid = true;
+    a.labels[PretextTask::kTypeOfInteraction].value = static_cast<int>(Interaction::kCloseLead);
     b.actor = 2;
     b.kept = true;
-    b.labels.ti_valid = true;
-    b.labels.ti = Interaction::kWeak;
+    b.labels[PretextTask::kTypeOfInteraction].valid = true;
+    b.labels[PretextTask::kTypeOfInteraction].value = static_cast<int>(Interaction::kWeak);
     c_dropped.actor = 3;
     c_dropped.d_min = 30.0;
     c_dropped.kept = false;

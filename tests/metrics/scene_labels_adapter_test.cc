@@ -34,8 +34,8 @@ CandidateLabel Candidate(int track, bool kept, bool ti_valid, Interaction ti) {
   CandidateLabel c;
   c.track_index = track;
   c.kept = kept;
-  c.labels.ti_valid = ti_valid;
-  c.labels.ti = ti;
+  c.labels[PretextTask::kTypeOfInteraction].valid = ti_valid;
+  c.labels[PretextTask::kTypeOfInteraction].value = static_cast<int>(ti);
   return c;
 }
 

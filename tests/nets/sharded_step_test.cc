@@ -108,8 +108,8 @@ TEST_F(ShardedStepTest, RepeatedStepsAreBitIdentical) {
     }
   }
   // The pretext loss went only where the mask allows.
-  EXPECT_GT(params.BlockGradientNorm(kPretextCdBlock), 0);
-  EXPECT_EQ(params.BlockGradientNorm(kPretextRgBlock), 0);
+  EXPECT_GT(params.BlockGradientNorm(PretextHeadBlock(PretextTask::kClosestDistance)), 0);
+  EXPECT_EQ(params.BlockGradientNorm(PretextHeadBlock(PretextTask::kRangeGap)), 0);
 }
 
 }  // namespace

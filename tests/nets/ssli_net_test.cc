@@ -31,7 +31,7 @@ TEST(SsliNetTest, ParameterCountsMatchLaneGcnLayerDefinitions) {
   EXPECT_EQ(BlockSize(net, kA2ABlock), 530944);
   EXPECT_EQ(BlockSize(net, kHeaderBlock), 329577);
   EXPECT_EQ(net.layout().size(), 2108073);
-  for (int b = kPretextRgBlock; b <= kPretextTiBlock; ++b) {
+  for (int b = kFirstPretextBlock; b < kNumNetBlocks; ++b) {
     EXPECT_EQ(BlockSize(net, static_cast<NetBlock>(b)), 0);
   }
 }
@@ -72,10 +72,13 @@ TEST(SsliNetTest, PretextHeadAndVariantCounts) {
   c.pretext = {true, true, true, true};
   SsliNet net(c);
   // LinearRes(129, 128) 50,176 + LinearRes(128, 128) 33,280 + Linear(128, 6 x outputs).
-  EXPECT_EQ(BlockSize(net, kPretextRgBlock), 50176 + 33280 + 128 * 6 + 6);
-  EXPECT_EQ(BlockSize(net, kPretextCdBlock), 50176 + 33280 + 128 * 24 + 24);
-  EXPECT_EQ(BlockSize(net, kPretextDmBlock), 50176 + 33280 + 128 * 18 + 18);
-  EXPECT_EQ(BlockSize(net, kPretextTiBlock), 50176 + 33280 + 128 * 30 + 30);
+  EXPECT_EQ(BlockSize(net, PretextHeadBlock(PretextTask::kRangeGap)), 50176 + 33280 + 128 * 6 + 6);
+  EXPECT_EQ(BlockSize(net, PretextHeadBlock(PretextTask::kClosestDistance)),
+            50176 + 33280 + 128 * 24 + 24);
+  EXPECT_EQ(BlockSize(net, PretextHeadBlock(PretextTask::kDirectionOfMovement)),
+            50176 + 33280 + 128 * 18 + 18);
+  EXPECT_EQ(BlockSize(net, PretextHeadBlock(PretextTask::kTypeOfInteraction)),
+            50176 + 33280 + 128 * 30 + 30);
   NetConfig no_a2a;
   no_a2a.use_a2a = false;
   EXPECT_EQ(SsliNet(no_a2a).layout().size(), 2108073 - 530944);
@@ -100,7 +103,8 @@ TEST(SsliNetTest, OutputShapesAndRegressionAroundActorCentres) {
   EXPECT_EQ(out.cls.cols(), 6);
   for (int t = 0; t < kNumPretextTasks; ++t) {
     EXPECT_EQ(out.pretext[t].rows(), static_cast<int>(tb.pairs.size()));
-    EXPECT_EQ(out.pretext[t].cols(), 6 * kPretextOutputs[t]);
+    const int outputs[] = {1, 4, 3, 5};  // rg, cd, dm, ti
+    EXPECT_EQ(out.pretext[t].cols(), 6 * outputs[t]);
   }
   // An untrained net predicts offsets of order 1 around each actor's centre.
   for (int a = 0; a < n; ++a) {

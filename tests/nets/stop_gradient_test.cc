@@ -74,7 +74,8 @@ TEST_F(StopGradientTest, PretextLossReachesOnlyA2aAndHeads) {
     return PretextLoss(net_.Forward(params, tb_.batch, tb_.pairs, &t)).value()[0];
   };
   const double h = 1e-5;
-  for (int b : {static_cast<int>(kA2ABlock), static_cast<int>(kPretextTiBlock)}) {
+  for (int b : {static_cast<int>(kA2ABlock),
+                static_cast<int>(PretextHeadBlock(PretextTask::kTypeOfInteraction))}) {
     const ParameterBlock& block = net_.layout().blocks()[b];
     for (int k = 0; k < 10; ++k) {
       const int64_t i = block.offset + (block.size - 1) * k / 9;
@@ -185,7 +186,7 @@ TEST(StopGradientVariantTest, NoA2aVariantsKeepBitIdenticalBackbones) {
   // The backbone blocks come first in both layouts, at the same offsets.
   ASSERT_EQ(run.pa.size(), run.plain.layout().blocks()[kHeaderBlock].offset +
                                run.plain.layout().blocks()[kHeaderBlock].size);
-  EXPECT_GT(run.pb.BlockGradientNorm(kPretextRgBlock), 0);
+  EXPECT_GT(run.pb.BlockGradientNorm(PretextHeadBlock(PretextTask::kRangeGap)), 0);
   for (int64_t i = 0; i < run.pa.size(); ++i) {
     ASSERT_EQ(run.pa.values()[i], run.pb.values()[i]) << i;
   }

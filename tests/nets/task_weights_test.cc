@@ -199,8 +199,10 @@ TEST_F(TaskWeightsGradientTest, NetworkGradientUnderLearnedWeightsMatchesFiniteD
   const double h = 5e-6;
   int checked = 0;
   for (int b : {static_cast<int>(kA2ABlock), static_cast<int>(kHeaderBlock),
-                static_cast<int>(kPretextRgBlock), static_cast<int>(kPretextCdBlock),
-                static_cast<int>(kPretextDmBlock), static_cast<int>(kPretextTiBlock)}) {
+                static_cast<int>(PretextHeadBlock(PretextTask::kRangeGap)),
+                static_cast<int>(PretextHeadBlock(PretextTask::kClosestDistance)),
+                static_cast<int>(PretextHeadBlock(PretextTask::kDirectionOfMovement)),
+                static_cast<int>(PretextHeadBlock(PretextTask::kTypeOfInteraction))}) {
     const ParameterBlock& block = net_.layout().blocks()[b];
     ASSERT_GT(block.size, 0) << block.name;
     for (int k = 0; k < 8; ++k) {
@@ -230,8 +232,8 @@ TEST_F(TaskWeightsGradientTest, UnscoredTermsLeaveTheirLogVarianceAlone) {
   EXPECT_EQ(gradient(static_cast<int>(PretextTask::kDirectionOfMovement)), 0.0);
   EXPECT_NE(gradient(static_cast<int>(PretextTask::kRangeGap)), 0.0);
   EXPECT_NE(gradient(static_cast<int>(PretextTask::kTypeOfInteraction)), 0.0);
-  EXPECT_EQ(params_.BlockGradientNorm(kPretextCdBlock), 0.0);
-  EXPECT_EQ(params_.BlockGradientNorm(kPretextDmBlock), 0.0);
+  EXPECT_EQ(params_.BlockGradientNorm(PretextHeadBlock(PretextTask::kClosestDistance)), 0.0);
+  EXPECT_EQ(params_.BlockGradientNorm(PretextHeadBlock(PretextTask::kDirectionOfMovement)), 0.0);
 }
 
 }  // namespace

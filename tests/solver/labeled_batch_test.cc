@@ -48,7 +48,8 @@ TEST_F(LabeledBatchTest, PairsAreTheTargetsKeptCandidatesInBatchRows) {
     EXPECT_EQ(batch.target_row(s), offset);
     for (const InteractionPair& p : Section(records[s]).pairs) {
       if (p.kept)
-        expected.push_back({offset, offset + p.actor}), expected_rg.push_back(p.labels.rg);
+        expected.push_back({offset, offset + p.actor}),
+            expected_rg.push_back(p.labels[PretextTask::kRangeGap].value);
     }
     offset += Record(records[s]).tensors.num_actors();
   }
@@ -58,7 +59,7 @@ TEST_F(LabeledBatchTest, PairsAreTheTargetsKeptCandidatesInBatchRows) {
   for (size_t i = 0; i < expected.size(); ++i) {
     EXPECT_EQ(batch.pairs()[i].target, expected[i].target);
     EXPECT_EQ(batch.pairs()[i].other, expected[i].other);
-    EXPECT_EQ(batch.pair_labels()[i].rg, expected_rg[i]);
+    EXPECT_EQ(batch.pair_labels()[i][PretextTask::kRangeGap].value, expected_rg[i]);
   }
   // The truth is the batch's futures.
   const losses::FutureTruth truth = batch.Truth();

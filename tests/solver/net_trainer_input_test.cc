@@ -172,7 +172,7 @@ TEST_F(NetTrainerInputTest, InvalidOptions) {
   o.weights.enabled[1] = true;  // cd trained without a cd head
   ExpectRejected(o, "no head");
   o = test::QuickTraining(cache_path_, dir_ + "/run");
-  o.solver = "sgd";
+  o.solver = static_cast<TrainingSolver>(7);
   ExpectRejected(o, "adam or lbfgs");
   o = test::QuickTraining(cache_path_, dir_ + "/run");
   o.adam.batch_size = 0;

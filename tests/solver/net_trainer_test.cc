@@ -170,7 +170,7 @@ TEST_F(NetTrainerTest, ValidationEveryNSteps) {
 
 TEST_F(NetTrainerTest, LbfgsThroughCeres) {
   NetTrainingOptions o = test::QuickTraining(cache_path_, dir_ + "/run");
-  o.solver = "lbfgs";
+  o.solver = TrainingSolver::kLbfgs;
   o.lbfgs_batch_size = 5;
   o.lbfgs_max_iterations = 6;
   NetTrainingResult result;
@@ -202,7 +202,7 @@ TEST_F(NetTrainerTest, LbfgsFineTunesAnAdamRun) {
   ASSERT_TRUE(TrainNetwork(o, &result, &error)) << error;
   const Checkpoint adam = ReadCkpt(o.run_dir + "/last.ckpt");
   NetTrainingOptions fine = o;
-  fine.solver = "lbfgs";
+  fine.solver = TrainingSolver::kLbfgs;
   fine.resume = true;
   fine.lbfgs_batch_size = 5;
   fine.lbfgs_max_iterations = 3;

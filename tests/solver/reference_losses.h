@@ -4,48 +4,20 @@
 // cost functor in double (losses/), independently of NetObjective.
 #pragma once
 
-#include <gtest/gtest.h>
-
 #include <array>
 #include <string>
 #include <vector>
 
+#include <gtest/gtest.h>
+
 #include "interact/interaction_section.h"
 #include "losses/best_mode.h"
-#include "losses/closest_distance_cost.h"
-#include "losses/direction_of_movement_cost.h"
-#include "losses/interaction_type_cost.h"
 #include "losses/mode_confidence_cost.h"
-#include "losses/range_gap_cost.h"
+#include "losses/pretext_costs.h"
 #include "losses/trajectory_regression_cost.h"
 #include "tests/solver/net_test_util.h"
 
 namespace ssli::solver::test {
-
-// The scored pairs of each pretext cost, assembled from the labels.
-inline std::vector<losses::RangeGapPair> RangeGapPairs(const std::vector<nets::ActorPair>& pairs,
-                                                       const std::vector<PretextLabels>& labels,
-                                                       const std::vector<losses::BestMode>& best) {
-  std::vector<losses::RangeGapPair> p;
-  for (size_t i = 0; i < pairs.size(); ++i) {
-    p.push_back({pairs[i].target, best[pairs[i].target].mode, labels[i].rg_valid, labels[i].rg});
-  }
-  return p;
-}
-
-inline std::vector<losses::ClassPair> ClassPairs(int task,
-                                                 const std::vector<nets::ActorPair>& pairs,
-                                                 const std::vector<PretextLabels>& labels,
-                                                 const std::vector<losses::BestMode>& best) {
-  std::vector<losses::ClassPair> p;
-  for (size_t i = 0; i < pairs.size(); ++i) {
-    const PretextLabels& l = labels[i];
-    const bool valid = task == 1 ? l.cd_valid : task == 2 ? l.dm_valid : l.ti_valid;
-    const int label = task == 1 ? l.cd : task == 2 ? l.dm : static_cast<int>(l.ti);
-    p.push_back({pairs[i].target, best[pairs[i].target].mode, valid, label});
-  }
-  return p;
-}
 
 // A cost functor's value on `outputs`; with `gradient`, also its analytic gradient.
 template <typename Cost>
@@ -53,25 +25,19 @@ bool RunCost(const Cost& cost, const double* outputs, double* value, double* gra
   return gradient ? cost.Gradient(outputs, value, gradient) : cost(outputs, value);
 }
 
-// Pretext task `task`'s cost (rg, cd, dm, ti) by its functor.
+// Pretext task `task`'s cost by its functor (losses/pretext_costs.h), on
+// the pairs losses::TaskPairs assembles (checked on its own in
+// tests/losses/pretext_costs_test.cc).
 inline bool PretextCost(int task, const std::vector<nets::ActorPair>& pairs,
                         const std::vector<PretextLabels>& labels,
                         const std::vector<losses::BestMode>& best, int k, const double* outputs,
                         double* value, double* gradient = nullptr) {
-  switch (task) {
-    case 0:
-      return RunCost(losses::RangeGapCost(RangeGapPairs(pairs, labels, best), k), outputs, value,
-                     gradient);
-    case 1:
-      return RunCost(losses::ClosestDistanceCost(ClassPairs(1, pairs, labels, best), k), outputs,
-                     value, gradient);
-    case 2:
-      return RunCost(losses::DirectionOfMovementCost(ClassPairs(2, pairs, labels, best), k),
-                     outputs, value, gradient);
-    default:
-      return RunCost(losses::InteractionTypeCost(ClassPairs(3, pairs, labels, best), k), outputs,
-                     value, gradient);
-  }
+  bool ok = false;
+  losses::VisitPretextCost(TaskAt(task), [&]<typename Cost>() {
+    const Cost cost(losses::TaskPairs<typename Cost::Pair>(TaskAt(task), pairs, labels, best), k);
+    ok = RunCost(cost, outputs, value, gradient);
+  });
+  return ok;
 }
 
 // The terms by a second path: records decoded and pairs assembled here,
@@ -111,7 +77,7 @@ inline std::vector<double> FunctorTerms(const NetUnderTest& t, const DatasetCach
   EXPECT_TRUE(losses::TrajectoryRegressionCost(truth, k)(reg.data(), &terms[0]));
   EXPECT_TRUE(losses::ModeConfidenceCost(truth, k)(reg.data(), cls.data(), &terms[1]));
   const std::vector<losses::BestMode> best = losses::FindBestModes(truth, k, reg.data());
-  for (int task = 0; task < nets::kNumPretextTasks; ++task) {
+  for (int task = 0; task < kNumPretextTasks; ++task) {
     if (!t.net.config().pretext[task]) continue;
     const nets::Var<float>& o = out.pretext[task];
     const std::vector<double> values(o.value(), o.value() + o.size());
@@ -131,7 +97,7 @@ inline std::vector<double> FunctorTerms(const NetUnderTest& t, const DatasetCach
 // derivative of the total.
 inline std::vector<double> ReferenceGradient(const NetUnderTest& t, const DatasetCacheReader& cache,
                                              const std::vector<int64_t>& records,
-                                             const std::array<double, 4>& lambda) {
+                                             const std::array<double, kNumPretextTasks>& lambda) {
   std::vector<CachedScene> scenes(records.size());
   std::vector<const SceneTensors*> tensors;
   std::vector<nets::ActorPair> pairs;
@@ -161,7 +127,7 @@ inline std::vector<double> ReferenceGradient(const NetUnderTest& t, const Datase
                                   batch.future_valid.data());
   const std::vector<losses::BestMode> best = losses::FindBestModes(truth, k, out.reg.value());
   double cost;
-  for (int task = 0; task < nets::kNumPretextTasks; ++task) {
+  for (int task = 0; task < kNumPretextTasks; ++task) {
     if (!t.net.config().pretext[task]) continue;
     const nets::Var<double>& o = out.pretext[task];
     std::vector<double> seed(o.size());

@@ -25,7 +25,9 @@ TEST(GradientSumTest, OneRankKeepsTheGradientAndThePretextBlocks) {
   std::vector<float> gradient(n), pretext(n, 0.0f);
   for (int64_t i = 0; i < n; ++i) gradient[i] = 0.5f * static_cast<float>(i) - 3.0f;
   gradient[0] = -0.0f;  // 0 + -0 = +0, as SumInRankOrder's one-rank case
-  for (int b : {nets::kA2ABlock, nets::kPretextCdBlock, nets::kTaskWeightsBlock})
+  for (int b : {static_cast<int>(nets::kA2ABlock),
+                static_cast<int>(nets::PretextHeadBlock(nets::PretextTask::kClosestDistance)),
+                static_cast<int>(nets::kTaskWeightsBlock)})
     for (int i = 0; i < 3; ++i) pretext[3 * b + i] = 0.25f * static_cast<float>(b + i + 1);
   std::vector<float> g = gradient, p = pretext;
   std::string error;
@@ -45,11 +47,11 @@ TEST(GradientSumTest, BlocksThePretextSweepCannotReachAreZero) {
   const int64_t n = 3 * static_cast<int64_t>(blocks.size());
   std::vector<float> g(n, 1.0f), p(n, 0.0f);
   p[3 * nets::kActorNetBlock + 1] = 7.0f;
-  p[3 * nets::kPretextRgBlock] = 2.0f;
+  p[3 * nets::PretextHeadBlock(nets::PretextTask::kRangeGap)] = 2.0f;
   std::string error;
   ASSERT_TRUE(SumGradientAndPretext(&RankGroup::World(), blocks, g.data(), n, &p, &error));
   EXPECT_EQ(p[3 * nets::kActorNetBlock + 1], 0.0f);
-  EXPECT_EQ(p[3 * nets::kPretextRgBlock], 2.0f);
+  EXPECT_EQ(p[3 * nets::PretextHeadBlock(nets::PretextTask::kRangeGap)], 2.0f);
   for (float v : g) EXPECT_EQ(v, 1.0f);
 }
 

@@ -45,9 +45,8 @@ enum class A2aInit : int {
   // unit-variance message of random weights to the actor features at step 0.
   kLaneGcn = 0,
   // The last GroupNorm scale of each branch 0 (zero-init residual, Goyal et
-  // al. 2017): the net starts as its no-A2A variant and A2A grows from there.
-  // Without it A2A paid only after ~50-100k scene passes even on scenes whose
-  // futures are a function of another agent (results/interaction/README.md).
+  // al. 2017): the net starts as its no-A2A variant and A2A grows from there,
+  // so it cannot start as noise (measured: results/interaction/README.md).
   kZeroResidual,
 };
 

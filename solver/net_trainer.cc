@@ -428,6 +428,16 @@ double ScenesPerSecond(const TrainingSummary& s) {
   return seconds > 0 ? scenes / seconds : 0.0;
 }
 
+// Takes RUN_DIR's lock and removes the temporaries of runs killed mid-write
+// (io/output_files.h): they would survive a resume and make a fresh run's
+// directory look non-empty.
+bool LockAndRemoveStaleTemporaries(const std::string& run_dir, OutputLock* lock,
+                                   std::string* error) {
+  if (!lock->Acquire(run_dir, OutputKind::kDirectory, error)) return false;
+  for (const char* name : kRunFiles) RemoveStaleTemporaryFiles(run_dir + "/" + name);
+  return true;
+}
+
 }  // namespace
 
 bool NetTrainingOptions::IsValid(std::string* error) const {
@@ -588,6 +598,12 @@ bool TrainNetwork(const NetTrainingOptions& o, NetTrainingResult* result, std::s
     return false;
   }
   if (already_complete) {
+    // Nothing to train, but a run killed while rewriting a file after its
+    // last step (the final report, a last.ckpt rewrite) left a temporary.
+    OutputLock lock;
+    bool cleaned = true;
+    if (root) cleaned = LockAndRemoveStaleTemporaries(o.run_dir, &lock, error);
+    if (!ranks.ExchangeStatus(cleaned, error)) return false;
     result->already_complete = true;
     result->completed_steps = resumed.state.iteration;
     return true;  // nothing to do: the run's files stay as they are
@@ -603,12 +619,7 @@ bool TrainNetwork(const NetTrainingOptions& o, NetTrainingResult* result, std::s
   OutputLock lock;
   bool prepared = true;
   if (root) {
-    prepared = lock.Acquire(o.run_dir, OutputKind::kDirectory, error);
-    // Temporaries of runs killed mid-write (io/output_files.h) would survive
-    // a resume and make a fresh run's directory look non-empty.
-    if (prepared) {
-      for (const char* name : kRunFiles) RemoveStaleTemporaryFiles(o.run_dir + "/" + name);
-    }
+    prepared = LockAndRemoveStaleTemporaries(o.run_dir, &lock, error);
     prepared = prepared &&
                (o.resume || PrepareFreshRunDirectory(o.run_dir, o.overwrite, o.caller_files, error));
     // A checkpoint records the options of the run that wrote it; a best.ckpt

@@ -141,5 +141,22 @@ TEST_F(NetResumeTest, ResumeRemovesTemporariesOfAKilledRunButNotOfALiveOne) {
   EXPECT_TRUE(Exists(live));
 }
 
+// A run killed while rewriting last.ckpt after its last step is complete
+// (last.ckpt holds every step); resuming it trains nothing but still removes
+// the killed writer's temporary.
+TEST_F(NetResumeTest, ResumeOfACompleteRunRemovesTemporariesOfAKilledRun) {
+  NetTrainingOptions o = test::QuickTraining(cache_path_, dir_ + "/run");
+  o.adam.max_iterations = 2;
+  std::string error;
+  NetTrainingResult result;
+  ASSERT_TRUE(TrainNetwork(o, &result, &error)) << error;
+  const std::string dead = dir_ + "/run/last.ckpt.tmp." + std::to_string(DeadPid());
+  std::ofstream(dead) << "partial";
+  o.resume = true;
+  ASSERT_TRUE(TrainNetwork(o, &result, &error)) << error;
+  EXPECT_TRUE(result.already_complete);
+  EXPECT_FALSE(Exists(dead));
+}
+
 }  // namespace
 }  // namespace ssli::solver

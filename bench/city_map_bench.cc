@@ -16,9 +16,9 @@
 #include <unistd.h>
 
 #include <chrono>
-#include <ctime>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -49,11 +49,16 @@ bool ParseFlags(int argc, char** argv, Flags* flags) {
       const std::string prefix = std::string("--") + name + "=";
       return arg.rfind(prefix, 0) == 0 ? argv[i] + prefix.size() : nullptr;
     };
-    if (const char* v = value("lanes")) flags->lanes = std::atoi(v);
-    else if (const char* v = value("city_size")) flags->city_size = std::atof(v);
-    else if (const char* v = value("scenes")) flags->scenes = std::atoi(v);
-    else if (const char* v = value("phase")) flags->phase = v;
-    else if (const char* v = value("xml")) flags->xml = v;
+    if (const char* v = value("lanes"))
+      flags->lanes = std::atoi(v);
+    else if (const char* v = value("city_size"))
+      flags->city_size = std::atof(v);
+    else if (const char* v = value("scenes"))
+      flags->scenes = std::atoi(v);
+    else if (const char* v = value("phase"))
+      flags->phase = v;
+    else if (const char* v = value("xml"))
+      flags->xml = v;
     else {
       std::fprintf(stderr, "city_map_bench: unknown flag %s\n", argv[i]);
       return false;
@@ -133,9 +138,10 @@ int ReadPhase(const Flags& flags) {
               box_cpu / n * 1e6, lanes_hit / n);
   std::printf("  %-22s %9.1f us %9.1f us  (%.0f nodes)\n", "lane graph per scene",
               graph_s / n * 1e6, graph_cpu / n * 1e6, nodes / n);
-  std::printf("  resident memory       %10.1f MiB before reading, peak %.1f after reading, "
-              "%.1f in the end\n",
-              rss_before, hwm_read, StatusMiB("VmHWM"));
+  std::printf(
+      "  resident memory       %10.1f MiB before reading, peak %.1f after reading, "
+      "%.1f in the end\n",
+      rss_before, hwm_read, StatusMiB("VmHWM"));
   return 0;
 }
 

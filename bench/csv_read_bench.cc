@@ -7,10 +7,10 @@
 // BM_ReadArgoverseCsv includes opening and reading the file (page cache) and
 // the side-file lookup; BM_ParseArgoverseCsv parses text already in memory.
 // Arg = index of the file in kStems, or -1 for all five per iteration.
-#include <benchmark/benchmark.h>
-
 #include <string>
 #include <vector>
+
+#include <benchmark/benchmark.h>
 
 #include "io/argoverse_csv.h"
 #include "io/csv_text.h"

@@ -11,13 +11,13 @@
 // ids, 2 interacting agents per scene.
 //
 //   cmake --build build --target eval_bench && build/bench/eval_bench
+#include <unistd.h>
+
 #include <cmath>
 #include <filesystem>
 #include <random>
 #include <string>
 #include <vector>
-
-#include <unistd.h>
 
 #include <benchmark/benchmark.h>
 #include <glog/logging.h>

@@ -48,8 +48,8 @@ template <typename Vector, int Width>
   return 2.0 * Width * kChains * iterations;
 }
 
-__attribute__((target("avx2,fma"), optimize("fp-contract=fast"))) double Avx2Chains(
-    long iterations, float* sink) {
+__attribute__((target("avx2,fma"), optimize("fp-contract=fast"))) double Avx2Chains(long iterations,
+                                                                                    float* sink) {
   return FmaChains<Float8, 8>(iterations, sink);
 }
 
@@ -101,7 +101,8 @@ int main(int argc, char** argv) {
     if (std::strncmp(argv[i], "--seconds=", 10) == 0) {
       seconds = std::atof(argv[i] + 10);
     } else {
-      std::fprintf(stderr, "fma_peak_bench: unknown flag %s (usage: fma_peak_bench [--seconds=S])\n",
+      std::fprintf(stderr,
+                   "fma_peak_bench: unknown flag %s (usage: fma_peak_bench [--seconds=S])\n",
                    argv[i]);
       return 2;
     }

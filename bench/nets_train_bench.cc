@@ -99,21 +99,36 @@ bool ParseFlags(int argc, char** argv, Flags* f) {
     const size_t eq = arg.find('=');
     const std::string key = arg.substr(0, eq);
     const std::string value = eq == std::string::npos ? "" : arg.substr(eq + 1);
-    if (key == "--threads") f->threads = Ints(value);
-    else if (key == "--batch") f->batch = std::stoi(value);
-    else if (key == "--steps") f->steps = std::stoi(value);
-    else if (key == "--warmup") f->warmup = std::stoi(value);
-    else if (key == "--actors") f->actors = std::stoi(value);
-    else if (key == "--nodes") f->nodes = std::stoi(value);
-    else if (key == "--scales") f->scales = Ints(value);
-    else if (key == "--pretext") f->pretext = value.empty() || value == "true" || value == "1";
-    else if (key == "--mode") f->modes = Split(value);
-    else if (key == "--cache") f->cache = value;
-    else if (key == "--export_batch") f->export_batch = value;
-    else if (key == "--gemm_rate") f->gemm_rate = true;
-    else if (key == "--profile") f->profile = true;
-    else if (key == "--parallel") f->parallel = Split(value);
-    else if (key == "--shards_per_thread") f->shards_per_thread = std::stoi(value);
+    if (key == "--threads")
+      f->threads = Ints(value);
+    else if (key == "--batch")
+      f->batch = std::stoi(value);
+    else if (key == "--steps")
+      f->steps = std::stoi(value);
+    else if (key == "--warmup")
+      f->warmup = std::stoi(value);
+    else if (key == "--actors")
+      f->actors = std::stoi(value);
+    else if (key == "--nodes")
+      f->nodes = std::stoi(value);
+    else if (key == "--scales")
+      f->scales = Ints(value);
+    else if (key == "--pretext")
+      f->pretext = value.empty() || value == "true" || value == "1";
+    else if (key == "--mode")
+      f->modes = Split(value);
+    else if (key == "--cache")
+      f->cache = value;
+    else if (key == "--export_batch")
+      f->export_batch = value;
+    else if (key == "--gemm_rate")
+      f->gemm_rate = true;
+    else if (key == "--profile")
+      f->profile = true;
+    else if (key == "--parallel")
+      f->parallel = Split(value);
+    else if (key == "--shards_per_thread")
+      f->shards_per_thread = std::stoi(value);
     else if (key == "--precision") {
       std::string error;
       if (!ParsePrecision(value, &f->precision, &error)) {
@@ -129,7 +144,8 @@ bool ParseFlags(int argc, char** argv, Flags* f) {
     }
   }
   if (f->batch < 1 || f->steps < 0 || f->warmup < 0 || f->threads.empty()) {
-    std::fprintf(stderr, "nets_train_bench: --batch >= 1, --steps, --warmup >= 0 (0 steps: export only)\n");
+    std::fprintf(stderr,
+                 "nets_train_bench: --batch >= 1, --steps, --warmup >= 0 (0 steps: export only)\n");
     return false;
   }
   return true;
@@ -190,7 +206,8 @@ double GemmRate(int threads, bool sharded, GemmShape shape) {
     const auto t0 = std::chrono::steady_clock::now();
 #pragma omp parallel for num_threads(copies) if (copies > 1)
     for (int i = 0; i < copies; ++i) {
-      kernels::Gemm(false, true, m, n, k, 1.0f, a[i].data(), k, b[i].data(), k, 0.0f, c[i].data(), n);
+      kernels::Gemm(false, true, m, n, k, 1.0f, a[i].data(), k, b[i].data(), k, 0.0f, c[i].data(),
+                    n);
     }
     best = std::min(best, Seconds(std::chrono::steady_clock::now() - t0));
   }
@@ -260,7 +277,8 @@ bool LoadScenes(const Flags& flags, int scale, Batch* b, std::string* error) {
     for (size_t k = 0; k < by_distance.size() && k < 3; ++k) {
       b->local_pairs.back().push_back({0, by_distance[k].second});
       b->scene_pairs.back().push_back({0, by_distance[k].second});
-      b->pairs.push_back({b->batch.actor_offset[s], b->batch.actor_offset[s] + by_distance[k].second});
+      b->pairs.push_back(
+          {b->batch.actor_offset[s], b->batch.actor_offset[s] + by_distance[k].second});
     }
   }
   return true;
@@ -273,7 +291,8 @@ template <typename T>
 Var<T> WeightedSum(const Var<T>& v, void*) {
   Var<T> w = v.tape()->Constant(v.rows(), v.cols());
   for (int64_t i = 0; i < v.size(); ++i) {
-    w.mutable_value()[i] = static_cast<T>(static_cast<int>((i * 2654435761u) % 2001) - 1000) / T(1000);
+    w.mutable_value()[i] =
+        static_cast<T>(static_cast<int>((i * 2654435761u) % 2001) - 1000) / T(1000);
   }
   return Sum(Mul(v, w));
 }
@@ -350,7 +369,8 @@ void Run(const Flags& flags, int scale, const Batch& b) {
   Parameters<float> params(net.layout());
   params.Initialize(1);
   int edges = 0;
-  for (int i = 0; i < kNumDilations; ++i) edges += b.batch.graph.pre[i].size() + b.batch.graph.suc[i].size();
+  for (int i = 0; i < kNumDilations; ++i)
+    edges += b.batch.graph.pre[i].size() + b.batch.graph.suc[i].size();
   edges += b.batch.graph.left.size() + b.batch.graph.right.size();
   for (const std::string& mode : flags.modes) {
     const bool train = mode == "train";
@@ -406,7 +426,8 @@ void Run(const Flags& flags, int scale, const Batch& b) {
             faults += MinorFaults() - f0;
             if (sharded) {
               shard_seconds.resize(step.shard_seconds().size());
-              for (size_t i = 0; i < shard_seconds.size(); ++i) shard_seconds[i] += step.shard_seconds()[i];
+              for (size_t i = 0; i < shard_seconds.size(); ++i)
+                shard_seconds[i] += step.shard_seconds()[i];
             }
           }
         }
@@ -414,16 +435,17 @@ void Run(const Flags& flags, int scale, const Batch& b) {
         const TapeMemory mem = tape.memory();
         const double peak_mb = (sharded ? step.peak_bytes() : mem.peak_bytes) / 1048576.0;
         std::printf(
-            "ssli mode=%s precision=%s parallel=%s threads=%d batch=%d scale=%d actors=%d nodes=%d edges=%d "
+            "ssli mode=%s precision=%s parallel=%s threads=%d batch=%d scale=%d actors=%d nodes=%d "
+            "edges=%d "
             "pretext=%d step_ms=%.1f min_step_ms=%.1f cpu_ms=%.1f scenes_per_s=%.2f "
             "gemm_gflop_per_step=%.2f gemm_gflop_per_s=%.1f tape_peak_mb=%.1f rss_peak_mb=%.1f "
             "page_faults_per_step=%ld\n",
             mode.c_str(), PrecisionName(flags.precision), parallel.c_str(), threads,
-            b.batch.num_scenes(), scale,
-            b.batch.num_actors(), b.batch.graph.num_nodes(), edges, flags.pretext ? 1 : 0,
-            1e3 * step_s, 1e3 * *std::min_element(times.begin(), times.end()),
-            1e3 * Median(cpu_times), b.batch.num_scenes() / step_s, flops / 1e9,
-            flops / 1e9 / step_s, peak_mb, PeakRssMb(), faults / flags.steps);
+            b.batch.num_scenes(), scale, b.batch.num_actors(), b.batch.graph.num_nodes(), edges,
+            flags.pretext ? 1 : 0, 1e3 * step_s,
+            1e3 * *std::min_element(times.begin(), times.end()), 1e3 * Median(cpu_times),
+            b.batch.num_scenes() / step_s, flops / 1e9, flops / 1e9 / step_s, peak_mb, PeakRssMb(),
+            faults / flags.steps);
         if (sharded) {
           std::printf("ssli shards mode=%s threads=%d shard_cpu_ms=", mode.c_str(), threads);
           for (double s : shard_seconds) std::printf("%.1f,", 1e3 * s / flags.steps);
@@ -466,7 +488,8 @@ int Main(int argc, char** argv) {
     NetConfig config;
     if (flags.pretext) config.pretext = {true, true, true, true};
     std::istringstream summary(SsliNet(config).layout().Summary());
-    for (std::string line; std::getline(summary, line);) std::printf("ssli parameters %s\n", line.c_str());
+    for (std::string line; std::getline(summary, line);)
+      std::printf("ssli parameters %s\n", line.c_str());
   }
   std::printf("ssli cpu_parallelism=%.2f\n", CpuParallelism());
   if (flags.gemm_rate) {
@@ -476,8 +499,8 @@ int Main(int argc, char** argv) {
       for (int threads : flags.threads) {
         for (bool sharded : {false, true}) {
           if (sharded && threads == 1) continue;
-          std::printf("ssli gemm m=%d n=%d k=%d parallel=%s threads=%d gflop_per_s=%.1f\n",
-                      shape.m, shape.n, shape.k, sharded ? "shards" : "intra", threads,
+          std::printf("ssli gemm m=%d n=%d k=%d parallel=%s threads=%d gflop_per_s=%.1f\n", shape.m,
+                      shape.n, shape.k, sharded ? "shards" : "intra", threads,
                       GemmRate(threads, sharded, shape));
         }
       }

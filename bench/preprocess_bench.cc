@@ -33,7 +33,8 @@ struct Corpus {
   Corpus() {
     const std::string fixture = std::string(SSLI_SOURCE_DIR) + "/tests/data/sumo_fixture";
     const std::string dir = EnvOr("SSLI_BENCH_SCENES", fixture + "/train");
-    const std::string map_dir = EnvOr("SSLI_BENCH_MAPS", std::getenv("SSLI_BENCH_SCENES") ? "" : fixture + "/maps");
+    const std::string map_dir =
+        EnvOr("SSLI_BENCH_MAPS", std::getenv("SSLI_BENCH_SCENES") ? "" : fixture + "/maps");
     std::string error;
     paths = ListSceneFiles(dir, &error);
     CHECK(!paths.empty()) << error;

@@ -15,7 +15,6 @@
 //   ssli mode=train parallel=ssli_train threads=2 batch=32 step_ms=...
 //   min_step_ms=...
 //        cpu_ms=... scenes_per_s=... tape_peak_mb=0 ...
-#include <glog/logging.h>
 #include <sys/resource.h>
 
 #include <algorithm>
@@ -25,6 +24,8 @@
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include <glog/logging.h>
 
 #include "nets/ssli_net.h"
 #include "solver/net_objective.h"

@@ -10,7 +10,6 @@
 //
 // Only full batches are timed (an epoch's last, partial batch is skipped).
 // Each measurement is one line of key=value pairs starting with "ssli".
-#include <glog/logging.h>
 #include <time.h>
 
 #include <algorithm>
@@ -18,6 +17,8 @@
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include <glog/logging.h>
 
 #include "io/dataset_cache.h"
 #include "nets/isa.h"

@@ -18,7 +18,6 @@
 // Writes DIR/table1.md/.json, DIR/table2.md/.json, DIR/val_curve.svg,
 // DIR/qualitative.svg (with --data), and prints the tables; --tables_only
 // does only that, from the runs finished so far.
-#include <gflags/gflags.h>
 #include <signal.h>
 #include <sys/prctl.h>
 
@@ -26,12 +25,14 @@
 #include <string>
 #include <vector>
 
-#include "study/ablation_study.h"
-#include "study/ablation_worker.h"
+#include <gflags/gflags.h>
+
 #include "bin/command.h"
 #include "bin/common_flags.h"
 #include "bin/precision_flag.h"
 #include "study/ablation_plan.h"
+#include "study/ablation_study.h"
+#include "study/ablation_worker.h"
 
 DEFINE_string(nonint, "", "labeled non-interactive validation cache (ni-minFDE_6); empty: none");
 DEFINE_int32(seeds, 3, "seeds per variant (1..seeds)");
@@ -39,7 +40,8 @@ DEFINE_string(variants, "",
               "comma list of variants (no_a2a, no_a2a_all, baseline, rg, cd, dm, ti, all, "
               "all_learned); empty: all");
 DEFINE_int32(val_points, 5, "validations per run for the learning curve");
-DEFINE_int32(figure_scenes, 4, "scenes of the qualitative figure where the pretext model gains most");
+DEFINE_int32(figure_scenes, 4,
+             "scenes of the qualitative figure where the pretext model gains most");
 DEFINE_bool(tables_only, false,
             "only write the tables and figures of the runs finished so far (no training; "
             "safe while the study runs)");
@@ -104,8 +106,8 @@ int RunAblate(const std::vector<std::string>& args) {
     return 2;
   }
   if (!FLAGS_worker.empty()) return RunWorker(study.plan);
-  const bool ok = FLAGS_tables_only ? WriteAblationTables(study, &error)
-                                    : RunAblationStudy(study, &error);
+  const bool ok =
+      FLAGS_tables_only ? WriteAblationTables(study, &error) : RunAblationStudy(study, &error);
   if (!ok) std::cerr << "ssli ablate: " << error << "\n";
   return ok ? 0 : 1;
 }
@@ -116,10 +118,10 @@ int RunAblate(const std::vector<std::string>& args) {
 SSLI_REGISTER_COMMAND(ablate,
                       "the paper's ablation study: train and evaluate every variant and seed, "
                       "write Tables I and II (resumable)",
-                      "out,data,map,train,val,batch_size,net_width,a2a_init,lr,lr_decayed,precision,threads,max_steps",
+                      "out,data,map,train,val,batch_size,net_width,a2a_init,lr,lr_decayed,"
+                      "precision,threads,max_steps",
                       ssli::RunAblate);
-SSLI_COMMAND_FLAG(ablate, threads, "",
-                  "runs trained at the same time (one kernel thread each)");
+SSLI_COMMAND_FLAG(ablate, threads, "", "runs trained at the same time (one kernel thread each)");
 SSLI_COMMAND_FLAG(ablate, max_steps, "2000",
                   "Adam steps per run (lr decays at 32/36 of it, as LaneGCN's schedule)");
 SSLI_COMMAND_FLAG(ablate, data, "",

@@ -61,5 +61,5 @@ int RunCache(const std::vector<std::string>&) {
 }  // namespace
 }  // namespace ssli
 
-SSLI_REGISTER_COMMAND(cache, "build a dataset cache from scenes (AV1 CSV, AV2 parquet; + map)", "data,map,out,threads,frame",
-                      ssli::RunCache);
+SSLI_REGISTER_COMMAND(cache, "build a dataset cache from scenes (AV1 CSV, AV2 parquet; + map)",
+                      "data,map,out,threads,frame", ssli::RunCache);

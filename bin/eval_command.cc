@@ -16,17 +16,17 @@
 // OUT/argoverse_forecasting.h5 (the Argoverse competition file of the
 // targets). Labels come from the cache (`ssli label`); a cache without them
 // gives no interactive metrics.
-#include <gflags/gflags.h>
-
 #include <iostream>
+
+#include <gflags/gflags.h>
 
 #include "bin/command.h"
 #include "bin/common_flags.h"
 #include "bin/precision_flag.h"
 #include "metrics/eval_html_report.h"
-#include "study/eval_model.h"
 #include "metrics/eval_run.h"
 #include "solver/rank_group.h"
+#include "study/eval_model.h"
 
 DEFINE_string(model, "", "checkpoint of `ssli train` to evaluate (RUN_DIR/best.ckpt)");
 DEFINE_int32(eval_batch_size, 8,
@@ -116,7 +116,8 @@ int RunEvalCommand(const std::vector<std::string>&) {
     const std::string html = FLAGS_out + "/report.html";
     EvalOptions described = eval;
     if (FLAGS_merge.empty())
-      described.source = FLAGS_model.empty() ? "predictions " + FLAGS_predictions : "model " + FLAGS_model;
+      described.source =
+          FLAGS_model.empty() ? "predictions " + FLAGS_predictions : "model " + FLAGS_model;
     if (!WriteEvalHtmlReport(summary, described, html, &error)) {
       std::cerr << "ssli eval: " << error << "\n";
       return 1;

@@ -17,7 +17,8 @@ namespace ssli {
 // `args` are the command's arguments (no program or command name), `accepted`
 // the names of its flags (bin/command_flags.h). False with "unknown flag
 // --x", "--epochs is not a flag of this command" or "bad value 'abc' for
-// --threads (int32)" for the first bad one. Flags are --name=value, --name value (non-bool), --name and
+// --threads (int32)" for the first bad one. Flags are --name=value, --name value (non-bool), --name
+// and
 // --noname (bool), with one or two dashes; "--" ends the flags, as in gflags.
 bool CheckCommandFlags(const std::vector<std::string>& args, const std::set<std::string>& accepted,
                        std::string* error);

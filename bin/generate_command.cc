@@ -111,5 +111,5 @@ int RunGenerate(const std::vector<std::string>&) {
 }  // namespace
 }  // namespace ssli
 
-SSLI_REGISTER_COMMAND(generate, "make Argoverse-format scenes and maps with SUMO", "out,seed,threads,overwrite",
-                      ssli::RunGenerate);
+SSLI_REGISTER_COMMAND(generate, "make Argoverse-format scenes and maps with SUMO",
+                      "out,seed,threads,overwrite", ssli::RunGenerate);

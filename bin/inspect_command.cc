@@ -15,7 +15,6 @@
 #include "io/preprocess.h"
 #include "io/scene_file.h"
 
-
 namespace ssli {
 namespace {
 
@@ -32,7 +31,8 @@ void PrintTensors(const SceneTensors& t) {
               t.graph.num_nodes(), t.graph.left.size(), t.graph.right.size());
   std::printf("  %-8s %10s %10s\n", "hops", "pre", "suc");
   for (int d = 0; d < kNumDilations; ++d)
-    std::printf("  %-8d %10d %10d\n", kDilationHops[d], t.graph.pre[d].size(), t.graph.suc[d].size());
+    std::printf("  %-8d %10d %10d\n", kDilationHops[d], t.graph.pre[d].size(),
+                t.graph.suc[d].size());
 }
 
 int RunInspect(const std::vector<std::string>&) {
@@ -72,7 +72,8 @@ int RunInspect(const std::vector<std::string>&) {
         return 0;
       }
     }
-    std::cerr << "ssli inspect: no scene " << QuotedExcerpt(FLAGS_scene) << " in " << FLAGS_cache << "\n";
+    std::cerr << "ssli inspect: no scene " << QuotedExcerpt(FLAGS_scene) << " in " << FLAGS_cache
+              << "\n";
     return 1;
   }
   MapCatalog maps;
@@ -104,8 +105,8 @@ int RunInspect(const std::vector<std::string>&) {
 }  // namespace
 }  // namespace ssli
 
-SSLI_REGISTER_COMMAND(inspect, "print one scene's summary (tracks, lanes, nodes, edges)", "scene,cache,map,frame",
-                      ssli::RunInspect);
+SSLI_REGISTER_COMMAND(inspect, "print one scene's summary (tracks, lanes, nodes, edges)",
+                      "scene,cache,map,frame", ssli::RunInspect);
 SSLI_COMMAND_USAGE(inspect,
                    "ssli inspect --scene=FILE [--map=...] [--frame=robust|paper] | --cache=FILE "
                    "--scene=NAME|INDEX");

@@ -9,11 +9,11 @@
 //
 // Writes OUT/dataset.cache (each scene flagged interactive or not in its
 // kSectionInteractionLabels section) and OUT/label_report.json.
-#include <gflags/gflags.h>
-#include <glog/logging.h>
-
 #include <filesystem>
 #include <iostream>
+
+#include <gflags/gflags.h>
+#include <glog/logging.h>
 
 #include "bin/command.h"
 #include "bin/common_flags.h"

@@ -3,9 +3,6 @@
 // build. Exit status: 0 success, 1 the run failed (bad input data, I/O), 2
 // usage (no command, an unknown command, a flag the command does not take, a
 // bad flag value, a missing required flag).
-#include <gflags/gflags.h>
-#include <glog/logging.h>
-
 #include <algorithm>
 #include <cstdio>
 #include <cstring>
@@ -13,6 +10,9 @@
 #include <set>
 #include <string>
 #include <vector>
+
+#include <gflags/gflags.h>
+#include <glog/logging.h>
 
 #include "bin/command.h"
 #include "bin/command_flags.h"
@@ -74,7 +74,8 @@ int RunMain(int argc, char** argv) {
   }
   if (!std::strcmp(argv[1], "help") || !std::strcmp(argv[1], "--help") ||
       !std::strcmp(argv[1], "-h")) {
-    if (argc >= 3) argv[1] = argv[2], argv[2] = const_cast<char*>("--help");
+    if (argc >= 3)
+      argv[1] = argv[2], argv[2] = const_cast<char*>("--help");
     else {
       ssli::PrintCommands();
       return 0;

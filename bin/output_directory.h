@@ -1,7 +1,8 @@
 // A command's output directory for one run: created if missing and locked
 // (io/output_lock.h) for the life of the object. If the run fails before
 // Keep(), a directory this object created is removed again when it holds
-// nothing but lock files (*.lock, e.g. its own and its cache's), so a failed command leaves no empty directory.
+// nothing but lock files (*.lock, e.g. its own and its cache's), so a failed command leaves no
+// empty directory.
 //
 //   OutputDirectory out;
 //   if (!out.Open(FLAGS_out, &error)) return Fail(error);

@@ -7,20 +7,21 @@
 
 #include "bin/command.h"
 #include "bin/common_flags.h"
+#include "interact/scene_labels.h"
 #include "io/argoverse_csv.h"
 #include "io/atomic_file.h"
 #include "io/echo_text.h"
 #include "io/map_catalog.h"
 #include "io/output_files.h"
-#include "interact/scene_labels.h"
 #include "io/scene_file.h"
 #include "io/scene_svg.h"
 
 DEFINE_double(radius, 60.0, "view radius in metres around the target");
 DEFINE_string(highlight, "",
               "comma-separated TRACK_IDs drawn red; an id that is not in the scene is an error");
-DEFINE_bool(interacting, false,
-            "label the scene (SPEC §2) and draw its interacting agents red, as in the paper's figure");
+DEFINE_bool(
+    interacting, false,
+    "label the scene (SPEC §2) and draw its interacting agents red, as in the paper's figure");
 
 namespace ssli {
 namespace {
@@ -84,7 +85,8 @@ int RunRender(const std::vector<std::string>&) {
 
 SSLI_REGISTER_COMMAND(render, "draw a scene (lanes, past, futures) as SVG", "scene,map,out,frame",
                       ssli::RunRender);
-SSLI_COMMAND_USAGE(render, "ssli render --scene=FILE [--map=...] [--out=scene.svg] [--interacting]");
+SSLI_COMMAND_USAGE(render,
+                   "ssli render --scene=FILE [--map=...] [--out=scene.svg] [--interacting]");
 SSLI_COMMAND_FLAG(render, scene, "",
                   "the scene to draw: an Argoverse v1 .csv or an Argoverse 2 scenario_<id>.parquet "
                   "file (a cache record cannot be drawn: its tracks are not stored)");

@@ -2,9 +2,9 @@
 // SVG plots of its curves written into the run directory.
 //
 //   ssli report runs/rg
-#include <gflags/gflags.h>
-
 #include <iostream>
+
+#include <gflags/gflags.h>
 
 #include "bin/command.h"
 #include "study/run_report.h"
@@ -34,4 +34,5 @@ int RunReport(const std::vector<std::string>& args) {
 
 SSLI_REGISTER_COMMAND(report, "summarise a training run (options, curves, gradients, time, plots)",
                       "", ssli::RunReport);
-SSLI_COMMAND_USAGE(report, "ssli report RUN_DIR [--report_plots=false]   (RUN_DIR: `ssli train --out`)");
+SSLI_COMMAND_USAGE(report,
+                   "ssli report RUN_DIR [--report_plots=false]   (RUN_DIR: `ssli train --out`)");

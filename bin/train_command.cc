@@ -10,9 +10,9 @@
 //
 // Exit code 0 when the run completed (or was stopped by --max_steps), 1 when
 // it could not start or ended with a failure, 2 for bad flags.
-#include <gflags/gflags.h>
-
 #include <iostream>
+
+#include <gflags/gflags.h>
 
 #include "bin/command.h"
 #include "bin/common_flags.h"
@@ -120,7 +120,8 @@ int RunTrain(const std::vector<std::string>& args) {
 }  // namespace ssli
 
 SSLI_REGISTER_COMMAND(train, "train the network on a labeled cache (checkpoints, logs, reports)",
-                      "out,seed,train,val,batch_size,net_width,a2a_init,lr,lr_decayed,precision,overwrite,threads,max_steps",
+                      "out,seed,train,val,batch_size,net_width,a2a_init,lr,lr_decayed,precision,"
+                      "overwrite,threads,max_steps",
                       ssli::RunTrain);
 SSLI_COMMAND_USAGE(train,
                    "ssli train --train=CACHE [--val=CACHE] --out=RUN_DIR [--resume | --overwrite]");

@@ -71,8 +71,8 @@ TargetSignal MeasureTargetSignal(const Scene& scene, const InteractionSignalOpti
       displacement.norm() / (scene.timestamps[kNowStep] - scene.timestamps[window_start]);
   Frame frame;
   frame.origin = target.xy[kNowStep];
-  frame.x_hat = speed >= kStaticSpeed ? Eigen::Vector2d(displacement.normalized())
-                                      : Eigen::Vector2d(1, 0);
+  frame.x_hat =
+      speed >= kStaticSpeed ? Eigen::Vector2d(displacement.normalized()) : Eigen::Vector2d(1, 0);
   frame.y_hat = Eigen::Vector2d(-frame.x_hat.y(), frame.x_hat.x());
   const double v = speed >= kStaticSpeed ? speed : 0.0;
 
@@ -117,8 +117,7 @@ TargetSignal MeasureTargetSignal(const Scene& scene, const InteractionSignalOpti
       bool leader = false;
       if (other.valid[kNowStep]) {
         const Eigen::Vector2d p = frame.To(other.xy[kNowStep]);
-        leader = std::abs(p.y()) < o.lane_half_width_m && p.x() > 0 &&
-                 p.x() <= o.leader_range_m;
+        leader = std::abs(p.y()) < o.lane_half_width_m && p.x() > 0 && p.x() <= o.leader_range_m;
       }
       if (leader) {
         result.has_leader = true;
@@ -175,10 +174,9 @@ std::string InteractionSignalSummary::Table() const {
       << "held by a crossing one  " << pct(with_crossing, measured) << " %\n"
       << std::setprecision(3) << "mean FDE free flow      " << free_flow_fde << " m, oracle "
       << oracle_fde << " m (" << std::setprecision(1) << 100 * oracle_gain() << " % lower)\n"
-      << std::setprecision(3) << "  where the oracle acts " << applies_free_flow_fde
-      << " m -> " << applies_oracle_fde << " m (" << std::setprecision(1)
-      << 100 * applies_oracle_gain() << " % lower, " << pct(oracle_applies, measured)
-      << " % of targets)\n";
+      << std::setprecision(3) << "  where the oracle acts " << applies_free_flow_fde << " m -> "
+      << applies_oracle_fde << " m (" << std::setprecision(1) << 100 * applies_oracle_gain()
+      << " % lower, " << pct(oracle_applies, measured) << " % of targets)\n";
   return out.str();
 }
 

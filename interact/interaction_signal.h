@@ -42,7 +42,7 @@ struct InteractionSignalOptions {
   double near_m = 5.0;            // SPEC §2 d_th
   double leader_range_m = 60.0;
   double lane_half_width_m = 2.0;
-  double min_gap_m = 6.0;         // bumper-to-bumper plus standstill, centre to centre
+  double min_gap_m = 6.0;  // bumper-to-bumper plus standstill, centre to centre
 
   bool IsValid(std::string* error) const;
 };
@@ -65,8 +65,8 @@ struct InteractionSignalSummary {
   int scenes = 0, measured = 0;
   int departs = 0, near = 0, departs_and_near = 0;
   int with_leader = 0, with_crossing = 0, oracle_applies = 0;  // leader or crossing
-  double free_flow_fde = 0, oracle_fde = 0;                   // means over measured
-  double applies_free_flow_fde = 0, applies_oracle_fde = 0;   // means where the oracle applies
+  double free_flow_fde = 0, oracle_fde = 0;                    // means over measured
+  double applies_free_flow_fde = 0, applies_oracle_fde = 0;    // means where the oracle applies
   double oracle_gain() const;          // 1 - oracle / free flow, all measured
   double applies_oracle_gain() const;  // the same where it applies
 

@@ -1,7 +1,5 @@
 #include "io/argoverse_csv.h"
 
-#include <glog/logging.h>
-
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -11,6 +9,8 @@
 #include <unordered_map>
 #include <utility>
 #include <vector>
+
+#include <glog/logging.h>
 
 #include "io/atomic_file.h"
 #include "io/coordinate_range.h"
@@ -130,10 +130,10 @@ bool ParseInto(std::string_view text, const std::string& path, Scene* scene, std
   // fields: refuse here what every later writer would refuse.
   const std::string name = std::filesystem::path(path).stem().string();
   if (name.empty() || name.find_first_of(",\r\n") != std::string::npos) {
-    return Reject(CsvSkipReason::kBadFileName,
-                  path + ": scene name " + Quoted(name) +
-                      " (the file stem) is empty or has ',', CR or LF",
-                  error, reason);
+    return Reject(
+        CsvSkipReason::kBadFileName,
+        path + ": scene name " + Quoted(name) + " (the file stem) is empty or has ',', CR or LF",
+        error, reason);
   }
   CsvLineScanner lines(text);
   std::string_view line;
@@ -263,9 +263,9 @@ bool ParseInto(std::string_view text, const std::string& path, Scene* scene, std
   for (size_t i = 0; i < rows.size(); ++i) {
     const Row& row = rows[i];
     if (row.timestamp != step_timestamp) {
-      step = static_cast<int>(
-          std::lower_bound(scene->timestamps.begin(), steps_end, row.timestamp) -
-          scene->timestamps.begin());
+      step =
+          static_cast<int>(std::lower_bound(scene->timestamps.begin(), steps_end, row.timestamp) -
+                           scene->timestamps.begin());
       step_timestamp = row.timestamp;
     }
     Track& track = scene->tracks[row.track];
@@ -419,25 +419,44 @@ std::string FormatArgoverseCsv(const Scene& scene) {
 
 const char* CsvSkipReasonName(CsvSkipReason reason) {
   switch (reason) {
-    case CsvSkipReason::kNone: return "none";
-    case CsvSkipReason::kUnreadable: return "unreadable";
-    case CsvSkipReason::kNotRegularFile: return "not_regular_file";
-    case CsvSkipReason::kTooLarge: return "too_large";
-    case CsvSkipReason::kEmpty: return "empty";
-    case CsvSkipReason::kBadHeader: return "bad_header";
-    case CsvSkipReason::kBadRow: return "bad_row";
-    case CsvSkipReason::kBadNumber: return "bad_number";
-    case CsvSkipReason::kCoordinateOutOfRange: return "coordinate_out_of_range";
-    case CsvSkipReason::kBadObjectType: return "bad_object_type";
-    case CsvSkipReason::kWrongStepCount: return "wrong_step_count";
-    case CsvSkipReason::kDuplicateRow: return "duplicate_row";
-    case CsvSkipReason::kNoAgent: return "no_agent";
-    case CsvSkipReason::kMultipleAgents: return "multiple_agents";
-    case CsvSkipReason::kMultipleAv: return "multiple_av";
-    case CsvSkipReason::kAgentIncomplete: return "agent_incomplete";
-    case CsvSkipReason::kMixedCity: return "mixed_city";
-    case CsvSkipReason::kBadClassFile: return "bad_class_file";
-    case CsvSkipReason::kBadFileName: return "bad_file_name";
+    case CsvSkipReason::kNone:
+      return "none";
+    case CsvSkipReason::kUnreadable:
+      return "unreadable";
+    case CsvSkipReason::kNotRegularFile:
+      return "not_regular_file";
+    case CsvSkipReason::kTooLarge:
+      return "too_large";
+    case CsvSkipReason::kEmpty:
+      return "empty";
+    case CsvSkipReason::kBadHeader:
+      return "bad_header";
+    case CsvSkipReason::kBadRow:
+      return "bad_row";
+    case CsvSkipReason::kBadNumber:
+      return "bad_number";
+    case CsvSkipReason::kCoordinateOutOfRange:
+      return "coordinate_out_of_range";
+    case CsvSkipReason::kBadObjectType:
+      return "bad_object_type";
+    case CsvSkipReason::kWrongStepCount:
+      return "wrong_step_count";
+    case CsvSkipReason::kDuplicateRow:
+      return "duplicate_row";
+    case CsvSkipReason::kNoAgent:
+      return "no_agent";
+    case CsvSkipReason::kMultipleAgents:
+      return "multiple_agents";
+    case CsvSkipReason::kMultipleAv:
+      return "multiple_av";
+    case CsvSkipReason::kAgentIncomplete:
+      return "agent_incomplete";
+    case CsvSkipReason::kMixedCity:
+      return "mixed_city";
+    case CsvSkipReason::kBadClassFile:
+      return "bad_class_file";
+    case CsvSkipReason::kBadFileName:
+      return "bad_file_name";
   }
   LOG(FATAL) << "unhandled CsvSkipReason " << static_cast<int>(reason);
   return "";

@@ -33,24 +33,24 @@ namespace ssli {
 // Why a scene file was rejected; the key used in skip summaries.
 enum class CsvSkipReason {
   kNone = 0,
-  kUnreadable,          // cannot open or read
-  kNotRegularFile,      // a directory, FIFO, device or socket (symlinks followed)
-  kTooLarge,            // over kMaxSceneCsvBytes
-  kEmpty,               // no header or no rows
-  kBadHeader,           // missing, extra or misnamed columns
-  kBadRow,              // wrong field count in a row, empty TRACK_ID or CITY_NAME
-  kBadNumber,           // non-numeric or non-finite TIMESTAMP/X/Y
+  kUnreadable,            // cannot open or read
+  kNotRegularFile,        // a directory, FIFO, device or socket (symlinks followed)
+  kTooLarge,              // over kMaxSceneCsvBytes
+  kEmpty,                 // no header or no rows
+  kBadHeader,             // missing, extra or misnamed columns
+  kBadRow,                // wrong field count in a row, empty TRACK_ID or CITY_NAME
+  kBadNumber,             // non-numeric or non-finite TIMESTAMP/X/Y
   kCoordinateOutOfRange,  // |X| or |Y| over kMaxAbsCoordinate
-  kBadObjectType,       // OBJECT_TYPE not AV/AGENT/OTHERS, or changing within a track
-  kWrongStepCount,      // other than 50 (or 20, observation-only) distinct timestamps
-  kDuplicateRow,        // two rows with the same (timestamp, track)
+  kBadObjectType,         // OBJECT_TYPE not AV/AGENT/OTHERS, or changing within a track
+  kWrongStepCount,        // other than 50 (or 20, observation-only) distinct timestamps
+  kDuplicateRow,          // two rows with the same (timestamp, track)
   kNoAgent,
   kMultipleAgents,
   kMultipleAv,
-  kAgentIncomplete,     // AGENT misses step 19 (preprocessing needs it)
-  kMixedCity,           // more than one CITY_NAME
-  kBadClassFile,        // side file malformed or unreadable
-  kBadFileName,         // file stem (the scene name) empty or with ',', CR or LF
+  kAgentIncomplete,  // AGENT misses step 19 (preprocessing needs it)
+  kMixedCity,        // more than one CITY_NAME
+  kBadClassFile,     // side file malformed or unreadable
+  kBadFileName,      // file stem (the scene name) empty or with ',', CR or LF
 };
 const char* CsvSkipReasonName(CsvSkipReason reason);  // e.g. "wrong_step_count"
 
@@ -76,12 +76,11 @@ bool ParseArgoverseCsv(const std::string& text, const std::string& display_path,
 // Refuses (false, "<path>: cannot write scene '<name>': <why>") a scene that
 // could not be read back as itself: empty or ','/CR/LF-containing city or
 // track ids, repeated ids, a track without valid steps, non-finite valid
-// positions or ones beyond kMaxAbsCoordinate, timestamps not finite and strictly increasing, a step no track
-// is valid at, AGENT/AV tracks not matching target_index/av_index, or an
-// AGENT without step 19. Read back, tracks come in order of (first valid
-// step, track order) -- the scene's own order for any scene read from a
-// timestamp-sorted file, as Argoverse files are. Without classes, a stale
-// side file is removed.
+// positions or ones beyond kMaxAbsCoordinate, timestamps not finite and strictly increasing, a step
+// no track is valid at, AGENT/AV tracks not matching target_index/av_index, or an AGENT without
+// step 19. Read back, tracks come in order of (first valid step, track order) -- the scene's own
+// order for any scene read from a timestamp-sorted file, as Argoverse files are. Without classes, a
+// stale side file is removed.
 bool WriteArgoverseCsv(const Scene& scene, const std::string& path, std::string* error);
 
 }  // namespace ssli

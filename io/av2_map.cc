@@ -41,8 +41,7 @@ std::string Av2MapPathForScenario(const std::string& scenario_path) {
   if (name.size() <= kPrefix.size() + kSuffix.size() || name.rfind(kPrefix, 0) != 0 ||
       name.compare(name.size() - kSuffix.size(), kSuffix.size(), kSuffix) != 0)
     return "";
-  const std::string id =
-      name.substr(kPrefix.size(), name.size() - kPrefix.size() - kSuffix.size());
+  const std::string id = name.substr(kPrefix.size(), name.size() - kPrefix.size() - kSuffix.size());
   return (p.parent_path() / ("log_map_archive_" + id + ".json")).string();
 }
 

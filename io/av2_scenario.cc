@@ -153,15 +153,14 @@ bool ParseAv2ScenarioRows(const std::string& text, const std::string& display_pa
     std::string_view f[kRowFields];
     const int count = SplitTabs(line, f, kRowFields);
     if (count != kRowFields) {
-      *error = At(display_path, number) + "row has " + std::to_string(count) + " fields, expected " +
-               std::to_string(kRowFields);
+      *error = At(display_path, number) + "row has " + std::to_string(count) +
+               " fields, expected " + std::to_string(kRowFields);
       return false;
     }
     int64_t category = 0, step = 0, observed = 0;
     double x, y, heading, vx, vy;
     if (!ParseInt(f[2], &category) || category < 0 || category > 3) {
-      *error = At(display_path, number) + "object_category '" + std::string(f[2]) +
-               "' is not 0..3";
+      *error = At(display_path, number) + "object_category '" + std::string(f[2]) + "' is not 0..3";
       return false;
     }
     if (!ParseInt(f[3], &step) || step < 0 || step >= kAv2SceneSteps) {
@@ -268,12 +267,13 @@ bool Av2ScenarioToScene(const Av2Scenario& av2, Scene* scene, std::string* error
   Scene out;
   out.name = av2.scenario_id;
   out.city = av2.city;
-  for (int s = 0; s < kSceneSteps; ++s) out.timestamps[s] = av2.StepSeconds(kAv2WindowFirstStep + s);
+  for (int s = 0; s < kSceneSteps; ++s)
+    out.timestamps[s] = av2.StepSeconds(kAv2WindowFirstStep + s);
   for (int i = 0; i < static_cast<int>(av2.tracks.size()); ++i) {
     const Av2Track& a = av2.tracks[i];
     Track t;
     t.id = a.id;
-    t.type = i == av2.focal_index     ? ObjectType::kAgent
+    t.type = i == av2.focal_index    ? ObjectType::kAgent
              : a.id == kAv2AvTrackId ? ObjectType::kAv
                                      : ObjectType::kOthers;
     t.agent_class = Av2AgentClass(a.object_type);

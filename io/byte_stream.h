@@ -35,7 +35,7 @@ class ByteWriter {
     PutU64(s.size());
     PutBytes(s.data(), s.size());
   }
-  void PutMatrix(const MatrixXfR& m);             // rows, cols, row-major floats
+  void PutMatrix(const MatrixXfR& m);  // rows, cols, row-major floats
   void PutInts(const std::vector<int32_t>& v);
   void PutEdges(const EdgeList& e) { PutInts(e.u), PutInts(e.v); }
 
@@ -69,7 +69,9 @@ class ByteReader {
   bool GetString(std::string* s);
   bool GetMatrix(MatrixXfR* m);
   bool GetInts(std::vector<int32_t>* v);
-  bool GetEdges(EdgeList* e) { return GetInts(&e->u) && GetInts(&e->v) && e->u.size() == e->v.size(); }
+  bool GetEdges(EdgeList* e) {
+    return GetInts(&e->u) && GetInts(&e->v) && e->u.size() == e->v.size();
+  }
 
   size_t remaining() const { return bytes_.size() - pos_; }
   bool AtEnd() const { return pos_ == bytes_.size(); }

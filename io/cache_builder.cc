@@ -1,8 +1,8 @@
 #include "io/cache_builder.h"
 
 #include <algorithm>
-#include <cmath>
 #include <atomic>
+#include <cmath>
 #include <condition_variable>
 #include <filesystem>
 #include <mutex>
@@ -226,7 +226,7 @@ bool BuildDatasetCache(const CacheBuildOptions& options, CacheBuildSummary* summ
 
   ProgressLine progress(options.progress_label, n, "scenes", options.show_progress);
   bool write_ok = true;
-  for (; next_to_write < n; ) {
+  for (; next_to_write < n;) {
     SceneResult r;
     {
       std::unique_lock<std::mutex> lock(mutex);
@@ -239,8 +239,7 @@ bool BuildDatasetCache(const CacheBuildOptions& options, CacheBuildSummary* summ
     ++summary->scenes_read;
     if (!r.ok) {
       ++summary->skipped[r.skip_reason];
-      if (!r.error.empty() &&
-          static_cast<int>(summary->errors.size()) < options.max_error_messages)
+      if (!r.error.empty() && static_cast<int>(summary->errors.size()) < options.max_error_messages)
         summary->errors.push_back(r.error);
     } else if (write_ok) {
       const SceneTensors& t = r.cached.tensors;
@@ -255,8 +254,7 @@ bool BuildDatasetCache(const CacheBuildOptions& options, CacheBuildSummary* summ
       write_ok = writer.Append(r.cached, error);
       if (write_ok) ++summary->scenes_written;
     }
-    progress.Update(summary->scenes_read,
-                    "skipped " + std::to_string(summary->scenes_skipped()));
+    progress.Update(summary->scenes_read, "skipped " + std::to_string(summary->scenes_skipped()));
   }
   for (auto& t : threads) t.join();
   summary->seconds = progress.ElapsedSeconds();

@@ -28,35 +28,35 @@ namespace ssli {
 // preprocessing. Return false to skip the scene: set *skip_reason (a
 // snake_case key) and *error (left empty for a deliberate skip, e.g. a
 // selection: counted under its reason, no message kept). Must be thread-safe.
-using SceneProcessor = std::function<bool(const Scene& scene, const VectorMap* map,
-                                          CachedScene* cached, std::string* skip_reason,
-                                          std::string* error)>;
+using SceneProcessor =
+    std::function<bool(const Scene& scene, const VectorMap* map, CachedScene* cached,
+                       std::string* skip_reason, std::string* error)>;
 
 struct CacheBuildOptions {
   std::vector<std::string> inputs;  // CSV paths, processed and written in this order
   std::string output_path;
-  std::string map;                  // file or directory (MapCatalog); "" = map-free
+  std::string map;  // file or directory (MapCatalog); "" = map-free
   PreprocessOptions preprocess;
-  int jobs = 2;                     // worker threads
-  SceneProcessor processor;         // optional
-  std::string metadata_json = "{}"; // stored in the cache header
-  bool show_progress = true;        // progress line on stderr
+  int jobs = 2;                      // worker threads
+  SceneProcessor processor;          // optional
+  std::string metadata_json = "{}";  // stored in the cache header
+  bool show_progress = true;         // progress line on stderr
   std::string progress_label = "cache";
-  int max_error_messages = 20;      // kept in the summary
+  int max_error_messages = 20;  // kept in the summary
 
   bool IsValid(std::string* error) const;
 };
 
 struct CacheBuildSummary {
-  int scenes_read = 0;              // input files attempted
+  int scenes_read = 0;  // input files attempted
   int scenes_written = 0;
   std::map<std::string, int> skipped;  // reason -> count
-  std::vector<std::string> errors;  // first messages, "<file>:<line>: ..."
+  std::vector<std::string> errors;     // first messages, "<file>:<line>: ..."
   double seconds = 0;
   // Dataset facts over written scenes.
   long long actors = 0, lane_nodes = 0, edges = 0;
   int map_free_scenes = 0;
-  int observation_only_scenes = 0;  // test-split scenes: no future (io/scene.h)
+  int observation_only_scenes = 0;                 // test-split scenes: no future (io/scene.h)
   std::map<std::string, long long> actor_classes;  // AgentClassName -> count
 
   int scenes_skipped() const;

@@ -60,10 +60,14 @@ NumberStatus ParseFiniteDouble(std::string_view text, double* value) {
 
 const char* NumberStatusProblem(NumberStatus status) {
   switch (status) {
-    case NumberStatus::kOk: return "is a number";
-    case NumberStatus::kNotANumber: return "is not a number";
-    case NumberStatus::kNotFinite: return "is not finite";
-    case NumberStatus::kOutOfRange: return "is out of double range";
+    case NumberStatus::kOk:
+      return "is a number";
+    case NumberStatus::kNotANumber:
+      return "is not a number";
+    case NumberStatus::kNotFinite:
+      return "is not finite";
+    case NumberStatus::kOutOfRange:
+      return "is out of double range";
   }
   return "is not a number";
 }

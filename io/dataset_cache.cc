@@ -11,8 +11,8 @@
 #include <glog/logging.h>
 
 #include "io/atomic_file.h"
-#include "io/output_files.h"
 #include "io/byte_stream.h"
+#include "io/output_files.h"
 
 namespace ssli {
 namespace {
@@ -66,7 +66,8 @@ bool PRead(int fd, uint64_t offset, size_t n, void* out) {
 }  // namespace
 
 uint32_t Crc32(std::string_view bytes, uint32_t seed) {
-  return static_cast<uint32_t>(::crc32_z(seed, reinterpret_cast<const Bytef*>(bytes.data()), bytes.size()));
+  return static_cast<uint32_t>(
+      ::crc32_z(seed, reinterpret_cast<const Bytef*>(bytes.data()), bytes.size()));
 }
 
 void EncodeCachedScene(const CachedScene& scene, std::string* bytes) {

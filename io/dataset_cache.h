@@ -5,11 +5,10 @@
 //   header  "SSLICACH" | u32 version | string metadata (JSON) | u32 crc32(metadata)
 //   records u32 'SREC' | u32 crc32(payload) | u64 size | payload   (one per scene)
 //   footer  u64 offset[n] | u64 n | u32 crc32(offsets, n) | "SSLIEND1"
-// The metadata, every record and the footer's offsets carry checksums, so a truncated or corrupted file is detected and reported,
-// never read as data. The writer streams records to "<path>.tmp.<pid>" and
-// renames it over `path` in Finish() (atomic); the reader reads one record at
-// a time with pread (memory does not grow with the dataset; concurrent Read
-// calls are safe).
+// The metadata, every record and the footer's offsets carry checksums, so a truncated or corrupted
+// file is detected and reported, never read as data. The writer streams records to
+// "<path>.tmp.<pid>" and renames it over `path` in Finish() (atomic); the reader reads one record
+// at a time with pread (memory does not grow with the dataset; concurrent Read calls are safe).
 //
 //   ssli::DatasetCacheWriter writer;
 //   if (!writer.Open("train.cache", metadata_json, &error)) ...

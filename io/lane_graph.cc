@@ -68,8 +68,8 @@ std::array<EdgeList, kNumDilations> DilateEdges(const EdgeList& one_hop, int num
   return out;
 }
 
-void BuildLaneGraph(const VectorMap& map, const TargetFrame& frame,
-                    const LaneGraphOptions& options, LaneGraph* graph) {
+void BuildLaneGraph(const VectorMap& map, const TargetFrame& frame, const LaneGraphOptions& options,
+                    LaneGraph* graph) {
   *graph = LaneGraph();
   // City-aligned query box containing the rotated frame square.
   const double r = options.box * std::sqrt(2.0) + 1e-6;

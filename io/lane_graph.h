@@ -21,8 +21,8 @@ struct LaneGraphOptions {
   double cross_angle_deg = 45.0;
 };
 
-void BuildLaneGraph(const VectorMap& map, const TargetFrame& frame,
-                    const LaneGraphOptions& options, LaneGraph* graph);
+void BuildLaneGraph(const VectorMap& map, const TargetFrame& frame, const LaneGraphOptions& options,
+                    LaneGraph* graph);
 
 // Nodes reachable from each node by a walk of exactly 2^i one-hop edges, for
 // i = 0..5, computed by repeated squaring of the one-hop relation (LaneGCN's

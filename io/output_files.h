@@ -17,12 +17,11 @@ namespace ssli {
 bool CheckWritableFilePath(const std::string& path, std::string* error);
 
 // Removes "<path>.tmp.<pid>" files (TemporaryPathFor), or whole staged
-// directories (io/atomic_directory.h), left by processes that no longer exist (kill -9, power loss: a cache's temporary can be hundreds
-// of MB). A temporary of a live process, this one's included, is never
-// touched; a pid reused by an unrelated live process keeps its file until a
-// later run. Returns the number removed. Called where big outputs are
-// written (caches, checkpoints, predictions), not per small file: it lists
-// the directory.
+// directories (io/atomic_directory.h), left by processes that no longer exist (kill -9, power loss:
+// a cache's temporary can be hundreds of MB). A temporary of a live process, this one's included,
+// is never touched; a pid reused by an unrelated live process keeps its file until a later run.
+// Returns the number removed. Called where big outputs are written (caches, checkpoints,
+// predictions), not per small file: it lists the directory.
 int RemoveStaleTemporaryFiles(const std::string& path);
 
 }  // namespace ssli

@@ -10,9 +10,12 @@
 namespace ssli {
 
 bool ParseFrameMode(const std::string& name, FrameMode* mode) {
-  if (name == "paper") *mode = FrameMode::kPaper;
-  else if (name == "robust") *mode = FrameMode::kRobust;
-  else return false;
+  if (name == "paper")
+    *mode = FrameMode::kPaper;
+  else if (name == "robust")
+    *mode = FrameMode::kRobust;
+  else
+    return false;
   return true;
 }
 
@@ -30,9 +33,12 @@ bool PreprocessOptions::IsValid(std::string* error) const {
 
 const char* PreprocessSkipReasonName(PreprocessSkipReason reason) {
   switch (reason) {
-    case PreprocessSkipReason::kNone: return "none";
-    case PreprocessSkipReason::kAgentMissingNow: return "agent_missing_step_19";
-    case PreprocessSkipReason::kAgentNoHeading: return "agent_steps_18_19_identical";
+    case PreprocessSkipReason::kNone:
+      return "none";
+    case PreprocessSkipReason::kAgentMissingNow:
+      return "agent_missing_step_19";
+    case PreprocessSkipReason::kAgentNoHeading:
+      return "agent_steps_18_19_identical";
   }
   return "unknown";
 }
@@ -46,20 +52,20 @@ TargetFrame TargetFrame::FromOriginAndHeading(const Eigen::Vector2d& origin, dou
   return f;
 }
 
-bool ComputeTargetFrame(const Scene& scene, FrameMode mode, TargetFrame* frame,
-                        std::string* error, PreprocessSkipReason* reason) {
+bool ComputeTargetFrame(const Scene& scene, FrameMode mode, TargetFrame* frame, std::string* error,
+                        PreprocessSkipReason* reason) {
   const Track& target = scene.target();
   auto fail = [&](PreprocessSkipReason r, const std::string& what) {
     if (reason) *reason = r;
     if (error) *error = scene.name + ": " + what;
     return false;
   };
-  if (!target.valid[kNowStep]) return fail(PreprocessSkipReason::kAgentMissingNow,
-                                           "AGENT not observed at step 19");
+  if (!target.valid[kNowStep])
+    return fail(PreprocessSkipReason::kAgentMissingNow, "AGENT not observed at step 19");
   const Eigen::Vector2d now = target.xy[kNowStep];
   const bool has_prev = target.valid[kNowStep - 1];
-  const Eigen::Vector2d raw_delta = has_prev ? Eigen::Vector2d(now - target.xy[kNowStep - 1])
-                                             : Eigen::Vector2d::Zero();
+  const Eigen::Vector2d raw_delta =
+      has_prev ? Eigen::Vector2d(now - target.xy[kNowStep - 1]) : Eigen::Vector2d::Zero();
   double heading = 0.0;
   if (mode == FrameMode::kPaper) {
     if (!has_prev || raw_delta.squaredNorm() == 0.0)
@@ -74,9 +80,12 @@ bool ComputeTargetFrame(const Scene& scene, FrameMode mode, TargetFrame* frame,
     SmoothedTrack smooth;
     std::string smooth_error;
     const bool ok = SmoothTrack(target, scene.timestamps, smoother, &smooth, &smooth_error);
-    if (ok && !smooth.is_static) heading = smooth.heading[kNowStep];
-    else if (raw_delta.squaredNorm() > 0) heading = std::atan2(raw_delta.y(), raw_delta.x());
-    else heading = 0.0;  // city +x
+    if (ok && !smooth.is_static)
+      heading = smooth.heading[kNowStep];
+    else if (raw_delta.squaredNorm() > 0)
+      heading = std::atan2(raw_delta.y(), raw_delta.x());
+    else
+      heading = 0.0;  // city +x
   }
   *frame = TargetFrame::FromOriginAndHeading(now, heading);
   return true;

@@ -26,25 +26,25 @@ bool ParseFrameMode(const std::string& name, FrameMode* mode);  // "paper" | "ro
 
 struct PreprocessOptions {
   FrameMode frame_mode = FrameMode::kRobust;
-  double actor_box = 100.0;        // keep actors with |x|,|y| <= actor_box at step 19 (frame)
-  double lane_box = 100.0;         // lanes whose frame bounding box meets [-lane_box, lane_box]^2
-  double cross_distance = 6.0;     // left/right edges: nearest neighbour-lane node within this
-  double cross_angle_deg = 45.0;   // ... whose direction differs by less than this
+  double actor_box = 100.0;       // keep actors with |x|,|y| <= actor_box at step 19 (frame)
+  double lane_box = 100.0;        // lanes whose frame bounding box meets [-lane_box, lane_box]^2
+  double cross_distance = 6.0;    // left/right edges: nearest neighbour-lane node within this
+  double cross_angle_deg = 45.0;  // ... whose direction differs by less than this
 
   bool IsValid(std::string* error) const;
 };
 
 enum class PreprocessSkipReason {
   kNone = 0,
-  kAgentMissingNow,       // AGENT not observed at step 19
-  kAgentNoHeading,        // paper mode: step 18 missing or p18 == p19
+  kAgentMissingNow,  // AGENT not observed at step 19
+  kAgentNoHeading,   // paper mode: step 18 missing or p18 == p19
 };
 const char* PreprocessSkipReasonName(PreprocessSkipReason reason);
 
 // The SPEC §1 target frame for `scene`; false (with reason) if it cannot be
 // built in the chosen mode.
-bool ComputeTargetFrame(const Scene& scene, FrameMode mode, TargetFrame* frame,
-                        std::string* error, PreprocessSkipReason* reason = nullptr);
+bool ComputeTargetFrame(const Scene& scene, FrameMode mode, TargetFrame* frame, std::string* error,
+                        PreprocessSkipReason* reason = nullptr);
 
 // SPEC §1 actor rule: track observed at step 19 whose step-19 position lies
 // in [-box, box]^2 of the frame. The target always qualifies.

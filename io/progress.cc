@@ -1,14 +1,20 @@
 #include "io/progress.h"
 
-#include <cstdio>
 #include <unistd.h>
+
+#include <cstdio>
 
 namespace ssli {
 
 ProgressLine::ProgressLine(std::string label, long long total, std::string unit, bool enabled,
                            double interval_seconds)
-    : label_(std::move(label)), unit_(std::move(unit)), total_(total), enabled_(enabled),
-      interval_(interval_seconds), start_(std::chrono::steady_clock::now()), last_draw_(start_) {}
+    : label_(std::move(label)),
+      unit_(std::move(unit)),
+      total_(total),
+      enabled_(enabled),
+      interval_(interval_seconds),
+      start_(std::chrono::steady_clock::now()),
+      last_draw_(start_) {}
 
 double ProgressLine::ElapsedSeconds() const {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();

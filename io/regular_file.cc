@@ -74,8 +74,8 @@ FileReadStatus ReadRegularFile(const std::string& path, uint64_t max_bytes, std:
   while (true) {
     if (used == text.size()) {
       if (used > max_bytes) {
-        *error = path + ": grew past " + std::to_string(max_bytes) + " bytes while read" +
-                 over_limit;
+        *error =
+            path + ": grew past " + std::to_string(max_bytes) + " bytes while read" + over_limit;
         return FileReadStatus::kTooLarge;
       }
       text.resize(std::min<uint64_t>(2 * used, max_bytes + 1));

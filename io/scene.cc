@@ -4,9 +4,12 @@ namespace ssli {
 
 const char* ObjectTypeName(ObjectType type) {
   switch (type) {
-    case ObjectType::kAv: return "AV";
-    case ObjectType::kAgent: return "AGENT";
-    case ObjectType::kOthers: return "OTHERS";
+    case ObjectType::kAv:
+      return "AV";
+    case ObjectType::kAgent:
+      return "AGENT";
+    case ObjectType::kOthers:
+      return "OTHERS";
   }
   return "OTHERS";
 }

@@ -25,9 +25,9 @@
 namespace ssli {
 
 inline constexpr int kSceneSteps = 50;
-inline constexpr int kObservedSteps = 20;       // steps 0..19
-inline constexpr int kNowStep = 19;             // t = 0
-inline constexpr int kFutureSteps = 30;         // T_c; future step k = step 19 + k
+inline constexpr int kObservedSteps = 20;  // steps 0..19
+inline constexpr int kNowStep = 19;        // t = 0
+inline constexpr int kFutureSteps = 30;    // T_c; future step k = step 19 + k
 
 // The OBJECT_TYPE column of Argoverse v1.1.
 enum class ObjectType : uint8_t { kAv = 0, kAgent = 1, kOthers = 2 };
@@ -44,17 +44,17 @@ enum class AgentClass : uint8_t {
   kPedestrian = 5,
 };
 
-const char* ObjectTypeName(ObjectType type);    // "AV", "AGENT", "OTHERS"
-const char* AgentClassName(AgentClass cls);     // "unknown", "car", ...
+const char* ObjectTypeName(ObjectType type);  // "AV", "AGENT", "OTHERS"
+const char* AgentClassName(AgentClass cls);   // "unknown", "car", ...
 // Parses a name produced by AgentClassName; false if unknown.
 bool ParseAgentClass(const std::string& name, AgentClass* cls);
 
 struct Track {
-  std::string id;                                // TRACK_ID as in the file
+  std::string id;  // TRACK_ID as in the file
   ObjectType type = ObjectType::kOthers;
   AgentClass agent_class = AgentClass::kUnknown;
-  std::array<Eigen::Vector2d, kSceneSteps> xy;   // city coordinates, metres
-  std::array<bool, kSceneSteps> valid{};         // row present at this step
+  std::array<Eigen::Vector2d, kSceneSteps> xy;  // city coordinates, metres
+  std::array<bool, kSceneSteps> valid{};        // row present at this step
 
   Track() { xy.fill(Eigen::Vector2d::Zero()); }
   int NumValid() const;

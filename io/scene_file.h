@@ -26,8 +26,8 @@ namespace ssli {
 
 struct SceneFile {
   Scene scene;
-  const VectorMap* map = nullptr;       // null: map-free
-  std::unique_ptr<VectorMap> own_map;   // a per-scenario (AV2) map, owned here
+  const VectorMap* map = nullptr;      // null: map-free
+  std::unique_ptr<VectorMap> own_map;  // a per-scenario (AV2) map, owned here
 };
 
 // Whether `path` names a scene file LoadSceneFile reads (by extension).

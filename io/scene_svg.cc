@@ -1,7 +1,6 @@
 #include "io/scene_svg.h"
 
 #include <algorithm>
-
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -57,7 +56,8 @@ void Polyline(std::ostringstream& out, const Canvas& c, const std::vector<Eigen:
 
 }  // namespace
 
-std::string RenderSceneSvg(const Scene& scene, const VectorMap* map, const SceneSvgOptions& options) {
+std::string RenderSceneSvg(const Scene& scene, const VectorMap* map,
+                           const SceneSvgOptions& options) {
   const Track& target = scene.target();
   const Eigen::Vector2d centre =
       target.valid[kNowStep] ? target.xy[kNowStep] : target.xy[std::max(0, target.FirstValid())];
@@ -112,9 +112,12 @@ std::string RenderSceneSvg(const Scene& scene, const VectorMap* map, const Scene
       if (t.valid[kNowStep]) {
         const Eigen::Vector2d p = c.Px(t.xy[kNowStep]);
         out << "<circle cx=\"" << p.x() << "\" cy=\"" << p.y() << "\" r=\"" << (is_target ? 4 : 2.8)
-            << "\" fill=\"" << (is_target ? "#ffd200" : hot ? "#d62020" : "#555555")
-            << "\" stroke=\"#111\" stroke-width=\"0.8\"><title>" << XmlEscaped(t.id)
-            << " (" << ObjectTypeName(t.type) << ", " << AgentClassName(t.agent_class)
+            << "\" fill=\""
+            << (is_target ? "#ffd200"
+                : hot     ? "#d62020"
+                          : "#555555")
+            << "\" stroke=\"#111\" stroke-width=\"0.8\"><title>" << XmlEscaped(t.id) << " ("
+            << ObjectTypeName(t.type) << ", " << AgentClassName(t.agent_class)
             << ")</title></circle>\n";
       }
     }
@@ -122,7 +125,8 @@ std::string RenderSceneSvg(const Scene& scene, const VectorMap* map, const Scene
 
   for (const PredictedMode& m : options.predictions) {
     char extra[64];
-    std::snprintf(extra, sizeof extra, "opacity=\"%.2f\"", 0.15 + 0.85 * std::clamp(m.probability, 0.0, 1.0));
+    std::snprintf(extra, sizeof extra, "opacity=\"%.2f\"",
+                  0.15 + 0.85 * std::clamp(m.probability, 0.0, 1.0));
     Polyline(out, c, m.xy, "#1f5fd6", 1.8, extra);
     if (!m.xy.empty()) {
       const Eigen::Vector2d p = c.Px(m.xy.back());
@@ -153,8 +157,7 @@ std::string RenderSceneSvg(const Scene& scene, const VectorMap* map, const Scene
   const std::string title =
       options.title.empty() ? "scene " + scene.name + " (" + scene.city + ")" : options.title;
   const double y = size + 16, bar = 10 * options.pixels_per_metre;
-  out << "<text x=\"8\" y=\"" << y << "\" font-size=\"13\">" << XmlEscaped(title)
-      << "</text>\n";
+  out << "<text x=\"8\" y=\"" << y << "\" font-size=\"13\">" << XmlEscaped(title) << "</text>\n";
   // The legend names only what the picture draws.
   std::vector<std::pair<std::string, std::string>> legend = {{"past: black", "#333"},
                                                              {"target future: yellow", "#333"}};
@@ -172,14 +175,16 @@ std::string RenderSceneSvg(const Scene& scene, const VectorMap* map, const Scene
     const bool wrap = i > 0 && x + 12 + width > size - bar - 28;
     if (wrap) ++line, x = 0;
     out << "<tspan fill=\"" << XmlEscaped(legend[i].second) << "\""
-        << (wrap ? " x=\"8\" dy=\"16\"" : i ? " dx=\"12\"" : "") << ">"
-        << XmlEscaped(legend[i].first) << "</tspan>";
+        << (wrap ? " x=\"8\" dy=\"16\""
+            : i  ? " dx=\"12\""
+                 : "")
+        << ">" << XmlEscaped(legend[i].first) << "</tspan>";
     x += (x > 0 ? 12 : 0) + width;
   }
   out << "</text>\n";
-  out << "<line x1=\"" << size - bar - 10 << "\" y1=\"" << y << "\" x2=\"" << size - 10 << "\" y2=\""
-      << y << "\" stroke=\"#111\" stroke-width=\"2\"/><text x=\"" << size - bar - 10 << "\" y=\""
-      << y + 14 << "\" font-size=\"11\">10 m</text>\n";
+  out << "<line x1=\"" << size - bar - 10 << "\" y1=\"" << y << "\" x2=\"" << size - 10
+      << "\" y2=\"" << y << "\" stroke=\"#111\" stroke-width=\"2\"/><text x=\"" << size - bar - 10
+      << "\" y=\"" << y + 14 << "\" font-size=\"11\">10 m</text>\n";
   out << "</svg>\n";
   // The header last: the height depends on the legend's lines.
   const double height = size + 40 + 16 * line;

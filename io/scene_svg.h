@@ -31,23 +31,24 @@ struct PredictedMode {
 enum class MarkShape { kRing, kSquare };
 
 struct MarkedPoint {
-  Eigen::Vector2d xy;       // city coordinates
-  std::string label;        // tooltip
+  Eigen::Vector2d xy;  // city coordinates
+  std::string label;   // tooltip
   MarkShape shape = MarkShape::kRing;
   std::string colour = "#e00000";
   std::string legend = "marked step";  // the legend entry of this kind of mark
 };
 
 struct SceneSvgOptions {
-  double view_radius = 60.0;          // metres around the target at step 19
+  double view_radius = 60.0;  // metres around the target at step 19
   double pixels_per_metre = 6.0;
-  std::set<std::string> highlight;    // track ids drawn red (interacting agents)
+  std::set<std::string> highlight;  // track ids drawn red (interacting agents)
   std::string highlight_legend = "interacting: red";
   std::vector<PredictedMode> predictions;
   std::vector<MarkedPoint> marks;
-  std::string title;                  // default: scene name and city
+  std::string title;  // default: scene name and city
 };
 
-std::string RenderSceneSvg(const Scene& scene, const VectorMap* map, const SceneSvgOptions& options);
+std::string RenderSceneSvg(const Scene& scene, const VectorMap* map,
+                           const SceneSvgOptions& options);
 
 }  // namespace ssli

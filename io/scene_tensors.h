@@ -24,14 +24,14 @@ namespace ssli {
 
 using MatrixXfR = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
-inline constexpr int kNumDilations = 6;                      // 1, 2, 4, 8, 16, 32 hops
+inline constexpr int kNumDilations = 6;  // 1, 2, 4, 8, 16, 32 hops
 inline constexpr int kDilationHops[kNumDilations] = {1, 2, 4, 8, 16, 32};
-inline constexpr int kPastChannels = 3;                      // dx, dy, mask
+inline constexpr int kPastChannels = 3;  // dx, dy, mask
 
 // City <-> target frame (SPEC §1).
 struct TargetFrame {
-  Eigen::Vector2d origin = Eigen::Vector2d::Zero();  // city coordinates
-  double heading = 0.0;                              // radians, city +x -> frame +x
+  Eigen::Vector2d origin = Eigen::Vector2d::Zero();        // city coordinates
+  double heading = 0.0;                                    // radians, city +x -> frame +x
   Eigen::Matrix2d rotation = Eigen::Matrix2d::Identity();  // city -> frame
 
   Eigen::Vector2d ToFrame(const Eigen::Vector2d& city) const { return rotation * (city - origin); }
@@ -52,12 +52,12 @@ struct EdgeList {
 
 // The lane graph: one node per centerline segment.
 struct LaneGraph {
-  MatrixXfR ctrs;       // (M, 2) segment midpoints
-  MatrixXfR feats;      // (M, 2) segment vectors (end - start)
-  MatrixXfR turn;       // (M, 2) [is_left_turn, is_right_turn]
-  MatrixXfR control;    // (M, 1) has_traffic_control
-  MatrixXfR intersect;  // (M, 1) is_intersection
-  std::vector<int64_t> lane_id;   // (M) lane id of each node
+  MatrixXfR ctrs;                           // (M, 2) segment midpoints
+  MatrixXfR feats;                          // (M, 2) segment vectors (end - start)
+  MatrixXfR turn;                           // (M, 2) [is_left_turn, is_right_turn]
+  MatrixXfR control;                        // (M, 1) has_traffic_control
+  MatrixXfR intersect;                      // (M, 1) is_intersection
+  std::vector<int64_t> lane_id;             // (M) lane id of each node
   std::array<EdgeList, kNumDilations> pre;  // u's predecessor at exactly 2^i hops is v
   std::array<EdgeList, kNumDilations> suc;  // u's successor at exactly 2^i hops is v
   EdgeList left;                            // u's left neighbour node is v
@@ -67,20 +67,20 @@ struct LaneGraph {
 };
 
 struct SceneTensors {
-  std::string name;   // file stem
+  std::string name;  // file stem
   std::string city;
   TargetFrame frame;
 
   // Actors (SPEC §1 selection), row 0 = target.
-  std::vector<std::string> track_id;       // (N)
-  std::vector<AgentClass> agent_class;     // (N)
-  std::vector<ObjectType> object_type;     // (N)
-  MatrixXfR past;        // (N, 3*20): channel c, step s at column c*20+s (Conv1d layout)
-  MatrixXfR ctrs;        // (N, 2) step-19 position
-  MatrixXfR future;      // (N, 2*30): future step k (1..30) at columns 2(k-1), 2(k-1)+1
+  std::vector<std::string> track_id;    // (N)
+  std::vector<AgentClass> agent_class;  // (N)
+  std::vector<ObjectType> object_type;  // (N)
+  MatrixXfR past;          // (N, 3*20): channel c, step s at column c*20+s (Conv1d layout)
+  MatrixXfR ctrs;          // (N, 2) step-19 position
+  MatrixXfR future;        // (N, 2*30): future step k (1..30) at columns 2(k-1), 2(k-1)+1
   MatrixXfR future_valid;  // (N, 30) 0/1
 
-  LaneGraph graph;       // empty (0 nodes) for map-free scenes
+  LaneGraph graph;  // empty (0 nodes) for map-free scenes
 
   int num_actors() const { return static_cast<int>(ctrs.rows()); }
 };

@@ -126,8 +126,7 @@ bool TrackSmootherOptions::IsValid(std::string* error) const {
 }
 
 bool SmoothTrack(const Track& track, const std::array<double, kSceneSteps>& timestamps,
-                 const TrackSmootherOptions& options, SmoothedTrack* smoothed,
-                 std::string* error) {
+                 const TrackSmootherOptions& options, SmoothedTrack* smoothed, std::string* error) {
   CHECK(options.IsValid(error)) << (error ? *error : "");
   SmoothedTrack& out = *smoothed;
   out = SmoothedTrack();

@@ -25,13 +25,13 @@
 namespace ssli {
 
 struct TrackSmootherOptions {
-  double huber_delta = 0.5;          // ceres::HuberLoss(a): quadratic up to 0.5 m
-  double smoothness_weight = 30.0;   // lambda on second differences
+  double huber_delta = 0.5;         // ceres::HuberLoss(a): quadratic up to 0.5 m
+  double smoothness_weight = 30.0;  // lambda on second differences
   double gradient_tolerance = 1e-10;
   double function_tolerance = 1e-16;
   double parameter_tolerance = 1e-14;
   int max_num_iterations = 100;
-  double moving_speed = 0.5;         // m/s; slower steps borrow a heading
+  double moving_speed = 0.5;  // m/s; slower steps borrow a heading
   // Only observations at steps in [first_step, last_step] are used (robust
   // target frame: 0..19, never the future).
   int first_step = 0;
@@ -44,9 +44,10 @@ struct SmoothedTrack {
   int first = -1;  // first smoothed step (first observation in range), -1 if none
   int last = -1;   // last smoothed step
   std::array<Eigen::Vector2d, kSceneSteps> position;  // defined on [first, last]
-  std::array<double, kSceneSteps> heading{};  // radians, city frame; defined on [first,last] unless static
-  std::array<double, kSceneSteps> speed{};    // m/s on [first, last]
-  bool is_static = true;  // no step moves >= moving_speed (then no heading)
+  std::array<double, kSceneSteps>
+      heading{};  // radians, city frame; defined on [first,last] unless static
+  std::array<double, kSceneSteps> speed{};  // m/s on [first, last]
+  bool is_static = true;                    // no step moves >= moving_speed (then no heading)
   int solver_iterations = 0;
 
   bool Covers(int step) const { return first >= 0 && step >= first && step <= last; }

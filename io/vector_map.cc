@@ -25,9 +25,12 @@ namespace ssli {
 
 const char* TurnDirectionName(TurnDirection turn) {
   switch (turn) {
-    case TurnDirection::kNone: return "NONE";
-    case TurnDirection::kLeft: return "LEFT";
-    case TurnDirection::kRight: return "RIGHT";
+    case TurnDirection::kNone:
+      return "NONE";
+    case TurnDirection::kLeft:
+      return "LEFT";
+    case TurnDirection::kRight:
+      return "RIGHT";
   }
   LOG(FATAL) << "invalid TurnDirection " << static_cast<int>(turn);
   return "NONE";

@@ -29,8 +29,8 @@ struct Box2d {
   Eigen::Vector2d min;
   Eigen::Vector2d max;
   bool Intersects(const Box2d& other) const {
-    return min.x() <= other.max.x() && other.min.x() <= max.x() &&
-           min.y() <= other.max.y() && other.min.y() <= max.y();
+    return min.x() <= other.max.x() && other.min.x() <= max.x() && min.y() <= other.max.y() &&
+           other.min.y() <= max.y();
   }
 };
 
@@ -42,8 +42,8 @@ struct Lane {
   bool is_intersection = false;
   std::optional<int64_t> l_neighbor_id;
   std::optional<int64_t> r_neighbor_id;
-  std::vector<int64_t> predecessors;        // file order
-  std::vector<int64_t> successors;          // file order
+  std::vector<int64_t> predecessors;  // file order
+  std::vector<int64_t> successors;    // file order
 
   bool operator==(const Lane&) const = default;
 };
@@ -80,7 +80,7 @@ class VectorMap {
   mutable Eigen::Vector2d grid_origin_ = Eigen::Vector2d::Zero();
   mutable double cell_size_ = 50.0;
   mutable int grid_nx_ = 0, grid_ny_ = 0;
-  mutable std::vector<int> cell_start_;   // CSR over cells, size nx*ny+1
+  mutable std::vector<int> cell_start_;  // CSR over cells, size nx*ny+1
   mutable std::vector<int> cell_lanes_;
 };
 

@@ -12,6 +12,8 @@
 // VectorMap::city travels in an optional city="..." attribute of the root
 // (argoverse-api's ElementTree reader ignores it); without it the city comes
 // from an Argoverse file name, pruned_argoverse_<CITY>_<id>_vector_map.xml.
+#include "io/vector_map_xml.h"
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -23,11 +25,10 @@
 #include <pugixml.hpp>
 
 #include "io/atomic_file.h"
+#include "io/coordinate_range.h"
 #include "io/csv_text.h"
 #include "io/echo_text.h"
-#include "io/coordinate_range.h"
 #include "io/vector_map.h"
-#include "io/vector_map_xml.h"
 #include "io/xml_text.h"
 
 namespace ssli {
@@ -183,8 +184,8 @@ class VectorMapXmlReader {
     std::string_view text;
     if (!Attribute(element, name, &text)) return false;
     if (!ParseInt64(text, value)) {
-      return Fail(element, ElementName(element) + " attribute " + name + "=\"" + EscapedExcerpt(text) +
-                               "\" is not a 64-bit integer");
+      return Fail(element, ElementName(element) + " attribute " + name + "=\"" +
+                               EscapedExcerpt(text) + "\" is not a 64-bit integer");
     }
     return true;
   }
@@ -192,8 +193,8 @@ class VectorMapXmlReader {
     std::string_view text;
     if (!Attribute(element, name, &text)) return false;
     if (!ParseFiniteDouble(text, value)) {
-      return Fail(element, ElementName(element) + " attribute " + name + "=\"" + EscapedExcerpt(text) +
-                               "\" is not a finite number");
+      return Fail(element, ElementName(element) + " attribute " + name + "=\"" +
+                               EscapedExcerpt(text) + "\" is not a finite number");
     }
     return true;
   }
@@ -254,8 +255,8 @@ class VectorMapXmlReader {
       if (key == "predecessor" || key == "successor") {
         int64_t id = 0;
         if (!ParseInt64(value, &id)) {
-          return Fail(child, lane_name + ": " + EscapedExcerpt(key) + " v=\"" + EscapedExcerpt(value) +
-                                 "\" is not a 64-bit integer lane id");
+          return Fail(child, lane_name + ": " + EscapedExcerpt(key) + " v=\"" +
+                                 EscapedExcerpt(value) + "\" is not a 64-bit integer lane id");
         }
         (key == "predecessor" ? lane->predecessors : lane->successors).push_back(id);
         references->push_back(
@@ -287,8 +288,8 @@ class VectorMapXmlReader {
                            const std::string& lane_name, Lane* lane,
                            std::vector<LaneReference>* references) {
     auto bad_value = [&](const std::string& expected) {
-      return Fail(tag, lane_name + ": tag " + EscapedExcerpt(key) + " v=\"" + EscapedExcerpt(value) +
-                           "\" is not " + expected);
+      return Fail(tag, lane_name + ": tag " + EscapedExcerpt(key) + " v=\"" +
+                           EscapedExcerpt(value) + "\" is not " + expected);
     };
     if (key == "has_traffic_control") {
       if (!ParsePythonBool(value, &lane->has_traffic_control)) return bad_value("True or False");
@@ -352,8 +353,8 @@ bool ReadVectorMapXml(const std::string& path, VectorMap* map, std::string* erro
   return ParseVectorMapXml(contents, path, map, error);
 }
 
-bool ParseVectorMapXml(const std::string& contents, const std::string& display_path,
-                       VectorMap* map, std::string* error) {
+bool ParseVectorMapXml(const std::string& contents, const std::string& display_path, VectorMap* map,
+                       std::string* error) {
   return VectorMapXmlReader(display_path, contents).Read(map, error);
 }
 

@@ -10,7 +10,7 @@ namespace ssli {
 
 // Same contract as ReadVectorMapXml; `display_path` names the text in
 // messages (and gives the city when the root has none).
-bool ParseVectorMapXml(const std::string& contents, const std::string& display_path,
-                       VectorMap* map, std::string* error);
+bool ParseVectorMapXml(const std::string& contents, const std::string& display_path, VectorMap* map,
+                       std::string* error);
 
 }  // namespace ssli

@@ -1,9 +1,9 @@
 #include "losses/tape_losses.h"
 
-#include <glog/logging.h>
-
 #include <cstdint>
 #include <vector>
+
+#include <glog/logging.h>
 
 #include "losses/best_mode.h"
 #include "nets/ops_basic.h"

@@ -174,7 +174,6 @@ CamComparison Compare(const std::vector<SceneMetrics>& scenes, int k) {
   return c;
 }
 
-
 std::string Fixed(double v, int digits = 3) {
   char buf[64];
   std::snprintf(buf, sizeof(buf), "%.*f", digits, v);
@@ -247,8 +246,9 @@ std::string SummaryText(const AuditSummary& s, const AuditOptions& o) {
       << Fixed(kQueuedRelativeSpeed, 1) << " m/s, a stopped queue or close following)\n";
   out << "  K  kind    queued  near-collision  unknown\n";
   for (const CamComparison& c : s.cam_comparison) {
-    for (const auto& [kind, n] : {std::pair<const char*, const ContactCounts&>{"centre", c.centre_contacts},
-                                  std::pair<const char*, const ContactCounts&>{"box", c.box_contacts}}) {
+    for (const auto& [kind, n] :
+         {std::pair<const char*, const ContactCounts&>{"centre", c.centre_contacts},
+          std::pair<const char*, const ContactCounts&>{"box", c.box_contacts}}) {
       char line[160];
       std::snprintf(line, sizeof(line), "  %d  %-6s  %6lld  %14lld  %7lld\n", c.k, kind,
                     static_cast<long long>(n.queued), static_cast<long long>(n.near_collision),
@@ -446,16 +446,15 @@ bool RunAudit(const AuditOptions& options, AuditSummary* summary, std::string* e
   audit["box_cam_events"] = std::move(box_events);
   nlohmann::json comparison = nlohmann::json::array();
   for (const CamComparison& c : s.cam_comparison)
-    comparison.push_back(
-        {{"K", c.k},
-         {"centre_events", c.centre_events},
-         {"box_events", c.box_events},
-         {"both", c.both},
-         {"centre_only", c.centre_only},
-         {"box_only", c.box_only},
-         {"centre_contacts", ContactCountsJson(c.centre_contacts)},
-         {"box_contacts", ContactCountsJson(c.box_contacts)},
-         {"queued_relative_speed", kQueuedRelativeSpeed}});
+    comparison.push_back({{"K", c.k},
+                          {"centre_events", c.centre_events},
+                          {"box_events", c.box_events},
+                          {"both", c.both},
+                          {"centre_only", c.centre_only},
+                          {"box_only", c.box_only},
+                          {"centre_contacts", ContactCountsJson(c.centre_contacts)},
+                          {"box_contacts", ContactCountsJson(c.box_contacts)},
+                          {"queued_relative_speed", kQueuedRelativeSpeed}});
   audit["cam_comparison"] = comparison;
   audit["worst_scenes"] = WorstScenesJson(s.worst);
   nlohmann::json skipped = nlohmann::json::array();
@@ -475,11 +474,12 @@ bool RunAudit(const AuditOptions& options, AuditSummary* summary, std::string* e
   const std::string summary_text = SummaryText(s, options);
   HtmlReportInput page;
   page.title = "ssli audit of " + options.predictions_path;
-  page.facts = {{"predictions", options.predictions_path},
-                {"scenes", options.data_path},
-                {"audited", std::to_string(s.report.scenes) + " scenes, " +
-                                std::to_string(s.report.agents) + " agents"},
-                {"skipped", std::to_string(s.skipped.size()) + " scenes (reasons in audit_report.json)"}};
+  page.facts = {
+      {"predictions", options.predictions_path},
+      {"scenes", options.data_path},
+      {"audited",
+       std::to_string(s.report.scenes) + " scenes, " + std::to_string(s.report.agents) + " agents"},
+      {"skipped", std::to_string(s.skipped.size()) + " scenes (reasons in audit_report.json)"}};
   page.tables_text = summary_text;
   page.metrics = audit["metrics"];
   page.cam_events = audit["cam_events"];

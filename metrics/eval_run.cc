@@ -295,8 +295,7 @@ bool CacheEvaluation::Finish(EvalSummary* summary, std::string* error) {
   run["scenes_given"] = s.scenes_given;
   run["scenes_skipped"] = s.scenes_skipped;
   run["observation_only_scenes"] = s.observation_only_scenes;
-  if (s.observation_only_scenes > 0)
-    run["observation_only_note"] = kObservationOnlyNote;
+  if (s.observation_only_scenes > 0) run["observation_only_note"] = kObservationOnlyNote;
   run["skipped"] = s.skipped;
   run["actors_unpredicted"] = s.actors_unpredicted;
   run["pairs_unpredicted"] = s.pairs_unpredicted;
@@ -358,8 +357,8 @@ std::string EvalSummary::BriefReport() const {
     if (skipped.size() > kReasonsShown) out << "  ... (all under eval.skipped in metrics.json)\n";
   }
   if (observation_only_scenes > 0)
-    out << observation_only_scenes << " observation-only scene(s) predicted but not scored: "
-        << kObservationOnlyNote << "\n";
+    out << observation_only_scenes
+        << " observation-only scene(s) predicted but not scored: " << kObservationOnlyNote << "\n";
   if (cache_scenes > scenes_given)
     out << (cache_scenes - scenes_given) << " cached scene(s) not evaluated\n";
   if (actors_unpredicted > 0)

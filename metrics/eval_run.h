@@ -96,9 +96,9 @@ struct RecordPredictions {
 
 struct EvalSummary {
   MetricsReport report;
-  int64_t cache_scenes = 0;          // records of the cache
-  int64_t scenes_given = 0;          // records predictions were given for
-  int64_t scenes_skipped = 0;        // of which not scored (target without prediction)
+  int64_t cache_scenes = 0;    // records of the cache
+  int64_t scenes_given = 0;    // records predictions were given for
+  int64_t scenes_skipped = 0;  // of which not scored (target without prediction)
   // Of scenes_given, observation-only ones (test split): predicted (into
   // predictions.csv and the HDF5 file) but not scored, as every SPEC §7
   // metric needs the future they lack.
@@ -207,7 +207,7 @@ class CacheEvaluation {
   std::vector<TrackPrediction> targets_;             // the targets' predictions (HDF5)
   EvalSummary summary_;
   PredictionsCsvStream csv_;
-  OutputLock out_lock_;  // out_dir, held while open
+  OutputLock out_lock_;              // out_dir, held while open
   std::vector<ScoredScene> scored_;  // AddScenes / AddRecords' reused round
   std::unique_ptr<ProgressLine> progress_;
   bool open_ = false;

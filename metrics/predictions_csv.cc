@@ -99,9 +99,8 @@ bool ParsePredictionsCsv(const std::string& text, const std::string& display_pat
       return fail(ln, "y " + Quote(f[6]) + " " + NumberStatusProblem(status));
     if (!(std::abs(x) <= kMaxAbsCoordinate && std::abs(y) <= kMaxAbsCoordinate))
       return fail(ln, "x, y " + Quote(f[5]) + ", " + Quote(f[6]) +
-                          " outside the accepted range [-" +
-                          ShortestText(kMaxAbsCoordinate) + ", " +
-                          ShortestText(kMaxAbsCoordinate) + "] m");
+                          " outside the accepted range [-" + ShortestText(kMaxAbsCoordinate) +
+                          ", " + ShortestText(kMaxAbsCoordinate) + "] m");
 
     std::string key(f[0]);
     key += '\n';
@@ -158,18 +157,19 @@ bool ParsePredictionsCsv(const std::string& text, const std::string& display_pat
     for (double q : p.probabilities) sum += q;
     if (std::abs(sum - 1.0) <= kProbabilitySumTolerance) continue;
     const std::string sum_text = "sum to " + ShortestText(sum) + ", not 1";
-    const int k = static_cast<int>(p.modes.size()), most = static_cast<int>(most_modes->modes.size());
+    const int k = static_cast<int>(p.modes.size()),
+              most = static_cast<int>(most_modes->modes.size());
     if (k < most) {
       // Fewer modes than another track and a short sum: a mode was lost
       // (its rows dropped), not a mis-scaled probability (docs/reliability.md).
-      const std::string lost = k + 1 == most ? "mode " + std::to_string(k)
-                                             : "modes " + std::to_string(k) + ".." +
-                                                   std::to_string(most - 1);
+      const std::string lost = k + 1 == most
+                                   ? "mode " + std::to_string(k)
+                                   : "modes " + std::to_string(k) + ".." + std::to_string(most - 1);
       return fail(p.line, TrackName(p.scene, p.track) + " lacks " + lost + ": it has " +
-                              std::to_string(k) + " of the " + std::to_string(most) +
-                              " modes of " + TrackName(most_modes->scene, most_modes->track) +
-                              " (line " + std::to_string(most_modes->first_line) +
-                              ") and its probabilities " + sum_text);
+                              std::to_string(k) + " of the " + std::to_string(most) + " modes of " +
+                              TrackName(most_modes->scene, most_modes->track) + " (line " +
+                              std::to_string(most_modes->first_line) + ") and its probabilities " +
+                              sum_text);
     }
     return fail(p.line, "the probabilities of the " + std::to_string(k) + " modes of " +
                             TrackName(p.scene, p.track) + " " + sum_text);

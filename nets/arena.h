@@ -43,8 +43,7 @@ class Arena {
 
   template <typename U, typename... Args>
   U* New(Args&&... args) {
-    static_assert(std::is_trivially_destructible_v<U>,
-                  "arena objects are never destroyed");
+    static_assert(std::is_trivially_destructible_v<U>, "arena objects are never destroyed");
     return new (Allocate(sizeof(U))) U(std::forward<Args>(args)...);
   }
 

@@ -106,7 +106,8 @@ Var<T> Attention::Forward(const Parameters<T>& p, const Var<T>& agents, const Va
   const Var<T> message = ctx0_.ForwardTerms(p, message_terms);
   const Var<T> summed = ScatterAddRows(message, pairs.agent);
   SumTerms<T> mixed;
-  mixed.Linear(agents, p.OnTape(tape, agt_.weight())).Linear(summed, p.OnTape(tape, ctx1_.weight()));
+  mixed.Linear(agents, p.OnTape(tape, agt_.weight()))
+      .Linear(summed, p.OnTape(tape, ctx1_.weight()));
   GroupNormOptions relu;
   relu.relu = true;
   const Var<T> normed =
@@ -114,11 +115,10 @@ Var<T> Attention::Forward(const Parameters<T>& p, const Var<T>& agents, const Va
   return linear_.Forward(p, normed, agents);
 }
 
-#define SSLI_INSTANTIATE_ATTENTION(T)                                                        \
-  template AttentionPairs<T> BuildAttentionPairs(Tape<T>*, const MatrixXfR&,                 \
-                                                 std::span<const int>, const MatrixXfR&,     \
-                                                 std::span<const int>, double);              \
-  template Var<T> Attention::Forward(const Parameters<T>&, const Var<T>&, const Var<T>&,     \
+#define SSLI_INSTANTIATE_ATTENTION(T)                                                              \
+  template AttentionPairs<T> BuildAttentionPairs(Tape<T>*, const MatrixXfR&, std::span<const int>, \
+                                                 const MatrixXfR&, std::span<const int>, double);  \
+  template Var<T> Attention::Forward(const Parameters<T>&, const Var<T>&, const Var<T>&,           \
                                      const AttentionPairs<T>&) const;
 
 SSLI_INSTANTIATE_ATTENTION(float)

@@ -41,12 +41,12 @@ namespace ssli::nets {
 
 template <typename T>
 struct AttentionPairs {
-  int64_t size = 0;        // P
-  RowIndex agent;          // (P) agent row of each pair, ascending; num_rows = agents
-  RowIndex context;        // (P) context row of each pair; num_rows = context rows
-  RowIndex used_context;   // (U) the distinct context rows in pairs, ascending
-  RowIndex pair_to_used;   // (P) position of each pair's context row in used_context
-  Var<T> offsets;          // (P x 2) constant: agent centre - context centre
+  int64_t size = 0;       // P
+  RowIndex agent;         // (P) agent row of each pair, ascending; num_rows = agents
+  RowIndex context;       // (P) context row of each pair; num_rows = context rows
+  RowIndex used_context;  // (U) the distinct context rows in pairs, ascending
+  RowIndex pair_to_used;  // (P) position of each pair's context row in used_context
+  Var<T> offsets;         // (P x 2) constant: agent centre - context centre
 };
 
 // All (agent, context) pairs of the same scene with ||c_a - c_x|| <= max_distance

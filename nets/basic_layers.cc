@@ -123,15 +123,15 @@ Var<T> Res1d::Forward(const Parameters<T>& p, const Var<T>& x, int steps) const 
   return conv2_.Forward(p, h, out_steps, residual);
 }
 
-#define SSLI_INSTANTIATE_BASIC_LAYERS(T)                                                        \
-  template Var<T> LinearLayer::Forward(const Parameters<T>&, const Var<T>&) const;              \
-  template Var<T> LinearLayer::ForwardRelu(const Parameters<T>&, const Var<T>&) const;          \
-  template Var<T> LinearGn::Forward(const Parameters<T>&, const Var<T>&, const Var<T>&) const;  \
-  template Var<T> LinearGn::ForwardTerms(const Parameters<T>&, const SumTerms<T>&,              \
-                                         const Var<T>&) const;                                  \
-  template Var<T> LinearRes::Forward(const Parameters<T>&, const Var<T>&) const;                \
-  template Var<T> Conv1dGn::Forward(const Parameters<T>&, const Var<T>&, int, const Var<T>&)    \
-      const;                                                                                    \
+#define SSLI_INSTANTIATE_BASIC_LAYERS(T)                                                          \
+  template Var<T> LinearLayer::Forward(const Parameters<T>&, const Var<T>&) const;                \
+  template Var<T> LinearLayer::ForwardRelu(const Parameters<T>&, const Var<T>&) const;            \
+  template Var<T> LinearGn::Forward(const Parameters<T>&, const Var<T>&, const Var<T>&) const;    \
+  template Var<T> LinearGn::ForwardTerms(const Parameters<T>&, const SumTerms<T>&, const Var<T>&) \
+      const;                                                                                      \
+  template Var<T> LinearRes::Forward(const Parameters<T>&, const Var<T>&) const;                  \
+  template Var<T> Conv1dGn::Forward(const Parameters<T>&, const Var<T>&, int, const Var<T>&)      \
+      const;                                                                                      \
   template Var<T> Res1d::Forward(const Parameters<T>&, const Var<T>&, int) const;
 
 SSLI_INSTANTIATE_BASIC_LAYERS(float)

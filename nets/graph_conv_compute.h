@@ -16,8 +16,7 @@ void GraphConvForward(Tape<T>* tape, const T* x, int64_t in, const T* w, int64_t
 // From dy (M_out x out): dx (M x in) (+)= d/dx (if dx is not null) and dw += d/dw (if dw
 // is not null). Uses tape scratch slots 0..2.
 template <typename T>
-void GraphConvBackward(Tape<T>* tape, const T* dy, const T* x, int64_t in, const T* w,
-                       int64_t out, const GraphRelations& relations, T* dx, bool accumulate_dx,
-                       T* dw);
+void GraphConvBackward(Tape<T>* tape, const T* dy, const T* x, int64_t in, const T* w, int64_t out,
+                       const GraphRelations& relations, T* dx, bool accumulate_dx, T* dw);
 
 }  // namespace ssli::nets::internal

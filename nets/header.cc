@@ -52,9 +52,9 @@ HeaderOutputs<T> Header::Forward(const Parameters<T>& p, const Var<T>& actors,
       NormalizedSum(first, p.OnTape(tape, norm1_gamma_), p.OnTape(tape, norm1_beta_), grouped);
   std::vector<Var<T>> copies(k, actors);
   const Var<T> tiled = ConcatColumns(std::span<const Var<T>>(copies));
-  const Var<T> h2 = GroupNorm(GroupedLinear(h1, p.OnTape(tape, linear2_), Var<T>(), k),
-                              p.OnTape(tape, norm2_gamma_), p.OnTape(tape, norm2_beta_), grouped,
-                              tiled);
+  const Var<T> h2 =
+      GroupNorm(GroupedLinear(h1, p.OnTape(tape, linear2_), Var<T>(), k),
+                p.OnTape(tape, norm2_gamma_), p.OnTape(tape, norm2_beta_), grouped, tiled);
   const Var<T> offsets =
       GroupedLinear(h2, p.OnTape(tape, out_weight_), p.OnTape(tape, out_bias_), k);
   Var<T> centres = tape->Constant(n, k * out);

@@ -68,8 +68,8 @@ Var<T> MapNet::Forward(const Parameters<T>& p, const Var<T>& ctrs, const Var<T>&
     CHECK_EQ(feat.rows(), relations.num_nodes) << "MapNet block " << i;
     SumTerms<T> conv;
     conv.Graph(feat, p.OnTape(tape, block.relations), relations);
-    const Var<T> h =
-        NormalizedSum(conv, p.OnTape(tape, block.norm_gamma), p.OnTape(tape, block.norm_beta), relu);
+    const Var<T> h = NormalizedSum(conv, p.OnTape(tape, block.norm_gamma),
+                                   p.OnTape(tape, block.norm_beta), relu);
     // The residual of the rows this block outputs (a prefix of its inputs).
     const Var<T> residual =
         relations.num_targets == feat.rows() ? feat : SliceRows(feat, 0, relations.num_targets);

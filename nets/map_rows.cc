@@ -17,8 +17,8 @@ MapRowPlan PlanMapRows(Tape<T>* tape, const LaneGraph& graph, std::span<const in
   for (size_t i = 0; i < read_rows.size(); ++i) {
     const int32_t r = read_rows[i];
     CHECK(r >= 0 && r < m) << "read row " << r << " outside [0, " << m << ")";
-    CHECK(i == 0 || r > read_rows[i - 1]) << "read rows must ascend: " << read_rows[i - 1]
-                                          << " then " << r;
+    CHECK(i == 0 || r > read_rows[i - 1])
+        << "read rows must ascend: " << read_rows[i - 1] << " then " << r;
     depth[r] = static_cast<int8_t>(blocks);
   }
   // Pass k adds N(S_k) to S_{k-1}; S_k is final once the passes above ran.

@@ -57,8 +57,9 @@ bool NetConfig::IsValid(std::string* error) const {
   int steps = kObservedSteps;
   for (size_t g = 1; g < actor_channels.size(); ++g) {
     if (steps % 2 != 0) {
-      return fail(std::to_string(actor_channels.size()) + " ActorNet groups cannot upsample back to " +
-                  std::to_string(kObservedSteps) + " steps");
+      return fail(std::to_string(actor_channels.size()) +
+                  " ActorNet groups cannot upsample back to " + std::to_string(kObservedSteps) +
+                  " steps");
     }
     steps /= 2;
   }

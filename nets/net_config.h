@@ -64,15 +64,15 @@ struct NetConfig {
   int map_width = 128;    // n_map
   int map_blocks = 2;     // LaneConv residual blocks (full LaneGCN: 4)
   int m2a_blocks = 2;
-  double m2a_distance = 12.0;   // metres, lane node -> actor (LaneGCN: 6)
-  bool use_a2a = true;          // false: the no-A2A variant
-  int a2a_blocks = 4;           // (LaneGCN: 2)
+  double m2a_distance = 12.0;  // metres, lane node -> actor (LaneGCN: 6)
+  bool use_a2a = true;         // false: the no-A2A variant
+  int a2a_blocks = 4;          // (LaneGCN: 2)
   A2aInit a2a_init = A2aInit::kZeroResidual;
-  double a2a_distance = 100.0;  // metres
-  int num_modes = 6;            // K
-  int future_steps = 30;        // T_c
+  double a2a_distance = 100.0;                      // metres
+  int num_modes = 6;                                // K
+  int future_steps = 30;                            // T_c
   std::array<bool, kNumPretextTasks> pretext = {};  // a head per PretextTask
-  int pretext_width = 128;      // residual blocks of the pretext heads
+  int pretext_width = 128;                          // residual blocks of the pretext heads
   // kUncertainty adds the task_weights block (one parameter per pretext
   // head) after all others, so the other parameters keep their offsets and
   // initial values; kFixed nets have exactly the paper's layout.

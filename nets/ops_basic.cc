@@ -11,8 +11,7 @@ template <typename T>
 void CheckSameShape(const Var<T>& a, const Var<T>& b, const char* op) {
   CHECK(a.valid() && b.valid()) << op << ": invalid input";
   CHECK(a.rows() == b.rows() && a.cols() == b.cols())
-      << op << ": shapes " << a.rows() << "x" << a.cols() << " and " << b.rows() << "x"
-      << b.cols();
+      << op << ": shapes " << a.rows() << "x" << a.cols() << " and " << b.rows() << "x" << b.cols();
   CHECK(a.tape() == b.tape()) << op << ": inputs on different tapes";
 }
 
@@ -75,7 +74,8 @@ struct AddRowVectorStep final : BackwardStep<T> {
     const T* dy = this->output->adjoint;
     PassScaled(x->tape, x, dy, rows * cols, T(1));
     bool acc;
-    if (T* db = b->tape->AdjointForWrite(b, &acc)) kernels::ColumnSums(rows, cols, dy, cols, db, acc);
+    if (T* db = b->tape->AdjointForWrite(b, &acc))
+      kernels::ColumnSums(rows, cols, dy, cols, db, acc);
   }
 };
 
@@ -184,8 +184,7 @@ template <typename T>
 Var<T> AddRowVector(const Var<T>& x, const Var<T>& b) {
   CHECK(x.valid() && b.valid());
   CHECK(b.rows() == 1 && b.cols() == x.cols())
-      << "AddRowVector: x " << x.rows() << "x" << x.cols() << ", b " << b.rows() << "x"
-      << b.cols();
+      << "AddRowVector: x " << x.rows() << "x" << x.cols() << ", b " << b.rows() << "x" << b.cols();
   Tape<T>* tape = x.tape();
   Var<T> y = tape->NewResult(x.rows(), x.cols(), x.requires_grad() || b.requires_grad());
   kernels::AddRowVector(x.rows(), x.cols(), x.value(), b.value(), y.mutable_value());
@@ -239,16 +238,16 @@ Var<T> RowSums(const Var<T>& x) {
   return y;
 }
 
-#define SSLI_INSTANTIATE_BASIC_OPS(T)                            \
-  template Var<T> Add(const Var<T>&, const Var<T>&);             \
-  template Var<T> Sub(const Var<T>&, const Var<T>&);             \
-  template Var<T> Mul(const Var<T>&, const Var<T>&);             \
-  template Var<T> Scale<T>(const Var<T>&, T);                     \
-  template Var<T> AddScalar<T>(const Var<T>&, T);                 \
-  template Var<T> AddRowVector(const Var<T>&, const Var<T>&);    \
-  template Var<T> Relu(const Var<T>&);                           \
-  template Var<T> StopGradient(const Var<T>&);                   \
-  template Var<T> Sum(const Var<T>&);                            \
+#define SSLI_INSTANTIATE_BASIC_OPS(T)                         \
+  template Var<T> Add(const Var<T>&, const Var<T>&);          \
+  template Var<T> Sub(const Var<T>&, const Var<T>&);          \
+  template Var<T> Mul(const Var<T>&, const Var<T>&);          \
+  template Var<T> Scale<T>(const Var<T>&, T);                 \
+  template Var<T> AddScalar<T>(const Var<T>&, T);             \
+  template Var<T> AddRowVector(const Var<T>&, const Var<T>&); \
+  template Var<T> Relu(const Var<T>&);                        \
+  template Var<T> StopGradient(const Var<T>&);                \
+  template Var<T> Sum(const Var<T>&);                         \
   template Var<T> RowSums(const Var<T>&);
 
 SSLI_INSTANTIATE_BASIC_OPS(float)

@@ -128,8 +128,15 @@ struct NormalizedSumStep final : BackwardStep<T> {
   NormalizedSumStep(const std::array<SumTerm<T>, kMaxSumTerms>& terms, int count,
                     TensorRecord<T>* gamma, TensorRecord<T>* beta, TensorRecord<T>* residual,
                     const T* xhat, const T* inv_std, kernels::GroupNormShape shape, bool relu)
-      : terms(terms), count(count), gamma(gamma), beta(beta), residual(residual), xhat(xhat),
-        inv_std(inv_std), shape(shape), relu(relu) {}
+      : terms(terms),
+        count(count),
+        gamma(gamma),
+        beta(beta),
+        residual(residual),
+        xhat(xhat),
+        inv_std(inv_std),
+        shape(shape),
+        relu(relu) {}
   void Backward() override {
     Tape<T>* tape = gamma->tape;
     const int64_t n = shape.rows * shape.cols;
@@ -184,8 +191,8 @@ SumTerm<T>& SumTerms<T>::Add(const Var<T>& x, int rows, int cols) {
     cols_ = cols;
     tape_ = x.tape();
   }
-  CHECK(rows == rows_ && cols == cols_) << "NormalizedSum: term " << count_ << " is " << rows
-                                        << "x" << cols << ", the first " << rows_ << "x" << cols_;
+  CHECK(rows == rows_ && cols == cols_) << "NormalizedSum: term " << count_ << " is " << rows << "x"
+                                        << cols << ", the first " << rows_ << "x" << cols_;
   CHECK(x.tape() == tape_) << "NormalizedSum: terms on different tapes";
   SumTerm<T>& t = terms_[count_++];
   t = SumTerm<T>();
@@ -214,8 +221,8 @@ SumTerms<T>& SumTerms<T>::Linear(const Var<T>& x, const Var<T>& weight, int firs
 
 template <typename T>
 SumTerms<T>& SumTerms<T>::Gather(const Var<T>& source, const RowIndex& index) {
-  CHECK_EQ(source.rows(), index.num_rows) << "NormalizedSum: index is for " << index.num_rows
-                                          << " rows, source has " << source.rows();
+  CHECK_EQ(source.rows(), index.num_rows)
+      << "NormalizedSum: index is for " << index.num_rows << " rows, source has " << source.rows();
   SumTerm<T>& t = Add(source, static_cast<int>(index.size), source.cols());
   t.kind = SumTerm<T>::Kind::kGather;
   t.index = index;
@@ -244,8 +251,8 @@ SumTerms<T>& SumTerms<T>::Conv(const Var<T>& x, const Var<T>& weight, int steps,
   CHECK(weight.valid());
   CHECK(steps > 0 && kernel > 0 && kernel % 2 == 1 && stride > 0);
   CHECK_EQ(x.rows() % steps, 0) << "NormalizedSum: " << x.rows() << " rows, " << steps << " steps";
-  CHECK_EQ(weight.cols(), x.cols() * kernel) << "NormalizedSum: conv weight " << weight.rows()
-                                             << "x" << weight.cols();
+  CHECK_EQ(weight.cols(), x.cols() * kernel)
+      << "NormalizedSum: conv weight " << weight.rows() << "x" << weight.cols();
   const int padding = (kernel - 1) / 2;
   const int out_steps = ConvOutputSteps(steps, kernel, stride, padding);
   SumTerm<T>& t = Add(x, x.rows() / steps * out_steps, weight.rows());
@@ -268,8 +275,8 @@ Var<T> NormalizedSum(const SumTerms<T>& terms, const Var<T>& gamma, const Var<T>
   CHECK_GT(terms.size(), 0) << "NormalizedSum of nothing";
   CHECK(gamma.valid() && beta.valid());
   const int rows = terms.rows(), cols = terms.cols();
-  CHECK(gamma.size() == cols && beta.size() == cols) << "NormalizedSum: " << cols
-                                                     << " channels, gamma " << gamma.size();
+  CHECK(gamma.size() == cols && beta.size() == cols)
+      << "NormalizedSum: " << cols << " channels, gamma " << gamma.size();
   CHECK(options.rows_per_sample > 0 && options.groups > 0);
   CHECK(options.rows_per_sample == 1 || options.groups == 1);
   CHECK_EQ(rows % options.rows_per_sample, 0)
@@ -290,7 +297,8 @@ Var<T> NormalizedSum(const SumTerms<T>& terms, const Var<T>& gamma, const Var<T>
   shape.groups = options.groups;
   const int64_t blocks = shape.rows / shape.rows_per_sample * shape.groups;
   // The sum is normalised in place: its buffer becomes xhat.
-  T* sum = y.requires_grad() ? tape->template NewArray<T>(n) : tape->template Scratch<T>(kSumGradientSlot, n);
+  T* sum = y.requires_grad() ? tape->template NewArray<T>(n)
+                             : tape->template Scratch<T>(kSumGradientSlot, n);
   T* inv_std = y.requires_grad() ? tape->template NewArray<T>(blocks)
                                  : tape->template Scratch<T>(kColumnGradientSlot, blocks);
   for (int i = 0; i < terms.size(); ++i) ForwardTerm(tape, terms[i], rows, cols, sum, i > 0);
@@ -310,8 +318,8 @@ Var<T> NormalizedSum(const SumTerms<T>& terms, const Var<T>& gamma, const Var<T>
 template <typename T>
 Var<T> LinearRelu(const Var<T>& x, const Var<T>& weight, const Var<T>& bias) {
   CHECK(x.valid() && weight.valid() && bias.valid());
-  CHECK_EQ(weight.cols(), x.cols()) << "LinearRelu: weight " << weight.rows() << "x" << weight.cols()
-                                    << " for " << x.cols() << " inputs";
+  CHECK_EQ(weight.cols(), x.cols()) << "LinearRelu: weight " << weight.rows() << "x"
+                                    << weight.cols() << " for " << x.cols() << " inputs";
   CHECK(bias.rows() == 1 && bias.cols() == weight.rows());
   Tape<T>* tape = x.tape();
   const int out = weight.rows();

@@ -41,9 +41,9 @@ struct SumTerm {
   TensorRecord<T>* weight = nullptr;  // linear, graph, conv
   int x_rows = 0, x_cols = 0;
   int weight_rows = 0, weight_cols = 0;
-  int first_col = 0;                  // linear: weight column window start
-  RowIndex index;                     // gather
-  GraphRelations relations;           // graph
+  int first_col = 0;         // linear: weight column window start
+  RowIndex index;            // gather
+  GraphRelations relations;  // graph
   int steps = 0, out_steps = 0, kernel = 1, stride = 1, padding = 0;  // conv
 };
 

@@ -43,8 +43,8 @@ RelationSplit SplitRelations(const GraphRelations& rel, bool backward) {
     const RelationIndex& ri = rel.relations[k];
     if (backward ? SparseBackward(ri, rel.num_nodes) : SparseForward(ri, rel.num_targets)) {
       split.sparse[split.num_sparse++] = k;
-      split.max_sparse_rows = std::max(split.max_sparse_rows,
-                                       backward ? ri.num_source_rows : ri.num_target_rows);
+      split.max_sparse_rows =
+          std::max(split.max_sparse_rows, backward ? ri.num_source_rows : ri.num_target_rows);
     } else {
       split.dense[split.num_dense++] = k;
     }
@@ -103,9 +103,9 @@ int64_t NonZeroRows(const T* dy, int64_t m, int64_t out, int32_t* rows) {
 //   dW = dy^T X   and   dx = P_0 + sum_r A_r^T P_r,
 // both on the non-zero rows alone (zero rows add nothing).
 template <typename T>
-void RowSparseBackward(Tape<T>* tape, const T* dy, const T* x, int64_t in, const T* w,
-                       int64_t out, const GraphRelations& rel, const int32_t* rows, int64_t n,
-                       T* dx, bool accumulate_dx, T* dw) {
+void RowSparseBackward(Tape<T>* tape, const T* dy, const T* x, int64_t in, const T* w, int64_t out,
+                       const GraphRelations& rel, const int32_t* rows, int64_t n, T* dx,
+                       bool accumulate_dx, T* dw) {
   const int64_t m = rel.num_nodes;
   const int64_t width = (rel.num_relations + 1) * in;
   if (dx && !accumulate_dx) std::memset(dx, 0, sizeof(T) * m * in);
@@ -203,16 +203,15 @@ void GraphConvForward(Tape<T>* tape, const T* x, int64_t in, const T* w, int64_t
 }
 
 template <typename T>
-void GraphConvBackward(Tape<T>* tape, const T* dy, const T* x, int64_t in, const T* w,
-                       int64_t out, const GraphRelations& relations, T* dx, bool accumulate_dx,
-                       T* dw) {
+void GraphConvBackward(Tape<T>* tape, const T* dy, const T* x, int64_t in, const T* w, int64_t out,
+                       const GraphRelations& relations, T* dx, bool accumulate_dx, T* dw) {
   // With Y = [dy | A_1^T dy | ... | A_R^T dy] (M x (R+1)*out) and the weight
   // blocks stacked by rows, V = [W_0; W_1; ...] ((R+1)*out x in):
   //   dx = Y V   and   dV = Y^T x,
   // so one gather of Y per chunk serves both products (dense relations).
   // A sparse relation r computes Z = (A_r^T dy) on the v with outgoing
   // edges only: dx[v] += Z W_r and dW_r += Z^T x[v].
-  const int64_t m = relations.num_nodes;       // rows of x and dx
+  const int64_t m = relations.num_nodes;        // rows of x and dx
   const int64_t m_out = relations.num_targets;  // rows of dy
   const int64_t blocks = relations.num_relations + 1;
   if (dx == nullptr && dw == nullptr) return;
@@ -292,9 +291,8 @@ template void GraphConvForward(Tape<double>*, const double*, int64_t, const doub
                                const GraphRelations&, double*, bool);
 template void GraphConvBackward(Tape<float>*, const float*, const float*, int64_t, const float*,
                                 int64_t, const GraphRelations&, float*, bool, float*);
-template void GraphConvBackward(Tape<double>*, const double*, const double*, int64_t,
-                                const double*, int64_t, const GraphRelations&, double*, bool,
-                                double*);
+template void GraphConvBackward(Tape<double>*, const double*, const double*, int64_t, const double*,
+                                int64_t, const GraphRelations&, double*, bool, double*);
 
 }  // namespace internal
 
@@ -405,8 +403,8 @@ GraphRelations MakeGraphRelations(Tape<T>* tape, int num_nodes, int num_targets,
 template <typename T>
 Var<T> GraphConv(const Var<T>& x, const Var<T>& weight, const GraphRelations& relations) {
   CHECK(x.valid() && weight.valid());
-  CHECK_EQ(x.rows(), relations.num_nodes) << "GraphConv: relations are for "
-                                          << relations.num_nodes << " nodes";
+  CHECK_EQ(x.rows(), relations.num_nodes)
+      << "GraphConv: relations are for " << relations.num_nodes << " nodes";
   const int64_t in = x.cols();
   const int64_t blocks = relations.num_relations + 1;
   CHECK_EQ(weight.cols(), blocks * in) << "GraphConv: weight " << weight.rows() << "x"
@@ -415,15 +413,15 @@ Var<T> GraphConv(const Var<T>& x, const Var<T>& weight, const GraphRelations& re
   Tape<T>* tape = x.tape();
   Var<T> y = tape->NewResult(relations.num_targets, static_cast<int>(out),
                              x.requires_grad() || weight.requires_grad());
-  internal::GraphConvForward(tape, x.value(), in, weight.value(), out, relations,
-                             y.mutable_value(), false);
+  internal::GraphConvForward(tape, x.value(), in, weight.value(), out, relations, y.mutable_value(),
+                             false);
   if (y.requires_grad()) {
     tape->template Record<GraphConvStep<T>>(y, x.record(), weight.record(), relations, in, out);
   }
   return y;
 }
 
-#define SSLI_INSTANTIATE_GRAPH_OPS(T)                                                         \
+#define SSLI_INSTANTIATE_GRAPH_OPS(T)                                                          \
   template GraphRelations MakeGraphRelations(Tape<T>*, int, std::span<const EdgeList* const>); \
   template GraphRelations MakeGraphRelations(Tape<T>*, int, int,                               \
                                              std::span<const EdgeList* const>);                \

@@ -65,7 +65,8 @@ struct LinearStep final : BackwardStep<T> {
                     ldw);
     }
     if (bias) {
-      if (T* db = tape->AdjointForWrite(bias, &acc)) kernels::ColumnSums(rows, out, dy, out, db, acc);
+      if (T* db = tape->AdjointForWrite(bias, &acc))
+        kernels::ColumnSums(rows, out, dy, out, db, acc);
     }
   }
 };
@@ -133,16 +134,17 @@ Var<T> Linear(const Var<T>& x, const Var<T>& weight, const Var<T>& bias, int fir
       << "Linear: input width " << in << " from column " << first_weight_col << " of a "
       << weight.rows() << "x" << weight.cols() << " weight";
   if (bias.valid()) {
-    CHECK(bias.rows() == 1 && bias.cols() == out) << "Linear: bias " << bias.rows() << "x"
-                                                  << bias.cols() << " for " << out << " outputs";
+    CHECK(bias.rows() == 1 && bias.cols() == out)
+        << "Linear: bias " << bias.rows() << "x" << bias.cols() << " for " << out << " outputs";
   }
   Tape<T>* tape = x.tape();
-  const bool grad = x.requires_grad() || weight.requires_grad() ||
-                    (bias.valid() && bias.requires_grad());
+  const bool grad =
+      x.requires_grad() || weight.requires_grad() || (bias.valid() && bias.requires_grad());
   Var<T> y = tape->NewResult(x.rows(), out, grad);
   kernels::Gemm(false, true, x.rows(), out, in, T(1), x.value(), in,
                 weight.value() + first_weight_col, weight.cols(), T(0), y.mutable_value(), out);
-  if (bias.valid()) kernels::AddRowVector(x.rows(), out, y.value(), bias.value(), y.mutable_value());
+  if (bias.valid())
+    kernels::AddRowVector(x.rows(), out, y.value(), bias.value(), y.mutable_value());
   if (y.requires_grad()) {
     tape->template Record<LinearStep<T>>(y, x.record(), weight.record(),
                                          bias.valid() ? bias.record() : nullptr, x.rows(), in, out,
@@ -164,8 +166,8 @@ Var<T> GroupedLinear(const Var<T>& x, const Var<T>& weight, const Var<T>& bias, 
                               << in;
   if (bias.valid()) CHECK(bias.rows() == 1 && bias.cols() == groups * out);
   Tape<T>* tape = x.tape();
-  const bool grad = x.requires_grad() || weight.requires_grad() ||
-                    (bias.valid() && bias.requires_grad());
+  const bool grad =
+      x.requires_grad() || weight.requires_grad() || (bias.valid() && bias.requires_grad());
   Var<T> y = tape->NewResult(x.rows(), groups * out, grad);
   for (int g = 0; g < groups; ++g) {
     kernels::Gemm(false, true, x.rows(), out, in, T(1), x.value() + g * in, groups * in,
@@ -183,9 +185,9 @@ Var<T> GroupedLinear(const Var<T>& x, const Var<T>& weight, const Var<T>& bias, 
   return y;
 }
 
-#define SSLI_INSTANTIATE_LINEAR_OPS(T)                                          \
-  template Var<T> MatMul(const Var<T>&, const Var<T>&, bool, bool);             \
-  template Var<T> Linear(const Var<T>&, const Var<T>&, const Var<T>&, int);     \
+#define SSLI_INSTANTIATE_LINEAR_OPS(T)                                      \
+  template Var<T> MatMul(const Var<T>&, const Var<T>&, bool, bool);         \
+  template Var<T> Linear(const Var<T>&, const Var<T>&, const Var<T>&, int); \
   template Var<T> GroupedLinear(const Var<T>&, const Var<T>&, const Var<T>&, int);
 
 SSLI_INSTANTIATE_LINEAR_OPS(float)

@@ -14,8 +14,7 @@ namespace ssli::nets {
 
 // op(a) * op(b), op = transpose when the flag is set.
 template <typename T>
-Var<T> MatMul(const Var<T>& a, const Var<T>& b, bool transpose_a = false,
-              bool transpose_b = false);
+Var<T> MatMul(const Var<T>& a, const Var<T>& b, bool transpose_a = false, bool transpose_b = false);
 
 // x W[:, c0 : c0 + in]^T + bias, c0 = first_weight_col, in = x.cols(); x is
 // R x in, W is out x (>= c0 + in), bias is 1 x out or invalid (none). The

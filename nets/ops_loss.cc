@@ -84,7 +84,8 @@ struct PickStep final : BackwardStep<T> {
   TensorRecord<T>* x;
   const int64_t* flat;  // x element of each pick
   int64_t count;
-  PickStep(TensorRecord<T>* x, const int64_t* flat, int64_t count) : x(x), flat(flat), count(count) {}
+  PickStep(TensorRecord<T>* x, const int64_t* flat, int64_t count)
+      : x(x), flat(flat), count(count) {}
   void Backward() override {
     T* dx = x->tape->AdjointForAccumulate(x);
     if (!dx) return;
@@ -159,8 +160,8 @@ Var<T> SmoothL1(const Var<T>& x, const Var<T>& target, std::type_identity_t<T> b
 template <typename T>
 Var<T> PickElements(const Var<T>& x, std::span<const int32_t> rows, std::span<const int32_t> cols) {
   CHECK(x.valid());
-  CHECK_EQ(rows.size(), cols.size()) << "PickElements: " << rows.size() << " rows, " << cols.size()
-                                     << " columns";
+  CHECK_EQ(rows.size(), cols.size())
+      << "PickElements: " << rows.size() << " rows, " << cols.size() << " columns";
   Tape<T>* tape = x.tape();
   const int64_t n = static_cast<int64_t>(rows.size());
   Var<T> y = tape->NewResult(static_cast<int>(n), 1, x.requires_grad());
@@ -181,11 +182,11 @@ Var<T> MaxMargin(const Var<T>& positive, const Var<T>& negative, std::type_ident
   return Relu(AddScalar(Sub(negative, positive), margin));
 }
 
-#define SSLI_INSTANTIATE_LOSS_OPS(T)                                                          \
-  template Var<T> RowNorms(const Var<T>&);                                                    \
-  template Var<T> Softmax(const Var<T>&);                                                     \
-  template Var<T> LogSoftmax(const Var<T>&);                                                  \
-  template Var<T> SmoothL1<T>(const Var<T>&, const Var<T>&, T);                               \
+#define SSLI_INSTANTIATE_LOSS_OPS(T)                                                               \
+  template Var<T> RowNorms(const Var<T>&);                                                         \
+  template Var<T> Softmax(const Var<T>&);                                                          \
+  template Var<T> LogSoftmax(const Var<T>&);                                                       \
+  template Var<T> SmoothL1<T>(const Var<T>&, const Var<T>&, T);                                    \
   template Var<T> PickElements(const Var<T>&, std::span<const int32_t>, std::span<const int32_t>); \
   template Var<T> MaxMargin<T>(const Var<T>&, const Var<T>&, T);
 

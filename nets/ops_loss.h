@@ -4,7 +4,8 @@
 //   Var<float> err = RowNorms(Sub(endpoints, gt));               // (R x 1)
 //   Var<float> reg = Sum(Mul(SmoothL1(pred, gt, 1.0f), valid));  // masked Smooth-L1
 //   Var<float> ce = Scale(Sum(PickElements(LogSoftmax(logits), rows, labels)), -1.0f / n);
-//   Var<float> mm = Sum(MaxMargin(PickElements(cls, rows, best), PickElements(cls, rows, other), 0.2f));
+//   Var<float> mm = Sum(MaxMargin(PickElements(cls, rows, best), PickElements(cls, rows, other),
+//   0.2f));
 #pragma once
 
 #include <cstdint>

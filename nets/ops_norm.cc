@@ -18,8 +18,14 @@ struct GroupNormStep final : BackwardStep<T> {
   GroupNormStep(TensorRecord<T>* x, TensorRecord<T>* gamma, TensorRecord<T>* beta,
                 TensorRecord<T>* residual, const T* xhat, const T* inv_std,
                 kernels::GroupNormShape shape, bool relu)
-      : x(x), gamma(gamma), beta(beta), residual(residual), xhat(xhat), inv_std(inv_std),
-        shape(shape), relu(relu) {}
+      : x(x),
+        gamma(gamma),
+        beta(beta),
+        residual(residual),
+        xhat(xhat),
+        inv_std(inv_std),
+        shape(shape),
+        relu(relu) {}
   void Backward() override {
     Tape<T>* tape = x->tape;
     bool acc_x = false, acc_r = false;
@@ -49,7 +55,8 @@ Var<T> GroupNorm(const Var<T>& x, const Var<T>& gamma, const Var<T>& beta,
       << "GroupNorm: " << x.rows() << " rows in samples of " << options.rows_per_sample;
   CHECK_EQ(x.cols() % options.groups, 0);
   if (residual.valid()) {
-    CHECK(residual.rows() == x.rows() && residual.cols() == x.cols()) << "GroupNorm: residual shape";
+    CHECK(residual.rows() == x.rows() && residual.cols() == x.cols())
+        << "GroupNorm: residual shape";
   }
   Tape<T>* tape = x.tape();
   const bool grad = x.requires_grad() || gamma.requires_grad() || beta.requires_grad() ||
@@ -63,9 +70,9 @@ Var<T> GroupNorm(const Var<T>& x, const Var<T>& gamma, const Var<T>& beta,
   const int64_t blocks = shape.rows / shape.rows_per_sample * shape.groups;
   // The statistics outlive the call only when a backward step needs them.
   T* xhat = y.requires_grad() ? tape->template NewArray<T>(y.size())
-                                      : tape->template Scratch<T>(0, y.size());
-  T* inv_std = y.requires_grad() ? tape->template NewArray<T>(blocks)
-                                         : tape->template Scratch<T>(1, blocks);
+                              : tape->template Scratch<T>(0, y.size());
+  T* inv_std =
+      y.requires_grad() ? tape->template NewArray<T>(blocks) : tape->template Scratch<T>(1, blocks);
   kernels::GroupNormForward(shape, x.value(), gamma.value(), beta.value(),
                             residual.valid() ? residual.value() : nullptr, options.relu,
                             static_cast<T>(options.eps), xhat, inv_std, y.mutable_value());

@@ -33,7 +33,8 @@ struct ScatterStep final : BackwardStep<T> {
   void Backward() override {
     bool acc;
     if (T* dx = x->tape->AdjointForWrite(x, &acc)) {
-      kernels::GatherRows(index.size, cols, this->output->adjoint, cols, index.index, dx, cols, acc);
+      kernels::GatherRows(index.size, cols, this->output->adjoint, cols, index.index, dx, cols,
+                          acc);
     }
   }
 };
@@ -102,7 +103,10 @@ Var<T> Concat(std::span<const Var<T>> parts, bool by_rows) {
     }
     grad = grad || p.requires_grad();
   }
-  if (by_rows) cols = parts[0].cols(); else rows = parts[0].rows();
+  if (by_rows)
+    cols = parts[0].cols();
+  else
+    rows = parts[0].rows();
   Var<T> y = tape->NewResult(static_cast<int>(rows), static_cast<int>(cols), grad);
   T* out = y.mutable_value();
   int64_t offset = 0;
@@ -222,13 +226,13 @@ Var<T> SliceRows(const Var<T>& x, int begin, int count) {
   return flat.Reshape(count, cols);
 }
 
-#define SSLI_INSTANTIATE_ROW_OPS(T)                                                  \
-  template RowIndex MakeRowIndex(Tape<T>*, std::span<const int32_t>, int);           \
-  template Var<T> GatherRows(const Var<T>&, const RowIndex&);                        \
-  template Var<T> ScatterAddRows(const Var<T>&, const RowIndex&);                    \
-  template Var<T> ConcatColumns(std::span<const Var<T>>);                            \
-  template Var<T> ConcatRows(std::span<const Var<T>>);                               \
-  template Var<T> SliceColumns(const Var<T>&, int, int);                             \
+#define SSLI_INSTANTIATE_ROW_OPS(T)                                        \
+  template RowIndex MakeRowIndex(Tape<T>*, std::span<const int32_t>, int); \
+  template Var<T> GatherRows(const Var<T>&, const RowIndex&);              \
+  template Var<T> ScatterAddRows(const Var<T>&, const RowIndex&);          \
+  template Var<T> ConcatColumns(std::span<const Var<T>>);                  \
+  template Var<T> ConcatRows(std::span<const Var<T>>);                     \
+  template Var<T> SliceColumns(const Var<T>&, int, int);                   \
   template Var<T> SliceRows(const Var<T>&, int, int);
 
 SSLI_INSTANTIATE_ROW_OPS(float)

@@ -22,7 +22,7 @@
 namespace ssli::nets {
 
 struct RowIndex {
-  const int32_t* index = nullptr;              // (size) rows in [0, num_rows)
+  const int32_t* index = nullptr;  // (size) rows in [0, num_rows)
   int64_t size = 0;
   int32_t num_rows = 0;
   const int32_t* inverse_offsets = nullptr;    // (num_rows + 1)

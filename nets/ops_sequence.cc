@@ -13,8 +13,14 @@ struct Im2ColStep final : BackwardStep<T> {
   int sequences, steps, out_steps, channels, kernel, stride, padding;
   Im2ColStep(TensorRecord<T>* x, int sequences, int steps, int out_steps, int channels, int kernel,
              int stride, int padding)
-      : x(x), sequences(sequences), steps(steps), out_steps(out_steps), channels(channels),
-        kernel(kernel), stride(stride), padding(padding) {}
+      : x(x),
+        sequences(sequences),
+        steps(steps),
+        out_steps(out_steps),
+        channels(channels),
+        kernel(kernel),
+        stride(stride),
+        padding(padding) {}
   void Backward() override {
     bool acc;
     T* dx = x->tape->AdjointForWrite(x, &acc);

@@ -36,7 +36,8 @@ int64_t PairsWithin(const MatrixXfR& a, const MatrixXfR& b, double distance) {
 // pass costs about twice its forward pass everywhere.
 double SceneWork(const SceneTensors& s, const NetConfig& config) {
   const double actors = s.num_actors();
-  const double m2a_pairs = static_cast<double>(PairsWithin(s.ctrs, s.graph.ctrs, config.m2a_distance));
+  const double m2a_pairs =
+      static_cast<double>(PairsWithin(s.ctrs, s.graph.ctrs, config.m2a_distance));
   const double a2a_pairs =
       config.use_a2a ? static_cast<double>(PairsWithin(s.ctrs, s.ctrs, config.a2a_distance)) : 0.0;
   return 1.1 * s.graph.num_nodes() + 11.0 * actors + 0.13 * m2a_pairs + 0.26 * a2a_pairs + 1.0;

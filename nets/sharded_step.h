@@ -30,7 +30,7 @@ namespace ssli::nets {
 
 template <typename T>
 struct ShardLoss {
-  Var<T> loss;                      // scalar on the shard's tape
+  Var<T> loss;  // scalar on the shard's tape
   BlockMask mask = BlockMask::All();
 };
 

@@ -2,10 +2,9 @@
 
 #include <cmath>
 
+#include "io/scene.h"
 #include "nets/map_rows.h"
 #include "nets/ops_basic.h"
-
-#include "io/scene.h"
 
 namespace ssli::nets {
 
@@ -93,8 +92,7 @@ double SsliNet::TaskWeight(const Parameters<T>& params, int task) const {
 }
 
 template <typename T>
-double SsliNet::WeightedPretextTerm(const Parameters<T>& params,
-                                    const PretextTerm<T>& term) const {
+double SsliNet::WeightedPretextTerm(const Parameters<T>& params, const PretextTerm<T>& term) const {
   if (!term.scored) return 0.0;
   const double lambda_loss = term.lambda * static_cast<double>(term.loss.value()[0]);
   if (!has_task_weights()) return lambda_loss;
@@ -144,13 +142,12 @@ double SsliNet::BackwardPretext(Parameters<T>* params, std::span<const PretextTe
   return total;
 }
 
-#define SSLI_INSTANTIATE_PRETEXT_WEIGHTING(T)                                                \
-  template double SsliNet::TaskWeight(const Parameters<T>&, int) const;                     \
-  template double SsliNet::WeightedPretextTerm(const Parameters<T>&, const PretextTerm<T>&) \
-      const;                                                                                 \
-  template double SsliNet::PretextTotal(const Parameters<T>&,                               \
-                                        std::span<const PretextTerm<T>>) const;             \
-  template double SsliNet::BackwardPretext(Parameters<T>*, std::span<const PretextTerm<T>>, \
+#define SSLI_INSTANTIATE_PRETEXT_WEIGHTING(T)                                                      \
+  template double SsliNet::TaskWeight(const Parameters<T>&, int) const;                            \
+  template double SsliNet::WeightedPretextTerm(const Parameters<T>&, const PretextTerm<T>&) const; \
+  template double SsliNet::PretextTotal(const Parameters<T>&, std::span<const PretextTerm<T>>)     \
+      const;                                                                                       \
+  template double SsliNet::BackwardPretext(Parameters<T>*, std::span<const PretextTerm<T>>,        \
                                            Tape<T>*) const;
 SSLI_INSTANTIATE_PRETEXT_WEIGHTING(float)
 SSLI_INSTANTIATE_PRETEXT_WEIGHTING(double)
@@ -213,10 +210,9 @@ NetOutputs<T> SsliNet::Forward(const Parameters<T>& params, const SceneBatch& ba
     }
     features = actor_net_->Forward(params, past);
   }
-  AttentionPairs<T> m2a_pairs =
-      BuildAttentionPairs(tape, batch.ctrs, std::span<const int>(batch.actor_offset),
-                          batch.graph.ctrs, std::span<const int>(batch.node_offset),
-                          config_.m2a_distance);
+  AttentionPairs<T> m2a_pairs = BuildAttentionPairs(
+      tape, batch.ctrs, std::span<const int>(batch.actor_offset), batch.graph.ctrs,
+      std::span<const int>(batch.node_offset), config_.m2a_distance);
   Var<T> lanes;
   {
     typename Tape<T>::BlockScope scope(tape, kMapNetBlock);
@@ -234,9 +230,9 @@ NetOutputs<T> SsliNet::Forward(const Parameters<T>& params, const SceneBatch& ba
   }
   if (!a2a_.empty()) {
     typename Tape<T>::BlockScope scope(tape, kA2ABlock);
-    const AttentionPairs<T> a2a_pairs = BuildAttentionPairs(
-        tape, batch.ctrs, std::span<const int>(batch.actor_offset), batch.ctrs,
-        std::span<const int>(batch.actor_offset), config_.a2a_distance);
+    const AttentionPairs<T> a2a_pairs =
+        BuildAttentionPairs(tape, batch.ctrs, std::span<const int>(batch.actor_offset), batch.ctrs,
+                            std::span<const int>(batch.actor_offset), config_.a2a_distance);
     for (const Attention& att : a2a_) features = att.Forward(params, features, features, a2a_pairs);
   }
   out.actor_features = features;

@@ -124,9 +124,7 @@ class SsliNet {
   static BlockMask PretextGradientMask();
 
   // Whether the net learns its task weights (the task_weights block).
-  bool has_task_weights() const {
-    return config_.task_weighting == TaskWeighting::kUncertainty;
-  }
+  bool has_task_weights() const { return config_.task_weighting == TaskWeighting::kUncertainty; }
   // The parameter of s_t for `task`: valid iff has_task_weights() and the
   // net has that task's head.
   ParameterId task_log_variance(int task) const;

@@ -138,12 +138,14 @@ SceneTensors MakeSyntheticScene(const SyntheticSceneOptions& options, uint64_t s
   scene.future_valid = MatrixXfR::Zero(n, kFutureSteps);
   for (int a = 0; a < n; ++a) {
     const Actor& actor = actors[a];
-    const int first_observed =
-        a > 0 && rng.Bernoulli(options.partial_past_probability) ? 1 + rng.Int(kObservedSteps - 1) : 0;
-    const int last_future =
-        a > 0 && rng.Bernoulli(options.partial_future_probability) ? rng.Int(kFutureSteps) : kFutureSteps;
+    const int first_observed = a > 0 && rng.Bernoulli(options.partial_past_probability)
+                                   ? 1 + rng.Int(kObservedSteps - 1)
+                                   : 0;
+    const int last_future = a > 0 && rng.Bernoulli(options.partial_future_probability)
+                                ? rng.Int(kFutureSteps)
+                                : kFutureSteps;
     const double curvature = rng.Uniform(-0.02, 0.02);  // rad per metre
-    auto position = [&](int step) {  // step 19 = now
+    auto position = [&](int step) {                     // step 19 = now
       const double s = actor.speed * 0.1 * (step - kNowStep);
       const double turn = curvature * s;
       const Eigen::Vector2d lateral(-actor.heading.y(), actor.heading.x());
@@ -153,7 +155,8 @@ SceneTensors MakeSyntheticScene(const SyntheticSceneOptions& options, uint64_t s
     Eigen::Vector2d previous = to_frame(position(first_observed));
     for (int s = first_observed; s < kObservedSteps; ++s) {
       const Eigen::Vector2d p = to_frame(position(s));
-      const Eigen::Vector2d d = s == first_observed ? Eigen::Vector2d::Zero() : Eigen::Vector2d(p - previous);
+      const Eigen::Vector2d d =
+          s == first_observed ? Eigen::Vector2d::Zero() : Eigen::Vector2d(p - previous);
       scene.past(a, 0 * kObservedSteps + s) = static_cast<float>(d.x());
       scene.past(a, 1 * kObservedSteps + s) = static_cast<float>(d.y());
       scene.past(a, 2 * kObservedSteps + s) = 1.0f;

@@ -20,9 +20,9 @@
 namespace ssli::nets {
 
 struct SyntheticSceneOptions {
-  int actors = 15;           // >= 1
-  int lane_nodes = 600;      // roads are added until the graph has at least this many nodes
-  double box = 100.0;        // the network lies in [-box, box]^2 (before re-centring on actor 0)
+  int actors = 15;              // >= 1
+  int lane_nodes = 600;         // roads are added until the graph has at least this many nodes
+  double box = 100.0;           // the network lies in [-box, box]^2 (before re-centring on actor 0)
   double segment_length = 2.0;  // metres per lane node
   int nodes_per_lane = 8;       // lane length in segments
   double branch_probability = 0.3;  // extra successor link from a lane end to a nearby lane start

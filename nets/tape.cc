@@ -1,9 +1,9 @@
 #include "nets/tape.h"
 
 #include <algorithm>
-#include <ctime>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
 
 #include "nets/kernels/kernels.h"
 

@@ -67,7 +67,7 @@ template <typename T>
 struct TensorRecord {
   Tape<T>* tape = nullptr;
   T* value = nullptr;
-  T* adjoint = nullptr;        // parameters: the gradient accumulator
+  T* adjoint = nullptr;  // parameters: the gradient accumulator
   int64_t size = 0;
   uint32_t adjoint_sweep = 0;  // sweep that last initialised `adjoint`
   bool requires_grad = false;
@@ -121,7 +121,7 @@ class BackwardStep {
 // Process CPU time and GEMM work per block, collected when profiling is on
 // (the forward part inside BlockScopes, the backward part per step of a sweep).
 struct TapeProfile {
-  double forward_seconds[kMaxBlocks + 1] = {};   // index block + 1 (0: no block)
+  double forward_seconds[kMaxBlocks + 1] = {};  // index block + 1 (0: no block)
   double backward_seconds[kMaxBlocks + 1] = {};
   int64_t forward_flops[kMaxBlocks + 1] = {};
   int64_t backward_flops[kMaxBlocks + 1] = {};
@@ -130,11 +130,11 @@ struct TapeProfile {
 };
 
 struct TapeMemory {
-  size_t value_bytes = 0;          // values, indices and op scratch of this step
-  size_t adjoint_bytes = 0;        // adjoints of this step
-  size_t peak_bytes = 0;           // peak of value + adjoint bytes since construction
-  size_t reserved_bytes = 0;       // arena and scratch memory held
-  int64_t steps = 0;               // recorded backward steps
+  size_t value_bytes = 0;     // values, indices and op scratch of this step
+  size_t adjoint_bytes = 0;   // adjoints of this step
+  size_t peak_bytes = 0;      // peak of value + adjoint bytes since construction
+  size_t reserved_bytes = 0;  // arena and scratch memory held
+  int64_t steps = 0;          // recorded backward steps
 };
 
 template <typename T>

@@ -2,9 +2,9 @@
 // exception type every C++ failure becomes, numpy views that keep their
 // owner alive, and the registration function of each bound concept.
 //
-// Ownership rule of every array the module returns (docs: python/README.md): an array is either a *view* of memory a bound C++ object owns
-// (SceneTensors, SceneBatch, Map centerlines, Scene timestamps) or a fresh
-// *copy*. A view holds a reference to its owner, so the owner lives at least
+// Ownership rule of every array the module returns (docs: python/README.md): an array is either a
+// *view* of memory a bound C++ object owns (SceneTensors, SceneBatch, Map centerlines, Scene
+// timestamps) or a fresh *copy*. A view holds a reference to its owner, so the owner lives at least
 // as long as the array, and is read-only, because the owner is immutable
 // (several arrays, a model or another thread may read the same memory).
 // `numpy.array(view)` gives a writable copy.
@@ -50,10 +50,10 @@ py::array_t<T> CopyArray(const std::vector<T>& values, const std::vector<py::ssi
   return array;
 }
 
-void BindScene(py::module_& m);     // read_scene, read_map, Scene, Map
-void BindTensors(py::module_& m);   // preprocess, SceneTensors, SceneBatch, CacheReader
-void BindLabel(py::module_& m);     // label
-void BindMetrics(py::module_& m);   // evaluate (ssli.metrics)
-void BindModel(py::module_& m);     // Model
+void BindScene(py::module_& m);    // read_scene, read_map, Scene, Map
+void BindTensors(py::module_& m);  // preprocess, SceneTensors, SceneBatch, CacheReader
+void BindLabel(py::module_& m);    // label
+void BindMetrics(py::module_& m);  // evaluate (ssli.metrics)
+void BindModel(py::module_& m);    // Model
 
 }  // namespace ssli::python

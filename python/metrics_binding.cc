@@ -76,9 +76,8 @@ SceneForecast ToSceneForecast(const py::dict& record) {
       for (py::ssize_t m = 0; m < k; ++m) agent.probabilities.push_back(probabilities.at(a, m));
     for (int t = 0; t < kFutureSteps; ++t) {
       agent.truth_valid[t] = valid.at(a, t);
-      agent.truth[t] = agent.truth_valid[t]
-                           ? Eigen::Vector2d(truth.at(a, t, 0), truth.at(a, t, 1))
-                           : Eigen::Vector2d::Zero();
+      agent.truth[t] = agent.truth_valid[t] ? Eigen::Vector2d(truth.at(a, t, 0), truth.at(a, t, 1))
+                                            : Eigen::Vector2d::Zero();
     }
     if (!classes.empty() && !ParseAgentClass(classes[a], &agent.agent_class))
       throw Error(scene.name + ": agent " + std::to_string(a) + ": unknown agent class '" +
@@ -116,7 +115,8 @@ py::tuple Evaluate(const py::list& records, int max_n_guesses, int horizon, doub
   if (!displacement.IsValid(&error) || !options.IsValid(&error)) throw Error(error);
   if (records.empty()) throw Error("no scenes to evaluate");
   std::vector<SceneForecast> scenes;
-  for (const py::handle record : records) scenes.push_back(ToSceneForecast(record.cast<py::dict>()));
+  for (const py::handle record : records)
+    scenes.push_back(ToSceneForecast(record.cast<py::dict>()));
 
   DisplacementMeans argoverse;
   std::vector<SceneMetrics> per_scene(scenes.size());
@@ -146,9 +146,9 @@ py::tuple Evaluate(const py::list& records, int max_n_guesses, int horizon, doub
   std::string report;
   {
     py::gil_scoped_release release;
-    report = MetricsReportJson(AggregateMetrics(std::move(per_scene), options),
-                               MetricsJsonOptions())
-                 .dump();
+    report =
+        MetricsReportJson(AggregateMetrics(std::move(per_scene), options), MetricsJsonOptions())
+            .dump();
   }
   return py::make_tuple(argo, report);
 }

@@ -60,10 +60,11 @@ void BindScene(py::module_& m) {
                                             "observed (19 = now), 20..49 the future (SPEC §1).")
       .def_property_readonly("name", [](const Scene& s) { return s.name; })
       .def_property_readonly("city", [](const Scene& s) { return s.city; })
-      .def_property_readonly("target_index", [](const Scene& s) { return s.target_index; },
-                             "index of the AGENT track")
-      .def_property_readonly("av_index", [](const Scene& s) { return s.av_index; },
-                             "index of the AV track, -1 if absent")
+      .def_property_readonly(
+          "target_index", [](const Scene& s) { return s.target_index; }, "index of the AGENT track")
+      .def_property_readonly(
+          "av_index", [](const Scene& s) { return s.av_index; },
+          "index of the AV track, -1 if absent")
       .def_property_readonly(
           "timestamps",
           [](py::object self) {
@@ -119,8 +120,8 @@ void BindScene(py::module_& m) {
           "(tracks, 50) bool: the file has a row for the track at that step (a copy)")
       .def("__len__", [](const Scene& s) { return s.tracks.size(); })
       .def("__repr__", [](const Scene& s) {
-        return "<ssli.Scene '" + s.name + "' " + s.city + ", " +
-               std::to_string(s.tracks.size()) + " tracks>";
+        return "<ssli.Scene '" + s.name + "' " + s.city + ", " + std::to_string(s.tracks.size()) +
+               " tracks>";
       });
 
   py::class_<VectorMap, std::shared_ptr<VectorMap>>(

@@ -1,6 +1,8 @@
 // ssli.preprocess and the dataset cache: SPEC §1 tensors of one scene
 // (SceneTensors), of a collated batch (SceneBatch), and the cache reader
 // that python/ssli/__init__.py wraps as ssli.Cache.
+#include "python/tensors_binding.h"
+
 #include <memory>
 #include <mutex>
 #include <numeric>
@@ -13,7 +15,6 @@
 #include "io/preprocess.h"
 #include "metrics/eval_cache_forecast.h"
 #include "python/binding.h"
-#include "python/tensors_binding.h"
 
 namespace ssli::python {
 namespace {
@@ -50,8 +51,8 @@ void AddGraphViews(const LaneGraph& g, py::handle owner, py::dict* out) {
   (*out)["node_turn"] = MatrixView(g.turn, owner);
   (*out)["node_control"] = MatrixView(g.control, owner);
   (*out)["node_intersect"] = MatrixView(g.intersect, owner);
-  (*out)["lane_id"] = ReadOnlyView(g.lane_id.data(),
-                                   {static_cast<py::ssize_t>(g.lane_id.size())}, owner);
+  (*out)["lane_id"] =
+      ReadOnlyView(g.lane_id.data(), {static_cast<py::ssize_t>(g.lane_id.size())}, owner);
   (*out)["edges"] = EdgeViews(g, owner);
 }
 
@@ -101,8 +102,7 @@ struct SceneBatchObject {
   SceneBatch batch;
 };
 
-std::shared_ptr<SceneBatchObject> Collate(
-    std::vector<std::shared_ptr<CachedSceneObject>> scenes) {
+std::shared_ptr<SceneBatchObject> Collate(std::vector<std::shared_ptr<CachedSceneObject>> scenes) {
   auto out = std::make_shared<SceneBatchObject>();
   out->scenes = std::move(scenes);
   std::vector<const SceneTensors*> pointers;
@@ -232,10 +232,12 @@ void BindTensors(py::module_& m) {
       m, "SceneTensors",
       "The SPEC §1 tensors of one scene, in its target frame (float32, row 0 = the target): "
       "what ssli.preprocess makes and the dataset cache holds. Arrays are read-only views.")
-      .def_property_readonly("name", [](const CachedSceneObject& s) { return s.scene.tensors.name; })
-      .def_property_readonly("city", [](const CachedSceneObject& s) { return s.scene.tensors.city; })
-      .def_property_readonly("num_actors",
-                             [](const CachedSceneObject& s) { return s.scene.tensors.num_actors(); })
+      .def_property_readonly("name",
+                             [](const CachedSceneObject& s) { return s.scene.tensors.name; })
+      .def_property_readonly("city",
+                             [](const CachedSceneObject& s) { return s.scene.tensors.city; })
+      .def_property_readonly(
+          "num_actors", [](const CachedSceneObject& s) { return s.scene.tensors.num_actors(); })
       .def_property_readonly(
           "num_nodes", [](const CachedSceneObject& s) { return s.scene.tensors.graph.num_nodes(); })
       .def_property_readonly(
@@ -324,7 +326,8 @@ void BindTensors(py::module_& m) {
       .def_property_readonly("names",
                              [](const SceneBatchObject& b) {
                                std::vector<std::string> names;
-                               for (const auto& s : b.scenes) names.push_back(s->scene.tensors.name);
+                               for (const auto& s : b.scenes)
+                                 names.push_back(s->scene.tensors.name);
                                return names;
                              })
       .def_property_readonly("scenes",

@@ -1,9 +1,9 @@
 #include "solver/batch_split.h"
 
-#include <glog/logging.h>
-
 #include <algorithm>
 #include <cmath>
+
+#include <glog/logging.h>
 
 namespace ssli::solver {
 

@@ -7,7 +7,6 @@
 
 namespace ssli::solver {
 
-
 namespace {
 
 double SquaredNorm(const float* gradient, int64_t offset, int64_t size) {

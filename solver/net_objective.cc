@@ -1,11 +1,11 @@
 #include "solver/net_objective.h"
 
-#include <glog/logging.h>
-
 #include <algorithm>
 #include <array>
 #include <chrono>
 #include <cmath>
+
+#include <glog/logging.h>
 
 #include "losses/best_mode.h"
 #include "losses/tape_losses.h"

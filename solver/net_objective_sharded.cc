@@ -11,11 +11,11 @@
 // rank's, then across ranks in rank order). With learned task weights, the
 // analytic d/ds_t = 1 - exp(-s_t) lambda_t L_t needs the batch's L_t, so it
 // is added once after the sum.
-#include <glog/logging.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+
+#include <glog/logging.h>
 
 #include "losses/best_mode.h"
 #include "losses/tape_losses.h"
@@ -231,9 +231,9 @@ bool NetObjective::EvaluateSharded(std::span<const int64_t> samples, const float
     }
   }
   if (ranks != nullptr) {
-    if (norms ? !SumGradientAndPretext(ranks, net_->layout().blocks(), gradient, n, &pretext,
-                                       &error)
-              : !ranks->SumInRankOrder(gradient, n, &error)) {
+    if (norms
+            ? !SumGradientAndPretext(ranks, net_->layout().blocks(), gradient, n, &pretext, &error)
+            : !ranks->SumInRankOrder(gradient, n, &error)) {
       LOG(ERROR) << error;
       data_error_ = error;
       return false;

@@ -120,14 +120,13 @@ class ValidationCallback final : public IterationCallback {
       options.records.push_back(r);
     }
     std::vector<double> values;  // the scorer's numbers per target
-    bool ok = options.records.empty() ||
-              PredictScenes(
-                  *net_, params_, *cache_, options,
-                  [this, &values](ScenePrediction&& p, std::string*) {
-                    scorer_->ScoreScene(p, &values);
-                    return true;
-                  },
-                  error);
+    bool ok = options.records.empty() || PredictScenes(
+                                             *net_, params_, *cache_, options,
+                                             [this, &values](ScenePrediction&& p, std::string*) {
+                                               scorer_->ScoreScene(p, &values);
+                                               return true;
+                                             },
+                                             error);
     ok = ranks_->ExchangeStatus(ok, error);
     std::vector<double> all;
     std::vector<int64_t> offsets;
@@ -280,9 +279,10 @@ bool CheckResumable(const std::string& stored_json, const std::string& current_j
     }
     if (a != b) {
       *error = key == "train_digest"
-                   ? path + ": --resume with another training cache: the run was trained on "
-                            "scenes with content digest " + a.dump() + ", " +
-                            current.value("train_cache", "") + " has " + b.dump()
+                   ? path +
+                         ": --resume with another training cache: the run was trained on "
+                         "scenes with content digest " +
+                         a.dump() + ", " + current.value("train_cache", "") + " has " + b.dump()
                    : path + ": --resume with different \"" + key + "\" options: the run has " +
                          a.dump() + ", now " + b.dump() + " (only epochs and max_steps may change)";
       return false;
@@ -380,8 +380,9 @@ bool WriteRunSummary(const std::string& path, const NetTrainingResult& result,
   j["best_score"] = JsonNumber(result.best_score);
   if (result.ran_lbfgs) j["lbfgs"] = result.lbfgs.ceres.BriefReport();
   if (result.lbfgs_memory_restarted) {
-    j["lbfgs_memory"] = "restarted: a resumed LBFGS run starts a fresh Ceres solve from the "
-                        "checkpoint's parameters (the curvature pairs are not checkpointed)";
+    j["lbfgs_memory"] =
+        "restarted: a resumed LBFGS run starts a fresh Ceres solve from the "
+        "checkpoint's parameters (the curvature pairs are not checkpointed)";
   }
   return WriteFileAtomically(path, j.dump(2) + "\n", error);
 }
@@ -620,8 +621,8 @@ bool TrainNetwork(const NetTrainingOptions& o, NetTrainingResult* result, std::s
   bool prepared = true;
   if (root) {
     prepared = LockAndRemoveStaleTemporaries(o.run_dir, &lock, error);
-    prepared = prepared &&
-               (o.resume || PrepareFreshRunDirectory(o.run_dir, o.overwrite, o.caller_files, error));
+    prepared = prepared && (o.resume || PrepareFreshRunDirectory(o.run_dir, o.overwrite,
+                                                                 o.caller_files, error));
     // A checkpoint records the options of the run that wrote it; a best.ckpt
     // of the run before a resume (a raised --max_steps or --epochs, the only
     // options that may change) gets this run's, as the uninterrupted run's has.

@@ -70,7 +70,7 @@ struct NetTrainingOptions {
   // How validation forecasts are scored (not owned; required with a
   // val_cache): study/target_validation.h, on metrics/ (SPEC §7).
   const ValidationScorer* validation = nullptr;
-  std::string run_dir;      // created if missing
+  std::string run_dir;  // created if missing
 
   // The network (variant: use_a2a; pretext heads) and which pretext losses
   // are trained, with their lambdas. A task enabled in `weights` needs its
@@ -102,7 +102,7 @@ struct NetTrainingOptions {
   // Every this many steps, compare a hash of the parameters and Adam
   // moments across ranks and stop the run if they differ (0: never).
   int64_t check_replicas_every = 0;
-  bool resume = false;            // continue the run in run_dir from last.ckpt
+  bool resume = false;  // continue the run in run_dir from last.ckpt
   // Start afresh in a run_dir that holds files: the files a run writes
   // (kRunFiles) are removed first, so nothing of the old run stays.
   bool overwrite = false;
@@ -120,8 +120,8 @@ struct NetTrainingOptions {
 };
 
 // The files a run writes into run_dir (removed by `overwrite`).
-inline constexpr const char* kRunFiles[] = {"last.ckpt",        "best.ckpt",
-                                            "train_log.jsonl",  "options.json",
+inline constexpr const char* kRunFiles[] = {"last.ckpt",         "best.ckpt",
+                                            "train_log.jsonl",   "options.json",
                                             "solver_report.txt", "run_summary.json"};
 
 // The options as JSON (options.json and the checkpoints' options_json).
@@ -159,7 +159,7 @@ struct NetTrainingResult {
   // Resume of a run that had already done every planned step: nothing was
   // trained or written; summary is empty.
   bool already_complete = false;
-  int64_t completed_steps = 0;    // last.ckpt's step count when already_complete
+  int64_t completed_steps = 0;  // last.ckpt's step count when already_complete
 };
 
 // The objective options `ssli train` runs with for `options` on `ranks`,

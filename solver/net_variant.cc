@@ -56,8 +56,10 @@ bool MakeNetVariant(const std::string& variant, const std::string& pretext,
   std::array<bool, kNumPretextTasks> tasks;
   if (!ParsePretextTasks(pretext, &tasks, error)) return false;
   if (weighting != nets::TaskWeighting::kFixed && tasks == std::array<bool, kNumPretextTasks>{}) {
-    *error = "task weighting '" + task_weighting + "' learns the pretext tasks' weights: it needs "
-             "--pretext with at least one task (pretext is '" + pretext + "')";
+    *error = "task weighting '" + task_weighting +
+             "' learns the pretext tasks' weights: it needs "
+             "--pretext with at least one task (pretext is '" +
+             pretext + "')";
     return false;
   }
   config->task_weighting = weighting;

@@ -1,10 +1,10 @@
 #include "solver/predict.h"
 
-#include <glog/logging.h>
-
 #include <algorithm>
 #include <cmath>
 #include <span>
+
+#include <glog/logging.h>
 
 #include "nets/tape.h"
 #include "solver/checkpoint.h"
@@ -148,8 +148,8 @@ bool PredictScenes(const nets::SsliNet& net, const nets::Parameters<float>& para
     }
     tape.Reset();
     const nets::NetOutputs<float> out = net.Forward(parameters, batch.batch(), {}, &tape);
-    if (!BatchForecasts(batch.batch(), std::span<const int64_t>(records.data() + first, count),
-                        out, net.config().num_modes, sink, error)) {
+    if (!BatchForecasts(batch.batch(), std::span<const int64_t>(records.data() + first, count), out,
+                        net.config().num_modes, sink, error)) {
       return false;
     }
   }

@@ -18,13 +18,14 @@
 // the metrics sort by probability themselves.
 #pragma once
 
-#include <Eigen/Core>
 #include <array>
 #include <cstdint>
 #include <functional>
 #include <memory>
 #include <string>
 #include <vector>
+
+#include <Eigen/Core>
 
 #include "io/dataset_cache.h"
 #include "io/scene.h"

@@ -1,10 +1,10 @@
 #include "solver/rank_group.h"
 
-#include <glog/logging.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cstdlib>
+
+#include <glog/logging.h>
 
 #if defined(SSLI_HAVE_MPI)
 #include <mpi.h>

@@ -1,7 +1,7 @@
-// The processes of one data-parallel job (docs: docs/cluster.md): under `mpirun -np N ssli ...` the N MPI ranks of
-// MPI_COMM_WORLD, otherwise a single rank. Built on Open MPI when CMake
-// finds it (SSLI_HAVE_MPI); without MPI every call is the one-rank case, so
-// the same code runs with or without a launcher.
+// The processes of one data-parallel job (docs: docs/cluster.md): under `mpirun -np N ssli ...` the
+// N MPI ranks of MPI_COMM_WORLD, otherwise a single rank. Built on Open MPI when CMake finds it
+// (SSLI_HAVE_MPI); without MPI every call is the one-rank case, so the same code runs with or
+// without a launcher.
 //
 // Every collective here is deterministic: results depend on the values and
 // the rank count only, never on timing, so a run is the same bytes run to

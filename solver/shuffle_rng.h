@@ -1,8 +1,8 @@
 // The seeded RNG of the training loop's per-epoch shuffles: xoshiro256**
 // (io/xoshiro256.h) with its whole state exposed so checkpoints can save
-// and restore it, and a Fisher-Yates shuffle with an unbiased bounded draw. Unlike std::shuffle / std::uniform_int_distribution, whose
-// algorithms are up to the standard library, the sequence is fixed by this
-// file, so a seed gives the same epochs on every platform.
+// and restore it, and a Fisher-Yates shuffle with an unbiased bounded draw. Unlike std::shuffle /
+// std::uniform_int_distribution, whose algorithms are up to the standard library, the sequence is
+// fixed by this file, so a seed gives the same epochs on every platform.
 //
 //   ShuffleRng rng(/*seed=*/1);
 //   std::vector<int64_t> order = rng.Permutation(num_samples);

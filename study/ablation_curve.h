@@ -6,9 +6,10 @@
 //   std::string svg = LearningCurveSvg(results);
 #pragma once
 
-#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "study/svg_plot.h"
 

@@ -1,16 +1,17 @@
 #include "study/ablation_figures.h"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <map>
-#include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
 #include <vector>
 
-#include <unistd.h>
+#include <nlohmann/json.hpp>
 
 #include "interact/interaction_section.h"
 #include "io/argoverse_csv.h"
@@ -95,8 +96,7 @@ bool WriteCutCache(const DatasetCacheReader& cache, const std::vector<int64_t>& 
                    const std::map<int64_t, std::set<int>>& interacting_rows,
                    const std::string& path, std::string* error) {
   DatasetCacheWriter writer;
-  if (!writer.Open(path, "{\"context_edit\": \"interacting agents removed\"}", error))
-    return false;
+  if (!writer.Open(path, "{\"context_edit\": \"interacting agents removed\"}", error)) return false;
   for (int64_t record : records) {
     CachedScene scene, cut;
     if (!cache.Read(record, &scene, error)) return false;
@@ -122,7 +122,8 @@ std::string Placed(const std::string& svg, double x, double y) {
 bool MakeQualitativeFigure(const QualitativeFigureOptions& o, std::string* svg,
                            std::string* error) {
   std::map<std::string, double> base_fde, pretext_fde;
-  if (!TargetFde(o.baseline_run, &base_fde, error) || !TargetFde(o.pretext_run, &pretext_fde, error))
+  if (!TargetFde(o.baseline_run, &base_fde, error) ||
+      !TargetFde(o.pretext_run, &pretext_fde, error))
     return false;
   // Improvement per scene; best first, ties by name.
   std::vector<std::pair<double, std::string>> gains;
@@ -177,7 +178,8 @@ bool MakeQualitativeFigure(const QualitativeFigureOptions& o, std::string* svg,
   }
   predict.batch_size = 1;
   std::vector<solver::ScenePrediction> base_pred, pretext_pred, cut_pred;
-  for (auto [run, out] : {std::pair{&o.baseline_run, &base_pred}, {&o.pretext_run, &pretext_pred}}) {
+  for (auto [run, out] :
+       {std::pair{&o.baseline_run, &base_pred}, {&o.pretext_run, &pretext_pred}}) {
     solver::TrainedNet trained;
     if (!solver::LoadTrainedNet(*run + "/last.ckpt", &trained, error) ||
         !solver::PredictScenes(trained, cache, predict, out, error)) {
@@ -188,10 +190,9 @@ bool MakeQualitativeFigure(const QualitativeFigureOptions& o, std::string* svg,
   // interacting agents taken out, i.e. every A2A connection between them and
   // the target cut (paper Fig. 4, last column). A temporary cache, removed.
   {
-    const std::string cut_path =
-        (std::filesystem::temp_directory_path() /
-         ("ssli_qualitative_cut." + std::to_string(::getpid()) + ".cache"))
-            .string();
+    const std::string cut_path = (std::filesystem::temp_directory_path() /
+                                  ("ssli_qualitative_cut." + std::to_string(::getpid()) + ".cache"))
+                                     .string();
     solver::TrainedNet trained;
     solver::PredictOptions all = predict;
     all.records.clear();
@@ -247,7 +248,8 @@ bool MakeQualitativeFigure(const QualitativeFigureOptions& o, std::string* svg,
         s.title = "target minFDE_6 " + (std::isnan(fde) ? std::string("n/a") : Fixed(fde) + " m");
       }
       if (column == 3) s.highlight_legend = "interacting (cut): red";
-      body << Placed(RenderSceneSvg(scene, map, s), column * (panel + gap), header + r * row_height);
+      body << Placed(RenderSceneSvg(scene, map, s), column * (panel + gap),
+                     header + r * row_height);
     }
   }
   std::ostringstream out;

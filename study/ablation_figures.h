@@ -18,9 +18,8 @@
 //   QualitativeFigureOptions options;
 //   options.baseline_run = "DIR/runs/baseline/seed1";
 //   options.pretext_run = "DIR/runs/dm/seed1";
-//   options.val_cache = ...;  options.scene_dir = "data/study/val";  options.map = "data/study/maps";
-//   std::string svg;
-//   if (!MakeQualitativeFigure(options, &svg, &error)) ...
+//   options.val_cache = ...;  options.scene_dir = "data/study/val";  options.map =
+//   "data/study/maps"; std::string svg; if (!MakeQualitativeFigure(options, &svg, &error)) ...
 #pragma once
 
 #include <string>

@@ -2,8 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <nlohmann/json.hpp>
 #include <set>
+
+#include <nlohmann/json.hpp>
 
 #include "nets/precision.h"
 #include "solver/adam_solver.h"
@@ -98,9 +99,8 @@ std::vector<AblationRun> PlanRuns(const AblationOptions& options) {
   std::vector<AblationRun> runs;
   for (int seed = 1; seed <= options.seeds; ++seed) {
     for (const AblationVariant& v : AllAblationVariants()) {
-      if (!options.variants.empty() &&
-          std::find(options.variants.begin(), options.variants.end(), v.name) ==
-              options.variants.end()) {
+      if (!options.variants.empty() && std::find(options.variants.begin(), options.variants.end(),
+                                                 v.name) == options.variants.end()) {
         continue;
       }
       AblationRun run;

@@ -33,11 +33,11 @@
 namespace ssli::solver {
 
 struct AblationVariant {
-  std::string name;     // "dm"
-  std::string label;    // "+ direction of movement" (the tables' row)
-  std::string a2a;      // "yes" / "no" (the tables' A2A column)
-  std::string variant;  // MakeNetVariant's variant: "baseline" / "no_a2a"
-  std::string pretext;  // MakeNetVariant's pretext: "none", "dm", "all"
+  std::string name;                      // "dm"
+  std::string label;                     // "+ direction of movement" (the tables' row)
+  std::string a2a;                       // "yes" / "no" (the tables' A2A column)
+  std::string variant;                   // MakeNetVariant's variant: "baseline" / "no_a2a"
+  std::string pretext;                   // MakeNetVariant's pretext: "none", "dm", "all"
   std::string task_weighting = "fixed";  // "fixed" (lambda = 1) or "uncertainty"
 };
 
@@ -51,19 +51,19 @@ struct AblationOptions {
   std::string val_cache;     // labeled, curated validation scenes
   std::string nonint_cache;  // labeled non-interactive validation scenes ("": no ni-minFDE_6)
   std::string out_dir;
-  std::vector<std::string> variants;  // names; empty: all
-  int seeds = 3;                      // seeds 1..seeds
-  int64_t budget_steps = 2000;        // Adam steps per run
-  int batch_size = 32;                // paper: 32
-  double learning_rate = 1e-3;        // paper: 1e-3 ...
+  std::vector<std::string> variants;    // names; empty: all
+  int seeds = 3;                        // seeds 1..seeds
+  int64_t budget_steps = 2000;          // Adam steps per run
+  int batch_size = 32;                  // paper: 32
+  double learning_rate = 1e-3;          // paper: 1e-3 ...
   double decayed_learning_rate = 1e-4;  // ... then 1e-4
   // The decay point as a fraction of the budget (LaneGCN: epoch 32 of 36).
   double decay_fraction = 32.0 / 36.0;
-  int net_width = 128;                // SPEC §5: 128
-  int validation_points = 5;          // learning-curve validations per run (>= 1)
-  std::string precision = "f32";      // products: f32 or bf16 (nets/precision.h)
-  std::string a2a_init = "zero";      // A2A residual init: zero or lanegcn (nets/net_config.h)
-  int64_t checkpoint_every = 100;     // steps between last.ckpt writes (resumability)
+  int net_width = 128;             // SPEC §5: 128
+  int validation_points = 5;       // learning-curve validations per run (>= 1)
+  std::string precision = "f32";   // products: f32 or bf16 (nets/precision.h)
+  std::string a2a_init = "zero";   // A2A residual init: zero or lanegcn (nets/net_config.h)
+  int64_t checkpoint_every = 100;  // steps between last.ckpt writes (resumability)
 
   // False with the first invalid field (unknown variant names included).
   bool IsValid(std::string* error) const;
@@ -88,7 +88,6 @@ std::vector<AblationRun> PlanRuns(const AblationOptions& options);
 // validation validation_points times (evenly spaced), one kernel thread, no
 // progress line. False with a message (an unknown weighting, say).
 bool MakeRunTrainingOptions(const AblationOptions& options, const AblationRun& run,
-                            NetTrainingOptions* training, int64_t train_scenes,
-                            std::string* error);
+                            NetTrainingOptions* training, int64_t train_scenes, std::string* error);
 
 }  // namespace ssli::solver

@@ -1,7 +1,6 @@
 #include "study/ablation_study.h"
 
 #include <fcntl.h>
-#include <glog/logging.h>
 #include <spawn.h>
 #include <sys/file.h>
 #include <sys/wait.h>
@@ -13,14 +12,16 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <nlohmann/json.hpp>
 #include <thread>
 
-#include "study/ablation_figures.h"
+#include <glog/logging.h>
+#include <nlohmann/json.hpp>
+
 #include "io/atomic_file.h"
 #include "io/echo_text.h"
 #include "io/progress.h"
 #include "study/ablation_curve.h"
+#include "study/ablation_figures.h"
 #include "study/ablation_tables.h"
 
 extern char** environ;
@@ -121,8 +122,8 @@ bool CheckPlan(const solver::AblationOptions& options, std::string* error) {
     std::string existing;
     if (!ReadFileToString(path, &existing, error)) return false;
     if (existing != plan) {
-      *error = path + ": this study was started with other options:\n" + existing +
-               "now:\n" + plan + "(use another --out, or the same options)";
+      *error = path + ": this study was started with other options:\n" + existing + "now:\n" +
+               plan + "(use another --out, or the same options)";
       return false;
     }
     return true;
@@ -141,8 +142,9 @@ struct Worker {
 };
 
 // Runs the pending runs, `parallel` at a time; false if any failed.
-bool RunPending(const solver::AblationOptions& options, const std::vector<solver::AblationRun>& pending,
-                int parallel, std::string* failures) {
+bool RunPending(const solver::AblationOptions& options,
+                const std::vector<solver::AblationRun>& pending, int parallel,
+                std::string* failures) {
   long long total = 0;
   for (const auto& run : pending) total += options.budget_steps - LatestStep(run.run_dir);
   ProgressLine progress("ablate", total, "steps", true, ::isatty(STDERR_FILENO) ? 1.0 : 60.0);
@@ -159,8 +161,8 @@ bool RunPending(const solver::AblationOptions& options, const std::vector<solver
       std::error_code ec;
       fs::create_directories(w.run.run_dir, ec);
       std::string error;
-      if (!SpawnWorker(AblationWorkerArguments(options, w.run.key), w.run.run_dir + "/worker.log", &w.pid,
-                       &error)) {
+      if (!SpawnWorker(AblationWorkerArguments(options, w.run.key), w.run.run_dir + "/worker.log",
+                       &w.pid, &error)) {
         *failures += w.run.key + ": " + error + "\n";
         ok = false;
         continue;
@@ -174,16 +176,17 @@ bool RunPending(const solver::AblationOptions& options, const std::vector<solver
       int status = 0;
       const pid_t r = waitpid(active[i].pid, &status, WNOHANG);
       if (r == active[i].pid) {
-        const bool success = WIFEXITED(status) && WEXITSTATUS(status) == 0 &&
-                             fs::exists(active[i].run.result_path);
+        const bool success =
+            WIFEXITED(status) && WEXITSTATUS(status) == 0 && fs::exists(active[i].run.result_path);
         if (!success) {
           ok = false;
           const std::string log = active[i].run.run_dir + "/worker.log";
           const std::string last = LastLogLine(log);
-          *failures += active[i].run.key + ": worker " +
-                       (WIFEXITED(status) ? "exited with code " + std::to_string(WEXITSTATUS(status))
-                                          : std::string("was killed")) +
-                       (last.empty() ? "" : ": " + last) + " (see " + log + ")\n";
+          *failures +=
+              active[i].run.key + ": worker " +
+              (WIFEXITED(status) ? "exited with code " + std::to_string(WEXITSTATUS(status))
+                                 : std::string("was killed")) +
+              (last.empty() ? "" : ": " + last) + " (see " + log + ")\n";
         }
         finished_steps += options.budget_steps - active[i].first_step;
         ++done;
@@ -198,7 +201,8 @@ bool RunPending(const solver::AblationOptions& options, const std::vector<solver
     progress.Update(finished_steps + running_steps,
                     std::to_string(done) + "/" + std::to_string(pending.size()) + " runs |" + tail);
   }
-  progress.Finish(finished_steps, std::to_string(done) + "/" + std::to_string(pending.size()) + " runs");
+  progress.Finish(finished_steps,
+                  std::to_string(done) + "/" + std::to_string(pending.size()) + " runs");
   return ok;
 }
 
@@ -273,7 +277,8 @@ bool WriteOutputs(const AblationStudyOptions& study, const std::vector<solver::A
                "val_curve.svg\n";
 
   const std::string best = BestPretextVariant(tables);
-  if (study.scene_dir.empty() || best.empty() || !fs::exists(dir + "/results/baseline.seed1.json") ||
+  if (study.scene_dir.empty() || best.empty() ||
+      !fs::exists(dir + "/results/baseline.seed1.json") ||
       !fs::exists(dir + "/results/" + best + ".seed1.json")) {
     std::cout << "qualitative figure: skipped (needs --data, and seed 1 of baseline and of a "
                  "pretext variant)\n";

@@ -1,7 +1,7 @@
 #include "study/ablation_tables.h"
 
-#include <cmath>
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <limits>
 #include <map>
@@ -101,12 +101,11 @@ std::string RowStart(const Json& row, int seeds) {
          row["pretext"].get<std::string>() + " | " + std::to_string(seeds) + " |";
 }
 
-
 // One table: a row per variant, a column per metric (with the improvement
 // over the baseline after every column in `improve_all`, else only after
 // `improve_column`).
-Table MakeTable(const VariantRows& rows, const std::vector<MetricColumn>& columns,
-                bool improve_all, int improve_column) {
+Table MakeTable(const VariantRows& rows, const std::vector<MetricColumn>& columns, bool improve_all,
+                int improve_column) {
   std::map<std::string, std::vector<SeedStatistic>> stats;
   std::map<std::string, std::vector<std::vector<double>>> values;
   for (const std::string& v : rows.order) {
@@ -145,9 +144,9 @@ Table MakeTable(const VariantRows& rows, const std::vector<MetricColumn>& column
       row[columns[c].name] = cell;
       const int digits = columns[c].scale == 100 ? 2 : 3;
       if (improve_all) {
-        t.markdown += " " + Cell(s, digits) + (v == "baseline" || !std::isfinite(gain)
-                                                   ? std::string()
-                                                   : " (" + SignedPercent(gain) + ")") +
+        t.markdown += " " + Cell(s, digits) +
+                      (v == "baseline" || !std::isfinite(gain) ? std::string()
+                                                               : " (" + SignedPercent(gain) + ")") +
                       " |";
       } else {
         t.markdown += " " + Cell(s, digits) + " |";
@@ -231,8 +230,8 @@ Json ControlCheck(const VariantRows& rows) {
         r->value("backbone_fnv1a", "a") == it->second->value("backbone_fnv1a", "b");
     const bool same_metrics = (*r)["val"]["curated"] == (*it->second)["val"]["curated"];
     identical = identical && same_weights && same_metrics;
-    control["seeds"].push_back(
-        Json{{"seed", seed}, {"backbone_identical", same_weights}, {"metrics_identical", same_metrics}});
+    control["seeds"].push_back(Json{
+        {"seed", seed}, {"backbone_identical", same_weights}, {"metrics_identical", same_metrics}});
   }
   control["checked"] = !control["seeds"].empty();
   control["identical"] = identical && !control["seeds"].empty();
@@ -269,8 +268,7 @@ AblationTables MakeAblationTables(const std::vector<Json>& results) {
                                {"CAM_6", {"val", "curated", "CAM_6"}, 1}},
                               /*improve_all=*/true, -1);
   tables.table1_markdown =
-      "Table I: target agent, curated validation scenes (mean ± std over seeds)\n\n" +
-      one.markdown;
+      "Table I: target agent, curated validation scenes (mean ± std over seeds)\n\n" + one.markdown;
   tables.table2_markdown =
       "Table II: interacting agents, non-interactive scenes and CAM_6 (improvement over the "
       "baseline)\n\n" +
@@ -291,11 +289,10 @@ AblationTables MakeAblationTables(const std::vector<Json>& results) {
         classes.markdown;
     tables.per_class = classes.json;
   }
-  const Table paired =
-      MakePairedTable(rows, {{"minFDE_6", {"val", "curated", "minFDE_6"}, 1},
-                             {"i-minFDE_6 all", {"val", "i_minFDE_6_all"}, 1},
-                             {"ni-minFDE_6", {"nonint", "ni_minFDE_6"}, 1},
-                             {"CAM_6", {"val", "curated", "CAM_6"}, 1}});
+  const Table paired = MakePairedTable(rows, {{"minFDE_6", {"val", "curated", "minFDE_6"}, 1},
+                                              {"i-minFDE_6 all", {"val", "i_minFDE_6_all"}, 1},
+                                              {"ni-minFDE_6", {"nonint", "ni_minFDE_6"}, 1},
+                                              {"CAM_6", {"val", "curated", "CAM_6"}, 1}});
   if (!paired.markdown.empty()) {
     tables.paired_markdown =
         "Paired by seed: improvement over the same seed's baseline, mean ± std over seeds "

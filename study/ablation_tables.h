@@ -27,9 +27,10 @@
 //   std::cout << tables.table1_markdown << tables.table2_markdown;
 #pragma once
 
-#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 namespace ssli::solver {
 

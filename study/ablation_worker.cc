@@ -1,18 +1,18 @@
 #include "study/ablation_worker.h"
 
-#include <glog/logging.h>
-
 #include <cinttypes>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+
+#include <glog/logging.h>
 #include <nlohmann/json.hpp>
 
-#include "study/eval_model.h"
 #include "io/atomic_file.h"
 #include "io/dataset_cache.h"
 #include "solver/net_architecture.h"
 #include "solver/predict.h"
+#include "study/eval_model.h"
 
 namespace ssli {
 namespace {
@@ -34,8 +34,8 @@ bool ReadJson(const std::string& path, Json* json, std::string* error) {
 
 // Trains the run unless RUN/trained.json says it was; continues a stopped
 // run from its last.ckpt.
-bool Train(const solver::AblationOptions& options, const solver::AblationRun& run,
-           Json* trained, std::string* error) {
+bool Train(const solver::AblationOptions& options, const solver::AblationRun& run, Json* trained,
+           std::string* error) {
   const std::string marker = run.run_dir + "/trained.json";
   if (fs::exists(marker)) return ReadJson(marker, trained, error);
   DatasetCacheReader train;
@@ -121,7 +121,8 @@ bool CheckpointBlocksHash(const std::string& checkpoint_path,
   uint64_t h = 1469598103934665603ull;
   for (const solver::ParameterBlockRange& b : solver::NetParameterBlocks(*trained.net)) {
     if (std::find(blocks.begin(), blocks.end(), b.name) == blocks.end()) continue;
-    const auto* bytes = reinterpret_cast<const unsigned char*>(trained.parameters->values() + b.offset);
+    const auto* bytes =
+        reinterpret_cast<const unsigned char*>(trained.parameters->values() + b.offset);
     for (int64_t i = 0; i < b.size * static_cast<int64_t>(sizeof(float)); ++i) {
       h = (h ^ bytes[i]) * 1099511628211ull;
     }

@@ -43,8 +43,8 @@ nlohmann::ordered_json MetricsJson(const ValidationMetrics& m) {
   return j;
 }
 
-bool Predict(const TrainedNet& trained, const std::string& cache_path, int count,
-             int batch_size, std::vector<ScenePrediction>* predictions, std::string* error) {
+bool Predict(const TrainedNet& trained, const std::string& cache_path, int count, int batch_size,
+             std::vector<ScenePrediction>* predictions, std::string* error) {
   DatasetCacheReader cache;
   if (!cache.Open(cache_path, error)) return false;
   PredictOptions options;
@@ -72,11 +72,16 @@ bool ParseContextEdit(const std::string& name, ContextEdit* edit) {
 
 bool ContextSensitivityOptions::IsValid(std::string* error) const {
   const char* problem = nullptr;
-  if (checkpoint_path.empty()) problem = "checkpoint_path is empty";
-  else if (cache_path.empty()) problem = "cache_path is empty";
-  else if (out_dir.empty()) problem = "out_dir is empty";
-  else if (max_scenes < 0) problem = "max_scenes must be >= 0";
-  else if (batch_size < 1) problem = "batch_size must be >= 1";
+  if (checkpoint_path.empty())
+    problem = "checkpoint_path is empty";
+  else if (cache_path.empty())
+    problem = "cache_path is empty";
+  else if (out_dir.empty())
+    problem = "out_dir is empty";
+  else if (max_scenes < 0)
+    problem = "max_scenes must be >= 0";
+  else if (batch_size < 1)
+    problem = "batch_size must be >= 1";
   if (problem != nullptr) *error = problem;
   return problem == nullptr;
 }
@@ -93,10 +98,8 @@ std::string ContextSensitivity::ToJson() const {
   nlohmann::ordered_json j;
   j["edit"] = ContextEditName(edit);
   j["scenes"] = scenes;
-  j["endpoint_shift_m"] = {{"mean", mean_shift},
-                           {"median", median_shift},
-                           {"p90", p90_shift},
-                           {"max", max_shift}};
+  j["endpoint_shift_m"] = {
+      {"mean", mean_shift}, {"median", median_shift}, {"p90", p90_shift}, {"max", max_shift}};
   j["moved_share"] = moved_share;
   j["moved_threshold_m"] = kMovedThreshold;
   j["full"] = MetricsJson(full);
@@ -117,15 +120,15 @@ std::string ContextSensitivity::Report() const {
   return out.str();
 }
 
-bool MeasureContextSensitivity(const ContextSensitivityOptions& options,
-                               ContextSensitivity* result, std::string* error) {
+bool MeasureContextSensitivity(const ContextSensitivityOptions& options, ContextSensitivity* result,
+                               std::string* error) {
   if (!options.IsValid(error)) return false;
   TrainedNet trained;
   if (!LoadTrainedNet(options.checkpoint_path, &trained, error)) return false;
   DatasetCacheReader cache;
   if (!cache.Open(options.cache_path, error)) return false;
-  const int count = options.max_scenes > 0 ? std::min(options.max_scenes, cache.size())
-                                           : cache.size();
+  const int count =
+      options.max_scenes > 0 ? std::min(options.max_scenes, cache.size()) : cache.size();
   if (options.edit == ContextEdit::kSwapped && count < 2) {
     *error = options.cache_path + ": swapping other agents needs at least 2 scenes";
     return false;
@@ -140,8 +143,8 @@ bool MeasureContextSensitivity(const ContextSensitivityOptions& options,
   const std::string edited_path = options.out_dir + "/edited.cache";
   {
     DatasetCacheWriter writer;
-    if (!writer.Open(edited_path, "{\"context_edit\": \"" +
-                                      std::string(ContextEditName(options.edit)) + "\"}",
+    if (!writer.Open(edited_path,
+                     "{\"context_edit\": \"" + std::string(ContextEditName(options.edit)) + "\"}",
                      error)) {
       return false;
     }
@@ -152,9 +155,9 @@ bool MeasureContextSensitivity(const ContextSensitivityOptions& options,
       const bool last = i + 1 == count;
       if (!last && !cache.Read(i + 1, &next, error)) return false;
       CachedScene edited;
-      edited.tensors = EditedScene(
-          current.tensors,
-          options.edit == ContextEdit::kSwapped ? &(last ? first : next).tensors : nullptr);
+      edited.tensors = EditedScene(current.tensors, options.edit == ContextEdit::kSwapped
+                                                        ? &(last ? first : next).tensors
+                                                        : nullptr);
       if (!writer.Append(edited, error)) return false;
       if (!last) std::swap(current, next);
     }

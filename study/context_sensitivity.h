@@ -57,9 +57,9 @@ struct ContextSensitivityOptions {
 
 struct ContextSensitivity {
   ContextEdit edit = ContextEdit::kRemoved;
-  int scenes = 0;  // measured
+  int scenes = 0;                                                         // measured
   double mean_shift = 0, median_shift = 0, p90_shift = 0, max_shift = 0;  // metres
-  double moved_share = 0;  // of measured scenes, endpoint shift > kMovedThreshold
+  double moved_share = 0;          // of measured scenes, endpoint shift > kMovedThreshold
   ValidationMetrics full, edited;  // over the measured scenes (target_validation.h)
 
   std::string ToJson() const;
@@ -73,7 +73,7 @@ bool MeanEndpointShift(const PredictedActor& a, const PredictedActor& b, double*
 // See the header comment. False with the reason for a bad checkpoint or
 // cache, an unwritable out_dir, or a cache with fewer than 2 scenes for
 // swapped.
-bool MeasureContextSensitivity(const ContextSensitivityOptions& options,
-                               ContextSensitivity* result, std::string* error);
+bool MeasureContextSensitivity(const ContextSensitivityOptions& options, ContextSensitivity* result,
+                               std::string* error);
 
 }  // namespace ssli::solver

@@ -56,8 +56,8 @@ bool EvaluateModelOnCache(const EvalModelOptions& options, EvalSummary* summary,
 // and removes them; `summary` is the merged one on rank 0. With one rank,
 // EvaluateModelOnCache itself. Under several ranks options.num_shards
 // must be 1. False on every rank with the first failure's message.
-bool EvaluateModel(const EvalModelOptions& options, solver::RankGroup& ranks,
-                   EvalSummary* summary, std::string* error);
+bool EvaluateModel(const EvalModelOptions& options, solver::RankGroup& ranks, EvalSummary* summary,
+                   std::string* error);
 
 // Joins the shards' outputs: their predictions.csv files (in shard order,
 // contiguous record runs) into eval.out_dir/predictions.csv, byte for byte

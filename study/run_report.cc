@@ -7,8 +7,9 @@
 #include <filesystem>
 #include <limits>
 #include <map>
-#include <nlohmann/json.hpp>
 #include <sstream>
+
+#include <nlohmann/json.hpp>
 
 #include "io/atomic_file.h"
 #include "io/output_files.h"

@@ -1,11 +1,11 @@
 #include "study/svg_plot.h"
 
-#include <glog/logging.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
+
+#include <glog/logging.h>
 
 #include "io/xml_text.h"
 

@@ -23,7 +23,7 @@ namespace ssli::solver {
 struct PlotSeries {
   std::string name;
   std::vector<double> x;
-  std::vector<double> y;  // same size as x
+  std::vector<double> y;    // same size as x
   bool right_axis = false;  // on the second y axis (LinePlot::y2_label), linear
 };
 

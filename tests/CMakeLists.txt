@@ -10,3 +10,8 @@ add_subdirectory(study)
 add_subdirectory(tools)
 add_subdirectory(python)
 add_subdirectory(mpi)
+
+# The tree is formatted as .clang-format says (docs/design.md, code style):
+# scripts/check_format names each file and line that would change.
+add_test(NAME style.clang_format COMMAND ${CMAKE_SOURCE_DIR}/scripts/check_format
+         WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})

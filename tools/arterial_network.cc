@@ -37,13 +37,13 @@ constexpr PlainNode kNodes[] = {
     {"N1", 350, 300, "priority"},    {"B1n", 350, 100, "priority"},
     {"S1", 350, -300, "priority"},   {"B1s", 350, -100, "priority"},
     {"R1s", 470, -220, "priority"},  {"R1", 620, -2, "priority"},
-    {"D1", 820, 0, "priority"},        {"J2", 1050, 0, "priority"},
+    {"D1", 820, 0, "priority"},      {"J2", 1050, 0, "priority"},
     {"N2", 1080, 260, "priority"},   {"S2", 1030, -260, "priority"},
     {"D2", 1250, 0, "priority"},     {"X1", 1420, -200, "priority"},
     {"B3w", 1450, 0, "priority"},    {"J3", 1550, 0, "traffic_light"},
     {"B3e", 1650, 0, "priority"},    {"N3", 1550, 300, "priority"},
-    {"B3n", 1550, 100, "priority"},   {"S3", 1550, -300, "priority"},
-    {"B3s", 1550, -100, "priority"},  {"E", 1900, 0, "priority"},
+    {"B3n", 1550, 100, "priority"},  {"S3", 1550, -300, "priority"},
+    {"B3s", 1550, -100, "priority"}, {"E", 1900, 0, "priority"},
 };
 
 constexpr double kUrban = 13.89;  // 50 km/h

@@ -4,8 +4,8 @@
 //
 // Eastbound (3 lanes): a signalised junction J1 with a left-turn bay, an
 // on-ramp (1 lane) joining as an acceleration lane that ends at D1 (vehicles
-// merge into the through lanes by changing lanes), a priority junction J2 with a one-lane minor road, an off-ramp at
-// D2, and a second signalised junction J3 with a bay. Westbound: 2 lanes
+// merge into the through lanes by changing lanes), a priority junction J2 with a one-lane minor
+// road, an off-ramp at D2, and a second signalised junction J3 with a bay. Westbound: 2 lanes
 // widening to 3 at D2, bays at J3 and J1, and a lane drop from 3 to 2 lanes
 // after J1. Cross streets at J1/J3 have 2 lanes; all bays are ~100 m long.
 //

@@ -19,8 +19,8 @@ namespace ssli {
 
 struct BumperShiftOptions {
   // Gaussian weights exp(-d^2 / (2 sigma^2)) over |d| <= half_window steps.
-  double sigma_steps = 5.0;   // 0.5 s at 0.1 s steps
-  int half_window = 15;       // 3 sigma
+  double sigma_steps = 5.0;  // 0.5 s at 0.1 s steps
+  int half_window = 15;      // 3 sigma
   bool IsValid(std::string* error) const;
 };
 
@@ -30,8 +30,7 @@ struct BumperShiftOptions {
 // connected to t without an invalid step in between (a teleport gap is a
 // different run). All vectors must have the same size.
 void SmoothSumoHeadings(const std::vector<double>& angle_deg, const std::vector<bool>& valid,
-                        const BumperShiftOptions& options,
-                        std::vector<Eigen::Vector2d>* direction);
+                        const BumperShiftOptions& options, std::vector<Eigen::Vector2d>* direction);
 
 // centre[t] = front[t] - length / 2 * direction[t] for valid steps, with the
 // direction from SmoothSumoHeadings; invalid steps are copied unchanged.

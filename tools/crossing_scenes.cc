@@ -71,8 +71,9 @@ bool CrossingSceneOptions::IsValid(std::string* error) const {
     return fail("city must be non-empty without ',' or line breaks");
   }
   if (max_crossing_speed * (max_conflict_x / min_target_speed + max_gap) > 95.0) {
-    return fail("the crossing agent could start outside the 100 m box (lower its speed, the "
-                "conflict distance or the gap)");
+    return fail(
+        "the crossing agent could start outside the 100 m box (lower its speed, the "
+        "conflict distance or the gap)");
   }
   return true;
 }

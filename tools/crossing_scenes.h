@@ -36,17 +36,17 @@
 namespace ssli {
 
 struct CrossingSceneOptions {
-  std::string out_dir;     // replaced whole by <n>.csv (n = 0..scenes-1); created if missing
-  int scenes = 1000;       // >= 1
-  uint64_t seed = 1;       // scene n is drawn from MixSeed(seed, n)
-  double min_target_speed = 8.0, max_target_speed = 12.0;    // m/s
+  std::string out_dir;  // replaced whole by <n>.csv (n = 0..scenes-1); created if missing
+  int scenes = 1000;    // >= 1
+  uint64_t seed = 1;    // scene n is drawn from MixSeed(seed, n)
+  double min_target_speed = 8.0, max_target_speed = 12.0;      // m/s
   double min_crossing_speed = 6.0, max_crossing_speed = 12.0;  // m/s
-  double min_conflict_x = 15.0, max_conflict_x = 40.0;       // m ahead of the target
-  double min_gap = 1.0, max_gap = 2.5;   // |t_C - t_T|, seconds
-  double stop_margin = 6.0;              // the target stops this far before x_c (m)
+  double min_conflict_x = 15.0, max_conflict_x = 40.0;         // m ahead of the target
+  double min_gap = 1.0, max_gap = 2.5;                         // |t_C - t_T|, seconds
+  double stop_margin = 6.0;  // the target stops this far before x_c (m)
   double crossing_first_probability = 0.5;
-  int distractors = 2;                   // constant-speed agents on parallel roads
-  std::string city = "SYNTH_CROSSING";   // CITY_NAME (map-free)
+  int distractors = 2;                  // constant-speed agents on parallel roads
+  std::string city = "SYNTH_CROSSING";  // CITY_NAME (map-free)
 
   // False with the first invalid field: empty out_dir, scenes < 1, a range
   // whose min exceeds its max or is not positive, a stop point at or behind

@@ -67,8 +67,7 @@ FcdReader::FcdReader(std::istream* in, std::string display_path)
 
 std::string FcdReader::Where() const { return path_ + ":" + std::to_string(line_number_); }
 
-int FcdReader::Intern(std::string_view name, Interner* interner,
-                      std::vector<std::string>* names) {
+int FcdReader::Intern(std::string_view name, Interner* interner, std::vector<std::string>* names) {
   auto it = interner->ids.find(name);
   if (it != interner->ids.end()) return it->second;
   const int id = static_cast<int>(names->size());
@@ -116,8 +115,8 @@ bool FcdReader::ParseObjectLine(std::string_view line, bool is_person, FcdObject
     return false;
   }
   if (!has_id || !has_x || !has_y || !has_angle) {
-    *problem = std::string(is_person ? "<person>" : "<vehicle>") +
-               " needs id, x, y and angle attributes";
+    *problem =
+        std::string(is_person ? "<person>" : "<vehicle>") + " needs id, x, y and angle attributes";
     return false;
   }
   return true;

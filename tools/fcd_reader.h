@@ -34,9 +34,9 @@ namespace ssli {
 // bumper* for vehicles. angle is SUMO's heading in degrees, clockwise from
 // north (+y), so the direction vector is (sin a, cos a).
 struct FcdObject {
-  int object = -1;     // interned id (FcdReader::ObjectName)
-  int type = -1;       // interned vType id; persons without a type attribute: -1
-  int lane = -1;       // interned lane id; -1 when the line has none
+  int object = -1;  // interned id (FcdReader::ObjectName)
+  int type = -1;    // interned vType id; persons without a type attribute: -1
+  int lane = -1;    // interned lane id; -1 when the line has none
   bool is_person = false;
   double x = 0.0;
   double y = 0.0;
@@ -46,7 +46,7 @@ struct FcdObject {
 };
 
 struct FcdStep {
-  double time = 0.0;  // seconds, from the time attribute
+  double time = 0.0;               // seconds, from the time attribute
   std::vector<FcdObject> objects;  // file order
 };
 

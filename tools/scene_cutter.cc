@@ -56,9 +56,9 @@ struct SceneCutter::WindowTrack {
   std::vector<double> angle;
   std::vector<int> lane;
   // Facts over window steps 0..49.
-  bool full = false;          // observed at every window step
-  int reference_step = -1;    // observed window step nearest 19 (earlier on a tie)
-  int future_valid = 0;       // observed window steps in 20..49
+  bool full = false;        // observed at every window step
+  int reference_step = -1;  // observed window step nearest 19 (earlier on a tie)
+  int future_valid = 0;     // observed window steps in 20..49
   Box2d future_box{Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()};
 
   bool Valid(int s) const { return valid[s + offset]; }
@@ -73,14 +73,16 @@ struct SceneCutter::WindowTrack {
     full = true;
     for (int s = 0; s < kSceneSteps; ++s) full = full && Valid(s);
     for (int d = 0; d < kSceneSteps && reference_step < 0; ++d) {
-      if (kNowStep - d >= 0 && Valid(kNowStep - d)) reference_step = kNowStep - d;
-      else if (kNowStep + d < kSceneSteps && Valid(kNowStep + d)) reference_step = kNowStep + d;
+      if (kNowStep - d >= 0 && Valid(kNowStep - d))
+        reference_step = kNowStep - d;
+      else if (kNowStep + d < kSceneSteps && Valid(kNowStep + d))
+        reference_step = kNowStep + d;
     }
     for (int s = kNowStep + 1; s < kSceneSteps; ++s) {
       if (!Valid(s)) continue;
-      future_box = future_valid == 0 ? Box2d{At(s), At(s)}
-                                     : Box2d{future_box.min.cwiseMin(At(s)),
-                                             future_box.max.cwiseMax(At(s))};
+      future_box = future_valid == 0
+                       ? Box2d{At(s), At(s)}
+                       : Box2d{future_box.min.cwiseMin(At(s)), future_box.max.cwiseMax(At(s))};
       ++future_valid;
     }
   }
@@ -147,8 +149,8 @@ SceneCutter::SceneCutter(const SceneCutterOptions& options, std::vector<VehicleT
                          const IncidentLog* incidents)
     : options_(options), types_(std::move(types)), incidents_(incidents) {}
 
-bool SceneCutter::ResolveType(const FcdObject& object, const FcdReader& reader,
-                              AgentClass* cls, double* length, std::string* problem) {
+bool SceneCutter::ResolveType(const FcdObject& object, const FcdReader& reader, AgentClass* cls,
+                              double* length, std::string* problem) {
   const VehicleTypeSpec* spec = nullptr;
   if (object.type < 0) {
     spec = object.is_person ? FindPedestrianType(types_) : nullptr;
@@ -317,7 +319,8 @@ bool SceneCutter::ScoreCandidate(const std::vector<WindowTrack>& tracks, int ind
     if (la < 0 || lb < 0 || la == lb) continue;
     std::string_view ea, eb;
     int ia = 0, ib = 0;
-    if (!SplitLaneId(reader.LaneName(la), &ea, &ia) || !SplitLaneId(reader.LaneName(lb), &eb, &ib)) {
+    if (!SplitLaneId(reader.LaneName(la), &ea, &ia) ||
+        !SplitLaneId(reader.LaneName(lb), &eb, &ib)) {
       continue;
     }
     c.lane_change = ea == eb && !ea.empty() && ea[0] != ':' && ia != ib;
@@ -397,16 +400,16 @@ bool SceneCutter::CutWindow(int64_t start, const FcdReader& reader,
 
   RandomStream rng(MixSeed(options_.seed, static_cast<uint64_t>(start)));
   std::vector<int> targets;  // emitted in this window
-  for (int attempts = 0;
-       !candidates.empty() && attempts < options_.max_attempts_per_window &&
-       static_cast<int>(targets.size()) < options_.targets_per_window &&
-       stats_.scenes < options_.max_scenes;) {
+  for (int attempts = 0; !candidates.empty() && attempts < options_.max_attempts_per_window &&
+                         static_cast<int>(targets.size()) < options_.targets_per_window &&
+                         stats_.scenes < options_.max_scenes;) {
     // Weighted draw without replacement.
     double total = 0.0;
     for (const Candidate& c : candidates) total += c.weight;
     double u = rng.Uniform() * total;
     size_t pick = 0;
-    while (pick + 1 < candidates.size() && u >= candidates[pick].weight) u -= candidates[pick++].weight;
+    while (pick + 1 < candidates.size() && u >= candidates[pick].weight)
+      u -= candidates[pick++].weight;
     const Candidate cand = candidates[pick];
     candidates.erase(candidates.begin() + pick);
     const WindowTrack& target = tracks[cand.track];
@@ -423,8 +426,10 @@ bool SceneCutter::CutWindow(int64_t start, const FcdReader& reader,
       const WindowTrack& o = tracks[j];
       if (j == cand.track || !o.full || o.cls != AgentClass::kCar) continue;
       const double d = (o.At(kNowStep) - now).norm();
-      if (d <= options_.av_radius) near_cars.push_back(j);
-      else if (d <= options_.others_radius) far_cars.push_back(j);
+      if (d <= options_.av_radius)
+        near_cars.push_back(j);
+      else if (d <= options_.others_radius)
+        far_cars.push_back(j);
     }
     const std::vector<int>& pool = near_cars.empty() ? far_cars : near_cars;
     if (pool.empty()) {
@@ -460,8 +465,8 @@ bool SceneCutter::CutWindow(int64_t start, const FcdReader& reader,
     if (acceleration > options_.max_target_acceleration) {
       ++stats_.rejected["implausible_motion"];
       const int lane = target.lane[worst_step + target.offset];
-      VLOG(1) << "implausible motion: " << reader.ObjectName(target.object) << " at t="
-              << (start + worst_step) * options_.step_length << " s: " << acceleration
+      VLOG(1) << "implausible motion: " << reader.ObjectName(target.object)
+              << " at t=" << (start + worst_step) * options_.step_length << " s: " << acceleration
               << " m/s^2 on lane " << (lane >= 0 ? reader.LaneName(lane) : std::string("?"));
       continue;
     }

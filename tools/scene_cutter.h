@@ -59,32 +59,32 @@
 namespace ssli {
 
 struct SceneCutterOptions {
-  double step_length = 0.1;            // s; FCD times must be multiples of it
-  double warmup_seconds = 200.0;       // no window starts earlier (the net fills up)
-  int stride_steps = 20;               // between window starts
-  int targets_per_window = 2;          // scenes per window at most
-  int max_attempts_per_window = 4;     // candidate scenes tried per window
-  double min_target_separation = 60.0; // m, between targets of one window at step 19
-  double others_radius = 100.0;        // m, OTHERS rule and AV fallback
-  double av_radius = 60.0;             // m, preferred AV distance from the target
-  double interaction_distance = 5.0;   // m, SPEC §2 d_th
-  int min_future_steps = 10;           // SPEC §2 kMinFutureSteps
-  double left_turn_degrees = 30.0;     // SPEC §3
-  double uturn_degrees = 150.0;        // SPEC §3: beyond this a turn is a U-turn
-  double min_target_travel = 2.0;      // m, centre step 0 to step 49
+  double step_length = 0.1;             // s; FCD times must be multiples of it
+  double warmup_seconds = 200.0;        // no window starts earlier (the net fills up)
+  int stride_steps = 20;                // between window starts
+  int targets_per_window = 2;           // scenes per window at most
+  int max_attempts_per_window = 4;      // candidate scenes tried per window
+  double min_target_separation = 60.0;  // m, between targets of one window at step 19
+  double others_radius = 100.0;         // m, OTHERS rule and AV fallback
+  double av_radius = 60.0;              // m, preferred AV distance from the target
+  double interaction_distance = 5.0;    // m, SPEC §2 d_th
+  int min_future_steps = 10;            // SPEC §2 kMinFutureSteps
+  double left_turn_degrees = 30.0;      // SPEC §3
+  double uturn_degrees = 150.0;         // SPEC §3: beyond this a turn is a U-turn
+  double min_target_travel = 2.0;       // m, centre step 0 to step 49
   double near_weight = 2.0;
   double left_turn_weight = 12.0;
   double lane_change_weight = 5.0;
-  bool vulnerable_targets = false;     // allow bicycles as targets
-  double incident_margin = 1.0;        // s, around the window
+  bool vulnerable_targets = false;        // allow bicycles as targets
+  double incident_margin = 1.0;           // s, around the window
   double max_target_acceleration = 15.0;  // m/s^2, |p[t+1] - 2p[t] + p[t-1]| / dt^2
-  double position_noise = 0.0;         // m, sigma of Gaussian noise on written x, y
+  double position_noise = 0.0;            // m, sigma of Gaussian noise on written x, y
   // Written x, y are rounded to this grid (m; 0 = no rounding). SUMO's FCD
   // has 1 cm precision; 1 mm keeps the CSVs short.
   double coordinate_resolution = 0.001;
   double timestamp_origin = 315966000.0;  // s, added to simulation time
-  int track_id_group = 0;              // 4th UUID group of track ids (e.g. the job)
-  std::string city;                    // CITY_NAME of every scene
+  int track_id_group = 0;                 // 4th UUID group of track ids (e.g. the job)
+  std::string city;                       // CITY_NAME of every scene
   uint64_t seed = 1;
   int max_scenes = std::numeric_limits<int>::max();  // stop after this many
   BumperShiftOptions bumper;
@@ -102,9 +102,9 @@ struct CutScene {
 };
 
 struct SceneCutterStats {
-  int windows = 0;             // windows examined
+  int windows = 0;  // windows examined
   int windows_without_target = 0;
-  int scenes = 0;              // emitted
+  int scenes = 0;                       // emitted
   std::map<std::string, int> rejected;  // reason -> candidate scenes dropped
   int targets_near = 0;
   int targets_left_turn = 0;
@@ -114,7 +114,7 @@ struct SceneCutterStats {
   int64_t candidates_near = 0;
   int64_t candidates_left_turn = 0;
   int64_t candidates_lane_change = 0;
-  int64_t tracks = 0;          // over emitted scenes
+  int64_t tracks = 0;                         // over emitted scenes
   std::map<std::string, int> track_classes;   // AgentClassName -> tracks
   std::map<std::string, int> target_classes;  // AgentClassName -> targets
 
@@ -165,8 +165,8 @@ class SceneCutter {
   // Buffered steps: buffer_[i] is absolute step buffer_first_ + i.
   std::deque<FcdStep> buffer_;
   int64_t buffer_first_ = 0;
-  int64_t next_window_ = -1;              // start of the next window to cut
-  std::vector<int> type_cache_;           // FcdReader type -> index in types_
+  int64_t next_window_ = -1;                  // start of the next window to cut
+  std::vector<int> type_cache_;               // FcdReader type -> index in types_
   std::map<int, int64_t> last_target_start_;  // object -> window it was a target of
 };
 

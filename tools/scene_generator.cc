@@ -147,7 +147,8 @@ class ProgressPrinter {
     {
       std::lock_guard<std::mutex> lock(mutex_);
       done = finished_;
-      for (const auto& [ordinal, path] : running_) done += std::max(0.0, LastLoggedSimulationTime(path));
+      for (const auto& [ordinal, path] : running_)
+        done += std::max(0.0, LastLoggedSimulationTime(path));
       planned = planned_;
     }
     const double elapsed = SecondsSince(start_);
@@ -155,13 +156,15 @@ class ProgressPrinter {
     const double fraction = planned > 0 ? std::min(1.0, done / planned) : 0.0;
     const double eta = fraction > 0.02 ? elapsed * (1.0 - fraction) / fraction : -1.0;
     std::ostringstream line;
-    line << "[generate] " << scenes << "/" << target_ << " scenes, "
-         << std::fixed << std::setprecision(1) << (elapsed > 0 ? scenes / elapsed : 0.0)
+    line << "[generate] " << scenes << "/" << target_ << " scenes, " << std::fixed
+         << std::setprecision(1) << (elapsed > 0 ? scenes / elapsed : 0.0)
          << " scenes/s, simulated " << static_cast<int>(done) << "/" << static_cast<int>(planned)
          << " s, elapsed " << FormatDuration(elapsed);
     if (!final_line) line << ", ETA " << FormatDuration(eta);
-    if (tty_) std::fprintf(stderr, "\r%-100s%s", line.str().c_str(), final_line ? "\n" : "");
-    else std::fprintf(stderr, "%s\n", line.str().c_str());
+    if (tty_)
+      std::fprintf(stderr, "\r%-100s%s", line.str().c_str(), final_line ? "\n" : "");
+    else
+      std::fprintf(stderr, "%s\n", line.str().c_str());
     std::fflush(stderr);
   }
 
@@ -190,7 +193,8 @@ RunResult ExecuteRun(const RunPlan& plan, const GenerateOptions& options,
   report.seed = plan.seed;
   report.quota = plan.quota;
   report.simulated_seconds = plan.end_time;
-  const std::string tag = std::string(NetworkKindName(plan.network)) + "-" + std::to_string(plan.index);
+  const std::string tag =
+      std::string(NetworkKindName(plan.network)) + "-" + std::to_string(plan.index);
   const std::string work_dir = work_root + "/" + tag;
   const std::string staging = staging_root + "/" + tag;
   auto fail = [&](const std::string& message) {
@@ -308,9 +312,8 @@ bool GenerateOptions::IsValid(std::string* error) const {
 
 std::string GenerateSummary::BriefReport() const {
   std::ostringstream out;
-  out << scenes_written << " scenes in " << FormatDuration(wall_seconds) << " ("
-      << std::fixed << std::setprecision(2) << ScenesPerSecond() << " scenes/s); "
-      << cutter.BriefReport();
+  out << scenes_written << " scenes in " << FormatDuration(wall_seconds) << " (" << std::fixed
+      << std::setprecision(2) << ScenesPerSecond() << " scenes/s); " << cutter.BriefReport();
   return out.str();
 }
 

@@ -46,30 +46,30 @@ namespace ssli {
 
 struct GenerateOptions {
   std::string out_dir;
-  std::string split = "train";           // subdirectory of out_dir
+  std::string split = "train";  // subdirectory of out_dir
   std::vector<NetworkKind> networks = AllNetworkKinds();
   // Relative share of the scenes per network (missing kinds: 1).
   std::map<NetworkKind, double> network_shares = {
       {NetworkKind::kGrid, 0.4}, {NetworkKind::kPriority, 0.3}, {NetworkKind::kArterial, 0.3}};
   uint64_t seed = 1;
-  int scenes = 100;                      // total over the networks
-  int jobs = 2;                          // simulations in parallel
-  double noise = 0.0;                    // m, Gaussian position noise (0.1-0.3 is realistic)
-  bool overwrite = false;                // replace an existing non-empty split directory
-  bool prune_maps = false;               // keep only lanes near the scenes (small fixtures)
-  double prune_margin = 145.0;           // m around each target step-19 position (>= 100 sqrt 2:
-                                         // the SPEC §1 lane box in any target frame)
-  bool keep_work = false;                // keep DIR/.work (logs, trips; FCD is always deleted)
-  bool progress = true;                  // progress line on stderr
+  int scenes = 100;             // total over the networks
+  int jobs = 2;                 // simulations in parallel
+  double noise = 0.0;           // m, Gaussian position noise (0.1-0.3 is realistic)
+  bool overwrite = false;       // replace an existing non-empty split directory
+  bool prune_maps = false;      // keep only lanes near the scenes (small fixtures)
+  double prune_margin = 145.0;  // m around each target step-19 position (>= 100 sqrt 2:
+                                // the SPEC §1 lane box in any target frame)
+  bool keep_work = false;       // keep DIR/.work (logs, trips; FCD is always deleted)
+  bool progress = true;         // progress line on stderr
   int max_scenes_per_run = 400;
-  int max_rounds = 4;                    // first round plus top-up rounds
-  double warmup_seconds = 200.0;         // simulated time before the first window
+  int max_rounds = 4;             // first round plus top-up rounds
+  double warmup_seconds = 200.0;  // simulated time before the first window
   // Expected accepted scenes per simulated second, to size the first runs.
   std::map<NetworkKind, double> expected_scene_rate = {
       {NetworkKind::kGrid, 0.9}, {NetworkKind::kPriority, 0.8}, {NetworkKind::kArterial, 0.8}};
-  std::string sumo_home;                 // empty: $SUMO_HOME or /usr/share/sumo
+  std::string sumo_home;  // empty: $SUMO_HOME or /usr/share/sumo
   NetworkOptions network;
-  SceneCutterOptions cutter;             // city, seed, max_scenes, noise set per run
+  SceneCutterOptions cutter;  // city, seed, max_scenes, noise set per run
   SumoNetConversionOptions map;
   // Demand per network; missing kinds use DefaultDemand.
   std::map<NetworkKind, DemandRates> demand;
@@ -79,24 +79,24 @@ struct GenerateOptions {
 
 struct GenerateRunReport {
   NetworkKind network = NetworkKind::kGrid;
-  int index = 0;                 // run index within its network
+  int index = 0;  // run index within its network
   uint64_t seed = 0;
   double simulated_seconds = 0.0;
   int quota = 0;
   int scenes = 0;
-  int collisions = 0;            // collision records in the SUMO output
-  int teleports = 0;             // teleport warnings
+  int collisions = 0;  // collision records in the SUMO output
+  int teleports = 0;   // teleport warnings
   double wall_seconds = 0.0;
 };
 
 struct GenerateSummary {
   int scenes_written = 0;
   std::map<std::string, int> scenes_per_city;
-  SceneCutterStats cutter;       // merged over runs
+  SceneCutterStats cutter;  // merged over runs
   std::vector<GenerateRunReport> runs;
   double simulated_seconds = 0.0;
   double wall_seconds = 0.0;
-  int64_t csv_bytes = 0;         // scene CSVs only (not the .classes files)
+  int64_t csv_bytes = 0;                 // scene CSVs only (not the .classes files)
   std::map<std::string, int> map_lanes;  // city -> lanes in the written map
 
   double ScenesPerSecond() const { return wall_seconds > 0 ? scenes_written / wall_seconds : 0.0; }

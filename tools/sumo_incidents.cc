@@ -85,8 +85,7 @@ int IncidentLog::NumObjects(IncidentKind kind) const {
   return n;
 }
 
-bool ParseCollisionLine(const std::string& line, std::vector<std::string>* objects,
-                        double* time) {
+bool ParseCollisionLine(const std::string& line, std::vector<std::string>* objects, double* time) {
   if (line.find("<collision ") == std::string::npos) return false;
   std::string time_text, collider, victim;
   if (!AttributeValue(line, "time", &time_text) || !ParseNumber(time_text, time)) return false;

@@ -26,9 +26,9 @@ double RoundTo(double x, double r) {
 // SUMO road vehicle classes that count as motor vehicles for the map.
 const std::set<std::string>& MotorClasses() {
   static const std::set<std::string> classes = {
-      "private", "emergency", "authority", "army",    "vip",        "passenger",
-      "hov",     "taxi",      "bus",       "coach",   "delivery",   "truck",
-      "trailer", "motorcycle", "moped",    "evehicle", "custom1",   "custom2"};
+      "private", "emergency",  "authority", "army",     "vip",      "passenger",
+      "hov",     "taxi",       "bus",       "coach",    "delivery", "truck",
+      "trailer", "motorcycle", "moped",     "evehicle", "custom1",  "custom2"};
   return classes;
 }
 
@@ -119,14 +119,14 @@ struct NetLane {
   int index = 0;
   bool internal = false;
   bool included = false;
-  bool degenerate = false;           // zero-length shape: bridged, not mapped
+  bool degenerate = false;  // zero-length shape: bridged, not mapped
   Polyline shape;
   // Filled from connections.
   TurnDirection turn = TurnDirection::kNone;
-  bool signalised = false;           // internal: its connection has a tl
-  bool ends_at_signal = false;       // normal: an outgoing connection has a tl
-  bool has_turn_source = false;      // internal: a connection set `turn`
-  std::vector<int> successors;       // NetLane indices, connection order
+  bool signalised = false;       // internal: its connection has a tl
+  bool ends_at_signal = false;   // normal: an outgoing connection has a tl
+  bool has_turn_source = false;  // internal: a connection set `turn`
+  std::vector<int> successors;   // NetLane indices, connection order
   // Map lanes made from it.
   std::vector<int64_t> pieces;
 };
@@ -192,7 +192,8 @@ bool ConvertSumoNetXmlToVectorMap(const std::string& xml, const std::string& dis
   if (!options.IsValid(error)) return false;
   auto line_of = [&](ptrdiff_t offset) {
     if (offset < 0) return std::string("?");
-    return std::to_string(1 + std::count(xml.begin(), xml.begin() + std::min<size_t>(offset, xml.size()), '\n'));
+    return std::to_string(
+        1 + std::count(xml.begin(), xml.begin() + std::min<size_t>(offset, xml.size()), '\n'));
   };
   auto fail_at = [&](const pugi::xml_node& node, const std::string& problem) {
     *error = display_path + ":" + line_of(node.offset_debug()) + ": " + problem;
@@ -235,9 +236,8 @@ bool ConvertSumoNetXmlToVectorMap(const std::string& xml, const std::string& dis
         return fail_at(lane, "lane '" + l.id + "': shape needs >= 2 points \"x,y x,y ...\"");
       }
       l.shape = WithoutDuplicates(l.shape);
-      l.included = road &&
-                   PermitsMotorVehicles(lane.attribute("allow").value(),
-                                        lane.attribute("disallow").value());
+      l.included = road && PermitsMotorVehicles(lane.attribute("allow").value(),
+                                                lane.attribute("disallow").value());
       if (l.included && l.shape.size() < 2) {
         l.included = false;
         l.degenerate = true;
@@ -321,9 +321,9 @@ bool ConvertSumoNetXmlToVectorMap(const std::string& xml, const std::string& dis
       for (int p = 0; p < pieces; ++p) {
         Lane lane;
         lane.id = next_id++;
-        Polyline part = pieces == 1 ? l.shape
-                                    : SubPolyline(l.shape, length * p / pieces,
-                                                  length * (p + 1) / pieces);
+        Polyline part = pieces == 1
+                            ? l.shape
+                            : SubPolyline(l.shape, length * p / pieces, length * (p + 1) / pieces);
         lane.centerline = options.points_per_lane > 0 ? Resample(part, options.points_per_lane)
                                                       : WithoutDuplicates(part);
         if (options.coordinate_resolution > 0.0) {
@@ -335,7 +335,8 @@ bool ConvertSumoNetXmlToVectorMap(const std::string& xml, const std::string& dis
         if (lane.centerline.size() < 2) lane.centerline = {part.front(), part.back()};
         lane.is_intersection = l.internal;
         lane.turn_direction = l.internal ? l.turn : TurnDirection::kNone;
-        lane.has_traffic_control = l.internal ? l.signalised : (p == pieces - 1 && l.ends_at_signal);
+        lane.has_traffic_control =
+            l.internal ? l.signalised : (p == pieces - 1 && l.ends_at_signal);
         l.pieces.push_back(lane.id);
         mapping->push_back({lane.id, l.id, p, pieces});
         out.push_back(std::move(lane));

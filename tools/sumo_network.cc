@@ -11,8 +11,12 @@ namespace {
 
 // Junction settings shared by every build and re-build (SUMO_NOTES.md).
 std::vector<std::string> JunctionOptions() {
-  return {"--internal-junctions.vehicle-width", "2.6", "--junctions.internal-link-detail", "20",
-          "--no-turnarounds", "true"};
+  return {"--internal-junctions.vehicle-width",
+          "2.6",
+          "--junctions.internal-link-detail",
+          "20",
+          "--no-turnarounds",
+          "true"};
 }
 
 std::vector<std::string> PedestrianOptions() {
@@ -33,18 +37,24 @@ const std::vector<NetworkKind>& AllNetworkKinds() {
 
 const char* NetworkKindName(NetworkKind kind) {
   switch (kind) {
-    case NetworkKind::kGrid: return "grid";
-    case NetworkKind::kPriority: return "priority";
-    case NetworkKind::kArterial: return "arterial";
+    case NetworkKind::kGrid:
+      return "grid";
+    case NetworkKind::kPriority:
+      return "priority";
+    case NetworkKind::kArterial:
+      return "arterial";
   }
   return "grid";
 }
 
 std::string NetworkCityName(NetworkKind kind) {
   switch (kind) {
-    case NetworkKind::kGrid: return "SUMO_GRID";
-    case NetworkKind::kPriority: return "SUMO_PRIORITY";
-    case NetworkKind::kArterial: return "SUMO_ARTERIAL";
+    case NetworkKind::kGrid:
+      return "SUMO_GRID";
+    case NetworkKind::kPriority:
+      return "SUMO_PRIORITY";
+    case NetworkKind::kArterial:
+      return "SUMO_ARTERIAL";
   }
   return "SUMO_GRID";
 }
@@ -90,28 +100,70 @@ bool BuildSumoNetwork(NetworkKind kind, const NetworkOptions& options, const std
   std::vector<std::string> build;
   switch (kind) {
     case NetworkKind::kGrid:
-      build = {"netgenerate", "--grid", "--grid.number", std::to_string(options.grid_junctions),
-               "--grid.length", std::to_string(options.grid_block), "--grid.attach-length", "100",
-               "--default.lanenumber", "2", "--turn-lanes", "1", "--turn-lanes.length", "100",
-               "--default-junction-type", "traffic_light"};
+      build = {"netgenerate",
+               "--grid",
+               "--grid.number",
+               std::to_string(options.grid_junctions),
+               "--grid.length",
+               std::to_string(options.grid_block),
+               "--grid.attach-length",
+               "100",
+               "--default.lanenumber",
+               "2",
+               "--turn-lanes",
+               "1",
+               "--turn-lanes.length",
+               "100",
+               "--default-junction-type",
+               "traffic_light"};
       break;
     case NetworkKind::kPriority:
       // Degree-3/4 junctions 120-260 m apart; random lane counts (1-2) and
       // priorities (1-3) give major/minor roads.
-      build = {"netgenerate", "--rand", "--seed", std::to_string(options.priority_net_seed),
-               "--rand.iterations", "40", "--rand.min-distance", "120",
-               "--rand.max-distance", "260", "--rand.min-angle", "60",
-               "--rand.connectivity", "0.95", "--rand.neighbor-dist1", "0",
-               "--rand.neighbor-dist2", "0", "--rand.neighbor-dist3", "5",
-               "--rand.neighbor-dist4", "10", "--rand.neighbor-dist5", "0",
-               "--rand.neighbor-dist6", "0", "--default.lanenumber", "2",
-               "--random-lanenumber", "true", "--default.priority", "3",
-               "--random-priority", "true", "--turn-lanes", "1", "--turn-lanes.length", "80",
-               "--default-junction-type", "priority"};
+      build = {"netgenerate",
+               "--rand",
+               "--seed",
+               std::to_string(options.priority_net_seed),
+               "--rand.iterations",
+               "40",
+               "--rand.min-distance",
+               "120",
+               "--rand.max-distance",
+               "260",
+               "--rand.min-angle",
+               "60",
+               "--rand.connectivity",
+               "0.95",
+               "--rand.neighbor-dist1",
+               "0",
+               "--rand.neighbor-dist2",
+               "0",
+               "--rand.neighbor-dist3",
+               "5",
+               "--rand.neighbor-dist4",
+               "10",
+               "--rand.neighbor-dist5",
+               "0",
+               "--rand.neighbor-dist6",
+               "0",
+               "--default.lanenumber",
+               "2",
+               "--random-lanenumber",
+               "true",
+               "--default.priority",
+               "3",
+               "--random-priority",
+               "true",
+               "--turn-lanes",
+               "1",
+               "--turn-lanes.length",
+               "80",
+               "--default-junction-type",
+               "priority"};
       break;
     case NetworkKind::kArterial:
       if (!WriteArterialPlainXml(work_dir + "/arterial", error)) return false;
-      build = {"netconvert", "--node-files", "arterial.nod.xml", "--edge-files",
+      build = {"netconvert",       "--node-files",       "arterial.nod.xml", "--edge-files",
                "arterial.edg.xml", "--connection-files", "arterial.con.xml"};
       break;
   }

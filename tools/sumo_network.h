@@ -38,9 +38,9 @@ std::string NetworkCityName(NetworkKind kind);
 bool ParseNetworkKind(const std::string& name, NetworkKind* kind);
 
 struct NetworkOptions {
-  int grid_junctions = 5;       // per side (grid)
-  double grid_block = 200.0;    // m (grid)
-  int priority_net_seed = 3;    // netgenerate --seed of the random network
+  int grid_junctions = 5;     // per side (grid)
+  double grid_block = 200.0;  // m (grid)
+  int priority_net_seed = 3;  // netgenerate --seed of the random network
   std::string sumo_home = "/usr/share/sumo";
 
   bool IsValid(std::string* error) const;

@@ -98,29 +98,52 @@ bool RunSumoSimulation(const SumoRunOptions& options, SumoRunOutputs* outputs, s
     ++stream;
     double period = 0.0;
     switch (type.agent_class) {
-      case AgentClass::kCar: period = d.car_period; break;
-      case AgentClass::kTruck: period = d.truck_period; break;
-      case AgentClass::kBus: period = d.bus_period; break;
-      case AgentClass::kBicycle: period = d.bike_period; break;
-      case AgentClass::kPedestrian: period = d.pedestrian_period; break;
-      case AgentClass::kUnknown: break;
+      case AgentClass::kCar:
+        period = d.car_period;
+        break;
+      case AgentClass::kTruck:
+        period = d.truck_period;
+        break;
+      case AgentClass::kBus:
+        period = d.bus_period;
+        break;
+      case AgentClass::kBicycle:
+        period = d.bike_period;
+        break;
+      case AgentClass::kPedestrian:
+        period = d.pedestrian_period;
+        break;
+      case AgentClass::kUnknown:
+        break;
     }
     if (!(period > 0.0)) continue;
     const std::string trips = type.id + ".trips.xml";
-    std::vector<std::string> cmd = {options.python, random_trips, "--net-file", net,
-                                    "--additional-files", "vtypes.add.xml",
-                                    "--seed", ToolSeed(options.seed, stream),
-                                    "--begin", "0", "--end", Number(options.end_time),
-                                    "--period", Number(period), "--prefix", type.id,
-                                    "--validate", "--output-trip-file", trips};
+    std::vector<std::string> cmd = {options.python,
+                                    random_trips,
+                                    "--net-file",
+                                    net,
+                                    "--additional-files",
+                                    "vtypes.add.xml",
+                                    "--seed",
+                                    ToolSeed(options.seed, stream),
+                                    "--begin",
+                                    "0",
+                                    "--end",
+                                    Number(options.end_time),
+                                    "--period",
+                                    Number(period),
+                                    "--prefix",
+                                    type.id,
+                                    "--validate",
+                                    "--output-trip-file",
+                                    trips};
     if (type.agent_class == AgentClass::kPedestrian) {
       cmd.insert(cmd.end(), {"--pedestrians", "--max-distance", Number(d.max_pedestrian_trip),
                              "--trip-attributes", "type=\"" + type.id + "\""});
     } else {
-      cmd.insert(cmd.end(),
-                 {"--vclass", type.vclass, "--fringe-factor", Number(d.fringe_factor),
-                  "--min-distance", Number(d.min_vehicle_trip), "--trip-attributes",
-                  "type=\"" + type.id + "\" departLane=\"best\" departSpeed=\"max\""});
+      cmd.insert(cmd.end(), {"--vclass", type.vclass, "--fringe-factor", Number(d.fringe_factor),
+                             "--min-distance", Number(d.min_vehicle_trip), "--trip-attributes",
+                             "type=\"" + type.id + "\" departLane=\"best\" departSpeed=\"max\""});
     }
     if (!RunSubprocess(cmd, run, error)) return false;
     route_files.push_back(trips);
@@ -132,17 +155,43 @@ bool RunSumoSimulation(const SumoRunOptions& options, SumoRunOutputs* outputs, s
   outputs->collision_path = options.work_dir + "/collisions.xml";
   outputs->log_path = options.work_dir + "/sumo.log";
   outputs->stdout_path = options.work_dir + "/sumo.out";
-  const std::vector<std::string> sumo = {
-      "sumo", "--net-file", net, "--route-files", routes,
-      "--begin", "0", "--end", Number(options.end_time),
-      "--step-length", Number(options.step_length), "--seed", ToolSeed(options.seed, 0),
-      "--lateral-resolution", "0.8",
-      "--collision.action", "warn", "--collision.check-junctions", "true",
-      "--collision-output", "collisions.xml",
-      "--time-to-teleport", Number(options.time_to_teleport),
-      "--max-depart-delay", "60", "--ignore-route-errors", "true",
-      "--fcd-output", "fcd.xml", "--fcd-output.attributes", "x,y,angle,type,speed,lane",
-      "--log", "sumo.log", "--step-log.period", "50", "--duration-log.statistics", "true"};
+  const std::vector<std::string> sumo = {"sumo",
+                                         "--net-file",
+                                         net,
+                                         "--route-files",
+                                         routes,
+                                         "--begin",
+                                         "0",
+                                         "--end",
+                                         Number(options.end_time),
+                                         "--step-length",
+                                         Number(options.step_length),
+                                         "--seed",
+                                         ToolSeed(options.seed, 0),
+                                         "--lateral-resolution",
+                                         "0.8",
+                                         "--collision.action",
+                                         "warn",
+                                         "--collision.check-junctions",
+                                         "true",
+                                         "--collision-output",
+                                         "collisions.xml",
+                                         "--time-to-teleport",
+                                         Number(options.time_to_teleport),
+                                         "--max-depart-delay",
+                                         "60",
+                                         "--ignore-route-errors",
+                                         "true",
+                                         "--fcd-output",
+                                         "fcd.xml",
+                                         "--fcd-output.attributes",
+                                         "x,y,angle,type,speed,lane",
+                                         "--log",
+                                         "sumo.log",
+                                         "--step-log.period",
+                                         "50",
+                                         "--duration-log.statistics",
+                                         "true"};
   SubprocessOptions sumo_run = run;
   // Command line and step log go to sumo.out (the progress source).
   sumo_run.log_path = outputs->stdout_path;

@@ -44,10 +44,10 @@ std::string DefaultPython();
 
 struct SumoRunOptions {
   std::string net_path;
-  std::string work_dir;           // created if missing; trips, outputs and logs go here
-  uint64_t seed = 1;              // randomTrips (per class) and sumo --seed derive from it
-  double end_time = 900.0;        // s, simulated
-  double step_length = 0.1;       // s
+  std::string work_dir;      // created if missing; trips, outputs and logs go here
+  uint64_t seed = 1;         // randomTrips (per class) and sumo --seed derive from it
+  double end_time = 900.0;   // s, simulated
+  double step_length = 0.1;  // s
   double time_to_teleport = 180.0;
   DemandRates demand;
   std::vector<VehicleTypeSpec> types = DefaultVehicleTypes();
@@ -61,10 +61,10 @@ struct SumoRunOptions {
 };
 
 struct SumoRunOutputs {
-  std::string fcd_path;        // big: delete after conversion
+  std::string fcd_path;  // big: delete after conversion
   std::string collision_path;
-  std::string log_path;        // --log: warnings incl. teleports
-  std::string stdout_path;     // sumo's step log ("Step #123.00 ...")
+  std::string log_path;     // --log: warnings incl. teleports
+  std::string stdout_path;  // sumo's step log ("Step #123.00 ...")
 };
 
 bool RunSumoSimulation(const SumoRunOptions& options, SumoRunOutputs* outputs, std::string* error);

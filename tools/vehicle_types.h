@@ -15,11 +15,11 @@
 namespace ssli {
 
 struct VehicleTypeSpec {
-  std::string id;             // SUMO vType id, also randomTrips' trip prefix
-  std::string vclass;         // SUMO vClass: passenger, truck, bus, bicycle, pedestrian
+  std::string id;      // SUMO vType id, also randomTrips' trip prefix
+  std::string vclass;  // SUMO vClass: passenger, truck, bus, bicycle, pedestrian
   AgentClass agent_class = AgentClass::kUnknown;
-  double length = 5.0;        // m; FCD x,y is the front, the centre is length/2 behind
-  double width = 1.8;         // m
+  double length = 5.0;  // m; FCD x,y is the front, the centre is length/2 behind
+  double width = 1.8;   // m
   // Further vType attributes written verbatim, e.g. maxSpeedLat="1.5".
   std::string extra_attributes;
 };

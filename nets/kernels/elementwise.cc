@@ -57,8 +57,7 @@ void AddRowVectorImpl(int64_t rows, int64_t cols, const T* x, const T* b, T* y) 
 }
 
 template <typename T>
-void ColumnSumsImpl(int64_t rows, int64_t cols, const T* x, int64_t ldx, T* out,
-                    bool accumulate) {
+void ColumnSumsImpl(int64_t rows, int64_t cols, const T* x, int64_t ldx, T* out, bool accumulate) {
   if (!accumulate) std::memset(out, 0, sizeof(T) * cols);
   const bool parallel = Parallel(rows * cols);
   const int threads = parallel ? omp_get_max_threads() : 1;
@@ -132,34 +131,33 @@ void SegmentSumRowsImpl(int64_t rows, int64_t cols, const T* src, int64_t lds,
 
 }  // namespace
 
-#define SSLI_DEFINE_ELEMENTWISE(T)                                                              \
-  void Relu(int64_t n, const T* x, T* y) { ReluImpl(n, x, y); }                                 \
-  void ReluBackward(int64_t n, const T* y, const T* dy, T* dx, bool accumulate) {               \
-    ReluBackwardImpl(n, y, dy, dx, accumulate);                                                 \
-  }                                                                                             \
-  void Scale(int64_t n, T scale, const T* src, T* dst, bool accumulate) {                       \
-    ScaleImpl(n, scale, src, dst, accumulate);                                                  \
-  }                                                                                             \
-  void Add(int64_t n, const T* a, const T* b, T* y) { AddImpl(n, a, b, y); }                    \
-  void AddRowVector(int64_t rows, int64_t cols, const T* x, const T* b, T* y) {                 \
-    AddRowVectorImpl(rows, cols, x, b, y);                                                      \
-  }                                                                                             \
-  void ColumnSums(int64_t rows, int64_t cols, const T* x, int64_t ldx, T* out,                  \
-                  bool accumulate) {                                                            \
-    ColumnSumsImpl(rows, cols, x, ldx, out, accumulate);                                        \
-  }                                                                                             \
-  void GatherRows(int64_t n, int64_t cols, const T* src, int64_t lds, const int32_t* index,     \
-                  T* dst, int64_t ldd, bool accumulate) {                                       \
-    GatherRowsImpl(n, cols, src, lds, index, dst, ldd, accumulate);                             \
-  }                                                                                             \
-  void ScatterAddRows(int64_t n, int64_t cols, const T* src, int64_t lds, const int32_t* index, \
-                      T* dst, int64_t ldd) {                                                    \
-    ScatterAddRowsImpl(n, cols, src, lds, index, dst, ldd);                                     \
-  }                                                                                             \
-  void SegmentSumRows(int64_t rows, int64_t cols, const T* src, int64_t lds,                    \
-                      const int32_t* offsets, const int32_t* index, T* dst, int64_t ldd,        \
-                      bool accumulate) {                                                        \
-    SegmentSumRowsImpl(rows, cols, src, lds, offsets, index, dst, ldd, accumulate);             \
+#define SSLI_DEFINE_ELEMENTWISE(T)                                                                \
+  void Relu(int64_t n, const T* x, T* y) { ReluImpl(n, x, y); }                                   \
+  void ReluBackward(int64_t n, const T* y, const T* dy, T* dx, bool accumulate) {                 \
+    ReluBackwardImpl(n, y, dy, dx, accumulate);                                                   \
+  }                                                                                               \
+  void Scale(int64_t n, T scale, const T* src, T* dst, bool accumulate) {                         \
+    ScaleImpl(n, scale, src, dst, accumulate);                                                    \
+  }                                                                                               \
+  void Add(int64_t n, const T* a, const T* b, T* y) { AddImpl(n, a, b, y); }                      \
+  void AddRowVector(int64_t rows, int64_t cols, const T* x, const T* b, T* y) {                   \
+    AddRowVectorImpl(rows, cols, x, b, y);                                                        \
+  }                                                                                               \
+  void ColumnSums(int64_t rows, int64_t cols, const T* x, int64_t ldx, T* out, bool accumulate) { \
+    ColumnSumsImpl(rows, cols, x, ldx, out, accumulate);                                          \
+  }                                                                                               \
+  void GatherRows(int64_t n, int64_t cols, const T* src, int64_t lds, const int32_t* index,       \
+                  T* dst, int64_t ldd, bool accumulate) {                                         \
+    GatherRowsImpl(n, cols, src, lds, index, dst, ldd, accumulate);                               \
+  }                                                                                               \
+  void ScatterAddRows(int64_t n, int64_t cols, const T* src, int64_t lds, const int32_t* index,   \
+                      T* dst, int64_t ldd) {                                                      \
+    ScatterAddRowsImpl(n, cols, src, lds, index, dst, ldd);                                       \
+  }                                                                                               \
+  void SegmentSumRows(int64_t rows, int64_t cols, const T* src, int64_t lds,                      \
+                      const int32_t* offsets, const int32_t* index, T* dst, int64_t ldd,          \
+                      bool accumulate) {                                                          \
+    SegmentSumRowsImpl(rows, cols, src, lds, offsets, index, dst, ldd, accumulate);               \
   }
 
 SSLI_DEFINE_ELEMENTWISE(float)

@@ -77,9 +77,9 @@ void ForwardImpl(const GroupNormShape& s, const T* x, const T* gamma, const T* b
 }
 
 template <typename T>
-void BackwardImpl(const GroupNormShape& s, const T* dy, const T* y, const T* xhat,
-                  const T* inv_std, const T* gamma, bool relu, T* dx, bool accumulate_dx,
-                  T* dresidual, bool accumulate_residual, T* dgamma, T* dbeta) {
+void BackwardImpl(const GroupNormShape& s, const T* dy, const T* y, const T* xhat, const T* inv_std,
+                  const T* gamma, bool relu, T* dx, bool accumulate_dx, T* dresidual,
+                  bool accumulate_residual, T* dgamma, T* dbeta) {
   const Blocks blocks = BlocksOf(s);
   const int64_t bc = blocks.block_cols;
   const int64_t n = blocks.block_rows * bc;
@@ -164,17 +164,16 @@ void BackwardImpl(const GroupNormShape& s, const T* dy, const T* y, const T* xha
 
 }  // namespace
 
-#define SSLI_DEFINE_GROUP_NORM(T)                                                               \
-  void GroupNormForward(const GroupNormShape& shape, const T* x, const T* gamma, const T* beta, \
-                        const T* residual, bool relu, T eps, T* xhat, T* inv_std, T* y) {       \
-    ForwardImpl(shape, x, gamma, beta, residual, relu, eps, xhat, inv_std, y);                  \
-  }                                                                                             \
-  void GroupNormBackward(const GroupNormShape& shape, const T* dy, const T* y, const T* xhat,   \
-                         const T* inv_std, const T* gamma, bool relu, T* dx,                    \
-                         bool accumulate_dx, T* dresidual, bool accumulate_residual,            \
-                         T* dgamma, T* dbeta) {                                                 \
-    BackwardImpl(shape, dy, y, xhat, inv_std, gamma, relu, dx, accumulate_dx, dresidual,        \
-                 accumulate_residual, dgamma, dbeta);                                           \
+#define SSLI_DEFINE_GROUP_NORM(T)                                                                \
+  void GroupNormForward(const GroupNormShape& shape, const T* x, const T* gamma, const T* beta,  \
+                        const T* residual, bool relu, T eps, T* xhat, T* inv_std, T* y) {        \
+    ForwardImpl(shape, x, gamma, beta, residual, relu, eps, xhat, inv_std, y);                   \
+  }                                                                                              \
+  void GroupNormBackward(const GroupNormShape& shape, const T* dy, const T* y, const T* xhat,    \
+                         const T* inv_std, const T* gamma, bool relu, T* dx, bool accumulate_dx, \
+                         T* dresidual, bool accumulate_residual, T* dgamma, T* dbeta) {          \
+    BackwardImpl(shape, dy, y, xhat, inv_std, gamma, relu, dx, accumulate_dx, dresidual,         \
+                 accumulate_residual, dgamma, dbeta);                                            \
   }
 
 SSLI_DEFINE_GROUP_NORM(float)

@@ -21,7 +21,9 @@ class PartialColumnSums {
     data_ = storage.data();
   }
   // The `which`-th partial array of thread `thread`.
-  T* Get(int thread, int which) { return data_ + (static_cast<int64_t>(thread) * sums_ + which) * cols_; }
+  T* Get(int thread, int which) {
+    return data_ + (static_cast<int64_t>(thread) * sums_ + which) * cols_;
+  }
   // out[c] += sum over threads of Get(t, which)[c], threads in order.
   void ReduceInto(int which, T* out) {
     for (int t = 0; t < threads_; ++t) {

@@ -29,7 +29,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     if (!(std::abs(sum - 1.0) <= ssli::kProbabilitySumTolerance)) std::abort();
   }
   std::string written;
-  if (!ssli::FormatPredictionsCsv(predictions, &written, &error)) return 0;  // e.g. a repeated track
+  if (!ssli::FormatPredictionsCsv(predictions, &written, &error))
+    return 0;  // e.g. a repeated track
   std::vector<ssli::TrackPrediction> again;
   if (!ssli::ParsePredictionsCsv(written, "fuzz.csv", &again, &error)) std::abort();
   if (again.size() != predictions.size()) std::abort();

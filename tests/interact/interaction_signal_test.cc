@@ -75,9 +75,8 @@ TEST(InteractionSignalTest, AStoppedLeaderHoldsTheOracle) {
 // t = 1.4 and ends at 6 + 10 * (3.0 - 1.4) = 22 m, 8 m short of the truth.
 TEST(InteractionSignalTest, ACrossingAgentHoldsTheOracleWhileInTheBand) {
   Scene scene = SceneWithTarget([](double t) { return 10 * t; });
-  scene.tracks.push_back(MakeTrack("cross", ObjectType::kOthers, [](double t) {
-    return Eigen::Vector2d(12, -5.25 + 5 * t);
-  }));
+  scene.tracks.push_back(MakeTrack("cross", ObjectType::kOthers,
+                                   [](double t) { return Eigen::Vector2d(12, -5.25 + 5 * t); }));
   const TargetSignal s = MeasureTargetSignal(scene, InteractionSignalOptions{});
   ASSERT_TRUE(s.valid);
   EXPECT_NEAR(s.free_flow_fde, 0, 1e-9);
@@ -88,12 +87,10 @@ TEST(InteractionSignalTest, ACrossingAgentHoldsTheOracleWhileInTheBand) {
 
 TEST(InteractionSignalTest, OncomingAndSideAgentsDoNotHold) {
   Scene scene = SceneWithTarget([](double t) { return 10 * t; });
-  scene.tracks.push_back(MakeTrack("oncoming", ObjectType::kOthers, [](double t) {
-    return Eigen::Vector2d(60 - 10 * t, 1.0);
-  }));
-  scene.tracks.push_back(MakeTrack("beside", ObjectType::kOthers, [](double t) {
-    return Eigen::Vector2d(15 + 2 * t, 3.5);
-  }));
+  scene.tracks.push_back(MakeTrack("oncoming", ObjectType::kOthers,
+                                   [](double t) { return Eigen::Vector2d(60 - 10 * t, 1.0); }));
+  scene.tracks.push_back(MakeTrack("beside", ObjectType::kOthers,
+                                   [](double t) { return Eigen::Vector2d(15 + 2 * t, 3.5); }));
   const TargetSignal s = MeasureTargetSignal(scene, InteractionSignalOptions{});
   ASSERT_TRUE(s.valid);
   EXPECT_NEAR(s.oracle_fde, 0, 1e-9);

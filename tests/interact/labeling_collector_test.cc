@@ -5,9 +5,10 @@
 // table of argoverse_sample_test.cc (independent labeler).
 #include "interact/labeling_collector.h"
 
-#include <map>
-#include <filesystem>
 #include <unistd.h>
+
+#include <filesystem>
+#include <map>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>

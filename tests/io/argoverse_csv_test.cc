@@ -13,9 +13,6 @@
 // lines 179-181 the rows of step 49, all read off with awk/sed).
 #include "io/argoverse_csv.h"
 
-#include <gmock/gmock.h>
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <bit>
 #include <cmath>
@@ -29,6 +26,9 @@
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
 
 #include "io/coordinate_range.h"
 #include "io/csv_agent_classes.h"
@@ -267,8 +267,9 @@ TEST(ArgoverseCsvReadTest, ApiFixtureWithTwoTimestampsIsRejected) {
   CsvSkipReason reason = CsvSkipReason::kNone;
   EXPECT_FALSE(ReadArgoverseCsv(path, &scene, &error, &reason));
   EXPECT_EQ(reason, CsvSkipReason::kWrongStepCount);
-  EXPECT_EQ(error, path + ": 2 distinct timestamps, expected 50 (or 20 for an "
-                   "observation-only test scene)");
+  EXPECT_EQ(error, path +
+                       ": 2 distinct timestamps, expected 50 (or 20 for an "
+                       "observation-only test scene)");
 }
 
 TEST(ArgoverseCsvReadTest, StepsAreTimestampRanksNotRowOrder) {
@@ -534,14 +535,16 @@ TEST_F(ArgoverseCsvRejectTest, AgentMissingNowStep) {
 
 TEST_F(ArgoverseCsvRejectTest, FewerThanFiftyTimestamps) {
   lines_.erase(lines_.begin() + 178, lines_.end());  // lines 179-181: all of step 49
-  ExpectRejected(CsvSkipReason::kWrongStepCount,
-                 ": 49 distinct timestamps, expected 50 (or 20 for an observation-only test scene)");
+  ExpectRejected(
+      CsvSkipReason::kWrongStepCount,
+      ": 49 distinct timestamps, expected 50 (or 20 for an observation-only test scene)");
 }
 
 TEST_F(ArgoverseCsvRejectTest, MoreThanFiftyTimestamps) {
   Line(30) = WithField(Line(30), 0, "315971399.5");  // after the last one
-  ExpectRejected(CsvSkipReason::kWrongStepCount,
-                 ": 51 distinct timestamps, expected 50 (or 20 for an observation-only test scene)");
+  ExpectRejected(
+      CsvSkipReason::kWrongStepCount,
+      ": 51 distinct timestamps, expected 50 (or 20 for an observation-only test scene)");
 }
 
 TEST_F(ArgoverseCsvRejectTest, DuplicateTimestampAndTrack) {
@@ -804,8 +807,8 @@ TEST(ArgoverseCsvWriteTest, ExtremeDoublesRoundTripBitExactly) {
   ExpectSameScene(ReadOrDie(path), scene);
   // Beyond the accepted coordinate range the number text still round-trips,
   // but the writer refuses a scene the reader would reject.
-  for (double huge : {1e22, std::numeric_limits<double>::max(),
-                      -std::numeric_limits<double>::max()}) {
+  for (double huge :
+       {1e22, std::numeric_limits<double>::max(), -std::numeric_limits<double>::max()}) {
     std::string text;
     AppendShortestDouble(huge, &text);
     double back = 0;
@@ -879,9 +882,9 @@ TEST(ArgoverseCsvObservationOnlyTest, CutSceneIsTheFullSceneUpToStep19) {
   std::string error;
   ASSERT_TRUE(ReadArgoverseCsv(kSampleDir + "data/3700.csv", &full, &error)) << error;
   CsvSkipReason reason = CsvSkipReason::kBadRow;
-  ASSERT_TRUE(ReadArgoverseCsv(std::string(SSLI_TEST_DATA_DIR) +
-                                   "/argoverse_test_split/data/3700.csv",
-                               &cut, &error, &reason))
+  ASSERT_TRUE(
+      ReadArgoverseCsv(std::string(SSLI_TEST_DATA_DIR) + "/argoverse_test_split/data/3700.csv",
+                       &cut, &error, &reason))
       << error;
   EXPECT_EQ(reason, CsvSkipReason::kNone);
   EXPECT_FALSE(full.observation_only);
@@ -914,9 +917,8 @@ TEST(ArgoverseCsvObservationOnlyTest, CutSceneIsTheFullSceneUpToStep19) {
 TEST(ArgoverseCsvObservationOnlyTest, WriterRoundTripsAnObservationOnlyScene) {
   Scene cut, back;
   std::string error;
-  ASSERT_TRUE(ReadArgoverseCsv(std::string(SSLI_TEST_DATA_DIR) +
-                                   "/argoverse_test_split/data/2645.csv",
-                               &cut, &error))
+  ASSERT_TRUE(ReadArgoverseCsv(
+      std::string(SSLI_TEST_DATA_DIR) + "/argoverse_test_split/data/2645.csv", &cut, &error))
       << error;
   const std::string path = FreshTestDir() + "/2645.csv";
   ASSERT_TRUE(WriteArgoverseCsv(cut, path, &error)) << error;

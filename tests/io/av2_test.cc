@@ -165,9 +165,8 @@ TEST(Av2ScenarioRowsTest, RejectsBrokenRulesWithLineNumbers) {
   std::string error;
   EXPECT_FALSE(ParseAv2ScenarioRows("AV2SCENARIO\tid\tpittsburgh\t7\t91\t0\t1\n", "x", &s, &error));
   EXPECT_THAT(error, HasSubstr("num_timestamps 91, expected 110"));
-  EXPECT_TRUE(
-      ParseAv2ScenarioRows(std::string(kHeader) + "7\tvehicle\t3\t49\t1\t1\t2\t0\t0\t0\n", "x", &s,
-                           &error))
+  EXPECT_TRUE(ParseAv2ScenarioRows(std::string(kHeader) + "7\tvehicle\t3\t49\t1\t1\t2\t0\t0\t0\n",
+                                   "x", &s, &error))
       << error;
 }
 
@@ -201,9 +200,11 @@ TEST(Av2MapTest, MalformedArchivesAreErrors) {
   std::ofstream(dir + "/a.json") << "{not json";
   EXPECT_FALSE(ReadAv2MapJson(dir + "/a.json", &map, &error));
   EXPECT_EQ(error, dir + "/a.json: not valid JSON");
-  std::ofstream(dir + "/b.json") << R"({"lane_segments": {"1": {"id": 1, "centerline": [{"x": 0, "y": 0}]}}})";
+  std::ofstream(dir + "/b.json")
+      << R"({"lane_segments": {"1": {"id": 1, "centerline": [{"x": 0, "y": 0}]}}})";
   EXPECT_FALSE(ReadAv2MapJson(dir + "/b.json", &map, &error));
-  EXPECT_THAT(error, HasSubstr("lane segment 1: \"centerline\" missing or with fewer than 2 points"));
+  EXPECT_THAT(error,
+              HasSubstr("lane segment 1: \"centerline\" missing or with fewer than 2 points"));
   std::ofstream(dir + "/c.json") << R"({"drivable_areas": {}})";
   EXPECT_FALSE(ReadAv2MapJson(dir + "/c.json", &map, &error));
   EXPECT_THAT(error, HasSubstr("no \"lane_segments\""));

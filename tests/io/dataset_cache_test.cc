@@ -119,9 +119,9 @@ TEST(DatasetCacheTest, UnfinishedWriterLeavesOldFileIntact) {
   std::string contents, error;
   ASSERT_TRUE(ReadFileToString(path, &contents, &error));
   EXPECT_EQ(contents, "previous");
-  EXPECT_EQ(std::distance(fs::directory_iterator(fs::path(path).parent_path()),
-                          fs::directory_iterator()),
-            1);  // the temporary file is gone
+  EXPECT_EQ(
+      std::distance(fs::directory_iterator(fs::path(path).parent_path()), fs::directory_iterator()),
+      1);  // the temporary file is gone
 }
 
 class CorruptCacheTest : public testing::Test {
@@ -131,7 +131,8 @@ class CorruptCacheTest : public testing::Test {
     DatasetCacheWriter writer;
     std::string error;
     ASSERT_TRUE(writer.Open(path_, "{}", &error));
-    for (int i = 0; i < 4; ++i) ASSERT_TRUE(writer.Append(MakeScene("s" + std::to_string(i), 6, 9), &error));
+    for (int i = 0; i < 4; ++i)
+      ASSERT_TRUE(writer.Append(MakeScene("s" + std::to_string(i), 6, 9), &error));
     ASSERT_TRUE(writer.Finish(&error));
     ASSERT_TRUE(ReadFileToString(path_, &bytes_, &error));
   }

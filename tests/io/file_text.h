@@ -2,11 +2,11 @@
 #ifndef SSLI_TESTS_IO_FILE_TEXT_H_
 #define SSLI_TESTS_IO_FILE_TEXT_H_
 
-#include <gtest/gtest.h>
-
 #include <fstream>
 #include <sstream>
 #include <string>
+
+#include <gtest/gtest.h>
 
 namespace ssli::testing_io {
 

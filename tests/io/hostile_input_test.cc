@@ -11,12 +11,12 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <gtest/gtest.h>
-
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+
+#include <gtest/gtest.h>
 
 #include "io/argoverse_csv.h"
 #include "io/atomic_file.h"
@@ -39,8 +39,9 @@ const std::string kSample = std::string(SSLI_TEST_DATA_DIR) + "/argoverse_sample
 
 std::string FreshDir() {
   const testing::TestInfo* info = testing::UnitTest::GetInstance()->current_test_info();
-  const fs::path dir = fs::path(testing::TempDir()) /
-                       ("ssli_hostile_" + std::string(info->test_suite_name()) + "_" + info->name());
+  const fs::path dir =
+      fs::path(testing::TempDir()) /
+      ("ssli_hostile_" + std::string(info->test_suite_name()) + "_" + info->name());
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir.string();
@@ -87,9 +88,7 @@ TEST(RegularFileTest, SymlinkToDeviceIsRefused) {
 
 TEST(RegularFileTest, SparseFileOverTheLimitIsRefusedBeforeReading) {
   const std::string path = FreshDir() + "/big.csv";
-  {
-    std::ofstream out(path);
-  }
+  { std::ofstream out(path); }
   // 3 GiB of holes: allocating it would exhaust memory on a small machine.
   fs::resize_file(path, uint64_t{3} << 30);
   std::string text, error;
@@ -186,9 +185,7 @@ TEST_F(HostileCsvTest, NonRegularAndOversizedFilesAreSkippedAndCountedByTheBuild
   fs::copy_file(kSample, data + "/3861.csv");
   fs::create_symlink("/dev/zero", data + "/z.csv");
   ASSERT_EQ(::mkfifo((data + "/f.csv").c_str(), 0644), 0);
-  {
-    std::ofstream out(data + "/s.csv");
-  }
+  { std::ofstream out(data + "/s.csv"); }
   fs::resize_file(data + "/s.csv", kMaxSceneCsvBytes + 1);
   CacheBuildOptions options;
   std::string error;
@@ -214,8 +211,9 @@ TEST(HostileMapTest, HugeNodeCoordinateIsRejectedWithTheRange) {
   VectorMap map;
   std::string error;
   EXPECT_FALSE(ReadVectorMapXml(path, &map, &error));
-  EXPECT_EQ(error, path + ":3: node 2 position (1e+300, 5) is outside the accepted range "
-                          "[-1e+07, 1e+07] m");
+  EXPECT_EQ(error, path +
+                       ":3: node 2 position (1e+300, 5) is outside the accepted range "
+                       "[-1e+07, 1e+07] m");
 }
 
 TEST(HostileMapTest, FifoAsMapIsRefusedWithoutBlocking) {

@@ -85,8 +85,10 @@ TEST(LaneGraphTest, NodesFlagsAndEdgesOfHandBuiltRoad) {
   EXPECT_FLOAT_EQ(g.control(0, 0), 1);
   EXPECT_FLOAT_EQ(g.control(2, 0), 0);
   // Successors: 0 -> 1 -> 2 -> 3 inside and across lanes, 4 -> 5, 6 -> 7.
-  EXPECT_EQ(AsSet(g.suc[0]), (std::set<std::pair<int, int>>{{0, 1}, {1, 2}, {2, 3}, {4, 5}, {6, 7}}));
-  EXPECT_EQ(AsSet(g.pre[0]), (std::set<std::pair<int, int>>{{1, 0}, {2, 1}, {3, 2}, {5, 4}, {7, 6}}));
+  EXPECT_EQ(AsSet(g.suc[0]),
+            (std::set<std::pair<int, int>>{{0, 1}, {1, 2}, {2, 3}, {4, 5}, {6, 7}}));
+  EXPECT_EQ(AsSet(g.pre[0]),
+            (std::set<std::pair<int, int>>{{1, 0}, {2, 1}, {3, 2}, {5, 4}, {7, 6}}));
   EXPECT_EQ(AsSet(g.suc[1]), (std::set<std::pair<int, int>>{{0, 2}, {1, 3}}));
   EXPECT_EQ(g.suc[2].size(), 0);
   // Left of lane 10: the parallel lane 20, node by node (3.5 m < 6 m, 0 deg).

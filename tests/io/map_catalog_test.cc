@@ -1,6 +1,8 @@
 // MapCatalog (io/map_catalog.h): per-city lookup in a map directory by the
 // SUMO name and by the Argoverse v1 release name, and the city check of a
 // single --map file.
+#include "io/map_catalog.h"
+
 #include <unistd.h>
 
 #include <filesystem>
@@ -10,7 +12,6 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "io/map_catalog.h"
 #include "io/vector_map.h"
 
 namespace ssli {

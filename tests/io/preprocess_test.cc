@@ -106,16 +106,17 @@ TEST(PreprocessTest, StaticTargetFallsBackToCityX) {
 
 struct RealFileFacts {
   const char* stem;
-  int actors;          // paper frame, SPEC §1 actor rule
-  double step19_dx;    // |p19 - p18| of the target
-  double end_x, end_y; // target at step 49 in the paper frame
+  int actors;           // paper frame, SPEC §1 actor rule
+  double step19_dx;     // |p19 - p18| of the target
+  double end_x, end_y;  // target at step 49 in the paper frame
 };
 
 TEST(PreprocessTest, RealArgoverseFilesMatchIndependentComputation) {
-  const RealFileFacts facts[] = {
-      {"2645", 13, 0.532234, 15.637418, -6.730110}, {"3700", 18, 0.340547, 19.041967, -1.133647},
-      {"3828", 20, 1.657657, 44.406747, -0.093183}, {"3861", 3, 1.258498, 45.356148, 1.198501},
-      {"4791", 19, 1.009749, 28.644026, 2.688500}};
+  const RealFileFacts facts[] = {{"2645", 13, 0.532234, 15.637418, -6.730110},
+                                 {"3700", 18, 0.340547, 19.041967, -1.133647},
+                                 {"3828", 20, 1.657657, 44.406747, -0.093183},
+                                 {"3861", 3, 1.258498, 45.356148, 1.198501},
+                                 {"4791", 19, 1.009749, 28.644026, 2.688500}};
   PreprocessOptions paper;
   paper.frame_mode = FrameMode::kPaper;
   for (const auto& f : facts) {

@@ -34,8 +34,8 @@ double Objective(const Track& track, const SmoothedTrack& st) {
     cost += 0.5 * (sq <= 0.25 ? sq : 2 * 0.5 * std::sqrt(sq) - 0.25);
   }
   for (int s = st.first + 1; s < st.last; ++s)
-    cost += 0.5 * 30.0 *
-            (st.position[s - 1] - 2 * st.position[s] + st.position[s + 1]).squaredNorm();
+    cost +=
+        0.5 * 30.0 * (st.position[s - 1] - 2 * st.position[s] + st.position[s + 1]).squaredNorm();
   return cost;
 }
 
@@ -98,7 +98,8 @@ TEST(TrackSmootherTest, ObservationRangeExcludesTheFuture) {
   // Moves along +x for steps 0..19 and then turns to +y: the observed-only
   // smoother must not see the turn.
   Track track = LineTrack({0, 0}, {10, 0}, 0, 49);
-  for (int s = 20; s < kSceneSteps; ++s) track.xy[s] = track.xy[19] + Eigen::Vector2d(0, 1.0 * (s - 19));
+  for (int s = 20; s < kSceneSteps; ++s)
+    track.xy[s] = track.xy[19] + Eigen::Vector2d(0, 1.0 * (s - 19));
   TrackSmootherOptions options;
   options.last_step = kNowStep;
   SmoothedTrack st;

@@ -1,11 +1,11 @@
 // XML/SVG text escaping, and that a scene picture stays well-formed XML
 // whatever the ids and labels of the input files contain.
-#include <gtest/gtest.h>
+#include "io/xml_text.h"
 
+#include <gtest/gtest.h>
 #include <pugixml.hpp>
 
 #include "io/scene_svg.h"
-#include "io/xml_text.h"
 
 namespace ssli {
 namespace {
@@ -38,7 +38,8 @@ TEST(XmlTextTest, ScenePictureWithMarkupInIdsParsesBack) {
   const pugi::xml_parse_result parsed = doc.load_string(svg.c_str());
   ASSERT_TRUE(parsed) << parsed.description();
   std::vector<std::string> titles;
-  for (pugi::xpath_node node : doc.select_nodes("//title")) titles.push_back(node.node().text().get());
+  for (pugi::xpath_node node : doc.select_nodes("//title"))
+    titles.push_back(node.node().text().get());
   ASSERT_EQ(titles.size(), 2u);
   EXPECT_EQ(titles[0].rfind("00000000-<&>-\"agent\" (", 0), 0u) << titles[0];
   EXPECT_EQ(titles[1], "CAM <step 5> & 'pair'");

@@ -1,9 +1,9 @@
 // The shared generator: SplitMix64's published first output, the reference
 // xoshiro256** stream (the values of tests/tools/random_stream_test.cc, from
 // an independent Python transcription) and resuming from a saved state.
-#include <gtest/gtest.h>
-
 #include "io/xoshiro256.h"
+
+#include <gtest/gtest.h>
 
 namespace ssli {
 namespace {

@@ -46,13 +46,12 @@ FutureXY At(double x, double y) {
 SceneForecast SceneP() {
   SceneForecast s;
   s.name = "P";
-  s.agents = {Agent(At(0, 0), {At(3, 0), At(0, 1)}, {0.6, 0.4}),
-              Agent(At(20, 0), {At(20, 0.5)}, {1.0}),
-              Agent(At(40, 0), {Path([](int k) { return Eigen::Vector2d(40, 0.1 * k); })}, {1.0}),
-              Agent(At(60, 0),
-                    {At(63, 0), Path([](int k) { return Eigen::Vector2d(60, 2.5 * k / 30.0); })},
-                    {0.5, 0.5}),
-              Agent(At(80, 0), {At(80, 0)}, {1.0})};
+  s.agents = {
+      Agent(At(0, 0), {At(3, 0), At(0, 1)}, {0.6, 0.4}), Agent(At(20, 0), {At(20, 0.5)}, {1.0}),
+      Agent(At(40, 0), {Path([](int k) { return Eigen::Vector2d(40, 0.1 * k); })}, {1.0}),
+      Agent(At(60, 0), {At(63, 0), Path([](int k) { return Eigen::Vector2d(60, 2.5 * k / 30.0); })},
+            {0.5, 0.5}),
+      Agent(At(80, 0), {At(80, 0)}, {1.0})};
   for (int k = 11; k <= kFutureSteps; ++k) s.agents[2].truth_valid[k - 1] = false;
   s.agents[4].truth_valid.fill(false);
   const AgentClass classes[] = {AgentClass::kCar, AgentClass::kCar, AgentClass::kPedestrian,

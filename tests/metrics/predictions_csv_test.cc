@@ -145,8 +145,9 @@ TEST(PredictionsCsvTest, InconsistentTracksGiveFileAndLine) {
   // Probabilities 0.25 + 0.5.
   std::string sum = TwoModes();
   for (size_t at; (at = sum.find(",0.75,")) != std::string::npos;) sum.replace(at, 6, ",0.5,");
-  EXPECT_EQ(ErrorOf(sum),
-            "p.csv:2: the probabilities of the 2 modes of track 't' of scene 's' sum to 0.75, not 1");
+  EXPECT_EQ(
+      ErrorOf(sum),
+      "p.csv:2: the probabilities of the 2 modes of track 't' of scene 's' sum to 0.75, not 1");
   // A third mode with one row only.
   EXPECT_EQ(ErrorOf(TwoModes("s,t,2,0,1,0,0\n")),
             "p.csv:2: mode 2 of track 't' of scene 's' lacks step 2");

@@ -3,11 +3,11 @@
 // no-A2A variant computes with the same weights elsewhere, the branches still
 // receive gradient through their zero scales, and LaneGCN's init does not
 // have that property.
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <cmath>
 #include <span>
+
+#include <gtest/gtest.h>
 
 #include "nets/ops_basic.h"
 #include "nets/ssli_net.h"
@@ -99,7 +99,8 @@ TEST_F(A2aInitTest, ZeroScalesStillReceiveGradientAndOnlyTheyStartAtZero) {
   const NetOutputs<float> out = net.Forward(p, tb_.batch, tb_.pairs, &tape);
   tape.Backward(Add(Sum(out.reg), Sum(out.cls)));
   for (const ParameterInfo& info : net.layout().parameters()) {
-    if (info.name.rfind("a2a.", 0) != 0 || info.name.find(".linear.norm.weight") == std::string::npos)
+    if (info.name.rfind("a2a.", 0) != 0 ||
+        info.name.find(".linear.norm.weight") == std::string::npos)
       continue;
     const float* g = p.gradients() + info.offset;
     const float largest = std::abs(*std::max_element(

@@ -98,7 +98,7 @@ TEST(TapeTest, BlockMaskRunsOnlyAllowedBlocks) {
   EXPECT_DOUBLE_EQ(gb[0], 3 * 2 * 1.5);  // dL/db = 3 y1
   EXPECT_DOUBLE_EQ(ga[0], 0);            // block 0 is masked out: exactly zero
   tape.Backward(y2);
-  EXPECT_DOUBLE_EQ(ga[0], 2 * 3 * 4);    // dL/da = 6 b
+  EXPECT_DOUBLE_EQ(ga[0], 2 * 3 * 4);  // dL/da = 6 b
   EXPECT_DOUBLE_EQ(gb[0], 2 * 9);
 }
 

@@ -71,8 +71,8 @@ TEST(EncodersTest, MapNetOnAnEmptyGraph) {
   p.Initialize(1);
   Tape<double> tape;
   LaneGraph empty;
-  Var<double> out = net.Forward(p, tape.Constant(0, 2), tape.Constant(0, 2),
-                                MakeLaneRelations(&tape, empty));
+  Var<double> out =
+      net.Forward(p, tape.Constant(0, 2), tape.Constant(0, 2), MakeLaneRelations(&tape, empty));
   EXPECT_EQ(out.rows(), 0);
   EXPECT_EQ(out.cols(), 3);
 }

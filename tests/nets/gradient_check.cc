@@ -70,8 +70,7 @@ double MaxRelativeError(std::span<const double> a, std::span<const double> b, do
   return worst;
 }
 
-::testing::AssertionResult CheckTapeGradients(const TapeFunction& f,
-                                              std::vector<TestMatrix> inputs,
+::testing::AssertionResult CheckTapeGradients(const TapeFunction& f, std::vector<TestMatrix> inputs,
                                               const GradientCheckOptions& options) {
   std::vector<std::vector<double>> grads;
   for (const TestMatrix& m : inputs) grads.emplace_back(m.values.size(), 0.0);
@@ -178,11 +177,11 @@ void RandomizeParameters(uint64_t seed, Parameters<double>* params) {
     }
   }
   if (worst < options.gradient.tolerance) {
-    return ::testing::AssertionSuccess() << input_result.message() << "; parameters max error "
-                                         << worst;
+    return ::testing::AssertionSuccess()
+           << input_result.message() << "; parameters max error " << worst;
   }
-  return ::testing::AssertionFailure() << "parameter max relative error " << worst << " at "
-                                       << where;
+  return ::testing::AssertionFailure()
+         << "parameter max relative error " << worst << " at " << where;
 }
 
 }  // namespace ssli::nets::test

@@ -1,8 +1,8 @@
 // Finite-difference gradient checks for tape functions (tests only).
 //
 // CheckTapeGradients(f, inputs) evaluates L = sum(R .* f(inputs)) for a fixed
-// random R (entries of size ~1/sqrt(#outputs), so L is O(1)), takes its gradient by one backward sweep, and compares every
-// input element's derivative with a fourth-order central difference
+// random R (entries of size ~1/sqrt(#outputs), so L is O(1)), takes its gradient by one backward
+// sweep, and compares every input element's derivative with a fourth-order central difference
 // (-L(2h) + 8L(h) - 8L(-h) + L(-2h)) / 12h in double precision.
 //
 //   auto f = [](Tape<double>* t, std::span<const Var<double>> in) { return Relu(in[0]); };
@@ -42,8 +42,7 @@ struct GradientCheckOptions {
 };
 
 // Success, or a message naming the worst element and both derivatives.
-::testing::AssertionResult CheckTapeGradients(const TapeFunction& f,
-                                              std::vector<TestMatrix> inputs,
+::testing::AssertionResult CheckTapeGradients(const TapeFunction& f, std::vector<TestMatrix> inputs,
                                               const GradientCheckOptions& options = {});
 
 // Largest relative error |a - b| / max(|a|, |b|, floor) over two arrays.

@@ -1,8 +1,9 @@
 // The finite-difference checker itself must reject a wrong gradient.
+#include "tests/nets/gradient_check.h"
+
 #include <gtest/gtest.h>
 
 #include "nets/ops_basic.h"
-#include "tests/nets/gradient_check.h"
 
 namespace ssli::nets {
 namespace {

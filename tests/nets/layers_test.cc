@@ -7,8 +7,8 @@
 #include "nets/attention.h"
 #include "nets/basic_layers.h"
 #include "nets/header.h"
-#include "nets/pretext_head.h"
 #include "nets/ops_rows.h"
+#include "nets/pretext_head.h"
 #include "tests/nets/gradient_check.h"
 
 namespace ssli::nets {
@@ -59,15 +59,16 @@ TEST(LayersTest, LinearGnAndLinearResGradients) {
 TEST(LayersTest, Res1dGradients) {
   ParameterLayout layout;
   layout.AddBlock("b");
-  Res1d down(&layout, "down", 3, 4, 2);  // stride 2 with downsample
-  Res1d keep(&layout, "keep", 4, 4, 1);  // identity residual
-  Res1d widen(&layout, "widen", 3, 5, 1);  // 1x1 stride-1 projection
+  Res1d down(&layout, "down", 3, 4, 2);             // stride 2 with downsample
+  Res1d keep(&layout, "keep", 4, 4, 1);             // identity residual
+  Res1d widen(&layout, "widen", 3, 5, 1);           // 1x1 stride-1 projection
   const auto x = RandomMatrix(2 * 8, 3, 2, -2, 2);  // 2 sequences of 8 steps
   EXPECT_EQ(down.OutputSteps(8), 4);
-  EXPECT_TRUE(CheckLayerGradients(
-      layout,
-      [&](const P& p, Tape<double>*, In in) { return keep.Forward(p, down.Forward(p, in[0], 8), 4); },
-      {x}));
+  EXPECT_TRUE(CheckLayerGradients(layout,
+                                  [&](const P& p, Tape<double>*, In in) {
+                                    return keep.Forward(p, down.Forward(p, in[0], 8), 4);
+                                  },
+                                  {x}));
   EXPECT_TRUE(CheckLayerGradients(
       layout, [&](const P& p, Tape<double>*, In in) { return widen.Forward(p, in[0], 8); }, {x}));
 }
@@ -90,9 +91,9 @@ struct AttentionFixture {
 TEST(LayersTest, AttentionPairsStayInsideTheirScene) {
   AttentionFixture f;
   Tape<double> tape;
-  AttentionPairs<double> pairs = BuildAttentionPairs(
-      &tape, f.agent_ctrs, std::span<const int>(f.agent_offsets), f.context_ctrs,
-      std::span<const int>(f.context_offsets), 6.0);
+  AttentionPairs<double> pairs =
+      BuildAttentionPairs(&tape, f.agent_ctrs, std::span<const int>(f.agent_offsets),
+                          f.context_ctrs, std::span<const int>(f.context_offsets), 6.0);
   // Agent 0 reaches contexts 0 (1.41 m) and 1 (2.83 m); agent 1 reaches 0 (2 m) and 1 (3.16 m);
   // agent 2 reaches 3 (1.41 m) but not 4; agent 3's scene has no context.
   ASSERT_EQ(pairs.size, 5);
@@ -114,15 +115,15 @@ TEST(LayersTest, AttentionGradientsWithPairlessAgents) {
   const auto agents = RandomMatrix(4, 4, 4, -2, 2), context = RandomMatrix(5, 3, 5, -2, 2);
   // 6 m: 3 of 5 context rows used (compact projection); 100 m: 4 of 5 (full); 0.5 m: no pairs.
   for (double distance : {6.0, 100.0, 0.5}) {
-    EXPECT_TRUE(CheckLayerGradients(
-        layout,
-        [&](const P& p, Tape<double>* tape, In in) {
-          AttentionPairs<double> pairs = BuildAttentionPairs(
-              tape, f.agent_ctrs, std::span<const int>(f.agent_offsets), f.context_ctrs,
-              std::span<const int>(f.context_offsets), distance);
-          return att.Forward(p, in[0], in[1], pairs);
-        },
-        {agents, context}))
+    EXPECT_TRUE(CheckLayerGradients(layout,
+                                    [&](const P& p, Tape<double>* tape, In in) {
+                                      AttentionPairs<double> pairs = BuildAttentionPairs(
+                                          tape, f.agent_ctrs, std::span<const int>(f.agent_offsets),
+                                          f.context_ctrs, std::span<const int>(f.context_offsets),
+                                          distance);
+                                      return att.Forward(p, in[0], in[1], pairs);
+                                    },
+                                    {agents, context}))
         << "distance " << distance;
   }
 }
@@ -141,9 +142,9 @@ TEST(LayersTest, AttentionOutputOfAnAgentDependsOnlyOnItsPairs) {
     auto agents = RandomMatrix(4, 4, 4, -2, 2), context = RandomMatrix(5, 3, 5, -2, 2);
     for (int i = 0; i < 12; ++i) agents.values[i] *= scale;  // agents 0..2 only
     for (double& v : context.values) v *= scale;
-    AttentionPairs<double> pairs = BuildAttentionPairs(
-        &tape, f.agent_ctrs, std::span<const int>(f.agent_offsets), f.context_ctrs,
-        std::span<const int>(f.context_offsets), 6.0);
+    AttentionPairs<double> pairs =
+        BuildAttentionPairs(&tape, f.agent_ctrs, std::span<const int>(f.agent_offsets),
+                            f.context_ctrs, std::span<const int>(f.context_offsets), 6.0);
     Var<double> out = att.Forward(p, tape.Constant(4, 4, agents.values.data()),
                                   tape.Constant(5, 3, context.values.data()), pairs);
     return std::vector<double>(out.value() + 12, out.value() + 16);
@@ -168,15 +169,14 @@ TEST(LayersTest, HeaderGradientsWithFixedEndpoints) {
   Header header(&layout, "header", config);
   const auto actors = RandomMatrix(4, 5, 31, -2, 2), ctrs = RandomMatrix(4, 2, 32, -5, 5),
              endpoints = RandomMatrix(12, 2, 33, -8, 8);
-  EXPECT_TRUE(CheckLayerGradients(
-      layout,
-      [&](const P& p, Tape<double>* tape, In in) {
-        HeaderOutputs<double> out =
-            header.Forward(p, in[0], tape->Constant(4, 2, ctrs.values.data()),
-                           tape->Constant(12, 2, endpoints.values.data()));
-        return ConcatColumns({out.reg, out.cls});
-      },
-      {actors}));
+  EXPECT_TRUE(CheckLayerGradients(layout,
+                                  [&](const P& p, Tape<double>* tape, In in) {
+                                    HeaderOutputs<double> out = header.Forward(
+                                        p, in[0], tape->Constant(4, 2, ctrs.values.data()),
+                                        tape->Constant(12, 2, endpoints.values.data()));
+                                    return ConcatColumns({out.reg, out.cls});
+                                  },
+                                  {actors}));
 }
 
 TEST(LayersTest, HeaderModesMatchSeparateBranches) {
@@ -212,7 +212,8 @@ TEST(LayersTest, HeaderModesMatchSeparateBranches) {
     double mean = 0, var = 0;
     for (double x : v) mean += x / v.size();
     for (double x : v) var += (x - mean) * (x - mean) / v.size();
-    for (size_t i = 0; i < v.size(); ++i) v[i] = (v[i] - mean) / std::sqrt(var + 1e-5) * g[i] + b[i];
+    for (size_t i = 0; i < v.size(); ++i)
+      v[i] = (v[i] - mean) / std::sqrt(var + 1e-5) * g[i] + b[i];
     return v;
   };
   for (int a = 0; a < 3; ++a) {

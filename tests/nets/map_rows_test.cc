@@ -1,10 +1,11 @@
 // PlanMapRows (the lane nodes each MapNet block must compute for the rows M2A
 // reads): the nested sets, the numbering and the renumbered edges of a
 // hand-made graph.
+#include "nets/map_rows.h"
+
 #include <gtest/gtest.h>
 
 #include "nets/map_net.h"
-#include "nets/map_rows.h"
 
 namespace ssli::nets {
 namespace {

@@ -1,11 +1,12 @@
 // Element-wise ops: values worked out by hand, gradients against finite differences.
+#include "nets/ops_basic.h"
+
 #include <cmath>
 #include <limits>
 #include <vector>
 
 #include <gtest/gtest.h>
 
-#include "nets/ops_basic.h"
 #include "tests/nets/gradient_check.h"
 
 namespace ssli::nets {
@@ -45,17 +46,19 @@ TEST(OpsBasicTest, ForwardValues) {
 }
 
 TEST(OpsBasicTest, Gradients) {
-  const TestMatrix a = RandomMatrix(3, 4, 1), b = RandomMatrix(3, 4, 2), bias = RandomMatrix(1, 4, 3);
+  const TestMatrix a = RandomMatrix(3, 4, 1), b = RandomMatrix(3, 4, 2),
+                   bias = RandomMatrix(1, 4, 3);
   EXPECT_TRUE(CheckTapeGradients([](Tape<double>*, In in) { return Add(in[0], in[1]); }, {a, b}));
   EXPECT_TRUE(CheckTapeGradients([](Tape<double>*, In in) { return Sub(in[0], in[1]); }, {a, b}));
   EXPECT_TRUE(CheckTapeGradients([](Tape<double>*, In in) { return Mul(in[0], in[1]); }, {a, b}));
   EXPECT_TRUE(CheckTapeGradients([](Tape<double>*, In in) { return Scale(in[0], 1.7); }, {a}));
   EXPECT_TRUE(CheckTapeGradients([](Tape<double>*, In in) { return AddScalar(in[0], 1.7); }, {a}));
-  EXPECT_TRUE(
-      CheckTapeGradients([](Tape<double>*, In in) { return AddRowVector(in[0], in[1]); }, {a, bias}));
+  EXPECT_TRUE(CheckTapeGradients([](Tape<double>*, In in) { return AddRowVector(in[0], in[1]); },
+                                 {a, bias}));
   EXPECT_TRUE(CheckTapeGradients([](Tape<double>*, In in) { return Relu(in[0]); }, {a}));
   EXPECT_TRUE(CheckTapeGradients([](Tape<double>*, In in) { return Sum(Mul(in[0], in[0])); }, {a}));
-  EXPECT_TRUE(CheckTapeGradients([](Tape<double>*, In in) { return RowSums(Mul(in[0], in[1])); }, {a, b}));
+  EXPECT_TRUE(
+      CheckTapeGradients([](Tape<double>*, In in) { return RowSums(Mul(in[0], in[1])); }, {a, b}));
   // The same input used twice inside one op and across ops.
   EXPECT_TRUE(CheckTapeGradients(
       [](Tape<double>*, In in) { return Mul(Add(in[0], in[0]), Relu(in[0])); }, {a}));

@@ -1,5 +1,7 @@
 // Fused NormalizedSum / LinearRelu: equal to the unfused composition, and
 // finite-difference gradients for every term kind.
+#include "nets/ops_fused.h"
+
 #include <cmath>
 #include <limits>
 #include <random>
@@ -8,7 +10,6 @@
 #include <gtest/gtest.h>
 
 #include "nets/ops_basic.h"
-#include "nets/ops_fused.h"
 #include "nets/ops_linear.h"
 #include "nets/ops_sequence.h"
 #include "tests/nets/gradient_check.h"
@@ -33,18 +34,20 @@ TEST(OpsFusedTest, EqualsTheUnfusedComposition) {
              g = RandomMatrix(1, 4, 4), b = RandomMatrix(1, 4, 5), res = RandomMatrix(5, 4, 6);
   const std::vector<int32_t> rows = {2, 0, 2, 1, 1};
   Var<double> va = tape.Constant(5, 3, a.values.data()), vw = tape.Constant(4, 7, w.values.data()),
-              vs = tape.Constant(3, 4, src.values.data()), vg = tape.Constant(1, 4, g.values.data()),
-              vb = tape.Constant(1, 4, b.values.data()), vr = tape.Constant(5, 4, res.values.data());
+              vs = tape.Constant(3, 4, src.values.data()),
+              vg = tape.Constant(1, 4, g.values.data()), vb = tape.Constant(1, 4, b.values.data()),
+              vr = tape.Constant(5, 4, res.values.data());
   RowIndex idx = MakeRowIndex(&tape, rows, 3);
   SumTerms<double> terms;
   terms.Linear(va, vw, 2).Gather(vs, idx);
   Var<double> fused = NormalizedSum(terms, vg, vb, Relu(), vr);
-  Var<double> plain = GroupNorm(Add(Linear(va, vw, Var<double>(), 2), GatherRows(vs, idx)), vg, vb,
-                                Relu(), vr);
+  Var<double> plain =
+      GroupNorm(Add(Linear(va, vw, Var<double>(), 2), GatherRows(vs, idx)), vg, vb, Relu(), vr);
   for (int64_t i = 0; i < fused.size(); ++i) EXPECT_NEAR(fused.value()[i], plain.value()[i], 1e-14);
   // A Conv term equals Im2Col1d + Linear.
   const auto x = RandomMatrix(2 * 6, 3, 7), wc = RandomMatrix(4, 9, 8);
-  Var<double> vx = tape.Constant(12, 3, x.values.data()), vwc = tape.Constant(4, 9, wc.values.data());
+  Var<double> vx = tape.Constant(12, 3, x.values.data()),
+              vwc = tape.Constant(4, 9, wc.values.data());
   SumTerms<double> conv;
   conv.Conv(vx, vwc, 6, 3, 2);
   Var<double> fc = NormalizedSum(conv, vg, vb, Relu(3));
@@ -53,7 +56,8 @@ TEST(OpsFusedTest, EqualsTheUnfusedComposition) {
   for (int64_t i = 0; i < fc.size(); ++i) EXPECT_NEAR(fc.value()[i], pc.value()[i], 1e-14);
   const double bias[4] = {0.1, -0.2, 0.3, -5};
   Var<double> lr = LinearRelu(va, tape.Constant(4, 3, w.values.data()), tape.Constant(1, 4, bias));
-  Var<double> pl = Relu(Linear(va, tape.Constant(4, 3, w.values.data()), tape.Constant(1, 4, bias)));
+  Var<double> pl =
+      Relu(Linear(va, tape.Constant(4, 3, w.values.data()), tape.Constant(1, 4, bias)));
   for (int64_t i = 0; i < lr.size(); ++i) EXPECT_NEAR(lr.value()[i], pl.value()[i], 1e-15);
 }
 
@@ -66,7 +70,9 @@ TEST(OpsFusedTest, LinearGatherResidualGradients) {
       [&](Tape<double>* t, In in) {
         SumTerms<double> terms;
         // Two windows of one weight, plus a gather with repeated rows.
-        terms.Linear(in[0], in[2], 0).Linear(in[1], in[2], 5).Gather(in[3], MakeRowIndex(t, rows, 3));
+        terms.Linear(in[0], in[2], 0)
+            .Linear(in[1], in[2], 5)
+            .Gather(in[3], MakeRowIndex(t, rows, 3));
         return NormalizedSum(terms, in[4], in[5], Relu(), in[6]);
       },
       {a, a2, w, src, g, b, res}));
@@ -79,9 +85,9 @@ TEST(OpsFusedTest, LinearGatherResidualGradients) {
         return NormalizedSum(terms, in[2], in[3], grouped);
       },
       {a, RandomMatrix(4, 3, 18), g, b}));
-  EXPECT_TRUE(CheckTapeGradients(
-      [](Tape<double>*, In in) { return LinearRelu(in[0], in[1], in[2]); },
-      {a, RandomMatrix(4, 3, 19), b}));
+  EXPECT_TRUE(
+      CheckTapeGradients([](Tape<double>*, In in) { return LinearRelu(in[0], in[1], in[2]); },
+                         {a, RandomMatrix(4, 3, 19), b}));
 }
 
 TEST(OpsFusedTest, ConvTermGradients) {
@@ -150,7 +156,7 @@ TEST(OpsFusedTest, FusedReluPropagatesNan) {
   // out as NaN (not as 0), every other entry stays finite.
   Tape<float> tape;
   const float nan = std::numeric_limits<float>::quiet_NaN();
-  std::vector<float> a = {1, -2, 3, 0.5f, -1, 2};  // 2 x 3
+  std::vector<float> a = {1, -2, 3, 0.5f, -1, 2};                  // 2 x 3
   std::vector<float> w = {1, 0, 0, 0, 1, 0, 0, 0, 1, -1, -1, -1};  // 4 x 3
   std::vector<float> res(8, -10.0f);  // pushes every normalised value below 0
   res[5] = nan;
@@ -168,8 +174,8 @@ TEST(OpsFusedTest, FusedReluPropagatesNan) {
   }
   a[4] = nan;  // row 1
   const float bias[4] = {0, 0, 0, 0};
-  const Var<float> lr =
-      LinearRelu(tape.Constant(2, 3, a.data()), tape.Constant(4, 3, w.data()), tape.Constant(1, 4, bias));
+  const Var<float> lr = LinearRelu(tape.Constant(2, 3, a.data()), tape.Constant(4, 3, w.data()),
+                                   tape.Constant(1, 4, bias));
   // Row 0: relu(a0 W^T) = relu(1, -2, 3, -2) by hand; row 1: all NaN.
   const float row0[4] = {1, 0, 3, 0};
   for (int o = 0; o < 4; ++o) {

@@ -1,12 +1,13 @@
 // GraphConv (LaneConv's fused relation GEMM): hand values, a naive edge-loop
 // reference across chunk boundaries, and finite-difference gradients.
+#include "nets/ops_graph.h"
+
 #include <algorithm>
 #include <random>
 
 #include <gtest/gtest.h>
 
 #include "nets/ops_basic.h"
-#include "nets/ops_graph.h"
 #include "nets/ops_rows.h"
 #include "tests/nets/gradient_check.h"
 
@@ -55,7 +56,8 @@ EdgeLoop EdgeLoopReference(const test::TestMatrix& x, const test::TestMatrix& w,
                            int m_out, int in, int out) {
   const int width = (static_cast<int>(edges.size()) + 1) * in;
   EdgeLoop ref{std::vector<double>(static_cast<size_t>(m_out) * out, 0.0),
-               std::vector<double>(x.values.size(), 0.0), std::vector<double>(w.values.size(), 0.0)};
+               std::vector<double>(x.values.size(), 0.0),
+               std::vector<double>(w.values.size(), 0.0)};
   auto add_term = [&](int block, int u, int v) {
     for (int o = 0; o < out; ++o) {
       for (int i = 0; i < in; ++i) {
@@ -84,10 +86,10 @@ TEST(OpsGraphTest, MatchesEdgeLoopAcrossChunksForwardAndBackward) {
              dy = RandomMatrix(m, out, 3);
   std::vector<double> gx(x.values.size(), 0.0), gw(w.values.size(), 0.0);
   Tape<double> tape;
-  Var<double> y = GraphConv(tape.Parameter(const_cast<double*>(x.values.data()), gx.data(), m, in),
-                            tape.Parameter(const_cast<double*>(w.values.data()), gw.data(), out,
-                                           (relations + 1) * in),
-                            MakeGraphRelations(&tape, m, rel));
+  Var<double> y = GraphConv(
+      tape.Parameter(const_cast<double*>(x.values.data()), gx.data(), m, in),
+      tape.Parameter(const_cast<double*>(w.values.data()), gw.data(), out, (relations + 1) * in),
+      MakeGraphRelations(&tape, m, rel));
   tape.BackwardFrom(y, dy.values.data());
   const EdgeLoop ref = EdgeLoopReference(x, w, dy, edges, m, in, out);
   const std::vector<double>& ey = ref.y;
@@ -169,9 +171,9 @@ TEST(OpsGraphTest, SparseAndDenseRelationsMatchEdgeLoop) {
     EXPECT_EQ(g.relations[1].num_source_rows, 960);
     EXPECT_EQ(g.relations[3].target_rows[0], m - 1);
     EXPECT_EQ(g.relations[4].num_target_rows, 0);
-    Var<double> y = GraphConv(
-        tape.Parameter(const_cast<double*>(x.values.data()), gx.data(), m, in),
-        tape.Parameter(const_cast<double*>(w.values.data()), gw.data(), out, width), g);
+    Var<double> y =
+        GraphConv(tape.Parameter(const_cast<double*>(x.values.data()), gx.data(), m, in),
+                  tape.Parameter(const_cast<double*>(w.values.data()), gw.data(), out, width), g);
     tape.BackwardFrom(y, dy.values.data());
     for (size_t i = 0; i < ey.size(); ++i) ASSERT_NEAR(y.value()[i], ey[i], 1e-12) << i;
     for (size_t i = 0; i < egx.size(); ++i) ASSERT_NEAR(gx[i], egx[i], 1e-11) << i;
@@ -195,9 +197,9 @@ TEST(OpsGraphTest, RowSparseAdjointMatchesEdgeLoop) {
   std::vector<double> gx(x.values.size(), 0.0), gw(w.values.size(), 0.0);
   Tape<double> tape;
   const Var<double> xv = tape.Parameter(const_cast<double*>(x.values.data()), gx.data(), m, in);
-  const Var<double> y = GraphConv(
-      xv, tape.Parameter(const_cast<double*>(w.values.data()), gw.data(), out, width),
-      MakeGraphRelations(&tape, m, rel));
+  const Var<double> y =
+      GraphConv(xv, tape.Parameter(const_cast<double*>(w.values.data()), gw.data(), out, width),
+                MakeGraphRelations(&tape, m, rel));
   tape.BackwardFrom(y, dy.values.data());
   const EdgeLoop ref = EdgeLoopReference(x, w, dy, edges, m, in, out);
   const std::vector<double>& egx = ref.gx;
@@ -284,9 +286,9 @@ TEST(OpsGraphTest, RectangularGraphMatchesEdgeLoop) {
     std::vector<double> gx(x.values.size(), 0.0), gw(w.values.size(), 0.0);
     Tape<double> tape;
     const GraphRelations g = MakeGraphRelations(&tape, m_in, m_out, rel);
-    const Var<double> y = GraphConv(
-        tape.Parameter(const_cast<double*>(x.values.data()), gx.data(), m_in, in),
-        tape.Parameter(const_cast<double*>(w.values.data()), gw.data(), out, width), g);
+    const Var<double> y =
+        GraphConv(tape.Parameter(const_cast<double*>(x.values.data()), gx.data(), m_in, in),
+                  tape.Parameter(const_cast<double*>(w.values.data()), gw.data(), out, width), g);
     ASSERT_EQ(y.rows(), m_out);
     tape.BackwardFrom(y, dy.values.data());
     for (size_t i = 0; i < ey.size(); ++i) ASSERT_NEAR(y.value()[i], ey[i], 1e-12) << i;

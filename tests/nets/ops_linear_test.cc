@@ -1,8 +1,9 @@
 // Matrix products: hand-computed values and finite-difference gradients.
+#include "nets/ops_linear.h"
+
 #include <gtest/gtest.h>
 
 #include "nets/ops_basic.h"
-#include "nets/ops_linear.h"
 #include "tests/nets/gradient_check.h"
 
 namespace ssli::nets {
@@ -14,8 +15,8 @@ using In = std::span<const Var<double>>;
 
 TEST(OpsLinearTest, LinearMatchesHandComputedValues) {
   Tape<double> tape;
-  const double x[6] = {1, 2, 3, 4, 5, 6};          // 2 x 3
-  const double w[8] = {1, 0, -1, 9, 2, 1, 0, 9};    // 2 x 4: columns 0..2 used, 3 unused
+  const double x[6] = {1, 2, 3, 4, 5, 6};         // 2 x 3
+  const double w[8] = {1, 0, -1, 9, 2, 1, 0, 9};  // 2 x 4: columns 0..2 used, 3 unused
   const double b[2] = {0.5, -0.5};
   Var<double> y = Linear(tape.Constant(2, 3, x), tape.Constant(2, 4, w), tape.Constant(1, 2, b));
   // Row 0: [1 2 3].[1 0 -1] + .5 = -1.5; [1 2 3].[2 1 0] - .5 = 3.5.
@@ -62,7 +63,7 @@ TEST(OpsLinearTest, MatMulAllTransposes) {
 TEST(OpsLinearTest, GroupedLinearEqualsSeparateLinears) {
   Tape<double> tape;
   const test::TestMatrix x = RandomMatrix(4, 6, 1), w = RandomMatrix(3 * 2, 2, 2),
-                            b = RandomMatrix(1, 6, 3);
+                         b = RandomMatrix(1, 6, 3);
   Var<double> vx = tape.Constant(4, 6, x.values.data());
   Var<double> vw = tape.Constant(6, 2, w.values.data());
   Var<double> vb = tape.Constant(1, 6, b.values.data());
@@ -71,7 +72,8 @@ TEST(OpsLinearTest, GroupedLinearEqualsSeparateLinears) {
     for (int r = 0; r < 4; ++r) {
       for (int o = 0; o < 2; ++o) {
         double expect = b.values[g * 2 + o];
-        for (int i = 0; i < 2; ++i) expect += x.values[r * 6 + g * 2 + i] * w.values[(g * 2 + o) * 2 + i];
+        for (int i = 0; i < 2; ++i)
+          expect += x.values[r * 6 + g * 2 + i] * w.values[(g * 2 + o) * 2 + i];
         EXPECT_NEAR(y.value(r, g * 2 + o), expect, 1e-14);
       }
     }
@@ -81,7 +83,8 @@ TEST(OpsLinearTest, GroupedLinearEqualsSeparateLinears) {
 TEST(OpsLinearTest, Gradients) {
   const auto a = RandomMatrix(3, 4, 1), b = RandomMatrix(4, 5, 2), bt = RandomMatrix(5, 4, 3),
              at = RandomMatrix(4, 3, 4);
-  EXPECT_TRUE(CheckTapeGradients([](Tape<double>*, In in) { return MatMul(in[0], in[1]); }, {a, b}));
+  EXPECT_TRUE(
+      CheckTapeGradients([](Tape<double>*, In in) { return MatMul(in[0], in[1]); }, {a, b}));
   EXPECT_TRUE(CheckTapeGradients(
       [](Tape<double>*, In in) { return MatMul(in[0], in[1], false, true); }, {a, bt}));
   EXPECT_TRUE(CheckTapeGradients(

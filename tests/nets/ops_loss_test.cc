@@ -1,9 +1,10 @@
 // Loss ops: hand values and gradients.
+#include "nets/ops_loss.h"
+
 #include <cmath>
 
 #include <gtest/gtest.h>
 
-#include "nets/ops_loss.h"
 #include "tests/nets/gradient_check.h"
 
 namespace ssli::nets {
@@ -53,8 +54,8 @@ TEST(OpsLossTest, Gradients) {
   EXPECT_TRUE(CheckTapeGradients(
       [&](Tape<double>*, In in) { return PickElements(in[0], rows, cols); }, {x}));
   const auto a = RandomMatrix(5, 1, 3), b = RandomMatrix(5, 1, 4);
-  EXPECT_TRUE(
-      CheckTapeGradients([](Tape<double>*, In in) { return MaxMargin(in[0], in[1], 0.2); }, {a, b}));
+  EXPECT_TRUE(CheckTapeGradients([](Tape<double>*, In in) { return MaxMargin(in[0], in[1], 0.2); },
+                                 {a, b}));
 }
 
 }  // namespace

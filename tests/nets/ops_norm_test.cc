@@ -1,10 +1,11 @@
 // GroupNorm: statistics recomputed independently, fused residual/ReLU, gradients.
+#include "nets/ops_norm.h"
+
 #include <cmath>
 
 #include <gtest/gtest.h>
 
 #include "nets/ops_basic.h"
-#include "nets/ops_norm.h"
 #include "tests/nets/gradient_check.h"
 
 namespace ssli::nets {
@@ -18,8 +19,8 @@ TEST(OpsNormTest, LayerNormOfOneRowByHand) {
   Tape<double> tape;
   const double x[4] = {1, 2, 3, 6};  // mean 3, biased variance (4 + 1 + 0 + 9) / 4 = 3.5
   const double gamma[4] = {1, 2, 1, 1}, beta[4] = {0, 0, 1, 0};
-  Var<double> y = GroupNorm(tape.Constant(1, 4, x), tape.Constant(1, 4, gamma),
-                            tape.Constant(1, 4, beta));
+  Var<double> y =
+      GroupNorm(tape.Constant(1, 4, x), tape.Constant(1, 4, gamma), tape.Constant(1, 4, beta));
   const double s = std::sqrt(3.5 + 1e-5);
   EXPECT_NEAR(y.value(0, 0), -2 / s, 1e-15);
   EXPECT_NEAR(y.value(0, 1), 2 * -1 / s, 1e-15);
@@ -29,9 +30,9 @@ TEST(OpsNormTest, LayerNormOfOneRowByHand) {
 
 // Direct evaluation of the definition for one (sample, group) layout.
 std::vector<double> ReferenceGroupNorm(const std::vector<double>& x, int rows, int cols,
-                                       int rows_per_sample, int groups, const std::vector<double>& g,
-                                       const std::vector<double>& b, const std::vector<double>* res,
-                                       bool relu) {
+                                       int rows_per_sample, int groups,
+                                       const std::vector<double>& g, const std::vector<double>& b,
+                                       const std::vector<double>* res, bool relu) {
   std::vector<double> y(x.size());
   const int gc = cols / groups;
   for (int s = 0; s < rows / rows_per_sample; ++s) {
@@ -73,8 +74,9 @@ TEST(OpsNormTest, MatchesDefinitionForSamplesOfRowsAndColumnGroups) {
     options.groups = c.groups;
     options.relu = c.relu;
     Var<double> vres = c.residual ? tape.Constant(6, 8, res.values.data()) : Var<double>();
-    Var<double> y = GroupNorm(tape.Constant(6, 8, x.values.data()), tape.Constant(1, 8, g.values.data()),
-                              tape.Constant(1, 8, b.values.data()), options, vres);
+    Var<double> y =
+        GroupNorm(tape.Constant(6, 8, x.values.data()), tape.Constant(1, 8, g.values.data()),
+                  tape.Constant(1, 8, b.values.data()), options, vres);
     const auto expect = ReferenceGroupNorm(x.values, 6, 8, c.rows_per_sample, c.groups, g.values,
                                            b.values, c.residual ? &res.values : nullptr, c.relu);
     for (int i = 0; i < 48; ++i) EXPECT_NEAR(y.value()[i], expect[i], 1e-13) << i;
@@ -101,7 +103,8 @@ TEST(OpsNormTest, Gradients) {
   grouped.groups = 2;
   grouped.relu = true;
   EXPECT_TRUE(CheckTapeGradients(
-      [grouped](Tape<double>*, In in) { return GroupNorm(in[0], in[1], in[2], grouped); }, {x, g, b}));
+      [grouped](Tape<double>*, In in) { return GroupNorm(in[0], in[1], in[2], grouped); },
+      {x, g, b}));
 }
 
 TEST(OpsNormTest, FloatMatchesDouble) {
@@ -112,10 +115,12 @@ TEST(OpsNormTest, FloatMatchesDouble) {
   GroupNormOptions o;
   o.rows_per_sample = 20;
   o.relu = true;
-  Var<double> yd = GroupNorm(td.Constant(40, 128, x.values.data()), td.Constant(1, 128, g.values.data()),
-                             td.Constant(1, 128, b.values.data()), o);
-  Var<float> yf = GroupNorm(tf.Constant(40, 128, x.values.data()), tf.Constant(1, 128, g.values.data()),
-                            tf.Constant(1, 128, b.values.data()), o);
+  Var<double> yd =
+      GroupNorm(td.Constant(40, 128, x.values.data()), td.Constant(1, 128, g.values.data()),
+                td.Constant(1, 128, b.values.data()), o);
+  Var<float> yf =
+      GroupNorm(tf.Constant(40, 128, x.values.data()), tf.Constant(1, 128, g.values.data()),
+                tf.Constant(1, 128, b.values.data()), o);
   for (int64_t i = 0; i < yd.size(); ++i) EXPECT_NEAR(yf.value()[i], yd.value()[i], 2e-5);
 }
 

@@ -1,8 +1,9 @@
 // Gathers, scatters (repeated and empty index sets), concatenation, slicing.
+#include "nets/ops_rows.h"
+
 #include <gtest/gtest.h>
 
 #include "nets/ops_basic.h"
-#include "nets/ops_rows.h"
 #include "tests/nets/gradient_check.h"
 
 namespace ssli::nets {
@@ -65,7 +66,8 @@ TEST(OpsRowsTest, Gradients) {
   const auto x = RandomMatrix(5, 3, 1), y = RandomMatrix(7, 3, 2), z = RandomMatrix(5, 2, 3);
   const std::vector<int32_t> repeated = {4, 0, 4, 1, 4, 0, 2};  // row 3 never used
   EXPECT_TRUE(CheckTapeGradients(
-      [&](Tape<double>* t, In in) { return GatherRows(in[0], MakeRowIndex(t, repeated, 5)); }, {x}));
+      [&](Tape<double>* t, In in) { return GatherRows(in[0], MakeRowIndex(t, repeated, 5)); },
+      {x}));
   EXPECT_TRUE(CheckTapeGradients(
       [&](Tape<double>* t, In in) { return ScatterAddRows(in[0], MakeRowIndex(t, repeated, 5)); },
       {y}));
@@ -82,14 +84,21 @@ TEST(OpsRowsTest, Gradients) {
       },
       {x}));
   EXPECT_TRUE(CheckTapeGradients(
-      [](Tape<double>*, In in) { return ConcatColumns({in[0], in[1], in[0]}); }, {x, z}));
+      [](Tape<double>*, In in) {
+        return ConcatColumns({in[0], in[1], in[0]});
+      },
+      {x, z}));
   EXPECT_TRUE(CheckTapeGradients(
-      [](Tape<double>*, In in) { return ConcatRows({in[0], in[1]}); }, {x, y}));
+      [](Tape<double>*, In in) {
+        return ConcatRows({in[0], in[1]});
+      },
+      {x, y}));
   EXPECT_TRUE(CheckTapeGradients(
-      [](Tape<double>*, In in) { return Add(SliceColumns(in[0], 1, 2), SliceColumns(in[0], 0, 2)); },
+      [](Tape<double>*, In in) {
+        return Add(SliceColumns(in[0], 1, 2), SliceColumns(in[0], 0, 2));
+      },
       {x}));
-  EXPECT_TRUE(
-      CheckTapeGradients([](Tape<double>*, In in) { return SliceRows(in[0], 2, 3); }, {y}));
+  EXPECT_TRUE(CheckTapeGradients([](Tape<double>*, In in) { return SliceRows(in[0], 2, 3); }, {y}));
 }
 
 }  // namespace

@@ -1,7 +1,8 @@
 // Im2Col1d and Upsample2x in the time-major layout: hand values and gradients.
+#include "nets/ops_sequence.h"
+
 #include <gtest/gtest.h>
 
-#include "nets/ops_sequence.h"
 #include "tests/nets/gradient_check.h"
 
 namespace ssli::nets {

@@ -1,11 +1,12 @@
 // ShardedStep: the sum of shard gradients equals the gradient of the whole
 // batch, shard outputs equal the batch outputs, and runs are reproducible.
+#include "nets/sharded_step.h"
+
 #include <cmath>
 
 #include <gtest/gtest.h>
 
 #include "nets/ops_basic.h"
-#include "nets/sharded_step.h"
 #include "tests/nets/gradient_check.h"
 #include "tests/nets/model_fixture.h"
 
@@ -80,8 +81,8 @@ TEST_F(ShardedStepTest, ShardGradientsSumToTheBatchGradient) {
     });
     double worst = 0;
     for (int64_t i = 0; i < params.size(); ++i) {
-      worst = std::max(worst, std::abs(params.gradients()[i] - expect[i]) /
-                                  std::max(1.0, std::abs(expect[i])));
+      worst = std::max(
+          worst, std::abs(params.gradients()[i] - expect[i]) / std::max(1.0, std::abs(expect[i])));
     }
     EXPECT_LT(worst, 1e-10) << shards << " shards";
   }
@@ -96,9 +97,9 @@ TEST_F(ShardedStepTest, RepeatedStepsAreBitIdentical) {
     ShardedStep<float> step(net_, 2);
     step.Forward(params, ptrs_, pairs_);
     step.Backward(&params, [&](int s) {
-      return std::vector<ShardLoss<float>>{{Sum(step.outputs(s).reg)},
-                                           {Sum(step.outputs(s).pretext[1]),
-                                            SsliNet::PretextGradientMask()}};
+      return std::vector<ShardLoss<float>>{
+          {Sum(step.outputs(s).reg)},
+          {Sum(step.outputs(s).pretext[1]), SsliNet::PretextGradientMask()}};
     });
     std::vector<float> g(params.gradients(), params.gradients() + params.size());
     if (run == 0) {

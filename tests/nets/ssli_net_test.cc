@@ -1,13 +1,14 @@
 // The full SSL-Interactions network: parameter counts (SPEC §5 cross-check),
 // shapes, batch independence, float/double agreement and a whole-model
 // finite-difference gradient check.
+#include "nets/ssli_net.h"
+
 #include <cmath>
 #include <sstream>
 
 #include <gtest/gtest.h>
 
 #include "nets/ops_basic.h"
-#include "nets/ssli_net.h"
 #include "tests/nets/gradient_check.h"
 #include "tests/nets/model_fixture.h"
 
@@ -164,7 +165,8 @@ TEST(SsliNetTest, FloatForwardMatchesDouble) {
   for (int64_t i = 0; i < od.reg.size(); ++i) {
     ASSERT_NEAR(of.reg.value()[i], od.reg.value()[i], 1e-3 * (1 + std::abs(od.reg.value()[i])));
   }
-  for (int64_t i = 0; i < od.cls.size(); ++i) ASSERT_NEAR(of.cls.value()[i], od.cls.value()[i], 1e-3);
+  for (int64_t i = 0; i < od.cls.size(); ++i)
+    ASSERT_NEAR(of.cls.value()[i], od.cls.value()[i], 1e-3);
 }
 
 // sum(R .* [reg - centres, cls, pretext...]) for fixed random R of scale
@@ -181,7 +183,8 @@ Var<double> WeightedOutputs(const NetOutputs<double>& out, const SceneBatch& bat
     Var<double> centres = tape->Constant(out.reg.rows(), out.reg.cols());
     for (int a = 0; a < out.reg.rows(); ++a) {
       for (int j = 0; j < out.reg.cols(); ++j) {
-        centres.mutable_value()[static_cast<int64_t>(a) * out.reg.cols() + j] = batch.ctrs(a, j % 2);
+        centres.mutable_value()[static_cast<int64_t>(a) * out.reg.cols() + j] =
+            batch.ctrs(a, j % 2);
       }
     }
     weigh(Sub(out.reg, centres), 11);
@@ -222,8 +225,8 @@ TEST(SsliNetTest, MapNetOnReadRowsMatchesAllRows) {
     {  // M2A reads part of the map only (none of the distant one).
       Tape<double> tape;
       const AttentionPairs<double> pairs = BuildAttentionPairs(
-          &tape, tb->batch.ctrs, std::span<const int>(tb->batch.actor_offset),
-          tb->batch.graph.ctrs, std::span<const int>(tb->batch.node_offset), 12.0);
+          &tape, tb->batch.ctrs, std::span<const int>(tb->batch.actor_offset), tb->batch.graph.ctrs,
+          std::span<const int>(tb->batch.node_offset), 12.0);
       EXPECT_LT(pairs.used_context.size, tb->batch.graph.num_nodes() * 3 / 4);
       if (tb == &distant) EXPECT_EQ(pairs.size, 0);
     }
@@ -242,7 +245,8 @@ TEST(SsliNetTest, MapNetOnReadRowsMatchesAllRows) {
     }
     net.set_map_net_rows(MapNetRows::kReadByM2A);
     ASSERT_EQ(values[0].size(), values[1].size());
-    for (size_t i = 0; i < values[0].size(); ++i) ASSERT_NEAR(values[0][i], values[1][i], 1e-11) << i;
+    for (size_t i = 0; i < values[0].size(); ++i)
+      ASSERT_NEAR(values[0][i], values[1][i], 1e-11) << i;
     double map_gradient = 0;
     const ParameterBlock& map_block = net.layout().blocks().at(kMapNetBlock);
     for (size_t i = 0; i < gradients[0].size(); ++i) {

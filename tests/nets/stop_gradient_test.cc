@@ -89,8 +89,9 @@ TEST_F(StopGradientTest, PretextLossReachesOnlyA2aAndHeads) {
       }
       *v = x0;
       const double fd = (-l[0] + 8 * l[1] - 8 * l[2] + l[3]) / (12 * h);
-      EXPECT_LT(std::abs(fd - restricted[i]) / std::max({std::abs(fd), std::abs(restricted[i]), 1e-3}),
-                1e-6)
+      EXPECT_LT(
+          std::abs(fd - restricted[i]) / std::max({std::abs(fd), std::abs(restricted[i]), 1e-3}),
+          1e-6)
           << block.name << " [" << i - block.offset << "] fd " << fd << " tape " << restricted[i];
     }
   }
@@ -133,7 +134,9 @@ struct SideBySide {
   SsliNet plain, with_pretext;
   Parameters<float> pa, pb;
   SideBySide(const NetConfig& plain_config, const NetConfig& pretext_config, uint64_t seed)
-      : plain(plain_config), with_pretext(pretext_config), pa(plain.layout()),
+      : plain(plain_config),
+        with_pretext(pretext_config),
+        pa(plain.layout()),
         pb(with_pretext.layout()) {
     pa.Initialize(seed);
     pb.Initialize(seed);
@@ -178,11 +181,11 @@ TEST(StopGradientVariantTest, NoA2aVariantsKeepBitIdenticalBackbones) {
   NetConfig with_pretext = NoA2aWithoutPretext();
   with_pretext.pretext = {true, true, true, true};
   SideBySide run(NoA2aWithoutPretext(), with_pretext, 77);
-  TrainSideBySide(&run, 75, 10,
-                  [](const SsliNet&, const NetOutputs<float>& out, Parameters<float>*,
-                     Tape<float>* tape) {
-                    tape->Backward(PretextLoss(out), SsliNet::PretextGradientMask());
-                  });
+  TrainSideBySide(
+      &run, 75, 10,
+      [](const SsliNet&, const NetOutputs<float>& out, Parameters<float>*, Tape<float>* tape) {
+        tape->Backward(PretextLoss(out), SsliNet::PretextGradientMask());
+      });
   // The backbone blocks come first in both layouts, at the same offsets.
   ASSERT_EQ(run.pa.size(), run.plain.layout().blocks()[kHeaderBlock].offset +
                                run.plain.layout().blocks()[kHeaderBlock].size);

@@ -3,11 +3,11 @@
 // the weighted pretext total exp(-s_t) lambda_t L_t + s_t, and its gradient
 // (SsliNet::BackwardPretext) against finite differences in double, for the
 // s_t and for the network blocks the pretext terms reach.
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <string>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 #include "nets/ops_basic.h"
 #include "nets/ssli_net.h"

@@ -19,7 +19,8 @@ namespace {
 using nlohmann::json;
 
 json LoadFixture() {
-  const std::string path = std::string(SSLI_SOURCE_DIR) + "/tests/nets/data/twin_forward_fixture.json";
+  const std::string path =
+      std::string(SSLI_SOURCE_DIR) + "/tests/nets/data/twin_forward_fixture.json";
   std::ifstream in(path);
   CHECK(in) << path << ": cannot open";
   return json::parse(in);
@@ -95,7 +96,8 @@ void LoadParameters(const json& fixture, Parameters<double>* params) {
     ASSERT_TRUE(values.contains(info.name)) << info.name;
     const json& v = values[info.name];
     ASSERT_EQ(static_cast<int64_t>(v.size()), info.size()) << info.name;
-    for (int64_t i = 0; i < info.size(); ++i) params->values()[info.offset + i] = v[i].get<double>();
+    for (int64_t i = 0; i < info.size(); ++i)
+      params->values()[info.offset + i] = v[i].get<double>();
     ++loaded;
   }
   ASSERT_GT(loaded, 0);
@@ -153,14 +155,15 @@ TEST_F(TwinForwardTest, ActorAndMapBranchesMatchPyTorch) {
   Var<double> past = tape.Constant(b.num_actors() * 20, 3);
   for (int n = 0; n < b.num_actors(); ++n) {
     for (int c = 0; c < 3; ++c) {
-      for (int s = 0; s < 20; ++s) past.mutable_value()[(n * 20 + s) * 3 + c] = b.past(n, c * 20 + s);
+      for (int s = 0; s < 20; ++s)
+        past.mutable_value()[(n * 20 + s) * 3 + c] = b.past(n, c * 20 + s);
     }
   }
   ExpectMatches(actor_net.Forward(params, past), fixture_["outputs"]["actor_net"], "actor_net");
   const int m = b.graph.num_nodes();
-  Var<double> nodes = map_net.Forward(params, tape.Constant(m, 2, b.graph.ctrs.data()),
-                                      tape.Constant(m, 2, b.graph.feats.data()),
-                                      MakeLaneRelations(&tape, b.graph));
+  Var<double> nodes =
+      map_net.Forward(params, tape.Constant(m, 2, b.graph.ctrs.data()),
+                      tape.Constant(m, 2, b.graph.feats.data()), MakeLaneRelations(&tape, b.graph));
   ExpectMatches(nodes, fixture_["outputs"]["map_net"], "map_net");
 }
 

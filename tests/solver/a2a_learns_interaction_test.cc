@@ -7,10 +7,10 @@
 // through the whole pipeline: CSV files, preprocessing (target frame),
 // cache, `ssli train`'s TrainNetwork and its validation.
 // (The full-size version is bench/crossing_probe.sh.)
-#include <gtest/gtest.h>
-
 #include <iostream>
 #include <string>
+
+#include <gtest/gtest.h>
 
 #include "io/cache_builder.h"
 #include "nets/kernels/kernels.h"
@@ -48,7 +48,7 @@ std::string CrossingCache(const std::string& dir, const std::string& split, int 
 }
 
 ValidationMetrics TrainAndValidate(const std::string& variant, const std::string& train,
-                               const std::string& val, const std::string& run_dir) {
+                                   const std::string& val, const std::string& run_dir) {
   NetTrainingOptions o;
   o.train_cache = train;
   o.val_cache = val;

@@ -2,9 +2,9 @@
 // (solver/cpu_budget.h), with boundaries worked out by hand.
 #include "solver/batch_split.h"
 
-#include <gtest/gtest.h>
-
 #include <vector>
+
+#include <gtest/gtest.h>
 
 #include "solver/cpu_budget.h"
 

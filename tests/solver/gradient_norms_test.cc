@@ -1,10 +1,10 @@
 #include "solver/gradient_norms.h"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <limits>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 namespace ssli::solver {
 namespace {

@@ -3,10 +3,10 @@
 // here directly.
 #include "solver/labeled_batch.h"
 
-#include <gtest/gtest.h>
-
 #include <string>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 #include "interact/interaction_section.h"
 #include "solver/cache_scan.h"

@@ -3,10 +3,10 @@
 // processor) from the five real Argoverse samples in tests/data (map-free).
 #pragma once
 
-#include <gtest/gtest.h>
-
 #include <string>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 #include "interact/label_options.h"
 #include "interact/labeling_collector.h"

@@ -3,10 +3,10 @@
 // the variants apart.
 #include "solver/net_architecture.h"
 
-#include <gtest/gtest.h>
-
-#include <nlohmann/json.hpp>
 #include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "nets/ssli_net.h"
 #include "solver/net_variant.h"

@@ -3,11 +3,11 @@
 // functor-seeded double pass on every block, the pretext gradient stays
 // confined to A2A and the heads while the main gradient reaches MapNet, and
 // the no-A2A variants keep bit-identical backbones including MapNet and M2A.
-#include <gtest/gtest.h>
-
 #include <cstring>
 #include <string>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 #include "solver/adam_solver.h"
 #include "tests/solver/reference_losses.h"

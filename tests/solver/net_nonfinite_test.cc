@@ -3,13 +3,13 @@
 // step (parameters and moments unchanged, counted, reported) and stops
 // with the reason after max_consecutive_nonfinite rejections in a row; the
 // weights never become NaN, in the objective, the solver and the trainer.
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <filesystem>
 #include <limits>
 #include <string>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 #include "solver/adam_solver.h"
 #include "solver/checkpoint.h"

@@ -3,10 +3,10 @@
 // of 2 or 3 shards equal the single-tape pass up to float rounding (for the
 // fixed and the learned task weighting), the pretext-only block norms keep
 // the stop-gradient, and a short last batch with an empty shard works.
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 #include "solver/net_objective.h"
 #include "tests/solver/net_test_util.h"

@@ -5,13 +5,13 @@
 // the pretext-only gradient norms are reported, and it is deterministic.
 #include "solver/net_objective.h"
 
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <numeric>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 #include "solver/gradient_norms.h"
 #include "tests/solver/reference_losses.h"

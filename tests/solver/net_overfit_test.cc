@@ -2,10 +2,10 @@
 // the paper's Adam settings (lr 1e-3, every scene in each batch) a
 // width-32 network trained on every SPEC §6 term brings the full-batch
 // training loss down by at least 10x within 300 steps.
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 #include "solver/adam_solver.h"
 #include "tests/solver/net_test_util.h"

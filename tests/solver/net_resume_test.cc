@@ -3,15 +3,16 @@
 // to N, give bit-identical weights, Adam state, best checkpoint and training
 // log (same seed, same threads). The stop falls mid-epoch, so the resumed
 // run continues an epoch's sample order from the checkpoint.
-#include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <cstring>
 #include <fstream>
-#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "solver/checkpoint.h"
 #include "solver/net_architecture.h"

@@ -4,11 +4,11 @@
 // head; (2) trained for N steps with one seed, the no-A2A and
 // no-A2A + all-pretext variants end with bit-identical backbones; (3) the
 // main cost's gradient is the same with and without the pretext terms.
-#include <gtest/gtest.h>
-
 #include <cstring>
 #include <string>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 #include "solver/adam_solver.h"
 #include "tests/solver/net_test_util.h"

@@ -2,11 +2,11 @@
 // trainer and stop-gradient tests.
 #pragma once
 
-#include <gtest/gtest.h>
-
 #include <memory>
 #include <string>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 #include "io/dataset_cache.h"
 #include "nets/kernels/kernels.h"

@@ -4,12 +4,12 @@
 // other-architecture checkpoint, and resume options that change the run --
 // each a clear error, with nothing in the run directory created or
 // overwritten.
-#include <gtest/gtest.h>
-
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <string>
+
+#include <gtest/gtest.h>
 
 #include "io/atomic_file.h"
 #include "solver/predict.h"

@@ -5,17 +5,17 @@
 // variant through Ceres, alone and after an Adam run.
 #include "solver/net_trainer.h"
 
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <limits>
-#include <nlohmann/json.hpp>
 #include <set>
 #include <string>
 #include <vector>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "io/atomic_file.h"
 #include "solver/checkpoint.h"

@@ -4,11 +4,11 @@
 // the ground truth of the scene's CSV.
 #include "solver/predict.h"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <string>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 #include "io/argoverse_csv.h"
 #include "solver/checkpoint.h"

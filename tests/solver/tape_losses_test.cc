@@ -7,14 +7,14 @@
 // masked labels, actors and targets without a future).
 #include "losses/tape_losses.h"
 
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <random>
 #include <span>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 #include "losses/best_mode.h"
 #include "losses/closest_distance_cost.h"

@@ -3,17 +3,17 @@
 // string (old fixed-weight strings unchanged), NetObjective's terms, weights
 // and gradient, the stop-gradient, and a short training run whose
 // checkpoint moves s_t, logs the weights and predicts.
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <fstream>
 #include <memory>
-#include <nlohmann/json.hpp>
 #include <span>
 #include <string>
 #include <vector>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "solver/checkpoint.h"
 #include "solver/net_architecture.h"

@@ -23,10 +23,9 @@ inline std::string TestDir() {
   };
   static Created created;
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const std::filesystem::path dir =
-      std::filesystem::path(::testing::TempDir()) /
-      ("ssli_solver_" + std::string(info->test_suite_name()) + "_" + info->name() + "_" +
-       std::to_string(::getpid()));
+  const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) /
+                                    ("ssli_solver_" + std::string(info->test_suite_name()) + "_" +
+                                     info->name() + "_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   created.dirs.push_back(dir);

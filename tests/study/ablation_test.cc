@@ -2,9 +2,9 @@
 // (study/ablation_tables.h) and learning curves (study/ablation_curve.h)
 // on hand-made results files whose means, deviations and improvements are
 // worked out by hand below.
-#include <gtest/gtest.h>
-
 #include <cmath>
+
+#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include "study/ablation_curve.h"
@@ -68,8 +68,8 @@ TEST(AblationPlan, RunTrainingOptionsFollowTheBudget) {
   EXPECT_EQ(t.weights.enabled, (std::array<bool, 4>{true, true, true, true}));
   EXPECT_EQ(t.adam.seed, 3u);
   EXPECT_EQ(t.adam.max_iterations, 2000);
-  EXPECT_EQ(t.adam.decay_at_iteration, 1778);  // round(2000 * 32 / 36)
-  EXPECT_EQ(t.adam.max_epochs, 4);             // 625 batches of 32 per epoch
+  EXPECT_EQ(t.adam.decay_at_iteration, 1778);   // round(2000 * 32 / 36)
+  EXPECT_EQ(t.adam.max_epochs, 4);              // 625 batches of 32 per epoch
   EXPECT_EQ(t.validate_every_iterations, 400);  // 5 points
   EXPECT_EQ(t.validate_every_epochs, 0);
   EXPECT_EQ(t.threads, 1);
@@ -108,8 +108,8 @@ Json Result(const std::string& variant, int seed, double fde6, double cam6,
   r["a2a"] = variant.rfind("no_a2a", 0) == 0 ? "no" : "yes";
   r["pretext"] = variant == "baseline" || variant == "no_a2a" ? "none" : variant;
   r["seed"] = seed;
-  r["val"]["curated"] = {{"minFDE_1", 2 * fde6}, {"minFDE_6", fde6}, {"MR_6", 0.25},
-                         {"CAM_6", cam6}};
+  r["val"]["curated"] = {
+      {"minFDE_1", 2 * fde6}, {"minFDE_6", fde6}, {"MR_6", 0.25}, {"CAM_6", cam6}};
   r["val"]["i_minFDE_6_all"] = fde6 + 0.5;
   r["val"]["i_minFDE_6_strong"] = nullptr;  // absent figures show as "-"
   r["nonint"]["ni_minFDE_6"] = 1.0;
@@ -120,9 +120,9 @@ Json Result(const std::string& variant, int seed, double fde6, double cam6,
 
 TEST(AblationTables, MeansImprovementsAndTheControl) {
   const std::vector<Json> results = {
-      Result("no_a2a", 1, 2.2, 1.0, "ab"),     Result("no_a2a_all", 1, 2.2, 1.0, "ab"),
-      Result("baseline", 1, 1.9, 2.0),         Result("baseline", 2, 2.1, 2.0),
-      Result("dm", 1, 1.7, 1.5),               Result("dm", 2, 1.9, 1.5)};
+      Result("no_a2a", 1, 2.2, 1.0, "ab"), Result("no_a2a_all", 1, 2.2, 1.0, "ab"),
+      Result("baseline", 1, 1.9, 2.0),     Result("baseline", 2, 2.1, 2.0),
+      Result("dm", 1, 1.7, 1.5),           Result("dm", 2, 1.9, 1.5)};
   const AblationTables t = MakeAblationTables(results);
   // Baseline mean 2.0; dm mean 1.8: 10 % better; no_a2a 2.2: 10 % worse.
   const Json& dm = t.table1["rows"][3];
@@ -132,8 +132,9 @@ TEST(AblationTables, MeansImprovementsAndTheControl) {
   EXPECT_NEAR(dm["minFDE_6"]["improvement_pct"].get<double>(), 10.0, 1e-9);
   EXPECT_NEAR(dm["MR_6 %"]["mean"].get<double>(), 25.0, 1e-12);
   EXPECT_NEAR(t.table1["rows"][0]["minFDE_6"]["improvement_pct"].get<double>(), -10.0, 1e-9);
-  EXPECT_NE(t.table1_markdown.find("| + dm | yes | dm | 2 | 3.600 ± 0.283 | 1.800 ± 0.141 | +10.0 % |"),
-            std::string::npos)
+  EXPECT_NE(
+      t.table1_markdown.find("| + dm | yes | dm | 2 | 3.600 ± 0.283 | 1.800 ± 0.141 | +10.0 % |"),
+      std::string::npos)
       << t.table1_markdown;
   // Table II: CAM_6 1.5 vs 2.0 is +25 %; the missing strong figure is "-".
   EXPECT_NE(t.table2_markdown.find("| - | 1.000 ± 0.000 (+0.0 %) | 1.500 ± 0.000 (+25.0 %) |"),
@@ -157,9 +158,10 @@ TEST(AblationTables, MeansImprovementsAndTheControl) {
   EXPECT_NEAR(t.paired["rows"][0]["minFDE_6"]["mean"].get<double>(), -30.0 / 1.9, 1e-9);
   EXPECT_EQ(t.paired["rows"][0]["minFDE_6"]["wins"], 0);
   // i-minFDE_6 all: 2.2 vs 2.4 and 2.4 vs 2.6; ni-minFDE_6 ties (no win).
-  EXPECT_NE(t.paired_markdown.find("| + dm | yes | dm | 2 | +10.0 ± 0.7 % (2/2) | +8.0 ± 0.5 % (2/2) "
-                                   "| +0.0 ± 0.0 % (0/2) | +25.0 ± 0.0 % (2/2) |"),
-            std::string::npos)
+  EXPECT_NE(
+      t.paired_markdown.find("| + dm | yes | dm | 2 | +10.0 ± 0.7 % (2/2) | +8.0 ± 0.5 % (2/2) "
+                             "| +0.0 ± 0.0 % (0/2) | +25.0 ± 0.0 % (2/2) |"),
+      std::string::npos)
       << t.paired_markdown;
   EXPECT_TRUE(MakeAblationTables({results[4]}).paired_markdown.empty());  // no baseline
 

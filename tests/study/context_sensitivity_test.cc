@@ -4,9 +4,9 @@
 // initialised) the forecast moves.
 #include "study/context_sensitivity.h"
 
-#include <gtest/gtest.h>
-
 #include <filesystem>
+
+#include <gtest/gtest.h>
 
 #include "io/atomic_file.h"
 #include "solver/checkpoint.h"

@@ -5,14 +5,14 @@
 // the file and line.
 #include "study/run_report.h"
 
-#include <gtest/gtest.h>
-
 #include <filesystem>
 #include <fstream>
-#include <nlohmann/json.hpp>
-#include <pugixml.hpp>
 #include <sstream>
 #include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <pugixml.hpp>
 
 #include "io/atomic_file.h"
 #include "tests/solver/net_test_util.h"

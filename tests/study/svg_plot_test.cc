@@ -3,14 +3,14 @@
 // and (on a log axis) non-positive points left out, text escaped.
 #include "study/svg_plot.h"
 
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <cmath>
-#include <pugixml.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include <gtest/gtest.h>
+#include <pugixml.hpp>
 
 namespace ssli::solver {
 namespace {

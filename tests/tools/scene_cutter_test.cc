@@ -28,8 +28,8 @@ std::string MakeFcd(const std::vector<Actor>& actors, int steps) {
     for (const Actor& a : actors) {
       if (k < a.first || k > a.last) continue;
       const Eigen::Vector2d p = a.front(k);
-      out << "        <" << (a.type.empty() ? "person" : "vehicle") << " id=\"" << a.id
-          << "\" x=\"" << p.x() << "\" y=\"" << p.y() << "\" angle=\"" << a.angle(k) << "\"";
+      out << "        <" << (a.type.empty() ? "person" : "vehicle") << " id=\"" << a.id << "\" x=\""
+          << p.x() << "\" y=\"" << p.y() << "\" angle=\"" << a.angle(k) << "\"";
       if (!a.type.empty()) out << " type=\"" << a.type << "\"";
       const std::string lane = a.lane(k);
       if (!lane.empty()) out << " lane=\"" << lane << "\"";
@@ -88,8 +88,13 @@ std::vector<CutScene> Cut(const std::vector<Actor>& actors, const SceneCutterOpt
   SceneCutter cutter(options, DefaultVehicleTypes(), incidents);
   std::vector<CutScene> scenes;
   std::string error;
-  EXPECT_TRUE(cutter.Run(&reader, [&](CutScene&& s) { scenes.push_back(std::move(s)); return true; },
-                         &error))
+  EXPECT_TRUE(cutter.Run(
+      &reader,
+      [&](CutScene&& s) {
+        scenes.push_back(std::move(s));
+        return true;
+      },
+      &error))
       << error;
   *stats = cutter.stats();
   return scenes;
@@ -220,7 +225,8 @@ TEST(SceneCutterTest, UnknownTypeIsAnError) {
   FcdReader reader(&in, "synthetic.xml");
   SceneCutter cutter(TestOptions(), DefaultVehicleTypes(), nullptr);
   std::string error;
-  EXPECT_FALSE(cutter.Run(&reader, [](CutScene&&) { return true; }, &error));
+  EXPECT_FALSE(cutter.Run(
+      &reader, [](CutScene&&) { return true; }, &error));
   EXPECT_EQ(error, "synthetic.xml:4: unknown vType 'tram' of 'av'");
 }
 

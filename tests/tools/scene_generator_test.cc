@@ -111,8 +111,8 @@ TEST(SceneGeneratorTest, RefusesANonEmptySplitWithoutOverwrite) {
   GenerateSummary summary;
   std::string error;
   EXPECT_FALSE(GenerateScenes(options, &summary, &error));
-  EXPECT_EQ(error, (root / "val").string() +
-                       ": exists and is not empty (remove it or pass --overwrite)");
+  EXPECT_EQ(error,
+            (root / "val").string() + ": exists and is not empty (remove it or pass --overwrite)");
   EXPECT_TRUE(fs::exists(root / "val" / "old.csv"));
   fs::remove_all(root);
 }

@@ -19,8 +19,8 @@ TEST(SubprocessTest, RunsInTheWorkingDirectoryWithEnvironmentAndLog) {
   options.log_path = log;
   options.environment = {{"SSLI_TEST_VALUE", "it's here"}};
   std::string error;
-  ASSERT_TRUE(RunSubprocess({"sh", "-c", "pwd; echo \"$SSLI_TEST_VALUE\"; echo oops >&2"}, options,
-                            &error))
+  ASSERT_TRUE(
+      RunSubprocess({"sh", "-c", "pwd; echo \"$SSLI_TEST_VALUE\"; echo oops >&2"}, options, &error))
       << error;
   std::string text;
   ASSERT_TRUE(ReadFileToString(log, &text, &error)) << error;

@@ -21,7 +21,8 @@ const fs::path kFixture = fs::path(SSLI_TEST_DATA_DIR) / "sumo_fixture";
 double DistanceToSegment(const Eigen::Vector2d& p, const Eigen::Vector2d& a,
                          const Eigen::Vector2d& b) {
   const Eigen::Vector2d ab = b - a;
-  const double t = ab.squaredNorm() > 0 ? std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
+  const double t =
+      ab.squaredNorm() > 0 ? std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
   return (a + t * ab - p).norm();
 }
 
@@ -32,7 +33,8 @@ double DistanceToMap(const VectorMap& map, const Eigen::Vector2d& p) {
   double best = std::numeric_limits<double>::infinity();
   for (int i : lanes) {
     const auto& line = map.lane(i).centerline;
-    for (size_t k = 1; k < line.size(); ++k) best = std::min(best, DistanceToSegment(p, line[k - 1], line[k]));
+    for (size_t k = 1; k < line.size(); ++k)
+      best = std::min(best, DistanceToSegment(p, line[k - 1], line[k]));
   }
   return best;
 }
@@ -55,8 +57,8 @@ TEST(SumoFixtureTest, ScenesAndMapsReadBack) {
     const std::string city = entry.at("city");
     SCOPED_TRACE(file);
     if (!maps.count(city)) {
-      ASSERT_TRUE(ReadVectorMapXml((kFixture / "maps" / (city + ".xml")).string(), &maps[city],
-                                   &error))
+      ASSERT_TRUE(
+          ReadVectorMapXml((kFixture / "maps" / (city + ".xml")).string(), &maps[city], &error))
           << error;
       EXPECT_GT(maps[city].NumLanes(), 100);
     }
@@ -80,8 +82,10 @@ TEST(SumoFixtureTest, ScenesAndMapsReadBack) {
       // The 100 m rule, at the valid step nearest to 19 (the earlier on a tie).
       int ref = -1;
       for (int d = 0; d < kSceneSteps && ref < 0; ++d) {
-        if (kNowStep - d >= 0 && t.valid[kNowStep - d]) ref = kNowStep - d;
-        else if (kNowStep + d < kSceneSteps && t.valid[kNowStep + d]) ref = kNowStep + d;
+        if (kNowStep - d >= 0 && t.valid[kNowStep - d])
+          ref = kNowStep - d;
+        else if (kNowStep + d < kSceneSteps && t.valid[kNowStep + d])
+          ref = kNowStep + d;
       }
       ASSERT_GE(ref, 0);
       EXPECT_LE((t.xy[ref] - now).norm(), 100.0 + 2e-3) << t.id;

@@ -148,8 +148,8 @@ TEST(SumoNetToVectorMapTest, SplitsAndResamplesLongLanes) {
   VectorMap map;
   std::vector<SumoLaneMapping> mapping;
   std::string error;
-  ASSERT_TRUE(ConvertSumoNetXmlToVectorMap(kStraight, "s.net.xml", options, "S", &map, &mapping,
-                                           &error))
+  ASSERT_TRUE(
+      ConvertSumoNetXmlToVectorMap(kStraight, "s.net.xml", options, "S", &map, &mapping, &error))
       << error;
   ASSERT_EQ(map.NumLanes(), 8);
   // Lane e_0 -> ids 1..4, e_1 -> ids 5..8.
@@ -174,8 +174,8 @@ TEST(SumoNetToVectorMapTest, SplitsAndResamplesLongLanes) {
   EXPECT_TRUE(map.FindLane(4)->successors.empty());
   // With the default 1 mm grid, 25/9 = 2.777... becomes 2.778.
   options.coordinate_resolution = 0.001;
-  ASSERT_TRUE(ConvertSumoNetXmlToVectorMap(kStraight, "s.net.xml", options, "S", &map, &mapping,
-                                           &error));
+  ASSERT_TRUE(
+      ConvertSumoNetXmlToVectorMap(kStraight, "s.net.xml", options, "S", &map, &mapping, &error));
   EXPECT_EQ(map.FindLane(1)->centerline[1].x(), 2.778);
   EXPECT_EQ(map.FindLane(1)->centerline[2].x(), 5.556);
 }
@@ -194,7 +194,8 @@ TEST(SumoNetToVectorMapTest, ErrorsNameFileAndLine) {
   EXPECT_FALSE(ConvertSumoNetXmlToVectorMap(bad_connection, "b.net.xml", KeepShapes(), "B", &map,
                                             &mapping, &error));
   EXPECT_EQ(error, "b.net.xml:5: connection names unknown lane 'f_0'");
-  const std::string bad_shape = "<net>\n<edge id=\"e\">\n<lane id=\"e_0\" index=\"0\" shape=\"0,0\"/>\n</edge>\n</net>\n";
+  const std::string bad_shape =
+      "<net>\n<edge id=\"e\">\n<lane id=\"e_0\" index=\"0\" shape=\"0,0\"/>\n</edge>\n</net>\n";
   EXPECT_FALSE(ConvertSumoNetXmlToVectorMap(bad_shape, "c.net.xml", KeepShapes(), "C", &map,
                                             &mapping, &error));
   EXPECT_EQ(error, "c.net.xml:3: lane 'e_0': shape needs >= 2 points \"x,y x,y ...\"");

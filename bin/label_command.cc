@@ -18,12 +18,9 @@
 #include "bin/command.h"
 #include "bin/common_flags.h"
 #include "bin/output_directory.h"
-#include "interact/label_options.h"
-#include "interact/labeling_collector.h"
-#include "io/atomic_file.h"
+#include "interact/dataset_labeling.h"
 #include "io/cache_builder.h"
 #include "io/cache_merge.h"
-#include "io/output_files.h"
 
 DEFINE_string(dump_pairs, "",
               "write one CSV row per SPEC §2 candidate here "
@@ -48,7 +45,7 @@ int MergeLabelShards() {
   int64_t records = 0;
   const std::string output = FLAGS_out + "/dataset.cache";
   if (ec) error = FLAGS_out + ": " + ec.message();
-  if (ec || !MergeDatasetCaches(parts, output, &records, &error)) {
+  if (ec || !io::MergeDatasetCaches(parts, output, &records, &error)) {
     std::cerr << "ssli label: " << error << "\n";
     return 1;
   }
@@ -79,19 +76,28 @@ int RunLabel(const std::vector<std::string>&) {
     std::cerr << "ssli label: " << error << "\n";
     return 2;
   }
-  CacheBuildOptions build;
-  build.inputs = ListSceneFiles(FLAGS_data, &error);
-  if (build.inputs.empty()) {
+  interact::DatasetLabelingOptions options;
+  options.inputs = io::ListSceneFiles(FLAGS_data, &error);
+  if (options.inputs.empty()) {
     std::cerr << "ssli label: " << error << "\n";
     return 1;
   }
   // Part K of N: a contiguous run of the sorted files (io/cache_merge.h).
-  build.inputs = ShardOfFiles(build.inputs, shard, num_shards);
-  if (!ParseFrameMode(FLAGS_frame, &build.preprocess.frame_mode)) {
+  options.inputs = io::ShardOfFiles(options.inputs, shard, num_shards);
+  if (!io::ParseFrameMode(FLAGS_frame, &options.frame_mode)) {
     std::cerr << "ssli label: --frame must be robust or paper\n";
     return 2;
   }
-  if (!FLAGS_dump_pairs.empty() && !CheckWritableFilePath(FLAGS_dump_pairs, &error)) {
+  if (!interact::ParseSceneSelection(FLAGS_select, &options.selection)) {
+    std::cerr << "ssli label: --select must be all, interactive or non_interactive\n";
+    return 2;
+  }
+  options.map = FLAGS_map;
+  options.threads = FLAGS_threads;
+  options.cache_path = FLAGS_out + "/dataset.cache";
+  options.report_path = FLAGS_out + "/label_report.json";
+  options.pairs_path = FLAGS_dump_pairs;
+  if (!options.IsValid(&error)) {
     std::cerr << "ssli label: " << error << "\n";
     return 1;
   }
@@ -102,42 +108,18 @@ int RunLabel(const std::vector<std::string>&) {
     std::cerr << "ssli label: " << error << "\n";
     return 1;
   }
-  build.progress_label = "label";
-  LabelOptions label_options;
-  label_options.frame_mode = build.preprocess.frame_mode;
-  label_options.actor_box = build.preprocess.actor_box;
-  SceneSelection selection;
-  if (!ParseSceneSelection(FLAGS_select, &selection)) {
-    std::cerr << "ssli label: --select must be all, interactive or non_interactive\n";
-    return 2;
-  }
-  LabelingCollector collector(label_options, /*collect_pairs=*/!FLAGS_dump_pairs.empty(),
-                              selection);
-  build.output_path = FLAGS_out + "/dataset.cache";
-  build.map = FLAGS_map;
-  build.jobs = FLAGS_threads;
-  build.processor = collector.Processor();
-  build.metadata_json = "{\"frame\":\"" + FLAGS_frame + "\",\"map\":\"" + FLAGS_map +
-                        "\",\"labels\":1,\"select\":\"" + FLAGS_select + "\"}";
-  CacheBuildSummary summary;
-  if (!BuildDatasetCache(build, &summary, &error)) {
-    if (summary.scenes_read > 0) std::cout << summary.Table();
+  interact::DatasetLabelingResult result;
+  const bool labeled = interact::LabelDataset(options, &result, &error);
+  if (result.build.scenes_written > 0) out_dir.Keep();
+  if (!labeled) {
+    if (result.build.scenes_read > 0) std::cout << result.build.Table();
     std::cerr << "ssli label: " << error << "\n";
     return 1;
   }
-  out_dir.Keep();
-  const LabelReport report = collector.Report(summary);
-  std::cout << "labeled dataset cache " << build.output_path << "\n" << report.SummaryTable();
-  for (const auto& e : summary.errors) std::cout << "  skipped: " << e << "\n";
-  const std::string report_path = FLAGS_out + "/label_report.json";
-  RemoveStaleTemporaryFiles(report_path);
-  if (!WriteFileAtomically(report_path, report.ToJson(), &error) ||
-      (!FLAGS_dump_pairs.empty() &&
-       !WriteFileAtomically(FLAGS_dump_pairs, collector.PairTable(build.inputs), &error))) {
-    std::cerr << "ssli label: " << error << "\n";
-    return 1;
-  }
-  return summary.scenes_written > 0 ? 0 : 1;
+  std::cout << "labeled dataset cache " << options.cache_path << "\n"
+            << result.report.SummaryTable();
+  for (const auto& e : result.build.errors) std::cout << "  skipped: " << e << "\n";
+  return 0;
 }
 
 }  // namespace

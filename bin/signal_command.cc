@@ -14,7 +14,6 @@
 #include "bin/command.h"
 #include "bin/common_flags.h"
 #include "interact/interaction_signal.h"
-#include "io/argoverse_csv.h"
 #include "io/atomic_file.h"
 #include "io/cache_builder.h"
 
@@ -25,31 +24,25 @@ constexpr int kMaxMessages = 5;
 
 int RunSignal(const std::vector<std::string>&) {
   std::string error;
-  const std::vector<std::string> files = ListSceneFiles(FLAGS_data, &error);
+  const std::vector<std::string> files = io::ListSceneFiles(FLAGS_data, &error);
   if (files.empty()) {
     std::cerr << "ssli signal: " << (error.empty() ? FLAGS_data + ": no .csv scenes" : error)
               << " (--data=DIR)\n";
     return 2;
   }
-  InteractionSignalOptions options;
+  interact::InteractionSignalOptions options;
   if (!options.IsValid(&error)) {
     std::cerr << "ssli signal: " << error << "\n";
     return 2;
   }
-  InteractionSignalAccumulator accumulator(options);
   int skipped = 0;
-  for (const std::string& file : files) {
-    Scene scene;
-    if (!ReadArgoverseCsv(file, &scene, &error)) {
-      if (skipped++ < kMaxMessages) std::cerr << "skipped: " << error << "\n";
-      continue;
-    }
-    accumulator.Add(scene);
-  }
-  const InteractionSignalSummary summary = accumulator.Summary();
+  std::vector<std::string> messages;
+  const interact::InteractionSignalSummary summary =
+      interact::MeasureInteractionSignal(files, options, &skipped, &messages, kMaxMessages);
+  for (const std::string& message : messages) std::cerr << "skipped: " << message << "\n";
   std::cout << summary.Table();
   if (skipped > 0) std::cout << skipped << " unreadable scenes skipped\n";
-  if (!FLAGS_out.empty() && !WriteFileAtomically(FLAGS_out, summary.ToJson(), &error)) {
+  if (!FLAGS_out.empty() && !io::WriteFileAtomically(FLAGS_out, summary.ToJson(), &error)) {
     std::cerr << "ssli signal: " << error << "\n";
     return 1;
   }

@@ -31,10 +31,11 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "io/scene.h"
 
-namespace ssli {
+namespace ssli::interact {
 
 struct InteractionSignalOptions {
   int velocity_window_steps = 5;  // v = (p19 - p[19-w]) / elapsed
@@ -59,7 +60,7 @@ struct TargetSignal {
   bool has_crossing = false;  // a crossing agent holds the target at some step
 };
 
-TargetSignal MeasureTargetSignal(const Scene& scene, const InteractionSignalOptions& options);
+TargetSignal MeasureTargetSignal(const io::Scene& scene, const InteractionSignalOptions& options);
 
 struct InteractionSignalSummary {
   int scenes = 0, measured = 0;
@@ -77,7 +78,7 @@ struct InteractionSignalSummary {
 class InteractionSignalAccumulator {
  public:
   explicit InteractionSignalAccumulator(const InteractionSignalOptions& options);
-  void Add(const Scene& scene);
+  void Add(const io::Scene& scene);
   InteractionSignalSummary Summary() const;
 
  private:
@@ -85,4 +86,12 @@ class InteractionSignalAccumulator {
   InteractionSignalSummary sums_;
 };
 
-}  // namespace ssli
+// The statistic over Argoverse-format CSV scene files (`ssli signal`).
+// Unreadable files are skipped: counted in *skipped, their messages (the
+// first `max_messages`) appended to *messages.
+InteractionSignalSummary MeasureInteractionSignal(const std::vector<std::string>& files,
+                                                  const InteractionSignalOptions& options,
+                                                  int* skipped, std::vector<std::string>* messages,
+                                                  int max_messages = 5);
+
+}  // namespace ssli::interact

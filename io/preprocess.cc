@@ -7,7 +7,7 @@
 #include "io/lane_graph.h"
 #include "io/track_smoother.h"
 
-namespace ssli {
+namespace ssli::io {
 
 bool ParseFrameMode(const std::string& name, FrameMode* mode) {
   if (name == "paper")
@@ -18,6 +18,8 @@ bool ParseFrameMode(const std::string& name, FrameMode* mode) {
     return false;
   return true;
 }
+
+const char* FrameModeName(FrameMode mode) { return mode == FrameMode::kPaper ? "paper" : "robust"; }
 
 bool PreprocessOptions::IsValid(std::string* error) const {
   auto fail = [&](const char* what) {
@@ -168,4 +170,4 @@ bool PreprocessScene(const Scene& scene, const VectorMap* map, const PreprocessO
   return true;
 }
 
-}  // namespace ssli
+}  // namespace ssli::io

@@ -4,10 +4,10 @@
 // the 30-step future with validity, and the lane graph. A scene without a map
 // gets an empty lane graph.
 //
-//   ssli::PreprocessOptions options;           // robust frame, 100 m box
-//   ssli::SceneTensors tensors;
-//   ssli::PreprocessSkipReason reason;
-//   if (!ssli::PreprocessScene(scene, &map, options, &tensors, &error, &reason)) skip(reason);
+//   ssli::io::PreprocessOptions options;           // robust frame, 100 m box
+//   ssli::io::SceneTensors tensors;
+//   ssli::io::PreprocessSkipReason reason;
+//   if (!ssli::io::PreprocessScene(scene, &map, options, &tensors, &error, &reason)) skip(reason);
 #pragma once
 
 #include <string>
@@ -16,13 +16,14 @@
 #include "io/scene_tensors.h"
 #include "io/vector_map.h"
 
-namespace ssli {
+namespace ssli::io {
 
 enum class FrameMode {
   kPaper,   // heading of raw p19 - p18 (the paper's §V-D rule)
   kRobust,  // smoother on observed steps 0..19, heading at 19 (SPEC §1 default)
 };
 bool ParseFrameMode(const std::string& name, FrameMode* mode);  // "paper" | "robust"
+const char* FrameModeName(FrameMode mode);                      // the name ParseFrameMode takes
 
 struct PreprocessOptions {
   FrameMode frame_mode = FrameMode::kRobust;
@@ -55,4 +56,4 @@ bool PreprocessScene(const Scene& scene, const VectorMap* map, const PreprocessO
                      SceneTensors* tensors, std::string* error,
                      PreprocessSkipReason* reason = nullptr);
 
-}  // namespace ssli
+}  // namespace ssli::io

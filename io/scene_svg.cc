@@ -5,9 +5,10 @@
 #include <cstdio>
 #include <sstream>
 
+#include "io/echo_text.h"
 #include "io/xml_text.h"
 
-namespace ssli {
+namespace ssli::io {
 namespace {
 
 class Canvas {
@@ -195,4 +196,22 @@ std::string RenderSceneSvg(const Scene& scene, const VectorMap* map,
   return head.str() + out.str();
 }
 
-}  // namespace ssli
+bool AddHighlightedTracks(const Scene& scene, const std::string& comma_separated_ids,
+                          SceneSvgOptions* options, std::string* error) {
+  std::set<std::string> ids;
+  std::stringstream in(comma_separated_ids);
+  for (std::string id; std::getline(in, id, ',');) {
+    if (id.empty()) continue;
+    const bool in_scene = std::any_of(scene.tracks.begin(), scene.tracks.end(),
+                                      [&id](const Track& t) { return t.id == id; });
+    if (!in_scene) {
+      *error = "no track " + QuotedExcerpt(id) + " in scene " + QuotedExcerpt(scene.name);
+      return false;
+    }
+    ids.insert(id);
+  }
+  options->highlight.insert(ids.begin(), ids.end());
+  return true;
+}
+
+}  // namespace ssli::io

@@ -2,13 +2,14 @@
 // legend lists only what the picture draws, every entry left of the scale bar.
 #include "io/scene_svg.h"
 
+#include <set>
 #include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
 #include <pugixml.hpp>
 
-namespace ssli {
+namespace ssli::io {
 namespace {
 
 Scene TwoTrackScene() {
@@ -95,5 +96,18 @@ TEST(SceneSvgTest, LongLegendWrapsLeftOfTheScaleBarAndTheImageGrows) {
   }
 }
 
+TEST(SceneSvgTest, HighlightedTracksMustBeInTheScene) {
+  const Scene scene = TwoTrackScene();
+  SceneSvgOptions options;
+  std::string error;
+  ASSERT_TRUE(AddHighlightedTracks(scene, "other,,target", &options, &error)) << error;
+  EXPECT_EQ(options.highlight, (std::set<std::string>{"other", "target"}));
+
+  SceneSvgOptions unknown;
+  EXPECT_FALSE(AddHighlightedTracks(scene, "other,ghost", &unknown, &error));
+  EXPECT_EQ(error, "no track 'ghost' in scene 's1'");
+  EXPECT_TRUE(unknown.highlight.empty());  // nothing added when one id is unknown
+}
+
 }  // namespace
-}  // namespace ssli
+}  // namespace ssli::io

@@ -1,4 +1,4 @@
-// The confidence half of the main loss (SPEC §6, LaneGCN PredLoss
+// The confidence half of the main loss (docs/design.md §6, LaneGCN PredLoss
 // "cls_loss"): a max-margin hinge pushing the score of the best mode k*
 // above every clearly worse mode. For an actor with a valid future whose
 // best endpoint error is < kConfidenceErrorThreshold (2.0 m), each mode k
@@ -6,7 +6,7 @@
 // gives the term  max(0, margin - (cls[k*] - cls[k])),  margin
 // kConfidenceMargin = 0.2.
 //
-// Normalisation (LaneGCN, our reading of SPEC §6): the sum of the terms is
+// Normalisation (LaneGCN, our reading of §6): the sum of the terms is
 // divided by the number of *active* terms -- those with
 // cls[k*] - cls[k] < margin, LaneGCN's num_cls = mask.sum() -- not by the
 // number of eligible (actor, mode) pairs; 0 when no term is active. The
@@ -15,18 +15,23 @@
 // predicted positions only select k* and the eligible modes: the cost has no
 // derivative with respect to `reg`.
 //
+// A row-cost term (row_cost.h) on the scores: one row per active hinge
+// term, reading cls[k*] and cls[k]. Select() takes the decisions (k*, the
+// eligible modes, the active terms) on the values.
+//
 //   ModeConfidenceCost cost(truth, /*num_modes=*/6);
 //   double value;
 //   cost(reg_values, cls_values, &value);
+//   Var<float> loss = RowCostLoss(cost, cost.Select(best, out.reg.value(), out.cls.value()),
+//                                 out.cls);   // training
 #pragma once
 
-#include <algorithm>
-#include <type_traits>
 #include <utility>
 #include <vector>
 
 #include "losses/best_mode.h"
 #include "losses/future_truth.h"
+#include "losses/row_cost.h"
 
 namespace ssli::losses {
 
@@ -37,6 +42,15 @@ inline constexpr double kConfidenceIgnoreGap = 0.2;       // metres, config["cls
 class ModeConfidenceCost final {
  public:
   static constexpr const char* kName = "mode_confidence";
+  static constexpr int kRowSize = 2;
+
+  // An active hinge term of actor i: cls[input[0]] is the score of k*_i,
+  // cls[input[1]] that of the worse mode k.
+  struct Row {
+    int64_t input[kRowSize];
+    double weight;  // 1 / #active terms of the batch
+  };
+  using Selection = RowSelection<Row>;
 
   ModeConfidenceCost(FutureTruth truth, int num_modes, double margin = kConfidenceMargin,
                      double error_threshold = kConfidenceErrorThreshold,
@@ -49,76 +63,50 @@ class ModeConfidenceCost final {
     CHECK_GE(num_modes_, 1);
   }
 
-  // reg: (num_actors, num_modes * num_steps * 2), layout RegIndex(); cls:
-  // (num_actors, num_modes) scores, mode k at column k. cost: one scalar.
-  // False iff an input or the cost is not finite.
-  template <typename T>
-  bool operator()(const T* reg, const T* cls, T* cost) const {
+  // The active hinge terms; count = their number. best: FindBestModes on
+  // the same truth, num_modes and reg; reg, cls as in operator(). The
+  // active test takes the score gap in S (so a float tape decides on its
+  // float values).
+  template <typename S>
+  Selection Select(const std::vector<BestMode>& best, const S* reg, const S* cls) const {
+    CHECK_EQ(static_cast<int>(best.size()), truth_.num_actors());
+    Selection selection;
+    std::vector<double> errors(num_modes_);
+    for (int i = 0; i < truth_.num_actors(); ++i) {
+      const int k_star = best[i].mode;
+      if (k_star < 0 || !(best[i].endpoint_error < error_threshold_)) continue;
+      EndpointErrors(truth_, num_modes_, reg, i, best[i].last_step, errors.data());
+      const int64_t row = static_cast<int64_t>(i) * num_modes_;
+      for (int k = 0; k < num_modes_; ++k) {
+        if (!(errors[k] - errors[k_star] > ignore_gap_)) continue;
+        if (!(ScalarPart(cls[row + k_star] - cls[row + k]) < margin_)) continue;
+        selection.rows.push_back({{row + k_star, row + k}, 0.0});
+      }
+    }
+    selection.count = static_cast<int64_t>(selection.rows.size());
+    for (Row& r : selection.rows) r.weight = 1.0 / static_cast<double>(selection.count);
+    return selection;
+  }
+
+  // The row's cost: weight * (margin - (cls[k*] - cls[k])).
+  template <typename S>
+  bool operator()(const Row& row, const S* scores, S* cost) const {
+    *cost = S(row.weight) * (S(margin_) - (scores[0] - scores[1]));
+    return IsFiniteScalar(*cost);
+  }
+
+  // The whole batch: reg: (num_actors, num_modes * num_steps * 2), layout
+  // RegIndex(); cls: (num_actors, num_modes) scores, mode k at column k.
+  // cost: one scalar. False iff an input or the cost is not finite.
+  template <typename S>
+  bool operator()(const S* reg, const S* cls, S* cost) const {
     // A non-finite input makes comparisons false and would hide as a zero cost.
     const int64_t n = truth_.num_actors();
     if (!AllFiniteScalars(reg, n * num_modes_ * truth_.num_steps() * 2) ||
         !AllFiniteScalars(cls, n * num_modes_)) {
       return false;
     }
-    std::vector<double> errors(num_modes_);
-    T sum(0.0);
-    int count = 0;
-    for (int i = 0; i < truth_.num_actors(); ++i) {
-      const int last = truth_.last_valid_step(i);
-      if (last < 0) continue;
-      EndpointErrors(truth_, num_modes_, reg, i, last, errors.data());
-      int best = 0;
-      for (int k = 1; k < num_modes_; ++k) {
-        if (errors[k] < errors[best]) best = k;
-      }
-      if (!(errors[best] < error_threshold_)) continue;
-      const T& best_score = cls[static_cast<int64_t>(i) * num_modes_ + best];
-      for (int k = 0; k < num_modes_; ++k) {
-        if (!(errors[k] - errors[best] > ignore_gap_)) continue;
-        const T gap = best_score - cls[static_cast<int64_t>(i) * num_modes_ + k];
-        if (!(ScalarPart(gap) < margin_)) continue;
-        sum += T(margin_) - gap;
-        ++count;
-      }
-    }
-    *cost = count > 0 ? sum / T(static_cast<double>(count)) : T(0.0);
-    return IsFiniteScalar(*cost);
-  }
-
-  // The cost and its analytic gradient d_cls (num_actors * num_modes,
-  // overwritten): -1/count on k* and +1/count on the other mode of each
-  // active term (d cost / d reg is zero). In double or float; agrees with
-  // operator() and its Jet gradient (tests). False iff an input or the cost
-  // is not finite.
-  template <typename T>
-  bool Gradient(const T* reg, const T* cls, T* cost, T* d_cls) const {
-    static_assert(std::is_floating_point_v<T>);
-    if (!(*this)(reg, cls, cost)) return false;
-    std::fill(d_cls, d_cls + static_cast<int64_t>(truth_.num_actors()) * num_modes_, T(0));
-    std::vector<std::pair<int64_t, int64_t>> active;  // (k* column, other column)
-    std::vector<double> errors(num_modes_);
-    for (int i = 0; i < truth_.num_actors(); ++i) {
-      const int last = truth_.last_valid_step(i);
-      if (last < 0) continue;
-      EndpointErrors(truth_, num_modes_, reg, i, last, errors.data());
-      int best = 0;
-      for (int k = 1; k < num_modes_; ++k) {
-        if (errors[k] < errors[best]) best = k;
-      }
-      if (!(errors[best] < error_threshold_)) continue;
-      const int64_t row = static_cast<int64_t>(i) * num_modes_;
-      for (int k = 0; k < num_modes_; ++k) {
-        if (!(errors[k] - errors[best] > ignore_gap_)) continue;
-        if (!(static_cast<double>(cls[row + best] - cls[row + k]) < margin_)) continue;
-        active.emplace_back(row + best, row + k);
-      }
-    }
-    const double scale = active.empty() ? 0.0 : 1.0 / static_cast<double>(active.size());
-    for (const auto& [best_column, other_column] : active) {
-      d_cls[best_column] = static_cast<T>(d_cls[best_column] - scale);
-      d_cls[other_column] = static_cast<T>(d_cls[other_column] + scale);
-    }
-    return true;
+    return SumRows(*this, Select(FindBestModes(truth_, num_modes_, reg), reg, cls), cls, cost);
   }
 
   const FutureTruth& truth() const { return truth_; }

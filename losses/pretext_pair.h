@@ -20,7 +20,9 @@
 //   RangeGapCost cost(std::move(pairs), /*num_modes=*/6);
 #pragma once
 
+#include <cstdint>
 #include <unordered_map>
+#include <unordered_set>
 #include <vector>
 
 namespace ssli::losses {
@@ -56,6 +58,17 @@ std::vector<double> PretextPairWeights(const std::vector<PretextPairLabel<Label>
     if (IsScored(pairs[i])) weights[i] = 1.0 / (num_targets * scored_per_target[pairs[i].target]);
   }
   return weights;
+}
+
+// G, the number of targets with a scored pair: the outer normaliser of the
+// average (a batch split in shards renormalises by the shards' total).
+template <typename Label>
+int64_t ScoredTargets(const std::vector<PretextPairLabel<Label>>& pairs) {
+  std::unordered_set<int> targets;
+  for (const auto& p : pairs) {
+    if (IsScored(p)) targets.insert(p.target);
+  }
+  return static_cast<int64_t>(targets.size());
 }
 
 }  // namespace ssli::losses

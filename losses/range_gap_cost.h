@@ -1,21 +1,24 @@
-// The range-gap pretext cost L_RG (SPEC §4/§6, paper eq. 8): Smooth-L1
-// (beta 1) between the predicted range gap of the target's best mode k*_T
-// and ||p_T - p_j|| at future step 20, averaged over each target's scored
-// pairs, then over targets (pretext_pair.h).
+// The range-gap pretext cost L_RG (docs/design.md §4/§6, paper eq. 8):
+// Smooth-L1 (beta 1) between the predicted range gap of the target's best
+// mode k*_T and ||p_T - p_j|| at future step 20, averaged over each
+// target's scored pairs, then over targets (pretext_pair.h).
+//
+// A row-cost term (row_cost.h): one row per scored pair, reading the pair's
+// output of mode k*_T; the rows are chosen when the cost is built from the
+// pairs (which carry k*_T).
 //
 //   RangeGapCost cost(pairs, /*num_modes=*/6);
 //   double value;
 //   cost(out.pretext[0].value(), &value);   // (P, K): mode k at column k
+//   Var<float> loss = RowCostLoss(cost, cost.selection(), out.pretext[0]);   // training
 #pragma once
 
-#include <algorithm>
-#include <type_traits>
-#include <utility>
 #include <vector>
 
 #include <glog/logging.h>
 
 #include "losses/pretext_pair.h"
+#include "losses/row_cost.h"
 #include "losses/scalar_part.h"
 #include "losses/smooth_l1.h"
 
@@ -24,7 +27,16 @@ namespace ssli::losses {
 class RangeGapCost final {
  public:
   static constexpr const char* kName = "range_gap";
+  static constexpr int kRowSize = 1;
   using Pair = RangeGapPair;
+
+  // A scored pair p: rg[input[0]] is its range gap of mode k*_T.
+  struct Row {
+    int64_t input[kRowSize];
+    double label;   // metres
+    double weight;  // PretextPairWeights
+  };
+  using Selection = RowSelection<Row>;
 
   // Every scored pair's mode is < num_modes.
   RangeGapCost(const std::vector<RangeGapPair>& pairs, int num_modes, double beta = kSmoothL1Beta)
@@ -35,52 +47,37 @@ class RangeGapCost final {
     for (int p = 0; p < num_pairs_; ++p) {
       if (!IsScored(pairs[p])) continue;
       CHECK_LT(pairs[p].mode, num_modes_) << "pair " << p;
-      terms_.push_back(
-          {static_cast<int64_t>(p) * num_modes_ + pairs[p].mode, pairs[p].label, weights[p]});
+      selection_.rows.push_back(
+          {{static_cast<int64_t>(p) * num_modes_ + pairs[p].mode}, pairs[p].label, weights[p]});
     }
+    selection_.count = ScoredTargets(pairs);
   }
 
-  // rg: (num_pairs, num_modes) predicted range gaps, pair p's mode k at
-  // rg[p * num_modes + k]. cost: one scalar. False iff an input or the cost
-  // is not finite.
-  template <typename T>
-  bool operator()(const T* rg, T* cost) const {
-    if (!AllFiniteScalars(rg, static_cast<int64_t>(num_pairs_) * num_modes_)) return false;
-    T sum(0.0);
-    for (const Term& term : terms_) {
-      sum += T(term.weight) * SmoothL1(rg[term.index] - T(term.label), beta_);
-    }
-    *cost = sum;
+  // The row's cost: weight * SmoothL1(rg - label).
+  template <typename S>
+  bool operator()(const Row& row, const S* rg, S* cost) const {
+    *cost = S(row.weight) * SmoothL1(rg[0] - S(row.label), beta_);
     return IsFiniteScalar(*cost);
   }
 
-  // The cost and its analytic gradient d_rg (num_pairs * num_modes,
-  // overwritten), in double or float; agrees with operator() and its Jet
-  // gradient (tests). False iff an input or the cost is not finite.
-  template <typename T>
-  bool Gradient(const T* rg, T* cost, T* d_rg) const {
-    static_assert(std::is_floating_point_v<T>);
-    if (!(*this)(rg, cost)) return false;
-    std::fill(d_rg, d_rg + static_cast<int64_t>(num_pairs_) * num_modes_, T(0));
-    for (const Term& term : terms_) {
-      d_rg[term.index] = static_cast<T>(
-          term.weight * SmoothL1Derivative(rg[term.index] - static_cast<T>(term.label), beta_));
-    }
-    return true;
+  // The whole batch: rg: (num_pairs, num_modes) predicted range gaps, pair
+  // p's mode k at rg[p * num_modes + k]. cost: one scalar. False iff an
+  // input or the cost is not finite.
+  template <typename S>
+  bool operator()(const S* rg, S* cost) const {
+    if (!AllFiniteScalars(rg, static_cast<int64_t>(num_pairs_) * num_modes_)) return false;
+    return SumRows(*this, selection_, rg, cost);
   }
 
-  int num_scored_pairs() const { return static_cast<int>(terms_.size()); }
+  // The scored pairs; count = the targets with a scored pair.
+  const Selection& selection() const { return selection_; }
+  int num_scored_pairs() const { return static_cast<int>(selection_.rows.size()); }
 
  private:
-  struct Term {
-    int64_t index;  // into rg
-    double label;
-    double weight;  // PretextPairWeights
-  };
   int num_pairs_;
   int num_modes_;
   double beta_;
-  std::vector<Term> terms_;
+  Selection selection_;
 };
 
 }  // namespace ssli::losses

@@ -8,12 +8,11 @@
 #include <glog/logging.h>
 
 #include "losses/best_mode.h"
-#include "losses/tape_losses.h"
 #include "nets/ops_basic.h"
 #include "solver/finite_var.h"
 #include "solver/gradient_norms.h"
 #include "solver/net_architecture.h"
-#include "solver/pretext_loss.h"
+#include "solver/term_losses.h"
 
 namespace ssli::solver {
 namespace {
@@ -119,23 +118,23 @@ bool NetObjective::EvaluateTerms(std::span<const int64_t> samples, const float* 
     return false;
   }
   const int num_modes = net_->config().num_modes;
+  // §6: one k* per actor, shared by the main terms and the pretext tasks
+  // (the target's k* selects which of the K pretext outputs is scored).
+  const std::vector<losses::BestMode> best =
+      losses::FindBestModes(truth, num_modes, out.reg.value());
   Var<float> main_terms[kNumMainLossTerms];
-  static_assert(kNumMainLossTerms == 2, "the main loss is regression + confidence");
-  main_terms[0] = losses::TrajectoryRegressionLoss(out.reg, truth, num_modes);
-  main_terms[1] = losses::ModeConfidenceLoss(out.reg, out.cls, truth, num_modes);
+  const std::array<TermLoss, kNumMainLossTerms> main_loss = MainLoss(out, truth, best, num_modes);
+  for (int t = 0; t < kNumMainLossTerms; ++t) main_terms[t] = main_loss[t].loss;
   std::vector<nets::PretextTerm<float>> pretext_terms;
-  if (any_pretext_) {
-    // SPEC §6: the target's k* selects which of the K pretext outputs is scored.
-    const std::vector<losses::BestMode> best =
-        losses::FindBestModes(truth, num_modes, out.reg.value());
-    for (int t = kNumMainLossTerms; t < num_loss_terms_; ++t) {
-      nets::PretextTerm<float> term;
-      term.task = term_tasks_[t];
-      term.lambda = options_.weights.lambda[term.task];
-      term.loss = PretextLoss(term.task, out.pretext[term.task], batch_.pairs(),
-                              batch_.pair_labels(), best, num_modes, &term.scored, nullptr);
-      pretext_terms.push_back(term);
-    }
+  for (int t = kNumMainLossTerms; t < num_loss_terms_; ++t) {
+    nets::PretextTerm<float> term;
+    term.task = term_tasks_[t];
+    term.lambda = options_.weights.lambda[term.task];
+    const TermLoss loss = PretextLoss(term.task, out.pretext[term.task], batch_.pairs(),
+                                      batch_.pair_labels(), best, num_modes);
+    term.loss = loss.loss;
+    term.scored = loss.count > 0;
+    pretext_terms.push_back(term);
   }
   for (const Var<float>& term : main_terms) evaluation->terms.push_back(term.value()[0]);
   for (const nets::PretextTerm<float>& term : pretext_terms) {

@@ -8,8 +8,8 @@
 //             size; reading 32 scenes costs milliseconds next to the
 //             network's seconds), collate, list the targets' pairs A_T;
 //   forward   copy the parameters in, one forward pass (nets/ssli_net.h), the
-//             best modes k* (losses/best_mode.h) and the cost terms on the
-//             tape (losses/tape_losses.h): the main loss (regression +
+//             best modes k* (losses/best_mode.h) and each cost functor as a
+//             tape node (term_losses.h): the main loss (regression +
 //             confidence) over every actor with a valid future, and each
 //             enabled pretext loss on the target's k* output, averaged over
 //             the target's scored pairs, then over targets (masked labels

@@ -18,14 +18,13 @@
 #include <glog/logging.h>
 
 #include "losses/best_mode.h"
-#include "losses/tape_losses.h"
 #include "nets/ops_basic.h"
 #include "solver/batch_split.h"
 #include "solver/finite_var.h"
 #include "solver/gradient_norms.h"
 #include "solver/gradient_sum.h"
 #include "solver/net_objective.h"
-#include "solver/pretext_loss.h"
+#include "solver/term_losses.h"
 
 namespace ssli::solver {
 namespace {
@@ -108,23 +107,18 @@ bool NetObjective::EvaluateSharded(std::span<const int64_t> samples, const float
     if (!finite) continue;
     const losses::FutureTruth truth = batch.Truth();
     std::vector<ShardTerm>& shard = terms[a];
-    shard[0].loss = losses::TrajectoryRegressionLoss(out.reg, truth, num_modes);
-    shard[0].count = static_cast<double>(truth.num_valid_steps());
-    int64_t active_hinges = 0;
-    shard[1].loss = losses::ModeConfidenceLoss(
-        out.reg, out.cls, truth, num_modes, losses::kConfidenceMargin,
-        losses::kConfidenceErrorThreshold, losses::kConfidenceIgnoreGap, &active_hinges);
-    shard[1].count = static_cast<double>(active_hinges);
-    if (any_pretext_) {
-      const std::vector<losses::BestMode> best =
-          losses::FindBestModes(truth, num_modes, out.reg.value());
-      for (int t = kNumMainLossTerms; t < num_terms; ++t) {
-        bool scored = false;
-        int64_t targets = 0;
-        shard[t].loss = PretextLoss(term_tasks_[t], out.pretext[term_tasks_[t]], batch.pairs(),
-                                    batch.pair_labels(), best, num_modes, &scored, &targets);
-        shard[t].count = static_cast<double>(targets);
-      }
+    const std::vector<losses::BestMode> best =
+        losses::FindBestModes(truth, num_modes, out.reg.value());
+    const std::array<TermLoss, kNumMainLossTerms> main_loss = MainLoss(out, truth, best, num_modes);
+    for (int t = 0; t < kNumMainLossTerms; ++t) {
+      shard[t].loss = main_loss[t].loss;
+      shard[t].count = static_cast<double>(main_loss[t].count);
+    }
+    for (int t = kNumMainLossTerms; t < num_terms; ++t) {
+      const TermLoss loss = PretextLoss(term_tasks_[t], out.pretext[term_tasks_[t]], batch.pairs(),
+                                        batch.pair_labels(), best, num_modes);
+      shard[t].loss = loss.loss;
+      shard[t].count = static_cast<double>(loss.count);
     }
     for (int t = 0; t < num_terms; ++t) {
       row[1 + 2 * t] = shard[t].count;

@@ -1,10 +1,16 @@
 // Second-path references for the training objective's tests: the cost
 // terms and the gradient of a NetUnderTest on cache records, computed with
 // the records decoded and the pairs assembled here and every loss by its
-// cost functor in double (losses/), independently of NetObjective.
+// cost functor in double (losses/), independently of NetObjective: values
+// by the functors' whole-batch operator(), gradients by forward-mode
+// ceres::Jet over the whole network output (losses/jet_gradient.h), not by
+// the row-cost tape node training runs (losses/row_cost_loss.h).
 #pragma once
 
+#include <algorithm>
 #include <array>
+#include <cstdint>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -12,6 +18,7 @@
 
 #include "interact/interaction_section.h"
 #include "losses/best_mode.h"
+#include "losses/jet_gradient.h"
 #include "losses/mode_confidence_cost.h"
 #include "losses/pretext_costs.h"
 #include "losses/trajectory_regression_cost.h"
@@ -19,10 +26,24 @@
 
 namespace ssli::solver::test {
 
-// A cost functor's value on `outputs`; with `gradient`, also its analytic gradient.
+// Derivative lanes per Jet of the reference gradients: the network outputs
+// have thousands of values, so wide Jets keep the passes few.
+inline constexpr int kReferenceJetLanes = 64;
+
+// A cost functor's value on `size` outputs; with `gradient`, also its Jet
+// gradient (`size` values).
 template <typename Cost>
-bool RunCost(const Cost& cost, const double* outputs, double* value, double* gradient) {
-  return gradient ? cost.Gradient(outputs, value, gradient) : cost(outputs, value);
+bool RunCost(const Cost& cost, const double* outputs, int64_t size, double* value,
+             double* gradient) {
+  if (gradient == nullptr) return cost(outputs, value);
+  std::array<std::vector<double>, 1> jet;
+  if (!losses::JetGradient<kReferenceJetLanes>(
+          cost, std::array<std::span<const double>, 1>{std::span<const double>(outputs, size)},
+          value, &jet)) {
+    return false;
+  }
+  std::copy(jet[0].begin(), jet[0].end(), gradient);
+  return true;
 }
 
 // Pretext task `task`'s cost by its functor (losses/pretext_costs.h), on
@@ -33,9 +54,10 @@ inline bool PretextCost(int task, const std::vector<nets::ActorPair>& pairs,
                         const std::vector<losses::BestMode>& best, int k, const double* outputs,
                         double* value, double* gradient = nullptr) {
   bool ok = false;
+  const int64_t size = static_cast<int64_t>(pairs.size()) * k * kPretextTasks[task].outputs;
   losses::VisitPretextCost(TaskAt(task), [&]<typename Cost>() {
     const Cost cost(losses::TaskPairs<typename Cost::Pair>(TaskAt(task), pairs, labels, best), k);
-    ok = RunCost(cost, outputs, value, gradient);
+    ok = RunCost(cost, outputs, size, value, gradient);
   });
   return ok;
 }
@@ -89,8 +111,8 @@ inline std::vector<double> FunctorTerms(const NetUnderTest& t, const DatasetCach
 }
 
 // The gradient by a second path, in double: the same forward pass on a
-// double tape, each cost functor's analytic gradient (losses/) seeded into
-// its network output with BackwardFrom, the pretext outputs' seeds (times
+// double tape, each cost functor's Jet gradient (losses/jet_gradient.h)
+// seeded into its network output with BackwardFrom, the pretext outputs' seeds (times
 // lambda) swept under the stop-gradient mask. Not a finite-difference
 // check on purpose: by design (SPEC §6 stop-gradient, LaneGCN's detached
 // endpoints in the confidence branch) the training gradient is not the
@@ -136,11 +158,18 @@ inline std::vector<double> ReferenceGradient(const NetUnderTest& t, const Datase
     tape.BackwardFrom(o, seed.data(), nets::SsliNet::PretextGradientMask());
   }
   std::vector<double> d_reg(out.reg.size()), d_cls(out.cls.size());
-  EXPECT_TRUE(
-      losses::TrajectoryRegressionCost(truth, k).Gradient(out.reg.value(), &cost, d_reg.data()));
+  EXPECT_TRUE(RunCost(losses::TrajectoryRegressionCost(truth, k), out.reg.value(), out.reg.size(),
+                      &cost, d_reg.data()));
   tape.BackwardFrom(out.reg, d_reg.data());
-  EXPECT_TRUE(losses::ModeConfidenceCost(truth, k).Gradient(out.reg.value(), out.cls.value(), &cost,
-                                                            d_cls.data()));
+  // The confidence cost has no derivative with respect to reg (its values
+  // only choose the hinge terms): differentiate in cls, reg held constant.
+  const losses::ModeConfidenceCost confidence(truth, k);
+  const double* reg = out.reg.value();
+  const auto confidence_of_cls = [&]<typename S>(const S* cls, S* value) {
+    const std::vector<S> reg_s(reg, reg + out.reg.size());
+    return confidence(reg_s.data(), cls, value);
+  };
+  EXPECT_TRUE(RunCost(confidence_of_cls, out.cls.value(), out.cls.size(), &cost, d_cls.data()));
   tape.BackwardFrom(out.cls, d_cls.data());
   return std::vector<double>(params.gradients(), params.gradients() + params.size());
 }

@@ -28,14 +28,14 @@ std::array<TermLoss, losses::kNumMainLossTerms> MainLoss(const nets::NetOutputs<
 
 TermLoss PretextLoss(int task, const nets::Var<float>& output,
                      const std::vector<nets::ActorPair>& pairs,
-                     const std::vector<PretextLabels>& labels,
+                     const std::vector<interact::PretextLabels>& labels,
                      const std::vector<losses::BestMode>& best, int num_modes) {
-  const PretextTask which = kPretextTasks[task].task;
+  const interact::PretextTask which = interact::kPretextTasks[task].task;
   TermLoss term;
   losses::VisitPretextCost(which, [&]<typename Cost>() {
     const Cost cost(losses::TaskPairs<typename Cost::Pair>(which, pairs, labels, best), num_modes);
     CHECK_EQ(output.rows(), static_cast<int>(pairs.size()));
-    CHECK_EQ(output.cols(), num_modes * kPretextTasks[task].outputs);
+    CHECK_EQ(output.cols(), num_modes * interact::kPretextTasks[task].outputs);
     term.loss = losses::RowCostLoss(cost, cost.selection(), output);
     term.count = cost.selection().count;
   });

@@ -45,7 +45,7 @@ std::array<TermLoss, losses::kNumMainLossTerms> MainLoss(const nets::NetOutputs<
 // (losses/pretext_pair.h).
 TermLoss PretextLoss(int task, const nets::Var<float>& output,
                      const std::vector<nets::ActorPair>& pairs,
-                     const std::vector<PretextLabels>& labels,
+                     const std::vector<interact::PretextLabels>& labels,
                      const std::vector<losses::BestMode>& best, int num_modes);
 
 }  // namespace ssli::solver

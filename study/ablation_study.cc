@@ -140,7 +140,15 @@ struct Worker {
   int64_t first_step = 0;
 };
 
-// Runs the pending runs, `parallel` at a time; false if any failed.
+// The progress line's run count: "3/6 runs", or "3/6 runs, 2 failed".
+std::string RunsNote(int succeeded, int failed, size_t total) {
+  return std::to_string(succeeded) + "/" + std::to_string(total) + " runs" +
+         (failed > 0 ? ", " + std::to_string(failed) + " failed" : "");
+}
+
+// Runs the pending runs, `parallel` at a time; false if any failed. The
+// progress counts the steps runs really did: a failed run's planned rest
+// is not done.
 bool RunPending(const AblationOptions& options, const std::vector<AblationRun>& pending,
                 int parallel, std::string* failures) {
   long long total = 0;
@@ -149,7 +157,7 @@ bool RunPending(const AblationOptions& options, const std::vector<AblationRun>& 
   std::vector<Worker> active;
   size_t next = 0;
   long long finished_steps = 0;
-  int done = 0;
+  int succeeded = 0, failed = 0;
   bool ok = true;
   while (next < pending.size() || !active.empty()) {
     while (next < pending.size() && static_cast<int>(active.size()) < parallel) {
@@ -163,6 +171,7 @@ bool RunPending(const AblationOptions& options, const std::vector<AblationRun>& 
                        &w.pid, &error)) {
         *failures += w.run.key + ": " + error + "\n";
         ok = false;
+        ++failed;
         continue;
       }
       active.push_back(w);
@@ -185,9 +194,13 @@ bool RunPending(const AblationOptions& options, const std::vector<AblationRun>& 
               (WIFEXITED(status) ? "exited with code " + std::to_string(WEXITSTATUS(status))
                                  : std::string("was killed")) +
               (last.empty() ? "" : ": " + last) + " (see " + log + ")\n";
+          ++failed;
+          const int64_t reached = LatestStep(active[i].run.run_dir);
+          finished_steps += std::max<int64_t>(0, reached - active[i].first_step);
+        } else {
+          ++succeeded;
+          finished_steps += options.budget_steps - active[i].first_step;
         }
-        finished_steps += options.budget_steps - active[i].first_step;
-        ++done;
         active.erase(active.begin() + i);
         continue;
       }
@@ -197,10 +210,9 @@ bool RunPending(const AblationOptions& options, const std::vector<AblationRun>& 
       ++i;
     }
     progress.Update(finished_steps + running_steps,
-                    std::to_string(done) + "/" + std::to_string(pending.size()) + " runs |" + tail);
+                    RunsNote(succeeded, failed, pending.size()) + " |" + tail);
   }
-  progress.Finish(finished_steps,
-                  std::to_string(done) + "/" + std::to_string(pending.size()) + " runs");
+  progress.Finish(finished_steps, RunsNote(succeeded, failed, pending.size()));
   return ok;
 }
 

@@ -146,6 +146,12 @@ add_test(NAME cli.ablate_study
          COMMAND ${CMAKE_COMMAND} -DSSLI=$<TARGET_FILE:ssli> -DSCENES=${SUMO_FIXTURE}/val
                  -DMAPS=${SUMO_FIXTURE}/maps -DOUT=${CLI_OUT}/ablate
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/ablate_study.cmake)
+add_test(NAME cli.ablate_failed_run_counted
+         COMMAND ${CMAKE_COMMAND} -DSSLI=$<TARGET_FILE:ssli> -DSCENES=${SUMO_FIXTURE}/val
+                 -DMAPS=${SUMO_FIXTURE}/maps -DOUT=${CLI_OUT}/ablate_failed
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/ablate_failed_run.cmake)
+set_tests_properties(cli.ablate_failed_run_counted PROPERTIES
+  PASS_REGULAR_EXPRESSION "failed run counted apart")
 
 # The observation-only test split (real scenes cut to 20 timestamps): cache,
 # eval --model --h5 with every metric skipped, forecasts equal to the full

@@ -39,6 +39,9 @@ DEFINE_int32(shards, 0,
 DEFINE_int64(check_replicas_every, 0,
              "under mpirun: compare a hash of every rank's parameters and Adam moments "
              "every this many steps, stop if they differ (0: never)");
+DEFINE_int64(gradient_bucket_bytes, ssli::solver::NetTrainingOptions().gradient_bucket_bytes,
+             "under mpirun: sum the gradient across ranks during the backward pass, in "
+             "buckets of about this many bytes (0: after it); the same results either way");
 DEFINE_string(solver, "adam", "adam, or lbfgs (Ceres, one fixed batch; fine-tuning)");
 DEFINE_bool(resume, false, "continue the run in --out from its last.ckpt");
 DEFINE_int32(val_every, 1, "validate every this many epochs (0: only at the end)");
@@ -98,6 +101,7 @@ int RunTrain(const std::vector<std::string>& args) {
   options.threads = FLAGS_threads;
   options.shards = FLAGS_shards;
   options.check_replicas_every = FLAGS_check_replicas_every;
+  options.gradient_bucket_bytes = FLAGS_gradient_bucket_bytes;
   options.resume = FLAGS_resume;
   options.overwrite = FLAGS_overwrite;
   options.validate_every_epochs = FLAGS_val_every;

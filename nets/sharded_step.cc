@@ -3,8 +3,11 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <ctime>
+#include <thread>
 
 namespace ssli::nets {
 namespace {
@@ -142,17 +145,57 @@ void ShardedStep<T>::RunForward(const Parameters<T>& params, bool recording) {
 }
 
 template <typename T>
+void ShardedStep<T>::RunBackward(
+    int s, const std::function<std::vector<ShardLoss<T>>(int shard)>& make_losses,
+    SweepListener<T>* listener, bool caller) {
+  const double t0 = ThreadSeconds();
+  std::fill(gradients_[s].begin(), gradients_[s].end(), T(0));
+  const std::vector<ShardLoss<T>> losses = make_losses(s);
+  for (size_t l = 0; l < losses.size(); ++l) {
+    if (listener == nullptr || l + 1 < losses.size()) {
+      tapes_[s]->Backward(losses[l].loss, losses[l].mask);
+      continue;
+    }
+    listener->LastSweepStarts(s, *tapes_[s]);
+    tapes_[s]->ObservedBackward(losses[l].loss, losses[l].mask, [&](int64_t first_done) {
+      listener->SweepReached(s, first_done);
+      if (caller) listener->Poll();
+    });
+  }
+  if (listener != nullptr && losses.empty()) {
+    listener->LastSweepStarts(s, *tapes_[s]);
+    listener->SweepReached(s, 0);
+  }
+  seconds_[s] += ThreadSeconds() - t0;
+}
+
+template <typename T>
 void ShardedStep<T>::Backward(
-    Parameters<T>* params, const std::function<std::vector<ShardLoss<T>>(int shard)>& make_losses) {
+    Parameters<T>* params, const std::function<std::vector<ShardLoss<T>>(int shard)>& make_losses,
+    SweepListener<T>* listener) {
   const int count = num_shards();
   CHECK_GT(count, 0) << "Backward before Forward";
   omp_set_max_active_levels(1);
+  if (listener == nullptr) {
 #pragma omp parallel for num_threads(std::min(threads_, count)) schedule(dynamic, 1)
-  for (int s = 0; s < count; ++s) {
-    const double t0 = ThreadSeconds();
-    std::fill(gradients_[s].begin(), gradients_[s].end(), T(0));
-    for (const ShardLoss<T>& l : make_losses(s)) tapes_[s]->Backward(l.loss, l.mask);
-    seconds_[s] += ThreadSeconds() - t0;
+    for (int s = 0; s < count; ++s) RunBackward(s, make_losses, nullptr, false);
+  } else {
+    // The calling thread (the team's thread 0) polls the listener between
+    // its own steps and, once out of shards, until the other threads finish.
+    std::atomic<int> finished = 0;
+#pragma omp parallel num_threads(std::min(threads_, count))
+    {
+      const bool caller = omp_get_thread_num() == 0;
+#pragma omp for schedule(dynamic, 1) nowait
+      for (int s = 0; s < count; ++s) {
+        RunBackward(s, make_losses, listener, caller);
+        finished.fetch_add(1, std::memory_order_release);
+      }
+      while (caller && finished.load(std::memory_order_acquire) < count) {
+        listener->Poll();
+        std::this_thread::sleep_for(std::chrono::microseconds(20));
+      }
+    }
   }
   if (params == nullptr) return;
   T* g = params->gradients();

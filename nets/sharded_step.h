@@ -34,6 +34,24 @@ struct ShardLoss {
   BlockMask mask = BlockMask::All();
 };
 
+// Follows the shards' last backward sweeps, to overlap work with them (the
+// gradient sum across ranks, solver/overlapped_gradient_sum.h). Shard
+// methods run on the shard's thread; Poll() runs only on the thread that
+// called ShardedStep::Backward, between the steps of the shards it sweeps
+// and while it waits for the other threads.
+template <typename T>
+class SweepListener {
+ public:
+  virtual ~SweepListener() = default;
+  // Shard `shard`'s gradient vector holds all but what its last sweep adds;
+  // `tape` tells where that sweep will write (Tape::parameter_leaves()).
+  virtual void LastSweepStarts(int shard, const Tape<T>& tape) = 0;
+  // Steps [first_done, tape.num_steps()) of the shard's last sweep have run;
+  // 0 when the shard's backward is over.
+  virtual void SweepReached(int shard, int64_t first_done) = 0;
+  virtual void Poll() = 0;
+};
+
 template <typename T>
 class ShardedStep {
  public:
@@ -67,8 +85,11 @@ class ShardedStep {
   // tape(shard)), sweeps every loss back with its mask into the shard's
   // gradient vector, then adds those to params->gradients() in shard order
   // (with params null, the caller sums gradient(s) itself).
+  // With a listener, each shard's last loss is swept with progress reports
+  // (the arithmetic is the same).
   void Backward(Parameters<T>* params,
-                const std::function<std::vector<ShardLoss<T>>(int shard)>& make_losses);
+                const std::function<std::vector<ShardLoss<T>>(int shard)>& make_losses,
+                SweepListener<T>* listener = nullptr);
 
   // Shard s's parameter gradient of the last Backward (zeroed before
   // make_losses(s) runs, so make_losses may sweep into it too).
@@ -92,6 +113,9 @@ class ShardedStep {
   int threads_;
   int max_shards_;
   void RunForward(const Parameters<T>& params, bool recording);
+  void RunBackward(int shard,
+                   const std::function<std::vector<ShardLoss<T>>(int shard)>& make_losses,
+                   SweepListener<T>* listener, bool caller);
 
   std::vector<Shard> shards_;
   std::vector<std::unique_ptr<Tape<T>>> tapes_;

@@ -86,6 +86,7 @@ void Tape<T>::Reset() {
   values_.Reset();
   adjoints_.Reset();
   steps_.clear();
+  leaves_.clear();
   current_block_ = kNoBlock;
 }
 
@@ -121,6 +122,7 @@ Var<T> Tape<T>::Parameter(T* value, T* gradient, int rows, int cols) {
   record->adjoint = gradient;
   record->requires_grad = recording_ && gradient != nullptr;
   record->is_parameter = true;
+  if (record->requires_grad) leaves_.push_back({gradient, record->size, num_steps()});
   return Var<T>(record, rows, cols);
 }
 
@@ -161,18 +163,37 @@ void Tape<T>::BackwardFrom(const Var<T>& output, const T* seed_adjoint, const Bl
   for (int64_t i = 0; i < output.size(); ++i) {
     adjoint[i] = accumulate ? adjoint[i] + seed_adjoint[i] : seed_adjoint[i];
   }
-  Sweep(mask);
+  Sweep(mask, nullptr);
   peak_bytes_ = std::max(peak_bytes_, values_.bytes_used() + adjoints_.bytes_used());
 }
 
 template <typename T>
-void Tape<T>::Sweep(const BlockMask& mask) {
-  for (auto it = steps_.rbegin(); it != steps_.rend(); ++it) {
-    BackwardStep<T>* step = *it;
-    if (step->output->adjoint_sweep != sweep_) continue;  // no gradient reached it
-    if (!mask.Allows(step->block)) continue;
+void Tape<T>::ObservedBackward(const Var<T>& loss, const BlockMask& mask,
+                               const SweepObserver& observer) {
+  CHECK_EQ(loss.size(), 1) << "Backward needs a scalar loss";
+  CHECK(loss.tape() == this) << "value of another tape";
+  observer(num_steps());
+  ++sweep_;
+  bool accumulate = false;
+  T* adjoint = AdjointForWrite(loss.record(), &accumulate);
+  if (adjoint != nullptr) {
+    adjoint[0] = accumulate ? adjoint[0] + T(1) : T(1);
+    Sweep(mask, &observer);
+  }
+  observer(0);
+  peak_bytes_ = std::max(peak_bytes_, values_.bytes_used() + adjoints_.bytes_used());
+}
+
+template <typename T>
+void Tape<T>::Sweep(const BlockMask& mask, const SweepObserver* observer) {
+  for (int64_t i = num_steps() - 1; i >= 0; --i) {
+    BackwardStep<T>* step = steps_[i];
+    if (step->output->adjoint_sweep != sweep_ || !mask.Allows(step->block)) {
+      continue;  // no gradient reached it, or it is masked out
+    }
     if (!profiling_) {
       step->Backward();
+      if (observer != nullptr) (*observer)(i);
       continue;
     }
     const double t0 = Now();
@@ -182,6 +203,7 @@ void Tape<T>::Sweep(const BlockMask& mask) {
     profile_.backward_seconds[step->block + 1] += Now() - t0;
     profile_.backward_flops[step->block + 1] += kernels::GemmFlops() - f0;
     profile_.adjoint_bytes[step->block + 1] += adjoints_.bytes_used() - a0;
+    if (observer != nullptr) (*observer)(i);
   }
 }
 

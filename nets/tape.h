@@ -28,11 +28,19 @@
 //   tape.Backward(pretext, BlockMask::Only({a2a, pretext_rg}));
 //   tape.Reset();                         // next step reuses the memory
 //
+// When is a parameter's gradient final in a sweep? A step can only read
+// values that existed when it was recorded, so every step that writes a
+// parameter leaf's adjoint was recorded after the leaf: once a sweep has run
+// the steps recorded after a parameter's first leaf, that parameter's
+// gradient is final (parameter_leaves(), SweepObserver). This is what lets
+// the gradient sum across ranks start during the sweep (docs/cluster.md).
+//
 // T is float for training and double for gradient checks. A Tape is not
 // thread-safe; kernels parallelise inside each op.
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <initializer_list>
 #include <utility>
 #include <vector>
@@ -61,6 +69,20 @@ class BlockMask {
 
 template <typename T>
 class Tape;
+
+// Called by a sweep with `first_done`: steps [first_done, steps recorded)
+// have run (or been skipped); first with the step count (none run yet),
+// last with 0 (the sweep is over).
+using SweepObserver = std::function<void(int64_t first_done)>;
+
+// A parameter leaf of the tape (Tape::Parameter): its gradient accumulator
+// gradient[0, size) and the number of steps recorded before it.
+template <typename T>
+struct ParameterLeaf {
+  const T* gradient = nullptr;
+  int64_t size = 0;
+  int64_t steps_before = 0;
+};
 
 // The storage of one tape value. Arena-allocated and owned by the tape.
 template <typename T>
@@ -194,6 +216,13 @@ class Tape {
   // The same from any value with the given seed adjoint (output.size() values).
   void BackwardFrom(const Var<T>& output, const T* seed_adjoint,
                     const BlockMask& mask = BlockMask::All());
+  // Backward() that reports its progress to `observer` after every step (see
+  // SweepObserver). The observer runs on the sweeping thread.
+  void ObservedBackward(const Var<T>& loss, const BlockMask& mask, const SweepObserver& observer);
+
+  // The parameter leaves recorded since Reset(), in recording order.
+  const std::vector<ParameterLeaf<T>>& parameter_leaves() const { return leaves_; }
+  int64_t num_steps() const { return static_cast<int64_t>(steps_.size()); }
 
   // For steps: where to write `record`'s adjoint contribution, or null if it
   // needs none. *accumulate is false for the first write of a sweep (assign).
@@ -228,7 +257,7 @@ class Tape {
   TapeMemory memory() const;
 
  private:
-  void Sweep(const BlockMask& mask);
+  void Sweep(const BlockMask& mask, const SweepObserver* observer);
   void* ScratchBytes(int slot, size_t bytes);
 
   struct ScratchSlot {
@@ -239,6 +268,7 @@ class Tape {
   Arena values_;
   Arena adjoints_;
   std::vector<BackwardStep<T>*> steps_;
+  std::vector<ParameterLeaf<T>> leaves_;
   bool recording_ = true;
   int current_block_ = kNoBlock;
   uint32_t sweep_ = 0;

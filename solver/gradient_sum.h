@@ -21,6 +21,14 @@ namespace ssli::solver {
 // blocks travel, packed behind the gradient: n + m floats in one call
 // instead of 2n in two. The sum is element by element in rank order
 // whatever the packing, so the result is bit-identical to two sums.
+// The blocks of SsliNet::PretextGradientMask() of pretext[0, n), one after
+// the other (what travels of the pretext gradient), and back: the packed
+// values into their blocks of pretext, which is left untouched elsewhere.
+std::vector<float> PackPretextBlocks(const std::vector<nets::ParameterBlock>& blocks,
+                                     const float* pretext);
+void UnpackPretextBlocks(const std::vector<nets::ParameterBlock>& blocks, const float* packed,
+                         float* pretext);
+
 bool SumGradientAndPretext(RankGroup* ranks, const std::vector<nets::ParameterBlock>& blocks,
                            float* gradient, int64_t n, std::vector<float>* pretext,
                            std::string* error);

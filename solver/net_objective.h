@@ -53,6 +53,7 @@
 #include "nets/ssli_net.h"
 #include "nets/tape.h"
 #include "solver/labeled_batch.h"
+#include "solver/overlapped_gradient_sum.h"
 #include "solver/rank_group.h"
 #include "solver/training_objective.h"
 
@@ -80,6 +81,14 @@ struct NetObjectiveOptions {
   int shards = 1;              // parts on this rank, >= 1
   int threads = 1;             // shard threads on this rank, >= 1
   RankGroup* ranks = nullptr;  // not owned; null: this process alone
+  // With several ranks, the gradient sum across them overlaps the backward
+  // sweep (solver/overlapped_gradient_sum.h) in buckets of whole parameters
+  // of about this many bytes, the same bits as one sum after the sweep; 0:
+  // one sum after the sweep. 1 MiB is about an eighth of the paper model's
+  // 8.4 MB: the last bucket, the part that cannot be hidden, stays small,
+  // while a bucket's two collectives per rank cost far less than its
+  // transfer (docs/cluster.md, "Overlap").
+  int64_t gradient_bucket_bytes = int64_t{1} << 20;
 };
 
 class NetObjective final : public TrainingObjective {
@@ -146,6 +155,7 @@ class NetObjective final : public TrainingObjective {
   std::vector<std::unique_ptr<LabeledBatch>> shard_batches_;
   std::unique_ptr<nets::ShardedStep<float>> step_;
   std::vector<std::vector<float>> shard_pretext_gradients_;
+  std::vector<GradientBucket> gradient_buckets_;  // with gradient_bucket_bytes > 0
 };
 
 }  // namespace ssli::solver

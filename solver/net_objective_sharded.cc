@@ -192,51 +192,67 @@ bool NetObjective::EvaluateSharded(std::span<const int64_t> samples, const float
   start = Clock::now();
   const bool norms = any_pretext_ && options_.pretext_block_norms;
   shard_pretext_gradients_.resize(active.size());
-  // A rank whose parts of a short last batch are empty sweeps nothing (and
-  // adds zeros to the sum).
-  if (!active.empty())
-    step_->Backward(nullptr, [&](int a) {
-      const std::vector<ShardTerm>& shard = terms[a];
-      const double* row = &all[(static_cast<int64_t>(rank) * local + active[a]) * stride];
-      auto share = [&](int t) { return static_cast<float>(row[1 + 2 * t] / totals[t]); };
-      Var<float> sweep;
-      for (int t = kNumMainLossTerms; t < num_terms; ++t) {
-        if (!gradient_terms[t] || !shard[t].loss.requires_grad() || row[1 + 2 * t] == 0) continue;
-        const double seed = task_weights[t] * options_.weights.lambda[term_tasks_[t]];
-        const Var<float> part = nets::Scale(shard[t].loss, static_cast<float>(seed) * share(t));
-        sweep = sweep.valid() ? nets::Add(sweep, part) : part;
-      }
-      if (sweep.valid()) step_->tape(a).Backward(sweep, nets::SsliNet::PretextGradientMask());
-      if (norms) shard_pretext_gradients_[a] = step_->gradient(a);
-      Var<float> main;
-      for (int t = 0; t < kNumMainLossTerms; ++t) {
-        if (!gradient_terms[t] || !shard[t].loss.requires_grad() || row[1 + 2 * t] == 0) continue;
-        const Var<float> part = nets::Scale(shard[t].loss, share(t));
-        main = main.valid() ? nets::Add(main, part) : part;
-      }
-      std::vector<nets::ShardLoss<float>> losses;
-      if (main.valid()) losses.push_back({main, nets::BlockMask::All()});
-      return losses;
-    });
-  // This rank's shards in order, then the ranks in rank order.
+  auto make_losses = [&](int a) {
+    const std::vector<ShardTerm>& shard = terms[a];
+    const double* row = &all[(static_cast<int64_t>(rank) * local + active[a]) * stride];
+    auto share = [&](int t) { return static_cast<float>(row[1 + 2 * t] / totals[t]); };
+    Var<float> sweep;
+    for (int t = kNumMainLossTerms; t < num_terms; ++t) {
+      if (!gradient_terms[t] || !shard[t].loss.requires_grad() || row[1 + 2 * t] == 0) continue;
+      const double seed = task_weights[t] * options_.weights.lambda[term_tasks_[t]];
+      const Var<float> part = nets::Scale(shard[t].loss, static_cast<float>(seed) * share(t));
+      sweep = sweep.valid() ? nets::Add(sweep, part) : part;
+    }
+    if (sweep.valid()) step_->tape(a).Backward(sweep, nets::SsliNet::PretextGradientMask());
+    if (norms) shard_pretext_gradients_[a] = step_->gradient(a);
+    Var<float> main;
+    for (int t = 0; t < kNumMainLossTerms; ++t) {
+      if (!gradient_terms[t] || !shard[t].loss.requires_grad() || row[1 + 2 * t] == 0) continue;
+      const Var<float> part = nets::Scale(shard[t].loss, share(t));
+      main = main.valid() ? nets::Add(main, part) : part;
+    }
+    std::vector<nets::ShardLoss<float>> losses;
+    if (main.valid()) losses.push_back({main, nets::BlockMask::All()});
+    return losses;
+  };
+  // This rank's shards in order, then the ranks in rank order: during the
+  // main sweeps, bucket by bucket (overlapped_gradient_sum.h), or after.
   const int64_t n = NumParameters();
-  std::fill(gradient, gradient + n, 0.0f);
   std::vector<float> pretext;
   if (norms) pretext.assign(n, 0.0f);
-  for (size_t a = 0; a < active.size(); ++a) {
-    const std::vector<float>& g = step_->gradient(static_cast<int>(a));
-    for (int64_t i = 0; i < n; ++i) gradient[i] += g[i];
-    if (norms) {
-      for (int64_t i = 0; i < n; ++i) pretext[i] += shard_pretext_gradients_[a][i];
+  if (ranks != nullptr && options_.gradient_bucket_bytes > 0 &&
+      ranks->overlapped_sums_supported()) {
+    if (gradient_buckets_.empty()) {
+      gradient_buckets_ = PlanGradientBuckets(net_->layout(), options_.gradient_bucket_bytes);
     }
-  }
-  if (ranks != nullptr) {
-    if (norms
-            ? !SumGradientAndPretext(ranks, net_->layout().blocks(), gradient, n, &pretext, &error)
-            : !ranks->SumInRankOrder(gradient, n, &error)) {
-      LOG(ERROR) << error;
-      data_error_ = error;
-      return false;
+    std::vector<float*> shard_gradients;
+    for (size_t a = 0; a < active.size(); ++a) {
+      shard_gradients.push_back(step_->gradient(static_cast<int>(a)).data());
+    }
+    OverlappedGradientSum sum(ranks, gradient_buckets_, shard_gradients, gradient, n);
+    if (norms) sum.AddPretext(net_->layout().blocks(), shard_pretext_gradients_, &pretext);
+    if (!active.empty()) step_->Backward(nullptr, make_losses, &sum);
+    sum.Finish();
+  } else {
+    // A rank whose parts of a short last batch are empty sweeps nothing (and
+    // adds zeros to the sum).
+    if (!active.empty()) step_->Backward(nullptr, make_losses);
+    std::fill(gradient, gradient + n, 0.0f);
+    for (size_t a = 0; a < active.size(); ++a) {
+      const std::vector<float>& g = step_->gradient(static_cast<int>(a));
+      for (int64_t i = 0; i < n; ++i) gradient[i] += g[i];
+      if (norms) {
+        for (int64_t i = 0; i < n; ++i) pretext[i] += shard_pretext_gradients_[a][i];
+      }
+    }
+    if (ranks != nullptr) {
+      if (norms ? !SumGradientAndPretext(ranks, net_->layout().blocks(), gradient, n, &pretext,
+                                         &error)
+                : !ranks->SumInRankOrder(gradient, n, &error)) {
+        LOG(ERROR) << error;
+        data_error_ = error;
+        return false;
+      }
     }
   }
   if (net_->has_task_weights()) {

@@ -375,6 +375,7 @@ bool WriteRunSummary(const std::string& path, const NetTrainingResult& result,
                {"checkpoints", result.checkpoint_seconds},
                {"logging", result.logging_seconds},
                {"communication", result.communication_seconds},
+               {"gradient_sum", result.gradient_sum_seconds},
                {"total", s.total_time_in_seconds}};
   j["last_validation"] = MetricsJson(result.last_validation);
   j["best_score"] = JsonNumber(result.best_score);
@@ -476,6 +477,7 @@ bool NetTrainingOptions::IsValid(std::string* error) const {
                 std::to_string(kMaxThreads) + "]");
   }
   if (check_replicas_every < 0) return fail("check_replicas_every must be >= 0");
+  if (gradient_bucket_bytes < 0) return fail("gradient_bucket_bytes must be >= 0");
   if (validate_every_epochs < 0) return fail("validate_every_epochs must be >= 0");
   if (validate_every_iterations < 0) return fail("validate_every_iterations must be >= 0");
   if (validation_batch_size < 1) return fail("validation_batch_size must be >= 1");
@@ -520,6 +522,7 @@ NetObjectiveOptions PrepareTrainingObjective(const NetTrainingOptions& o, RankGr
   options.shards = o.shards > 0 ? o.shards : o.threads;
   options.threads = CapThreads(o.threads, nullptr);
   options.ranks = ranks;
+  options.gradient_bucket_bytes = o.gradient_bucket_bytes;
   nets::kernels::SetNumThreads(options.shards == 1 ? options.threads : 1);
   return options;
 }
@@ -531,6 +534,7 @@ bool TrainNetwork(const NetTrainingOptions& o, NetTrainingResult* result, std::s
   RankGroup& ranks = RankGroup::World();
   const bool root = ranks.is_root();
   const double communication_start = ranks.communication_seconds();
+  const double gradient_sum_start = ranks.gradient_sum_seconds();
   const int64_t bytes_start = ranks.bytes_sent();
   const bool lbfgs = o.solver == TrainingSolver::kLbfgs;
   if (lbfgs && ranks.size() > 1) {
@@ -781,6 +785,7 @@ bool TrainNetwork(const NetTrainingOptions& o, NetTrainingResult* result, std::s
   result->validation_seconds = validation.seconds();
   result->scenes_per_second = ScenesPerSecond(result->summary);
   result->communication_seconds = ranks.communication_seconds() - communication_start;
+  result->gradient_sum_seconds = ranks.gradient_sum_seconds() - gradient_sum_start;
   result->bytes_sent = ranks.bytes_sent() - bytes_start;
   const bool reported =
       !root || (WriteSolverReport(o.run_dir + "/solver_report.txt",

@@ -102,6 +102,10 @@ struct NetTrainingOptions {
   // Every this many steps, compare a hash of the parameters and Adam
   // moments across ranks and stop the run if they differ (0: never).
   int64_t check_replicas_every = 0;
+  // Under mpirun: the gradient sum runs during the backward sweep in
+  // buckets of about this many bytes (NetObjectiveOptions); 0: after it.
+  // The same bits either way.
+  int64_t gradient_bucket_bytes = NetObjectiveOptions().gradient_bucket_bytes;
   bool resume = false;  // continue the run in run_dir from last.ckpt
   // Start afresh in a run_dir that holds files: the files a run writes
   // (kRunFiles) are removed first, so nothing of the old run stays.
@@ -155,6 +159,9 @@ struct NetTrainingResult {
   // exchanges of counts and decisions; waiting for slower ranks included),
   // and the bytes it sent.
   double communication_seconds = 0;
+  // The part of it that summed gradients and was not hidden behind the
+  // backward pass (RankGroup::gradient_sum_seconds).
+  double gradient_sum_seconds = 0;
   int64_t bytes_sent = 0;
   // Resume of a run that had already done every planned step: nothing was
   // trained or written; summary is empty.

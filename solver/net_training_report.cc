@@ -33,9 +33,10 @@ std::string NetTrainingReport(const NetTrainingOptions& options, const NetTraini
   if (result.communication_seconds > 0) {
     const size_t steps = std::max<size_t>(1, result.summary.records.size());
     std::snprintf(line, sizeof line,
-                  "communication  %.3f s (%.1f ms per step, %.1f MB sent per step by rank 0)\n",
+                  "communication  %.3f s (%.1f ms per step, of which %.1f ms gradient sum not "
+                  "hidden by backward; %.1f MB sent per step by rank 0)\n",
                   result.communication_seconds, 1e3 * result.communication_seconds / steps,
-                  result.bytes_sent / 1e6 / steps);
+                  1e3 * result.gradient_sum_seconds / steps, result.bytes_sent / 1e6 / steps);
     out << line;
   }
   out << "run            " << options.run_dir

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
 
 #include <glog/logging.h>
@@ -13,7 +14,8 @@
 namespace ssli::solver {
 namespace {
 
-[[maybe_unused]] bool mpi_started = false;  // MPI_Init was called (MPI builds only)
+[[maybe_unused]] bool mpi_started = false;   // MPI_Init was called (MPI builds only)
+[[maybe_unused]] bool mpi_funneled = false;  // ... and gave MPI_THREAD_FUNNELED or more
 
 // Adds the wall time of its scope to *seconds.
 class ScopedTimer {
@@ -41,6 +43,42 @@ bool Check(int code, const char* what, std::string* error) {
   *error = std::string("MPI ") + what + " failed: " + std::string(text, length);
   return false;
 }
+
+// The communicators of RankOrderSums' two phases (duplicates of
+// MPI_COMM_WORLD): each phase is started in the same order on every rank,
+// but one rank may start sum k's all-gather before sum k+1's reduce-scatter
+// and another after, which on one communicator would mismatch.
+MPI_Comm scatter_comm = MPI_COMM_NULL;
+MPI_Comm gather_comm = MPI_COMM_NULL;
+
+// The counts of a rank-order sum of n values over `size` ranks, as seen by
+// `rank`: it sends chunk k to rank k and receives its own chunk from each.
+struct ChunkCounts {
+  std::vector<int> send_counts, send_offsets, receive_counts, receive_offsets;
+  int64_t mine = 0;  // this rank's chunk length
+  int64_t begin = 0;
+  ChunkCounts(int64_t n, int size, int rank)
+      : send_counts(size), send_offsets(size), receive_counts(size), receive_offsets(size) {
+    begin = ChunkBegin(n, size, rank);
+    mine = ChunkBegin(n, size, rank + 1) - begin;
+    for (int k = 0; k < size; ++k) {
+      send_offsets[k] = static_cast<int>(ChunkBegin(n, size, k));
+      send_counts[k] = static_cast<int>(ChunkBegin(n, size, k + 1) - ChunkBegin(n, size, k));
+      receive_counts[k] = static_cast<int>(mine);
+      receive_offsets[k] = static_cast<int>(k * mine);
+    }
+  }
+};
+
+// out[i] = ((0 + chunk_0[i]) + chunk_1[i]) + ...: the rank-order sum of the
+// chunks every rank sent this one.
+void AddInRankOrder(const std::vector<float>& chunks, int64_t mine, int size, float* out) {
+  for (int64_t i = 0; i < mine; ++i) {
+    float sum = 0.0f;
+    for (int k = 0; k < size; ++k) sum += chunks[static_cast<size_t>(k) * mine + i];
+    out[i] = sum;
+  }
+}
 #endif
 
 }  // namespace
@@ -52,9 +90,19 @@ void RankGroup::Init(int* argc, char*** argv) {
       std::getenv("PMIX_RANK") == nullptr) {
     return;
   }
-  MPI_Init(argc, argv);
+  // FUNNELED: only the main thread calls MPI, while OpenMP threads sweep
+  // shards (RankOrderSums runs during the sweep).
+  int provided = MPI_THREAD_SINGLE;
+  MPI_Init_thread(argc, argv, MPI_THREAD_FUNNELED, &provided);
   MPI_Comm_set_errhandler(MPI_COMM_WORLD, MPI_ERRORS_RETURN);
   mpi_started = true;
+  mpi_funneled = provided >= MPI_THREAD_FUNNELED;
+  if (mpi_funneled) {
+    MPI_Comm_dup(MPI_COMM_WORLD, &scatter_comm);
+    MPI_Comm_dup(MPI_COMM_WORLD, &gather_comm);
+    MPI_Comm_set_errhandler(scatter_comm, MPI_ERRORS_RETURN);
+    MPI_Comm_set_errhandler(gather_comm, MPI_ERRORS_RETURN);
+  }
 #else
   (void)argc;
   (void)argv;
@@ -63,6 +111,8 @@ void RankGroup::Init(int* argc, char*** argv) {
 
 void RankGroup::Finalize() {
 #if defined(SSLI_HAVE_MPI)
+  if (scatter_comm != MPI_COMM_NULL) MPI_Comm_free(&scatter_comm);
+  if (gather_comm != MPI_COMM_NULL) MPI_Comm_free(&gather_comm);
   if (mpi_started) MPI_Finalize();
   mpi_started = false;
 #endif
@@ -84,7 +134,7 @@ RankGroup& RankGroup::World() {
       MPI_Comm_size(MPI_COMM_WORLD, &size);
     }
 #endif
-    return new RankGroup(rank, size);
+    return new RankGroup(rank, size, mpi_funneled);
   }();
   return *world;
 }
@@ -110,31 +160,19 @@ bool RankGroup::SumInRankOrder(float* values, int64_t n, std::string* error) {
   }
 #if defined(SSLI_HAVE_MPI)
   ScopedTimer timer(&communication_seconds_);
+  ScopedTimer sum_timer(&gradient_sum_seconds_);
   bytes_sent_ += 2 * (n - n / size_) * static_cast<int64_t>(sizeof(float));
-  std::vector<int> send_counts(size_), send_offsets(size_), receive_counts(size_),
-      receive_offsets(size_);
-  const int64_t mine = ChunkBegin(n, size_, rank_ + 1) - ChunkBegin(n, size_, rank_);
-  for (int k = 0; k < size_; ++k) {
-    send_offsets[k] = static_cast<int>(ChunkBegin(n, size_, k));
-    send_counts[k] = static_cast<int>(ChunkBegin(n, size_, k + 1) - ChunkBegin(n, size_, k));
-    receive_counts[k] = static_cast<int>(mine);
-    receive_offsets[k] = static_cast<int>(k * mine);
-  }
-  std::vector<float> chunks(static_cast<size_t>(mine) * size_);
-  if (!Check(
-          MPI_Alltoallv(values, send_counts.data(), send_offsets.data(), MPI_FLOAT, chunks.data(),
-                        receive_counts.data(), receive_offsets.data(), MPI_FLOAT, MPI_COMM_WORLD),
-          "gradient reduce-scatter (MPI_Alltoallv)", error)) {
+  ChunkCounts c(n, size_, rank_);
+  std::vector<float> chunks(static_cast<size_t>(c.mine) * size_);
+  if (!Check(MPI_Alltoallv(values, c.send_counts.data(), c.send_offsets.data(), MPI_FLOAT,
+                           chunks.data(), c.receive_counts.data(), c.receive_offsets.data(),
+                           MPI_FLOAT, MPI_COMM_WORLD),
+             "gradient reduce-scatter (MPI_Alltoallv)", error)) {
     return false;
   }
-  float* out = values + ChunkBegin(n, size_, rank_);
-  for (int64_t i = 0; i < mine; ++i) {
-    float sum = 0.0f;
-    for (int k = 0; k < size_; ++k) sum += chunks[static_cast<size_t>(k) * mine + i];
-    out[i] = sum;
-  }
-  return Check(MPI_Allgatherv(MPI_IN_PLACE, 0, MPI_DATATYPE_NULL, values, send_counts.data(),
-                              send_offsets.data(), MPI_FLOAT, MPI_COMM_WORLD),
+  AddInRankOrder(chunks, c.mine, size_, values + c.begin);
+  return Check(MPI_Allgatherv(MPI_IN_PLACE, 0, MPI_DATATYPE_NULL, values, c.send_counts.data(),
+                              c.send_offsets.data(), MPI_FLOAT, MPI_COMM_WORLD),
                "gradient all-gather (MPI_Allgatherv)", error);
 #else
   *error = "built without MPI";
@@ -223,6 +261,116 @@ bool RankGroup::ExchangeStatus(bool ok, std::string* message) {
 #else
   return ok;
 #endif
+}
+
+// ---- RankOrderSums ----
+
+struct RankOrderSums::Sum {
+  enum Phase { kScattering, kScattered, kGathering, kDone };
+  float* values = nullptr;
+  int64_t n = 0;
+  Phase phase = kScattering;
+#if defined(SSLI_HAVE_MPI)
+  ChunkCounts counts;
+  std::vector<float> chunks;
+  MPI_Request request = MPI_REQUEST_NULL;
+  Sum(float* v, int64_t count, int size, int rank)
+      : values(v), n(count), counts(count, size, rank) {}
+#endif
+};
+
+RankOrderSums::RankOrderSums(RankGroup* ranks) : ranks_(ranks) {
+  CHECK(ranks->overlapped_sums_supported()) << "RankOrderSums needs MPI_THREAD_FUNNELED ranks";
+}
+
+RankOrderSums::~RankOrderSums() {
+  if (completed_ < started()) Abandon("gradient sums left in flight");
+}
+
+void RankOrderSums::Abandon(const std::string& reason) {
+  std::fprintf(stderr, "rank %d: %s (%d of %d gradient sums in flight): stopping every rank\n",
+               ranks_->rank(), reason.c_str(), started() - completed_, started());
+  std::fflush(stderr);
+  RankGroup::AbortAll(1);
+}
+
+void RankOrderSums::Check(int code, const char* what) {
+#if defined(SSLI_HAVE_MPI)
+  std::string error;
+  if (!ssli::solver::Check(code, what, &error)) Abandon(error);
+#else
+  (void)code;
+  (void)what;
+#endif
+}
+
+void RankOrderSums::Start(float* values, int64_t n) {
+#if defined(SSLI_HAVE_MPI)
+  ScopedTimer timer(&ranks_->communication_seconds_);
+  ScopedTimer sum_timer(&ranks_->gradient_sum_seconds_);
+  const int size = ranks_->size();
+  ranks_->bytes_sent_ += 2 * (n - n / size) * static_cast<int64_t>(sizeof(float));
+  sums_.push_back(std::make_unique<Sum>(values, n, size, ranks_->rank()));
+  Sum& s = *sums_.back();
+  s.chunks.resize(static_cast<size_t>(s.counts.mine) * size);
+  Check(MPI_Ialltoallv(values, s.counts.send_counts.data(), s.counts.send_offsets.data(), MPI_FLOAT,
+                       s.chunks.data(), s.counts.receive_counts.data(),
+                       s.counts.receive_offsets.data(), MPI_FLOAT, scatter_comm, &s.request),
+        "gradient reduce-scatter (MPI_Ialltoallv)");
+#else
+  (void)values;
+  (void)n;
+#endif
+}
+
+void RankOrderSums::Advance(Sum* sum, bool wait) {
+#if defined(SSLI_HAVE_MPI)
+  if (sum->phase == Sum::kScattering || sum->phase == Sum::kGathering) {
+    int done = 1;
+    if (wait) {
+      Check(MPI_Wait(&sum->request, MPI_STATUS_IGNORE), "gradient sum (MPI_Wait)");
+    } else {
+      Check(MPI_Test(&sum->request, &done, MPI_STATUS_IGNORE), "gradient sum (MPI_Test)");
+    }
+    if (done && sum->phase == Sum::kScattering) {
+      AddInRankOrder(sum->chunks, sum->counts.mine, ranks_->size(),
+                     sum->values + sum->counts.begin);
+      sum->chunks = {};
+      sum->phase = Sum::kScattered;
+    } else if (done) {
+      sum->phase = Sum::kDone;
+      ++completed_;
+    }
+  }
+  // All-gathers start in Start() order (see gather_comm).
+  while (next_gather_ < sums_.size() && sums_[next_gather_]->phase == Sum::kScattered) {
+    Sum& s = *sums_[next_gather_++];
+    Check(MPI_Iallgatherv(MPI_IN_PLACE, 0, MPI_DATATYPE_NULL, s.values, s.counts.send_counts.data(),
+                          s.counts.send_offsets.data(), MPI_FLOAT, gather_comm, &s.request),
+          "gradient all-gather (MPI_Iallgatherv)");
+    s.phase = Sum::kGathering;
+  }
+#else
+  (void)sum;
+  (void)wait;
+#endif
+}
+
+void RankOrderSums::Progress() {
+  if (completed_ == started()) return;
+  ScopedTimer timer(&ranks_->communication_seconds_);
+  ScopedTimer sum_timer(&ranks_->gradient_sum_seconds_);
+  for (const std::unique_ptr<Sum>& sum : sums_) {
+    if (sum->phase != Sum::kDone) Advance(sum.get(), /*wait=*/false);
+  }
+}
+
+void RankOrderSums::Finish() {
+  ScopedTimer timer(&ranks_->communication_seconds_);
+  ScopedTimer sum_timer(&ranks_->gradient_sum_seconds_);
+  for (const std::unique_ptr<Sum>& sum : sums_) {
+    while (sum->phase != Sum::kDone) Advance(sum.get(), /*wait=*/true);
+  }
 }
 
 std::string RanksAndThreads(int ranks, int threads) {

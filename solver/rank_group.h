@@ -27,6 +27,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -66,17 +67,77 @@ class RankGroup {
   // rank's `message`, prefixed "rank R: " when there are several ranks.
   bool ExchangeStatus(bool ok, std::string* message);
 
+  // Whether RankOrderSums may be used: several ranks, and MPI started with
+  // MPI_THREAD_FUNNELED or more (the sums' calls come from the main thread
+  // while other threads sweep; Init() asks for that level).
+  bool overlapped_sums_supported() const { return size_ > 1 && funneled_; }
+
   // Wall seconds spent inside the collectives above (waiting for the other
   // ranks included) and bytes this rank sent, since the start.
+  // (RankOrderSums: the time its calls block, not the time sums are in
+  // flight behind other work.)
   double communication_seconds() const { return communication_seconds_; }
   int64_t bytes_sent() const { return bytes_sent_; }
+  // The part of communication_seconds() spent summing gradients
+  // (SumInRankOrder and RankOrderSums): what the backward pass did not hide.
+  double gradient_sum_seconds() const { return gradient_sum_seconds_; }
 
  private:
-  RankGroup(int rank, int size) : rank_(rank), size_(size) {}
+  friend class RankOrderSums;
+  RankGroup(int rank, int size, bool funneled) : rank_(rank), size_(size), funneled_(funneled) {}
   int rank_ = 0;
   int size_ = 1;
+  bool funneled_ = false;
   double communication_seconds_ = 0;
+  double gradient_sum_seconds_ = 0;
   int64_t bytes_sent_ = 0;
+};
+
+// Several SumInRankOrder()s in flight at once, each as MPI-3 non-blocking
+// collectives (MPI_Ialltoallv, then MPI_Iallgatherv) with the same
+// arithmetic, so a sum overlaps with other work and gives the same bits.
+// Every rank must Start() the same sums (same lengths) in the same order;
+// the two phases run on two communicators of their own, each in Start()
+// order, so ranks whose sums complete at different times still match.
+// Progress() advances sums whose collective completed (MPI_Test) and never
+// blocks; call it often (the caller's thread, the one that called
+// RankGroup::Init). A failure (an MPI error, or Abandon()) while sums are
+// in flight stops every rank: the others would wait forever on this rank's
+// part, so it is printed and the job aborted (MPI_Abort).
+//
+//   RankOrderSums sums(&RankGroup::World());
+//   sums.Start(bucket0, n0);  ...  sums.Progress();  ...  sums.Start(bucket1, n1);
+//   sums.Finish();            // every bucket holds its rank-order sum
+class RankOrderSums {
+ public:
+  // ranks->overlapped_sums_supported() must hold.
+  explicit RankOrderSums(RankGroup* ranks);
+  // Abandon()s sums still in flight.
+  ~RankOrderSums();
+  RankOrderSums(const RankOrderSums&) = delete;
+  RankOrderSums& operator=(const RankOrderSums&) = delete;
+
+  // Starts summing values[0, n) across the ranks; values stay untouched by
+  // the caller until Finish().
+  void Start(float* values, int64_t n);
+  void Progress();
+  // Blocks until every started sum is complete.
+  void Finish();
+  // Prints "rank R: <reason>" and ends every rank of the job.
+  [[noreturn]] void Abandon(const std::string& reason);
+
+  int started() const { return static_cast<int>(sums_.size()); }
+  int completed() const { return completed_; }
+
+ private:
+  struct Sum;
+  void Check(int code, const char* what);
+  void Advance(Sum* sum, bool wait);
+
+  RankGroup* ranks_;
+  std::vector<std::unique_ptr<Sum>> sums_;
+  size_t next_gather_ = 0;  // the first sum whose all-gather is not started
+  int completed_ = 0;
 };
 
 // "2 ranks x 1 thread", the first line of a run's output and log.

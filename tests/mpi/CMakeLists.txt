@@ -27,7 +27,7 @@ if(NOT SSLI_HAVE_MPI OR NOT SSLI_MPIRUN)
   message(STATUS "MPI tests skipped (Open MPI or mpirun not found)")
   return()
 endif()
-foreach(case identity resume killed_rank bad_record)
+foreach(case identity buckets resume killed_rank bad_record)
   add_test(NAME mpi.train_${case}
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mpi_train_test.sh $<TARGET_FILE:ssli>
                    ${SHARD_CACHE} ${CMAKE_CURRENT_BINARY_DIR} ${case})
@@ -39,3 +39,14 @@ add_test(NAME mpi.eval_ranks
                  ${SHARD_CACHE} ${SHARD_MODEL} ${CMAKE_CURRENT_BINARY_DIR} eval_ranks)
 set_tests_properties(mpi.eval_ranks PROPERTIES
   FIXTURES_REQUIRED "train_labels;train_run" TIMEOUT 300 RUN_SERIAL TRUE)
+# The gradient sum overlapped with the backward sweep: bit-identical to the
+# sum after it for several bucket plans; a failure with sums in flight stops
+# every rank.
+add_executable(gradient_buckets_test gradient_buckets_test.cc)
+target_link_libraries(gradient_buckets_test PRIVATE ssli_solver ssli_nets)
+foreach(case identity abandon killed)
+  add_test(NAME mpi.gradient_buckets_${case}
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/gradient_buckets_test.sh
+                   $<TARGET_FILE:gradient_buckets_test> ${case})
+  set_tests_properties(mpi.gradient_buckets_${case} PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
+endforeach()

@@ -2,11 +2,14 @@
 # Data-parallel training under Open MPI (docs/cluster.md),
 # on the labeled real samples (5 map-free scenes, batches of 4).
 #
-#   mpi_train_test.sh SSLI CACHE WORKDIR identity|resume|killed_rank|bad_record
+#   mpi_train_test.sh SSLI CACHE WORKDIR identity|buckets|resume|killed_rank|bad_record
 #
 # identity     mpirun -np 2 (1 shard each) and one process with 2 shards:
 #              identical last.ckpt bytes after 10 steps; the replica check
 #              runs every step; the output names "2 ranks x 1 thread".
+#              (The gradient sum overlaps the backward pass, default buckets.)
+# buckets      the same with one bucket per parameter and with one bucket
+#              for the whole gradient (--gradient_bucket_bytes).
 # resume       5 steps in one process with 2 shards, then resumed to 10 under
 #              mpirun -np 2: last.ckpt identical to the uninterrupted run;
 #              then resumed again with 1 shard (another count) to 12 steps.
@@ -43,6 +46,18 @@ identity)
   diff <(strip "$WORK/$CASE/one/train_log.jsonl") <(strip "$RUN/train_log.jsonl") > /dev/null ||
     fail "train_log.jsonl differs beyond timings"
   echo "identical checkpoints after 10 steps: 2 ranks x 1 shard == 1 process x 2 shards"
+  ;;
+buckets)
+  "$SSLI" train --train="$CACHE" "${FLAGS[@]}" --out="$RUN" --shards=2 --max_steps=6 > /dev/null
+  mv "$RUN" "$WORK/$CASE/one"
+  for bytes in 1 1000000000; do
+    "${MPIRUN[@]}" "$SSLI" train --train="$CACHE" "${FLAGS[@]}" --out="$RUN" --max_steps=6 \
+      --gradient_bucket_bytes=$bytes > "$WORK/$CASE/two_$bytes.txt"
+    grep -q "COMPLETED, 6 iterations" "$WORK/$CASE/two_$bytes.txt" || fail "2-rank run did not complete"
+    cmp "$WORK/$CASE/one/last.ckpt" "$RUN/last.ckpt" || fail "last.ckpt differs with $bytes-byte buckets"
+    rm -rf "$RUN"
+  done
+  echo "identical checkpoints after 6 steps with 1-byte and 1 GB gradient buckets"
   ;;
 resume)
   "$SSLI" train --train="$CACHE" "${FLAGS[@]}" --out="$RUN" --shards=2 --max_steps=10 > /dev/null

@@ -376,6 +376,7 @@ bool WriteRunSummary(const std::string& path, const NetTrainingResult& result,
                {"logging", result.logging_seconds},
                {"communication", result.communication_seconds},
                {"gradient_sum", result.gradient_sum_seconds},
+               {"gradient_sum_hidden_fraction", result.hidden_sum_fraction},
                {"total", s.total_time_in_seconds}};
   j["last_validation"] = MetricsJson(result.last_validation);
   j["best_score"] = JsonNumber(result.best_score);
@@ -786,6 +787,7 @@ bool TrainNetwork(const NetTrainingOptions& o, NetTrainingResult* result, std::s
   result->scenes_per_second = ScenesPerSecond(result->summary);
   result->communication_seconds = ranks.communication_seconds() - communication_start;
   result->gradient_sum_seconds = ranks.gradient_sum_seconds() - gradient_sum_start;
+  result->hidden_sum_fraction = ranks.hidden_sum_fraction();
   result->bytes_sent = ranks.bytes_sent() - bytes_start;
   const bool reported =
       !root || (WriteSolverReport(o.run_dir + "/solver_report.txt",

@@ -162,6 +162,9 @@ struct NetTrainingResult {
   // The part of it that summed gradients and was not hidden behind the
   // backward pass (RankGroup::gradient_sum_seconds).
   double gradient_sum_seconds = 0;
+  // The fraction of the overlapped sums' floats already summed when the
+  // backward pass ended (RankGroup::hidden_sum_fraction).
+  double hidden_sum_fraction = 0;
   int64_t bytes_sent = 0;
   // Resume of a run that had already done every planned step: nothing was
   // trained or written; summary is empty.

@@ -369,6 +369,10 @@ void RankOrderSums::Finish() {
   ScopedTimer timer(&ranks_->communication_seconds_);
   ScopedTimer sum_timer(&ranks_->gradient_sum_seconds_);
   for (const std::unique_ptr<Sum>& sum : sums_) {
+    ranks_->overlapped_floats_ += sum->n;
+    if (sum->phase == Sum::kDone) ranks_->hidden_floats_ += sum->n;
+  }
+  for (const std::unique_ptr<Sum>& sum : sums_) {
     while (sum->phase != Sum::kDone) Advance(sum.get(), /*wait=*/true);
   }
 }

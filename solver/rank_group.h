@@ -81,6 +81,12 @@ class RankGroup {
   // The part of communication_seconds() spent summing gradients
   // (SumInRankOrder and RankOrderSums): what the backward pass did not hide.
   double gradient_sum_seconds() const { return gradient_sum_seconds_; }
+  // Of the floats RankOrderSums summed, the fraction whose sums were complete
+  // when Finish() was called, i.e. hidden behind the caller's work (0 when
+  // none ran).
+  double hidden_sum_fraction() const {
+    return overlapped_floats_ > 0 ? static_cast<double>(hidden_floats_) / overlapped_floats_ : 0.0;
+  }
 
  private:
   friend class RankOrderSums;
@@ -91,6 +97,8 @@ class RankGroup {
   double communication_seconds_ = 0;
   double gradient_sum_seconds_ = 0;
   int64_t bytes_sent_ = 0;
+  int64_t overlapped_floats_ = 0;
+  int64_t hidden_floats_ = 0;
 };
 
 // Several SumInRankOrder()s in flight at once, each as MPI-3 non-blocking

@@ -117,13 +117,13 @@ struct StepResult {
 
 StepResult RunStep(RankGroup* ranks, const nets::SsliNet& net, int threads, int64_t bucket_bytes) {
   using nets::Var;
-  std::vector<SceneTensors> scenes;
+  std::vector<io::SceneTensors> scenes;
   for (int i = 0; i < 4; ++i) {
     scenes.push_back(nets::test::SmallScene(2 + i % 3, 30, 40 + 10 * ranks->rank() + i));
   }
-  std::vector<const SceneTensors*> ptrs;
+  std::vector<const io::SceneTensors*> ptrs;
   std::vector<std::vector<nets::ActorPair>> pairs;
-  for (const SceneTensors& s : scenes) {
+  for (const io::SceneTensors& s : scenes) {
     ptrs.push_back(&s);
     pairs.emplace_back();
     for (int j = 1; j < s.num_actors(); ++j) pairs.back().push_back({0, j});

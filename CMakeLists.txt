@@ -33,20 +33,25 @@ include(cmake/SsliLibrary.cmake)
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
-# scripts/sanitize: io/ (every reader of untrusted files) and its tests under
-# AddressSanitizer + UBSan, plus the libFuzzer targets of tests/fuzz (clang;
-# docs/reliability.md). Only io/ is configured: it fits the CI budget.
-option(SSLI_SANITIZE "ASan+UBSan build of io/ and its tests, with libFuzzer targets (clang)" OFF)
+# scripts/sanitize: the whole tree and its tests under AddressSanitizer +
+# UBSan (clang, -fno-sanitize-recover=undefined: any report fails its test),
+# plus the libFuzzer targets of tests/fuzz; no benchmarks (docs/reliability.md
+# lists what runs and what is excluded, tests/fuzz/README.md the targets).
+option(SSLI_SANITIZE "ASan+UBSan build of the whole tree and its tests, with libFuzzer targets (clang)" OFF)
 if(SSLI_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
-                      -fno-omit-frame-pointer -fsanitize=fuzzer-no-link)
-  add_link_options(-fsanitize=address,undefined)
-  add_subdirectory(io)
-  enable_testing()
-  include(GoogleTest)
-  add_subdirectory(tests/io)
-  add_subdirectory(tests/fuzz)
-  return()
+                      -fno-omit-frame-pointer)
+  # The shared ASan runtime, found through an rpath: the Python module
+  # (python/) loads into an uninstrumented /usr/bin/python3, which must
+  # LD_PRELOAD that runtime, and the `ssli` it runs inherits the preload; a
+  # statically linked runtime would then be a second, incompatible one.
+  execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libclang_rt.asan-x86_64.so
+                  OUTPUT_VARIABLE SSLI_ASAN_RUNTIME OUTPUT_STRIP_TRAILING_WHITESPACE)
+  get_filename_component(asan_runtime_dir ${SSLI_ASAN_RUNTIME} DIRECTORY)
+  add_link_options(-fsanitize=address,undefined -shared-libasan
+                   -Wl,-rpath,${asan_runtime_dir})
+  # No link-time optimisation (pybind11 would add thin LTO to the module).
+  set(CMAKE_INTERPROCEDURAL_OPTIMIZATION OFF)
 endif()
 
 add_subdirectory(io)
@@ -62,4 +67,6 @@ add_subdirectory(python)
 
 enable_testing()
 add_subdirectory(tests)
-add_subdirectory(bench)
+if(NOT SSLI_SANITIZE)
+  add_subdirectory(bench)
+endif()

@@ -10,6 +10,10 @@ add_subdirectory(study)
 add_subdirectory(tools)
 add_subdirectory(python)
 add_subdirectory(mpi)
+# libFuzzer targets: clang sanitizer builds only (scripts/sanitize).
+if(SSLI_SANITIZE)
+  add_subdirectory(fuzz)
+endif()
 
 # The tree is formatted as .clang-format says (docs/design.md, code style):
 # scripts/check_format names each file and line that would change.

@@ -5,6 +5,9 @@
 #   fuzz.<name>.run     a fixed-time run (SSLI_FUZZ_SECONDS, default 30) from
 #                       that corpus, new inputs going to a scratch directory.
 set(SSLI_FUZZ_SECONDS 30 CACHE STRING "seconds per fuzz target in ctest")
+# Coverage feedback for the fuzzed code only: io/ and the targets' own
+# sources. The rest of the tree runs under ASan+UBSan without it (faster).
+target_compile_options(ssli_io PRIVATE -fsanitize=fuzzer-no-link)
 # name:reader source ("-": in ssli_io)[:extra corpus directory...]. The
 # checkpoint and predictions readers need only io/, so their one source
 # file is compiled in rather than their whole library. The real fixtures
@@ -25,6 +28,7 @@ foreach(entry ${fuzz_targets})
     add_executable(${name} ${name}.cc ${PROJECT_SOURCE_DIR}/${reader})
   endif()
   target_link_libraries(${name} PRIVATE ssli_io)
+  target_compile_options(${name} PRIVATE -fsanitize=fuzzer-no-link)
   target_link_options(${name} PRIVATE -fsanitize=fuzzer)
   set(corpus ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name})
   list(JOIN parts "' '" extra)

@@ -8,6 +8,11 @@ set(python_test_env
   "SSLI_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
   "OMP_NUM_THREADS=1"
   "PYTHONDONTWRITEBYTECODE=1")
+# Sanitizer build: the instrumented module needs the ASan runtime loaded
+# first into the uninstrumented interpreter (top-level CMakeLists.txt).
+if(SSLI_SANITIZE)
+  list(APPEND python_test_env "LD_PRELOAD=${SSLI_ASAN_RUNTIME}")
+endif()
 file(GLOB python_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.py)
 foreach(test_file ${python_tests})
   get_filename_component(name ${test_file} NAME_WE)

@@ -311,7 +311,8 @@ void BuildCsr(Tape<T>* tape, int num_nodes, const std::vector<int32_t>& keys,
   for (int64_t e = 0; e < n; ++e) ++offsets[keys[e] + 1];
   for (int k = 0; k < num_nodes; ++k) offsets[k + 1] += offsets[k];
   int32_t* fill = tape->template Scratch<int32_t>(0, num_nodes);
-  std::memcpy(fill, offsets, sizeof(int32_t) * num_nodes);
+  // Not memcpy: with no nodes `fill` is null, which memcpy may not be given.
+  std::copy_n(offsets, num_nodes, fill);
   for (int64_t e = 0; e < n; ++e) grouped[fill[keys[e]]++] = values[e];
   *offsets_out = offsets;
   *values_out = grouped;

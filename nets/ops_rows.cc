@@ -1,5 +1,6 @@
 #include "nets/ops_rows.h"
 
+#include <algorithm>
 #include <cstring>
 
 #include "nets/kernels/kernels.h"
@@ -155,7 +156,8 @@ RowIndex MakeRowIndex(Tape<T>* tape, std::span<const int32_t> index, int num_row
   for (int k = 0; k < num_rows; ++k) offsets[k + 1] += offsets[k];
   // Counting sort keeps positions ascending within each row.
   int32_t* fill = tape->template Scratch<int32_t>(0, num_rows);
-  std::memcpy(fill, offsets, sizeof(int32_t) * num_rows);
+  // Not memcpy: with no rows `fill` is null, which memcpy may not be given.
+  std::copy_n(offsets, num_rows, fill);
   for (int64_t i = 0; i < r.size; ++i) positions[fill[idx[i]]++] = static_cast<int32_t>(i);
   r.index = idx;
   r.inverse_offsets = offsets;

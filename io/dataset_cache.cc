@@ -267,7 +267,8 @@ bool DatasetCacheReader::Open(const std::string& path, std::string* error) {
   std::memcpy(table.data() + n * 8, &n, 8);
   if (Crc32(table) != crc) return fail("corrupted footer (checksum mismatch)");
   offsets_.resize(n);
-  std::memcpy(offsets_.data(), table.data(), n * 8);
+  // An empty cache has no offsets: memcpy may not be given their null data().
+  if (n > 0) std::memcpy(offsets_.data(), table.data(), n * 8);
   uint64_t expect = records_begin;
   for (uint64_t i = 0; i < n; ++i) {
     if (offsets_[i] != expect && offsets_[i] < expect) return fail("corrupted record table");

@@ -105,6 +105,20 @@ TEST(DatasetCacheTest, RoundTripIsExact) {
   }
 }
 
+TEST(DatasetCacheTest, CacheWithoutRecordsOpensEmpty) {
+  // No records: an empty offset table, read without touching its data
+  // (a null pointer; the sanitizer build checks that).
+  const std::string path = TempDir("no_records") + "/x.cache";
+  DatasetCacheWriter writer;
+  std::string error;
+  ASSERT_TRUE(writer.Open(path, "{}", &error)) << error;
+  ASSERT_TRUE(writer.Finish(&error)) << error;
+  DatasetCacheReader reader;
+  ASSERT_TRUE(reader.Open(path, &error)) << error;
+  EXPECT_EQ(reader.size(), 0);
+  EXPECT_EQ(reader.metadata(), "{}");
+}
+
 TEST(DatasetCacheTest, UnfinishedWriterLeavesOldFileIntact) {
   const std::string path = TempDir("atomic") + "/x.cache";
   std::string write_error;

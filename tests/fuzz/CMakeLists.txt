@@ -29,7 +29,9 @@ foreach(entry ${fuzz_targets})
   endif()
   target_link_libraries(${name} PRIVATE ssli_io)
   target_compile_options(${name} PRIVATE -fsanitize=fuzzer-no-link)
-  target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+  # The static ASan runtime: libFuzzer's link order would not put the shared
+  # one first, and no uninstrumented program loads these targets.
+  target_link_options(${name} PRIVATE -fsanitize=fuzzer -static-libsan)
   set(corpus ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name})
   list(JOIN parts "' '" extra)
   if(extra)

@@ -22,20 +22,20 @@
 namespace ssli {
 namespace {
 
-std::vector<CamTrajectory> RandomScene(int n, double half_width, uint32_t seed) {
+std::vector<metrics::CamTrajectory> RandomScene(int n, double half_width, uint32_t seed) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> pos(-half_width, half_width);
   std::uniform_real_distribution<double> angle(-M_PI, M_PI);
   std::uniform_real_distribution<double> speed(0.0, 15.0);
   std::uniform_real_distribution<double> drift(-1.5, 1.5);
   std::bernoulli_distribution missing(0.05);
-  std::vector<CamTrajectory> agents(n);
-  for (CamTrajectory& a : agents) {
+  std::vector<metrics::CamTrajectory> agents(n);
+  for (metrics::CamTrajectory& a : agents) {
     const Eigen::Vector2d start(pos(rng), pos(rng));
     const double h = angle(rng), v = speed(rng);
     const Eigen::Vector2d vel(v * std::cos(h), v * std::sin(h));
     const Eigen::Vector2d end_drift(drift(rng), drift(rng));
-    for (int k = 1; k <= kFutureSteps; ++k) {
+    for (int k = 1; k <= io::kFutureSteps; ++k) {
       a.truth[k - 1] = start + 0.1 * k * vel;
       a.predicted[k - 1] = a.truth[k - 1] + end_drift * (k / 30.0);
       a.truth_valid[k - 1] = !missing(rng);
@@ -44,10 +44,10 @@ std::vector<CamTrajectory> RandomScene(int n, double half_width, uint32_t seed) 
   return agents;
 }
 
-void CheckAgreement(const std::vector<CamTrajectory>& agents) {
-  std::vector<CamEvent> fcl_events, brute_events;
-  CountCamEvents(agents, CamOptions(), &fcl_events);
-  CountCamEventsBruteForce(agents, CamOptions(), &brute_events);
+void CheckAgreement(const std::vector<metrics::CamTrajectory>& agents) {
+  std::vector<metrics::CamEvent> fcl_events, brute_events;
+  metrics::CountCamEvents(agents, metrics::CamOptions(), &fcl_events);
+  metrics::CountCamEventsBruteForce(agents, metrics::CamOptions(), &brute_events);
   if (fcl_events != brute_events) {
     std::cerr << "cam_bench: FCL and brute force disagree\n";
     std::abort();
@@ -58,12 +58,12 @@ template <bool kFcl>
 void BM_Cam(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   const double half_width = state.range(1) ? 50.0 : 100.0;
-  const std::vector<CamTrajectory> agents = RandomScene(n, half_width, 7u + n);
+  const std::vector<metrics::CamTrajectory> agents = RandomScene(n, half_width, 7u + n);
   CheckAgreement(agents);
   int events = 0;
   for (auto _ : state) {
-    events = kFcl ? CountCamEvents(agents, CamOptions(), nullptr)
-                  : CountCamEventsBruteForce(agents, CamOptions(), nullptr);
+    events = kFcl ? metrics::CountCamEvents(agents, metrics::CamOptions(), nullptr)
+                  : metrics::CountCamEventsBruteForce(agents, metrics::CamOptions(), nullptr);
     benchmark::DoNotOptimize(events);
   }
   state.counters["events"] = events;

@@ -93,9 +93,9 @@ int ReadPhase(const Flags& flags) {
   const double rss_before = StatusMiB("VmRSS");
   auto start = std::chrono::steady_clock::now();
   double cpu = CpuSeconds();
-  VectorMap map;
+  io::VectorMap map;
   std::string error;
-  CHECK(ReadVectorMapXml(flags.xml, &map, &error)) << error;
+  CHECK(io::ReadVectorMapXml(flags.xml, &map, &error)) << error;
   const double read_s = SecondsSince(start), read_cpu = CpuSeconds() - cpu;
   const double hwm_read = StatusMiB("VmHWM");
   start = std::chrono::steady_clock::now();
@@ -106,25 +106,26 @@ int ReadPhase(const Flags& flags) {
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> center(100.0, flags.city_size - 100.0),
       heading(-M_PI, M_PI);
-  std::vector<TargetFrame> frames;
+  std::vector<io::TargetFrame> frames;
   for (int i = 0; i < flags.scenes; ++i)
-    frames.push_back(TargetFrame::FromOriginAndHeading({center(rng), center(rng)}, heading(rng)));
+    frames.push_back(
+        io::TargetFrame::FromOriginAndHeading({center(rng), center(rng)}, heading(rng)));
   std::vector<int> hits;
   long long lanes_hit = 0;
   start = std::chrono::steady_clock::now();
   cpu = CpuSeconds();
-  for (const TargetFrame& f : frames) {
+  for (const io::TargetFrame& f : frames) {
     const Eigen::Vector2d half(100.0, 100.0);
-    map.LanesInBox(Box2d{f.origin - half, f.origin + half}, &hits);
+    map.LanesInBox(io::Box2d{f.origin - half, f.origin + half}, &hits);
     lanes_hit += static_cast<long long>(hits.size());
   }
   const double box_s = SecondsSince(start), box_cpu = CpuSeconds() - cpu;
   long long nodes = 0;
-  LaneGraph graph;
+  io::LaneGraph graph;
   start = std::chrono::steady_clock::now();
   cpu = CpuSeconds();
-  for (const TargetFrame& f : frames) {
-    BuildLaneGraph(map, f, LaneGraphOptions{}, &graph);
+  for (const io::TargetFrame& f : frames) {
+    io::BuildLaneGraph(map, f, io::LaneGraphOptions{}, &graph);
     nodes += graph.num_nodes();
   }
   const double graph_s = SecondsSince(start), graph_cpu = CpuSeconds() - cpu;
@@ -157,7 +158,7 @@ int Main(int argc, char** argv) {
                               .string();
   {
     std::string error;
-    CHECK(WriteVectorMapXml(bench::RandomCityMap(flags.lanes, flags.city_size, 1), xml, &error))
+    CHECK(io::WriteVectorMapXml(bench::RandomCityMap(flags.lanes, flags.city_size, 1), xml, &error))
         << error;
   }
   const std::string command = std::string(argv[0]) + " --phase=read --xml=" + xml +

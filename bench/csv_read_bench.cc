@@ -48,14 +48,14 @@ void BM_ReadArgoverseCsv(benchmark::State& state) {
   size_t bytes = 0;
   for (const std::string& path : paths) {
     std::string text, error;
-    if (!ReadTextFile(path, &text, &error)) return state.SkipWithError(error.c_str());
+    if (!io::ReadTextFile(path, &text, &error)) return state.SkipWithError(error.c_str());
     bytes += text.size();
   }
-  Scene scene;
+  io::Scene scene;
   std::string error;
   for (auto _ : state) {
     for (const std::string& path : paths) {
-      if (!ReadArgoverseCsv(path, &scene, &error)) return state.SkipWithError(error.c_str());
+      if (!io::ReadArgoverseCsv(path, &scene, &error)) return state.SkipWithError(error.c_str());
       benchmark::DoNotOptimize(scene.tracks.data());
     }
   }
@@ -69,14 +69,14 @@ void BM_ParseArgoverseCsv(benchmark::State& state) {
   size_t bytes = 0;
   for (size_t i = 0; i < paths.size(); ++i) {
     std::string error;
-    if (!ReadTextFile(paths[i], &texts[i], &error)) return state.SkipWithError(error.c_str());
+    if (!io::ReadTextFile(paths[i], &texts[i], &error)) return state.SkipWithError(error.c_str());
     bytes += texts[i].size();
   }
-  Scene scene;
+  io::Scene scene;
   std::string error;
   for (auto _ : state) {
     for (size_t i = 0; i < texts.size(); ++i) {
-      if (!ParseArgoverseCsv(texts[i], paths[i], &scene, &error)) {
+      if (!io::ParseArgoverseCsv(texts[i], paths[i], &scene, &error)) {
         return state.SkipWithError(error.c_str());
       }
       benchmark::DoNotOptimize(scene.tracks.data());

@@ -32,8 +32,8 @@ namespace ssli {
 namespace {
 
 struct SyntheticScene {
-  CachedScene cached;
-  std::vector<TrackPrediction> tracks;  // every actor, 6 modes
+  io::CachedScene cached;
+  std::vector<metrics::TrackPrediction> tracks;  // every actor, 6 modes
 };
 
 std::string TrackId(int i) {
@@ -47,57 +47,57 @@ SyntheticScene MakeScene(const std::string& name, int n, uint32_t seed) {
   std::uniform_real_distribution<double> pos(-100.0, 100.0), angle(-M_PI, M_PI), speed(0.0, 15.0),
       drift(-3.0, 3.0);
   SyntheticScene s;
-  SceneTensors& t = s.cached.tensors;
+  io::SceneTensors& t = s.cached.tensors;
   t.name = name;
   t.city = "SUMO_GRID";
-  t.frame = TargetFrame::FromOriginAndHeading({2345.678, 1234.567}, angle(rng));
-  t.past = MatrixXfR::Zero(n, kPastChannels * 20);
-  t.ctrs = MatrixXfR::Zero(n, 2);
-  t.future = MatrixXfR::Zero(n, 2 * kFutureSteps);
-  t.future_valid = MatrixXfR::Ones(n, kFutureSteps);
+  t.frame = io::TargetFrame::FromOriginAndHeading({2345.678, 1234.567}, angle(rng));
+  t.past = io::MatrixXfR::Zero(n, io::kPastChannels * 20);
+  t.ctrs = io::MatrixXfR::Zero(n, 2);
+  t.future = io::MatrixXfR::Zero(n, 2 * io::kFutureSteps);
+  t.future_valid = io::MatrixXfR::Ones(n, io::kFutureSteps);
   for (int a = 0; a < n; ++a) {
     t.track_id.push_back(TrackId(a));
-    t.agent_class.push_back(AgentClass::kCar);
-    t.object_type.push_back(a == 0 ? ObjectType::kAgent : ObjectType::kOthers);
+    t.agent_class.push_back(io::AgentClass::kCar);
+    t.object_type.push_back(a == 0 ? io::ObjectType::kAgent : io::ObjectType::kOthers);
     const Eigen::Vector2d start =
         a == 0 ? Eigen::Vector2d::Zero() : Eigen::Vector2d(pos(rng), pos(rng));
     const double h = angle(rng), v = speed(rng);
     const Eigen::Vector2d vel(v * std::cos(h), v * std::sin(h));
     t.ctrs.row(a) = start.cast<float>().transpose();
-    TrackPrediction p;
+    metrics::TrackPrediction p;
     p.scene = name;
     p.track = t.track_id.back();
     for (int m = 0; m < 6; ++m) p.modes.emplace_back();
-    for (int k = 1; k <= kFutureSteps; ++k) {
+    for (int k = 1; k <= io::kFutureSteps; ++k) {
       const Eigen::Vector2d frame_xy = start + 0.1 * k * vel;
       t.future(a, 2 * (k - 1)) = static_cast<float>(frame_xy.x());
       t.future(a, 2 * (k - 1) + 1) = static_cast<float>(frame_xy.y());
     }
     for (int m = 0; m < 6; ++m) {
       const Eigen::Vector2d end_drift(drift(rng), drift(rng));
-      for (int k = 1; k <= kFutureSteps; ++k)
+      for (int k = 1; k <= io::kFutureSteps; ++k)
         p.modes[m][k - 1] = t.frame.ToCity(start + 0.1 * k * vel + end_drift * (k / 30.0));
     }
     p.probabilities = {0.3, 0.2, 0.2, 0.1, 0.1, 0.1};
     s.tracks.push_back(std::move(p));
   }
-  InteractionSection labels;
+  interact::InteractionSection labels;
   for (int j = 1; j < std::min(n, 3); ++j) {
-    InteractionPair pair;
+    interact::InteractionPair pair;
     pair.actor = j;
     pair.kept = true;
-    pair.labels[PretextTask::kTypeOfInteraction].valid = true;
-    pair.labels[PretextTask::kTypeOfInteraction].value =
-        static_cast<int>(j == 1 ? Interaction::kCloseLead : Interaction::kWeak);
+    pair.labels[interact::PretextTask::kTypeOfInteraction].valid = true;
+    pair.labels[interact::PretextTask::kTypeOfInteraction].value =
+        static_cast<int>(j == 1 ? interact::Interaction::kCloseLead : interact::Interaction::kWeak);
     labels.pairs.push_back(pair);
   }
   labels.interactive = !labels.pairs.empty();
-  s.cached.sections[kSectionInteractionLabels] = EncodeInteractionSection(labels);
+  s.cached.sections[io::kSectionInteractionLabels] = interact::EncodeInteractionSection(labels);
   return s;
 }
 
-std::vector<RowPrediction> Rows(const SyntheticScene& s) {
-  std::vector<RowPrediction> rows(s.tracks.size());
+std::vector<metrics::RowPrediction> Rows(const SyntheticScene& s) {
+  std::vector<metrics::RowPrediction> rows(s.tracks.size());
   for (size_t r = 0; r < rows.size(); ++r) {
     rows[r].modes = s.tracks[r].modes;
     rows[r].probabilities = s.tracks[r].probabilities;
@@ -107,14 +107,15 @@ std::vector<RowPrediction> Rows(const SyntheticScene& s) {
 
 void BM_EvaluateCachedScene(benchmark::State& state) {
   const SyntheticScene s = MakeScene("1", static_cast<int>(state.range(0)), 7);
-  CachedSceneTruth truth;
+  metrics::CachedSceneTruth truth;
   std::string error;
-  CHECK(ReadCachedSceneTruth(s.cached, &truth, &error)) << error;
+  CHECK(metrics::ReadCachedSceneTruth(s.cached, &truth, &error)) << error;
   for (auto _ : state) {
-    CachedSceneTruth t;
-    CHECK(ReadCachedSceneTruth(s.cached, &t, &error));
-    CachedSceneEvaluation result;
-    CHECK(EvaluateCachedScene(t, Rows(s), SceneMetricsOptions(), &result, &error)) << error;
+    metrics::CachedSceneTruth t;
+    CHECK(metrics::ReadCachedSceneTruth(s.cached, &t, &error));
+    metrics::CachedSceneEvaluation result;
+    CHECK(metrics::EvaluateCachedScene(t, Rows(s), metrics::SceneMetricsOptions(), &result, &error))
+        << error;
     benchmark::DoNotOptimize(result.metrics.cam_6);
   }
   state.SetItemsProcessed(state.iterations());
@@ -126,7 +127,7 @@ void BM_AppendPredictionRows(benchmark::State& state) {
   std::string rows, error;
   for (auto _ : state) {
     rows.clear();
-    CHECK(AppendPredictionRows(s.tracks, &rows, &error)) << error;
+    CHECK(metrics::AppendPredictionRows(s.tracks, &rows, &error)) << error;
     benchmark::DoNotOptimize(rows.data());
   }
   state.SetItemsProcessed(state.iterations());
@@ -153,7 +154,7 @@ std::string CachePath() {
     const std::string p = (std::filesystem::temp_directory_path() /
                            ("ssli_eval_bench_" + std::to_string(::getpid()) + ".cache"))
                               .string();
-    DatasetCacheWriter writer;
+    io::DatasetCacheWriter writer;
     std::string error;
     CHECK(writer.Open(p, "{}", &error)) << error;
     for (const SyntheticScene& s : Scenes()) CHECK(writer.Append(s.cached, &error)) << error;
@@ -167,23 +168,23 @@ void BM_CacheEvaluationRun(benchmark::State& state) {
   const std::string cache = CachePath();
   const std::string out = cache + ".out";
   // Rounds of 64 scenes, as `ssli eval --model` hands them over.
-  std::vector<std::vector<RecordPredictions>> rounds;
+  std::vector<std::vector<metrics::RecordPredictions>> rounds;
   for (int i = 0; i < kScenes; ++i) {
     if (i % 64 == 0) rounds.emplace_back();
     rounds.back().push_back({i, Scenes()[i].tracks});
   }
   for (auto _ : state) {
-    EvalOptions options;
+    metrics::EvalOptions options;
     options.cache_path = cache;
     options.out_dir = out;
     options.threads = static_cast<int>(state.range(0));
     options.write_predictions = state.range(1) != 0;
     options.progress = false;
-    CacheEvaluation evaluation;
-    EvalSummary summary;
+    metrics::CacheEvaluation evaluation;
+    metrics::EvalSummary summary;
     std::string error;
     CHECK(evaluation.Open(options, &error)) << error;
-    for (const std::vector<RecordPredictions>& round : rounds)
+    for (const std::vector<metrics::RecordPredictions>& round : rounds)
       CHECK(evaluation.AddScenes(round, &error)) << error;
     CHECK(evaluation.Finish(&summary, &error)) << error;
     CHECK_EQ(summary.report.scenes, kScenes);

@@ -35,25 +35,25 @@ std::string EnvOr(const char* name, const std::string& fallback) {
 }
 
 struct Corpus {
-  std::vector<Scene> scenes;
-  std::vector<const VectorMap*> maps;
-  std::vector<TargetFrame> frames;
-  MapCatalog catalog;
+  std::vector<io::Scene> scenes;
+  std::vector<const io::VectorMap*> maps;
+  std::vector<io::TargetFrame> frames;
+  io::MapCatalog catalog;
   double agents_per_scene = 0;
   Corpus() {
     const std::string fixture = std::string(SSLI_SOURCE_DIR) + "/tests/data/sumo_fixture";
     const std::string dir = EnvOr("SSLI_BENCH_SCENES", fixture + "/train");
     const std::string map_dir = EnvOr("SSLI_BENCH_MAPS", fixture + "/maps");
     std::string error;
-    const std::vector<std::string> paths = ListSceneFiles(dir, &error);
+    const std::vector<std::string> paths = io::ListSceneFiles(dir, &error);
     CHECK(!paths.empty()) << error << " (set SSLI_BENCH_SCENES / SSLI_BENCH_MAPS)";
     CHECK(catalog.Open(map_dir, &error)) << error;
     for (const std::string& p : paths) {
-      Scene s;
-      TargetFrame frame;
-      const VectorMap* map = nullptr;
-      if (!ReadArgoverseCsv(p, &s, &error) || !catalog.ForCity(s.city, &map, &error) ||
-          !ComputeTargetFrame(s, FrameMode::kRobust, &frame, &error)) {
+      io::Scene s;
+      io::TargetFrame frame;
+      const io::VectorMap* map = nullptr;
+      if (!io::ReadArgoverseCsv(p, &s, &error) || !catalog.ForCity(s.city, &map, &error) ||
+          !io::ComputeTargetFrame(s, io::FrameMode::kRobust, &frame, &error)) {
         continue;
       }
       agents_per_scene += s.tracks.size();
@@ -87,11 +87,12 @@ void BM_LabelScene(benchmark::State& state) {
   Corpus& c = GetCorpus();
   size_t i = state.thread_index(), candidates = 0, smoothed = 0;
   std::string error;
-  SceneLabels labels;
+  interact::SceneLabels labels;
   for (auto _ : state) {
     const size_t k = i % c.scenes.size();
     i += state.threads();
-    CHECK(LabelScene(c.scenes[k], c.maps[k], LabelOptions(), &labels, &error)) << error;
+    CHECK(interact::LabelScene(c.scenes[k], c.maps[k], interact::LabelOptions(), &labels, &error))
+        << error;
     candidates += labels.candidates.size();
     smoothed += labels.smoothed.size();
   }
@@ -103,11 +104,12 @@ void BM_LabelSceneInFrame(benchmark::State& state) {
   Corpus& c = GetCorpus();
   size_t i = state.thread_index(), candidates = 0, smoothed = 0;
   std::string error;
-  SceneLabels labels;
+  interact::SceneLabels labels;
   for (auto _ : state) {
     const size_t k = i % c.scenes.size();
     i += state.threads();
-    CHECK(LabelSceneInFrame(c.scenes[k], c.maps[k], c.frames[k], LabelOptions(), &labels, &error))
+    CHECK(interact::LabelSceneInFrame(c.scenes[k], c.maps[k], c.frames[k], interact::LabelOptions(),
+                                      &labels, &error))
         << error;
     candidates += labels.candidates.size();
     smoothed += labels.smoothed.size();
@@ -123,14 +125,15 @@ BENCHMARK(BM_LabelSceneInFrame)
 // Map-free, exact distances for every candidate (the --dump_pairs setting).
 void BM_LabelSceneMapFreeExact(benchmark::State& state) {
   Corpus& c = GetCorpus();
-  LabelOptions options;
+  interact::LabelOptions options;
   options.exact_far_distances = true;
   size_t i = 0, candidates = 0, smoothed = 0;
   std::string error;
-  SceneLabels labels;
+  interact::SceneLabels labels;
   for (auto _ : state) {
     const size_t k = i++ % c.scenes.size();
-    CHECK(LabelSceneInFrame(c.scenes[k], nullptr, c.frames[k], options, &labels, &error)) << error;
+    CHECK(interact::LabelSceneInFrame(c.scenes[k], nullptr, c.frames[k], options, &labels, &error))
+        << error;
     candidates += labels.candidates.size();
     smoothed += labels.smoothed.size();
   }
@@ -144,16 +147,16 @@ BENCHMARK(BM_LabelSceneMapFreeExact)->Unit(benchmark::kMicrosecond)->UseRealTime
 // for every candidate (no use of the broad-phase's pruning).
 void BM_StageShares(benchmark::State& state) {
   Corpus& c = GetCorpus();
-  LabelOptions options;
+  interact::LabelOptions options;
   options.profile = true;
   options.exact_far_distances = state.range(0) == 1;
   std::string error;
-  SceneLabels labels;
-  LabelProfile total;
+  interact::SceneLabels labels;
+  interact::LabelProfile total;
   for (auto _ : state) {
     for (size_t k = 0; k < c.scenes.size(); ++k) {
-      CHECK(LabelScene(c.scenes[k], c.maps[k], options, &labels, &error)) << error;
-      const LabelProfile& p = labels.profile;
+      CHECK(interact::LabelScene(c.scenes[k], c.maps[k], options, &labels, &error)) << error;
+      const interact::LabelProfile& p = labels.profile;
       total.frame += p.frame;
       total.smoothing += p.smoothing;
       total.candidates += p.candidates;
@@ -181,30 +184,30 @@ BENCHMARK(BM_StageShares)->Unit(benchmark::kMillisecond)->Iterations(3)->Arg(0)-
 // broad-phase, then exact only for its hits (what LabelScene does).
 void BM_DistanceStep(benchmark::State& state) {
   Corpus& c = GetCorpus();
-  std::vector<FutureTrajectory> targets;
-  std::vector<std::vector<FutureTrajectory>> others(c.scenes.size());
+  std::vector<interact::FutureTrajectory> targets;
+  std::vector<std::vector<interact::FutureTrajectory>> others(c.scenes.size());
   for (size_t k = 0; k < c.scenes.size(); ++k) {
-    targets.push_back(FutureTrajectory::FromTrack(c.scenes[k].target()));
+    targets.push_back(interact::FutureTrajectory::FromTrack(c.scenes[k].target()));
     for (int i = 0; i < static_cast<int>(c.scenes[k].tracks.size()); ++i)
-      if (i != c.scenes[k].target_index && c.scenes[k].tracks[i].valid[kNowStep])
-        others[k].push_back(FutureTrajectory::FromTrack(c.scenes[k].tracks[i]));
+      if (i != c.scenes[k].target_index && c.scenes[k].tracks[i].valid[io::kNowStep])
+        others[k].push_back(interact::FutureTrajectory::FromTrack(c.scenes[k].tracks[i]));
   }
   const bool broad = state.range(0) == 1;
   size_t k = 0, interacting = 0;
   std::vector<int> hits;
-  std::vector<const FutureTrajectory*> pointers;
+  std::vector<const interact::FutureTrajectory*> pointers;
   for (auto _ : state) {
     const size_t s = k++ % c.scenes.size();
     if (broad) {
       pointers.clear();
-      for (const FutureTrajectory& f : others[s]) pointers.push_back(&f);
-      FutureBroadPhase broad_phase(pointers, 5.0);
+      for (const interact::FutureTrajectory& f : others[s]) pointers.push_back(&f);
+      interact::FutureBroadPhase broad_phase(pointers, 5.0);
       broad_phase.Near(targets[s], &hits);
       for (int h : hits)
-        interacting += FindClosestApproach(targets[s], others[s][h]).distance < 5.0;
+        interacting += interact::FindClosestApproach(targets[s], others[s][h]).distance < 5.0;
     } else {
-      for (const FutureTrajectory& f : others[s])
-        interacting += FindClosestApproach(targets[s], f).distance < 5.0;
+      for (const interact::FutureTrajectory& f : others[s])
+        interacting += interact::FindClosestApproach(targets[s], f).distance < 5.0;
     }
   }
   state.counters["interacting"] = double(interacting) / state.iterations();

@@ -27,39 +27,39 @@ constexpr int kNumLanes = 10000;
 constexpr double kCitySize = 5000.0;
 constexpr double kQueryHalfSize = 100.0;
 
-VectorMap RandomCityMap(int num_lanes, uint64_t seed) {
+io::VectorMap RandomCityMap(int num_lanes, uint64_t seed) {
   return bench::RandomCityMap(num_lanes, kCitySize, seed);
 }
 
-const VectorMap& UnindexedCity() {
-  static const VectorMap* map = new VectorMap(RandomCityMap(kNumLanes, 1));
+const io::VectorMap& UnindexedCity() {
+  static const io::VectorMap* map = new io::VectorMap(RandomCityMap(kNumLanes, 1));
   return *map;
 }
 
-const VectorMap& IndexedCity() {
-  static const VectorMap* map = [] {
-    auto* m = new VectorMap(RandomCityMap(kNumLanes, 1));
+const io::VectorMap& IndexedCity() {
+  static const io::VectorMap* map = [] {
+    auto* m = new io::VectorMap(RandomCityMap(kNumLanes, 1));
     m->BuildIndex();
     return m;
   }();
   return *map;
 }
 
-std::vector<Box2d> QueryBoxes() {
+std::vector<io::Box2d> QueryBoxes() {
   std::mt19937_64 rng(2);
   std::uniform_real_distribution<double> center(kQueryHalfSize, kCitySize - kQueryHalfSize);
-  std::vector<Box2d> boxes;
+  std::vector<io::Box2d> boxes;
   for (int i = 0; i < 1024; ++i) {
     const Eigen::Vector2d c(center(rng), center(rng));
     const Eigen::Vector2d half(kQueryHalfSize, kQueryHalfSize);
-    boxes.push_back(Box2d{c - half, c + half});
+    boxes.push_back(io::Box2d{c - half, c + half});
   }
   return boxes;
 }
 
 void BM_LanesInBox200m(benchmark::State& state) {
-  const VectorMap& map = IndexedCity();
-  const std::vector<Box2d> boxes = QueryBoxes();
+  const io::VectorMap& map = IndexedCity();
+  const std::vector<io::Box2d> boxes = QueryBoxes();
   std::vector<int> hits;
   size_t q = 0, total = 0;
   for (auto _ : state) {
@@ -73,12 +73,12 @@ void BM_LanesInBox200m(benchmark::State& state) {
 BENCHMARK(BM_LanesInBox200m);
 
 void BM_LanesInBoxBruteForce200m(benchmark::State& state) {
-  const VectorMap& map = IndexedCity();
-  const std::vector<Box2d> boxes = QueryBoxes();
+  const io::VectorMap& map = IndexedCity();
+  const std::vector<io::Box2d> boxes = QueryBoxes();
   // Precomputed lane boxes: the scan alone, not the box computation.
-  std::vector<Box2d> lane_boxes;
-  for (const Lane& lane : map.lanes()) {
-    Box2d b{lane.centerline[0], lane.centerline[0]};
+  std::vector<io::Box2d> lane_boxes;
+  for (const io::Lane& lane : map.lanes()) {
+    io::Box2d b{lane.centerline[0], lane.centerline[0]};
     for (const Eigen::Vector2d& p : lane.centerline) {
       b.min = b.min.cwiseMin(p);
       b.max = b.max.cwiseMax(p);
@@ -88,7 +88,7 @@ void BM_LanesInBoxBruteForce200m(benchmark::State& state) {
   std::vector<int> hits;
   size_t q = 0;
   for (auto _ : state) {
-    const Box2d& box = boxes[q++ % boxes.size()];
+    const io::Box2d& box = boxes[q++ % boxes.size()];
     hits.clear();
     for (int i = 0; i < static_cast<int>(lane_boxes.size()); ++i)
       if (box.Intersects(lane_boxes[i])) hits.push_back(i);
@@ -100,12 +100,12 @@ BENCHMARK(BM_LanesInBoxBruteForce200m);
 void BM_BuildIndex(benchmark::State& state) {
   for (auto _ : state) {
     state.PauseTiming();
-    VectorMap map = UnindexedCity();  // a copy without an index
+    io::VectorMap map = UnindexedCity();  // a copy without an index
     state.ResumeTiming();
     map.BuildIndex();
     benchmark::DoNotOptimize(&map);
     state.PauseTiming();
-    map = VectorMap();  // free outside the timed region
+    map = io::VectorMap();  // free outside the timed region
     state.ResumeTiming();
   }
   state.SetItemsProcessed(state.iterations() * kNumLanes);
@@ -119,7 +119,7 @@ const std::string& CityXmlPath() {
                                ("ssli_lane_query_bench_" + std::to_string(::getpid()) + ".xml"))
                                   .string());
     std::string error;
-    CHECK(WriteVectorMapXml(UnindexedCity(), *p, &error)) << error;
+    CHECK(io::WriteVectorMapXml(UnindexedCity(), *p, &error)) << error;
     std::atexit([] { std::filesystem::remove(CityXmlPath()); });
     return p;
   }();
@@ -130,8 +130,8 @@ void BM_ReadVectorMapXml(benchmark::State& state) {
   const std::string& path = CityXmlPath();
   std::string error;
   for (auto _ : state) {
-    VectorMap map;
-    CHECK(ReadVectorMapXml(path, &map, &error)) << error;
+    io::VectorMap map;
+    CHECK(io::ReadVectorMapXml(path, &map, &error)) << error;
     benchmark::DoNotOptimize(&map);
   }
   state.SetBytesProcessed(state.iterations() *
@@ -141,10 +141,10 @@ void BM_ReadVectorMapXml(benchmark::State& state) {
 BENCHMARK(BM_ReadVectorMapXml)->Unit(benchmark::kMillisecond);
 
 void BM_WriteVectorMapXml(benchmark::State& state) {
-  const VectorMap& map = UnindexedCity();
+  const io::VectorMap& map = UnindexedCity();
   const std::string path = CityXmlPath() + ".write";
   std::string error;
-  for (auto _ : state) CHECK(WriteVectorMapXml(map, path, &error)) << error;
+  for (auto _ : state) CHECK(io::WriteVectorMapXml(map, path, &error)) << error;
   std::filesystem::remove(path);
   state.SetItemsProcessed(state.iterations() * kNumLanes);
 }

@@ -26,7 +26,7 @@ namespace ssli::nets::bench {
 
 class BatchFileWriter {
  public:
-  void AddFloats(nlohmann::json* arrays, const std::string& name, const MatrixXfR& m) {
+  void AddFloats(nlohmann::json* arrays, const std::string& name, const io::MatrixXfR& m) {
     (*arrays)[name] = {data_.size(), m.rows(), m.cols(), "f4"};
     Append(m.data(), sizeof(float) * m.size());
   }
@@ -46,24 +46,25 @@ class BatchFileWriter {
 };
 
 // pairs[s]: (target, other) scene-local actor rows of scene s.
-inline bool WriteBatchFile(const std::string& path, const std::vector<const SceneTensors*>& scenes,
+inline bool WriteBatchFile(const std::string& path,
+                           const std::vector<const io::SceneTensors*>& scenes,
                            const std::vector<std::vector<std::pair<int, int>>>& pairs,
                            std::string* error) {
   BatchFileWriter writer;
   nlohmann::json header;
   header["scenes"] = nlohmann::json::array();
   for (size_t s = 0; s < scenes.size(); ++s) {
-    const SceneTensors& t = *scenes[s];
+    const io::SceneTensors& t = *scenes[s];
     nlohmann::json arrays;
     writer.AddFloats(&arrays, "past", t.past);
     writer.AddFloats(&arrays, "ctrs", t.ctrs);
     writer.AddFloats(&arrays, "graph_ctrs", t.graph.ctrs);
     writer.AddFloats(&arrays, "graph_feats", t.graph.feats);
-    auto edges = [&](const std::string& name, const EdgeList& e) {
+    auto edges = [&](const std::string& name, const io::EdgeList& e) {
       writer.AddInts(&arrays, name + "_u", e.u);
       writer.AddInts(&arrays, name + "_v", e.v);
     };
-    for (int i = 0; i < kNumDilations; ++i) {
+    for (int i = 0; i < io::kNumDilations; ++i) {
       edges("pre" + std::to_string(i), t.graph.pre[i]);
       edges("suc" + std::to_string(i), t.graph.suc[i]);
     }

@@ -235,9 +235,9 @@ double CpuParallelism() {
 }
 
 struct Batch {
-  std::vector<SceneTensors> scenes;
-  std::vector<const SceneTensors*> pointers;
-  SceneBatch batch;
+  std::vector<io::SceneTensors> scenes;
+  std::vector<const io::SceneTensors*> pointers;
+  io::SceneBatch batch;
   std::vector<ActorPair> pairs;
   std::vector<std::vector<std::pair<int, int>>> local_pairs;
   std::vector<std::vector<ActorPair>> scene_pairs;  // local rows, per scene
@@ -245,7 +245,7 @@ struct Batch {
 
 bool LoadScenes(const Flags& flags, int scale, Batch* b, std::string* error) {
   if (!flags.cache.empty()) {
-    DatasetCacheReader reader;
+    io::DatasetCacheReader reader;
     if (!reader.Open(flags.cache, error)) return false;
     if (reader.size() < flags.batch) {
       *error = flags.cache + ": " + std::to_string(reader.size()) + " scenes, need " +
@@ -253,7 +253,7 @@ bool LoadScenes(const Flags& flags, int scale, Batch* b, std::string* error) {
       return false;
     }
     for (int i = 0; i < flags.batch; ++i) {
-      CachedScene scene;
+      io::CachedScene scene;
       if (!reader.Read(i, &scene, error)) return false;
       b->scenes.push_back(std::move(scene.tensors));
     }
@@ -264,11 +264,11 @@ bool LoadScenes(const Flags& flags, int scale, Batch* b, std::string* error) {
     options.box = 100.0 * std::sqrt(static_cast<double>(scale));
     for (int i = 0; i < flags.batch; ++i) b->scenes.push_back(MakeSyntheticScene(options, 1 + i));
   }
-  for (const SceneTensors& s : b->scenes) b->pointers.push_back(&s);
-  b->batch = CollateScenes(b->pointers);
+  for (const io::SceneTensors& s : b->scenes) b->pointers.push_back(&s);
+  b->batch = io::CollateScenes(b->pointers);
   // Pretext pairs: the target and its (up to) 3 nearest other actors.
   for (int s = 0; s < b->batch.num_scenes(); ++s) {
-    const SceneTensors& t = b->scenes[s];
+    const io::SceneTensors& t = b->scenes[s];
     std::vector<std::pair<double, int>> by_distance;
     for (int j = 1; j < t.num_actors(); ++j) by_distance.push_back({t.ctrs.row(j).norm(), j});
     std::sort(by_distance.begin(), by_distance.end());
@@ -300,17 +300,17 @@ Var<T> WeightedSum(const Var<T>& v, void*) {
 // Per lane relation (pre 1..32, suc 1..32, left, right): edges and the
 // fraction of nodes that receive (u) / send (v) an edge -- the rows the
 // sparse GraphConv path (nets/ops_graph.h) computes on.
-void PrintRelations(const LaneGraph& graph) {
-  const EdgeList* relations[kNumLaneRelations];
-  for (int i = 0; i < kNumDilations; ++i) {
+void PrintRelations(const io::LaneGraph& graph) {
+  const io::EdgeList* relations[kNumLaneRelations];
+  for (int i = 0; i < io::kNumDilations; ++i) {
     relations[i] = &graph.pre[i];
-    relations[kNumDilations + i] = &graph.suc[i];
+    relations[io::kNumDilations + i] = &graph.suc[i];
   }
-  relations[2 * kNumDilations] = &graph.left;
-  relations[2 * kNumDilations + 1] = &graph.right;
+  relations[2 * io::kNumDilations] = &graph.left;
+  relations[2 * io::kNumDilations + 1] = &graph.right;
   const int nodes = graph.num_nodes();
   std::printf("ssli relations nodes=%d (edges,u_frac,v_frac):", nodes);
-  for (const EdgeList* r : relations) {
+  for (const io::EdgeList* r : relations) {
     std::vector<char> has_u(nodes, 0), has_v(nodes, 0);
     for (int e = 0; e < r->size(); ++e) {
       has_u[r->u[e]] = 1;
@@ -327,8 +327,8 @@ void PrintRelations(const LaneGraph& graph) {
 // and those plus their one-hop neighbours over all relations (what the last
 // MapNet block's LaneConv reads): the rows MapNet's last block and its
 // first would need if MapNet were evaluated only where it is used.
-void PrintUsedNodes(const SceneBatch& batch, double distance) {
-  const LaneGraph& graph = batch.graph;
+void PrintUsedNodes(const io::SceneBatch& batch, double distance) {
+  const io::LaneGraph& graph = batch.graph;
   const int nodes = graph.num_nodes();
   std::vector<char> used(nodes, 0);
   for (int s = 0; s < batch.num_scenes(); ++s) {
@@ -341,12 +341,12 @@ void PrintUsedNodes(const SceneBatch& batch, double distance) {
     }
   }
   std::vector<char> reach = used;
-  auto spread = [&](const EdgeList& e) {
+  auto spread = [&](const io::EdgeList& e) {
     for (int i = 0; i < e.size(); ++i) {
       if (used[e.u[i]]) reach[e.v[i]] = 1;
     }
   };
-  for (int i = 0; i < kNumDilations; ++i) {
+  for (int i = 0; i < io::kNumDilations; ++i) {
     spread(graph.pre[i]);
     spread(graph.suc[i]);
   }
@@ -369,7 +369,7 @@ void Run(const Flags& flags, int scale, const Batch& b) {
   Parameters<float> params(net.layout());
   params.Initialize(1);
   int edges = 0;
-  for (int i = 0; i < kNumDilations; ++i)
+  for (int i = 0; i < io::kNumDilations; ++i)
     edges += b.batch.graph.pre[i].size() + b.batch.graph.suc[i].size();
   edges += b.batch.graph.left.size() + b.batch.graph.right.size();
   for (const std::string& mode : flags.modes) {
@@ -394,7 +394,7 @@ void Run(const Flags& flags, int scale, const Batch& b) {
           losses.push_back({Add(WeightedSum(out.reg, nullptr), WeightedSum(out.cls, nullptr))});
           if (flags.pretext) {
             Var<float> pretext = WeightedSum(out.pretext[0], nullptr);
-            for (int t = 1; t < kNumPretextTasks; ++t) {
+            for (int t = 1; t < interact::kNumPretextTasks; ++t) {
               pretext = Add(pretext, WeightedSum(out.pretext[t], nullptr));
             }
             losses.push_back({pretext, SsliNet::PretextGradientMask()});
@@ -513,8 +513,8 @@ int Main(int argc, char** argv) {
       return 1;
     }
     if (!flags.export_batch.empty()) {
-      std::vector<const SceneTensors*> ptrs;
-      for (const SceneTensors& s : b.scenes) ptrs.push_back(&s);
+      std::vector<const io::SceneTensors*> ptrs;
+      for (const io::SceneTensors& s : b.scenes) ptrs.push_back(&s);
       std::string path = flags.export_batch;
       if (flags.scales.size() > 1) path += "." + std::to_string(scale);
       if (!WriteBatchFile(path, ptrs, b.local_pairs, &error)) {

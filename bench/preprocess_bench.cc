@@ -27,21 +27,21 @@ std::string EnvOr(const char* name, const std::string& fallback) {
 }
 
 struct Corpus {
-  std::vector<Scene> scenes;
+  std::vector<io::Scene> scenes;
   std::vector<std::string> paths;
-  MapCatalog maps;
+  io::MapCatalog maps;
   Corpus() {
     const std::string fixture = std::string(SSLI_SOURCE_DIR) + "/tests/data/sumo_fixture";
     const std::string dir = EnvOr("SSLI_BENCH_SCENES", fixture + "/train");
     const std::string map_dir =
         EnvOr("SSLI_BENCH_MAPS", std::getenv("SSLI_BENCH_SCENES") ? "" : fixture + "/maps");
     std::string error;
-    paths = ListSceneFiles(dir, &error);
+    paths = io::ListSceneFiles(dir, &error);
     CHECK(!paths.empty()) << error;
     CHECK(maps.Open(map_dir, &error)) << error;
     for (const auto& p : paths) {
-      Scene s;
-      if (ReadArgoverseCsv(p, &s, &error)) scenes.push_back(std::move(s));
+      io::Scene s;
+      if (io::ReadArgoverseCsv(p, &s, &error)) scenes.push_back(std::move(s));
     }
     CHECK(!scenes.empty());
   }
@@ -57,8 +57,8 @@ void BM_ReadCsv(benchmark::State& state) {
   size_t i = 0;
   std::string error;
   for (auto _ : state) {
-    Scene s;
-    CHECK(ReadArgoverseCsv(c.paths[i++ % c.paths.size()], &s, &error)) << error;
+    io::Scene s;
+    CHECK(io::ReadArgoverseCsv(c.paths[i++ % c.paths.size()], &s, &error)) << error;
     benchmark::DoNotOptimize(s);
   }
   state.counters["scenes/s"] = benchmark::Counter(state.iterations(), benchmark::Counter::kIsRate);
@@ -70,11 +70,11 @@ void BM_PreprocessWithMap(benchmark::State& state) {
   size_t i = 0, nodes = 0;
   std::string error;
   for (auto _ : state) {
-    const Scene& s = c.scenes[i++ % c.scenes.size()];
-    const VectorMap* map = nullptr;
+    const io::Scene& s = c.scenes[i++ % c.scenes.size()];
+    const io::VectorMap* map = nullptr;
     CHECK(c.maps.ForCity(s.city, &map, &error)) << error;
-    SceneTensors t;
-    CHECK(PreprocessScene(s, map, PreprocessOptions(), &t, &error)) << error;
+    io::SceneTensors t;
+    CHECK(io::PreprocessScene(s, map, io::PreprocessOptions(), &t, &error)) << error;
     nodes += t.graph.num_nodes();
   }
   state.counters["scenes/s"] = benchmark::Counter(state.iterations(), benchmark::Counter::kIsRate);
@@ -86,9 +86,9 @@ void BM_SmoothTrack50Steps(benchmark::State& state) {
   Corpus& c = GetCorpus();
   size_t i = 0;
   for (auto _ : state) {
-    const Scene& s = c.scenes[i++ % c.scenes.size()];
-    SmoothedTrack st;
-    CHECK(SmoothTrack(s.target(), s.timestamps, TrackSmootherOptions(), &st));
+    const io::Scene& s = c.scenes[i++ % c.scenes.size()];
+    io::SmoothedTrack st;
+    CHECK(io::SmoothTrack(s.target(), s.timestamps, io::TrackSmootherOptions(), &st));
     benchmark::DoNotOptimize(st);
   }
   state.counters["tracks/s"] = benchmark::Counter(state.iterations(), benchmark::Counter::kIsRate);

@@ -14,16 +14,16 @@
 
 namespace ssli::bench {
 
-inline VectorMap RandomCityMap(int num_lanes, double city_size, uint64_t seed) {
+inline io::VectorMap RandomCityMap(int num_lanes, double city_size, uint64_t seed) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> position(0.0, city_size), length(10.0, 40.0),
       heading(-M_PI, M_PI), bend(-0.3, 0.3), unit(0.0, 1.0);
   std::uniform_int_distribution<int> segments(1, 6), turn(0, 2), lane_index(0, num_lanes - 1);
   const int64_t first_id = 9000000;
-  VectorMap map;
+  io::VectorMap map;
   map.city = "PIT";
   for (int i = 0; i < num_lanes; ++i) {
-    Lane lane;
+    io::Lane lane;
     lane.id = first_id + i;
     Eigen::Vector2d p(position(rng), position(rng));
     double theta = heading(rng);
@@ -35,7 +35,7 @@ inline VectorMap RandomCityMap(int num_lanes, double city_size, uint64_t seed) {
       lane.centerline.push_back(p);
       theta += bend(rng);
     }
-    lane.turn_direction = static_cast<TurnDirection>(turn(rng));
+    lane.turn_direction = static_cast<io::TurnDirection>(turn(rng));
     lane.has_traffic_control = unit(rng) < 0.2;
     lane.is_intersection = unit(rng) < 0.2;
     if (unit(rng) < 0.5) lane.l_neighbor_id = first_id + lane_index(rng);

@@ -76,7 +76,7 @@ int Run(int argc, char** argv) {
     }
   }
   std::string error;
-  DatasetCacheReader cache;
+  io::DatasetCacheReader cache;
   if (cache_path.empty() || !cache.Open(cache_path, &error)) {
     std::fprintf(stderr, "train_command_bench: --cache=LABELED_CACHE needed %s\n", error.c_str());
     return 2;

@@ -107,7 +107,7 @@ double Median(std::vector<double> v) {
 
 int Run(const Flags& flags) {
   std::string error;
-  DatasetCacheReader cache;
+  io::DatasetCacheReader cache;
   if (!cache.Open(flags.cache, &error)) {
     std::fprintf(stderr, "train_step_bench: %s\n", error.c_str());
     return 1;

@@ -50,8 +50,8 @@ DEFINE_string(worker, "", "(internal) run only this run key, e.g. dm.seed2");
 namespace ssli {
 namespace {
 
-solver::AblationOptions OptionsFromFlags() {
-  solver::AblationOptions o;
+study::AblationOptions OptionsFromFlags() {
+  study::AblationOptions o;
   o.train_cache = FLAGS_train;
   o.val_cache = FLAGS_val;
   o.nonint_cache = FLAGS_nonint;
@@ -70,12 +70,12 @@ solver::AblationOptions OptionsFromFlags() {
 }
 
 // A child of the study (study/ablation_study.h): one run.
-int RunWorker(const solver::AblationOptions& options) {
+int RunWorker(const study::AblationOptions& options) {
   prctl(PR_SET_PDEATHSIG, SIGTERM);  // a killed study takes its workers along
-  for (const solver::AblationRun& run : solver::PlanRuns(options)) {
+  for (const study::AblationRun& run : study::PlanRuns(options)) {
     if (run.key != FLAGS_worker) continue;
     std::string error;
-    if (!RunAblationWorker(options, run, &error)) {
+    if (!study::RunAblationWorker(options, run, &error)) {
       std::cerr << "ssli ablate: " << run.key << ": " << error << "\n";
       return 1;
     }
@@ -90,7 +90,7 @@ int RunAblate(const std::vector<std::string>& args) {
     std::cerr << "ssli ablate: unexpected argument '" << args[0] << "'\n";
     return 2;
   }
-  AblationStudyOptions study;
+  study::AblationStudyOptions study;
   study.plan = OptionsFromFlags();
   study.parallel = FLAGS_threads;
   study.scene_dir = FLAGS_data;
@@ -106,8 +106,8 @@ int RunAblate(const std::vector<std::string>& args) {
     return 2;
   }
   if (!FLAGS_worker.empty()) return RunWorker(study.plan);
-  const bool ok =
-      FLAGS_tables_only ? WriteAblationTables(study, &error) : RunAblationStudy(study, &error);
+  const bool ok = FLAGS_tables_only ? study::WriteAblationTables(study, &error)
+                                    : study::RunAblationStudy(study, &error);
   if (!ok) std::cerr << "ssli ablate: " << error << "\n";
   return ok ? 0 : 1;
 }

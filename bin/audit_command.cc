@@ -23,7 +23,7 @@ namespace ssli {
 namespace {
 
 int RunAuditCommand(const std::vector<std::string>&) {
-  AuditOptions options;
+  metrics::AuditOptions options;
   options.predictions_path = FLAGS_predictions;
   options.data_path = FLAGS_data;
   options.map_path = FLAGS_map;
@@ -38,8 +38,8 @@ int RunAuditCommand(const std::vector<std::string>&) {
     std::cerr << "ssli audit: " << error << "\n";
     return 2;
   }
-  AuditSummary summary;
-  if (!RunAudit(options, &summary, &error)) {
+  metrics::AuditSummary summary;
+  if (!metrics::RunAudit(options, &summary, &error)) {
     std::cerr << "ssli audit: " << error << "\n";
     return 1;
   }

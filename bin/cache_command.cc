@@ -18,32 +18,32 @@ namespace {
 
 int RunCache(const std::vector<std::string>&) {
   std::string error;
-  CacheBuildOptions options;
+  io::CacheBuildOptions options;
   if (FLAGS_data.empty() || FLAGS_out.empty()) {
     std::cerr << "ssli cache: --data and --out are required\n";
     return 2;
   }
-  options.inputs = ListSceneFiles(FLAGS_data, &error);
+  options.inputs = io::ListSceneFiles(FLAGS_data, &error);
   if (options.inputs.empty()) {
     std::cerr << "ssli cache: " << error << "\n";
     return 1;
   }
   // Every output path is checked before the (long) build.
-  if (!CheckWritableFilePath(FLAGS_out, &error) ||
-      (!FLAGS_summary_json.empty() && !CheckWritableFilePath(FLAGS_summary_json, &error))) {
+  if (!io::CheckWritableFilePath(FLAGS_out, &error) ||
+      (!FLAGS_summary_json.empty() && !io::CheckWritableFilePath(FLAGS_summary_json, &error))) {
     std::cerr << "ssli cache: " << error << "\n";
     return 1;
   }
   options.output_path = FLAGS_out;
   options.map = FLAGS_map;
   options.jobs = FLAGS_threads;
-  if (!ParseFrameMode(FLAGS_frame, &options.preprocess.frame_mode)) {
+  if (!io::ParseFrameMode(FLAGS_frame, &options.preprocess.frame_mode)) {
     std::cerr << "ssli cache: --frame must be robust or paper\n";
     return 2;
   }
   options.metadata_json = "{\"frame\":\"" + FLAGS_frame + "\",\"map\":\"" + FLAGS_map + "\"}";
-  CacheBuildSummary summary;
-  if (!BuildDatasetCache(options, &summary, &error)) {
+  io::CacheBuildSummary summary;
+  if (!io::BuildDatasetCache(options, &summary, &error)) {
     if (summary.scenes_read > 0) std::cout << summary.Table();
     std::cerr << "ssli cache: " << error << "\n";
     return 1;
@@ -51,7 +51,7 @@ int RunCache(const std::vector<std::string>&) {
   std::cout << "dataset cache " << FLAGS_out << "\n" << summary.Table();
   for (const auto& e : summary.errors) std::cout << "  skipped: " << e << "\n";
   if (!FLAGS_summary_json.empty() &&
-      !WriteFileAtomically(FLAGS_summary_json, summary.Json() + "\n", &error)) {
+      !io::WriteFileAtomically(FLAGS_summary_json, summary.Json() + "\n", &error)) {
     std::cerr << "ssli cache: " << error << "\n";
     return 1;
   }

@@ -63,13 +63,13 @@ int RunEvalCommand(const std::vector<std::string>&) {
     std::cerr << "ssli eval: --report needs the per-scene values (--eval_scenes)\n";
     return 2;
   }
-  EvalOptions eval;
+  metrics::EvalOptions eval;
   eval.cache_path = FLAGS_data;
   eval.out_dir = FLAGS_out;
   eval.threads = FLAGS_threads;
   eval.write_h5 = FLAGS_h5;
   eval.per_scene_json = FLAGS_eval_scenes;
-  EvalSummary summary;
+  metrics::EvalSummary summary;
   bool ok = false;
   solver::RankGroup& ranks = solver::RankGroup::World();
   if (!FLAGS_merge.empty()) {
@@ -77,9 +77,9 @@ int RunEvalCommand(const std::vector<std::string>&) {
       std::cerr << "ssli eval: " << error << " (--data=CACHE --out=DIR)\n";
       return 2;
     }
-    ok = MergeEvalShards(SplitCommas(FLAGS_merge), eval, &summary, &error);
+    ok = study::MergeEvalShards(SplitCommas(FLAGS_merge), eval, &summary, &error);
   } else if (!FLAGS_model.empty()) {
-    EvalModelOptions options;
+    study::EvalModelOptions options;
     options.checkpoint_path = FLAGS_model;
     options.batch_size = FLAGS_eval_batch_size;
     options.eval = eval;
@@ -97,16 +97,16 @@ int RunEvalCommand(const std::vector<std::string>&) {
                    "run; use one\n";
       return 2;
     }
-    ok = EvaluateModel(options, ranks, &summary, &error);
+    ok = study::EvaluateModel(options, ranks, &summary, &error);
   } else {
-    EvalPredictionsOptions options;
+    metrics::EvalPredictionsOptions options;
     options.predictions_path = FLAGS_predictions;
     options.eval = eval;
     if (!options.IsValid(&error)) {
       std::cerr << "ssli eval: " << error << " (--data=CACHE --out=DIR)\n";
       return 2;
     }
-    ok = EvaluatePredictionsOnCache(options, &summary, &error);
+    ok = metrics::EvaluatePredictionsOnCache(options, &summary, &error);
   }
   if (!ok) {
     std::cerr << "ssli eval: " << error << "\n";
@@ -114,11 +114,11 @@ int RunEvalCommand(const std::vector<std::string>&) {
   }
   if (FLAGS_report && ranks.is_root()) {
     const std::string html = FLAGS_out + "/report.html";
-    EvalOptions described = eval;
+    metrics::EvalOptions described = eval;
     if (FLAGS_merge.empty())
       described.source =
           FLAGS_model.empty() ? "predictions " + FLAGS_predictions : "model " + FLAGS_model;
-    if (!WriteEvalHtmlReport(summary, described, html, &error)) {
+    if (!metrics::WriteEvalHtmlReport(summary, described, html, &error)) {
       std::cerr << "ssli eval: " << error << "\n";
       return 1;
     }

@@ -25,7 +25,7 @@ bool CheckCommandFlags(const std::vector<std::string>& args, const std::set<std:
         *error = "--" + name.substr(2) + " is not a flag of this command";
         return false;
       }
-      *error = "unknown flag " + QuotedExcerpt(arg);
+      *error = "unknown flag " + io::QuotedExcerpt(arg);
       return false;
     }
     if (!accepted.count(name)) {
@@ -45,7 +45,7 @@ bool CheckCommandFlags(const std::vector<std::string>& args, const std::set<std:
     }
     gflags::FlagSaver restore;  // the trial assignment is undone on scope exit
     if (gflags::SetCommandLineOption(name.c_str(), value.c_str()).empty()) {
-      *error = "bad value " + QuotedExcerpt(value) + " for --" + name + " (" + info.type + ")";
+      *error = "bad value " + io::QuotedExcerpt(value) + " for --" + name + " (" + info.type + ")";
       return false;
     }
   }

@@ -37,30 +37,30 @@ DEFINE_int32(max_scenes_per_run, 400, "scenes per SUMO run at most (more runs, m
 namespace ssli {
 namespace {
 
-bool ParseNetworks(const std::string& text, std::vector<NetworkKind>* kinds) {
+bool ParseNetworks(const std::string& text, std::vector<tools::NetworkKind>* kinds) {
   kinds->clear();
   if (text == "all") {
-    *kinds = AllNetworkKinds();
+    *kinds = tools::AllNetworkKinds();
     return true;
   }
   std::stringstream in(text);
   std::string name;
   while (std::getline(in, name, ',')) {
-    NetworkKind kind;
-    if (!ParseNetworkKind(name, &kind)) return false;
+    tools::NetworkKind kind;
+    if (!tools::ParseNetworkKind(name, &kind)) return false;
     kinds->push_back(kind);
   }
   return !kinds->empty();
 }
 
 int RunCrossingScenes() {
-  CrossingSceneOptions options;
+  tools::CrossingSceneOptions options;
   options.out_dir = FLAGS_out + "/" + FLAGS_split;
   options.scenes = FLAGS_scenes;
   options.seed = static_cast<uint64_t>(FLAGS_seed);
-  CrossingSceneSummary summary;
+  tools::CrossingSceneSummary summary;
   std::string error;
-  if (!WriteCrossingScenes(options, &summary, &error)) {
+  if (!tools::WriteCrossingScenes(options, &summary, &error)) {
     std::cerr << "ssli generate: " << error << "\n";
     return 1;
   }
@@ -69,7 +69,7 @@ int RunCrossingScenes() {
 }
 
 int RunGenerate(const std::vector<std::string>&) {
-  GenerateOptions options;
+  tools::GenerateOptions options;
   options.out_dir = FLAGS_out;
   if (!ParseNetworks(FLAGS_network, &options.networks)) {
     std::cerr << "ssli generate: --network must be grid, priority, arterial, all or a list\n";
@@ -98,9 +98,9 @@ int RunGenerate(const std::vector<std::string>&) {
   options.network.grid_junctions = FLAGS_grid_junctions;
   options.warmup_seconds = FLAGS_sim_warmup;
   options.max_scenes_per_run = FLAGS_max_scenes_per_run;
-  GenerateSummary summary;
+  tools::GenerateSummary summary;
   std::string error;
-  if (!GenerateScenes(options, &summary, &error)) {
+  if (!tools::GenerateScenes(options, &summary, &error)) {
     std::cerr << "ssli generate: " << error << "\n";
     return 1;
   }

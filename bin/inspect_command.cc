@@ -18,7 +18,7 @@
 namespace ssli {
 namespace {
 
-void PrintTensors(const SceneTensors& t) {
+void PrintTensors(const io::SceneTensors& t) {
   std::set<int64_t> lanes(t.graph.lane_id.begin(), t.graph.lane_id.end());
   std::printf("scene %s  city %s\n", t.name.c_str(), t.city.c_str());
   std::printf("  frame origin (%.3f, %.3f)  heading %.2f deg\n", t.frame.origin.x(),
@@ -30,8 +30,8 @@ void PrintTensors(const SceneTensors& t) {
   std::printf("  lanes %zu  lane nodes %d  left edges %d  right edges %d\n", lanes.size(),
               t.graph.num_nodes(), t.graph.left.size(), t.graph.right.size());
   std::printf("  %-8s %10s %10s\n", "hops", "pre", "suc");
-  for (int d = 0; d < kNumDilations; ++d)
-    std::printf("  %-8d %10d %10d\n", kDilationHops[d], t.graph.pre[d].size(),
+  for (int d = 0; d < io::kNumDilations; ++d)
+    std::printf("  %-8d %10d %10d\n", io::kDilationHops[d], t.graph.pre[d].size(),
                 t.graph.suc[d].size());
 }
 
@@ -41,9 +41,9 @@ int RunInspect(const std::vector<std::string>&) {
     std::cerr << "ssli inspect: --scene is required\n";
     return 2;
   }
-  PreprocessOptions preprocess;
-  if (!ParseFrameMode(FLAGS_frame, &preprocess.frame_mode)) {
-    std::cerr << "ssli inspect: --frame=" << QuotedExcerpt(FLAGS_frame)
+  io::PreprocessOptions preprocess;
+  if (!io::ParseFrameMode(FLAGS_frame, &preprocess.frame_mode)) {
+    std::cerr << "ssli inspect: --frame=" << io::QuotedExcerpt(FLAGS_frame)
               << ": must be robust or paper\n";
     return 2;
   }
@@ -53,13 +53,13 @@ int RunInspect(const std::vector<std::string>&) {
                    "frame `ssli cache --frame` built it with\n";
       return 2;
     }
-    DatasetCacheReader reader;
+    io::DatasetCacheReader reader;
     if (!reader.Open(FLAGS_cache, &error)) {
       std::cerr << "ssli inspect: " << error << "\n";
       return 1;
     }
     for (int i = 0; i < reader.size(); ++i) {
-      CachedScene s;
+      io::CachedScene s;
       if (!reader.Read(i, &s, &error)) {
         std::cerr << "ssli inspect: " << error << "\n";
         return 1;
@@ -72,29 +72,29 @@ int RunInspect(const std::vector<std::string>&) {
         return 0;
       }
     }
-    std::cerr << "ssli inspect: no scene " << QuotedExcerpt(FLAGS_scene) << " in " << FLAGS_cache
-              << "\n";
+    std::cerr << "ssli inspect: no scene " << io::QuotedExcerpt(FLAGS_scene) << " in "
+              << FLAGS_cache << "\n";
     return 1;
   }
-  MapCatalog maps;
-  SceneFile file;
+  io::MapCatalog maps;
+  io::SceneFile file;
   std::string skip_reason;
   if (!maps.Open(FLAGS_map, &error) ||
-      !LoadSceneFile(FLAGS_scene, &maps, &file, &error, &skip_reason)) {
+      !io::LoadSceneFile(FLAGS_scene, &maps, &file, &error, &skip_reason)) {
     std::cerr << "ssli inspect: " << error << "\n";
     return 1;
   }
-  const Scene& scene = file.scene;
-  const VectorMap* map = file.map;
+  const io::Scene& scene = file.scene;
+  const io::VectorMap* map = file.map;
   int observed_now = 0;
-  for (const Track& t : scene.tracks) observed_now += t.valid[kNowStep];
+  for (const io::Track& t : scene.tracks) observed_now += t.valid[io::kNowStep];
   std::printf("file %s: %zu tracks (%d observed at step 19), %.3f s span%s\n", FLAGS_scene.c_str(),
               scene.tracks.size(), observed_now,
               scene.timestamps[scene.num_steps() - 1] - scene.timestamps[0],
               scene.observation_only ? ", observation-only (no future)" : "");
   if (map != nullptr) std::printf("map: %d lanes\n", map->NumLanes());
-  SceneTensors t;
-  if (!PreprocessScene(scene, map, preprocess, &t, &error)) {
+  io::SceneTensors t;
+  if (!io::PreprocessScene(scene, map, preprocess, &t, &error)) {
     std::cerr << "ssli inspect: " << error << "\n";
     return 1;
   }

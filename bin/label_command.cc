@@ -48,7 +48,7 @@ int MergeLabelShards() {
   int64_t records = 0;
   const std::string output = FLAGS_out + "/dataset.cache";
   if (ec) error = FLAGS_out + ": " + ec.message();
-  if (ec || !MergeDatasetCaches(parts, output, &records, &error)) {
+  if (ec || !io::MergeDatasetCaches(parts, output, &records, &error)) {
     std::cerr << "ssli label: " << error << "\n";
     return 1;
   }
@@ -79,19 +79,19 @@ int RunLabel(const std::vector<std::string>&) {
     std::cerr << "ssli label: " << error << "\n";
     return 2;
   }
-  CacheBuildOptions build;
-  build.inputs = ListSceneFiles(FLAGS_data, &error);
+  io::CacheBuildOptions build;
+  build.inputs = io::ListSceneFiles(FLAGS_data, &error);
   if (build.inputs.empty()) {
     std::cerr << "ssli label: " << error << "\n";
     return 1;
   }
   // Part K of N: a contiguous run of the sorted files (io/cache_merge.h).
-  build.inputs = ShardOfFiles(build.inputs, shard, num_shards);
-  if (!ParseFrameMode(FLAGS_frame, &build.preprocess.frame_mode)) {
+  build.inputs = io::ShardOfFiles(build.inputs, shard, num_shards);
+  if (!io::ParseFrameMode(FLAGS_frame, &build.preprocess.frame_mode)) {
     std::cerr << "ssli label: --frame must be robust or paper\n";
     return 2;
   }
-  if (!FLAGS_dump_pairs.empty() && !CheckWritableFilePath(FLAGS_dump_pairs, &error)) {
+  if (!FLAGS_dump_pairs.empty() && !io::CheckWritableFilePath(FLAGS_dump_pairs, &error)) {
     std::cerr << "ssli label: " << error << "\n";
     return 1;
   }
@@ -103,37 +103,37 @@ int RunLabel(const std::vector<std::string>&) {
     return 1;
   }
   build.progress_label = "label";
-  LabelOptions label_options;
+  interact::LabelOptions label_options;
   label_options.frame_mode = build.preprocess.frame_mode;
   label_options.actor_box = build.preprocess.actor_box;
-  SceneSelection selection;
-  if (!ParseSceneSelection(FLAGS_select, &selection)) {
+  interact::SceneSelection selection;
+  if (!interact::ParseSceneSelection(FLAGS_select, &selection)) {
     std::cerr << "ssli label: --select must be all, interactive or non_interactive\n";
     return 2;
   }
-  LabelingCollector collector(label_options, /*collect_pairs=*/!FLAGS_dump_pairs.empty(),
-                              selection);
+  interact::LabelingCollector collector(label_options, /*collect_pairs=*/!FLAGS_dump_pairs.empty(),
+                                        selection);
   build.output_path = FLAGS_out + "/dataset.cache";
   build.map = FLAGS_map;
   build.jobs = FLAGS_threads;
   build.processor = collector.Processor();
   build.metadata_json = "{\"frame\":\"" + FLAGS_frame + "\",\"map\":\"" + FLAGS_map +
                         "\",\"labels\":1,\"select\":\"" + FLAGS_select + "\"}";
-  CacheBuildSummary summary;
-  if (!BuildDatasetCache(build, &summary, &error)) {
+  io::CacheBuildSummary summary;
+  if (!io::BuildDatasetCache(build, &summary, &error)) {
     if (summary.scenes_read > 0) std::cout << summary.Table();
     std::cerr << "ssli label: " << error << "\n";
     return 1;
   }
   out_dir.Keep();
-  const LabelReport report = collector.Report(summary);
+  const interact::LabelReport report = collector.Report(summary);
   std::cout << "labeled dataset cache " << build.output_path << "\n" << report.SummaryTable();
   for (const auto& e : summary.errors) std::cout << "  skipped: " << e << "\n";
   const std::string report_path = FLAGS_out + "/label_report.json";
-  RemoveStaleTemporaryFiles(report_path);
-  if (!WriteFileAtomically(report_path, report.ToJson(), &error) ||
+  io::RemoveStaleTemporaryFiles(report_path);
+  if (!io::WriteFileAtomically(report_path, report.ToJson(), &error) ||
       (!FLAGS_dump_pairs.empty() &&
-       !WriteFileAtomically(FLAGS_dump_pairs, collector.PairTable(build.inputs), &error))) {
+       !io::WriteFileAtomically(FLAGS_dump_pairs, collector.PairTable(build.inputs), &error))) {
     std::cerr << "ssli label: " << error << "\n";
     return 1;
   }

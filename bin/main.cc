@@ -84,7 +84,7 @@ int RunMain(int argc, char** argv) {
   const std::string name = argv[1];
   const ssli::Command* command = ssli::FindCommand(name);
   if (command == nullptr) {
-    std::cerr << "ssli: unknown command " << ssli::QuotedExcerpt(name) << "\n\n";
+    std::cerr << "ssli: unknown command " << ssli::io::QuotedExcerpt(name) << "\n\n";
     ssli::PrintCommands(std::cerr);
     return 2;
   }

@@ -26,7 +26,7 @@ bool OutputDirectory::Open(const std::string& dir, std::string* error) {
     *error = dir + ": cannot create directory: " + ec.message();
     return false;
   }
-  return lock_.Acquire(dir, OutputKind::kDirectory, error);
+  return lock_.Acquire(dir, io::OutputKind::kDirectory, error);
 }
 
 }  // namespace ssli

@@ -30,7 +30,7 @@ class OutputDirectory {
   std::string dir_;
   bool created_ = false;
   bool keep_ = false;
-  OutputLock lock_;
+  io::OutputLock lock_;
 };
 
 }  // namespace ssli

@@ -32,25 +32,25 @@ int RunRender(const std::vector<std::string>&) {
     std::cerr << "ssli render: --scene is required\n";
     return 2;
   }
-  MapCatalog maps;
-  SceneFile file;
+  io::MapCatalog maps;
+  io::SceneFile file;
   std::string skip_reason;
   if (!maps.Open(FLAGS_map, &error) ||
-      !LoadSceneFile(FLAGS_scene, &maps, &file, &error, &skip_reason)) {
+      !io::LoadSceneFile(FLAGS_scene, &maps, &file, &error, &skip_reason)) {
     std::cerr << "ssli render: " << error << "\n";
     return 1;
   }
-  const Scene& scene = file.scene;
-  const VectorMap* map = file.map;
-  SceneSvgOptions options;
+  const io::Scene& scene = file.scene;
+  const io::VectorMap* map = file.map;
+  io::SceneSvgOptions options;
   options.view_radius = FLAGS_radius;
   std::stringstream ids(FLAGS_highlight);
   for (std::string id; std::getline(ids, id, ',');) {
     if (id.empty()) continue;
     const bool in_scene = std::any_of(scene.tracks.begin(), scene.tracks.end(),
-                                      [&id](const Track& t) { return t.id == id; });
+                                      [&id](const io::Track& t) { return t.id == id; });
     if (!in_scene) {
-      std::cerr << "ssli render: --highlight: no track " << QuotedExcerpt(id) << " in "
+      std::cerr << "ssli render: --highlight: no track " << io::QuotedExcerpt(id) << " in "
                 << FLAGS_scene << "\n";
       return 2;
     }
@@ -58,21 +58,21 @@ int RunRender(const std::vector<std::string>&) {
   }
   const std::string out = FLAGS_out.empty() ? "scene.svg" : FLAGS_out;
   if (FLAGS_interacting) {
-    SceneLabels labels;
-    LabelOptions label_options;
-    if (!ParseFrameMode(FLAGS_frame, &label_options.frame_mode) ||
-        !LabelScene(scene, map, label_options, &labels, &error)) {
+    interact::SceneLabels labels;
+    interact::LabelOptions label_options;
+    if (!io::ParseFrameMode(FLAGS_frame, &label_options.frame_mode) ||
+        !interact::LabelScene(scene, map, label_options, &labels, &error)) {
       std::cerr << "ssli render: " << (error.empty() ? "bad --frame" : error) << "\n";
       return 1;
     }
-    for (const CandidateLabel& c : labels.candidates)
+    for (const interact::CandidateLabel& c : labels.candidates)
       if (c.kept) options.highlight.insert(scene.tracks[c.track_index].id);
     options.title = "scene " + scene.name + " (" + scene.city + "), intent " +
-                    IntentName(labels.intent) + ", " + std::to_string(labels.num_kept) +
+                    interact::IntentName(labels.intent) + ", " + std::to_string(labels.num_kept) +
                     " interacting";
   }
-  RemoveStaleTemporaryFiles(out);
-  if (!WriteFileAtomically(out, RenderSceneSvg(scene, map, options), &error)) {
+  io::RemoveStaleTemporaryFiles(out);
+  if (!io::WriteFileAtomically(out, io::RenderSceneSvg(scene, map, options), &error)) {
     std::cerr << "ssli render: " << error << "\n";
     return 1;
   }

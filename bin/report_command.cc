@@ -19,9 +19,9 @@ int RunReport(const std::vector<std::string>& args) {
     std::cerr << "usage: ssli report RUN_DIR [--report_plots=false]\n";
     return 2;
   }
-  solver::RunReport report;
+  study::RunReport report;
   std::string error;
-  if (!solver::MakeRunReport(args[0], FLAGS_report_plots, &report, &error)) {
+  if (!study::MakeRunReport(args[0], FLAGS_report_plots, &report, &error)) {
     std::cerr << "ssli report: " << error << "\n";
     return 1;
   }

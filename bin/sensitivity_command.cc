@@ -25,12 +25,12 @@ namespace ssli {
 namespace {
 
 int RunSensitivity(const std::vector<std::string>&) {
-  solver::ContextSensitivityOptions options;
+  study::ContextSensitivityOptions options;
   options.checkpoint_path = FLAGS_checkpoint;
   options.cache_path = FLAGS_data;
   options.out_dir = FLAGS_out;
   options.max_scenes = FLAGS_max_scenes;
-  if (!solver::ParseContextEdit(FLAGS_others, &options.edit)) {
+  if (!study::ParseContextEdit(FLAGS_others, &options.edit)) {
     std::cerr << "ssli sensitivity: --others must be removed or swapped\n";
     return 2;
   }
@@ -41,8 +41,8 @@ int RunSensitivity(const std::vector<std::string>&) {
     return 2;
   }
   nets::kernels::SetNumThreads(FLAGS_threads);
-  solver::ContextSensitivity result;
-  if (!solver::MeasureContextSensitivity(options, &result, &error)) {
+  study::ContextSensitivity result;
+  if (!study::MeasureContextSensitivity(options, &result, &error)) {
     std::cerr << "ssli sensitivity: " << error << "\n";
     return 1;
   }

@@ -25,31 +25,31 @@ constexpr int kMaxMessages = 5;
 
 int RunSignal(const std::vector<std::string>&) {
   std::string error;
-  const std::vector<std::string> files = ListSceneFiles(FLAGS_data, &error);
+  const std::vector<std::string> files = io::ListSceneFiles(FLAGS_data, &error);
   if (files.empty()) {
     std::cerr << "ssli signal: " << (error.empty() ? FLAGS_data + ": no .csv scenes" : error)
               << " (--data=DIR)\n";
     return 2;
   }
-  InteractionSignalOptions options;
+  interact::InteractionSignalOptions options;
   if (!options.IsValid(&error)) {
     std::cerr << "ssli signal: " << error << "\n";
     return 2;
   }
-  InteractionSignalAccumulator accumulator(options);
+  interact::InteractionSignalAccumulator accumulator(options);
   int skipped = 0;
   for (const std::string& file : files) {
-    Scene scene;
-    if (!ReadArgoverseCsv(file, &scene, &error)) {
+    io::Scene scene;
+    if (!io::ReadArgoverseCsv(file, &scene, &error)) {
       if (skipped++ < kMaxMessages) std::cerr << "skipped: " << error << "\n";
       continue;
     }
     accumulator.Add(scene);
   }
-  const InteractionSignalSummary summary = accumulator.Summary();
+  const interact::InteractionSignalSummary summary = accumulator.Summary();
   std::cout << summary.Table();
   if (skipped > 0) std::cout << skipped << " unreadable scenes skipped\n";
-  if (!FLAGS_out.empty() && !WriteFileAtomically(FLAGS_out, summary.ToJson(), &error)) {
+  if (!FLAGS_out.empty() && !io::WriteFileAtomically(FLAGS_out, summary.ToJson(), &error)) {
     std::cerr << "ssli signal: " << error << "\n";
     return 1;
   }

@@ -68,7 +68,7 @@ int RunTrain(const std::vector<std::string>& args) {
   solver::NetTrainingOptions options;
   options.train_cache = FLAGS_train;
   options.val_cache = FLAGS_val;
-  options.validation = solver::TargetValidationScorer();
+  options.validation = study::TargetValidationScorer();
   options.run_dir = FLAGS_out;
   if (!solver::MakeNetVariant(FLAGS_variant, FLAGS_pretext, FLAGS_task_weighting, &options.net,
                               &options.weights, &error) ||

@@ -9,19 +9,19 @@
 #include <fcl/narrowphase/collision_object.h>
 #include <glog/logging.h>
 
-namespace ssli {
+namespace ssli::interact {
 
-FutureTrajectory FutureTrajectory::FromTrack(const Track& track) {
+FutureTrajectory FutureTrajectory::FromTrack(const io::Track& track) {
   FutureTrajectory f;
   bool first = true;
-  for (int k = 1; k <= kFutureSteps; ++k) {
-    const int s = kNowStep + k;
+  for (int k = 1; k <= io::kFutureSteps; ++k) {
+    const int s = io::kNowStep + k;
     f.xy[k - 1] = track.xy[s];
     f.valid[k - 1] = track.valid[s];
     if (!track.valid[s]) continue;
     ++f.num_valid;
     if (first) {
-      f.box = Box2d{track.xy[s], track.xy[s]};
+      f.box = io::Box2d{track.xy[s], track.xy[s]};
       first = false;
     } else {
       f.box.min = f.box.min.cwiseMin(track.xy[s]);
@@ -37,10 +37,10 @@ ClosestApproach FindClosestApproach(const FutureTrajectory& a, const FutureTraje
   // Increasing t1, then t2, with a strict improvement test: the first pair
   // attaining the minimum is the smallest t1, then t2 (SPEC §4 ties). The
   // squared distances are compared exactly, so equal distances tie.
-  for (int t1 = 1; t1 <= kFutureSteps; ++t1) {
+  for (int t1 = 1; t1 <= io::kFutureSteps; ++t1) {
     if (!a.Valid(t1)) continue;
     const Eigen::Vector2d& p = a.At(t1);
-    for (int t2 = 1; t2 <= kFutureSteps; ++t2) {
+    for (int t2 = 1; t2 <= io::kFutureSteps; ++t2) {
       if (!b.Valid(t2)) continue;
       const double d2 = (p - b.At(t2)).squaredNorm();
       if (d2 < best_d2) {
@@ -126,4 +126,4 @@ void FutureBroadPhase::Near(const FutureTrajectory& query, std::vector<int>* hit
   std::sort(hits->begin(), hits->end());
 }
 
-}  // namespace ssli
+}  // namespace ssli::interact

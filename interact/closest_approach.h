@@ -6,12 +6,12 @@
 // with (t1, t2) the steps attaining it: on ties the smallest t1, then the
 // smallest t2 (SPEC §4). Positions are the raw future rows (city frame).
 //
-//   ssli::FutureTrajectory t = ssli::FutureTrajectory::FromTrack(target);
-//   ssli::FutureTrajectory j = ssli::FutureTrajectory::FromTrack(other);
-//   ssli::ClosestApproach c = ssli::FindClosestApproach(t, j);
+//   ssli::interact::FutureTrajectory t = ssli::interact::FutureTrajectory::FromTrack(target);
+//   ssli::interact::FutureTrajectory j = ssli::interact::FutureTrajectory::FromTrack(other);
+//   ssli::interact::ClosestApproach c = ssli::interact::FindClosestApproach(t, j);
 //   if (c.found() && c.distance < 5.0) ... c.t1, c.t2 ...
 //
-//   ssli::FutureBroadPhase broad_phase({&j1, &j2, &j3}, /*radius=*/5.0);
+//   ssli::interact::FutureBroadPhase broad_phase({&j1, &j2, &j3}, /*radius=*/5.0);
 //   std::vector<int> near;  // indices into {&j1, &j2, &j3}
 //   broad_phase.Near(t, &near);
 #pragma once
@@ -25,16 +25,16 @@
 #include "io/scene.h"
 #include "io/vector_map.h"
 
-namespace ssli {
+namespace ssli::interact {
 
 // Raw positions at future steps 1..30 (index k - 1 = absolute step 19 + k).
 struct FutureTrajectory {
-  std::array<Eigen::Vector2d, kFutureSteps> xy;
-  std::array<bool, kFutureSteps> valid{};
+  std::array<Eigen::Vector2d, io::kFutureSteps> xy;
+  std::array<bool, io::kFutureSteps> valid{};
   int num_valid = 0;
-  Box2d box{Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()};  // of valid points; zero if none
+  io::Box2d box{Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()};  // of valid points; zero if none
 
-  static FutureTrajectory FromTrack(const Track& track);
+  static FutureTrajectory FromTrack(const io::Track& track);
   bool Valid(int future_step) const { return valid[future_step - 1]; }
   const Eigen::Vector2d& At(int future_step) const { return xy[future_step - 1]; }
 };
@@ -75,4 +75,4 @@ class FutureBroadPhase {
   std::unique_ptr<Impl> impl_;
 };
 
-}  // namespace ssli
+}  // namespace ssli::interact

@@ -7,7 +7,7 @@
 
 #include "interact/lane_matching.h"
 
-namespace ssli {
+namespace ssli::interact {
 namespace {
 
 constexpr double kDegPerRad = 180.0 / std::numbers::pi;
@@ -19,7 +19,7 @@ double Wrap(double a) {
 }
 
 // Longest run of consecutive smoothed steps with speed < slow_speed.
-int LongestSlowRun(const SmoothedTrack& smooth, double slow_speed) {
+int LongestSlowRun(const io::SmoothedTrack& smooth, double slow_speed) {
   int best = 0, run = 0;
   for (int t = smooth.first; t <= smooth.last; ++t) {
     run = smooth.speed[t] < slow_speed ? run + 1 : 0;
@@ -38,10 +38,11 @@ bool LaneChangeByMap(LaneCorridors* corridors, int lane_now, int lane_last) {
 
 }  // namespace
 
-int MatchTrackLane(const VectorMap& map, const Track& track, const SmoothedTrack& smooth, int step,
-                   const LabelOptions& options, std::vector<int>* scratch) {
+int MatchTrackLane(const io::VectorMap& map, const io::Track& track,
+                   const io::SmoothedTrack& smooth, int step, const LabelOptions& options,
+                   std::vector<int>* scratch) {
   Eigen::Vector2d p;
-  if (!LabelPosition(track, smooth, step, &p)) return -1;
+  if (!io::LabelPosition(track, smooth, step, &p)) return -1;
   std::optional<double> heading;
   if (!smooth.is_static) {
     if (!smooth.Covers(step)) return -1;  // observed outside the smoothed span: cannot happen
@@ -51,12 +52,13 @@ int MatchTrackLane(const VectorMap& map, const Track& track, const SmoothedTrack
                    scratch);
 }
 
-Intent ClassifyIntent(const Track& target, const SmoothedTrack& smooth, const TargetFrame& frame,
-                      const VectorMap* map, LaneCorridors* corridors, const LabelOptions& options,
+Intent ClassifyIntent(const io::Track& target, const io::SmoothedTrack& smooth,
+                      const io::TargetFrame& frame, const io::VectorMap* map,
+                      LaneCorridors* corridors, const LabelOptions& options,
                       IntentEvidence* evidence) {
   CHECK((map == nullptr) == (corridors == nullptr));
-  CHECK(target.valid[kNowStep]) << "target not observed at step 19";
-  CHECK(smooth.Covers(kNowStep)) << "smoothing does not cover step 19";
+  CHECK(target.valid[io::kNowStep]) << "target not observed at step 19";
+  CHECK(smooth.Covers(io::kNowStep)) << "smoothing does not cover step 19";
   IntentEvidence local;
   IntentEvidence& ev = evidence ? *evidence : local;
   ev = IntentEvidence();
@@ -67,25 +69,26 @@ Intent ClassifyIntent(const Track& target, const SmoothedTrack& smooth, const Ta
   // dpsi: sum of wrapped step-to-step changes, so a 200 deg turn is 200.
   double dpsi = 0.0;
   if (!smooth.is_static) {
-    for (int t = kNowStep; t < last; ++t) dpsi += Wrap(smooth.heading[t + 1] - smooth.heading[t]);
+    for (int t = io::kNowStep; t < last; ++t)
+      dpsi += Wrap(smooth.heading[t + 1] - smooth.heading[t]);
   }
   ev.dpsi_deg = dpsi * kDegPerRad;
   ev.slow = LongestSlowRun(smooth, options.slow_speed) >= options.slow_min_steps;
 
   std::vector<int> scratch;
   if (map != nullptr) {
-    ev.lane_now = MatchTrackLane(*map, target, smooth, kNowStep, options, &scratch);
+    ev.lane_now = MatchTrackLane(*map, target, smooth, io::kNowStep, options, &scratch);
     ev.lane_last = MatchTrackLane(*map, target, smooth, last, options, &scratch);
-    for (int s = kNowStep + 1; s < kSceneSteps; ++s) {
+    for (int s = io::kNowStep + 1; s < io::kSceneSteps; ++s) {
       const int lane = MatchTrackLane(*map, target, smooth, s, options, &scratch);
       if (lane < 0) continue;
-      const TurnDirection turn = map->lane(lane).turn_direction;
-      ev.left_lane_steps += turn == TurnDirection::kLeft;
-      ev.right_lane_steps += turn == TurnDirection::kRight;
+      const io::TurnDirection turn = map->lane(lane).turn_direction;
+      ev.left_lane_steps += turn == io::TurnDirection::kLeft;
+      ev.right_lane_steps += turn == io::TurnDirection::kRight;
     }
   }
   ev.lateral_change =
-      frame.ToFrame(smooth.position[last]).y() - frame.ToFrame(smooth.position[kNowStep]).y();
+      frame.ToFrame(smooth.position[last]).y() - frame.ToFrame(smooth.position[io::kNowStep]).y();
 
   if (ev.moved < options.min_moved_distance) {
     ev.rule = 1;
@@ -121,4 +124,4 @@ Intent ClassifyIntent(const Track& target, const SmoothedTrack& smooth, const Ta
   return Intent::kOther;
 }
 
-}  // namespace ssli
+}  // namespace ssli::interact

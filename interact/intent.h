@@ -9,8 +9,9 @@
 // Straight; (6) Other. dpsi is the unwrapped heading change from step 19 to
 // the target's last valid step, left positive.
 //
-//   ssli::IntentEvidence evidence;
-//   ssli::Intent intent = ssli::ClassifyIntent(target, smooth, frame, &map, &corridors,
+//   ssli::interact::IntentEvidence evidence;
+//   ssli::interact::Intent intent = ssli::interact::ClassifyIntent(target, smooth, frame, &map,
+//   &corridors,
 //                                              options, &evidence);
 //
 // A static target (no step moving >= 0.5 m/s, SPEC §1) has no heading: its
@@ -25,7 +26,7 @@
 #include "io/track_smoother.h"
 #include "io/vector_map.h"
 
-namespace ssli {
+namespace ssli::interact {
 
 // Which rule of SPEC §3 decided, and the quantities it looked at, so a label
 // can be audited.
@@ -45,14 +46,16 @@ struct IntentEvidence {
 // `map` and `corridors` are both null (map-free) or both set (corridors
 // over *map). `smooth` must be the whole-track smoothing of `target`, which
 // must be observed at step 19.
-Intent ClassifyIntent(const Track& target, const SmoothedTrack& smooth, const TargetFrame& frame,
-                      const VectorMap* map, LaneCorridors* corridors, const LabelOptions& options,
+Intent ClassifyIntent(const io::Track& target, const io::SmoothedTrack& smooth,
+                      const io::TargetFrame& frame, const io::VectorMap* map,
+                      LaneCorridors* corridors, const LabelOptions& options,
                       IntentEvidence* evidence);
 
 // SPEC §1 lane matching of `track` at `step` with LabelPosition and the
 // whole-track smoothed heading at that step (direction test skipped for a
 // static track). -1 if unmatched or the step has no label position.
-int MatchTrackLane(const VectorMap& map, const Track& track, const SmoothedTrack& smooth, int step,
-                   const LabelOptions& options, std::vector<int>* scratch = nullptr);
+int MatchTrackLane(const io::VectorMap& map, const io::Track& track,
+                   const io::SmoothedTrack& smooth, int step, const LabelOptions& options,
+                   std::vector<int>* scratch = nullptr);
 
-}  // namespace ssli
+}  // namespace ssli::interact

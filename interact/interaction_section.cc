@@ -4,15 +4,15 @@
 #include <cstring>
 #include <unordered_map>
 
-namespace ssli {
+namespace ssli::interact {
 
 bool InteractionPair::operator==(const InteractionPair& o) const {
   return actor == o.actor && d_min == o.d_min && d_min_exact == o.d_min_exact && t1 == o.t1 &&
          t2 == o.t2 && oncoming == o.oncoming && kept == o.kept && labels == o.labels;
 }
 
-bool MakeInteractionSection(const Scene& scene, const SceneLabels& labels,
-                            const SceneTensors& tensors, InteractionSection* section,
+bool MakeInteractionSection(const io::Scene& scene, const SceneLabels& labels,
+                            const io::SceneTensors& tensors, InteractionSection* section,
                             std::string* error) {
   auto fail = [&](const std::string& what) {
     if (error) *error = scene.name + ": " + what;
@@ -176,7 +176,7 @@ bool DecodeInteractionSection(std::string_view bytes, InteractionSection* sectio
     }
     const uint8_t known_flags =
         static_cast<uint8_t>((1u << (kFirstTaskBit + kNumPretextTasks)) - 1);
-    if (p.actor < 1 || !in_range || p.t1 > kFutureSteps || p.t2 > kFutureSteps ||
+    if (p.actor < 1 || !in_range || p.t1 > io::kFutureSteps || p.t2 > io::kFutureSteps ||
         (flags & ~known_flags)) {
       return fail("pair " + std::to_string(i) + " out of range");
     }
@@ -190,4 +190,4 @@ bool DecodeInteractionSection(std::string_view bytes, InteractionSection* sectio
   return true;
 }
 
-}  // namespace ssli
+}  // namespace ssli::interact

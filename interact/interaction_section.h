@@ -4,16 +4,18 @@
 // training reads A_T and the pretext labels without the raw scene.
 //
 //   // In a SceneProcessor (io/cache_builder.h), after preprocessing:
-//   ssli::SceneLabels labels;
-//   ssli::LabelSceneInFrame(scene, map, cached->tensors.frame, options, &labels, &error);
-//   ssli::InteractionSection section;
-//   ssli::MakeInteractionSection(scene, labels, cached->tensors, &section, &error);
-//   cached->sections[ssli::kSectionInteractionLabels] = ssli::EncodeInteractionSection(section);
+//   ssli::interact::SceneLabels labels;
+//   ssli::interact::LabelSceneInFrame(scene, map, cached->tensors.frame, options, &labels, &error);
+//   ssli::interact::InteractionSection section;
+//   ssli::interact::MakeInteractionSection(scene, labels, cached->tensors, &section, &error);
+//   cached->sections[ssli::io::kSectionInteractionLabels] =
+//   ssli::interact::EncodeInteractionSection(section);
 //
 //   // When training:
-//   ssli::InteractionSection s;
-//   if (!ssli::DecodeInteractionSection(cached.sections.at(kSectionInteractionLabels), &s, &error))
-//   for (const ssli::InteractionPair& p : s.pairs) if (p.kept) use(p.actor, p.labels);
+//   ssli::interact::InteractionSection s;
+//   if (!ssli::interact::DecodeInteractionSection(cached.sections.at(kSectionInteractionLabels),
+//   &s, &error)) for (const ssli::interact::InteractionPair& p : s.pairs) if (p.kept) use(p.actor,
+//   p.labels);
 //
 // Encoding: little-endian, a version byte first; decoding checks sizes and
 // ranges and reports a truncated or malformed section.
@@ -30,7 +32,7 @@
 #include "io/scene.h"
 #include "io/scene_tensors.h"
 
-namespace ssli {
+namespace ssli::interact {
 
 inline constexpr uint8_t kInteractionSectionVersion = 1;
 
@@ -57,12 +59,12 @@ struct InteractionSection {
 // Maps each candidate's track to its actor row by TRACK_ID. False if a
 // candidate is not an actor of `tensors` (labels and tensors disagree on the
 // frame or the actor rule), or the target is not row 0.
-bool MakeInteractionSection(const Scene& scene, const SceneLabels& labels,
-                            const SceneTensors& tensors, InteractionSection* section,
+bool MakeInteractionSection(const io::Scene& scene, const SceneLabels& labels,
+                            const io::SceneTensors& tensors, InteractionSection* section,
                             std::string* error);
 
 std::string EncodeInteractionSection(const InteractionSection& section);
 bool DecodeInteractionSection(std::string_view bytes, InteractionSection* section,
                               std::string* error);
 
-}  // namespace ssli
+}  // namespace ssli::interact

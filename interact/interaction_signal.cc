@@ -8,7 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
-namespace ssli {
+namespace ssli::interact {
 namespace {
 
 // Below this speed (m/s) the target has no direction: its free-flow
@@ -28,7 +28,7 @@ struct Frame {
 
 // The agent's velocity along the frame's +x at `step`, from its nearest
 // earlier valid position (0 if it has none).
-double AlongSpeed(const Track& track, int step, const Scene& scene, const Frame& frame) {
+double AlongSpeed(const io::Track& track, int step, const io::Scene& scene, const Frame& frame) {
   for (int s = step - 1; s >= 0; --s) {
     if (!track.valid[s]) continue;
     const double dt = scene.timestamps[step] - scene.timestamps[s];
@@ -42,7 +42,7 @@ double Ratio(double a, double b) { return b > 0 ? a / b : 0; }
 }  // namespace
 
 bool InteractionSignalOptions::IsValid(std::string* error) const {
-  if (velocity_window_steps < 1 || velocity_window_steps > kNowStep) {
+  if (velocity_window_steps < 1 || velocity_window_steps > io::kNowStep) {
     *error = "velocity_window_steps must be in [1, 19]";
     return false;
   }
@@ -54,23 +54,23 @@ bool InteractionSignalOptions::IsValid(std::string* error) const {
   return true;
 }
 
-TargetSignal MeasureTargetSignal(const Scene& scene, const InteractionSignalOptions& o) {
+TargetSignal MeasureTargetSignal(const io::Scene& scene, const InteractionSignalOptions& o) {
   TargetSignal result;
-  const Track& target = scene.target();
-  const int window_start = kNowStep - o.velocity_window_steps;
-  if (!target.valid[kNowStep] || !target.valid[window_start]) return result;
+  const io::Track& target = scene.target();
+  const int window_start = io::kNowStep - o.velocity_window_steps;
+  if (!target.valid[io::kNowStep] || !target.valid[window_start]) return result;
   int last = -1;
-  for (int s = kNowStep + 1; s < kSceneSteps; ++s) {
+  for (int s = io::kNowStep + 1; s < io::kSceneSteps; ++s) {
     if (target.valid[s]) last = s;
   }
   if (last < 0) return result;
   result.valid = true;
 
-  const Eigen::Vector2d displacement = target.xy[kNowStep] - target.xy[window_start];
+  const Eigen::Vector2d displacement = target.xy[io::kNowStep] - target.xy[window_start];
   const double speed =
-      displacement.norm() / (scene.timestamps[kNowStep] - scene.timestamps[window_start]);
+      displacement.norm() / (scene.timestamps[io::kNowStep] - scene.timestamps[window_start]);
   Frame frame;
-  frame.origin = target.xy[kNowStep];
+  frame.origin = target.xy[io::kNowStep];
   frame.x_hat =
       speed >= kStaticSpeed ? Eigen::Vector2d(displacement.normalized()) : Eigen::Vector2d(1, 0);
   frame.y_hat = Eigen::Vector2d(-frame.x_hat.y(), frame.x_hat.x());
@@ -79,10 +79,10 @@ TargetSignal MeasureTargetSignal(const Scene& scene, const InteractionSignalOpti
   // Near: SPEC §2 step 1 against every other agent.
   for (size_t j = 0; j < scene.tracks.size() && !result.near; ++j) {
     if (static_cast<int>(j) == scene.target_index) continue;
-    const Track& other = scene.tracks[j];
-    for (int t1 = kNowStep + 1; t1 < kSceneSteps && !result.near; ++t1) {
+    const io::Track& other = scene.tracks[j];
+    for (int t1 = io::kNowStep + 1; t1 < io::kSceneSteps && !result.near; ++t1) {
       if (!target.valid[t1]) continue;
-      for (int t2 = kNowStep + 1; t2 < kSceneSteps; ++t2) {
+      for (int t2 = io::kNowStep + 1; t2 < io::kSceneSteps; ++t2) {
         if (other.valid[t2] && (target.xy[t1] - other.xy[t2]).norm() < o.near_m) {
           result.near = true;
           break;
@@ -94,14 +94,14 @@ TargetSignal MeasureTargetSignal(const Scene& scene, const InteractionSignalOpti
   // Free flow and the oracle, both along +x; the oracle is held behind any
   // agent inside the lane band ahead of it at each step (true positions).
   double free_s = 0, held_s = 0;
-  for (int s = kNowStep + 1; s <= last; ++s) {
+  for (int s = io::kNowStep + 1; s <= last; ++s) {
     const double dt = scene.timestamps[s] - scene.timestamps[s - 1];
     free_s += v * dt;
     double bound = held_s + v * dt;
     int binding = -1;
     for (size_t j = 0; j < scene.tracks.size(); ++j) {
       if (static_cast<int>(j) == scene.target_index) continue;
-      const Track& other = scene.tracks[j];
+      const io::Track& other = scene.tracks[j];
       if (!other.valid[s]) continue;
       const Eigen::Vector2d p = frame.To(other.xy[s]);
       if (std::abs(p.y()) >= o.lane_half_width_m || p.x() <= held_s) continue;
@@ -113,10 +113,10 @@ TargetSignal MeasureTargetSignal(const Scene& scene, const InteractionSignalOpti
     }
     held_s = std::max(held_s, bound);
     if (binding >= 0) {
-      const Track& other = scene.tracks[binding];
+      const io::Track& other = scene.tracks[binding];
       bool leader = false;
-      if (other.valid[kNowStep]) {
-        const Eigen::Vector2d p = frame.To(other.xy[kNowStep]);
+      if (other.valid[io::kNowStep]) {
+        const Eigen::Vector2d p = frame.To(other.xy[io::kNowStep]);
         leader = std::abs(p.y()) < o.lane_half_width_m && p.x() > 0 && p.x() <= o.leader_range_m;
       }
       if (leader) {
@@ -183,7 +183,7 @@ std::string InteractionSignalSummary::Table() const {
 InteractionSignalAccumulator::InteractionSignalAccumulator(const InteractionSignalOptions& options)
     : options_(options) {}
 
-void InteractionSignalAccumulator::Add(const Scene& scene) {
+void InteractionSignalAccumulator::Add(const io::Scene& scene) {
   ++sums_.scenes;
   const TargetSignal t = MeasureTargetSignal(scene, options_);
   if (!t.valid) return;
@@ -215,4 +215,4 @@ InteractionSignalSummary InteractionSignalAccumulator::Summary() const {
   return s;
 }
 
-}  // namespace ssli
+}  // namespace ssli::interact

@@ -34,7 +34,7 @@
 
 #include "io/scene.h"
 
-namespace ssli {
+namespace ssli::interact {
 
 struct InteractionSignalOptions {
   int velocity_window_steps = 5;  // v = (p19 - p[19-w]) / elapsed
@@ -59,7 +59,7 @@ struct TargetSignal {
   bool has_crossing = false;  // a crossing agent holds the target at some step
 };
 
-TargetSignal MeasureTargetSignal(const Scene& scene, const InteractionSignalOptions& options);
+TargetSignal MeasureTargetSignal(const io::Scene& scene, const InteractionSignalOptions& options);
 
 struct InteractionSignalSummary {
   int scenes = 0, measured = 0;
@@ -77,7 +77,7 @@ struct InteractionSignalSummary {
 class InteractionSignalAccumulator {
  public:
   explicit InteractionSignalAccumulator(const InteractionSignalOptions& options);
-  void Add(const Scene& scene);
+  void Add(const io::Scene& scene);
   InteractionSignalSummary Summary() const;
 
  private:
@@ -85,4 +85,4 @@ class InteractionSignalAccumulator {
   InteractionSignalSummary sums_;
 };
 
-}  // namespace ssli
+}  // namespace ssli::interact

@@ -2,7 +2,7 @@
 
 #include <glog/logging.h>
 
-namespace ssli {
+namespace ssli::interact {
 namespace {
 
 constexpr const char* kIntentNames[kNumIntents] = {
@@ -47,4 +47,4 @@ const char* InteractionName(Interaction ti) {
   return kInteractionNames[i];
 }
 
-}  // namespace ssli
+}  // namespace ssli::interact

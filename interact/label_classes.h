@@ -3,16 +3,16 @@
 // values are the class ids stored in caches and printed by
 // `ssli label --dump_pairs`; never renumber them.
 //
-//   ssli::Intent intent = ssli::Intent::kLeftTurn;
-//   std::cout << ssli::IntentName(intent);              // "Left-turn"
-//   ssli::Intent parsed;
-//   CHECK(ssli::ParseIntent("Left-turn", &parsed));
+//   ssli::interact::Intent intent = ssli::interact::Intent::kLeftTurn;
+//   std::cout << ssli::interact::IntentName(intent);              // "Left-turn"
+//   ssli::interact::Intent parsed;
+//   CHECK(ssli::interact::ParseIntent("Left-turn", &parsed));
 #pragma once
 
 #include <cstdint>
 #include <string>
 
-namespace ssli {
+namespace ssli::interact {
 
 enum class Intent : uint8_t {
   kStraight = 0,
@@ -56,4 +56,4 @@ inline constexpr int kNumInteractions = 5;
 // "close-lead", "close-follow", "left-turn-lead", "left-turn-follow", "weak".
 const char* InteractionName(Interaction ti);
 
-}  // namespace ssli
+}  // namespace ssli::interact

@@ -2,8 +2,8 @@
 // corridors, §2 interacting pairs, §3 intent, §4 pretext labels), with the
 // SPEC defaults. One struct so a labeler run is reproducible from its options.
 //
-//   ssli::LabelOptions options;            // SPEC defaults
-//   options.frame_mode = ssli::FrameMode::kPaper;
+//   ssli::interact::LabelOptions options;            // SPEC defaults
+//   options.frame_mode = ssli::io::FrameMode::kPaper;
 //   std::string error;
 //   if (!options.IsValid(&error)) LOG(FATAL) << error;
 //
@@ -16,18 +16,18 @@
 #include "io/preprocess.h"
 #include "io/track_smoother.h"
 
-namespace ssli {
+namespace ssli::interact {
 
 struct LabelOptions {
   // --- SPEC §1: target frame and actor selection -------------------------
   // Frame used for the frame-dependent rules (TI's map-free y, §3's map-free
   // lane change, TI's x_hat tie rule). Ignored by LabelSceneInFrame.
-  FrameMode frame_mode = FrameMode::kRobust;
+  io::FrameMode frame_mode = io::FrameMode::kRobust;
   // Candidates must be observed at step 19 inside [-actor_box, actor_box]^2
   // of the target frame (inclusive, as IsActorKept).
   double actor_box = 100.0;
   // Whole-track smoother (labels may use the future, SPEC §1 / §3).
-  TrackSmootherOptions smoother;
+  io::TrackSmootherOptions smoother;
 
   // --- SPEC §1: lane matching and corridors -------------------------------
   // A centerline segment matches within this distance (inclusive) ...
@@ -78,4 +78,4 @@ struct LabelOptions {
   bool IsValid(std::string* error) const;
 };
 
-}  // namespace ssli
+}  // namespace ssli::interact

@@ -6,7 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
-namespace ssli {
+namespace ssli::interact {
 
 void LabelReport::AddScene(const SceneLabels& labels) {
   ++scenes_read;
@@ -147,4 +147,4 @@ std::string LabelReport::SummaryTable() const {
   return os.str();
 }
 
-}  // namespace ssli
+}  // namespace ssli::interact

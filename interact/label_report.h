@@ -4,7 +4,7 @@
 // oncoming-dropped pairs, intent / CD / DM / TI histograms and the mean and
 // standard deviation of RG over kept pairs with a valid RG.
 //
-//   ssli::LabelReport report;
+//   ssli::interact::LabelReport report;
 //   report.AddScene(labels);            // per labeled scene
 //   report.AddSkip("wrong_step_count"); // per skipped file
 //   report.seconds = elapsed;
@@ -22,7 +22,7 @@
 #include "interact/label_classes.h"
 #include "interact/scene_labels.h"
 
-namespace ssli {
+namespace ssli::interact {
 
 struct LabelReport {
   int64_t scenes_read = 0;                        // files read (labeled or skipped)
@@ -60,4 +60,4 @@ struct LabelReport {
   std::string SummaryTable() const;
 };
 
-}  // namespace ssli
+}  // namespace ssli::interact

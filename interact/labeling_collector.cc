@@ -9,7 +9,7 @@
 #include "interact/scene_labels.h"
 #include "io/dataset_cache.h"
 
-namespace ssli {
+namespace ssli::interact {
 
 bool ParseSceneSelection(const std::string& name, SceneSelection* selection) {
   if (name == "all") {
@@ -32,14 +32,15 @@ LabelingCollector::LabelingCollector(const LabelOptions& options, bool collect_p
   CHECK(options_.IsValid(&error)) << error;
 }
 
-SceneProcessor LabelingCollector::Processor() {
-  return [this](const Scene& scene, const VectorMap* map, CachedScene* cached,
+io::SceneProcessor LabelingCollector::Processor() {
+  return [this](const io::Scene& scene, const io::VectorMap* map, io::CachedScene* cached,
                 std::string* skip_reason,
                 std::string* error) { return Process(scene, map, cached, skip_reason, error); };
 }
 
-bool LabelingCollector::Process(const Scene& scene, const VectorMap* map, CachedScene* cached,
-                                std::string* skip_reason, std::string* error) {
+bool LabelingCollector::Process(const io::Scene& scene, const io::VectorMap* map,
+                                io::CachedScene* cached, std::string* skip_reason,
+                                std::string* error) {
   if (scene.observation_only) {
     // SPEC §2-§4 labels are made from the future, which the scene lacks.
     *error = scene.name + ": observation-only scene (no future): nothing to label";
@@ -54,7 +55,7 @@ bool LabelingCollector::Process(const Scene& scene, const VectorMap* map, Cached
     *skip_reason = "label_failed";
     return false;
   }
-  cached->sections[kSectionInteractionLabels] = EncodeInteractionSection(section);
+  cached->sections[io::kSectionInteractionLabels] = EncodeInteractionSection(section);
   std::string rows;
   if (collect_pairs_) AppendPairRows(scene, labels, &rows);
   {
@@ -77,7 +78,7 @@ bool LabelingCollector::Process(const Scene& scene, const VectorMap* map, Cached
   return true;
 }
 
-LabelReport LabelingCollector::Report(const CacheBuildSummary& build) const {
+LabelReport LabelingCollector::Report(const io::CacheBuildSummary& build) const {
   std::lock_guard<std::mutex> lock(mutex_);
   LabelReport report = report_;
   report.scenes_read = build.scenes_read;
@@ -97,4 +98,4 @@ std::string LabelingCollector::PairTable(const std::vector<std::string>& inputs)
   return out;
 }
 
-}  // namespace ssli
+}  // namespace ssli::interact

@@ -4,11 +4,11 @@
 // InteractionSection in the cached scene, and accumulates the LabelReport
 // and, optionally, the `--dump_pairs` table.
 //
-//   ssli::LabelingCollector collector(label_options, /*collect_pairs=*/true);
-//   ssli::CacheBuildOptions build;
+//   ssli::interact::LabelingCollector collector(label_options, /*collect_pairs=*/true);
+//   ssli::io::CacheBuildOptions build;
 //   build.processor = collector.Processor();   // collector must outlive the build
-//   ssli::BuildDatasetCache(build, &summary, &error);
-//   ssli::LabelReport report = collector.Report(summary);
+//   ssli::io::BuildDatasetCache(build, &summary, &error);
+//   ssli::interact::LabelReport report = collector.Report(summary);
 //   std::string csv = collector.PairTable(build.inputs);
 //
 // With a selection other than kAll, scenes of the other kind are labeled
@@ -29,7 +29,7 @@
 #include "interact/label_report.h"
 #include "io/cache_builder.h"
 
-namespace ssli {
+namespace ssli::interact {
 
 // Which labeled scenes go into the cache.
 enum class SceneSelection { kAll, kInteractive, kNonInteractive };
@@ -46,18 +46,18 @@ class LabelingCollector {
   LabelingCollector& operator=(const LabelingCollector&) = delete;
 
   // Skips a scene whose labeling fails with reason "label_failed".
-  SceneProcessor Processor();
+  io::SceneProcessor Processor();
 
   // The labeled scenes' totals, with the files read and skipped (by any
   // stage) and the wall time taken from the build summary.
-  LabelReport Report(const CacheBuildSummary& build) const;
+  LabelReport Report(const io::CacheBuildSummary& build) const;
 
   // Header plus the rows of every labeled scene, scenes in the order of
   // `inputs` (CSV paths; a scene is matched by file stem).
   std::string PairTable(const std::vector<std::string>& inputs) const;
 
  private:
-  bool Process(const Scene& scene, const VectorMap* map, CachedScene* cached,
+  bool Process(const io::Scene& scene, const io::VectorMap* map, io::CachedScene* cached,
                std::string* skip_reason, std::string* error);
 
   LabelOptions options_;
@@ -68,4 +68,4 @@ class LabelingCollector {
   std::map<std::string, std::string> rows_;  // scene name -> its rows
 };
 
-}  // namespace ssli
+}  // namespace ssli::interact

@@ -8,14 +8,14 @@
 
 #include <glog/logging.h>
 
-namespace ssli {
+namespace ssli::interact {
 namespace {
 
 // SPEC §1: a corridor passes into `next` only if it has no turn, or `from`
 // is a turn lane with the same turn direction.
-bool MayPass(const Lane& from, const Lane& next) {
-  return next.turn_direction == TurnDirection::kNone ||
-         (from.turn_direction != TurnDirection::kNone &&
+bool MayPass(const io::Lane& from, const io::Lane& next) {
+  return next.turn_direction == io::TurnDirection::kNone ||
+         (from.turn_direction != io::TurnDirection::kNone &&
           next.turn_direction == from.turn_direction);
 }
 
@@ -26,7 +26,7 @@ void SortUnique(std::vector<int>* v) {
 
 }  // namespace
 
-LaneCorridors::LaneCorridors(const VectorMap& map, double length)
+LaneCorridors::LaneCorridors(const io::VectorMap& map, double length)
     : map_(map), length_(length), lane_length_(map.NumLanes(), -1.0) {
   CHECK_GE(length, 0.0);
 }
@@ -34,7 +34,7 @@ LaneCorridors::LaneCorridors(const VectorMap& map, double length)
 double LaneCorridors::LaneLength(int lane) const {
   double& cached = lane_length_[lane];
   if (cached < 0) {
-    const Lane& l = map_.lane(lane);
+    const io::Lane& l = map_.lane(lane);
     cached = 0.0;
     for (size_t k = 0; k + 1 < l.centerline.size(); ++k)
       cached += (l.centerline[k + 1] - l.centerline[k]).norm();
@@ -54,7 +54,7 @@ void LaneCorridors::Walk(int start, bool ahead, std::vector<int>* out) const {
   std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> queue;
   std::unordered_map<int, double> best;
   auto relax = [&](int from, double gap) {
-    const Lane& l = map_.lane(from);
+    const io::Lane& l = map_.lane(from);
     for (const int64_t id : ahead ? l.successors : l.predecessors) {
       const int next = map_.IndexOf(id);
       if (next < 0 || next == start || !MayPass(l, map_.lane(next)) || gap > length_) continue;
@@ -91,7 +91,7 @@ const std::vector<int>& LaneCorridors::Corridor(int lane) {
 }
 
 int LaneCorridors::Neighbour(int lane, bool right) const {
-  const Lane& l = map_.lane(lane);
+  const io::Lane& l = map_.lane(lane);
   const std::optional<int64_t>& id = right ? l.r_neighbor_id : l.l_neighbor_id;
   return id ? map_.IndexOf(*id) : -1;
 }
@@ -158,4 +158,4 @@ const std::vector<int>& LaneCorridors::RightReach(int lane) {
   return cache_[kRightReach].emplace(lane, std::move(value)).first->second;
 }
 
-}  // namespace ssli
+}  // namespace ssli::interact

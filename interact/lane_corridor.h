@@ -12,7 +12,7 @@
 // LaneCorridors per scene (or per thread) answers repeated queries cheaply.
 // Not thread-safe; the map must outlive it.
 //
-//   ssli::LaneCorridors corridors(map, 60.0);
+//   ssli::interact::LaneCorridors corridors(map, 60.0);
 //   if (corridors.InCorridor(target_lane, other_lane)) ...        // same lane
 //   if (Contains(corridors.RightNeighbourCorridors(target_lane), other_lane)) ...
 //
@@ -25,11 +25,11 @@
 
 #include "io/vector_map.h"
 
-namespace ssli {
+namespace ssli::interact {
 
 class LaneCorridors {
  public:
-  LaneCorridors(const VectorMap& map, double length);
+  LaneCorridors(const io::VectorMap& map, double length);
 
   // Sorted lane indices of L's corridor, L included.
   const std::vector<int>& Corridor(int lane);
@@ -61,10 +61,10 @@ class LaneCorridors {
   std::vector<int> ComputeReach(int lane, bool right);
   int Neighbour(int lane, bool right) const;
 
-  const VectorMap& map_;
+  const io::VectorMap& map_;
   double length_;
   mutable std::vector<double> lane_length_;  // -1 until computed
   std::unordered_map<int, std::vector<int>> cache_[kNumKinds];
 };
 
-}  // namespace ssli
+}  // namespace ssli::interact

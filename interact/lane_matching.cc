@@ -5,7 +5,7 @@
 #include <limits>
 #include <numbers>
 
-namespace ssli {
+namespace ssli::interact {
 
 double AngleDifference(double a, double b) {
   double d = std::fmod(std::abs(a - b), 2.0 * std::numbers::pi);
@@ -27,18 +27,19 @@ double SquaredDistanceToSegment(const Eigen::Vector2d& p, const Eigen::Vector2d&
 
 }  // namespace
 
-int MatchLane(const VectorMap& map, const Eigen::Vector2d& position, std::optional<double> heading,
-              double max_distance, double max_angle_deg, std::vector<int>* scratch) {
+int MatchLane(const io::VectorMap& map, const Eigen::Vector2d& position,
+              std::optional<double> heading, double max_distance, double max_angle_deg,
+              std::vector<int>* scratch) {
   std::vector<int> local;
   std::vector<int>& hits = scratch ? *scratch : local;
   const Eigen::Vector2d reach(max_distance, max_distance);
-  map.LanesInBox(Box2d{position - reach, position + reach}, &hits);
+  map.LanesInBox(io::Box2d{position - reach, position + reach}, &hits);
   const double max_d2 = max_distance * max_distance;
   const double max_angle = max_angle_deg * std::numbers::pi / 180.0;
   int best = -1;
   double best_d2 = std::numeric_limits<double>::infinity();
   for (const int index : hits) {
-    const Lane& lane = map.lane(index);
+    const io::Lane& lane = map.lane(index);
     for (size_t k = 0; k + 1 < lane.centerline.size(); ++k) {
       const Eigen::Vector2d& a = lane.centerline[k];
       const Eigen::Vector2d& b = lane.centerline[k + 1];
@@ -58,4 +59,4 @@ int MatchLane(const VectorMap& map, const Eigen::Vector2d& position, std::option
   return best;
 }
 
-}  // namespace ssli
+}  // namespace ssli::interact

@@ -4,7 +4,7 @@
 
 #include <glog/logging.h>
 
-namespace ssli {
+namespace ssli::interact {
 namespace {
 
 void AppendFixed4(double v, std::string* out) {
@@ -19,7 +19,7 @@ std::string PairTableHeader() {
   return "scene,target,other,d_min,oncoming,kept,intent,rg,cd,dm,ti\n";
 }
 
-void AppendPairRows(const Scene& scene, const SceneLabels& labels, std::string* out) {
+void AppendPairRows(const io::Scene& scene, const SceneLabels& labels, std::string* out) {
   CHECK_EQ(labels.target_index, scene.target_index) << "labels of another scene";
   const std::string& target_id = scene.target().id;
   for (const CandidateLabel& c : labels.candidates) {
@@ -44,4 +44,4 @@ void AppendPairRows(const Scene& scene, const SceneLabels& labels, std::string* 
   }
 }
 
-}  // namespace ssli
+}  // namespace ssli::interact

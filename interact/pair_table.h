@@ -8,8 +8,8 @@
 // (CandidateLabel::d_min_exact false) is printed empty: label with
 // LabelOptions::exact_far_distances for a complete table.
 //
-//   std::string csv = ssli::PairTableHeader();
-//   ssli::AppendPairRows(scene, labels, &csv);
+//   std::string csv = ssli::interact::PairTableHeader();
+//   ssli::interact::AppendPairRows(scene, labels, &csv);
 #pragma once
 
 #include <string>
@@ -17,13 +17,13 @@
 #include "interact/scene_labels.h"
 #include "io/scene.h"
 
-namespace ssli {
+namespace ssli::interact {
 
 // "scene,target,other,d_min,oncoming,kept,intent,rg,cd,dm,ti\n"
 std::string PairTableHeader();
 
 // Appends one line per labels.candidates entry, in candidate order.
 // `labels` must come from labeling `scene`.
-void AppendPairRows(const Scene& scene, const SceneLabels& labels, std::string* out);
+void AppendPairRows(const io::Scene& scene, const SceneLabels& labels, std::string* out);
 
-}  // namespace ssli
+}  // namespace ssli::interact

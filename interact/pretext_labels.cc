@@ -4,7 +4,7 @@
 
 #include <glog/logging.h>
 
-namespace ssli {
+namespace ssli::interact {
 
 void ComputeDistanceLabels(const FutureTrajectory& target, const FutureTrajectory& other,
                            const LabelOptions& options, PretextLabels* labels) {
@@ -17,7 +17,7 @@ void ComputeDistanceLabels(const FutureTrajectory& target, const FutureTrajector
 
   int first = 0, last = 0;
   double min_d2 = 0.0;
-  for (int t = 1; t <= kFutureSteps; ++t) {
+  for (int t = 1; t <= io::kFutureSteps; ++t) {
     if (!target.Valid(t) || !other.Valid(t)) continue;
     const double d2 = (target.At(t) - other.At(t)).squaredNorm();
     if (first == 0 || d2 < min_d2) min_d2 = d2;
@@ -61,7 +61,7 @@ LaneRelation GeometricLaneRelation(const Eigen::Vector2d& other_in_frame,
 
 Interaction TypeOfInteraction(Intent intent, const LaneRelation& relation,
                               const ClosestApproach& approach, const FutureTrajectory& target,
-                              const FutureTrajectory& other, const TargetFrame& frame,
+                              const FutureTrajectory& other, const io::TargetFrame& frame,
                               const LabelOptions& options) {
   CHECK(approach.found()) << "TI needs a closest approach";
   const bool left_turn = IsLeftTurn(intent);
@@ -82,4 +82,4 @@ Interaction TypeOfInteraction(Intent intent, const LaneRelation& relation,
   return lead ? Interaction::kCloseLead : Interaction::kCloseFollow;
 }
 
-}  // namespace ssli
+}  // namespace ssli::interact

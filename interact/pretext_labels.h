@@ -4,10 +4,10 @@
 // Distances are taken between raw city positions (rotation-invariant, and
 // decided on the file's numbers exactly at the class edges).
 //
-//   ssli::PretextLabels labels;
-//   ssli::ComputeDistanceLabels(target_future, other_future, options, &labels);
+//   ssli::interact::PretextLabels labels;
+//   ssli::interact::ComputeDistanceLabels(target_future, other_future, options, &labels);
 //   TaskLabel& ti = labels[PretextTask::kTypeOfInteraction];
-//   ti.value = static_cast<int>(ssli::TypeOfInteraction(intent, relation, approach,
+//   ti.value = static_cast<int>(ssli::interact::TypeOfInteraction(intent, relation, approach,
 //                                                       target_future, other_future, frame,
 //                                                       options));
 //   ti.valid = true;
@@ -24,7 +24,7 @@
 #include "interact/pretext_tasks.h"
 #include "io/scene_tensors.h"
 
-namespace ssli {
+namespace ssli::interact {
 
 // One task's label of a pair.
 struct TaskLabel {
@@ -80,7 +80,7 @@ LaneRelation GeometricLaneRelation(const Eigen::Vector2d& other_in_frame,
 // (d_I and its steps); `frame` gives x_hat for the t1 == t2 tie rule.
 Interaction TypeOfInteraction(Intent intent, const LaneRelation& relation,
                               const ClosestApproach& approach, const FutureTrajectory& target,
-                              const FutureTrajectory& other, const TargetFrame& frame,
+                              const FutureTrajectory& other, const io::TargetFrame& frame,
                               const LabelOptions& options);
 
-}  // namespace ssli
+}  // namespace ssli::interact

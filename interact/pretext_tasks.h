@@ -23,7 +23,7 @@
 
 #include "interact/label_classes.h"
 
-namespace ssli {
+namespace ssli::interact {
 
 // The order of the table, of the network's heads and of the loss terms.
 enum class PretextTask : int {
@@ -77,4 +77,4 @@ constexpr PretextTask TaskAt(int index) { return kPretextTasks[index].task; }
 // "rg", "cd", "dm", "ti".
 constexpr const char* PretextTaskName(PretextTask task) { return TaskInfo(task).short_name; }
 
-}  // namespace ssli
+}  // namespace ssli::interact

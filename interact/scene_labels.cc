@@ -13,7 +13,7 @@
 #include "interact/lane_matching.h"
 #include "io/preprocess.h"
 
-namespace ssli {
+namespace ssli::interact {
 namespace {
 
 constexpr double kDegPerRad = 180.0 / std::numbers::pi;
@@ -43,9 +43,9 @@ class StageTimer {
   std::chrono::steady_clock::time_point last_;
 };
 
-int CountValidFuture(const Track& track) {
+int CountValidFuture(const io::Track& track) {
   int n = 0;
-  for (int s = kNowStep + 1; s < kSceneSteps; ++s) n += track.valid[s];
+  for (int s = io::kNowStep + 1; s < io::kSceneSteps; ++s) n += track.valid[s];
   return n;
 }
 
@@ -56,27 +56,27 @@ int CountValidFuture(const Track& track) {
 // call, null on solver failure); closing is tested first, so j is smoothed
 // only if it closes in or has a gap at closing_step.
 template <typename GetSmoothing>
-bool IsOncoming(const Track& target, const SmoothedTrack& target_smooth, const Track& other,
-                GetSmoothing&& other_smooth, const LabelOptions& options) {
+bool IsOncoming(const io::Track& target, const io::SmoothedTrack& target_smooth,
+                const io::Track& other, GetSmoothing&& other_smooth, const LabelOptions& options) {
   const int later = options.closing_step;
   Eigen::Vector2d t_now, t_later, o_later;
-  if (target_smooth.is_static || !LabelPosition(target, target_smooth, kNowStep, &t_now) ||
-      !LabelPosition(target, target_smooth, later, &t_later)) {
+  if (target_smooth.is_static || !io::LabelPosition(target, target_smooth, io::kNowStep, &t_now) ||
+      !io::LabelPosition(target, target_smooth, later, &t_later)) {
     return false;
   }
   if (other.valid[later]) {
     o_later = other.xy[later];
   } else if (other.FirstValid() <= later && later <= other.LastValid()) {
-    const SmoothedTrack* s = other_smooth();  // bridged gap: the smoothed position
+    const io::SmoothedTrack* s = other_smooth();  // bridged gap: the smoothed position
     if (s == nullptr) return false;
     o_later = s->position[later];
   } else {
     return false;  // j's track does not span the step
   }
-  if (!((t_now - other.xy[kNowStep]).norm() > (t_later - o_later).norm())) return false;
-  const SmoothedTrack* s = other_smooth();
+  if (!((t_now - other.xy[io::kNowStep]).norm() > (t_later - o_later).norm())) return false;
+  const io::SmoothedTrack* s = other_smooth();
   if (s == nullptr || s->is_static) return false;
-  const double h = AngleDifference(target_smooth.heading[kNowStep], s->heading[kNowStep]);
+  const double h = AngleDifference(target_smooth.heading[io::kNowStep], s->heading[io::kNowStep]);
   return h * kDegPerRad > options.oncoming_angle_deg;
 }
 
@@ -84,14 +84,15 @@ bool IsOncoming(const Track& target, const SmoothedTrack& target_smooth, const T
 // matched, else by j's frame position and the heading difference (needed
 // only when j is within a band: beyond ti_neighbour_outer every test fails).
 template <typename GetSmoothing>
-LaneRelation RelationOf(const SmoothedTrack& target_smooth, int target_lane, const Track& other,
-                        GetSmoothing&& other_smooth, const TargetFrame& frame, const VectorMap* map,
+LaneRelation RelationOf(const io::SmoothedTrack& target_smooth, int target_lane,
+                        const io::Track& other, GetSmoothing&& other_smooth,
+                        const io::TargetFrame& frame, const io::VectorMap* map,
                         LaneCorridors* corridors, const LabelOptions& options,
                         std::vector<int>* scratch) {
   if (map != nullptr && target_lane >= 0) {
-    const SmoothedTrack* s = other_smooth();
+    const io::SmoothedTrack* s = other_smooth();
     if (s == nullptr) return LaneRelation();
-    const int other_lane = MatchTrackLane(*map, other, *s, kNowStep, options, scratch);
+    const int other_lane = MatchTrackLane(*map, other, *s, io::kNowStep, options, scratch);
     if (other_lane >= 0) {
       LaneRelation r;
       r.same_lane = corridors->InCorridor(target_lane, other_lane);
@@ -102,27 +103,28 @@ LaneRelation RelationOf(const SmoothedTrack& target_smooth, int target_lane, con
       return r;
     }
   }
-  const Eigen::Vector2d p = frame.ToFrame(other.xy[kNowStep]);
+  const Eigen::Vector2d p = frame.ToFrame(other.xy[io::kNowStep]);
   if (std::abs(p.y()) > options.ti_neighbour_outer) return LaneRelation();
   std::optional<double> h;
   if (!target_smooth.is_static) {
-    const SmoothedTrack* s = other_smooth();
+    const io::SmoothedTrack* s = other_smooth();
     if (s == nullptr) return LaneRelation();
     if (!s->is_static)
-      h = AngleDifference(target_smooth.heading[kNowStep], s->heading[kNowStep]) * kDegPerRad;
+      h = AngleDifference(target_smooth.heading[io::kNowStep], s->heading[io::kNowStep]) *
+          kDegPerRad;
   }
   return GeometricLaneRelation(p, h, options);
 }
 
 // SPEC §2 candidates: every other track kept by §1 with >= min_future_steps
 // valid future steps, in track order, with their raw futures.
-void SelectCandidates(const Scene& scene, const TargetFrame& frame, const LabelOptions& options,
-                      std::vector<CandidateLabel>* candidates,
+void SelectCandidates(const io::Scene& scene, const io::TargetFrame& frame,
+                      const LabelOptions& options, std::vector<CandidateLabel>* candidates,
                       std::vector<FutureTrajectory>* futures) {
   for (int i = 0; i < static_cast<int>(scene.tracks.size()); ++i) {
     if (i == scene.target_index) continue;
-    const Track& track = scene.tracks[i];
-    if (!IsActorKept(track, frame, options.actor_box)) continue;
+    const io::Track& track = scene.tracks[i];
+    if (!io::IsActorKept(track, frame, options.actor_box)) continue;
     if (CountValidFuture(track) < options.min_future_steps) continue;
     CandidateLabel c;
     c.track_index = i;
@@ -174,7 +176,7 @@ void MeasureClosestApproaches(const FutureTrajectory& target,
 
 }  // namespace
 
-bool LabelScene(const Scene& scene, const VectorMap* map, const LabelOptions& options,
+bool LabelScene(const io::Scene& scene, const io::VectorMap* map, const LabelOptions& options,
                 SceneLabels* labels, std::string* error) {
   CHECK(labels != nullptr);
   std::string options_error;
@@ -187,8 +189,8 @@ bool LabelScene(const Scene& scene, const VectorMap* map, const LabelOptions& op
     return false;
   }
   const auto start = std::chrono::steady_clock::now();
-  TargetFrame frame;
-  if (!ComputeTargetFrame(scene, options.frame_mode, &frame, error)) return false;
+  io::TargetFrame frame;
+  if (!io::ComputeTargetFrame(scene, options.frame_mode, &frame, error)) return false;
   const double frame_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (!LabelSceneInFrame(scene, map, frame, options, labels, error)) return false;
@@ -196,8 +198,9 @@ bool LabelScene(const Scene& scene, const VectorMap* map, const LabelOptions& op
   return true;
 }
 
-bool LabelSceneInFrame(const Scene& scene, const VectorMap* map, const TargetFrame& frame,
-                       const LabelOptions& options, SceneLabels* labels, std::string* error) {
+bool LabelSceneInFrame(const io::Scene& scene, const io::VectorMap* map,
+                       const io::TargetFrame& frame, const LabelOptions& options,
+                       SceneLabels* labels, std::string* error) {
   CHECK(labels != nullptr);
   auto fail = [&](const std::string& what) {
     if (error) *error = scene.name + ": " + what;
@@ -207,8 +210,8 @@ bool LabelSceneInFrame(const Scene& scene, const VectorMap* map, const TargetFra
   if (!options.IsValid(&options_error)) return fail(options_error);
   if (scene.target_index < 0 || scene.target_index >= static_cast<int>(scene.tracks.size()))
     return fail("no target track");
-  const Track& target = scene.target();
-  if (!target.valid[kNowStep]) return fail("AGENT not observed at step 19");
+  const io::Track& target = scene.target();
+  if (!target.valid[io::kNowStep]) return fail("AGENT not observed at step 19");
 
   SceneLabels& out = *labels;
   out = SceneLabels();
@@ -221,7 +224,7 @@ bool LabelSceneInFrame(const Scene& scene, const VectorMap* map, const TargetFra
   // The target's whole-track smoothing (intent, oncoming, TI headings).
   out.smoothed.emplace_back();
   out.smoothed_track.push_back(scene.target_index);
-  if (!SmoothTrack(target, scene.timestamps, options.smoother, &out.smoothed[0], &smooth_error))
+  if (!io::SmoothTrack(target, scene.timestamps, options.smoother, &out.smoothed[0], &smooth_error))
     return fail(smooth_error);
   timer.Lap(&out.profile.smoothing);
 
@@ -250,7 +253,7 @@ bool LabelSceneInFrame(const Scene& scene, const VectorMap* map, const TargetFra
   std::vector<int> scratch;
   for (size_t k = 0; k < out.candidates.size(); ++k) {
     CandidateLabel& c = out.candidates[k];
-    const Track& other = scene.tracks[c.track_index];
+    const io::Track& other = scene.tracks[c.track_index];
     ComputeDistanceLabels(target_future, futures[k], options, &c.labels);
     const bool interacting = c.d_min_exact && c.d_min < options.interaction_distance;
     if (!interacting) {
@@ -259,11 +262,11 @@ bool LabelSceneInFrame(const Scene& scene, const VectorMap* map, const TargetFra
     }
     // j's whole-track smoothing, only if a rule below needs it.
     bool smooth_failed = false;
-    auto other_smooth = [&]() -> const SmoothedTrack* {
+    auto other_smooth = [&]() -> const io::SmoothedTrack* {
       if (c.smoothed < 0 && !smooth_failed) {
         timer.Lap(&out.profile.pairs);
-        SmoothedTrack s;
-        if (SmoothTrack(other, scene.timestamps, options.smoother, &s, &smooth_error)) {
+        io::SmoothedTrack s;
+        if (io::SmoothTrack(other, scene.timestamps, options.smoother, &s, &smooth_error)) {
           c.smoothed = static_cast<int>(out.smoothed.size());
           out.smoothed.push_back(std::move(s));
           out.smoothed_track.push_back(c.track_index);
@@ -302,4 +305,4 @@ bool LabelSceneInFrame(const Scene& scene, const VectorMap* map, const TargetFra
   return true;
 }
 
-}  // namespace ssli
+}  // namespace ssli::interact

@@ -7,11 +7,11 @@
 // test), the oncoming test, kept / dropped, and labels. The interacting set
 // A_T = kept candidates; the scene is interactive iff A_T is non-empty.
 //
-//   ssli::LabelOptions options;
-//   ssli::SceneLabels labels;
+//   ssli::interact::LabelOptions options;
+//   ssli::interact::SceneLabels labels;
 //   std::string error;
-//   if (!ssli::LabelScene(scene, map_or_null, options, &labels, &error)) skip(error);
-//   for (const ssli::CandidateLabel& c : labels.candidates)
+//   if (!ssli::interact::LabelScene(scene, map_or_null, options, &labels, &error)) skip(error);
+//   for (const ssli::interact::CandidateLabel& c : labels.candidates)
 //     if (c.kept) train_on(c.track_index, c.labels);
 //
 // Only the target and those candidates with d_Tj < d_th whose heading or
@@ -33,7 +33,7 @@
 #include "io/track_smoother.h"
 #include "io/vector_map.h"
 
-namespace ssli {
+namespace ssli::interact {
 
 struct CandidateLabel {
   int track_index = -1;  // into Scene::tracks
@@ -65,12 +65,12 @@ struct LabelProfile {
 struct SceneLabels {
   std::string scene_name;
   int target_index = -1;
-  TargetFrame frame;
+  io::TargetFrame frame;
   Intent intent = Intent::kOther;
   IntentEvidence intent_evidence;
   // Whole-track smoothings used: smoothed[0] is the target's;
   // smoothed_track[k] is the Scene::tracks index of smoothed[k].
-  std::vector<SmoothedTrack> smoothed;
+  std::vector<io::SmoothedTrack> smoothed;
   std::vector<int> smoothed_track;
   std::vector<CandidateLabel> candidates;  // increasing track_index
   int num_kept = 0;
@@ -82,12 +82,13 @@ struct SceneLabels {
 // Computes the target frame (options.frame_mode) and labels the scene.
 // False with "<scene>: <problem>" if the target is missing at step 19, the
 // options are invalid, or the smoother fails.
-bool LabelScene(const Scene& scene, const VectorMap* map, const LabelOptions& options,
+bool LabelScene(const io::Scene& scene, const io::VectorMap* map, const LabelOptions& options,
                 SceneLabels* labels, std::string* error);
 
 // The same with a target frame already computed (e.g. by PreprocessScene,
 // saving its Ceres solve); frame_mode is then ignored.
-bool LabelSceneInFrame(const Scene& scene, const VectorMap* map, const TargetFrame& frame,
-                       const LabelOptions& options, SceneLabels* labels, std::string* error);
+bool LabelSceneInFrame(const io::Scene& scene, const io::VectorMap* map,
+                       const io::TargetFrame& frame, const LabelOptions& options,
+                       SceneLabels* labels, std::string* error);
 
-}  // namespace ssli
+}  // namespace ssli::interact

@@ -19,7 +19,7 @@
 #include "io/echo_text.h"
 #include "io/regular_file.h"
 
-namespace ssli {
+namespace ssli::io {
 namespace {
 
 constexpr int kColumns = 6;
@@ -516,4 +516,4 @@ bool WriteArgoverseCsv(const Scene& scene, const std::string& path, std::string*
   return true;
 }
 
-}  // namespace ssli
+}  // namespace ssli::io

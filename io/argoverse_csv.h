@@ -18,17 +18,17 @@
 // AgentClassName), so Argoverse readers still see a plain 6-column CSV.
 // ReadArgoverseCsv reads the side file when it exists.
 //
-//   ssli::Scene scene;
-//   ssli::CsvSkipReason reason;
+//   ssli::io::Scene scene;
+//   ssli::io::CsvSkipReason reason;
 //   std::string error;
-//   if (!ssli::ReadArgoverseCsv(path, &scene, &error, &reason)) { ...skip, count reason... }
+//   if (!ssli::io::ReadArgoverseCsv(path, &scene, &error, &reason)) { ...skip, count reason... }
 #pragma once
 
 #include <string>
 
 #include "io/scene.h"
 
-namespace ssli {
+namespace ssli::io {
 
 // Why a scene file was rejected; the key used in skip summaries.
 enum class CsvSkipReason {
@@ -83,4 +83,4 @@ bool ParseArgoverseCsv(const std::string& text, const std::string& display_path,
 // stale side file is removed.
 bool WriteArgoverseCsv(const Scene& scene, const std::string& path, std::string* error);
 
-}  // namespace ssli
+}  // namespace ssli::io

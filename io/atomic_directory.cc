@@ -10,7 +10,7 @@
 
 #include "io/atomic_file.h"
 
-namespace ssli {
+namespace ssli::io {
 namespace {
 
 namespace fs = std::filesystem;
@@ -68,4 +68,4 @@ bool PublishDirectory(const std::string& staged, const std::string& dir, std::st
   return true;
 }
 
-}  // namespace ssli
+}  // namespace ssli::io

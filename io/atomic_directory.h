@@ -5,14 +5,14 @@
 // directory whole or the new one whole, under kill -9 too. Temporaries of
 // killed runs are removed by RemoveStaleTemporaryFiles (io/output_files.h).
 //
-//   const std::string staged = ssli::TemporaryPathFor(dir);
+//   const std::string staged = ssli::io::TemporaryPathFor(dir);
 //   ... write every file into staged ...
-//   if (!ssli::PublishDirectory(staged, dir, &error)) return false;
+//   if (!ssli::io::PublishDirectory(staged, dir, &error)) return false;
 #pragma once
 
 #include <string>
 
-namespace ssli {
+namespace ssli::io {
 
 // Puts the directory `staged` at `dir`. If `dir` exists, the two are
 // swapped in one step (renameat2 RENAME_EXCHANGE) and the old tree, now at
@@ -22,4 +22,4 @@ namespace ssli {
 // "<dir>: ..." on failure; `staged` is then removed.
 bool PublishDirectory(const std::string& staged, const std::string& dir, std::string* error);
 
-}  // namespace ssli
+}  // namespace ssli::io

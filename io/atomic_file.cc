@@ -10,7 +10,7 @@
 
 #include "io/regular_file.h"
 
-namespace ssli {
+namespace ssli::io {
 
 std::string TemporaryPathFor(const std::string& path) {
   return path + ".tmp." + std::to_string(::getpid());
@@ -66,4 +66,4 @@ bool ReadFileToString(const std::string& path, std::string* contents, std::strin
   return ReadRegularFile(path, kMaxInputFileBytes, contents, error) == FileReadStatus::kOk;
 }
 
-}  // namespace ssli
+}  // namespace ssli::io

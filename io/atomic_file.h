@@ -3,13 +3,13 @@
 // crash leaves the previous version intact (caches, checkpoints, reports).
 //
 //   std::string error;
-//   if (!ssli::WriteFileAtomically(path, bytes, &error)) LOG(ERROR) << error;
+//   if (!ssli::io::WriteFileAtomically(path, bytes, &error)) LOG(ERROR) << error;
 #pragma once
 
 #include <string>
 #include <string_view>
 
-namespace ssli {
+namespace ssli::io {
 
 bool WriteFileAtomically(const std::string& path, std::string_view contents, std::string* error);
 
@@ -24,4 +24,4 @@ std::string TemporaryPathFor(const std::string& path);
 // Renames `from` over `to`, fsyncing the directory; false with a message.
 bool CommitTemporaryFile(const std::string& from, const std::string& to, std::string* error);
 
-}  // namespace ssli
+}  // namespace ssli::io

@@ -9,7 +9,7 @@
 
 #include "io/csv_text.h"
 
-namespace ssli {
+namespace ssli::io {
 namespace {
 
 // An optional lane id: null or an integer.
@@ -104,4 +104,4 @@ bool ReadAv2MapJson(const std::string& path, VectorMap* map, std::string* error)
   return true;
 }
 
-}  // namespace ssli
+}  // namespace ssli::io

@@ -12,15 +12,15 @@
 // The archive is cut around one scenario, so links to segments outside it
 // are dropped (a lane at the edge has no successor in this map).
 //
-//   ssli::VectorMap map;
-//   if (!ssli::ReadAv2MapJson(path, &map, &error)) ...   // "<path>: <problem>"
+//   ssli::io::VectorMap map;
+//   if (!ssli::io::ReadAv2MapJson(path, &map, &error)) ...   // "<path>: <problem>"
 #pragma once
 
 #include <string>
 
 #include "io/vector_map.h"
 
-namespace ssli {
+namespace ssli::io {
 
 // *map is replaced only on success; map->city is left empty (the scenario
 // names the city). False with "<path>: <problem>" for unreadable or
@@ -32,4 +32,4 @@ bool ReadAv2MapJson(const std::string& path, VectorMap* map, std::string* error)
 // if `scenario_path` is not named like that.
 std::string Av2MapPathForScenario(const std::string& scenario_path);
 
-}  // namespace ssli
+}  // namespace ssli::io

@@ -17,7 +17,7 @@
 
 extern char** environ;
 
-namespace ssli {
+namespace ssli::io {
 namespace {
 
 constexpr int kRowFields = 10;
@@ -295,4 +295,4 @@ bool Av2ScenarioToScene(const Av2Scenario& av2, Scene* scene, std::string* error
   return true;
 }
 
-}  // namespace ssli
+}  // namespace ssli::io

@@ -14,10 +14,10 @@
 // tools/av2/scenario_rows.mjs, run with node; this file parses its text
 // output. No Parquet decoder of our own.
 //
-//   ssli::Av2Scenario scenario;
-//   if (!ssli::ReadAv2ScenarioParquet(path, &scenario, &error)) ...   // "<path>: ..."
-//   ssli::Scene scene;
-//   if (!ssli::Av2ScenarioToScene(scenario, &scene, &error)) ...
+//   ssli::io::Av2Scenario scenario;
+//   if (!ssli::io::ReadAv2ScenarioParquet(path, &scenario, &error)) ...   // "<path>: ..."
+//   ssli::io::Scene scene;
+//   if (!ssli::io::Av2ScenarioToScene(scenario, &scene, &error)) ...
 #pragma once
 
 #include <cstdint>
@@ -28,7 +28,7 @@
 
 #include "io/scene.h"
 
-namespace ssli {
+namespace ssli::io {
 
 inline constexpr int kAv2SceneSteps = 110;
 inline constexpr int kAv2ObservedSteps = 50;  // steps 0..49; 49 is "now"
@@ -93,4 +93,4 @@ bool Av2ScenarioToScene(const Av2Scenario& scenario, Scene* scene, std::string* 
 // AV2 step of scene step 0 in Av2ScenarioToScene.
 inline constexpr int kAv2WindowFirstStep = kAv2ObservedSteps - kObservedSteps;  // 30
 
-}  // namespace ssli
+}  // namespace ssli::io

@@ -2,7 +2,7 @@
 
 #include "io/scene_tensors.h"
 
-namespace ssli {
+namespace ssli::io {
 namespace {
 
 void AppendRows(const MatrixXfR& part, int row, MatrixXfR* all) {
@@ -63,4 +63,4 @@ SceneBatch CollateScenes(const std::vector<const SceneTensors*>& scenes) {
   return b;
 }
 
-}  // namespace ssli
+}  // namespace ssli::io

@@ -1,6 +1,6 @@
 #include "io/byte_stream.h"
 
-namespace ssli {
+namespace ssli::io {
 
 void ByteWriter::PutMatrix(const MatrixXfR& m) {
   PutU64(static_cast<uint64_t>(m.rows()));
@@ -38,4 +38,4 @@ bool ByteReader::GetInts(std::vector<int32_t>* v) {
   return GetBytes(v->data(), sizeof(int32_t) * n);
 }
 
-}  // namespace ssli
+}  // namespace ssli::io

@@ -2,8 +2,8 @@
 // ByteWriter appends to a string; ByteReader reads with bounds checks and
 // turns truncation into a `false` return, never into garbage.
 //
-//   ssli::ByteWriter w;  w.PutU32(7);  w.PutString("x");
-//   ssli::ByteReader r(w.bytes());  uint32_t v;  std::string s;
+//   ssli::io::ByteWriter w;  w.PutU32(7);  w.PutString("x");
+//   ssli::io::ByteReader r(w.bytes());  uint32_t v;  std::string s;
 //   if (!r.GetU32(&v) || !r.GetString(&s)) error("truncated");
 #pragma once
 
@@ -15,7 +15,7 @@
 
 #include "io/scene_tensors.h"
 
-namespace ssli {
+namespace ssli::io {
 
 class ByteWriter {
  public:
@@ -81,4 +81,4 @@ class ByteReader {
   size_t pos_ = 0;
 };
 
-}  // namespace ssli
+}  // namespace ssli::io

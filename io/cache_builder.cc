@@ -18,7 +18,7 @@
 #include "io/progress.h"
 #include "io/scene_file.h"
 
-namespace ssli {
+namespace ssli::io {
 
 bool CacheBuildOptions::IsValid(std::string* error) const {
   if (output_path.empty()) {
@@ -271,4 +271,4 @@ bool BuildDatasetCache(const CacheBuildOptions& options, CacheBuildSummary* summ
   return writer.Finish(error);
 }
 
-}  // namespace ssli
+}  // namespace ssli::io

@@ -3,12 +3,12 @@
 // worker are in flight whatever the dataset size. A bad scene is skipped and
 // counted by reason, with its message kept; it never stops the build.
 //
-//   ssli::CacheBuildOptions options;
-//   options.inputs = ssli::ListSceneFiles("data/train", &error);
+//   ssli::io::CacheBuildOptions options;
+//   options.inputs = ssli::io::ListSceneFiles("data/train", &error);
 //   options.output_path = "train.cache";
 //   options.map = "data/maps";  options.jobs = 2;
-//   ssli::CacheBuildSummary summary;
-//   if (!ssli::BuildDatasetCache(options, &summary, &error)) LOG(FATAL) << error;
+//   ssli::io::CacheBuildSummary summary;
+//   if (!ssli::io::BuildDatasetCache(options, &summary, &error)) LOG(FATAL) << error;
 //   std::cout << summary.Table();
 #pragma once
 
@@ -22,7 +22,7 @@
 #include "io/scene.h"
 #include "io/vector_map.h"
 
-namespace ssli {
+namespace ssli::io {
 
 // Extra per-scene work (e.g. interaction labelling) run by the workers after
 // preprocessing. Return false to skip the scene: set *skip_reason (a
@@ -75,4 +75,4 @@ std::vector<std::string> ListSceneFiles(const std::string& file_or_dir, std::str
 bool BuildDatasetCache(const CacheBuildOptions& options, CacheBuildSummary* summary,
                        std::string* error);
 
-}  // namespace ssli
+}  // namespace ssli::io

@@ -2,7 +2,7 @@
 
 #include "io/dataset_cache.h"
 
-namespace ssli {
+namespace ssli::io {
 
 bool MergeDatasetCaches(const std::vector<std::string>& parts, const std::string& output,
                         int64_t* records, std::string* error) {
@@ -40,4 +40,4 @@ std::vector<std::string> ShardOfFiles(const std::vector<std::string>& files, int
   return std::vector<std::string>(files.begin() + first, files.begin() + last);
 }
 
-}  // namespace ssli
+}  // namespace ssli::io

@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-namespace ssli {
+namespace ssli::io {
 
 // False with "<part>: <problem>" for an unreadable or corrupted part, or
 // one whose metadata differs from the first part's (written by another
@@ -26,4 +26,4 @@ bool MergeDatasetCaches(const std::vector<std::string>& parts, const std::string
 std::vector<std::string> ShardOfFiles(const std::vector<std::string>& files, int shard,
                                       int num_shards);
 
-}  // namespace ssli
+}  // namespace ssli::io

@@ -7,8 +7,8 @@
 // file, at read time, stating this range.
 #pragma once
 
-namespace ssli {
+namespace ssli::io {
 
 inline constexpr double kMaxAbsCoordinate = 1e7;
 
-}  // namespace ssli
+}  // namespace ssli::io

@@ -12,7 +12,7 @@
 #include "io/echo_text.h"
 #include "io/regular_file.h"
 
-namespace ssli {
+namespace ssli::io {
 namespace {
 
 constexpr std::string_view kHeader = "TRACK_ID,CLASS";
@@ -116,4 +116,4 @@ std::string FormatAgentClassFile(const Scene& scene) {
   return text;
 }
 
-}  // namespace ssli
+}  // namespace ssli::io

@@ -10,14 +10,15 @@
 // twice is an error "<classes path>:<line>: <problem>".
 //
 //   bool found = false;
-//   if (!ssli::ReadAgentClassFile(ssli::AgentClassFilePath(csv), &scene, &found, &error)) ...
+//   if (!ssli::io::ReadAgentClassFile(ssli::io::AgentClassFilePath(csv), &scene, &found, &error))
+//   ...
 #pragma once
 
 #include <string>
 
 #include "io/scene.h"
 
-namespace ssli {
+namespace ssli::io {
 
 // "dir/2645.csv" -> "dir/2645.classes" (the stem is everything before the
 // last extension).
@@ -38,4 +39,4 @@ bool ReadAgentClassFile(const std::string& path, Scene* scene, bool* found, std:
 // class is known, in track order. Empty if no track has a known class.
 std::string FormatAgentClassFile(const Scene& scene);
 
-}  // namespace ssli
+}  // namespace ssli::io

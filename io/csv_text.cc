@@ -8,7 +8,7 @@
 
 #include "io/regular_file.h"
 
-namespace ssli {
+namespace ssli::io {
 
 CsvLineScanner::CsvLineScanner(std::string_view text) : text_(text) {
   constexpr std::string_view kByteOrderMark = "\xEF\xBB\xBF";
@@ -82,4 +82,4 @@ bool ReadTextFile(const std::string& path, std::string* contents, std::string* e
   return ReadRegularFile(path, kMaxInputFileBytes, contents, error) == FileReadStatus::kOk;
 }
 
-}  // namespace ssli
+}  // namespace ssli::io

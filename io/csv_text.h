@@ -6,10 +6,10 @@
 // its newline; blank lines are skipped (as pandas, which argoverse-api uses,
 // does); a UTF-8 byte order mark at the start is ignored.
 //
-//   ssli::CsvLineScanner lines(text);
+//   ssli::io::CsvLineScanner lines(text);
 //   std::string_view line, fields[6];
 //   while (lines.Next(&line)) {
-//     int n = ssli::SplitCsvFields(line, fields, 6);  // n may exceed 6
+//     int n = ssli::io::SplitCsvFields(line, fields, 6);  // n may exceed 6
 //     ... lines.line_number() is the 1-based file line of `line` ...
 //   }
 #pragma once
@@ -17,7 +17,7 @@
 #include <string>
 #include <string_view>
 
-namespace ssli {
+namespace ssli::io {
 
 // Iterates over the non-blank lines of a text buffer it does not own (the
 // buffer must outlive the scanner and every view it returns).
@@ -63,4 +63,4 @@ void AppendShortestDouble(double value, std::string* out);
 // file, a directory, FIFO or device, or a file over the limit.
 bool ReadTextFile(const std::string& path, std::string* contents, std::string* error);
 
-}  // namespace ssli
+}  // namespace ssli::io

@@ -14,7 +14,7 @@
 #include "io/byte_stream.h"
 #include "io/output_files.h"
 
-namespace ssli {
+namespace ssli::io {
 namespace {
 
 constexpr char kHeaderMagic[8] = {'S', 'S', 'L', 'I', 'C', 'A', 'C', 'H'};
@@ -318,4 +318,4 @@ bool DatasetCacheReader::Read(int index, CachedScene* scene, std::string* error)
   return true;
 }
 
-}  // namespace ssli
+}  // namespace ssli::io

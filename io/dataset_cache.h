@@ -10,12 +10,12 @@
 // "<path>.tmp.<pid>" and renames it over `path` in Finish() (atomic); the reader reads one record
 // at a time with pread (memory does not grow with the dataset; concurrent Read calls are safe).
 //
-//   ssli::DatasetCacheWriter writer;
+//   ssli::io::DatasetCacheWriter writer;
 //   if (!writer.Open("train.cache", metadata_json, &error)) ...
 //   writer.Append(scene, &error);  ...  writer.Finish(&error);
-//   ssli::DatasetCacheReader reader;
+//   ssli::io::DatasetCacheReader reader;
 //   if (!reader.Open("train.cache", &error)) ...
-//   ssli::CachedScene s;  reader.Read(0, &s, &error);
+//   ssli::io::CachedScene s;  reader.Read(0, &s, &error);
 #pragma once
 
 #include <cstdint>
@@ -26,7 +26,7 @@
 
 #include "io/scene_tensors.h"
 
-namespace ssli {
+namespace ssli::io {
 
 inline constexpr uint32_t kDatasetCacheVersion = 2;  // 2: metadata checksum
 // Section tags of CachedScene::sections.
@@ -102,4 +102,4 @@ class DatasetCacheReader {
   std::vector<uint64_t> offsets_;  // plus file end of records at back
 };
 
-}  // namespace ssli
+}  // namespace ssli::io

@@ -1,6 +1,6 @@
 #include "io/echo_text.h"
 
-namespace ssli {
+namespace ssli::io {
 
 std::string EscapedExcerpt(std::string_view text, size_t max_bytes) {
   const std::string_view shown = text.substr(0, max_bytes);
@@ -35,4 +35,4 @@ std::string QuotedExcerpt(std::string_view text, size_t max_bytes) {
   return quoted;
 }
 
-}  // namespace ssli
+}  // namespace ssli::io

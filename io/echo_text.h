@@ -5,7 +5,7 @@
 // control and non-ASCII bytes written as \xNN, the original length stated
 // when cut.
 //
-//   *error = path + ": unknown OBJECT_TYPE " + ssli::QuotedExcerpt(field);
+//   *error = path + ": unknown OBJECT_TYPE " + ssli::io::QuotedExcerpt(field);
 //   // -> "unknown OBJECT_TYPE 'CAR\x1b[2J'"  or  "'AAAA...' (20000000 bytes)"
 #pragma once
 
@@ -13,7 +13,7 @@
 #include <string>
 #include <string_view>
 
-namespace ssli {
+namespace ssli::io {
 
 inline constexpr size_t kMaxEchoBytes = 80;
 
@@ -24,4 +24,4 @@ std::string QuotedExcerpt(std::string_view text, size_t max_bytes = kMaxEchoByte
 // The same without the quotes (for text already delimited, e.g. <name>).
 std::string EscapedExcerpt(std::string_view text, size_t max_bytes = kMaxEchoBytes);
 
-}  // namespace ssli
+}  // namespace ssli::io

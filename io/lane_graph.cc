@@ -8,7 +8,7 @@
 
 #include <glog/logging.h>
 
-namespace ssli {
+namespace ssli::io {
 namespace {
 
 struct LaneNodes {
@@ -191,4 +191,4 @@ void BuildLaneGraph(const VectorMap& map, const TargetFrame& frame, const LaneGr
   }
 }
 
-}  // namespace ssli
+}  // namespace ssli::io

@@ -6,14 +6,14 @@
 // (or of that lane's predecessor/successor lanes) within cross_distance whose
 // direction differs by less than cross_angle.
 //
-//   ssli::LaneGraph graph;
-//   ssli::BuildLaneGraph(map, frame, ssli::LaneGraphOptions{}, &graph);
+//   ssli::io::LaneGraph graph;
+//   ssli::io::BuildLaneGraph(map, frame, ssli::io::LaneGraphOptions{}, &graph);
 #pragma once
 
 #include "io/scene_tensors.h"
 #include "io/vector_map.h"
 
-namespace ssli {
+namespace ssli::io {
 
 struct LaneGraphOptions {
   double box = 100.0;
@@ -30,4 +30,4 @@ void BuildLaneGraph(const VectorMap& map, const TargetFrame& frame, const LaneGr
 // orientation, sorted by (u, v), without duplicates.
 std::array<EdgeList, kNumDilations> DilateEdges(const EdgeList& one_hop, int num_nodes);
 
-}  // namespace ssli
+}  // namespace ssli::io

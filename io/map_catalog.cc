@@ -7,7 +7,7 @@
 
 #include "io/echo_text.h"
 
-namespace ssli {
+namespace ssli::io {
 namespace {
 
 constexpr std::string_view kReleasePrefix = "pruned_argoverse_";
@@ -125,4 +125,4 @@ bool MapCatalog::Load(const std::string& key, const std::string& city, const Vec
   return true;
 }
 
-}  // namespace ssli
+}  // namespace ssli::io

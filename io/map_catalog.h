@@ -15,9 +15,9 @@
 // a map without one (a plain <ArgoverseVectorMap> under another name) is
 // applied to every scene.
 //
-//   ssli::MapCatalog maps;
+//   ssli::io::MapCatalog maps;
 //   if (!maps.Open(flag_map, &error)) ...       // "" = map-free
-//   const ssli::VectorMap* map;                 // null for map-free scenes
+//   const ssli::io::VectorMap* map;                 // null for map-free scenes
 //   if (!maps.ForCity(scene.city, &map, &error)) skip("no_map_for_city");
 #pragma once
 
@@ -28,7 +28,7 @@
 
 #include "io/vector_map.h"
 
-namespace ssli {
+namespace ssli::io {
 
 class MapCatalog {
  public:
@@ -56,4 +56,4 @@ class MapCatalog {
 bool FindCityMapFile(const std::string& directory, const std::string& city, std::string* path,
                      std::string* error);
 
-}  // namespace ssli
+}  // namespace ssli::io

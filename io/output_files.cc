@@ -7,7 +7,7 @@
 #include <cstring>
 #include <filesystem>
 
-namespace ssli {
+namespace ssli::io {
 
 bool CheckWritableFilePath(const std::string& path, std::string* error) {
   namespace fs = std::filesystem;
@@ -57,4 +57,4 @@ int RemoveStaleTemporaryFiles(const std::string& path) {
   return removed;
 }
 
-}  // namespace ssli
+}  // namespace ssli::io

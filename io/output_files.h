@@ -2,13 +2,13 @@
 // output path before long work, and removing the temporaries that killed
 // processes left behind.
 //
-//   if (!ssli::CheckWritableFilePath(FLAGS_summary_json, &error)) return Fail(error);
-//   ssli::RemoveStaleTemporaryFiles(cache_path);  // before writing cache_path
+//   if (!ssli::io::CheckWritableFilePath(FLAGS_summary_json, &error)) return Fail(error);
+//   ssli::io::RemoveStaleTemporaryFiles(cache_path);  // before writing cache_path
 #pragma once
 
 #include <string>
 
-namespace ssli {
+namespace ssli::io {
 
 // Whether WriteFileAtomically(path, ...) can succeed as far as can be told
 // up front: path is not a directory and its directory exists and is
@@ -24,4 +24,4 @@ bool CheckWritableFilePath(const std::string& path, std::string* error);
 // predictions), not per small file: it lists the directory.
 int RemoveStaleTemporaryFiles(const std::string& path);
 
-}  // namespace ssli
+}  // namespace ssli::io

@@ -9,7 +9,7 @@
 
 #include <glog/logging.h>
 
-namespace ssli {
+namespace ssli::io {
 
 std::string OutputLock::LockFilePath(const std::string& path, OutputKind kind) {
   return kind == OutputKind::kDirectory ? path + "/" + kDirectoryLockName : path + ".lock";
@@ -51,4 +51,4 @@ bool OutputLock::Acquire(const std::string& path, OutputKind kind, std::string* 
   return true;
 }
 
-}  // namespace ssli
+}  // namespace ssli::io

@@ -9,13 +9,13 @@
 // holder's pid is written into it for the message. Advisory: it guards ssli
 // against ssli, not against other programs.
 //
-//   ssli::OutputLock lock;
-//   if (!lock.Acquire(run_dir, ssli::OutputKind::kDirectory, &error)) return Fail(error);
+//   ssli::io::OutputLock lock;
+//   if (!lock.Acquire(run_dir, ssli::io::OutputKind::kDirectory, &error)) return Fail(error);
 #pragma once
 
 #include <string>
 
-namespace ssli {
+namespace ssli::io {
 
 enum class OutputKind { kFile, kDirectory };
 
@@ -40,4 +40,4 @@ class OutputLock {
   int fd_ = -1;
 };
 
-}  // namespace ssli
+}  // namespace ssli::io

@@ -7,7 +7,7 @@
 #include "io/lane_graph.h"
 #include "io/track_smoother.h"
 
-namespace ssli {
+namespace ssli::io {
 
 bool ParseFrameMode(const std::string& name, FrameMode* mode) {
   if (name == "paper")
@@ -168,4 +168,4 @@ bool PreprocessScene(const Scene& scene, const VectorMap* map, const PreprocessO
   return true;
 }
 
-}  // namespace ssli
+}  // namespace ssli::io

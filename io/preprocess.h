@@ -4,10 +4,10 @@
 // the 30-step future with validity, and the lane graph. A scene without a map
 // gets an empty lane graph.
 //
-//   ssli::PreprocessOptions options;           // robust frame, 100 m box
-//   ssli::SceneTensors tensors;
-//   ssli::PreprocessSkipReason reason;
-//   if (!ssli::PreprocessScene(scene, &map, options, &tensors, &error, &reason)) skip(reason);
+//   ssli::io::PreprocessOptions options;           // robust frame, 100 m box
+//   ssli::io::SceneTensors tensors;
+//   ssli::io::PreprocessSkipReason reason;
+//   if (!ssli::io::PreprocessScene(scene, &map, options, &tensors, &error, &reason)) skip(reason);
 #pragma once
 
 #include <string>
@@ -16,7 +16,7 @@
 #include "io/scene_tensors.h"
 #include "io/vector_map.h"
 
-namespace ssli {
+namespace ssli::io {
 
 enum class FrameMode {
   kPaper,   // heading of raw p19 - p18 (the paper's §V-D rule)
@@ -55,4 +55,4 @@ bool PreprocessScene(const Scene& scene, const VectorMap* map, const PreprocessO
                      SceneTensors* tensors, std::string* error,
                      PreprocessSkipReason* reason = nullptr);
 
-}  // namespace ssli
+}  // namespace ssli::io

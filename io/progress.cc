@@ -4,7 +4,7 @@
 
 #include <cstdio>
 
-namespace ssli {
+namespace ssli::io {
 
 ProgressLine::ProgressLine(std::string label, long long total, std::string unit, bool enabled,
                            double interval_seconds)
@@ -46,4 +46,4 @@ void ProgressLine::Draw(long long done, const std::string& tail, bool final_line
   std::fflush(stderr);
 }
 
-}  // namespace ssli
+}  // namespace ssli::io

@@ -2,7 +2,7 @@
 // caller-supplied tail (e.g. a loss). Redraws at most every `interval`
 // seconds; Finish() prints the final line and a newline.
 //
-//   ssli::ProgressLine progress("label", total, "scenes");
+//   ssli::io::ProgressLine progress("label", total, "scenes");
 //   for (...) progress.Update(done, "skipped 3");
 //   progress.Finish(done);
 #pragma once
@@ -10,7 +10,7 @@
 #include <chrono>
 #include <string>
 
-namespace ssli {
+namespace ssli::io {
 
 class ProgressLine {
  public:
@@ -29,4 +29,4 @@ class ProgressLine {
   std::chrono::steady_clock::time_point start_, last_draw_;
 };
 
-}  // namespace ssli
+}  // namespace ssli::io

@@ -7,7 +7,7 @@
 #include <cerrno>
 #include <cstring>
 
-namespace ssli {
+namespace ssli::io {
 namespace {
 
 const char* FileKind(mode_t mode) {
@@ -98,4 +98,4 @@ FileReadStatus ReadRegularFile(const std::string& path, uint64_t max_bytes, std:
   return FileReadStatus::kOk;
 }
 
-}  // namespace ssli
+}  // namespace ssli::io

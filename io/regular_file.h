@@ -4,14 +4,14 @@
 // with a message that names the path and the limit, before any allocation.
 //
 //   std::string text, error;
-//   if (ssli::ReadRegularFile(path, ssli::kMaxSceneCsvBytes, &text, &error) !=
-//       ssli::FileReadStatus::kOk) { ...skip, report error... }
+//   if (ssli::io::ReadRegularFile(path, ssli::kMaxSceneCsvBytes, &text, &error) !=
+//       ssli::io::FileReadStatus::kOk) { ...skip, report error... }
 #pragma once
 
 #include <cstdint>
 #include <string>
 
-namespace ssli {
+namespace ssli::io {
 
 // A real Argoverse scene CSV is ~100 KB; 16 MiB leaves 160x headroom.
 inline constexpr uint64_t kMaxSceneCsvBytes = uint64_t{16} << 20;
@@ -37,4 +37,4 @@ FileReadStatus ReadRegularFile(const std::string& path, uint64_t max_bytes, std:
 // "16 MiB", "4 GiB", "1000 bytes": a limit as messages state it.
 std::string ByteLimitText(uint64_t bytes);
 
-}  // namespace ssli
+}  // namespace ssli::io

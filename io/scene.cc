@@ -1,6 +1,6 @@
 #include "io/scene.h"
 
-namespace ssli {
+namespace ssli::io {
 
 const char* ObjectTypeName(ObjectType type) {
   switch (type) {
@@ -48,4 +48,4 @@ int Track::LastValid() const {
   return -1;
 }
 
-}  // namespace ssli
+}  // namespace ssli::io

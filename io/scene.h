@@ -9,10 +9,10 @@
 // future) has steps 0..19 only: no track is valid at 20..49 and those
 // timestamps are 0.
 //
-//   ssli::Scene scene;
+//   ssli::io::Scene scene;
 //   std::string error;
-//   if (!ssli::ReadArgoverseCsv("2645.csv", &scene, &error)) LOG(ERROR) << error;
-//   const ssli::Track& target = scene.tracks[scene.target_index];
+//   if (!ssli::io::ReadArgoverseCsv("2645.csv", &scene, &error)) LOG(ERROR) << error;
+//   const ssli::io::Track& target = scene.tracks[scene.target_index];
 #pragma once
 
 #include <array>
@@ -22,7 +22,7 @@
 
 #include <Eigen/Core>
 
-namespace ssli {
+namespace ssli::io {
 
 inline constexpr int kSceneSteps = 50;
 inline constexpr int kObservedSteps = 20;  // steps 0..19
@@ -76,4 +76,4 @@ struct Scene {
   const Track& target() const { return tracks[target_index]; }
 };
 
-}  // namespace ssli
+}  // namespace ssli::io

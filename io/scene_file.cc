@@ -8,7 +8,7 @@
 #include "io/av2_map.h"
 #include "io/av2_scenario.h"
 
-namespace ssli {
+namespace ssli::io {
 namespace {
 
 bool HasExtension(const std::string& path, const char* extension) {
@@ -60,4 +60,4 @@ bool LoadSceneFile(const std::string& path, MapCatalog* maps, SceneFile* file, s
   return true;
 }
 
-}  // namespace ssli
+}  // namespace ssli::io

@@ -9,9 +9,9 @@
 //              log_map_archive_<id>.json beside it (io/av2_map.h) when
 //              present, else the MapCatalog's.
 //
-//   ssli::SceneFile file;
+//   ssli::io::SceneFile file;
 //   std::string error, reason;
-//   if (!ssli::LoadSceneFile(path, &maps, &file, &error, &reason)) skip(reason);
+//   if (!ssli::io::LoadSceneFile(path, &maps, &file, &error, &reason)) skip(reason);
 //   use(file.scene, file.map);   // map null: map-free
 #pragma once
 
@@ -22,7 +22,7 @@
 #include "io/scene.h"
 #include "io/vector_map.h"
 
-namespace ssli {
+namespace ssli::io {
 
 struct SceneFile {
   Scene scene;
@@ -39,4 +39,4 @@ bool IsSceneFileName(const std::string& path);
 bool LoadSceneFile(const std::string& path, MapCatalog* maps, SceneFile* file, std::string* error,
                    std::string* skip_reason);
 
-}  // namespace ssli
+}  // namespace ssli::io

@@ -7,7 +7,7 @@
 
 #include "io/xml_text.h"
 
-namespace ssli {
+namespace ssli::io {
 namespace {
 
 class Canvas {
@@ -195,4 +195,4 @@ std::string RenderSceneSvg(const Scene& scene, const VectorMap* map,
   return head.str() + out.str();
 }
 
-}  // namespace ssli
+}  // namespace ssli::io

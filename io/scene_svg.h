@@ -6,9 +6,9 @@
 // the two kinds of CAM event). The view is centred on the target at step 19,
 // north up, with a scale bar; the legend lists only what is drawn.
 //
-//   ssli::SceneSvgOptions options;
+//   ssli::io::SceneSvgOptions options;
 //   options.highlight = {"track-7"};
-//   std::string svg = ssli::RenderSceneSvg(scene, &map, options);
+//   std::string svg = ssli::io::RenderSceneSvg(scene, &map, options);
 #pragma once
 
 #include <set>
@@ -20,7 +20,7 @@
 #include "io/scene.h"
 #include "io/vector_map.h"
 
-namespace ssli {
+namespace ssli::io {
 
 struct PredictedMode {
   std::string track_id;
@@ -51,4 +51,4 @@ struct SceneSvgOptions {
 std::string RenderSceneSvg(const Scene& scene, const VectorMap* map,
                            const SceneSvgOptions& options);
 
-}  // namespace ssli
+}  // namespace ssli::io

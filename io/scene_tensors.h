@@ -6,9 +6,9 @@
 // coordinates. Matrices are float32, row-major per entity (one row per actor
 // or lane node). Actor row 0 of every scene is the target (the AGENT).
 //
-//   ssli::SceneTensors tensors;
-//   if (!ssli::PreprocessScene(scene, map_or_null, options, &tensors, &error)) ...
-//   ssli::SceneBatch batch = ssli::CollateScenes({&a, &b});
+//   ssli::io::SceneTensors tensors;
+//   if (!ssli::io::PreprocessScene(scene, map_or_null, options, &tensors, &error)) ...
+//   ssli::io::SceneBatch batch = ssli::io::CollateScenes({&a, &b});
 #pragma once
 
 #include <array>
@@ -20,7 +20,7 @@
 
 #include "io/scene.h"
 
-namespace ssli {
+namespace ssli::io {
 
 using MatrixXfR = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
@@ -104,4 +104,4 @@ struct SceneBatch {
 
 SceneBatch CollateScenes(const std::vector<const SceneTensors*>& scenes);
 
-}  // namespace ssli
+}  // namespace ssli::io

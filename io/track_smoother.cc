@@ -5,7 +5,7 @@
 
 #include <ceres/ceres.h>
 
-namespace ssli {
+namespace ssli::io {
 namespace {
 
 // r = p - z (2 residuals), on one 2-D position block.
@@ -198,4 +198,4 @@ bool LabelPosition(const Track& track, const SmoothedTrack& smoothed, int step,
   return false;
 }
 
-}  // namespace ssli
+}  // namespace ssli::io

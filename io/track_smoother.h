@@ -10,9 +10,9 @@
 // nearest step moving >= 0.5 m/s (the earlier one on a tie); a track with no
 // such step is static and has no heading.
 //
-//   ssli::SmoothedTrack smooth;
-//   ssli::SmoothTrack(scene.target(), scene.timestamps, ssli::TrackSmootherOptions{}, &smooth);
-//   if (!smooth.is_static) use(smooth.heading[19]);
+//   ssli::io::SmoothedTrack smooth;
+//   ssli::io::SmoothTrack(scene.target(), scene.timestamps, ssli::io::TrackSmootherOptions{},
+//   &smooth); if (!smooth.is_static) use(smooth.heading[19]);
 #pragma once
 
 #include <array>
@@ -22,7 +22,7 @@
 
 #include "io/scene.h"
 
-namespace ssli {
+namespace ssli::io {
 
 struct TrackSmootherOptions {
   double huber_delta = 0.5;         // ceres::HuberLoss(a): quadratic up to 0.5 m
@@ -67,4 +67,4 @@ bool SmoothTrack(const Track& track, const std::array<double, kSceneSteps>& time
 bool LabelPosition(const Track& track, const SmoothedTrack& smoothed, int step,
                    Eigen::Vector2d* position);
 
-}  // namespace ssli
+}  // namespace ssli::io

@@ -21,7 +21,7 @@
 
 #include <glog/logging.h>
 
-namespace ssli {
+namespace ssli::io {
 
 const char* TurnDirectionName(TurnDirection turn) {
   switch (turn) {
@@ -182,4 +182,4 @@ void VectorMap::LanesInBox(const Box2d& box, std::vector<int>* indices) const {
   std::sort(indices->begin(), indices->end());
 }
 
-}  // namespace ssli
+}  // namespace ssli::io

@@ -4,11 +4,11 @@
 // "lanes whose centerline bounding box meets this box" does not scan every
 // lane (a city map has ~10^4 lanes).
 //
-//   ssli::VectorMap map;
+//   ssli::io::VectorMap map;
 //   std::string error;
-//   if (!ssli::ReadVectorMapXml("grid.xml", &map, &error)) LOG(FATAL) << error;
+//   if (!ssli::io::ReadVectorMapXml("grid.xml", &map, &error)) LOG(FATAL) << error;
 //   std::vector<int> hits;
-//   map.LanesInBox(ssli::Box2d{{-100, -100}, {100, 100}}, &hits);  // indices
+//   map.LanesInBox(ssli::io::Box2d{{-100, -100}, {100, 100}}, &hits);  // indices
 #pragma once
 
 #include <cstdint>
@@ -19,7 +19,7 @@
 
 #include <Eigen/Core>
 
-namespace ssli {
+namespace ssli::io {
 
 enum class TurnDirection : uint8_t { kNone = 0, kLeft = 1, kRight = 2 };
 const char* TurnDirectionName(TurnDirection turn);  // "NONE", "LEFT", "RIGHT"
@@ -94,4 +94,4 @@ bool ReadVectorMapXml(const std::string& path, VectorMap* map, std::string* erro
 // enough digits that ReadVectorMapXml(WriteVectorMapXml(m)) == m exactly.
 bool WriteVectorMapXml(const VectorMap& map, const std::string& path, std::string* error);
 
-}  // namespace ssli
+}  // namespace ssli::io

@@ -31,7 +31,7 @@
 #include "io/vector_map.h"
 #include "io/xml_text.h"
 
-namespace ssli {
+namespace ssli::io {
 namespace {
 
 constexpr std::string_view kRootName = "ArgoverseVectorMap";
@@ -416,4 +416,4 @@ bool WriteVectorMapXml(const VectorMap& map, const std::string& path, std::strin
   return WriteFileAtomically(path, out, error);
 }
 
-}  // namespace ssli
+}  // namespace ssli::io

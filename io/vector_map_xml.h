@@ -6,11 +6,11 @@
 
 #include "io/vector_map.h"
 
-namespace ssli {
+namespace ssli::io {
 
 // Same contract as ReadVectorMapXml; `display_path` names the text in
 // messages (and gives the city when the root has none).
 bool ParseVectorMapXml(const std::string& contents, const std::string& display_path, VectorMap* map,
                        std::string* error);
 
-}  // namespace ssli
+}  // namespace ssli::io

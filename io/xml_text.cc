@@ -1,6 +1,6 @@
 #include "io/xml_text.h"
 
-namespace ssli {
+namespace ssli::io {
 
 void AppendXmlEscaped(std::string_view text, std::string* out) {
   for (char c : text) {
@@ -33,4 +33,4 @@ std::string XmlEscaped(std::string_view text) {
   return out;
 }
 
-}  // namespace ssli
+}  // namespace ssli::io

@@ -9,10 +9,10 @@
 #include <string>
 #include <string_view>
 
-namespace ssli {
+namespace ssli::io {
 
 // & < > " ' -> &amp; &lt; &gt; &quot; &apos;, everything else unchanged.
 void AppendXmlEscaped(std::string_view text, std::string* out);
 std::string XmlEscaped(std::string_view text);
 
-}  // namespace ssli
+}  // namespace ssli::io

@@ -1,6 +1,6 @@
 #include "io/xoshiro256.h"
 
-namespace ssli {
+namespace ssli::io {
 namespace {
 
 uint64_t RotateLeft(uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
@@ -30,4 +30,4 @@ uint64_t Xoshiro256::Next() {
   return result;
 }
 
-}  // namespace ssli
+}  // namespace ssli::io

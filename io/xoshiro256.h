@@ -14,7 +14,7 @@
 #include <array>
 #include <cstdint>
 
-namespace ssli {
+namespace ssli::io {
 
 // One step of SplitMix64: advances *state and returns a well-mixed word.
 uint64_t SplitMix64(uint64_t* state);
@@ -32,4 +32,4 @@ class Xoshiro256 {
   std::array<uint64_t, 4> s_;
 };
 
-}  // namespace ssli
+}  // namespace ssli::io

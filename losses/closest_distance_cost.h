@@ -16,7 +16,8 @@ namespace ssli::losses {
 
 struct ClosestDistanceTask {
   static constexpr const char* kName = "closest_distance";
-  static constexpr int kNumClasses = kNumCdClasses;  // SPEC §4 CD: <=5, 5-10, 10-15, >15 m
+  static constexpr int kNumClasses =
+      interact::kNumCdClasses;  // SPEC §4 CD: <=5, 5-10, 10-15, >15 m
 };
 using ClosestDistanceCost = PretextClassCost<ClosestDistanceTask>;
 

@@ -16,7 +16,8 @@ namespace ssli::losses {
 
 struct DirectionOfMovementTask {
   static constexpr const char* kName = "direction_of_movement";
-  static constexpr int kNumClasses = kNumDmClasses;  // SPEC §4 DM: receding, closing, steady
+  static constexpr int kNumClasses =
+      interact::kNumDmClasses;  // SPEC §4 DM: receding, closing, steady
 };
 using DirectionOfMovementCost = PretextClassCost<DirectionOfMovementTask>;
 

@@ -18,7 +18,7 @@ namespace ssli::losses {
 struct InteractionTypeTask {
   static constexpr const char* kName = "interaction_type";
   // SPEC §4 TI: close-lead, close-follow, left-turn-lead, left-turn-follow, weak
-  static constexpr int kNumClasses = kNumInteractions;
+  static constexpr int kNumClasses = interact::kNumInteractions;
 };
 using InteractionTypeCost = PretextClassCost<InteractionTypeTask>;
 

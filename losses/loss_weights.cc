@@ -8,10 +8,11 @@
 namespace ssli::losses {
 
 bool LossWeights::IsValid(std::string* error) const {
-  for (int t = 0; t < kNumPretextTasks; ++t) {
+  for (int t = 0; t < interact::kNumPretextTasks; ++t) {
     if (!(std::isfinite(lambda[t]) && lambda[t] >= 0)) {
-      *error = "LossWeights.lambda[" + std::to_string(t) + "] (" + kPretextTasks[t].cost_name +
-               ") = " + std::to_string(lambda[t]) + ": must be finite and >= 0";
+      *error = "LossWeights.lambda[" + std::to_string(t) + "] (" +
+               interact::kPretextTasks[t].cost_name + ") = " + std::to_string(lambda[t]) +
+               ": must be finite and >= 0";
       return false;
     }
   }
@@ -19,9 +20,9 @@ bool LossWeights::IsValid(std::string* error) const {
 }
 
 double TotalLoss(const LossWeights& weights, double trajectory_regression, double mode_confidence,
-                 const std::array<double, kNumPretextTasks>& pretext) {
+                 const std::array<double, interact::kNumPretextTasks>& pretext) {
   double total = trajectory_regression + mode_confidence;
-  for (int t = 0; t < kNumPretextTasks; ++t) {
+  for (int t = 0; t < interact::kNumPretextTasks; ++t) {
     if (weights.enabled[t]) total += weights.lambda[t] * pretext[t];
   }
   return total;
@@ -32,7 +33,7 @@ const std::array<const char*, kNumCostTerms>& CostTermNames() {
     std::array<const char*, kNumCostTerms> names{TrajectoryRegressionCost::kName,
                                                  ModeConfidenceCost::kName};
     static_assert(kNumMainLossTerms == 2, "one name per main loss term");
-    for (const PretextTaskInfo& task : kPretextTasks) {
+    for (const interact::PretextTaskInfo& task : interact::kPretextTasks) {
       names[PretextTermIndex(task.task)] = task.cost_name;
     }
     return names;

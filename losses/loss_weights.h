@@ -27,9 +27,9 @@ namespace ssli::losses {
 // The main loss terms L_reg and L_cls, which come before the pretext terms
 // in every list of cost terms (CostTermNames(), the training log).
 inline constexpr int kNumMainLossTerms = 2;
-inline constexpr int kNumCostTerms = kNumMainLossTerms + kNumPretextTasks;
+inline constexpr int kNumCostTerms = kNumMainLossTerms + interact::kNumPretextTasks;
 // The position of pretext task `task`'s term among the cost terms.
-constexpr int PretextTermIndex(PretextTask task) {
+constexpr int PretextTermIndex(interact::PretextTask task) {
   return kNumMainLossTerms + static_cast<int>(task);
 }
 
@@ -38,13 +38,13 @@ struct LossWeights {
   bool IsValid(std::string* error) const;
 
   // Per pretext task (PretextTask order): whether its cost is part of the total.
-  std::array<bool, kNumPretextTasks> enabled = {};
+  std::array<bool, interact::kNumPretextTasks> enabled = {};
   // lambda_task of each pretext cost.
-  std::array<double, kNumPretextTasks> lambda = Ones();
+  std::array<double, interact::kNumPretextTasks> lambda = Ones();
 
  private:
-  static constexpr std::array<double, kNumPretextTasks> Ones() {
-    std::array<double, kNumPretextTasks> ones{};
+  static constexpr std::array<double, interact::kNumPretextTasks> Ones() {
+    std::array<double, interact::kNumPretextTasks> ones{};
     for (double& v : ones) v = 1.0;
     return ones;
   }
@@ -52,7 +52,7 @@ struct LossWeights {
 
 // The total; the values of disabled tasks are ignored (may be anything).
 double TotalLoss(const LossWeights& weights, double trajectory_regression, double mode_confidence,
-                 const std::array<double, kNumPretextTasks>& pretext);
+                 const std::array<double, interact::kNumPretextTasks>& pretext);
 
 // The cost functors' kName in the order above: "trajectory_regression",
 // "mode_confidence", then each task's cost_name ("range_gap",

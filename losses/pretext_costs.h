@@ -34,7 +34,7 @@ namespace internal {
 template <size_t... I>
 constexpr bool CostsMatchTable(std::index_sequence<I...>) {
   return ((std::string_view(std::tuple_element_t<I, PretextCosts>::kName) ==
-           kPretextTasks[I].cost_name) &&
+           interact::kPretextTasks[I].cost_name) &&
           ...);
 }
 
@@ -49,7 +49,8 @@ constexpr int CostOutputs() {
 
 template <size_t... I>
 constexpr bool OutputsMatchTable(std::index_sequence<I...>) {
-  return ((CostOutputs<std::tuple_element_t<I, PretextCosts>>() == kPretextTasks[I].outputs) &&
+  return ((CostOutputs<std::tuple_element_t<I, PretextCosts>>() ==
+           interact::kPretextTasks[I].outputs) &&
           ...);
 }
 
@@ -63,19 +64,19 @@ void VisitCost(int task, Visitor&& visitor, std::index_sequence<I...>) {
 
 }  // namespace internal
 
-static_assert(std::tuple_size_v<PretextCosts> == kNumPretextTasks,
+static_assert(std::tuple_size_v<PretextCosts> == interact::kNumPretextTasks,
               "one cost functor per row of kPretextTasks");
-static_assert(internal::CostsMatchTable(std::make_index_sequence<kNumPretextTasks>()),
+static_assert(internal::CostsMatchTable(std::make_index_sequence<interact::kNumPretextTasks>()),
               "each cost functor's kName is its task's cost_name");
-static_assert(internal::OutputsMatchTable(std::make_index_sequence<kNumPretextTasks>()),
+static_assert(internal::OutputsMatchTable(std::make_index_sequence<interact::kNumPretextTasks>()),
               "each classification cost has its task's class count");
 
 // Calls visitor.template operator()<Cost>() with `task`'s cost functor type.
 template <typename Visitor>
-void VisitPretextCost(PretextTask task, Visitor&& visitor) {
-  CHECK(static_cast<int>(task) >= 0 && static_cast<int>(task) < kNumPretextTasks);
+void VisitPretextCost(interact::PretextTask task, Visitor&& visitor) {
+  CHECK(static_cast<int>(task) >= 0 && static_cast<int>(task) < interact::kNumPretextTasks);
   internal::VisitCost(static_cast<int>(task), visitor,
-                      std::make_index_sequence<kNumPretextTasks>());
+                      std::make_index_sequence<interact::kNumPretextTasks>());
 }
 
 // The pairs `task`'s cost scores: pair p's target, the target's best mode
@@ -83,13 +84,13 @@ void VisitPretextCost(PretextTask task, Visitor&& visitor) {
 // task's label of the pair. labels[p] belongs to pairs[p]; best is indexed
 // by actor row (FindBestModes).
 template <typename Pair>
-std::vector<Pair> TaskPairs(PretextTask task, const std::vector<nets::ActorPair>& pairs,
-                            const std::vector<PretextLabels>& labels,
+std::vector<Pair> TaskPairs(interact::PretextTask task, const std::vector<nets::ActorPair>& pairs,
+                            const std::vector<interact::PretextLabels>& labels,
                             const std::vector<BestMode>& best) {
   CHECK_EQ(pairs.size(), labels.size());
   std::vector<Pair> scored(pairs.size());
   for (size_t p = 0; p < pairs.size(); ++p) {
-    const TaskLabel& label = labels[p][task];
+    const interact::TaskLabel& label = labels[p][task];
     scored[p].target = pairs[p].target;
     scored[p].mode = best[pairs[p].target].mode;
     scored[p].valid = label.valid;

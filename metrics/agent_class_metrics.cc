@@ -2,7 +2,7 @@
 
 #include <glog/logging.h>
 
-namespace ssli {
+namespace ssli::metrics {
 
 std::vector<SceneClassMetrics> CollectClassMetrics(const SceneForecast& scene,
                                                    const std::vector<AgentDisplacement>& choice1,
@@ -10,9 +10,9 @@ std::vector<SceneClassMetrics> CollectClassMetrics(const SceneForecast& scene,
                                                    int horizon) {
   CHECK_EQ(choice1.size(), scene.agents.size());
   CHECK_EQ(choice6.size(), scene.agents.size());
-  std::map<AgentClass, SceneClassMetrics> by_class;
+  std::map<io::AgentClass, SceneClassMetrics> by_class;
   for (size_t i = 0; i < scene.agents.size(); ++i) {
-    const AgentClass cls = scene.agents[i].agent_class;
+    const io::AgentClass cls = scene.agents[i].agent_class;
     SceneClassMetrics& c = by_class[cls];
     c.agent_class = cls;
     // Both choices see the same ground truth, so both or neither are evaluated.
@@ -31,7 +31,7 @@ std::vector<SceneClassMetrics> CollectClassMetrics(const SceneForecast& scene,
   return out;
 }
 
-void AddSceneClasses(const std::vector<SceneClassMetrics>& classes, AgentClass target_class,
+void AddSceneClasses(const std::vector<SceneClassMetrics>& classes, io::AgentClass target_class,
                      const AgentDisplacement& target_k1, const AgentDisplacement& target_k6,
                      PerClassMetrics* set) {
   CHECK(set != nullptr);
@@ -50,4 +50,4 @@ void AddSceneClasses(const std::vector<SceneClassMetrics>& classes, AgentClass t
   }
 }
 
-}  // namespace ssli
+}  // namespace ssli::metrics

@@ -18,11 +18,11 @@
 // aggregate traces back to scenes; AddSceneClasses sums them into a
 // PerClassMetrics (MetricsReport::per_class and per_class_curated).
 //
-//   std::vector<ssli::SceneClassMetrics> classes =
-//       ssli::CollectClassMetrics(scene, choice1, choice6, options.horizon);
-//   ssli::PerClassMetrics all;
-//   ssli::AddSceneClasses(classes, target_class, target_k1, target_k6, &all);
-//   std::cout << all[ssli::AgentClass::kPedestrian].k6.MinFde();
+//   std::vector<ssli::metrics::SceneClassMetrics> classes =
+//       ssli::metrics::CollectClassMetrics(scene, choice1, choice6, options.horizon);
+//   ssli::metrics::PerClassMetrics all;
+//   ssli::metrics::AddSceneClasses(classes, target_class, target_k1, target_k6, &all);
+//   std::cout << all[ssli::io::AgentClass::kPedestrian].k6.MinFde();
 #pragma once
 
 #include <cstdint>
@@ -33,11 +33,11 @@
 #include "metrics/displacement.h"
 #include "metrics/forecast.h"
 
-namespace ssli {
+namespace ssli::metrics {
 
 // The agents of one class in one scene.
 struct SceneClassMetrics {
-  AgentClass agent_class = AgentClass::kUnknown;
+  io::AgentClass agent_class = io::AgentClass::kUnknown;
   int unevaluated = 0;       // predicted, but no valid ground-truth step within the horizon
   int partial_future = 0;    // evaluated with fewer than `horizon` valid steps
   DisplacementMeans k1, k6;  // the evaluated agents (k1.count() == k6.count())
@@ -65,12 +65,12 @@ struct ClassSetMetrics {
 
 // Ordered by AgentClass; a class appears once a scene added has an agent of
 // it (or a target of it).
-using PerClassMetrics = std::map<AgentClass, ClassSetMetrics>;
+using PerClassMetrics = std::map<io::AgentClass, ClassSetMetrics>;
 
 // Adds one scene's classes and its target (class target_class, evaluated
 // iff target_k6.evaluated) to *set.
-void AddSceneClasses(const std::vector<SceneClassMetrics>& classes, AgentClass target_class,
+void AddSceneClasses(const std::vector<SceneClassMetrics>& classes, io::AgentClass target_class,
                      const AgentDisplacement& target_k1, const AgentDisplacement& target_k6,
                      PerClassMetrics* set);
 
-}  // namespace ssli
+}  // namespace ssli::metrics

@@ -11,7 +11,7 @@
 #include "io/atomic_file.h"
 #include "io/output_files.h"
 
-namespace ssli {
+namespace ssli::metrics {
 
 namespace {
 
@@ -63,7 +63,7 @@ bool WriteRows(const std::string& file, const std::vector<double>& rows, hsize_t
   Handle props(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
   if (!space.ok() || !props.ok()) return false;
   // gzip needs a chunked layout; 180 sequences of 6 x 30 rows per chunk.
-  const hsize_t chunk[2] = {std::clamp<hsize_t>(n, 1, 180 * 6 * kFutureSteps), cols};
+  const hsize_t chunk[2] = {std::clamp<hsize_t>(n, 1, 180 * 6 * io::kFutureSteps), cols};
   // No modification times in the object header: the same rows give the same
   // bytes (deterministic outputs; the observation-only test compares files).
   if (H5Pset_chunk(props.get(), 2, chunk) < 0 || H5Pset_deflate(props.get(), 9) < 0 ||
@@ -107,8 +107,8 @@ bool WriteArgoverseForecastingH5(const std::vector<CompetitionForecast>& forecas
         if (with_prob) rows.push_back(f.probabilities[m]);
       }
   }
-  RemoveStaleTemporaryFiles(path);
-  const std::string temporary = TemporaryPathFor(path);
+  io::RemoveStaleTemporaryFiles(path);
+  const std::string temporary = io::TemporaryPathFor(path);
   bool written;
   {
     QuietHdf5Errors quiet;
@@ -118,7 +118,7 @@ bool WriteArgoverseForecastingH5(const std::vector<CompetitionForecast>& forecas
     std::remove(temporary.c_str());
     return Fail(path, "cannot write the HDF5 file (" + temporary + ")", error);
   }
-  return CommitTemporaryFile(temporary, path, error);
+  return io::CommitTemporaryFile(temporary, path, error);
 }
 
 bool ReadArgoverseForecastingH5(const std::string& path,
@@ -152,16 +152,16 @@ bool ReadArgoverseForecastingH5(const std::string& path,
     const std::string where = "rows " + std::to_string(r) + ".." + std::to_string(end - 1);
     if (!(std::abs(id) < kMaxExactInteger) || id != std::floor(id))
       return Fail(path, where + ": seq_id " + std::to_string(id) + " is not an integer", error);
-    if ((end - r) % kFutureSteps != 0)
+    if ((end - r) % io::kFutureSteps != 0)
       return Fail(path,
                   where + ": " + std::to_string(end - r) + " rows for sequence " +
                       std::to_string(static_cast<int64_t>(id)) + ", not a multiple of 30",
                   error);
     CompetitionForecast fc;
     fc.seq_id = static_cast<int64_t>(id);
-    for (size_t m0 = r; m0 < end; m0 += kFutureSteps) {
+    for (size_t m0 = r; m0 < end; m0 += io::kFutureSteps) {
       FutureXY xy;
-      for (int k = 0; k < kFutureSteps; ++k) {
+      for (int k = 0; k < io::kFutureSteps; ++k) {
         const double* row = &rows[(m0 + k) * cols];
         xy[k] = Eigen::Vector2d(row[1], row[2]);
         if (cols == 4 && row[3] != rows[m0 * cols + 3])
@@ -216,4 +216,4 @@ bool CompetitionForecastsFromPredictions(const std::vector<TrackPrediction>& pre
   return true;
 }
 
-}  // namespace ssli
+}  // namespace ssli::metrics

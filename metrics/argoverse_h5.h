@@ -8,9 +8,11 @@
 // same numbers; prob is the mode's probability repeated on its 30 rows.
 // Coordinates are city coordinates; only the target (AGENT) is submitted.
 //
-//   std::vector<ssli::CompetitionForecast> forecasts;
-//   if (!ssli::CompetitionForecastsFromPredictions(predictions, targets, &forecasts, &error) ||
-//       !ssli::WriteArgoverseForecastingH5(forecasts, "out/argoverse_forecasting.h5", &error)) ...
+//   std::vector<ssli::metrics::CompetitionForecast> forecasts;
+//   if (!ssli::metrics::CompetitionForecastsFromPredictions(predictions, targets, &forecasts,
+//   &error) ||
+//       !ssli::metrics::WriteArgoverseForecastingH5(forecasts, "out/argoverse_forecasting.h5",
+//       &error)) ...
 //
 // Uses the HDF5 C library, which (Debian's serial build) is not thread-safe:
 // call these from one thread at a time.
@@ -24,7 +26,7 @@
 #include "metrics/forecast.h"
 #include "metrics/predictions_csv.h"
 
-namespace ssli {
+namespace ssli::metrics {
 
 inline constexpr char kArgoverseH5Dataset[] = "argoverse_forecasting";
 
@@ -56,4 +58,4 @@ bool CompetitionForecastsFromPredictions(const std::vector<TrackPrediction>& pre
                                          std::vector<CompetitionForecast>* forecasts,
                                          std::string* error);
 
-}  // namespace ssli
+}  // namespace ssli::metrics

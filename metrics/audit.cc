@@ -26,7 +26,7 @@
 #include "metrics/scene_forecast_builder.h"
 #include "metrics/scene_labels_adapter.h"
 
-namespace ssli {
+namespace ssli::metrics {
 
 bool AuditOptions::IsValid(std::string* error) const {
   std::string problem;
@@ -77,46 +77,50 @@ std::string ScenePath(const AuditOptions& o, bool data_is_dir, const std::string
 
 // Reads the scene, joins its predictions and (with options.label_scenes)
 // labels it; false with a reason.
-bool LoadScene(const AuditOptions& options, MapCatalog* maps, const std::string& path,
-               const ScenePredictions& group, Scene* scene, SceneForecast* forecast,
-               SceneLabels* labels, std::string* reason) {
-  if (!ReadArgoverseCsv(path, scene, reason) ||
+bool LoadScene(const AuditOptions& options, io::MapCatalog* maps, const std::string& path,
+               const ScenePredictions& group, io::Scene* scene, SceneForecast* forecast,
+               interact::SceneLabels* labels, std::string* reason) {
+  if (!io::ReadArgoverseCsv(path, scene, reason) ||
       !BuildSceneForecast(*scene, group.tracks, forecast, reason))
     return false;
   if (!options.label_scenes) return true;
-  const VectorMap* map = nullptr;
+  const io::VectorMap* map = nullptr;
   return maps->ForCity(scene->city, &map, reason) &&
-         LabelScene(*scene, map, LabelOptions(), labels, reason) &&
+         interact::LabelScene(*scene, map, interact::LabelOptions(), labels, reason) &&
          AttachSceneLabels(*scene, *labels, forecast, reason);
 }
 
 // Why each candidate near the target was (not) labeled interacting.
-void ExplainPairs(const Scene& scene, const SceneLabels& labels, nlohmann::json* out) {
-  const double d_th = LabelOptions().interaction_distance;
-  for (const CandidateLabel& c : labels.candidates) {
+void ExplainPairs(const io::Scene& scene, const interact::SceneLabels& labels,
+                  nlohmann::json* out) {
+  const double d_th = interact::LabelOptions().interaction_distance;
+  for (const interact::CandidateLabel& c : labels.candidates) {
     if (!c.kept && !(c.d_min_exact && c.d_min < d_th)) continue;
-    const PretextLabels& l = c.labels;
+    const interact::PretextLabels& l = c.labels;
     nlohmann::json j = {{"scene", scene.name},
                         {"target", scene.target().id},
                         {"track", scene.tracks[c.track_index].id},
-                        {"intent", IntentName(labels.intent)},
+                        {"intent", interact::IntentName(labels.intent)},
                         {"d_min", c.d_min},
                         {"t1", c.t1},
                         {"t2", c.t2},
                         {"oncoming", c.oncoming},
                         {"kept", c.kept}};
-    j["RG"] = l[PretextTask::kRangeGap].valid ? nlohmann::json(l[PretextTask::kRangeGap].value)
-                                              : nlohmann::json();
-    j["CD"] = l[PretextTask::kClosestDistance].valid
-                  ? nlohmann::json(CdClassName(l[PretextTask::kClosestDistance].class_id()))
+    j["RG"] = l[interact::PretextTask::kRangeGap].valid
+                  ? nlohmann::json(l[interact::PretextTask::kRangeGap].value)
                   : nlohmann::json();
-    j["DM"] = l[PretextTask::kDirectionOfMovement].valid
-                  ? nlohmann::json(DmClassName(l[PretextTask::kDirectionOfMovement].class_id()))
+    j["CD"] = l[interact::PretextTask::kClosestDistance].valid
+                  ? nlohmann::json(interact::CdClassName(
+                        l[interact::PretextTask::kClosestDistance].class_id()))
                   : nlohmann::json();
-    j["TI"] =
-        l[PretextTask::kTypeOfInteraction].valid
-            ? nlohmann::json(InteractionName(l[PretextTask::kTypeOfInteraction].As<Interaction>()))
-            : nlohmann::json();
+    j["DM"] = l[interact::PretextTask::kDirectionOfMovement].valid
+                  ? nlohmann::json(interact::DmClassName(
+                        l[interact::PretextTask::kDirectionOfMovement].class_id()))
+                  : nlohmann::json();
+    j["TI"] = l[interact::PretextTask::kTypeOfInteraction].valid
+                  ? nlohmann::json(interact::InteractionName(
+                        l[interact::PretextTask::kTypeOfInteraction].As<interact::Interaction>()))
+                  : nlohmann::json();
     out->push_back(std::move(j));
   }
 }
@@ -183,12 +187,12 @@ std::string Fixed(double v, int digits = 3) {
 // The picture of one audited scene: every predicted mode, the CAM_6 events
 // marked at both agents' predicted positions: centre-distance events as red
 // rings, box (footprint) events as purple squares.
-std::string ScenePicture(const Scene& scene, const SceneForecast& f, const SceneMetrics& m,
-                         const VectorMap* map) {
-  SceneSvgOptions o;
+std::string ScenePicture(const io::Scene& scene, const SceneForecast& f, const SceneMetrics& m,
+                         const io::VectorMap* map) {
+  io::SceneSvgOptions o;
   for (const AgentForecast& a : f.agents)
     for (int mode = 0; mode < a.num_modes(); ++mode) {
-      PredictedMode p;
+      io::PredictedMode p;
       p.track_id = a.track_id;
       p.probability = a.probabilities.empty() ? 1.0 : a.probabilities[mode];
       p.xy.assign(a.modes[mode].begin(), a.modes[mode].end());
@@ -206,7 +210,7 @@ std::string ScenePicture(const Scene& scene, const SceneForecast& f, const Scene
     const AgentDisplacement d = EvaluateAgentDisplacement(a, DisplacementOptions());
     mode6.push_back(d.evaluated ? d.mode : 0);
   }
-  auto mark = [&](const char* kind, MarkShape shape, const char* colour, int a, int b, int step,
+  auto mark = [&](const char* kind, io::MarkShape shape, const char* colour, int a, int b, int step,
                   double pred, double truth) {
     const std::string label = std::string(kind) + " step " + std::to_string(step) + ": " +
                               f.agents[a].track_id + " / " + f.agents[b].track_id + ", predicted " +
@@ -219,12 +223,12 @@ std::string ScenePicture(const Scene& scene, const SceneForecast& f, const Scene
           {f.agents[agent].modes[mode6[agent]][step - 1], label, shape, colour, legend});
   };
   for (const CamEvent& e : m.cam_6_events)
-    mark("centre-distance CAM_6", MarkShape::kRing, "#e00000", e.agent_a, e.agent_b, e.step,
+    mark("centre-distance CAM_6", io::MarkShape::kRing, "#e00000", e.agent_a, e.agent_b, e.step,
          e.predicted_distance, e.true_distance);
   for (const BoxCamEvent& e : m.box_cam_6_events)
-    mark("box CAM_6", MarkShape::kSquare, "#7b2fbf", e.agent_a, e.agent_b, e.step,
+    mark("box CAM_6", io::MarkShape::kSquare, "#7b2fbf", e.agent_a, e.agent_b, e.step,
          e.predicted_distance, e.true_distance);
-  return RenderSceneSvg(scene, map, o);
+  return io::RenderSceneSvg(scene, map, o);
 }
 
 std::string SummaryText(const AuditSummary& s, const AuditOptions& o) {
@@ -347,7 +351,7 @@ bool RunAudit(const AuditOptions& options, AuditSummary* summary, std::string* e
   if (!options.IsValid(error)) return false;
   std::vector<TrackPrediction> predictions;
   if (!ReadPredictionsCsv(options.predictions_path, &predictions, error)) return false;
-  MapCatalog maps;
+  io::MapCatalog maps;
   if (!maps.Open(options.map_path, error)) return false;
   std::error_code ec;
   fs::create_directories(options.out_dir, ec);
@@ -373,9 +377,9 @@ bool RunAudit(const AuditOptions& options, AuditSummary* summary, std::string* e
   for (size_t g = 0; g < groups.size(); ++g) {
     std::string reason;
     const std::string path = ScenePath(options, data_is_dir, groups[g].scene, &reason);
-    Scene scene;
+    io::Scene scene;
     SceneForecast forecast;
-    SceneLabels labels;
+    interact::SceneLabels labels;
     SceneMetrics m;
     if (path.empty() ||
         !LoadScene(options, &maps, path, groups[g], &scene, &forecast, &labels, &reason) ||
@@ -412,14 +416,14 @@ bool RunAudit(const AuditOptions& options, AuditSummary* summary, std::string* e
         if (!drawn.insert(r.scene).second) continue;
         size_t i = 0;
         while (per_scene[i].name != r.scene) ++i;
-        Scene scene;
+        io::Scene scene;
         SceneForecast forecast;
-        SceneLabels labels;
+        interact::SceneLabels labels;
         std::string reason;
         CHECK(LoadScene(options, &maps, path_of[i], groups[group_of[i]], &scene, &forecast, &labels,
                         &reason))
             << reason;
-        const VectorMap* map = nullptr;
+        const io::VectorMap* map = nullptr;
         if (!maps.ForCity(scene.city, &map, &reason)) {
           LOG(WARNING) << r.scene << ": picture without lanes: " << reason;
           map = nullptr;
@@ -427,7 +431,7 @@ bool RunAudit(const AuditOptions& options, AuditSummary* summary, std::string* e
         fs::create_directories(dir, ec);
         const std::string file = (dir / (r.scene + ".svg")).string();
         std::string svg = ScenePicture(scene, forecast, per_scene[i], map);
-        if (!WriteFileAtomically(file, svg, error)) return false;
+        if (!io::WriteFileAtomically(file, svg, error)) return false;
         picture_svg[r.scene] = std::move(svg);
         pictures.push_back(file);
         s.written.push_back(file);
@@ -487,14 +491,14 @@ bool RunAudit(const AuditOptions& options, AuditSummary* summary, std::string* e
   page.worst = audit["worst_scenes"];
   page.pictures = std::move(picture_svg);
   if (audit.contains("note")) page.notes.push_back(audit["note"].get<std::string>());
-  if (!WriteFileAtomically(report_path, audit.dump(2) + "\n", error) ||
+  if (!io::WriteFileAtomically(report_path, audit.dump(2) + "\n", error) ||
       !WriteMetricsJson(s.report, metrics_path, MetricsJsonOptions(), error) ||
-      !WriteFileAtomically(summary_path, summary_text, error) ||
-      !WriteFileAtomically(html_path, RenderHtmlReport(page), error))
+      !io::WriteFileAtomically(summary_path, summary_text, error) ||
+      !io::WriteFileAtomically(html_path, RenderHtmlReport(page), error))
     return false;
   s.written.insert(s.written.begin(), {report_path, metrics_path, summary_path, html_path});
   *summary = std::move(s);
   return true;
 }
 
-}  // namespace ssli
+}  // namespace ssli::metrics

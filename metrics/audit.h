@@ -17,13 +17,13 @@
 // a near-collision by the pair's true relative speed (metrics/cam_contact.h).
 // OUT/report.html shows all of it on one page (metrics/html_report.h).
 //
-//   ssli::AuditOptions options;
+//   ssli::metrics::AuditOptions options;
 //   options.predictions_path = "out/predictions.csv";
 //   options.data_path = "data/val";
 //   options.out_dir = "out/audit";
-//   ssli::AuditSummary summary;
+//   ssli::metrics::AuditSummary summary;
 //   std::string error;
-//   if (!ssli::RunAudit(options, &summary, &error)) LOG(FATAL) << error;
+//   if (!ssli::metrics::RunAudit(options, &summary, &error)) LOG(FATAL) << error;
 //   std::cout << summary.BriefReport();
 #pragma once
 
@@ -33,7 +33,7 @@
 #include "metrics/metrics_report.h"
 #include "metrics/scene_metrics.h"
 
-namespace ssli {
+namespace ssli::metrics {
 
 struct AuditOptions {
   std::string predictions_path;  // predictions.csv
@@ -104,4 +104,4 @@ nlohmann::json WorstScenesJson(const std::vector<WorstList>& lists);
 // message in *error.
 bool RunAudit(const AuditOptions& options, AuditSummary* summary, std::string* error);
 
-}  // namespace ssli
+}  // namespace ssli::metrics

@@ -11,44 +11,44 @@
 #include <fcl/narrowphase/distance.h>
 #include <glog/logging.h>
 
-namespace ssli {
+namespace ssli::metrics {
 
-Footprint FootprintOf(AgentClass agent_class) {
+Footprint FootprintOf(io::AgentClass agent_class) {
   switch (agent_class) {
-    case AgentClass::kTruck:
+    case io::AgentClass::kTruck:
       return {7.5, 2.4};
-    case AgentClass::kBus:
+    case io::AgentClass::kBus:
       return {12.0, 2.5};
-    case AgentClass::kBicycle:
+    case io::AgentClass::kBicycle:
       return {1.6, 0.65};
-    case AgentClass::kPedestrian:
+    case io::AgentClass::kPedestrian:
       return {0.215, 0.478};
-    case AgentClass::kCar:
-    case AgentClass::kUnknown:
+    case io::AgentClass::kCar:
+    case io::AgentClass::kUnknown:
       return {4.6, 1.8};
   }
   return {4.6, 1.8};
 }
 
-std::array<double, kFutureSteps> TrajectoryHeadings(
+std::array<double, io::kFutureSteps> TrajectoryHeadings(
     const FutureXY& xy, const FutureMask* valid, const std::optional<Eigen::Vector2d>& current_xy,
     double fallback_heading) {
   // Points 0..30: 0 is the step-19 position (if given), k the future step k.
-  std::array<Eigen::Vector2d, kFutureSteps + 1> q;
-  std::array<bool, kFutureSteps + 1> has{};
+  std::array<Eigen::Vector2d, io::kFutureSteps + 1> q;
+  std::array<bool, io::kFutureSteps + 1> has{};
   if (current_xy) q[0] = *current_xy, has[0] = true;
-  for (int k = 1; k <= kFutureSteps; ++k) {
+  for (int k = 1; k <= io::kFutureSteps; ++k) {
     q[k] = xy[k - 1];
     has[k] = valid == nullptr || (*valid)[k - 1];
   }
-  std::array<double, kFutureSteps + 1> raw{};
-  std::array<bool, kFutureSteps + 1> moving{};
-  for (int k = 1; k <= kFutureSteps; ++k) {
+  std::array<double, io::kFutureSteps + 1> raw{};
+  std::array<bool, io::kFutureSteps + 1> moving{};
+  for (int k = 1; k <= io::kFutureSteps; ++k) {
     if (!has[k]) continue;
     int prev = k - 1, next = k + 1;
     while (prev >= 0 && !has[prev]) --prev;
-    while (next <= kFutureSteps && !has[next]) ++next;
-    const bool has_prev = prev >= 0, has_next = next <= kFutureSteps;
+    while (next <= io::kFutureSteps && !has[next]) ++next;
+    const bool has_prev = prev >= 0, has_next = next <= io::kFutureSteps;
     if (!has_prev && !has_next) continue;
     const int from = has_prev ? prev : k;
     const int to = has_next ? next : k;
@@ -60,14 +60,14 @@ std::array<double, kFutureSteps> TrajectoryHeadings(
   }
   // Nearest step satisfying `ok`, the earlier on a tie; 0 if none.
   auto nearest = [](int k, auto ok) {
-    for (int r = 1; r < kFutureSteps; ++r) {
+    for (int r = 1; r < io::kFutureSteps; ++r) {
       if (k - r >= 1 && ok(k - r)) return k - r;
-      if (k + r <= kFutureSteps && ok(k + r)) return k + r;
+      if (k + r <= io::kFutureSteps && ok(k + r)) return k + r;
     }
     return 0;
   };
-  std::array<double, kFutureSteps + 1> heading{};
-  for (int k = 1; k <= kFutureSteps; ++k) {
+  std::array<double, io::kFutureSteps + 1> heading{};
+  for (int k = 1; k <= io::kFutureSteps; ++k) {
     if (!has[k]) continue;
     if (moving[k]) {
       heading[k] = raw[k];
@@ -76,8 +76,8 @@ std::array<double, kFutureSteps> TrajectoryHeadings(
     const int m = nearest(k, [&](int s) { return moving[s]; });
     heading[k] = m > 0 ? raw[m] : fallback_heading;
   }
-  std::array<double, kFutureSteps> out;
-  for (int k = 1; k <= kFutureSteps; ++k) {
+  std::array<double, io::kFutureSteps> out;
+  for (int k = 1; k <= io::kFutureSteps; ++k) {
     if (has[k]) {
       out[k - 1] = heading[k];
       continue;
@@ -178,7 +178,7 @@ int CountBoxCamEvents(const std::vector<BoxCamAgent>& agents, std::vector<BoxCam
   BoxStepQuery query{&agents, &boxes, 0, {}};
   if (n >= 2) {
     fcl::DynamicAABBTreeCollisionManagerd manager;
-    for (int k = 1; k <= kFutureSteps; ++k) {
+    for (int k = 1; k <= io::kFutureSteps; ++k) {
       for (int i = 0; i < n; ++i)
         Place(objects[i].get(), agents[i].path.predicted[k - 1],
               agents[i].predicted_heading[k - 1]);
@@ -205,4 +205,4 @@ int CountBoxCamEvents(const std::vector<BoxCamAgent>& agents, std::vector<BoxCam
   return count;
 }
 
-}  // namespace ssli
+}  // namespace ssli::metrics

@@ -9,10 +9,10 @@
 // box-box test (touching counts as overlapping). Candidates per step come
 // from an FCL dynamic AABB tree over the predicted boxes.
 //
-//   std::vector<ssli::BoxCamAgent> agents;
-//   agents.push_back(ssli::MakeBoxCamAgent(path, ssli::FootprintOf(cls), current_xy, 0.0));
-//   std::vector<ssli::BoxCamEvent> events;
-//   int count = ssli::CountBoxCamEvents(agents, &events);
+//   std::vector<ssli::metrics::BoxCamAgent> agents;
+//   agents.push_back(ssli::metrics::MakeBoxCamAgent(path, ssli::metrics::FootprintOf(cls),
+//   current_xy, 0.0)); std::vector<ssli::metrics::BoxCamEvent> events; int count =
+//   ssli::metrics::CountBoxCamEvents(agents, &events);
 #pragma once
 
 #include <array>
@@ -21,7 +21,7 @@
 
 #include "metrics/cam.h"
 
-namespace ssli {
+namespace ssli::metrics {
 
 struct Footprint {
   double length = 4.6;  // metres along the heading
@@ -31,7 +31,7 @@ struct Footprint {
 // The sizes of tools/vehicle_types.cc (the SUMO vTypes the scenes are made
 // of): car 4.6 x 1.8, truck 7.5 x 2.4, bus 12 x 2.5, bicycle 1.6 x 0.65,
 // pedestrian 0.215 x 0.478. kUnknown (all of Argoverse v1.1) is a car.
-Footprint FootprintOf(AgentClass agent_class);
+Footprint FootprintOf(io::AgentClass agent_class);
 
 // Movement below this over the steps a heading spans (per step) has no
 // heading: 0.05 m per 0.1 s step = 0.5 m/s, the SPEC §1 moving threshold.
@@ -45,15 +45,15 @@ inline constexpr double kMinHeadingMotionPerStep = 0.05;
 // step that moves (the earlier on a tie); if no step moves,
 // `fallback_heading`. `valid` null = every step valid. Steps that are not
 // valid get the heading of the nearest valid one.
-std::array<double, kFutureSteps> TrajectoryHeadings(
+std::array<double, io::kFutureSteps> TrajectoryHeadings(
     const FutureXY& xy, const FutureMask* valid, const std::optional<Eigen::Vector2d>& current_xy,
     double fallback_heading);
 
 struct BoxCamAgent {
   CamTrajectory path;
   Footprint footprint;
-  std::array<double, kFutureSteps> predicted_heading{};  // radians, per future step
-  std::array<double, kFutureSteps> true_heading{};
+  std::array<double, io::kFutureSteps> predicted_heading{};  // radians, per future step
+  std::array<double, io::kFutureSteps> true_heading{};
 };
 
 // Headings from TrajectoryHeadings of the predicted and the true trajectory.
@@ -77,4 +77,4 @@ int CountBoxCamEvents(const std::vector<BoxCamAgent>& agents, std::vector<BoxCam
 bool FootprintsOverlap(const Eigen::Vector2d& center_a, double heading_a, const Footprint& a,
                        const Eigen::Vector2d& center_b, double heading_b, const Footprint& b);
 
-}  // namespace ssli
+}  // namespace ssli::metrics

@@ -9,7 +9,7 @@
 #include <fcl/narrowphase/collision_object.h>
 #include <glog/logging.h>
 
-namespace ssli {
+namespace ssli::metrics {
 
 bool CamOptions::IsValid(std::string* error) const {
   if (std::isfinite(distance) && distance > 0.0) return true;
@@ -57,7 +57,7 @@ int CountCamEventsBruteForce(const std::vector<CamTrajectory>& agents, const Cam
   if (events) events->clear();
   const int n = static_cast<int>(agents.size());
   int count = 0;
-  for (int k = 1; k <= kFutureSteps; ++k)
+  for (int k = 1; k <= io::kFutureSteps; ++k)
     for (int a = 0; a < n; ++a) {
       if (!agents[a].truth_valid[k - 1]) continue;
       for (int b = a + 1; b < n; ++b)
@@ -79,7 +79,7 @@ int CountCamEvents(const std::vector<CamTrajectory>& agents, const CamOptions& o
   double max_abs = 0.0;
   for (int i = 0; i < n; ++i) {
     bool any = false;
-    for (int k = 0; k < kFutureSteps; ++k) {
+    for (int k = 0; k < io::kFutureSteps; ++k) {
       if (!agents[i].truth_valid[k]) continue;
       any = true;
       max_abs = std::max(max_abs, agents[i].predicted[k].cwiseAbs().maxCoeff());
@@ -109,7 +109,7 @@ int CountCamEvents(const std::vector<CamTrajectory>& agents, const CamOptions& o
   // at k are skipped in the callback.
   fcl::DynamicAABBTreeCollisionManagerd manager;
   StepQuery query{&agents, 0, options.distance, 0, events};
-  for (int k = 1; k <= kFutureSteps; ++k) {
+  for (int k = 1; k <= io::kFutureSteps; ++k) {
     int active = 0;
     for (size_t m = 0; m < members.size(); ++m) {
       const CamTrajectory& t = agents[members[m]];
@@ -146,7 +146,7 @@ int CountCamEvents(const std::vector<CamTrajectory>& agents, const CamOptions& o
 
 int64_t CamPairSteps(const std::vector<CamTrajectory>& agents) {
   int64_t pairs = 0;
-  for (int k = 0; k < kFutureSteps; ++k) {
+  for (int k = 0; k < io::kFutureSteps; ++k) {
     int64_t n = 0;
     for (const CamTrajectory& a : agents) n += a.truth_valid[k] ? 1 : 0;
     pairs += n * (n - 1) / 2;
@@ -154,4 +154,4 @@ int64_t CamPairSteps(const std::vector<CamTrajectory>& agents) {
   return pairs;
 }
 
-}  // namespace ssli
+}  // namespace ssli::metrics

@@ -14,9 +14,9 @@
 // O(N^2) reference of the definition; both return the same events in the
 // same order, bit for bit.
 //
-//   std::vector<ssli::CamTrajectory> agents = ...;  // one per agent with predictions
-//   std::vector<ssli::CamEvent> events;
-//   int count = ssli::CountCamEvents(agents, ssli::CamOptions(), &events);
+//   std::vector<ssli::metrics::CamTrajectory> agents = ...;  // one per agent with predictions
+//   std::vector<ssli::metrics::CamEvent> events;
+//   int count = ssli::metrics::CountCamEvents(agents, ssli::metrics::CamOptions(), &events);
 #pragma once
 
 #include <cstdint>
@@ -25,7 +25,7 @@
 
 #include "metrics/forecast.h"
 
-namespace ssli {
+namespace ssli::metrics {
 
 inline constexpr double kDefaultCamDistance = 2.0;  // d_CAM, metres (SPEC §7)
 
@@ -69,4 +69,4 @@ int CountCamEventsBruteForce(const std::vector<CamTrajectory>& agents, const Cam
 // of both at the step (the denominator a per-pair rate would use).
 int64_t CamPairSteps(const std::vector<CamTrajectory>& agents);
 
-}  // namespace ssli
+}  // namespace ssli::metrics

@@ -5,7 +5,7 @@
 
 #include <glog/logging.h>
 
-namespace ssli {
+namespace ssli::metrics {
 namespace {
 
 // The true velocity at `step` (1-based), if both positions are known.
@@ -25,7 +25,7 @@ std::optional<Eigen::Vector2d> TrueVelocity(const AgentForecast& f, int step) {
 }  // namespace
 
 double TrueRelativeSpeed(const AgentForecast& a, const AgentForecast& b, int step) {
-  CHECK(step >= 1 && step <= kFutureSteps) << "step " << step;
+  CHECK(step >= 1 && step <= io::kFutureSteps) << "step " << step;
   const auto va = TrueVelocity(a, step), vb = TrueVelocity(b, step);
   if (!va || !vb) return std::nan("");
   return (*va - *vb).norm();
@@ -48,4 +48,4 @@ const char* ContactKindName(ContactKind kind) {
   return "unknown";
 }
 
-}  // namespace ssli
+}  // namespace ssli::metrics

@@ -5,14 +5,14 @@
 // queues, so the audit reports the two kinds apart. The test is the pair's
 // true relative speed at the event's step, from the ground truth:
 //
-//   const double v = ssli::TrueRelativeSpeed(forecast.agents[e.agent_a],
+//   const double v = ssli::metrics::TrueRelativeSpeed(forecast.agents[e.agent_a],
 //                                            forecast.agents[e.agent_b], e.step);
-//   ssli::ContactKind kind = ssli::ClassifyContact(v);   // kQueued below 1 m/s
+//   ssli::metrics::ContactKind kind = ssli::metrics::ClassifyContact(v);   // kQueued below 1 m/s
 #pragma once
 
 #include "metrics/forecast.h"
 
-namespace ssli {
+namespace ssli::metrics {
 
 // Relative speeds below this are a queue (m/s).
 inline constexpr double kQueuedRelativeSpeed = 1.0;
@@ -32,4 +32,4 @@ ContactKind ClassifyContact(double relative_speed);
 // "queued", "near_collision", "unknown".
 const char* ContactKindName(ContactKind kind);
 
-}  // namespace ssli
+}  // namespace ssli::metrics

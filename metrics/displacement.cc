@@ -6,7 +6,7 @@
 
 #include <glog/logging.h>
 
-namespace ssli {
+namespace ssli::metrics {
 
 bool DisplacementOptions::IsValid(std::string* error) const {
   std::string problem;
@@ -14,8 +14,8 @@ bool DisplacementOptions::IsValid(std::string* error) const {
     problem = "k must be >= 1, got " + std::to_string(k);
   else if (!std::isfinite(miss_threshold) || miss_threshold < 0.0)
     problem = "miss_threshold must be finite and >= 0, got " + std::to_string(miss_threshold);
-  else if (horizon < 1 || horizon > kFutureSteps)
-    problem = "horizon must be in 1.." + std::to_string(kFutureSteps) + ", got " +
+  else if (horizon < 1 || horizon > io::kFutureSteps)
+    problem = "horizon must be in 1.." + std::to_string(io::kFutureSteps) + ", got " +
               std::to_string(horizon);
   if (problem.empty()) return true;
   if (error) *error = "DisplacementOptions: " + problem;
@@ -139,4 +139,4 @@ void DisplacementMeans::Merge(const DisplacementMeans& o) {
   brier_fde_ += o.brier_fde_;
 }
 
-}  // namespace ssli
+}  // namespace ssli::metrics

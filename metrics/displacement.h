@@ -16,9 +16,9 @@
 // within the horizon, ADE the mean over the valid steps within the horizon;
 // an agent without any is not evaluated.
 //
-//   ssli::DisplacementOptions options;   // K = 6, 2.0 m, 30 steps
-//   ssli::AgentDisplacement d = ssli::EvaluateAgentDisplacement(agent, options);
-//   ssli::DisplacementMeans means;
+//   ssli::metrics::DisplacementOptions options;   // K = 6, 2.0 m, 30 steps
+//   ssli::metrics::AgentDisplacement d = ssli::metrics::EvaluateAgentDisplacement(agent, options);
+//   ssli::metrics::DisplacementMeans means;
 //   if (d.evaluated) means.Add(d);
 //   std::cout << means.MinFde() << " " << means.MissRate();
 #pragma once
@@ -29,7 +29,7 @@
 
 #include "metrics/forecast.h"
 
-namespace ssli {
+namespace ssli::metrics {
 
 inline constexpr double kDefaultMissThreshold = 2.0;  // metres (SPEC §7)
 // argoverse-api's LOW_PROB_THRESHOLD_FOR_METRICS: -ln p is capped at -ln 0.05.
@@ -38,7 +38,7 @@ inline constexpr double kLowProbabilityThreshold = 0.05;
 struct DisplacementOptions {
   int k = 6;                                      // modes kept (top K by probability)
   double miss_threshold = kDefaultMissThreshold;  // miss iff minFDE > this
-  int horizon = kFutureSteps;                     // future steps 1..horizon are scored
+  int horizon = io::kFutureSteps;                 // future steps 1..horizon are scored
 
   // k >= 1, threshold finite and >= 0, 1 <= horizon <= 30.
   bool IsValid(std::string* error) const;
@@ -106,4 +106,4 @@ class DisplacementMeans {
   double p_ade_ = 0.0, p_fde_ = 0.0, p_miss_ = 0.0, brier_ade_ = 0.0, brier_fde_ = 0.0;
 };
 
-}  // namespace ssli
+}  // namespace ssli::metrics

@@ -7,7 +7,7 @@
 #include "interact/interaction_section.h"
 #include "interact/label_classes.h"
 
-namespace ssli {
+namespace ssli::metrics {
 
 namespace {
 
@@ -18,14 +18,15 @@ bool Fail(const std::string& scene, const std::string& problem, std::string* err
 
 }  // namespace
 
-bool ReadCachedSceneTruth(const CachedScene& cached, CachedSceneTruth* truth, std::string* error) {
+bool ReadCachedSceneTruth(const io::CachedScene& cached, CachedSceneTruth* truth,
+                          std::string* error) {
   CHECK(truth != nullptr);
-  const SceneTensors& t = cached.tensors;
+  const io::SceneTensors& t = cached.tensors;
   const int n = t.num_actors();
   if (n == 0) return Fail(t.name, "no actors (the target must be actor row 0)", error);
   if (static_cast<int>(t.track_id.size()) != n || t.future.rows() != n ||
-      t.future.cols() != 2 * kFutureSteps || t.future_valid.rows() != n ||
-      t.future_valid.cols() != kFutureSteps || t.ctrs.cols() != 2 ||
+      t.future.cols() != 2 * io::kFutureSteps || t.future_valid.rows() != n ||
+      t.future_valid.cols() != io::kFutureSteps || t.ctrs.cols() != 2 ||
       (!t.agent_class.empty() && static_cast<int>(t.agent_class.size()) != n))
     return Fail(t.name,
                 "inconsistent tensor shapes (" + std::to_string(n) + " actors, " +
@@ -42,7 +43,7 @@ bool ReadCachedSceneTruth(const CachedScene& cached, CachedSceneTruth* truth, st
     actor.track_id = t.track_id[a];
     if (!t.agent_class.empty()) actor.agent_class = t.agent_class[a];
     actor.current_xy = t.frame.ToCity(Eigen::Vector2d(t.ctrs(a, 0), t.ctrs(a, 1)));
-    for (int k = 0; k < kFutureSteps; ++k) {
+    for (int k = 0; k < io::kFutureSteps; ++k) {
       actor.truth_valid[k] = t.future_valid(a, k) > 0.5f;
       if (actor.truth_valid[k])
         actor.truth[k] =
@@ -50,14 +51,14 @@ bool ReadCachedSceneTruth(const CachedScene& cached, CachedSceneTruth* truth, st
     }
   }
 
-  out.observation_only = IsObservationOnly(cached);
-  auto section = cached.sections.find(kSectionInteractionLabels);
+  out.observation_only = io::IsObservationOnly(cached);
+  auto section = cached.sections.find(io::kSectionInteractionLabels);
   if (section != cached.sections.end()) {
-    InteractionSection labels;
+    interact::InteractionSection labels;
     std::string problem;
-    if (!DecodeInteractionSection(section->second, &labels, &problem))
+    if (!interact::DecodeInteractionSection(section->second, &labels, &problem))
       return Fail(t.name, "interaction labels: " + problem, error);
-    for (const InteractionPair& p : labels.pairs) {
+    for (const interact::InteractionPair& p : labels.pairs) {
       if (!p.kept) continue;
       if (p.actor <= 0 || p.actor >= n)
         return Fail(t.name,
@@ -65,9 +66,10 @@ bool ReadCachedSceneTruth(const CachedScene& cached, CachedSceneTruth* truth, st
                         " (the scene has rows 0.." + std::to_string(n - 1) + ", 0 = target)",
                     error);
       out.interacting.push_back(p.actor);
-      out.interacting_weak.push_back(!p.labels[PretextTask::kTypeOfInteraction].valid ||
-                                     p.labels[PretextTask::kTypeOfInteraction].As<Interaction>() ==
-                                         Interaction::kWeak);
+      out.interacting_weak.push_back(
+          !p.labels[interact::PretextTask::kTypeOfInteraction].valid ||
+          p.labels[interact::PretextTask::kTypeOfInteraction].As<interact::Interaction>() ==
+              interact::Interaction::kWeak);
     }
     if (labels.interactive != !out.interacting.empty())
       return Fail(t.name, "interaction labels: interactive flag disagrees with the kept pairs",
@@ -167,4 +169,4 @@ bool EvaluateCachedScene(const CachedSceneTruth& truth, std::vector<RowPredictio
   return true;
 }
 
-}  // namespace ssli
+}  // namespace ssli::metrics

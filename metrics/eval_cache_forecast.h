@@ -9,13 +9,14 @@
 // predictions (solver/predict.h) and a predictions.csv (city coordinates,
 // metrics/predictions_csv.h) are scored against the same numbers.
 //
-//   ssli::CachedScene cached;  reader.Read(i, &cached, &error);
-//   ssli::CachedSceneTruth truth;
-//   if (!ssli::ReadCachedSceneTruth(cached, &truth, &error)) ...
-//   std::vector<ssli::RowPrediction> rows(truth.actors.size());  // one per actor row
+//   ssli::io::CachedScene cached;  reader.Read(i, &cached, &error);
+//   ssli::metrics::CachedSceneTruth truth;
+//   if (!ssli::metrics::ReadCachedSceneTruth(cached, &truth, &error)) ...
+//   std::vector<ssli::metrics::RowPrediction> rows(truth.actors.size());  // one per actor row
 //   rows[0].modes = ...;  rows[0].probabilities = ...;          // the target
-//   ssli::CachedSceneEvaluation result;
-//   if (!ssli::EvaluateCachedScene(truth, std::move(rows), ssli::SceneMetricsOptions(),
+//   ssli::metrics::CachedSceneEvaluation result;
+//   if (!ssli::metrics::EvaluateCachedScene(truth, std::move(rows),
+//   ssli::metrics::SceneMetricsOptions(),
 //                                  &result, &error)) ...
 //   if (result.scored) use(result.metrics);
 //
@@ -43,12 +44,12 @@
 #include "metrics/forecast.h"
 #include "metrics/scene_metrics.h"
 
-namespace ssli {
+namespace ssli::metrics {
 
 // One actor row of a cached scene as the metrics see it.
 struct CachedActorTruth {
   std::string track_id;
-  AgentClass agent_class = AgentClass::kUnknown;
+  io::AgentClass agent_class = io::AgentClass::kUnknown;
   Eigen::Vector2d current_xy = Eigen::Vector2d::Zero();  // step 19, city
   FutureXY truth;                                        // city, where valid
   FutureMask truth_valid{};
@@ -73,7 +74,8 @@ struct CachedSceneTruth {
 // "<scene>: <problem>" for a scene without actors, inconsistent tensor
 // shapes, a malformed label section, or labels naming an actor row the
 // scene lacks (or the target).
-bool ReadCachedSceneTruth(const CachedScene& cached, CachedSceneTruth* truth, std::string* error);
+bool ReadCachedSceneTruth(const io::CachedScene& cached, CachedSceneTruth* truth,
+                          std::string* error);
 
 // The prediction of one actor row: K >= 1 modes (city coordinates, future
 // steps 1..30) and their probabilities (one per mode, or empty: see
@@ -113,4 +115,4 @@ bool EvaluateCachedScene(const CachedSceneTruth& truth, std::vector<RowPredictio
                          const SceneMetricsOptions& options, CachedSceneEvaluation* result,
                          std::string* error);
 
-}  // namespace ssli
+}  // namespace ssli::metrics

@@ -4,7 +4,7 @@
 #include "metrics/audit.h"
 #include "metrics/html_report.h"
 
-namespace ssli {
+namespace ssli::metrics {
 
 bool WriteEvalHtmlReport(const EvalSummary& summary, const EvalOptions& options,
                          const std::string& path, std::string* error) {
@@ -24,7 +24,7 @@ bool WriteEvalHtmlReport(const EvalSummary& summary, const EvalOptions& options,
       "No pictures or CAM event list here: an evaluation reads a dataset cache. `ssli audit "
       "--predictions=OUT/predictions.csv --data=SCENE_DIR` draws the worst scenes and lists "
       "every CAM event.");
-  return WriteFileAtomically(path, RenderHtmlReport(page), error);
+  return io::WriteFileAtomically(path, RenderHtmlReport(page), error);
 }
 
-}  // namespace ssli
+}  // namespace ssli::metrics

@@ -13,7 +13,7 @@
 #include "io/atomic_file.h"
 #include "io/output_files.h"
 
-namespace ssli {
+namespace ssli::metrics {
 
 bool AppendPredictionRows(const std::vector<TrackPrediction>& tracks, std::string* rows,
                           std::string* error) {
@@ -49,8 +49,8 @@ void PredictionsCsvStream::Abandon() {
 bool PredictionsCsvStream::Open(const std::string& path, std::string* error) {
   CHECK(fd_ < 0) << "PredictionsCsvStream opened twice";
   path_ = path;
-  RemoveStaleTemporaryFiles(path);
-  tmp_path_ = TemporaryPathFor(path);
+  io::RemoveStaleTemporaryFiles(path);
+  tmp_path_ = io::TemporaryPathFor(path);
   fd_ = ::open(tmp_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   if (fd_ < 0) {
     if (error) *error = path + ": cannot create temporary file: " + std::strerror(errno);
@@ -95,11 +95,11 @@ bool PredictionsCsvStream::Finish(std::string* error) {
     return false;
   }
   std::string problem;
-  if (!CommitTemporaryFile(tmp_path_, path_, &problem)) {
+  if (!io::CommitTemporaryFile(tmp_path_, path_, &problem)) {
     if (error) *error = problem;
     return false;
   }
   return true;
 }
 
-}  // namespace ssli
+}  // namespace ssli::metrics

@@ -5,11 +5,11 @@
 // `path` (io/atomic_file.h); an unfinished stream removes its temporary
 // file and leaves `path` untouched.
 //
-//   ssli::PredictionsCsvStream stream;
+//   ssli::metrics::PredictionsCsvStream stream;
 //   if (!stream.Open("out/predictions.csv", &error)) ...
 //   std::string rows;   // reused: its capacity stays
 //   rows.clear();
-//   if (!ssli::AppendPredictionRows(scene_tracks, &rows, &error) ||   // any thread
+//   if (!ssli::metrics::AppendPredictionRows(scene_tracks, &rows, &error) ||   // any thread
 //       !stream.Append(rows, &error)) ...
 //   if (!stream.Finish(&error)) ...
 //
@@ -23,7 +23,7 @@
 
 #include "metrics/predictions_csv.h"
 
-namespace ssli {
+namespace ssli::metrics {
 
 // Appends the rows of `tracks` (no header line) to *rows; false with
 // "<scene>/<track>: <problem>" as FormatPredictionsCsv (*rows then holds
@@ -56,4 +56,4 @@ class PredictionsCsvStream {
   int fd_ = -1;
 };
 
-}  // namespace ssli
+}  // namespace ssli::metrics

@@ -15,7 +15,7 @@
 #include "io/output_files.h"
 #include "metrics/argoverse_h5.h"
 
-namespace ssli {
+namespace ssli::metrics {
 
 namespace {
 
@@ -79,7 +79,7 @@ bool CacheEvaluation::Open(const EvalOptions& options, std::string* error) {
     return false;
   }
   std::string lock_error;
-  if (!out_lock_.Acquire(options.out_dir, OutputKind::kDirectory, &lock_error)) {
+  if (!out_lock_.Acquire(options.out_dir, io::OutputKind::kDirectory, &lock_error)) {
     if (error) *error = lock_error;
     return false;
   }
@@ -88,7 +88,7 @@ bool CacheEvaluation::Open(const EvalOptions& options, std::string* error) {
   seen_.assign(cache_.size(), false);
   summary_ = EvalSummary();
   summary_.cache_scenes = cache_.size();
-  progress_ = std::make_unique<ProgressLine>("eval", cache_.size(), "scenes", options.progress);
+  progress_ = std::make_unique<io::ProgressLine>("eval", cache_.size(), "scenes", options.progress);
   open_ = true;
   return true;
 }
@@ -115,7 +115,7 @@ void CacheEvaluation::ScoreOne(int64_t record, size_t index, const TracksOf& tra
                     std::to_string(cache_.size()) + " scenes";
     return done();
   }
-  CachedScene cached;
+  io::CachedScene cached;
   CachedSceneTruth truth;
   std::string problem;
   if (!cache_.Read(static_cast<int>(record), &cached, &problem)) {
@@ -309,8 +309,8 @@ bool CacheEvaluation::Finish(EvalSummary* summary, std::string* error) {
   if (!options_.isa.empty()) run["isa"] = options_.isa;
   j["eval"] = std::move(run);
   const std::string metrics_path = JoinPath(options_.out_dir, kMetricsFile);
-  RemoveStaleTemporaryFiles(metrics_path);
-  if (!WriteFileAtomically(metrics_path, j.dump(2) + "\n", error)) return false;
+  io::RemoveStaleTemporaryFiles(metrics_path);
+  if (!io::WriteFileAtomically(metrics_path, j.dump(2) + "\n", error)) return false;
   s.written.push_back(metrics_path);
 
   if (options_.write_h5) {
@@ -400,4 +400,4 @@ bool EvaluatePredictionsOnCache(const EvalPredictionsOptions& options, EvalSumma
   return evaluation.Finish(summary, error);
 }
 
-}  // namespace ssli
+}  // namespace ssli::metrics

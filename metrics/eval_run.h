@@ -17,13 +17,13 @@
 //     (scenes of the cache without a prediction for their target are
 //     skipped and counted; scenes of the file not in the cache are counted).
 //
-//   ssli::EvalOptions options;
+//   ssli::metrics::EvalOptions options;
 //   options.cache_path = "out/val_labels/dataset.cache";
 //   options.out_dir = "out/eval";
-//   ssli::CacheEvaluation evaluation;
+//   ssli::metrics::CacheEvaluation evaluation;
 //   if (!evaluation.Open(options, &error)) ...
 //   evaluation.AddScenes({{record, tracks}, ...}, &error);   // any number of calls
-//   ssli::EvalSummary summary;
+//   ssli::metrics::EvalSummary summary;
 //   if (!evaluation.Finish(&summary, &error)) ...
 //   std::cout << summary.tables << summary.BriefReport();
 //
@@ -56,7 +56,7 @@
 #include "metrics/predictions_csv.h"
 #include "metrics/scene_metrics.h"
 
-namespace ssli {
+namespace ssli::metrics {
 
 struct EvalOptions {
   std::string cache_path;  // dataset cache (`ssli label` output for the interactive metrics)
@@ -150,7 +150,7 @@ class CacheEvaluation {
   // Validates the options, opens the cache, creates out_dir and starts
   // predictions.csv (the progress line counts up to the cache's size).
   bool Open(const EvalOptions& options, std::string* error);
-  const DatasetCacheReader& cache() const { return cache_; }
+  const io::DatasetCacheReader& cache() const { return cache_; }
   const EvalOptions& options() const { return options_; }
 
   // Scores the scenes (in parallel) and appends them in the order given:
@@ -199,7 +199,7 @@ class CacheEvaluation {
 
   EvalOptions options_;
   SceneMetricsOptions metrics_options_;
-  DatasetCacheReader cache_;
+  io::DatasetCacheReader cache_;
   std::vector<bool> seen_;  // per record: committed already
   std::unordered_set<std::string> scene_names_;
   std::vector<SceneMetrics> per_scene_;
@@ -207,9 +207,9 @@ class CacheEvaluation {
   std::vector<TrackPrediction> targets_;             // the targets' predictions (HDF5)
   EvalSummary summary_;
   PredictionsCsvStream csv_;
-  OutputLock out_lock_;              // out_dir, held while open
+  io::OutputLock out_lock_;          // out_dir, held while open
   std::vector<ScoredScene> scored_;  // AddScenes / AddRecords' reused round
-  std::unique_ptr<ProgressLine> progress_;
+  std::unique_ptr<io::ProgressLine> progress_;
   bool open_ = false;
 };
 
@@ -227,4 +227,4 @@ struct EvalPredictionsOptions {
 bool EvaluatePredictionsOnCache(const EvalPredictionsOptions& options, EvalSummary* summary,
                                 std::string* error);
 
-}  // namespace ssli
+}  // namespace ssli::metrics

@@ -6,7 +6,7 @@
 
 #include <glog/logging.h>
 
-namespace ssli {
+namespace ssli::metrics {
 
 int AgentForecast::NumValidTruthSteps() const {
   return static_cast<int>(std::count(truth_valid.begin(), truth_valid.end(), true));
@@ -32,7 +32,7 @@ bool Fail(const SceneForecast& scene, const std::string& problem, std::string* e
 }
 
 bool AllFinite(const FutureXY& xy, const FutureMask* mask) {
-  for (int k = 0; k < kFutureSteps; ++k) {
+  for (int k = 0; k < io::kFutureSteps; ++k) {
     if (mask && !(*mask)[k]) continue;
     if (!xy[k].allFinite()) return false;
   }
@@ -92,4 +92,4 @@ bool ValidateSceneForecast(const SceneForecast& scene, std::string* error) {
   return true;
 }
 
-}  // namespace ssli
+}  // namespace ssli::metrics

@@ -8,15 +8,15 @@
 // or the labeling library can all fill it, and metrics/ does not depend on
 // how labels are stored.
 //
-//   ssli::AgentForecast agent;
+//   ssli::metrics::AgentForecast agent;
 //   agent.modes = {mode0, mode1};                 // FutureXY each, steps 1..30
-//   agent.probabilities = ssli::SoftmaxProbabilities({2.1, 0.3});
+//   agent.probabilities = ssli::metrics::SoftmaxProbabilities({2.1, 0.3});
 //   agent.truth = truth; agent.truth_valid.fill(true);
-//   ssli::SceneForecast scene;
+//   ssli::metrics::SceneForecast scene;
 //   scene.agents = {agent, ...};
 //   scene.target = 0;
 //   std::string error;
-//   if (!ssli::ValidateSceneForecast(scene, &error)) LOG(ERROR) << error;
+//   if (!ssli::metrics::ValidateSceneForecast(scene, &error)) LOG(ERROR) << error;
 //
 // Coordinates: metres, all agents of one scene in the same frame (the target
 // frame or city coordinates; every metric is invariant to a rigid motion).
@@ -32,16 +32,16 @@
 
 #include "io/scene.h"
 
-namespace ssli {
+namespace ssli::metrics {
 
 // Positions at future steps 1..30; index k - 1 holds future step k
 // (absolute step 19 + k, SPEC §1).
-using FutureXY = std::array<Eigen::Vector2d, kFutureSteps>;
-using FutureMask = std::array<bool, kFutureSteps>;
+using FutureXY = std::array<Eigen::Vector2d, io::kFutureSteps>;
+using FutureMask = std::array<bool, io::kFutureSteps>;
 
 struct AgentForecast {
-  std::string track_id;                           // for reports only
-  AgentClass agent_class = AgentClass::kUnknown;  // footprint of the box CAM
+  std::string track_id;                                   // for reports only
+  io::AgentClass agent_class = io::AgentClass::kUnknown;  // footprint of the box CAM
   // K >= 1 predicted trajectories.
   std::vector<FutureXY> modes;
   // One non-negative, finite weight per mode (probabilities, not necessarily
@@ -98,4 +98,4 @@ std::vector<double> SoftmaxProbabilities(const std::vector<double>& scores);
 // "<scene>: <problem>".
 bool ValidateSceneForecast(const SceneForecast& scene, std::string* error);
 
-}  // namespace ssli
+}  // namespace ssli::metrics

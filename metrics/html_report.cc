@@ -6,7 +6,7 @@
 #include <set>
 #include <sstream>
 
-namespace ssli {
+namespace ssli::metrics {
 namespace {
 
 using Json = nlohmann::json;
@@ -316,4 +316,4 @@ std::string RenderHtmlReport(const HtmlReportInput& in) {
   return out.str();
 }
 
-}  // namespace ssli
+}  // namespace ssli::metrics

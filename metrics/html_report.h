@@ -6,11 +6,11 @@
 // are inline SVG. Every scene name links to its row of the per-scene table
 // and to its picture; each picture links back to its row and its CAM events.
 //
-//   ssli::HtmlReportInput page;
+//   ssli::metrics::HtmlReportInput page;
 //   page.title = "ssli audit of out/predictions.csv";
 //   page.metrics = MetricsReportJson(report, {.include_scenes = true});
 //   page.pictures["3861"] = svg_text;
-//   WriteFileAtomically(dir + "/report.html", ssli::RenderHtmlReport(page), &error);
+//   WriteFileAtomically(dir + "/report.html", ssli::metrics::RenderHtmlReport(page), &error);
 //
 // Element ids (for links and for tests): table#metrics, table#scenes (row
 // tr#row-<scene>), table#cam-events (rows tr.event-<scene>), table.worst
@@ -25,7 +25,7 @@
 
 #include <nlohmann/json.hpp>
 
-namespace ssli {
+namespace ssli::metrics {
 
 struct HtmlReportInput {
   std::string title;
@@ -50,4 +50,4 @@ std::string RenderHtmlReport(const HtmlReportInput& input);
 // The id fragment of a scene name described above.
 std::string HtmlIdFragment(const std::string& scene);
 
-}  // namespace ssli
+}  // namespace ssli::metrics

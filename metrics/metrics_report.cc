@@ -9,7 +9,7 @@
 
 #include "io/atomic_file.h"
 
-namespace ssli {
+namespace ssli::metrics {
 
 namespace {
 
@@ -81,7 +81,7 @@ nlohmann::json PerClassJson(const PerClassMetrics& classes) {
     e["targets"] = ClassDisplacementJson(c.target_k1, c.target_k6);
     e["unevaluated"] = c.unevaluated;
     e["partial_future"] = c.partial_future;
-    j[AgentClassName(cls)] = std::move(e);
+    j[io::AgentClassName(cls)] = std::move(e);
   }
   return j;
 }
@@ -262,7 +262,7 @@ std::string FormatPerClassTable(const MetricsReport& r) {
     for (const auto& [cls, c] : classes) {
       if (c.agents() == 0) continue;
       if (count) partial += c.partial_future, unevaluated += c.unevaluated;
-      t.push_back({AgentClassName(cls), set, std::to_string(c.k6.count()), Fixed(c.k1.MinAde()),
+      t.push_back({io::AgentClassName(cls), set, std::to_string(c.k6.count()), Fixed(c.k1.MinAde()),
                    Fixed(c.k1.MinFde()), Fixed(c.k6.MinAde()), Fixed(c.k6.MinFde()),
                    Fixed(100.0 * c.k6.MissRate()), std::to_string(c.target_k6.count()),
                    Fixed(c.target_k1.MinAde()), Fixed(c.target_k1.MinFde()),
@@ -304,13 +304,13 @@ nlohmann::json SceneMetricsJson(const SceneMetrics& s) {
     pairs.push_back(p);
   }
   j["interacting"] = pairs;
-  j["target_class"] = AgentClassName(s.target_class);
+  j["target_class"] = io::AgentClassName(s.target_class);
   nlohmann::json classes = nlohmann::json::object();
   for (const SceneClassMetrics& c : s.per_class) {
     nlohmann::json e = ClassDisplacementJson(c.k1, c.k6);
     e["unevaluated"] = c.unevaluated;
     e["partial_future"] = c.partial_future;
-    classes[AgentClassName(c.agent_class)] = std::move(e);
+    classes[io::AgentClassName(c.agent_class)] = std::move(e);
   }
   j["per_class"] = std::move(classes);
   j["CAM_1_events"] = s.cam_1;
@@ -370,7 +370,7 @@ nlohmann::json MetricsReportJson(const MetricsReport& r, const MetricsJsonOption
 
 bool WriteMetricsJson(const MetricsReport& report, const std::string& path,
                       const MetricsJsonOptions& options, std::string* error) {
-  return WriteFileAtomically(path, MetricsReportJson(report, options).dump(2) + "\n", error);
+  return io::WriteFileAtomically(path, MetricsReportJson(report, options).dump(2) + "\n", error);
 }
 
-}  // namespace ssli
+}  // namespace ssli::metrics

@@ -13,11 +13,11 @@
 // displacement metrics of every agent and of the targets of each class,
 // over all scenes and over the curated set.
 //
-//   std::vector<ssli::SceneMetrics> per_scene = ...;   // EvaluateScene each
-//   ssli::MetricsReport report = ssli::AggregateMetrics(std::move(per_scene));
-//   std::cout << ssli::FormatMetricsTables({{"baseline", "yes", "-", &report}});
-//   std::cout << ssli::FormatPerClassTable(report);
-//   if (!ssli::WriteMetricsJson(report, dir + "/metrics.json", {}, &error)) ...
+//   std::vector<ssli::metrics::SceneMetrics> per_scene = ...;   // EvaluateScene each
+//   ssli::metrics::MetricsReport report = ssli::metrics::AggregateMetrics(std::move(per_scene));
+//   std::cout << ssli::metrics::FormatMetricsTables({{"baseline", "yes", "-", &report}});
+//   std::cout << ssli::metrics::FormatPerClassTable(report);
+//   if (!ssli::metrics::WriteMetricsJson(report, dir + "/metrics.json", {}, &error)) ...
 #pragma once
 
 #include <cstdint>
@@ -31,7 +31,7 @@
 #include "metrics/displacement.h"
 #include "metrics/scene_metrics.h"
 
-namespace ssli {
+namespace ssli::metrics {
 
 // The target metrics and CAM of one set of scenes.
 struct TargetSetMetrics {
@@ -141,4 +141,4 @@ nlohmann::json SceneMetricsJson(const SceneMetrics& scene);
 bool WriteMetricsJson(const MetricsReport& report, const std::string& path,
                       const MetricsJsonOptions& options, std::string* error);
 
-}  // namespace ssli
+}  // namespace ssli::metrics

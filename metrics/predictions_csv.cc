@@ -10,7 +10,7 @@
 #include "io/csv_text.h"
 #include "io/echo_text.h"
 
-namespace ssli {
+namespace ssli::metrics {
 
 namespace {
 
@@ -21,7 +21,7 @@ struct ModeRows {
   double prob = 0.0;
   int prob_line = 0;
   FutureXY xy;
-  std::array<int, kFutureSteps> line{};  // 0 = step not given yet
+  std::array<int, io::kFutureSteps> line{};  // 0 = step not given yet
 };
 
 struct TrackRows {
@@ -37,7 +37,7 @@ bool ParseInt(std::string_view text, int* value) {
   return ec == std::errc() && ptr == end;
 }
 
-std::string Quote(std::string_view s) { return QuotedExcerpt(s); }
+std::string Quote(std::string_view s) { return io::QuotedExcerpt(s); }
 
 std::string TrackName(const std::string& scene, const std::string& track) {
   return "track " + Quote(track) + " of scene " + Quote(scene);
@@ -45,7 +45,7 @@ std::string TrackName(const std::string& scene, const std::string& track) {
 
 std::string ShortestText(double v) {
   std::string s;
-  AppendShortestDouble(v, &s);
+  io::AppendShortestDouble(v, &s);
   return s;
 }
 
@@ -65,7 +65,7 @@ bool ParsePredictionsCsv(const std::string& text, const std::string& display_pat
     }
     return false;
   };
-  CsvLineScanner lines(text);
+  io::CsvLineScanner lines(text);
   std::string_view line;
   if (!lines.Next(&line)) return fail(0, "empty file (no header '" + std::string(kHeader) + "')");
   if (line != kHeader)
@@ -77,7 +77,7 @@ bool ParsePredictionsCsv(const std::string& text, const std::string& display_pat
   std::string_view f[kFields];
   while (lines.Next(&line)) {
     const int ln = lines.line_number();
-    const int n = SplitCsvFields(line, f, kFields);
+    const int n = io::SplitCsvFields(line, f, kFields);
     if (n != kFields)
       return fail(ln, "expected " + std::to_string(kFields) + " fields, got " + std::to_string(n));
     if (f[0].empty()) return fail(ln, "scene is empty");
@@ -86,21 +86,21 @@ bool ParsePredictionsCsv(const std::string& text, const std::string& display_pat
     if (!ParseInt(f[2], &mode) || mode < 0)
       return fail(ln, "mode " + Quote(f[2]) + " is not a non-negative integer");
     double prob = 0.0, x = 0.0, y = 0.0;
-    NumberStatus status = ParseFiniteDouble(f[3], &prob);
-    if (status != NumberStatus::kOk)
-      return fail(ln, "prob " + Quote(f[3]) + " " + NumberStatusProblem(status));
+    io::NumberStatus status = io::ParseFiniteDouble(f[3], &prob);
+    if (status != io::NumberStatus::kOk)
+      return fail(ln, "prob " + Quote(f[3]) + " " + io::NumberStatusProblem(status));
     if (prob < 0.0 || prob > 1.0) return fail(ln, "prob " + Quote(f[3]) + " is outside [0, 1]");
-    if (!ParseInt(f[4], &step) || step < 1 || step > kFutureSteps)
-      return fail(
-          ln, "step " + Quote(f[4]) + " is not an integer in 1.." + std::to_string(kFutureSteps));
-    if ((status = ParseFiniteDouble(f[5], &x)) != NumberStatus::kOk)
-      return fail(ln, "x " + Quote(f[5]) + " " + NumberStatusProblem(status));
-    if ((status = ParseFiniteDouble(f[6], &y)) != NumberStatus::kOk)
-      return fail(ln, "y " + Quote(f[6]) + " " + NumberStatusProblem(status));
-    if (!(std::abs(x) <= kMaxAbsCoordinate && std::abs(y) <= kMaxAbsCoordinate))
+    if (!ParseInt(f[4], &step) || step < 1 || step > io::kFutureSteps)
+      return fail(ln, "step " + Quote(f[4]) + " is not an integer in 1.." +
+                          std::to_string(io::kFutureSteps));
+    if ((status = io::ParseFiniteDouble(f[5], &x)) != io::NumberStatus::kOk)
+      return fail(ln, "x " + Quote(f[5]) + " " + io::NumberStatusProblem(status));
+    if ((status = io::ParseFiniteDouble(f[6], &y)) != io::NumberStatus::kOk)
+      return fail(ln, "y " + Quote(f[6]) + " " + io::NumberStatusProblem(status));
+    if (!(std::abs(x) <= io::kMaxAbsCoordinate && std::abs(y) <= io::kMaxAbsCoordinate))
       return fail(ln, "x, y " + Quote(f[5]) + ", " + Quote(f[6]) +
-                          " outside the accepted range [-" + ShortestText(kMaxAbsCoordinate) +
-                          ", " + ShortestText(kMaxAbsCoordinate) + "] m");
+                          " outside the accepted range [-" + ShortestText(io::kMaxAbsCoordinate) +
+                          ", " + ShortestText(io::kMaxAbsCoordinate) + "] m");
 
     std::string key(f[0]);
     key += '\n';
@@ -140,7 +140,7 @@ bool ParsePredictionsCsv(const std::string& text, const std::string& display_pat
         return fail(t.first_line, TrackName(t.scene, t.track) + " lacks mode " +
                                       std::to_string(expected) + " (modes must be 0..K-1)");
       ++expected;
-      for (int k = 1; k <= kFutureSteps; ++k)
+      for (int k = 1; k <= io::kFutureSteps; ++k)
         if (m.line[k - 1] == 0)
           return fail(t.first_line, "mode " + std::to_string(mode) + " of " +
                                         TrackName(t.scene, t.track) + " lacks step " +
@@ -181,7 +181,7 @@ bool ParsePredictionsCsv(const std::string& text, const std::string& display_pat
 bool ReadPredictionsCsv(const std::string& path, std::vector<TrackPrediction>* predictions,
                         std::string* error) {
   std::string text;
-  if (!ReadTextFile(path, &text, error)) return false;
+  if (!io::ReadTextFile(path, &text, error)) return false;
   return ParsePredictionsCsv(text, path, predictions, error);
 }
 
@@ -214,19 +214,19 @@ bool FormatPredictionsCsv(const std::vector<TrackPrediction>& predictions, std::
     std::string prefix = p.scene + "," + p.track + ",";
     for (size_t m = 0; m < p.modes.size(); ++m) {
       std::string mode_prefix = prefix + std::to_string(m) + ",";
-      AppendShortestDouble(p.probabilities[m], &mode_prefix);
+      io::AppendShortestDouble(p.probabilities[m], &mode_prefix);
       mode_prefix += ',';
-      for (int k = 1; k <= kFutureSteps; ++k) {
+      for (int k = 1; k <= io::kFutureSteps; ++k) {
         const Eigen::Vector2d& xy = p.modes[m][k - 1];
         if (!xy.allFinite()) return fail("non-finite position in mode " + std::to_string(m));
-        if (!(xy.cwiseAbs().maxCoeff() <= kMaxAbsCoordinate))
+        if (!(xy.cwiseAbs().maxCoeff() <= io::kMaxAbsCoordinate))
           return fail("position outside [-1e+07, 1e+07] m in mode " + std::to_string(m));
         out += mode_prefix;
         out += std::to_string(k);
         out += ',';
-        AppendShortestDouble(xy.x(), &out);
+        io::AppendShortestDouble(xy.x(), &out);
         out += ',';
-        AppendShortestDouble(xy.y(), &out);
+        io::AppendShortestDouble(xy.y(), &out);
         out += '\n';
       }
     }
@@ -239,7 +239,7 @@ bool WritePredictionsCsv(const std::vector<TrackPrediction>& predictions, const 
                          std::string* error) {
   std::string text;
   if (!FormatPredictionsCsv(predictions, &text, error)) return false;
-  return WriteFileAtomically(path, text, error);
+  return io::WriteFileAtomically(path, text, error);
 }
 
-}  // namespace ssli
+}  // namespace ssli::metrics

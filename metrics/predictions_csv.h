@@ -13,10 +13,10 @@
 // "<file>:<line>: <problem>" (the line of the offending row; for a track that
 // is incomplete, the line of its first row).
 //
-//   std::vector<ssli::TrackPrediction> predictions;
+//   std::vector<ssli::metrics::TrackPrediction> predictions;
 //   std::string error;
-//   if (!ssli::ReadPredictionsCsv("out/predictions.csv", &predictions, &error)) ...
-//   if (!ssli::WritePredictionsCsv(predictions, "copy.csv", &error)) ...
+//   if (!ssli::metrics::ReadPredictionsCsv("out/predictions.csv", &predictions, &error)) ...
+//   if (!ssli::metrics::WritePredictionsCsv(predictions, "copy.csv", &error)) ...
 #pragma once
 
 #include <string>
@@ -24,7 +24,7 @@
 
 #include "metrics/forecast.h"
 
-namespace ssli {
+namespace ssli::metrics {
 
 inline constexpr double kProbabilitySumTolerance = 1e-3;
 
@@ -56,4 +56,4 @@ bool FormatPredictionsCsv(const std::vector<TrackPrediction>& predictions, std::
 bool WritePredictionsCsv(const std::vector<TrackPrediction>& predictions, const std::string& path,
                          std::string* error);
 
-}  // namespace ssli
+}  // namespace ssli::metrics

@@ -5,7 +5,7 @@
 
 #include <glog/logging.h>
 
-namespace ssli {
+namespace ssli::metrics {
 
 std::vector<ScenePredictions> GroupPredictionsByScene(
     const std::vector<TrackPrediction>& predictions) {
@@ -19,10 +19,10 @@ std::vector<ScenePredictions> GroupPredictionsByScene(
   return groups;
 }
 
-std::optional<double> ObservedHeading(const Track& track, double min_distance) {
-  if (!track.valid[kNowStep]) return std::nullopt;
-  const Eigen::Vector2d& now = track.xy[kNowStep];
-  for (int s = kNowStep - 1; s >= 0; --s) {
+std::optional<double> ObservedHeading(const io::Track& track, double min_distance) {
+  if (!track.valid[io::kNowStep]) return std::nullopt;
+  const Eigen::Vector2d& now = track.xy[io::kNowStep];
+  for (int s = io::kNowStep - 1; s >= 0; --s) {
     if (!track.valid[s]) continue;
     const Eigen::Vector2d d = now - track.xy[s];
     if (d.norm() >= min_distance) return std::atan2(d.y(), d.x());
@@ -30,7 +30,7 @@ std::optional<double> ObservedHeading(const Track& track, double min_distance) {
   return std::nullopt;
 }
 
-bool BuildSceneForecast(const Scene& scene, const std::vector<const TrackPrediction*>& tracks,
+bool BuildSceneForecast(const io::Scene& scene, const std::vector<const TrackPrediction*>& tracks,
                         SceneForecast* forecast, std::string* error) {
   CHECK(forecast != nullptr);
   auto fail = [&](const std::string& problem) {
@@ -61,17 +61,17 @@ bool BuildSceneForecast(const Scene& scene, const std::vector<const TrackPredict
   out.name = scene.name;
   for (int i = 0; i < static_cast<int>(scene.tracks.size()); ++i) {
     if (by_track[i] == nullptr) continue;
-    const Track& t = scene.tracks[i];
+    const io::Track& t = scene.tracks[i];
     AgentForecast a;
     a.track_id = t.id;
     a.agent_class = t.agent_class;
     a.modes = by_track[i]->modes;
     a.probabilities = by_track[i]->probabilities;
-    for (int k = 1; k <= kFutureSteps; ++k) {
-      a.truth[k - 1] = t.xy[kNowStep + k];
-      a.truth_valid[k - 1] = t.valid[kNowStep + k];
+    for (int k = 1; k <= io::kFutureSteps; ++k) {
+      a.truth[k - 1] = t.xy[io::kNowStep + k];
+      a.truth_valid[k - 1] = t.valid[io::kNowStep + k];
     }
-    if (t.valid[kNowStep]) a.current_xy = t.xy[kNowStep];
+    if (t.valid[io::kNowStep]) a.current_xy = t.xy[io::kNowStep];
     a.current_heading = ObservedHeading(t);
     if (i == scene.target_index) out.target = static_cast<int>(out.agents.size());
     out.agents.push_back(std::move(a));
@@ -80,4 +80,4 @@ bool BuildSceneForecast(const Scene& scene, const std::vector<const TrackPredict
   return true;
 }
 
-}  // namespace ssli
+}  // namespace ssli::metrics

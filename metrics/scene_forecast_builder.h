@@ -4,11 +4,12 @@
 // No interaction labels are attached (labels_available false); a caller
 // with labels sets them afterwards.
 //
-//   std::vector<ssli::ScenePredictions> groups = ssli::GroupPredictionsByScene(predictions);
-//   for (const ssli::ScenePredictions& g : groups) {
-//     ssli::Scene scene = ...;  // ReadArgoverseCsv(dir + "/" + g.scene + ".csv", ...)
-//     ssli::SceneForecast forecast;
-//     if (!ssli::BuildSceneForecast(scene, g.tracks, &forecast, &error)) skip(error);
+//   std::vector<ssli::metrics::ScenePredictions> groups =
+//   ssli::metrics::GroupPredictionsByScene(predictions); for (const
+//   ssli::metrics::ScenePredictions& g : groups) {
+//     ssli::io::Scene scene = ...;  // ReadArgoverseCsv(dir + "/" + g.scene + ".csv", ...)
+//     ssli::metrics::SceneForecast forecast;
+//     if (!ssli::metrics::BuildSceneForecast(scene, g.tracks, &forecast, &error)) skip(error);
 //   }
 #pragma once
 
@@ -20,7 +21,7 @@
 #include "metrics/forecast.h"
 #include "metrics/predictions_csv.h"
 
-namespace ssli {
+namespace ssli::metrics {
 
 // The predicted tracks of one scene (pointers into the predictions vector,
 // which must outlive this).
@@ -37,7 +38,7 @@ std::vector<ScenePredictions> GroupPredictionsByScene(
 // past: the direction from the latest observed position at least
 // `min_distance` metres before the step-19 position to that position;
 // nullopt if step 19 is missing or the track never moved that far.
-std::optional<double> ObservedHeading(const Track& track, double min_distance = 1.0);
+std::optional<double> ObservedHeading(const io::Track& track, double min_distance = 1.0);
 
 // One agent per predicted track, in the scene's track order: its modes and
 // probabilities, the ground truth of future steps 1..30 with the file's
@@ -45,7 +46,7 @@ std::optional<double> ObservedHeading(const Track& track, double min_distance = 
 // target is the AGENT track. False with "<scene>: <problem>" if a
 // prediction names a track the scene lacks (or the scene name differs) or
 // the AGENT has no prediction.
-bool BuildSceneForecast(const Scene& scene, const std::vector<const TrackPrediction*>& tracks,
+bool BuildSceneForecast(const io::Scene& scene, const std::vector<const TrackPrediction*>& tracks,
                         SceneForecast* forecast, std::string* error);
 
-}  // namespace ssli
+}  // namespace ssli::metrics

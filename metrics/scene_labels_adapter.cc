@@ -4,10 +4,10 @@
 
 #include <glog/logging.h>
 
-namespace ssli {
+namespace ssli::metrics {
 
-bool AttachSceneLabels(const Scene& scene, const SceneLabels& labels, SceneForecast* forecast,
-                       std::string* error) {
+bool AttachSceneLabels(const io::Scene& scene, const interact::SceneLabels& labels,
+                       SceneForecast* forecast, std::string* error) {
   CHECK(forecast != nullptr);
   auto fail = [&](const std::string& problem) {
     if (error) *error = scene.name + ": " + problem;
@@ -28,7 +28,7 @@ bool AttachSceneLabels(const Scene& scene, const SceneLabels& labels, SceneForec
 
   std::vector<int> interacting;
   std::vector<bool> weak;
-  for (const CandidateLabel& c : labels.candidates) {
+  for (const interact::CandidateLabel& c : labels.candidates) {
     if (!c.kept) continue;
     if (c.track_index < 0 || c.track_index >= num_tracks)
       return fail("candidate track index " + std::to_string(c.track_index) + " out of range");
@@ -36,9 +36,10 @@ bool AttachSceneLabels(const Scene& scene, const SceneLabels& labels, SceneForec
     auto it = agent_of.find(id);
     if (it == agent_of.end()) return fail("interacting track '" + id + "' has no prediction");
     interacting.push_back(it->second);
-    weak.push_back(!c.labels[PretextTask::kTypeOfInteraction].valid ||
-                   c.labels[PretextTask::kTypeOfInteraction].As<Interaction>() ==
-                       Interaction::kWeak);
+    weak.push_back(
+        !c.labels[interact::PretextTask::kTypeOfInteraction].valid ||
+        c.labels[interact::PretextTask::kTypeOfInteraction].As<interact::Interaction>() ==
+            interact::Interaction::kWeak);
   }
   forecast->labels_available = true;
   forecast->interactive = !interacting.empty();
@@ -47,4 +48,4 @@ bool AttachSceneLabels(const Scene& scene, const SceneLabels& labels, SceneForec
   return true;
 }
 
-}  // namespace ssli
+}  // namespace ssli::metrics

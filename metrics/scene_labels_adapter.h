@@ -3,9 +3,9 @@
 // and flags. The one place metrics/ reads interact/scene_labels.h, and it
 // uses only the kept flag, track index and TI label of each candidate.
 //
-//   ssli::SceneLabels labels;
-//   if (!ssli::LabelScene(scene, map, ssli::LabelOptions(), &labels, &error)) ...
-//   if (!ssli::AttachSceneLabels(scene, labels, &forecast, &error)) ...
+//   ssli::interact::SceneLabels labels;
+//   if (!ssli::interact::LabelScene(scene, map, ssli::interact::LabelOptions(), &labels, &error))
+//   ... if (!ssli::metrics::AttachSceneLabels(scene, labels, &forecast, &error)) ...
 //
 // A kept pair whose TI label is missing (ti_valid false) counts as weak:
 // strong-interactive needs a TI label that is not weak (SPEC §7).
@@ -17,13 +17,13 @@
 #include "io/scene.h"
 #include "metrics/forecast.h"
 
-namespace ssli {
+namespace ssli::metrics {
 
 // Sets labels_available, interactive, interacting and interacting_weak of
 // *forecast (its agents matched to Scene::tracks by track id). False with
 // "<scene>: <problem>" if the labels belong to another target, or a kept
 // candidate has no agent (no prediction) in the forecast.
-bool AttachSceneLabels(const Scene& scene, const SceneLabels& labels, SceneForecast* forecast,
-                       std::string* error);
+bool AttachSceneLabels(const io::Scene& scene, const interact::SceneLabels& labels,
+                       SceneForecast* forecast, std::string* error);
 
-}  // namespace ssli
+}  // namespace ssli::metrics

@@ -4,7 +4,7 @@
 
 #include <glog/logging.h>
 
-namespace ssli {
+namespace ssli::metrics {
 
 bool SceneMetricsOptions::IsValid(std::string* error) const {
   DisplacementOptions d;
@@ -29,7 +29,7 @@ void CamAgents(const SceneForecast& scene, const std::vector<AgentDisplacement>&
     CamTrajectory t;
     t.predicted = a.modes[choice[i].mode];
     t.truth = a.truth;
-    for (int k = 1; k <= kFutureSteps; ++k)
+    for (int k = 1; k <= io::kFutureSteps; ++k)
       t.truth_valid[k - 1] = k <= horizon && a.truth_valid[k - 1];
     paths->push_back(t);
     agent_of->push_back(i);
@@ -110,4 +110,4 @@ bool EvaluateScene(const SceneForecast& scene, const SceneMetricsOptions& option
   return true;
 }
 
-}  // namespace ssli
+}  // namespace ssli::metrics

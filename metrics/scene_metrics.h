@@ -11,10 +11,10 @@
 // probable one). EvaluateScene has no shared state: scenes may be evaluated
 // on several threads at once.
 //
-//   ssli::SceneMetricsOptions options;
-//   ssli::SceneMetrics m;
+//   ssli::metrics::SceneMetricsOptions options;
+//   ssli::metrics::SceneMetrics m;
 //   std::string error;
-//   if (!ssli::EvaluateScene(scene_forecast, options, &m, &error)) LOG(ERROR) << error;
+//   if (!ssli::metrics::EvaluateScene(scene_forecast, options, &m, &error)) LOG(ERROR) << error;
 //   std::cout << m.target_k6.fde << " " << m.cam_6;
 #pragma once
 
@@ -29,12 +29,12 @@
 #include "metrics/displacement.h"
 #include "metrics/forecast.h"
 
-namespace ssli {
+namespace ssli::metrics {
 
 struct SceneMetricsOptions {
   double miss_threshold = kDefaultMissThreshold;  // MR, SPEC §7
   double cam_distance = kDefaultCamDistance;      // d_CAM
-  int horizon = kFutureSteps;
+  int horizon = io::kFutureSteps;
   bool keep_events = false;  // fill SceneMetrics::cam_*_events
   bool box_cam = false;      // also the oriented-box CAM (audit); implies its events are kept
 
@@ -60,7 +60,7 @@ struct SceneMetrics {
   int target_modes = 0;  // modes predicted for the target (the _6 metrics use min(6, this))
   AgentDisplacement target_k1;
   AgentDisplacement target_k6;
-  AgentClass target_class = AgentClass::kUnknown;
+  io::AgentClass target_class = io::AgentClass::kUnknown;
   std::vector<InteractingAgentMetrics> interacting;
   // Every agent with predictions, summed by class (AgentClass order; the
   // classes present only).
@@ -80,4 +80,4 @@ struct SceneMetrics {
 bool EvaluateScene(const SceneForecast& scene, const SceneMetricsOptions& options,
                    SceneMetrics* metrics, std::string* error);
 
-}  // namespace ssli
+}  // namespace ssli::metrics

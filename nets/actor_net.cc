@@ -12,7 +12,7 @@ namespace ssli::nets {
 
 ActorNet::ActorNet(ParameterLayout* layout, const std::string& name, const NetConfig& config)
     : Layer(layout, name) {
-  int in = kPastChannels;
+  int in = io::kPastChannels;
   for (size_t g = 0; g < config.actor_channels.size(); ++g) {
     const int out = config.actor_channels[g];
     std::vector<Res1d> group;
@@ -34,13 +34,13 @@ ActorNet::ActorNet(ParameterLayout* layout, const std::string& name, const NetCo
 
 template <typename T>
 Var<T> ActorNet::Forward(const Parameters<T>& p, const Var<T>& past) const {
-  CHECK_EQ(past.cols(), kPastChannels);
-  CHECK_EQ(past.rows() % kObservedSteps, 0);
-  const int actors = past.rows() / kObservedSteps;
+  CHECK_EQ(past.cols(), io::kPastChannels);
+  CHECK_EQ(past.rows() % io::kObservedSteps, 0);
+  const int actors = past.rows() / io::kObservedSteps;
   std::vector<Var<T>> outputs;
   std::vector<int> steps;
   Var<T> x = past;
-  int s = kObservedSteps;
+  int s = io::kObservedSteps;
   for (const std::vector<Res1d>& group : groups_) {
     for (const Res1d& block : group) {
       const int next = block.OutputSteps(s);
@@ -58,10 +58,10 @@ Var<T> ActorNet::Forward(const Parameters<T>& p, const Var<T>& past) const {
     // out = lateral_i(outputs_i) + up: the lateral's GroupNorm adds `up` as its residual.
     out = lateral_[i].Forward(p, outputs[i], steps[i], up);
   }
-  out = output_[0].Forward(p, out, kObservedSteps);
+  out = output_[0].Forward(p, out, io::kObservedSteps);
   // The last observed step (t = 0) of each actor.
   std::vector<int32_t> last(actors);
-  for (int n = 0; n < actors; ++n) last[n] = n * kObservedSteps + (kObservedSteps - 1);
+  for (int n = 0; n < actors; ++n) last[n] = n * io::kObservedSteps + (io::kObservedSteps - 1);
   return GatherRows(out, MakeRowIndex(past.tape(), last, out.rows()));
 }
 

@@ -10,9 +10,9 @@
 namespace ssli::nets {
 
 template <typename T>
-AttentionPairs<T> BuildAttentionPairs(Tape<T>* tape, const MatrixXfR& agent_ctrs,
+AttentionPairs<T> BuildAttentionPairs(Tape<T>* tape, const io::MatrixXfR& agent_ctrs,
                                       std::span<const int> agent_offsets,
-                                      const MatrixXfR& context_ctrs,
+                                      const io::MatrixXfR& context_ctrs,
                                       std::span<const int> context_offsets, double max_distance) {
   CHECK_EQ(agent_offsets.size(), context_offsets.size()) << "scene counts differ";
   CHECK(!agent_offsets.empty());
@@ -115,10 +115,11 @@ Var<T> Attention::Forward(const Parameters<T>& p, const Var<T>& agents, const Va
   return linear_.Forward(p, normed, agents);
 }
 
-#define SSLI_INSTANTIATE_ATTENTION(T)                                                              \
-  template AttentionPairs<T> BuildAttentionPairs(Tape<T>*, const MatrixXfR&, std::span<const int>, \
-                                                 const MatrixXfR&, std::span<const int>, double);  \
-  template Var<T> Attention::Forward(const Parameters<T>&, const Var<T>&, const Var<T>&,           \
+#define SSLI_INSTANTIATE_ATTENTION(T)                                                        \
+  template AttentionPairs<T> BuildAttentionPairs(Tape<T>*, const io::MatrixXfR&,             \
+                                                 std::span<const int>, const io::MatrixXfR&, \
+                                                 std::span<const int>, double);              \
+  template Var<T> Attention::Forward(const Parameters<T>&, const Var<T>&, const Var<T>&,     \
                                      const AttentionPairs<T>&) const;
 
 SSLI_INSTANTIATE_ATTENTION(float)

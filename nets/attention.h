@@ -53,9 +53,9 @@ struct AttentionPairs {
 // (LaneGCN's `dist <= dist_th`); scene s owns rows [offsets[s], offsets[s+1])
 // of each side. Both offset lists have S + 1 entries.
 template <typename T>
-AttentionPairs<T> BuildAttentionPairs(Tape<T>* tape, const MatrixXfR& agent_ctrs,
+AttentionPairs<T> BuildAttentionPairs(Tape<T>* tape, const io::MatrixXfR& agent_ctrs,
                                       std::span<const int> agent_offsets,
-                                      const MatrixXfR& context_ctrs,
+                                      const io::MatrixXfR& context_ctrs,
                                       std::span<const int> context_offsets, double max_distance);
 
 class Attention : public Layer {

@@ -7,19 +7,19 @@
 
 namespace ssli::nets {
 
-std::array<const EdgeList*, kNumLaneRelations> LaneRelationEdges(const LaneGraph& graph) {
-  std::array<const EdgeList*, kNumLaneRelations> relations;
-  for (int i = 0; i < kNumDilations; ++i) {
+std::array<const io::EdgeList*, kNumLaneRelations> LaneRelationEdges(const io::LaneGraph& graph) {
+  std::array<const io::EdgeList*, kNumLaneRelations> relations;
+  for (int i = 0; i < io::kNumDilations; ++i) {
     relations[i] = &graph.pre[i];
-    relations[kNumDilations + i] = &graph.suc[i];
+    relations[io::kNumDilations + i] = &graph.suc[i];
   }
-  relations[2 * kNumDilations] = &graph.left;
-  relations[2 * kNumDilations + 1] = &graph.right;
+  relations[2 * io::kNumDilations] = &graph.left;
+  relations[2 * io::kNumDilations + 1] = &graph.right;
   return relations;
 }
 
 template <typename T>
-GraphRelations MakeLaneRelations(Tape<T>* tape, const LaneGraph& graph) {
+GraphRelations MakeLaneRelations(Tape<T>* tape, const io::LaneGraph& graph) {
   return MakeGraphRelations(tape, graph.num_nodes(), LaneRelationEdges(graph));
 }
 
@@ -78,8 +78,8 @@ Var<T> MapNet::Forward(const Parameters<T>& p, const Var<T>& ctrs, const Var<T>&
   return feat;
 }
 
-template GraphRelations MakeLaneRelations(Tape<float>*, const LaneGraph&);
-template GraphRelations MakeLaneRelations(Tape<double>*, const LaneGraph&);
+template GraphRelations MakeLaneRelations(Tape<float>*, const io::LaneGraph&);
+template GraphRelations MakeLaneRelations(Tape<double>*, const io::LaneGraph&);
 template Var<float> MapNet::Forward(const Parameters<float>&, const Var<float>&, const Var<float>&,
                                     const GraphRelations&) const;
 template Var<double> MapNet::Forward(const Parameters<double>&, const Var<double>&,

@@ -32,10 +32,10 @@ namespace ssli::nets {
 
 // The 14 relations of a lane graph in weight-block order: pre at 1..32 hops,
 // suc at 1..32 hops, left, right.
-inline constexpr int kNumLaneRelations = 2 * kNumDilations + 2;
-std::array<const EdgeList*, kNumLaneRelations> LaneRelationEdges(const LaneGraph& graph);
+inline constexpr int kNumLaneRelations = 2 * io::kNumDilations + 2;
+std::array<const io::EdgeList*, kNumLaneRelations> LaneRelationEdges(const io::LaneGraph& graph);
 template <typename T>
-GraphRelations MakeLaneRelations(Tape<T>* tape, const LaneGraph& graph);
+GraphRelations MakeLaneRelations(Tape<T>* tape, const io::LaneGraph& graph);
 
 class MapNet : public Layer {
  public:

@@ -7,11 +7,11 @@
 namespace ssli::nets {
 
 template <typename T>
-MapRowPlan PlanMapRows(Tape<T>* tape, const LaneGraph& graph, std::span<const int32_t> read_rows,
-                       int blocks) {
+MapRowPlan PlanMapRows(Tape<T>* tape, const io::LaneGraph& graph,
+                       std::span<const int32_t> read_rows, int blocks) {
   CHECK(blocks >= 0 && blocks < 127) << "MapNet blocks " << blocks;
   const int m = graph.num_nodes();
-  const std::array<const EdgeList*, kNumLaneRelations> edges = LaneRelationEdges(graph);
+  const std::array<const io::EdgeList*, kNumLaneRelations> edges = LaneRelationEdges(graph);
   // depth[v] = the largest k with v in S_k, -1 when MapNet never needs v.
   std::vector<int8_t> depth(m, -1);
   for (size_t i = 0; i < read_rows.size(); ++i) {
@@ -23,7 +23,7 @@ MapRowPlan PlanMapRows(Tape<T>* tape, const LaneGraph& graph, std::span<const in
   }
   // Pass k adds N(S_k) to S_{k-1}; S_k is final once the passes above ran.
   for (int k = blocks; k >= 1; --k) {
-    for (const EdgeList* rel : edges) {
+    for (const io::EdgeList* rel : edges) {
       for (int e = 0; e < rel->size(); ++e) {
         if (depth[rel->u[e]] >= k && depth[rel->v[e]] < k - 1) {
           depth[rel->v[e]] = static_cast<int8_t>(k - 1);
@@ -43,10 +43,10 @@ MapRowPlan PlanMapRows(Tape<T>* tape, const LaneGraph& graph, std::span<const in
     for (int k = 0; k <= d; ++k) plan.rows[k] = static_cast<int>(plan.order.size());
   }
   for (int k = 0; k < blocks; ++k) {
-    std::array<EdgeList, kNumLaneRelations> kept;
-    std::array<const EdgeList*, kNumLaneRelations> kept_ptrs;
+    std::array<io::EdgeList, kNumLaneRelations> kept;
+    std::array<const io::EdgeList*, kNumLaneRelations> kept_ptrs;
     for (int r = 0; r < kNumLaneRelations; ++r) {
-      const EdgeList& rel = *edges[r];
+      const io::EdgeList& rel = *edges[r];
       for (int e = 0; e < rel.size(); ++e) {
         if (depth[rel.u[e]] < k + 1) continue;
         kept[r].u.push_back(position[rel.u[e]]);
@@ -59,7 +59,7 @@ MapRowPlan PlanMapRows(Tape<T>* tape, const LaneGraph& graph, std::span<const in
   return plan;
 }
 
-template MapRowPlan PlanMapRows(Tape<float>*, const LaneGraph&, std::span<const int32_t>, int);
-template MapRowPlan PlanMapRows(Tape<double>*, const LaneGraph&, std::span<const int32_t>, int);
+template MapRowPlan PlanMapRows(Tape<float>*, const io::LaneGraph&, std::span<const int32_t>, int);
+template MapRowPlan PlanMapRows(Tape<double>*, const io::LaneGraph&, std::span<const int32_t>, int);
 
 }  // namespace ssli::nets

@@ -41,7 +41,7 @@ struct MapRowPlan {
 // `read_rows`: the lane nodes whose MapNet output is used, ascending and
 // distinct (CHECKed). Memory of the relations lives until tape->Reset().
 template <typename T>
-MapRowPlan PlanMapRows(Tape<T>* tape, const LaneGraph& graph, std::span<const int32_t> read_rows,
-                       int blocks);
+MapRowPlan PlanMapRows(Tape<T>* tape, const io::LaneGraph& graph,
+                       std::span<const int32_t> read_rows, int blocks);
 
 }  // namespace ssli::nets

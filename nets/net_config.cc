@@ -54,11 +54,11 @@ bool NetConfig::IsValid(std::string* error) const {
     if (c < 1) return fail("actor_channels must be >= 1");
   }
   // Each stride-2 group halves the steps; the FPN doubles them back.
-  int steps = kObservedSteps;
+  int steps = io::kObservedSteps;
   for (size_t g = 1; g < actor_channels.size(); ++g) {
     if (steps % 2 != 0) {
       return fail(std::to_string(actor_channels.size()) +
-                  " ActorNet groups cannot upsample back to " + std::to_string(kObservedSteps) +
+                  " ActorNet groups cannot upsample back to " + std::to_string(io::kObservedSteps) +
                   " steps");
     }
     steps /= 2;

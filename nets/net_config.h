@@ -19,9 +19,9 @@ namespace ssli::nets {
 
 // The pretext tasks are declared in interact/pretext_tasks.h (one head per
 // task, in table order); these names keep nets:: spellings working.
-using ::ssli::kNumPretextTasks;
-using ::ssli::PretextTask;
-using ::ssli::PretextTaskName;
+using ::ssli::interact::kNumPretextTasks;
+using ::ssli::interact::PretextTask;
+using ::ssli::interact::PretextTaskName;
 
 // How the pretext losses are weighted in the total (SPEC §6).
 enum class TaskWeighting : int {
@@ -68,11 +68,11 @@ struct NetConfig {
   bool use_a2a = true;         // false: the no-A2A variant
   int a2a_blocks = 4;          // (LaneGCN: 2)
   A2aInit a2a_init = A2aInit::kZeroResidual;
-  double a2a_distance = 100.0;                      // metres
-  int num_modes = 6;                                // K
-  int future_steps = 30;                            // T_c
-  std::array<bool, kNumPretextTasks> pretext = {};  // a head per PretextTask
-  int pretext_width = 128;                          // residual blocks of the pretext heads
+  double a2a_distance = 100.0;                                // metres
+  int num_modes = 6;                                          // K
+  int future_steps = 30;                                      // T_c
+  std::array<bool, interact::kNumPretextTasks> pretext = {};  // a head per PretextTask
+  int pretext_width = 128;  // residual blocks of the pretext heads
   // kUncertainty adds the task_weights block (one parameter per pretext
   // head) after all others, so the other parameters keep their offsets and
   // initial values; kFixed nets have exactly the paper's layout.

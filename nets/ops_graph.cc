@@ -363,13 +363,13 @@ struct GraphConvStep final : BackwardStep<T> {
 
 template <typename T>
 GraphRelations MakeGraphRelations(Tape<T>* tape, int num_nodes,
-                                  std::span<const EdgeList* const> relations) {
+                                  std::span<const io::EdgeList* const> relations) {
   return MakeGraphRelations(tape, num_nodes, num_nodes, relations);
 }
 
 template <typename T>
 GraphRelations MakeGraphRelations(Tape<T>* tape, int num_nodes, int num_targets,
-                                  std::span<const EdgeList* const> relations) {
+                                  std::span<const io::EdgeList* const> relations) {
   CHECK_GE(num_nodes, 0);
   CHECK(num_targets >= 0 && num_targets <= num_nodes)
       << "graph of " << num_nodes << " nodes with " << num_targets << " targets";
@@ -379,7 +379,7 @@ GraphRelations MakeGraphRelations(Tape<T>* tape, int num_nodes, int num_targets,
   g.num_relations = static_cast<int>(relations.size());
   RelationIndex* out = tape->template NewArray<RelationIndex>(g.num_relations);
   for (int k = 0; k < g.num_relations; ++k) {
-    const EdgeList& edges = *relations[k];
+    const io::EdgeList& edges = *relations[k];
     CHECK_EQ(edges.u.size(), edges.v.size()) << "relation " << k << ": u and v sizes differ";
     for (int e = 0; e < edges.size(); ++e) {
       CHECK(edges.u[e] >= 0 && edges.u[e] < num_targets && edges.v[e] >= 0 &&
@@ -422,10 +422,10 @@ Var<T> GraphConv(const Var<T>& x, const Var<T>& weight, const GraphRelations& re
   return y;
 }
 
-#define SSLI_INSTANTIATE_GRAPH_OPS(T)                                                          \
-  template GraphRelations MakeGraphRelations(Tape<T>*, int, std::span<const EdgeList* const>); \
-  template GraphRelations MakeGraphRelations(Tape<T>*, int, int,                               \
-                                             std::span<const EdgeList* const>);                \
+#define SSLI_INSTANTIATE_GRAPH_OPS(T)                                                              \
+  template GraphRelations MakeGraphRelations(Tape<T>*, int, std::span<const io::EdgeList* const>); \
+  template GraphRelations MakeGraphRelations(Tape<T>*, int, int,                                   \
+                                             std::span<const io::EdgeList* const>);                \
   template Var<T> GraphConv(const Var<T>&, const Var<T>&, const GraphRelations&);
 
 SSLI_INSTANTIATE_GRAPH_OPS(float)

@@ -72,10 +72,10 @@ struct GraphRelations {
 // Memory lives until tape->Reset(). Without num_targets the graph is square.
 template <typename T>
 GraphRelations MakeGraphRelations(Tape<T>* tape, int num_nodes,
-                                  std::span<const EdgeList* const> relations);
+                                  std::span<const io::EdgeList* const> relations);
 template <typename T>
 GraphRelations MakeGraphRelations(Tape<T>* tape, int num_nodes, int num_targets,
-                                  std::span<const EdgeList* const> relations);
+                                  std::span<const io::EdgeList* const> relations);
 
 // x (M x in), weight (out x (R+1)*in) -> (num_targets x out), see above.
 template <typename T>

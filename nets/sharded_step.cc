@@ -16,7 +16,7 @@ double ThreadSeconds() {
 }
 
 // Pairs of rows of `a` and `b` within `distance` (as BuildAttentionPairs).
-int64_t PairsWithin(const MatrixXfR& a, const MatrixXfR& b, double distance) {
+int64_t PairsWithin(const io::MatrixXfR& a, const io::MatrixXfR& b, double distance) {
   int64_t pairs = 0;
   const double max_sq = distance * distance;
   for (int i = 0; i < a.rows(); ++i) {
@@ -34,7 +34,7 @@ int64_t PairsWithin(const MatrixXfR& a, const MatrixXfR& b, double distance) {
 // header 1.3, the per-agent parts of M2A 0.33 and of A2A 0.8 per actor;
 // M2A 0.13 per (actor, node) pair, A2A 0.26 per actor pair. The backward
 // pass costs about twice its forward pass everywhere.
-double SceneWork(const SceneTensors& s, const NetConfig& config) {
+double SceneWork(const io::SceneTensors& s, const NetConfig& config) {
   const double actors = s.num_actors();
   const double m2a_pairs =
       static_cast<double>(PairsWithin(s.ctrs, s.graph.ctrs, config.m2a_distance));
@@ -58,14 +58,14 @@ ShardedStep<T>::ShardedStep(const SsliNet& net, int threads, int shards)
 
 template <typename T>
 void ShardedStep<T>::Forward(const Parameters<T>& params,
-                             std::span<const SceneTensors* const> scenes,
+                             std::span<const io::SceneTensors* const> scenes,
                              std::span<const std::vector<ActorPair>> scene_pairs, bool recording) {
   CHECK(scene_pairs.empty() || scene_pairs.size() == scenes.size())
       << "one pair list per scene (or none)";
   // Contiguous shards with about equal cumulative work.
   std::vector<double> work;
   double total = 0;
-  for (const SceneTensors* s : scenes) {
+  for (const io::SceneTensors* s : scenes) {
     work.push_back(SceneWork(*s, net_.config()));
     total += work.back();
   }
@@ -91,9 +91,9 @@ void ShardedStep<T>::Forward(const Parameters<T>& params,
   for (int s = 0; s < count; ++s) {
     Shard& shard = shards_[s];
     shard.first_scene = bounds[s];
-    std::vector<const SceneTensors*> part(scenes.begin() + bounds[s],
-                                          scenes.begin() + bounds[s + 1]);
-    shard.own_batch = CollateScenes(part);
+    std::vector<const io::SceneTensors*> part(scenes.begin() + bounds[s],
+                                              scenes.begin() + bounds[s + 1]);
+    shard.own_batch = io::CollateScenes(part);
     for (int i = bounds[s]; i < bounds[s + 1] && !scene_pairs.empty(); ++i) {
       const int offset = shard.own_batch.actor_offset[i - bounds[s]];
       for (const ActorPair& p : scene_pairs[i]) {
@@ -108,7 +108,7 @@ void ShardedStep<T>::Forward(const Parameters<T>& params,
 
 template <typename T>
 void ShardedStep<T>::Forward(const Parameters<T>& params,
-                             std::span<const SceneBatch* const> batches,
+                             std::span<const io::SceneBatch* const> batches,
                              std::span<const std::vector<ActorPair>* const> pairs, bool recording) {
   CHECK_EQ(batches.size(), pairs.size()) << "one pair list per shard";
   CHECK(!batches.empty() && static_cast<int>(batches.size()) <= max_shards_)

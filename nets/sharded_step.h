@@ -47,18 +47,18 @@ class ShardedStep {
   // or an empty list) into at most `shards` contiguous shards and runs
   // net.Forward on each in parallel. With recording off, the tapes record
   // nothing (inference). Scenes must outlive the step's use of them.
-  void Forward(const Parameters<T>& params, std::span<const SceneTensors* const> scenes,
+  void Forward(const Parameters<T>& params, std::span<const io::SceneTensors* const> scenes,
                std::span<const std::vector<ActorPair>> scene_pairs, bool recording = true);
   // Runs net.Forward on shards the caller has split and collated: shard s
   // is batches[s] with pairs[s] (batch rows). Both must outlive the step's
   // use of them; first_scene() counts the scenes of the shards before.
-  void Forward(const Parameters<T>& params, std::span<const SceneBatch* const> batches,
+  void Forward(const Parameters<T>& params, std::span<const io::SceneBatch* const> batches,
                std::span<const std::vector<ActorPair>* const> pairs, bool recording = true);
 
   int num_shards() const { return static_cast<int>(shards_.size()); }
   // Scenes [first_scene(s), first_scene(s + 1)) form shard s.
   int first_scene(int shard) const { return shards_.at(shard).first_scene; }
-  const SceneBatch& batch(int shard) const { return *shards_.at(shard).batch; }
+  const io::SceneBatch& batch(int shard) const { return *shards_.at(shard).batch; }
   const std::vector<ActorPair>& pairs(int shard) const { return *shards_.at(shard).pairs; }
   const NetOutputs<T>& outputs(int shard) const { return shards_.at(shard).outputs; }
   Tape<T>& tape(int shard) { return *tapes_.at(shard); }
@@ -82,9 +82,9 @@ class ShardedStep {
  private:
   struct Shard {
     int first_scene = 0;
-    SceneBatch own_batch;  // collated by the step (scene-list Forward)
+    io::SceneBatch own_batch;  // collated by the step (scene-list Forward)
     std::vector<ActorPair> own_pairs;
-    const SceneBatch* batch = nullptr;  // own_batch or the caller's
+    const io::SceneBatch* batch = nullptr;  // own_batch or the caller's
     const std::vector<ActorPair>* pairs = nullptr;
     NetOutputs<T> outputs;
   };

@@ -14,7 +14,7 @@ const char* NetBlockName(NetBlock block) {
   CHECK(block >= 0 && block <= kTaskWeightsBlock) << "block " << static_cast<int>(block);
   if (block < kFirstPretextBlock) return kNames[block];
   if (block == kTaskWeightsBlock) return "task_weights";
-  return kPretextTasks[block - kFirstPretextBlock].head_block;
+  return interact::kPretextTasks[block - kFirstPretextBlock].head_block;
 }
 
 SsliNet::SsliNet(const NetConfig& config) : config_(config) {
@@ -50,7 +50,7 @@ SsliNet::SsliNet(const NetConfig& config) : config_(config) {
         if (config_.pretext[task]) {
           pretext_[task].emplace(&layout_, NetBlockName(static_cast<NetBlock>(b)),
                                  config_.actor_width, config_.pretext_width, config_.num_modes,
-                                 kPretextTasks[task].outputs);
+                                 interact::kPretextTasks[task].outputs);
         }
       }
     }
@@ -59,23 +59,25 @@ SsliNet::SsliNet(const NetConfig& config) : config_(config) {
   // registration order, the initial value) it has without the block.
   if (has_task_weights()) {
     CHECK_EQ(layout_.AddBlock(NetBlockName(kTaskWeightsBlock)), kTaskWeightsBlock);
-    for (int task = 0; task < kNumPretextTasks; ++task) {
+    for (int task = 0; task < interact::kNumPretextTasks; ++task) {
       if (!config_.pretext[task]) continue;
-      log_variance_[task] = layout_.Add(
-          std::string("task_weights.") + PretextTaskName(static_cast<PretextTask>(task)), 1, 1,
-          Init::kZeros);
+      log_variance_[task] =
+          layout_.Add(std::string("task_weights.") +
+                          interact::PretextTaskName(static_cast<interact::PretextTask>(task)),
+                      1, 1, Init::kZeros);
     }
   }
 }
 
 BlockMask SsliNet::PretextGradientMask() {
   BlockMask mask = BlockMask::Only({kA2ABlock, kTaskWeightsBlock});
-  for (const PretextTaskInfo& task : kPretextTasks) mask.Add(PretextHeadBlock(task.task));
+  for (const interact::PretextTaskInfo& task : interact::kPretextTasks)
+    mask.Add(PretextHeadBlock(task.task));
   return mask;
 }
 
 ParameterId SsliNet::task_log_variance(int task) const {
-  CHECK(task >= 0 && task < kNumPretextTasks) << "task " << task;
+  CHECK(task >= 0 && task < interact::kNumPretextTasks) << "task " << task;
   return log_variance_[task];
 }
 
@@ -84,7 +86,8 @@ double SsliNet::TaskWeight(const Parameters<T>& params, int task) const {
   const ParameterId s = task_log_variance(task);
   if (!s.valid()) {
     CHECK(!has_task_weights()) << "learned task weight of task "
-                               << PretextTaskName(static_cast<PretextTask>(task))
+                               << interact::PretextTaskName(
+                                      static_cast<interact::PretextTask>(task))
                                << ", which has no head";
     return 1.0;
   }
@@ -97,7 +100,8 @@ double SsliNet::WeightedPretextTerm(const Parameters<T>& params, const PretextTe
   const double lambda_loss = term.lambda * static_cast<double>(term.loss.value()[0]);
   if (!has_task_weights()) return lambda_loss;
   const ParameterId s = task_log_variance(term.task);
-  CHECK(s.valid()) << "pretext task " << PretextTaskName(static_cast<PretextTask>(term.task))
+  CHECK(s.valid()) << "pretext task "
+                   << interact::PretextTaskName(static_cast<interact::PretextTask>(term.task))
                    << " has no head";
   return TaskWeight(params, term.task) * lambda_loss +
          static_cast<double>(params.values()[layout_.info(s).offset]);
@@ -106,10 +110,10 @@ double SsliNet::WeightedPretextTerm(const Parameters<T>& params, const PretextTe
 template <typename T>
 double SsliNet::PretextTotal(const Parameters<T>& params,
                              std::span<const PretextTerm<T>> terms) const {
-  std::array<bool, kNumPretextTasks> seen = {};
+  std::array<bool, interact::kNumPretextTasks> seen = {};
   double total = 0;
   for (const PretextTerm<T>& term : terms) {
-    CHECK(term.task >= 0 && term.task < kNumPretextTasks) << "task " << term.task;
+    CHECK(term.task >= 0 && term.task < interact::kNumPretextTasks) << "task " << term.task;
     CHECK(!seen[term.task]) << "pretext task " << term.task << " given twice";
     seen[term.task] = true;
     total += WeightedPretextTerm(params, term);
@@ -154,7 +158,7 @@ SSLI_INSTANTIATE_PRETEXT_WEIGHTING(double)
 #undef SSLI_INSTANTIATE_PRETEXT_WEIGHTING
 
 template <typename T>
-Var<T> SsliNet::ReadMapRows(const Parameters<T>& params, const SceneBatch& batch, Tape<T>* tape,
+Var<T> SsliNet::ReadMapRows(const Parameters<T>& params, const io::SceneBatch& batch, Tape<T>* tape,
                             AttentionPairs<T>* m2a_pairs) const {
   const std::span<const int32_t> read(m2a_pairs->used_context.index,
                                       static_cast<size_t>(m2a_pairs->used_context.size));
@@ -182,12 +186,12 @@ Var<T> SsliNet::ReadMapRows(const Parameters<T>& params, const SceneBatch& batch
 }
 
 template <typename T>
-NetOutputs<T> SsliNet::Forward(const Parameters<T>& params, const SceneBatch& batch,
+NetOutputs<T> SsliNet::Forward(const Parameters<T>& params, const io::SceneBatch& batch,
                                std::span<const ActorPair> pairs, Tape<T>* tape) const {
   const int actors = batch.num_actors();
   const int nodes = batch.graph.num_nodes();
   CHECK_EQ(batch.past.rows(), actors);
-  CHECK_EQ(batch.past.cols(), kPastChannels * kObservedSteps);
+  CHECK_EQ(batch.past.cols(), io::kPastChannels * io::kObservedSteps);
   CHECK_EQ(batch.ctrs.cols(), 2);
   CHECK(batch.graph.feats.rows() == nodes && batch.graph.ctrs.cols() == 2);
   CHECK_EQ(static_cast<int>(batch.actor_offset.size()), batch.num_scenes() + 1);
@@ -199,12 +203,13 @@ NetOutputs<T> SsliNet::Forward(const Parameters<T>& params, const SceneBatch& ba
   {
     typename Tape<T>::BlockScope scope(tape, kActorNetBlock);
     // (N, 3*20) channel-major rows -> (N*20, 3) time-major.
-    Var<T> past = tape->Constant(actors * kObservedSteps, kPastChannels);
+    Var<T> past = tape->Constant(actors * io::kObservedSteps, io::kPastChannels);
     for (int n = 0; n < actors; ++n) {
-      for (int c = 0; c < kPastChannels; ++c) {
-        for (int s = 0; s < kObservedSteps; ++s) {
-          past.mutable_value()[(static_cast<int64_t>(n) * kObservedSteps + s) * kPastChannels + c] =
-              batch.past(n, c * kObservedSteps + s);
+      for (int c = 0; c < io::kPastChannels; ++c) {
+        for (int s = 0; s < io::kObservedSteps; ++s) {
+          past.mutable_value()[(static_cast<int64_t>(n) * io::kObservedSteps + s) *
+                                   io::kPastChannels +
+                               c] = batch.past(n, c * io::kObservedSteps + s);
         }
       }
     }
@@ -263,18 +268,18 @@ NetOutputs<T> SsliNet::Forward(const Parameters<T>& params, const SceneBatch& ba
   }
   const RowIndex target_index = MakeRowIndex(tape, target, actors);
   const RowIndex other_index = MakeRowIndex(tape, other, actors);
-  for (int task = 0; task < kNumPretextTasks; ++task) {
+  for (int task = 0; task < interact::kNumPretextTasks; ++task) {
     if (!pretext_[task]) continue;
-    typename Tape<T>::BlockScope scope(tape, PretextHeadBlock(TaskAt(task)));
+    typename Tape<T>::BlockScope scope(tape, PretextHeadBlock(interact::TaskAt(task)));
     out.pretext[task] =
         pretext_[task]->Forward(params, features, target_index, other_index, distance);
   }
   return out;
 }
 
-template NetOutputs<float> SsliNet::Forward(const Parameters<float>&, const SceneBatch&,
+template NetOutputs<float> SsliNet::Forward(const Parameters<float>&, const io::SceneBatch&,
                                             std::span<const ActorPair>, Tape<float>*) const;
-template NetOutputs<double> SsliNet::Forward(const Parameters<double>&, const SceneBatch&,
+template NetOutputs<double> SsliNet::Forward(const Parameters<double>&, const io::SceneBatch&,
                                              std::span<const ActorPair>, Tape<double>*) const;
 
 }  // namespace ssli::nets

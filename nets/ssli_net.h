@@ -50,14 +50,14 @@ enum NetBlock : int {
   kA2ABlock,
   kHeaderBlock,
   kFirstPretextBlock,  // one head block per PretextTask, in table order: PretextHeadBlock()
-  kNumNetBlocks = kFirstPretextBlock + kNumPretextTasks,  // the blocks every net has
+  kNumNetBlocks = kFirstPretextBlock + interact::kNumPretextTasks,  // the blocks every net has
   // The learned log-variances s_t (NetConfig::task_weighting =
   // kUncertainty): "task_weights.rg", ... one 1 x 1 parameter per pretext
   // head, initialised to 0 (weight exp(-s_t) = 1). Only such nets have it.
   kTaskWeightsBlock = kNumNetBlocks,
 };
 // The parameter block of `task`'s head (named by its table row's head_block).
-constexpr NetBlock PretextHeadBlock(PretextTask task) {
+constexpr NetBlock PretextHeadBlock(interact::PretextTask task) {
   return static_cast<NetBlock>(kFirstPretextBlock + static_cast<int>(task));
 }
 // "actor_net", "map_net", "m2a", "a2a", "header", "pretext_rg", ...,
@@ -90,7 +90,7 @@ struct NetOutputs {
   Var<T> cls;             // (N, K)
   // Per PretextTask: (P, K * TaskInfo(task).outputs), mode k at columns
   // [k * outputs, (k+1) * outputs); invalid when the task is off.
-  std::array<Var<T>, kNumPretextTasks> pretext;
+  std::array<Var<T>, interact::kNumPretextTasks> pretext;
 };
 
 // Which lane nodes MapNet computes. Its output is read only by M2A, so
@@ -116,7 +116,7 @@ class SsliNet {
   // use). `pairs` are needed only for enabled pretext heads. Every op is
   // recorded in its block's scope.
   template <typename T>
-  NetOutputs<T> Forward(const Parameters<T>& params, const SceneBatch& batch,
+  NetOutputs<T> Forward(const Parameters<T>& params, const io::SceneBatch& batch,
                         std::span<const ActorPair> pairs, Tape<T>* tape) const;
 
   // SPEC §6: the blocks a pretext loss may reach (A2A, the four heads, and
@@ -164,14 +164,14 @@ class SsliNet {
   std::vector<Attention> m2a_;
   std::vector<Attention> a2a_;
   std::optional<Header> header_;
-  std::array<std::optional<PretextHead>, kNumPretextTasks> pretext_;
-  std::array<ParameterId, kNumPretextTasks> log_variance_;
+  std::array<std::optional<PretextHead>, interact::kNumPretextTasks> pretext_;
+  std::array<ParameterId, interact::kNumPretextTasks> log_variance_;
   MapNetRows map_net_rows_ = MapNetRows::kReadByM2A;
 
   // MapNet's output on the rows M2A reads, and the M2A pairs renumbered
   // to those rows.
   template <typename T>
-  Var<T> ReadMapRows(const Parameters<T>& params, const SceneBatch& batch, Tape<T>* tape,
+  Var<T> ReadMapRows(const Parameters<T>& params, const io::SceneBatch& batch, Tape<T>* tape,
                      AttentionPairs<T>* m2a_pairs) const;
 };
 

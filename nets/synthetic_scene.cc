@@ -34,7 +34,7 @@ class Rng {
 
 }  // namespace
 
-SceneTensors MakeSyntheticScene(const SyntheticSceneOptions& options, uint64_t seed) {
+io::SceneTensors MakeSyntheticScene(const SyntheticSceneOptions& options, uint64_t seed) {
   CHECK_GE(options.actors, 1);
   CHECK_GE(options.lane_nodes, 1);
   Rng rng(seed);
@@ -44,7 +44,7 @@ SceneTensors MakeSyntheticScene(const SyntheticSceneOptions& options, uint64_t s
   std::vector<Eigen::Vector2d> start, end;  // of each segment
   std::vector<Lane> lanes;
   std::vector<int> lane_of_node;
-  EdgeList suc;  // u's successor is v
+  io::EdgeList suc;  // u's successor is v
   int road = 0;
   while (static_cast<int>(start.size()) < options.lane_nodes) {
     const double angle = rng.Uniform(0, std::numbers::pi);
@@ -103,7 +103,7 @@ SceneTensors MakeSyntheticScene(const SyntheticSceneOptions& options, uint64_t s
       suc.v.push_back(best);
     }
   }
-  EdgeList pre;
+  io::EdgeList pre;
   pre.u = suc.v;
   pre.v = suc.u;
 
@@ -124,66 +124,66 @@ SceneTensors MakeSyntheticScene(const SyntheticSceneOptions& options, uint64_t s
   // Target frame: actor 0 at the origin heading +x.
   const Eigen::Vector2d origin = actors[0].now;
   const double frame_heading = std::atan2(actors[0].heading.y(), actors[0].heading.x());
-  SceneTensors scene;
+  io::SceneTensors scene;
   scene.name = "synthetic_" + std::to_string(seed);
   scene.city = "SYN";
-  scene.frame = TargetFrame::FromOriginAndHeading(origin, frame_heading);
+  scene.frame = io::TargetFrame::FromOriginAndHeading(origin, frame_heading);
   const Eigen::Matrix2d rot = scene.frame.rotation;
   auto to_frame = [&](const Eigen::Vector2d& p) { return Eigen::Vector2d(rot * (p - origin)); };
 
   const int n = options.actors;
-  scene.past = MatrixXfR::Zero(n, kPastChannels * kObservedSteps);
+  scene.past = io::MatrixXfR::Zero(n, io::kPastChannels * io::kObservedSteps);
   scene.ctrs.resize(n, 2);
-  scene.future.resize(n, 2 * kFutureSteps);
-  scene.future_valid = MatrixXfR::Zero(n, kFutureSteps);
+  scene.future.resize(n, 2 * io::kFutureSteps);
+  scene.future_valid = io::MatrixXfR::Zero(n, io::kFutureSteps);
   for (int a = 0; a < n; ++a) {
     const Actor& actor = actors[a];
     const int first_observed = a > 0 && rng.Bernoulli(options.partial_past_probability)
-                                   ? 1 + rng.Int(kObservedSteps - 1)
+                                   ? 1 + rng.Int(io::kObservedSteps - 1)
                                    : 0;
     const int last_future = a > 0 && rng.Bernoulli(options.partial_future_probability)
-                                ? rng.Int(kFutureSteps)
-                                : kFutureSteps;
+                                ? rng.Int(io::kFutureSteps)
+                                : io::kFutureSteps;
     const double curvature = rng.Uniform(-0.02, 0.02);  // rad per metre
     auto position = [&](int step) {                     // step 19 = now
-      const double s = actor.speed * 0.1 * (step - kNowStep);
+      const double s = actor.speed * 0.1 * (step - io::kNowStep);
       const double turn = curvature * s;
       const Eigen::Vector2d lateral(-actor.heading.y(), actor.heading.x());
       return Eigen::Vector2d(actor.now + s * actor.heading + 0.5 * turn * s * lateral +
                              Eigen::Vector2d(rng.Uniform(-0.05, 0.05), rng.Uniform(-0.05, 0.05)));
     };
     Eigen::Vector2d previous = to_frame(position(first_observed));
-    for (int s = first_observed; s < kObservedSteps; ++s) {
+    for (int s = first_observed; s < io::kObservedSteps; ++s) {
       const Eigen::Vector2d p = to_frame(position(s));
       const Eigen::Vector2d d =
           s == first_observed ? Eigen::Vector2d::Zero() : Eigen::Vector2d(p - previous);
-      scene.past(a, 0 * kObservedSteps + s) = static_cast<float>(d.x());
-      scene.past(a, 1 * kObservedSteps + s) = static_cast<float>(d.y());
-      scene.past(a, 2 * kObservedSteps + s) = 1.0f;
+      scene.past(a, 0 * io::kObservedSteps + s) = static_cast<float>(d.x());
+      scene.past(a, 1 * io::kObservedSteps + s) = static_cast<float>(d.y());
+      scene.past(a, 2 * io::kObservedSteps + s) = 1.0f;
       previous = p;
-      if (s == kNowStep) {
+      if (s == io::kNowStep) {
         scene.ctrs(a, 0) = static_cast<float>(p.x());
         scene.ctrs(a, 1) = static_cast<float>(p.y());
       }
     }
     if (a == 0) scene.ctrs.row(0).setZero();
-    for (int k = 1; k <= kFutureSteps; ++k) {
-      const Eigen::Vector2d p = to_frame(position(kNowStep + k));
+    for (int k = 1; k <= io::kFutureSteps; ++k) {
+      const Eigen::Vector2d p = to_frame(position(io::kNowStep + k));
       scene.future(a, 2 * (k - 1)) = static_cast<float>(p.x());
       scene.future(a, 2 * (k - 1) + 1) = static_cast<float>(p.y());
       scene.future_valid(a, k - 1) = k <= last_future ? 1.0f : 0.0f;
     }
     scene.track_id.push_back(std::to_string(a));
-    scene.agent_class.push_back(AgentClass::kCar);
-    scene.object_type.push_back(a == 0 ? ObjectType::kAgent : ObjectType::kOthers);
+    scene.agent_class.push_back(io::AgentClass::kCar);
+    scene.object_type.push_back(a == 0 ? io::ObjectType::kAgent : io::ObjectType::kOthers);
   }
 
-  LaneGraph& g = scene.graph;
+  io::LaneGraph& g = scene.graph;
   g.ctrs.resize(m, 2);
   g.feats.resize(m, 2);
-  g.turn = MatrixXfR::Zero(m, 2);
-  g.control = MatrixXfR::Zero(m, 1);
-  g.intersect = MatrixXfR::Zero(m, 1);
+  g.turn = io::MatrixXfR::Zero(m, 2);
+  g.control = io::MatrixXfR::Zero(m, 1);
+  g.intersect = io::MatrixXfR::Zero(m, 1);
   for (int i = 0; i < m; ++i) {
     const Eigen::Vector2d a = to_frame(start[i]), b = to_frame(end[i]);
     g.ctrs(i, 0) = static_cast<float>(0.5 * (a.x() + b.x()));
@@ -199,8 +199,8 @@ SceneTensors MakeSyntheticScene(const SyntheticSceneOptions& options, uint64_t s
       g.control(i, 0) = intersection && rng.Bernoulli(0.5) ? 1.0f : 0.0f;
     }
   }
-  g.pre = DilateEdges(pre, m);
-  g.suc = DilateEdges(suc, m);
+  g.pre = io::DilateEdges(pre, m);
+  g.suc = io::DilateEdges(suc, m);
   // Left/right: the nearest node of the same road's other lane in the same direction.
   for (const Lane& a : lanes) {
     const int neighbour_side = a.side == -2 ? -1 : a.side == -1 ? -2 : a.side == 1 ? 2 : 1;
@@ -217,7 +217,7 @@ SceneTensors MakeSyntheticScene(const SyntheticSceneOptions& options, uint64_t s
         }
       }
       if (best < 0) continue;
-      EdgeList& edges = neighbour_is_left ? g.left : g.right;
+      io::EdgeList& edges = neighbour_is_left ? g.left : g.right;
       edges.u.push_back(u);
       edges.v.push_back(best);
     }

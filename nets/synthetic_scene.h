@@ -30,6 +30,6 @@ struct SyntheticSceneOptions {
   double partial_future_probability = 0.2;  // actor with its last future steps missing
 };
 
-SceneTensors MakeSyntheticScene(const SyntheticSceneOptions& options, uint64_t seed);
+io::SceneTensors MakeSyntheticScene(const SyntheticSceneOptions& options, uint64_t seed);
 
 }  // namespace ssli::nets

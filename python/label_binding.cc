@@ -18,25 +18,25 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-py::dict Label(const Scene& scene, const VectorMap* map, const std::string& frame) {
+py::dict Label(const io::Scene& scene, const io::VectorMap* map, const std::string& frame) {
   // As `ssli label` (interact/labeling_collector.h): the SPEC §1 target frame
   // of the preprocessed tensors, exact distances for every candidate (the
   // --dump_pairs setting).
-  PreprocessOptions preprocess;
-  if (!ParseFrameMode(frame, &preprocess.frame_mode))
+  io::PreprocessOptions preprocess;
+  if (!io::ParseFrameMode(frame, &preprocess.frame_mode))
     throw Error("frame must be robust or paper, not '" + frame + "'");
-  LabelOptions options;
+  interact::LabelOptions options;
   options.frame_mode = preprocess.frame_mode;
   options.actor_box = preprocess.actor_box;
   options.exact_far_distances = true;
-  SceneTensors tensors;
-  SceneLabels labels;
+  io::SceneTensors tensors;
+  interact::SceneLabels labels;
   std::string error;
   bool ok;
   {
     py::gil_scoped_release release;
-    ok = PreprocessScene(scene, map, preprocess, &tensors, &error) &&
-         LabelSceneInFrame(scene, map, tensors.frame, options, &labels, &error);
+    ok = io::PreprocessScene(scene, map, preprocess, &tensors, &error) &&
+         interact::LabelSceneInFrame(scene, map, tensors.frame, options, &labels, &error);
   }
   if (!ok) throw Error(error);
 
@@ -46,23 +46,27 @@ py::dict Label(const Scene& scene, const VectorMap* map, const std::string& fram
   py::array_t<bool> oncoming(n), kept(n);
   py::array_t<int8_t> cd(n), dm(n), ti(n);
   for (py::ssize_t i = 0; i < n; ++i) {
-    const CandidateLabel& c = labels.candidates[i];
-    const PretextLabels& l = c.labels;
+    const interact::CandidateLabel& c = labels.candidates[i];
+    const interact::PretextLabels& l = c.labels;
     other.push_back(scene.tracks[c.track_index].id);
     d_min.mutable_data()[i] = c.d_min_exact ? c.d_min : kNaN;
     oncoming.mutable_data()[i] = c.oncoming;
     kept.mutable_data()[i] = c.kept;
-    rg.mutable_data()[i] = l[PretextTask::kRangeGap].valid ? l[PretextTask::kRangeGap].value : kNaN;
-    cd.mutable_data()[i] = l[PretextTask::kClosestDistance].valid
-                               ? static_cast<int8_t>(l[PretextTask::kClosestDistance].class_id())
-                               : int8_t{-1};
-    dm.mutable_data()[i] =
-        l[PretextTask::kDirectionOfMovement].valid
-            ? static_cast<int8_t>(l[PretextTask::kDirectionOfMovement].class_id())
+    rg.mutable_data()[i] = l[interact::PretextTask::kRangeGap].valid
+                               ? l[interact::PretextTask::kRangeGap].value
+                               : kNaN;
+    cd.mutable_data()[i] =
+        l[interact::PretextTask::kClosestDistance].valid
+            ? static_cast<int8_t>(l[interact::PretextTask::kClosestDistance].class_id())
             : int8_t{-1};
-    ti.mutable_data()[i] = l[PretextTask::kTypeOfInteraction].valid
-                               ? static_cast<int8_t>(l[PretextTask::kTypeOfInteraction].class_id())
-                               : int8_t{-1};
+    dm.mutable_data()[i] =
+        l[interact::PretextTask::kDirectionOfMovement].valid
+            ? static_cast<int8_t>(l[interact::PretextTask::kDirectionOfMovement].class_id())
+            : int8_t{-1};
+    ti.mutable_data()[i] =
+        l[interact::PretextTask::kTypeOfInteraction].valid
+            ? static_cast<int8_t>(l[interact::PretextTask::kTypeOfInteraction].class_id())
+            : int8_t{-1};
   }
   py::dict table;
   table["scene"] = std::vector<std::string>(n, scene.name);
@@ -71,7 +75,7 @@ py::dict Label(const Scene& scene, const VectorMap* map, const std::string& fram
   table["d_min"] = d_min;
   table["oncoming"] = oncoming;
   table["kept"] = kept;
-  table["intent"] = std::vector<std::string>(n, IntentName(labels.intent));
+  table["intent"] = std::vector<std::string>(n, interact::IntentName(labels.intent));
   table["rg"] = rg;
   table["cd"] = cd;
   table["dm"] = dm;

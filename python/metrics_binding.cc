@@ -40,18 +40,18 @@ void CheckShape(const py::array& a, const std::vector<py::ssize_t>& shape,
 }
 
 // One scene record -> SceneForecast (agent 0 = the target).
-SceneForecast ToSceneForecast(const py::dict& record) {
-  SceneForecast scene;
+metrics::SceneForecast ToSceneForecast(const py::dict& record) {
+  metrics::SceneForecast scene;
   scene.name = py::str(record["name"]);
   const DoubleArray modes = record["modes"].cast<DoubleArray>();
   if (modes.ndim() != 4) throw Error(scene.name + ": modes must be (agents, K, 30, 2)");
   const py::ssize_t n = modes.shape(0), k = modes.shape(1);
   if (n < 1 || k < 1) throw Error(scene.name + ": no agents or no modes");
-  CheckShape(modes, {n, k, kFutureSteps, 2}, scene.name + ": modes");
+  CheckShape(modes, {n, k, io::kFutureSteps, 2}, scene.name + ": modes");
   const DoubleArray truth = record["truth"].cast<DoubleArray>();
-  CheckShape(truth, {n, kFutureSteps, 2}, scene.name + ": ground truth");
+  CheckShape(truth, {n, io::kFutureSteps, 2}, scene.name + ": ground truth");
   const BoolArray valid = record["valid"].cast<BoolArray>();
-  CheckShape(valid, {n, kFutureSteps}, scene.name + ": ground-truth mask");
+  CheckShape(valid, {n, io::kFutureSteps}, scene.name + ": ground-truth mask");
   const bool has_probabilities = !record["probabilities"].is_none();
   DoubleArray probabilities;
   if (has_probabilities) {
@@ -67,19 +67,19 @@ SceneForecast ToSceneForecast(const py::dict& record) {
   }
   scene.agents.resize(n);
   for (py::ssize_t a = 0; a < n; ++a) {
-    AgentForecast& agent = scene.agents[a];
+    metrics::AgentForecast& agent = scene.agents[a];
     agent.modes.resize(k);
     for (py::ssize_t m = 0; m < k; ++m)
-      for (int t = 0; t < kFutureSteps; ++t)
+      for (int t = 0; t < io::kFutureSteps; ++t)
         agent.modes[m][t] = Eigen::Vector2d(modes.at(a, m, t, 0), modes.at(a, m, t, 1));
     if (has_probabilities)
       for (py::ssize_t m = 0; m < k; ++m) agent.probabilities.push_back(probabilities.at(a, m));
-    for (int t = 0; t < kFutureSteps; ++t) {
+    for (int t = 0; t < io::kFutureSteps; ++t) {
       agent.truth_valid[t] = valid.at(a, t);
       agent.truth[t] = agent.truth_valid[t] ? Eigen::Vector2d(truth.at(a, t, 0), truth.at(a, t, 1))
                                             : Eigen::Vector2d::Zero();
     }
-    if (!classes.empty() && !ParseAgentClass(classes[a], &agent.agent_class))
+    if (!classes.empty() && !io::ParseAgentClass(classes[a], &agent.agent_class))
       throw Error(scene.name + ": agent " + std::to_string(a) + ": unknown agent class '" +
                   classes[a] + "'");
   }
@@ -103,31 +103,31 @@ SceneForecast ToSceneForecast(const py::dict& record) {
 
 py::tuple Evaluate(const py::list& records, int max_n_guesses, int horizon, double miss_threshold,
                    double cam_distance) {
-  DisplacementOptions displacement;
+  metrics::DisplacementOptions displacement;
   displacement.k = max_n_guesses;
   displacement.horizon = horizon;
   displacement.miss_threshold = miss_threshold;
-  SceneMetricsOptions options;
+  metrics::SceneMetricsOptions options;
   options.horizon = horizon;
   options.miss_threshold = miss_threshold;
   options.cam_distance = cam_distance;
   std::string error;
   if (!displacement.IsValid(&error) || !options.IsValid(&error)) throw Error(error);
   if (records.empty()) throw Error("no scenes to evaluate");
-  std::vector<SceneForecast> scenes;
+  std::vector<metrics::SceneForecast> scenes;
   for (const py::handle record : records)
     scenes.push_back(ToSceneForecast(record.cast<py::dict>()));
 
-  DisplacementMeans argoverse;
-  std::vector<SceneMetrics> per_scene(scenes.size());
+  metrics::DisplacementMeans argoverse;
+  std::vector<metrics::SceneMetrics> per_scene(scenes.size());
   bool ok = true;
   {
     py::gil_scoped_release release;
     for (size_t s = 0; s < scenes.size() && ok; ++s) {
-      ok = EvaluateScene(scenes[s], options, &per_scene[s], &error);
+      ok = metrics::EvaluateScene(scenes[s], options, &per_scene[s], &error);
       if (!ok) break;
-      const AgentDisplacement d =
-          EvaluateAgentDisplacement(scenes[s].agents[scenes[s].target], displacement);
+      const metrics::AgentDisplacement d =
+          metrics::EvaluateAgentDisplacement(scenes[s].agents[scenes[s].target], displacement);
       if (d.evaluated) argoverse.Add(d);
     }
   }
@@ -146,9 +146,9 @@ py::tuple Evaluate(const py::list& records, int max_n_guesses, int horizon, doub
   std::string report;
   {
     py::gil_scoped_release release;
-    report =
-        MetricsReportJson(AggregateMetrics(std::move(per_scene), options), MetricsJsonOptions())
-            .dump();
+    report = metrics::MetricsReportJson(metrics::AggregateMetrics(std::move(per_scene), options),
+                                        metrics::MetricsJsonOptions())
+                 .dump();
   }
   return py::make_tuple(argo, report);
 }

@@ -19,7 +19,7 @@ namespace {
 py::dict ToDict(solver::ScenePrediction&& scene) {
   const py::ssize_t n = static_cast<py::ssize_t>(scene.actors.size());
   const py::ssize_t k = n > 0 ? static_cast<py::ssize_t>(scene.actors[0].modes.size()) : 0;
-  py::array_t<double> trajectories({n, k, py::ssize_t{kFutureSteps}, py::ssize_t{2}});
+  py::array_t<double> trajectories({n, k, py::ssize_t{io::kFutureSteps}, py::ssize_t{2}});
   py::array_t<double> probabilities({n, k});
   double* xy = trajectories.mutable_data();
   double* p = probabilities.mutable_data();
@@ -58,7 +58,7 @@ class ModelObject {
 
   py::list PredictTensors(const std::vector<std::shared_ptr<CachedSceneObject>>& scenes,
                           int batch_size) {
-    std::vector<const SceneTensors*> tensors;
+    std::vector<const io::SceneTensors*> tensors;
     for (const auto& s : scenes) {
       if (!s) throw Error("predict: None is not a SceneTensors");
       tensors.push_back(&s->scene.tensors);
@@ -70,7 +70,7 @@ class ModelObject {
   }
 
   py::list PredictCache(py::handle reader, const std::vector<int64_t>& records, int batch_size) {
-    const DatasetCacheReader& cache = CacheReaderOf(reader);
+    const io::DatasetCacheReader& cache = CacheReaderOf(reader);
     solver::PredictOptions options;
     options.batch_size = batch_size;
     options.records = records;

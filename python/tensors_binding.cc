@@ -30,10 +30,10 @@ py::array VectorView(const std::vector<int32_t>& v, py::handle owner) {
 
 // "pre_1" .. "pre_32", "suc_1" .. "suc_32", "left", "right" -> (u, v):
 // node u aggregates from node v (io/scene_tensors.h).
-py::dict EdgeViews(const LaneGraph& g, py::handle owner) {
+py::dict EdgeViews(const io::LaneGraph& g, py::handle owner) {
   py::dict edges;
-  for (int d = 0; d < kNumDilations; ++d) {
-    const std::string hops = std::to_string(kDilationHops[d]);
+  for (int d = 0; d < io::kNumDilations; ++d) {
+    const std::string hops = std::to_string(io::kDilationHops[d]);
     edges[py::str("pre_" + hops)] =
         py::make_tuple(VectorView(g.pre[d].u, owner), VectorView(g.pre[d].v, owner));
     edges[py::str("suc_" + hops)] =
@@ -45,7 +45,7 @@ py::dict EdgeViews(const LaneGraph& g, py::handle owner) {
 }
 
 // The lane-graph arrays under the names SceneTensors and SceneBatch share.
-void AddGraphViews(const LaneGraph& g, py::handle owner, py::dict* out) {
+void AddGraphViews(const io::LaneGraph& g, py::handle owner, py::dict* out) {
   (*out)["node_ctrs"] = MatrixView(g.ctrs, owner);
   (*out)["node_feats"] = MatrixView(g.feats, owner);
   (*out)["node_turn"] = MatrixView(g.turn, owner);
@@ -58,7 +58,7 @@ void AddGraphViews(const LaneGraph& g, py::handle owner, py::dict* out) {
 
 py::dict TensorViews(py::object self) {
   const CachedSceneObject& s = self.cast<const CachedSceneObject&>();
-  const SceneTensors& t = s.scene.tensors;
+  const io::SceneTensors& t = s.scene.tensors;
   py::dict out;
   out["past"] = MatrixView(t.past, self);
   out["ctrs"] = MatrixView(t.ctrs, self);
@@ -69,28 +69,28 @@ py::dict TensorViews(py::object self) {
 }
 
 // The truth and labels `ssli eval` scores a cached scene with, decoded once.
-const CachedSceneTruth& Truth(const CachedSceneObject& s) {
+const metrics::CachedSceneTruth& Truth(const CachedSceneObject& s) {
   std::lock_guard<std::mutex> lock(s.truth_mutex);
   if (!s.truth) {
-    auto truth = std::make_unique<CachedSceneTruth>();
+    auto truth = std::make_unique<metrics::CachedSceneTruth>();
     std::string error;
-    if (!ReadCachedSceneTruth(s.scene, truth.get(), &error)) throw Error(error);
+    if (!metrics::ReadCachedSceneTruth(s.scene, truth.get(), &error)) throw Error(error);
     s.truth = std::move(truth);
   }
   return *s.truth;
 }
 
-std::shared_ptr<CachedSceneObject> Preprocess(const Scene& scene, const VectorMap* map,
+std::shared_ptr<CachedSceneObject> Preprocess(const io::Scene& scene, const io::VectorMap* map,
                                               const std::string& frame) {
-  PreprocessOptions options;
-  if (!ParseFrameMode(frame, &options.frame_mode))
+  io::PreprocessOptions options;
+  if (!io::ParseFrameMode(frame, &options.frame_mode))
     throw Error("frame must be robust or paper, not '" + frame + "'");
   auto out = std::make_shared<CachedSceneObject>();
   std::string error;
   bool ok;
   {
     py::gil_scoped_release release;
-    ok = PreprocessScene(scene, map, options, &out->scene.tensors, &error);
+    ok = io::PreprocessScene(scene, map, options, &out->scene.tensors, &error);
   }
   if (!ok) throw Error(error);
   return out;
@@ -99,19 +99,19 @@ std::shared_ptr<CachedSceneObject> Preprocess(const Scene& scene, const VectorMa
 // A collated batch that owns its scenes (SceneBatch points into them).
 struct SceneBatchObject {
   std::vector<std::shared_ptr<CachedSceneObject>> scenes;
-  SceneBatch batch;
+  io::SceneBatch batch;
 };
 
 std::shared_ptr<SceneBatchObject> Collate(std::vector<std::shared_ptr<CachedSceneObject>> scenes) {
   auto out = std::make_shared<SceneBatchObject>();
   out->scenes = std::move(scenes);
-  std::vector<const SceneTensors*> pointers;
+  std::vector<const io::SceneTensors*> pointers;
   for (const auto& s : out->scenes) {
     if (!s) throw Error("collate: None is not a SceneTensors");
     pointers.push_back(&s->scene.tensors);
   }
   py::gil_scoped_release release;
-  out->batch = CollateScenes(pointers);
+  out->batch = io::CollateScenes(pointers);
   return out;
 }
 
@@ -158,7 +158,7 @@ class CacheReaderObject {
     bool ok = true;
     {
       py::gil_scoped_release release;
-      std::vector<const SceneTensors*> pointers;
+      std::vector<const io::SceneTensors*> pointers;
       for (int64_t r : records) {
         auto scene = std::make_shared<CachedSceneObject>();
         if (!reader_.Read(static_cast<int>(r), &scene->scene, &error)) {
@@ -168,7 +168,7 @@ class CacheReaderObject {
         pointers.push_back(&scene->scene.tensors);
         out->scenes.push_back(std::move(scene));
       }
-      if (ok) out->batch = CollateScenes(pointers);
+      if (ok) out->batch = io::CollateScenes(pointers);
     }
     if (!ok) throw Error(error);
     return out;
@@ -187,7 +187,7 @@ class CacheReaderObject {
     return names_;
   }
 
-  const DatasetCacheReader& reader() const { return reader_; }
+  const io::DatasetCacheReader& reader() const { return reader_; }
 
  private:
   void BuildNameIndex() {
@@ -198,7 +198,7 @@ class CacheReaderObject {
     {
       py::gil_scoped_release release;
       for (int i = 0; i < size() && ok; ++i) {
-        CachedScene scene;
+        io::CachedScene scene;
         ok = reader_.Read(i, &scene, &error);
         names.push_back(scene.tensors.name);
       }
@@ -209,21 +209,21 @@ class CacheReaderObject {
     names_ = std::move(names);
   }
 
-  DatasetCacheReader reader_;
+  io::DatasetCacheReader reader_;
   std::vector<std::string> names_;
   std::unordered_map<std::string, int64_t> index_of_name_;  // first record of each name
 };
 
-std::vector<std::string> ClassNames(const std::vector<AgentClass>& classes, int n) {
-  std::vector<std::string> names(n, AgentClassName(AgentClass::kUnknown));
+std::vector<std::string> ClassNames(const std::vector<io::AgentClass>& classes, int n) {
+  std::vector<std::string> names(n, io::AgentClassName(io::AgentClass::kUnknown));
   for (int i = 0; i < n && i < static_cast<int>(classes.size()); ++i)
-    names[i] = AgentClassName(classes[i]);
+    names[i] = io::AgentClassName(classes[i]);
   return names;
 }
 
 }  // namespace
 
-const DatasetCacheReader& CacheReaderOf(py::handle reader) {
+const io::DatasetCacheReader& CacheReaderOf(py::handle reader) {
   return reader.cast<const CacheReaderObject&>().reader();
 }
 
@@ -254,14 +254,14 @@ void BindTensors(py::module_& m) {
                              [](const CachedSceneObject& s) { return s.scene.tensors.track_id; })
       .def_property_readonly("agent_class",
                              [](const CachedSceneObject& s) {
-                               const SceneTensors& t = s.scene.tensors;
+                               const io::SceneTensors& t = s.scene.tensors;
                                return ClassNames(t.agent_class, t.num_actors());
                              })
       .def_property_readonly("object_type",
                              [](const CachedSceneObject& s) {
                                std::vector<std::string> types;
-                               for (ObjectType type : s.scene.tensors.object_type)
-                                 types.push_back(ObjectTypeName(type));
+                               for (io::ObjectType type : s.scene.tensors.object_type)
+                                 types.push_back(io::ObjectTypeName(type));
                                return types;
                              })
       .def("arrays", &TensorViews,
@@ -272,7 +272,7 @@ void BindTensors(py::module_& m) {
       .def_property_readonly(
           "has_labels",
           [](const CachedSceneObject& s) {
-            return s.scene.sections.count(kSectionInteractionLabels) > 0;
+            return s.scene.sections.count(io::kSectionInteractionLabels) > 0;
           },
           "the scene carries `ssli label`'s interaction labels")
       .def_property_readonly(
@@ -297,12 +297,12 @@ void BindTensors(py::module_& m) {
       .def_property_readonly(
           "future_city",
           [](const CachedSceneObject& s) {
-            const CachedSceneTruth& truth = Truth(s);
+            const metrics::CachedSceneTruth& truth = Truth(s);
             const py::ssize_t n = static_cast<py::ssize_t>(truth.actors.size());
-            py::array_t<double> out({n, py::ssize_t{kFutureSteps}, py::ssize_t{2}});
+            py::array_t<double> out({n, py::ssize_t{io::kFutureSteps}, py::ssize_t{2}});
             double* p = out.mutable_data();
-            for (const CachedActorTruth& a : truth.actors) {
-              for (int k = 0; k < kFutureSteps; ++k) {
+            for (const metrics::CachedActorTruth& a : truth.actors) {
+              for (int k = 0; k < io::kFutureSteps; ++k) {
                 *p++ = a.truth_valid[k] ? a.truth[k].x() : std::nan("");
                 *p++ = a.truth_valid[k] ? a.truth[k].y() : std::nan("");
               }
@@ -312,7 +312,7 @@ void BindTensors(py::module_& m) {
           "(N,30,2) float64: the ground truth in city metres, exactly as `ssli eval` scores it "
           "(NaN where future_valid is 0; a copy)")
       .def("__repr__", [](const CachedSceneObject& s) {
-        const SceneTensors& t = s.scene.tensors;
+        const io::SceneTensors& t = s.scene.tensors;
         return "<ssli.SceneTensors '" + t.name + "' " + std::to_string(t.num_actors()) +
                " actors, " + std::to_string(t.graph.num_nodes()) + " lane nodes>";
       });
@@ -338,7 +338,7 @@ void BindTensors(py::module_& m) {
       .def(
           "arrays",
           [](py::object self) {
-            const SceneBatch& b = self.cast<const SceneBatchObject&>().batch;
+            const io::SceneBatch& b = self.cast<const SceneBatchObject&>().batch;
             py::dict out;
             out["past"] = MatrixView(b.past, self);
             out["ctrs"] = MatrixView(b.ctrs, self);

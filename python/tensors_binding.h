@@ -14,12 +14,12 @@ namespace ssli::python {
 // ssli.SceneTensors: one scene's tensors (and, from a cache, its sections).
 // Immutable once made; `truth` is decoded on first use.
 struct CachedSceneObject {
-  CachedScene scene;
+  io::CachedScene scene;
   mutable std::mutex truth_mutex;
-  mutable std::unique_ptr<CachedSceneTruth> truth;
+  mutable std::unique_ptr<metrics::CachedSceneTruth> truth;
 };
 
 // The reader inside an ssli.CacheReader object.
-const DatasetCacheReader& CacheReaderOf(py::handle reader);
+const io::DatasetCacheReader& CacheReaderOf(py::handle reader);
 
 }  // namespace ssli::python

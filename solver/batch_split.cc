@@ -26,7 +26,7 @@ std::vector<int> SplitByCost(std::span<const double> costs, int parts) {
   return bounds;
 }
 
-std::vector<int> SplitBatch(const DatasetCacheReader& cache, std::span<const int64_t> samples,
+std::vector<int> SplitBatch(const io::DatasetCacheReader& cache, std::span<const int64_t> samples,
                             int parts) {
   std::vector<double> costs;
   costs.reserve(samples.size());

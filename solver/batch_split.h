@@ -25,7 +25,7 @@ namespace ssli::solver {
 
 // parts + 1 ascending boundaries into `samples` (bounds[0] = 0,
 // bounds[parts] = samples.size()). `parts` >= 1.
-std::vector<int> SplitBatch(const DatasetCacheReader& cache, std::span<const int64_t> samples,
+std::vector<int> SplitBatch(const io::DatasetCacheReader& cache, std::span<const int64_t> samples,
                             int parts);
 
 // The same rule on explicit per-sample costs.

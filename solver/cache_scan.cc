@@ -9,13 +9,14 @@ namespace ssli::solver {
 namespace {
 
 // The name of the first tensor of `scene` holding a non-finite value, or null.
-const char* NonFiniteTensor(const SceneTensors& scene) {
-  const std::pair<const char*, const MatrixXfR*> tensors[] = {{"past", &scene.past},
-                                                              {"ctrs", &scene.ctrs},
-                                                              {"future", &scene.future},
-                                                              {"future_valid", &scene.future_valid},
-                                                              {"lane ctrs", &scene.graph.ctrs},
-                                                              {"lane feats", &scene.graph.feats}};
+const char* NonFiniteTensor(const io::SceneTensors& scene) {
+  const std::pair<const char*, const io::MatrixXfR*> tensors[] = {
+      {"past", &scene.past},
+      {"ctrs", &scene.ctrs},
+      {"future", &scene.future},
+      {"future_valid", &scene.future_valid},
+      {"lane ctrs", &scene.graph.ctrs},
+      {"lane feats", &scene.graph.feats}};
   for (const auto& [name, m] : tensors) {
     if (!m->allFinite()) return name;
   }
@@ -35,12 +36,12 @@ std::string CacheScan::ToString() const {
   return s;
 }
 
-bool ScanCache(const DatasetCacheReader& cache, bool need_labels, CacheScan* scan,
+bool ScanCache(const io::DatasetCacheReader& cache, bool need_labels, CacheScan* scan,
                std::string* error) {
   return ScanRecords(cache, need_labels, 0, cache.size(), scan, error);
 }
 
-bool ScanCacheOnRanks(const DatasetCacheReader& cache, bool need_labels, RankGroup& ranks,
+bool ScanCacheOnRanks(const io::DatasetCacheReader& cache, bool need_labels, RankGroup& ranks,
                       CacheScan* scan, std::string* error) {
   if (ranks.size() == 1) return ScanCache(cache, need_labels, scan, error);
   int64_t first, last;
@@ -71,7 +72,7 @@ bool ScanCacheOnRanks(const DatasetCacheReader& cache, bool need_labels, RankGro
   return true;
 }
 
-bool ScanRecords(const DatasetCacheReader& cache, bool need_labels, int64_t first, int64_t last,
+bool ScanRecords(const io::DatasetCacheReader& cache, bool need_labels, int64_t first, int64_t last,
                  CacheScan* scan, std::string* error) {
   *scan = CacheScan();
   if (!cache.ContentDigest(&scan->content_digest, error)) return false;
@@ -79,7 +80,7 @@ bool ScanRecords(const DatasetCacheReader& cache, bool need_labels, int64_t firs
   for (int64_t record = first; record < last; ++record) {
     const int64_t one[1] = {record};
     if (!batch.Read(cache, one, need_labels, error)) return false;
-    const SceneTensors& scene = batch.scene(0);
+    const io::SceneTensors& scene = batch.scene(0);
     if (const char* tensor = NonFiniteTensor(scene)) {
       *error = cache.path() + ": record " + std::to_string(record) + " ('" + scene.name +
                "'): non-finite value in its " + tensor + " tensor";

@@ -34,15 +34,15 @@ struct CacheScan {
 };
 
 // False with "<cache>: record <i>: <problem>" at the first bad record.
-bool ScanCache(const DatasetCacheReader& cache, bool need_labels, CacheScan* scan,
+bool ScanCache(const io::DatasetCacheReader& cache, bool need_labels, CacheScan* scan,
                std::string* error);
 // ScanCache of records [first, last) only.
-bool ScanRecords(const DatasetCacheReader& cache, bool need_labels, int64_t first, int64_t last,
+bool ScanRecords(const io::DatasetCacheReader& cache, bool need_labels, int64_t first, int64_t last,
                  CacheScan* scan, std::string* error);
 // ScanCache of the job: each rank reads only its RankRange of the records
 // (batch_split.h) and the counts are summed; a bad record on any rank
 // fails every rank with that rank's message.
-bool ScanCacheOnRanks(const DatasetCacheReader& cache, bool need_labels, RankGroup& ranks,
+bool ScanCacheOnRanks(const io::DatasetCacheReader& cache, bool need_labels, RankGroup& ranks,
                       CacheScan* scan, std::string* error);
 
 }  // namespace ssli::solver

@@ -15,20 +15,20 @@ constexpr char kMagic[8] = {'S', 'S', 'L', 'I', 'C', 'K', 'P', 'T'};
 constexpr size_t kHeaderBytes = 8 + 4 + 8 + 4;
 
 template <typename T>
-void PutArray(const std::vector<T>& v, ByteWriter* w) {
+void PutArray(const std::vector<T>& v, io::ByteWriter* w) {
   w->PutU64(v.size());
   w->PutBytes(v.data(), v.size() * sizeof(T));
 }
 
 template <typename T>
-bool GetArray(ByteReader* r, std::vector<T>* v) {
+bool GetArray(io::ByteReader* r, std::vector<T>* v) {
   uint64_t n;
   if (!r->GetU64(&n) || n > r->remaining() / sizeof(T)) return false;
   v->resize(n);
   return r->GetBytes(v->data(), n * sizeof(T));
 }
 
-void EncodePayload(const Checkpoint& c, ByteWriter* w) {
+void EncodePayload(const Checkpoint& c, io::ByteWriter* w) {
   const AdamState& s = c.state;
   w->PutString(c.architecture);
   w->PutString(c.options_json);
@@ -49,7 +49,7 @@ void EncodePayload(const Checkpoint& c, ByteWriter* w) {
   w->PutPod<int64_t>(s.epoch_accepted);
 }
 
-bool DecodePayload(ByteReader* r, Checkpoint* c) {
+bool DecodePayload(io::ByteReader* r, Checkpoint* c) {
   AdamState& s = c->state;
   uint8_t initialized;
   int32_t epoch, consecutive;
@@ -71,22 +71,22 @@ bool DecodePayload(ByteReader* r, Checkpoint* c) {
 }  // namespace
 
 bool WriteCheckpoint(const std::string& path, const Checkpoint& checkpoint, std::string* error) {
-  ByteWriter payload;
+  io::ByteWriter payload;
   EncodePayload(checkpoint, &payload);
-  ByteWriter file;
+  io::ByteWriter file;
   file.PutBytes(kMagic, sizeof(kMagic));
   file.PutU32(kCheckpointVersion);
   file.PutU64(payload.bytes().size());
-  file.PutU32(Crc32(payload.bytes()));
+  file.PutU32(io::Crc32(payload.bytes()));
   file.PutBytes(payload.bytes().data(), payload.bytes().size());
-  RemoveStaleTemporaryFiles(path);  // a checkpoint's temporary is as big as the model
-  return WriteFileAtomically(path, file.bytes(), error);
+  io::RemoveStaleTemporaryFiles(path);  // a checkpoint's temporary is as big as the model
+  return io::WriteFileAtomically(path, file.bytes(), error);
 }
 
 bool ReadCheckpoint(const std::string& path, const std::string& expected_architecture,
                     Checkpoint* checkpoint, std::string* error) {
   std::string bytes;
-  if (!ReadFileToString(path, &bytes, error)) return false;
+  if (!io::ReadFileToString(path, &bytes, error)) return false;
   return ParseCheckpoint(bytes, path, expected_architecture, checkpoint, error);
 }
 
@@ -103,7 +103,7 @@ bool ParseCheckpoint(std::string_view bytes, const std::string& path,
   if (bytes.size() < kHeaderBytes) {
     return fail("truncated checkpoint header (" + std::to_string(bytes.size()) + " bytes)");
   }
-  ByteReader header(bytes.substr(sizeof(kMagic)));
+  io::ByteReader header(bytes.substr(sizeof(kMagic)));
   uint32_t version, crc;
   uint64_t size;
   header.GetU32(&version);
@@ -121,14 +121,15 @@ bool ParseCheckpoint(std::string_view bytes, const std::string& path,
                 std::to_string(bytes.size() - kHeaderBytes));
   }
   const std::string_view payload = bytes.substr(kHeaderBytes);
-  if (Crc32(payload) != crc) return fail("checkpoint checksum mismatch (corrupted file)");
-  ByteReader reader(payload);
+  if (io::Crc32(payload) != crc) return fail("checkpoint checksum mismatch (corrupted file)");
+  io::ByteReader reader(payload);
   if (!DecodePayload(&reader, checkpoint) || !reader.AtEnd()) {
     return fail("malformed checkpoint payload");
   }
   if (!expected_architecture.empty() && checkpoint->architecture != expected_architecture) {
-    return fail("checkpoint is for architecture " + QuotedExcerpt(checkpoint->architecture, 400) +
-                ", not this model's " + QuotedExcerpt(expected_architecture, 400));
+    return fail("checkpoint is for architecture " +
+                io::QuotedExcerpt(checkpoint->architecture, 400) + ", not this model's " +
+                io::QuotedExcerpt(expected_architecture, 400));
   }
   const size_t n = checkpoint->parameters.size();
   const AdamState& s = checkpoint->state;

@@ -7,13 +7,13 @@
 namespace ssli::solver {
 
 void LabeledBatch::Clear() {
-  batch_ = SceneBatch();
+  batch_ = io::SceneBatch();
   records_.clear();
   pairs_.clear();
   pair_labels_.clear();
 }
 
-bool LabeledBatch::Read(const DatasetCacheReader& cache, std::span<const int64_t> indices,
+bool LabeledBatch::Read(const io::DatasetCacheReader& cache, std::span<const int64_t> indices,
                         bool with_pairs, std::string* error) {
   Clear();
   // Resizing keeps the scenes' buffers for the next batch; the batch points
@@ -29,31 +29,31 @@ bool LabeledBatch::Read(const DatasetCacheReader& cache, std::span<const int64_t
     }
   }
   records_.assign(indices.begin(), indices.end());
-  std::vector<const SceneTensors*> tensors;
+  std::vector<const io::SceneTensors*> tensors;
   tensors.reserve(scenes_.size());
-  for (const CachedScene& s : scenes_) tensors.push_back(&s.tensors);
-  batch_ = CollateScenes(tensors);
+  for (const io::CachedScene& s : scenes_) tensors.push_back(&s.tensors);
+  batch_ = io::CollateScenes(tensors);
   if (!with_pairs) return true;
 
   for (size_t s = 0; s < scenes_.size(); ++s) {
-    const SceneTensors& tensors = scenes_[s].tensors;
+    const io::SceneTensors& tensors = scenes_[s].tensors;
     const std::string where =
         cache.path() + ": scene " + std::to_string(records_[s]) + ": '" + tensors.name + "'";
-    const auto it = scenes_[s].sections.find(kSectionInteractionLabels);
+    const auto it = scenes_[s].sections.find(io::kSectionInteractionLabels);
     if (it == scenes_[s].sections.end()) {
       *error = where + " has no interaction labels (make the cache with `ssli label`)";
       Clear();
       return false;
     }
-    InteractionSection section;
+    interact::InteractionSection section;
     std::string decode_error;
-    if (!DecodeInteractionSection(it->second, &section, &decode_error)) {
+    if (!interact::DecodeInteractionSection(it->second, &section, &decode_error)) {
       *error = where + ": " + decode_error;
       Clear();
       return false;
     }
     const int target = batch_.actor_offset[s];
-    for (const InteractionPair& pair : section.pairs) {
+    for (const interact::InteractionPair& pair : section.pairs) {
       if (!pair.kept) continue;
       if (pair.actor <= 0 || pair.actor >= tensors.num_actors()) {
         *error = where + ": interacting actor row " + std::to_string(pair.actor) + " outside its " +
@@ -69,7 +69,7 @@ bool LabeledBatch::Read(const DatasetCacheReader& cache, std::span<const int64_t
 }
 
 losses::FutureTruth LabeledBatch::Truth() const {
-  return losses::FutureTruth(batch_.num_actors(), kFutureSteps, batch_.future.data(),
+  return losses::FutureTruth(batch_.num_actors(), io::kFutureSteps, batch_.future.data(),
                              batch_.future_valid.data());
 }
 

@@ -38,12 +38,12 @@ class LabeledBatch {
   // labels. False with "<cache>: record <i>: <problem>" for a record that
   // cannot be read (checksum, decoding) or "<cache>: scene <i>: '<name>'
   // ..." for missing or malformed labels; the batch is then empty.
-  bool Read(const DatasetCacheReader& cache, std::span<const int64_t> indices, bool with_pairs,
+  bool Read(const io::DatasetCacheReader& cache, std::span<const int64_t> indices, bool with_pairs,
             std::string* error);
 
-  const SceneBatch& batch() const { return batch_; }
+  const io::SceneBatch& batch() const { return batch_; }
   int num_scenes() const { return batch_.num_scenes(); }
-  const SceneTensors& scene(int s) const { return scenes_[s].tensors; }
+  const io::SceneTensors& scene(int s) const { return scenes_[s].tensors; }
   // The cache record of scene s.
   int64_t record(int s) const { return records_[s]; }
   // Row of scene s's target (its actor row 0) in the batch.
@@ -53,7 +53,7 @@ class LabeledBatch {
   // the section's order; empty unless read with_pairs.
   const std::vector<nets::ActorPair>& pairs() const { return pairs_; }
   // The labels of pairs()[p] (masked labels have valid = false).
-  const std::vector<PretextLabels>& pair_labels() const { return pair_labels_; }
+  const std::vector<interact::PretextLabels>& pair_labels() const { return pair_labels_; }
 
   // The batch's ground-truth futures (SceneBatch::future, future_valid).
   losses::FutureTruth Truth() const;
@@ -61,11 +61,11 @@ class LabeledBatch {
  private:
   void Clear();
 
-  std::vector<CachedScene> scenes_;  // capacity kept across Read() calls
+  std::vector<io::CachedScene> scenes_;  // capacity kept across Read() calls
   std::vector<int64_t> records_;
-  SceneBatch batch_;
+  io::SceneBatch batch_;
   std::vector<nets::ActorPair> pairs_;
-  std::vector<PretextLabels> pair_labels_;
+  std::vector<interact::PretextLabels> pair_labels_;
 };
 
 }  // namespace ssli::solver

@@ -35,7 +35,7 @@ Var<float> SumOf(const std::vector<Var<float>>& parts) {
 
 }  // namespace
 
-NetObjective::NetObjective(const nets::SsliNet* net, const DatasetCacheReader* cache,
+NetObjective::NetObjective(const nets::SsliNet* net, const io::DatasetCacheReader* cache,
                            const NetObjectiveOptions& options)
     : net_(net), cache_(cache), options_(options), params_(net->layout()) {
   CHECK(net_ != nullptr && cache_ != nullptr);
@@ -46,7 +46,7 @@ NetObjective::NetObjective(const nets::SsliNet* net, const DatasetCacheReader* c
     term_names_.push_back(names[t]);
     term_tasks_.push_back(-1);
   }
-  for (const PretextTaskInfo& info : kPretextTasks) {
+  for (const interact::PretextTaskInfo& info : interact::kPretextTasks) {
     const int task = static_cast<int>(info.task);
     if (!options_.weights.enabled[task]) continue;
     CHECK(net_->config().pretext[task])
@@ -59,7 +59,8 @@ NetObjective::NetObjective(const nets::SsliNet* net, const DatasetCacheReader* c
   num_loss_terms_ = static_cast<int>(term_names_.size());
   if (net_->has_task_weights()) {
     for (int t = kNumMainLossTerms; t < num_loss_terms_; ++t) {
-      term_names_.push_back(std::string("weight_") + kPretextTasks[term_tasks_[t]].short_name);
+      term_names_.push_back(std::string("weight_") +
+                            interact::kPretextTasks[term_tasks_[t]].short_name);
     }
   }
   blocks_ = NetParameterBlocks(*net_);
@@ -149,7 +150,7 @@ bool NetObjective::EvaluateTerms(std::span<const int64_t> samples, const float* 
       evaluation->terms.push_back(net_->TaskWeight(params_, term.task));
     }
   } else {
-    std::array<double, kNumPretextTasks> pretext_values = {};
+    std::array<double, interact::kNumPretextTasks> pretext_values = {};
     for (const nets::PretextTerm<float>& term : pretext_terms) {
       pretext_values[term.task] = term.loss.value()[0];
     }

@@ -87,7 +87,7 @@ class NetObjective final : public TrainingObjective {
   // `net` and `cache` are not owned and must outlive the objective. CHECKs
   // options.weights.IsValid() and that every enabled task has a head
   // (programmer errors: the trainer validates user input first).
-  NetObjective(const nets::SsliNet* net, const DatasetCacheReader* cache,
+  NetObjective(const nets::SsliNet* net, const io::DatasetCacheReader* cache,
                const NetObjectiveOptions& options);
 
   int64_t NumParameters() const override { return net_->layout().size(); }
@@ -129,7 +129,7 @@ class NetObjective final : public TrainingObjective {
                        float* gradient);
 
   const nets::SsliNet* net_;
-  const DatasetCacheReader* cache_;
+  const io::DatasetCacheReader* cache_;
   NetObjectiveOptions options_;
   bool any_pretext_ = false;
   int num_loss_terms_ = 0;       // TermNames() before the "weight_*" entries

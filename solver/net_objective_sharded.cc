@@ -81,7 +81,7 @@ bool NetObjective::EvaluateSharded(std::span<const int64_t> samples, const float
   // Forward, in parallel over the active shards.
   start = Clock::now();
   std::copy(parameters, parameters + NumParameters(), params_.values());
-  std::vector<const SceneBatch*> batches;
+  std::vector<const io::SceneBatch*> batches;
   std::vector<const std::vector<nets::ActorPair>*> pairs;
   for (int l : active) {
     batches.push_back(&shard_batches_[l]->batch());
@@ -159,7 +159,7 @@ bool NetObjective::EvaluateSharded(std::span<const int64_t> samples, const float
   }
   // Reported terms and total, as in the single-tape pass.
   evaluation->terms = {values[0], values[1]};
-  std::array<double, kNumPretextTasks> pretext_values = {};
+  std::array<double, interact::kNumPretextTasks> pretext_values = {};
   double pretext_total = 0;
   std::vector<double> task_weights(num_terms, 1.0);
   for (int t = kNumMainLossTerms; t < num_terms; ++t) {

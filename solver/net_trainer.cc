@@ -76,7 +76,7 @@ class DataErrorCallback final : public IterationCallback {
 // steps) due.
 class ValidationCallback final : public IterationCallback {
  public:
-  ValidationCallback(const nets::SsliNet* net, const DatasetCacheReader* cache,
+  ValidationCallback(const nets::SsliNet* net, const io::DatasetCacheReader* cache,
                      const ValidationScorer* scorer, int every_epochs, int64_t every_iterations,
                      int batch_size, RankGroup* ranks)
       : ranks_(ranks),
@@ -147,7 +147,7 @@ class ValidationCallback final : public IterationCallback {
  private:
   RankGroup* ranks_;
   const nets::SsliNet* net_;
-  const DatasetCacheReader* cache_;
+  const io::DatasetCacheReader* cache_;
   const ValidationScorer* scorer_;
   int every_;
   int64_t every_iterations_;
@@ -203,7 +203,7 @@ class ProgressCallback final : public IterationCallback {
   static const char* ShortName(const std::string& term) {
     if (term == "trajectory_regression") return "reg";
     if (term == "mode_confidence") return "cls";
-    for (const PretextTaskInfo& task : kPretextTasks) {
+    for (const interact::PretextTaskInfo& task : interact::kPretextTasks) {
       if (term == task.cost_name) return task.short_name;
     }
     return term.c_str();
@@ -211,7 +211,7 @@ class ProgressCallback final : public IterationCallback {
 
   const ValidationCallback* validation_;
   bool enabled_;
-  ProgressLine line_;
+  io::ProgressLine line_;
   int64_t done_ = 0;
   int64_t scenes_ = 0;
   double seconds_ = 0;
@@ -327,7 +327,7 @@ bool PrepareFreshRunDirectory(const std::string& run_dir, bool overwrite,
   std::vector<std::string> others;
   for (fs::directory_iterator it(run_dir, ec), end; !ec && it != end; it.increment(ec)) {
     const std::string name = it->path().filename().string();
-    if (name != OutputLock::kDirectoryLockName &&
+    if (name != io::OutputLock::kDirectoryLockName &&
         std::find(caller_files.begin(), caller_files.end(), name) == caller_files.end()) {
       others.push_back(name);
     }
@@ -384,7 +384,7 @@ bool WriteRunSummary(const std::string& path, const NetTrainingResult& result,
         "restarted: a resumed LBFGS run starts a fresh Ceres solve from the "
         "checkpoint's parameters (the curvature pairs are not checkpointed)";
   }
-  return WriteFileAtomically(path, j.dump(2) + "\n", error);
+  return io::WriteFileAtomically(path, j.dump(2) + "\n", error);
 }
 
 // The run directory's state against --resume: `resumed` is last.ckpt when
@@ -432,10 +432,10 @@ double ScenesPerSecond(const TrainingSummary& s) {
 // Takes RUN_DIR's lock and removes the temporaries of runs killed mid-write
 // (io/output_files.h): they would survive a resume and make a fresh run's
 // directory look non-empty.
-bool LockAndRemoveStaleTemporaries(const std::string& run_dir, OutputLock* lock,
+bool LockAndRemoveStaleTemporaries(const std::string& run_dir, io::OutputLock* lock,
                                    std::string* error) {
-  if (!lock->Acquire(run_dir, OutputKind::kDirectory, error)) return false;
-  for (const char* name : kRunFiles) RemoveStaleTemporaryFiles(run_dir + "/" + name);
+  if (!lock->Acquire(run_dir, io::OutputKind::kDirectory, error)) return false;
+  for (const char* name : kRunFiles) io::RemoveStaleTemporaryFiles(run_dir + "/" + name);
   return true;
 }
 
@@ -453,9 +453,9 @@ bool NetTrainingOptions::IsValid(std::string* error) const {
   }
   if (!net.IsValid(error)) return false;
   if (!weights.IsValid(error)) return false;
-  for (int t = 0; t < kNumPretextTasks; ++t) {
+  for (int t = 0; t < interact::kNumPretextTasks; ++t) {
     if (weights.enabled[t] && !net.pretext[t]) {
-      return fail(std::string("pretext task ") + kPretextTasks[t].short_name +
+      return fail(std::string("pretext task ") + interact::kPretextTasks[t].short_name +
                   " is trained but the network has no head for it");
     }
   }
@@ -492,8 +492,8 @@ std::string NetTrainingOptionsToJson(const NetTrainingOptions& o, const CacheSca
   j["solver"] = TrainingSolverName(o.solver);
   j["net"] = Json::parse(NetConfigToJson(o.net));
   Json enabled, lambda;
-  for (int t = 0; t < kNumPretextTasks; ++t) {
-    const char* name = kPretextTasks[t].short_name;
+  for (int t = 0; t < interact::kNumPretextTasks; ++t) {
+    const char* name = interact::kPretextTasks[t].short_name;
     enabled[name] = o.weights.enabled[t];
     lambda[name] = o.weights.lambda[t];
   }
@@ -554,7 +554,7 @@ bool TrainNetwork(const NetTrainingOptions& o, NetTrainingResult* result, std::s
 
   // Everything is checked before RUN_DIR is touched.
   const bool need_labels = AnyEnabled(o.weights);
-  DatasetCacheReader train;
+  io::DatasetCacheReader train;
   if (!ranks.ExchangeStatus(train.Open(o.train_cache, error), error) ||
       !ScanCacheOnRanks(train, need_labels, ranks, &result->train, error)) {
     return false;
@@ -572,7 +572,7 @@ bool TrainNetwork(const NetTrainingOptions& o, NetTrainingResult* result, std::s
       << o.train_cache << ": no interactive scene (k_T >= 1, SPEC §2) among "
       << result->train.scenes << ": the pretext tasks have no pair to learn from and add "
       << "nothing to the loss";
-  DatasetCacheReader val;
+  io::DatasetCacheReader val;
   const bool has_val = !o.val_cache.empty();
   if (has_val) {
     if (!ranks.ExchangeStatus(val.Open(o.val_cache, error), error) ||
@@ -601,7 +601,7 @@ bool TrainNetwork(const NetTrainingOptions& o, NetTrainingResult* result, std::s
   if (already_complete) {
     // Nothing to train, but a run killed while rewriting a file after its
     // last step (the final report, a last.ckpt rewrite) left a temporary.
-    OutputLock lock;
+    io::OutputLock lock;
     bool cleaned = true;
     if (root) cleaned = LockAndRemoveStaleTemporaries(o.run_dir, &lock, error);
     if (!ranks.ExchangeStatus(cleaned, error)) return false;
@@ -617,7 +617,7 @@ bool TrainNetwork(const NetTrainingOptions& o, NetTrainingResult* result, std::s
   if (!ranks.ExchangeStatus(created, error)) return false;
   // From here on rank 0 owns RUN_DIR; a rival fails here, before writing
   // anything.
-  OutputLock lock;
+  io::OutputLock lock;
   bool prepared = true;
   if (root) {
     prepared = LockAndRemoveStaleTemporaries(o.run_dir, &lock, error);
@@ -654,8 +654,8 @@ bool TrainNetwork(const NetTrainingOptions& o, NetTrainingResult* result, std::s
   TrainLogWriter log;
   const bool opened =
       !root || (log.Open(o.run_dir + "/train_log.jsonl", o.resume ? first_step : -1, error) &&
-                WriteFileAtomically(o.run_dir + "/options.json",
-                                    Json::parse(options_json).dump(2) + "\n", error));
+                io::WriteFileAtomically(o.run_dir + "/options.json",
+                                        Json::parse(options_json).dump(2) + "\n", error));
   if (!ranks.ExchangeStatus(opened, error)) return false;
 
   DataErrorCallback data_errors(&objective);

@@ -4,21 +4,21 @@
 
 namespace ssli::solver {
 
-bool ParsePretextTasks(const std::string& spec, std::array<bool, kNumPretextTasks>* tasks,
+bool ParsePretextTasks(const std::string& spec, std::array<bool, interact::kNumPretextTasks>* tasks,
                        std::string* error) {
-  std::array<bool, kNumPretextTasks> parsed = {};
+  std::array<bool, interact::kNumPretextTasks> parsed = {};
   if (spec == "all") {
     parsed.fill(true);
   } else if (!spec.empty() && spec != "none") {
     std::stringstream in(spec);
     for (std::string item; std::getline(in, item, ',');) {
       int task = -1;
-      for (int t = 0; t < kNumPretextTasks; ++t) {
-        if (item == kPretextTasks[t].short_name) task = t;
+      for (int t = 0; t < interact::kNumPretextTasks; ++t) {
+        if (item == interact::kPretextTasks[t].short_name) task = t;
       }
       if (task < 0) {
         std::string names;
-        for (const PretextTaskInfo& info : kPretextTasks) {
+        for (const interact::PretextTaskInfo& info : interact::kPretextTasks) {
           names += std::string(names.empty() ? "" : ", ") + info.short_name;
         }
         *error = "pretext '" + spec + "': unknown task '" + item +
@@ -53,9 +53,10 @@ bool MakeNetVariant(const std::string& variant, const std::string& pretext,
     *error = "variant '" + variant + "': must be baseline or no_a2a";
     return false;
   }
-  std::array<bool, kNumPretextTasks> tasks;
+  std::array<bool, interact::kNumPretextTasks> tasks;
   if (!ParsePretextTasks(pretext, &tasks, error)) return false;
-  if (weighting != nets::TaskWeighting::kFixed && tasks == std::array<bool, kNumPretextTasks>{}) {
+  if (weighting != nets::TaskWeighting::kFixed &&
+      tasks == std::array<bool, interact::kNumPretextTasks>{}) {
     *error = "task weighting '" + task_weighting +
              "' learns the pretext tasks' weights: it needs "
              "--pretext with at least one task (pretext is '" +

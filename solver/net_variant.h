@@ -22,7 +22,7 @@ namespace ssli::solver {
 // "none" (or empty), "all", or a comma list of the tasks' short names
 // (rg / cd / dm / ti, interact/pretext_tasks.h; no repeats) into per-task
 // flags in PretextTask order. False with a message.
-bool ParsePretextTasks(const std::string& spec, std::array<bool, kNumPretextTasks>* tasks,
+bool ParsePretextTasks(const std::string& spec, std::array<bool, interact::kNumPretextTasks>* tasks,
                        std::string* error);
 
 // Sets config->use_a2a from `variant` (baseline: A2A; no_a2a: without) and

@@ -16,14 +16,14 @@ namespace {
 
 // The forecasts of the batch's scenes from the network outputs; scene s
 // gets record number records[s].
-bool BatchForecasts(const SceneBatch& batch, std::span<const int64_t> records,
+bool BatchForecasts(const io::SceneBatch& batch, std::span<const int64_t> records,
                     const nets::NetOutputs<float>& out, int num_modes, const PredictionSink& sink,
                     std::string* error) {
-  const int steps = kFutureSteps;
+  const int steps = io::kFutureSteps;
   CHECK_EQ(out.reg.cols(), num_modes * steps * 2);
   for (int s = 0; s < batch.num_scenes(); ++s) {
-    const SceneTensors& tensors = *batch.scenes[s];
-    const TargetFrame& frame = tensors.frame;
+    const io::SceneTensors& tensors = *batch.scenes[s];
+    const io::TargetFrame& frame = tensors.frame;
     ScenePrediction scene;
     scene.name = tensors.name;
     scene.city = tensors.city;
@@ -114,14 +114,14 @@ bool LoadTrainedNet(const std::string& checkpoint_path, TrainedNet* trained, std
 }
 
 bool PredictScenes(const nets::SsliNet& net, const nets::Parameters<float>& parameters,
-                   const DatasetCacheReader& cache, const PredictOptions& options,
+                   const io::DatasetCacheReader& cache, const PredictOptions& options,
                    const PredictionSink& sink, std::string* error) {
   PredictWorkspace workspace;
   return PredictScenes(net, parameters, cache, options, sink, &workspace, error);
 }
 
 bool PredictScenes(const nets::SsliNet& net, const nets::Parameters<float>& parameters,
-                   const DatasetCacheReader& cache, const PredictOptions& options,
+                   const io::DatasetCacheReader& cache, const PredictOptions& options,
                    const PredictionSink& sink, PredictWorkspace* workspace, std::string* error) {
   if (!options.IsValid(error)) return false;
   std::vector<int64_t> records = options.records;
@@ -157,7 +157,7 @@ bool PredictScenes(const nets::SsliNet& net, const nets::Parameters<float>& para
 }
 
 bool PredictTensors(const nets::SsliNet& net, const nets::Parameters<float>& parameters,
-                    const std::vector<const SceneTensors*>& scenes, int batch_size,
+                    const std::vector<const io::SceneTensors*>& scenes, int batch_size,
                     const PredictionSink& sink, PredictWorkspace* workspace, std::string* error) {
   if (batch_size < 1) {
     *error = "batch_size = " + std::to_string(batch_size) + ": must be >= 1";
@@ -177,8 +177,8 @@ bool PredictTensors(const nets::SsliNet& net, const nets::Parameters<float>& par
   for (size_t i = 0; i < scenes.size(); ++i) records[i] = static_cast<int64_t>(i);
   for (size_t first = 0; first < scenes.size(); first += batch_size) {
     const size_t count = std::min<size_t>(batch_size, scenes.size() - first);
-    const SceneBatch batch = CollateScenes(
-        std::vector<const SceneTensors*>(scenes.begin() + first, scenes.begin() + first + count));
+    const io::SceneBatch batch = io::CollateScenes(std::vector<const io::SceneTensors*>(
+        scenes.begin() + first, scenes.begin() + first + count));
     tape.Reset();
     const nets::NetOutputs<float> out = net.Forward(parameters, batch, {}, &tape);
     if (!BatchForecasts(batch, std::span<const int64_t>(records.data() + first, count), out,
@@ -189,7 +189,7 @@ bool PredictTensors(const nets::SsliNet& net, const nets::Parameters<float>& par
   return true;
 }
 
-bool PredictScenes(const TrainedNet& trained, const DatasetCacheReader& cache,
+bool PredictScenes(const TrainedNet& trained, const io::DatasetCacheReader& cache,
                    const PredictOptions& options, std::vector<ScenePrediction>* predictions,
                    std::string* error) {
   CHECK(trained.net != nullptr && trained.parameters != nullptr);

@@ -39,17 +39,17 @@ namespace ssli::solver {
 
 // Positions at future steps 1..30 (index k - 1 holds future step k), city
 // coordinates, metres.
-using CityTrajectory = std::array<Eigen::Vector2d, kFutureSteps>;
+using CityTrajectory = std::array<Eigen::Vector2d, io::kFutureSteps>;
 
 struct PredictedActor {
   std::string track_id;
-  ObjectType object_type = ObjectType::kOthers;
-  AgentClass agent_class = AgentClass::kUnknown;
+  io::ObjectType object_type = io::ObjectType::kOthers;
+  io::AgentClass agent_class = io::AgentClass::kUnknown;
   Eigen::Vector2d current_xy = Eigen::Vector2d::Zero();  // step 19, city
   std::vector<CityTrajectory> modes;                     // K, branch order
   std::vector<double> probabilities;                     // K, softmax of cls, sum 1
   CityTrajectory truth;                                  // ground truth (city) where valid
-  std::array<bool, kFutureSteps> truth_valid{};
+  std::array<bool, io::kFutureSteps> truth_valid{};
 };
 
 struct ScenePrediction {
@@ -101,11 +101,11 @@ struct PredictWorkspace {
 // record, or a sink failure (non-finite outputs are passed on, flagged by
 // ScenePrediction::finite).
 bool PredictScenes(const nets::SsliNet& net, const nets::Parameters<float>& parameters,
-                   const DatasetCacheReader& cache, const PredictOptions& options,
+                   const io::DatasetCacheReader& cache, const PredictOptions& options,
                    const PredictionSink& sink, std::string* error);
 // The same in `workspace`'s memory (for a caller predicting chunk after chunk).
 bool PredictScenes(const nets::SsliNet& net, const nets::Parameters<float>& parameters,
-                   const DatasetCacheReader& cache, const PredictOptions& options,
+                   const io::DatasetCacheReader& cache, const PredictOptions& options,
                    const PredictionSink& sink, PredictWorkspace* workspace, std::string* error);
 
 // The same for preprocessed scenes held in memory (io/preprocess.h) rather
@@ -115,11 +115,11 @@ bool PredictScenes(const nets::SsliNet& net, const nets::Parameters<float>& para
 // from the cache. False with a message for batch_size < 1 or a scene
 // without actors.
 bool PredictTensors(const nets::SsliNet& net, const nets::Parameters<float>& parameters,
-                    const std::vector<const SceneTensors*>& scenes, int batch_size,
+                    const std::vector<const io::SceneTensors*>& scenes, int batch_size,
                     const PredictionSink& sink, PredictWorkspace* workspace, std::string* error);
 
 // The same, collected into a vector (fine for validation-sized sets).
-bool PredictScenes(const TrainedNet& trained, const DatasetCacheReader& cache,
+bool PredictScenes(const TrainedNet& trained, const io::DatasetCacheReader& cache,
                    const PredictOptions& options, std::vector<ScenePrediction>* predictions,
                    std::string* error);
 

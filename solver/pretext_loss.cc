@@ -14,7 +14,7 @@ using nets::Var;
 // its target's best mode, with the task's label and mask.
 Var<float> PretextLoss(int task, const Var<float>& output,
                        const std::vector<nets::ActorPair>& pairs,
-                       const std::vector<PretextLabels>& labels,
+                       const std::vector<interact::PretextLabels>& labels,
                        const std::vector<losses::BestMode>& best, int num_modes, bool* any_scored,
                        int64_t* scored_targets) {
   auto scored_somewhere = [scored_targets](const auto& scored) {
@@ -25,8 +25,8 @@ Var<float> PretextLoss(int task, const Var<float>& output,
     if (scored_targets != nullptr) *scored_targets = static_cast<int64_t>(targets.size());
     return !targets.empty();
   };
-  const PretextTaskInfo& info = kPretextTasks[task];
-  if (info.label_kind == LabelKind::kRegression) {
+  const interact::PretextTaskInfo& info = interact::kPretextTasks[task];
+  if (info.label_kind == interact::LabelKind::kRegression) {
     const std::vector<losses::RangeGapPair> scored =
         losses::TaskPairs<losses::RangeGapPair>(info.task, pairs, labels, best);
     *any_scored = scored_somewhere(scored);

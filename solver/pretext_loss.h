@@ -23,7 +23,7 @@ namespace ssli::solver {
 // scored pair, the average's outer normaliser.
 nets::Var<float> PretextLoss(int task, const nets::Var<float>& output,
                              const std::vector<nets::ActorPair>& pairs,
-                             const std::vector<PretextLabels>& labels,
+                             const std::vector<interact::PretextLabels>& labels,
                              const std::vector<losses::BestMode>& best, int num_modes,
                              bool* any_scored, int64_t* scored_targets);
 

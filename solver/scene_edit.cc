@@ -4,7 +4,7 @@
 
 namespace ssli::solver {
 
-void CopyActorRow(const SceneTensors& from, int r, SceneTensors* to, int at,
+void CopyActorRow(const io::SceneTensors& from, int r, io::SceneTensors* to, int at,
                   const std::string& id_prefix) {
   to->track_id[at] = id_prefix + from.track_id[r];
   to->agent_class[at] = from.agent_class[r];
@@ -15,8 +15,8 @@ void CopyActorRow(const SceneTensors& from, int r, SceneTensors* to, int at,
   to->future_valid.row(at) = from.future_valid.row(r);
 }
 
-SceneTensors WithActorRows(const SceneTensors& scene, int num_actors) {
-  SceneTensors edited;
+io::SceneTensors WithActorRows(const io::SceneTensors& scene, int num_actors) {
+  io::SceneTensors edited;
   edited.name = scene.name;
   edited.city = scene.city;
   edited.frame = scene.frame;
@@ -31,12 +31,12 @@ SceneTensors WithActorRows(const SceneTensors& scene, int num_actors) {
   return edited;
 }
 
-SceneTensors WithoutActors(const SceneTensors& scene, const std::set<int>& rows) {
+io::SceneTensors WithoutActors(const io::SceneTensors& scene, const std::set<int>& rows) {
   std::vector<int> kept;
   for (int r = 0; r < scene.num_actors(); ++r)
     if (r == 0 || !rows.count(r)) kept.push_back(r);
   const int n = static_cast<int>(kept.size());
-  SceneTensors edited = WithActorRows(scene, n);
+  io::SceneTensors edited = WithActorRows(scene, n);
   for (int i = 0; i < n; ++i) CopyActorRow(scene, kept[i], &edited, i);
   return edited;
 }

@@ -18,15 +18,15 @@ namespace ssli::solver {
 
 // Copies actor row `r` of `from` into row `at` of `to` (whose actor
 // matrices the caller has sized to hold it); the track id gets `id_prefix`.
-void CopyActorRow(const SceneTensors& from, int r, SceneTensors* to, int at,
+void CopyActorRow(const io::SceneTensors& from, int r, io::SceneTensors* to, int at,
                   const std::string& id_prefix = "");
 
 // A scene with `scene`'s name, city, frame and lane graph and `num_actors`
 // actor rows to fill (CopyActorRow).
-SceneTensors WithActorRows(const SceneTensors& scene, int num_actors);
+io::SceneTensors WithActorRows(const io::SceneTensors& scene, int num_actors);
 
 // `scene` without the actor rows in `rows` (row 0, the target, is always
 // kept; rows out of range are ignored), the others in their order.
-SceneTensors WithoutActors(const SceneTensors& scene, const std::set<int>& rows);
+io::SceneTensors WithoutActors(const io::SceneTensors& scene, const std::set<int>& rows);
 
 }  // namespace ssli::solver

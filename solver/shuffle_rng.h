@@ -31,7 +31,7 @@ class ShuffleRng {
   const std::array<uint64_t, 4>& state() const { return bits_.state(); }
 
  private:
-  Xoshiro256 bits_;
+  io::Xoshiro256 bits_;
 };
 
 }  // namespace ssli::solver

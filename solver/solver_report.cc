@@ -16,7 +16,7 @@ std::string SolverReportText(const TrainingSummary* adam, const LbfgsSummary* lb
 
 bool WriteSolverReport(const std::string& path, const TrainingSummary* adam,
                        const LbfgsSummary* lbfgs, std::string* error) {
-  return WriteFileAtomically(path, SolverReportText(adam, lbfgs), error);
+  return io::WriteFileAtomically(path, SolverReportText(adam, lbfgs), error);
 }
 
 }  // namespace ssli::solver

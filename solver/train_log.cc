@@ -68,7 +68,7 @@ bool TrainLogWriter::Open(const std::string& path, int64_t keep_through_step, st
     std::string old;
     std::error_code exists_error;
     if (std::filesystem::exists(path, exists_error)) {
-      if (!ReadFileToString(path, &old, error)) return false;
+      if (!io::ReadFileToString(path, &old, error)) return false;
       std::istringstream lines(old);
       std::string line;
       int line_number = 0;
@@ -86,7 +86,7 @@ bool TrainLogWriter::Open(const std::string& path, int64_t keep_through_step, st
       }
     }
   }
-  if (!WriteFileAtomically(path, kept, error)) return false;
+  if (!io::WriteFileAtomically(path, kept, error)) return false;
   file_ = std::fopen(path.c_str(), "a");
   if (file_ == nullptr) {
     *error = path + ": cannot open for appending: " + std::strerror(errno);

@@ -2,7 +2,7 @@
 
 #include <map>
 
-namespace ssli::solver {
+namespace ssli::study {
 
 std::vector<PlotSeries> LearningCurves(const std::vector<nlohmann::ordered_json>& results) {
   std::vector<std::string> order;
@@ -45,4 +45,4 @@ std::string LearningCurveSvg(const std::vector<nlohmann::ordered_json>& results)
   return plot.ToSvg();
 }
 
-}  // namespace ssli::solver
+}  // namespace ssli::study

@@ -13,11 +13,11 @@
 
 #include "study/svg_plot.h"
 
-namespace ssli::solver {
+namespace ssli::study {
 
 // One series per variant, in first-appearance order.
 std::vector<PlotSeries> LearningCurves(const std::vector<nlohmann::ordered_json>& results);
 
 std::string LearningCurveSvg(const std::vector<nlohmann::ordered_json>& results);
 
-}  // namespace ssli::solver
+}  // namespace ssli::study

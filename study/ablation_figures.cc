@@ -24,7 +24,7 @@
 #include "solver/predict.h"
 #include "solver/scene_edit.h"
 
-namespace ssli {
+namespace ssli::study {
 namespace {
 
 using Json = nlohmann::json;
@@ -36,7 +36,7 @@ constexpr double kPixelsPerMetre = 5.0;
 bool TargetFde(const std::string& run, std::map<std::string, double>* fde, std::string* error) {
   const std::string path = run + "/eval_val/metrics.json";
   std::string text;
-  if (!ReadFileToString(path, &text, error)) return false;
+  if (!io::ReadFileToString(path, &text, error)) return false;
   Json j;
   try {
     j = Json::parse(text);
@@ -63,13 +63,13 @@ std::string Fixed(double v) {
 }
 
 // The modes of the target and its interacting agents.
-std::vector<PredictedMode> DrawnModes(const solver::ScenePrediction& p,
-                                      const std::set<std::string>& drawn) {
-  std::vector<PredictedMode> modes;
+std::vector<io::PredictedMode> DrawnModes(const solver::ScenePrediction& p,
+                                          const std::set<std::string>& drawn) {
+  std::vector<io::PredictedMode> modes;
   for (const solver::PredictedActor& a : p.actors) {
     if (!drawn.count(a.track_id)) continue;
     for (size_t k = 0; k < a.modes.size(); ++k) {
-      PredictedMode m;
+      io::PredictedMode m;
       m.track_id = a.track_id;
       m.probability = a.probabilities[k];
       m.xy.assign(a.modes[k].begin(), a.modes[k].end());
@@ -81,24 +81,25 @@ std::vector<PredictedMode> DrawnModes(const solver::ScenePrediction& p,
 
 // The SPEC §7 target minFDE_6 of a prediction (NaN without ground truth).
 double TargetMinFde6(const solver::PredictedActor& target) {
-  AgentForecast f;
+  metrics::AgentForecast f;
   f.modes.assign(target.modes.begin(), target.modes.end());
   f.probabilities = target.probabilities;
   f.truth = target.truth;
   f.truth_valid = target.truth_valid;
-  const AgentDisplacement d = EvaluateAgentDisplacement(f, DisplacementOptions());
+  const metrics::AgentDisplacement d =
+      metrics::EvaluateAgentDisplacement(f, metrics::DisplacementOptions());
   return d.evaluated ? d.fde : std::nan("");
 }
 
 // The chosen records with their interacting agents removed (solver/scene_edit.h),
 // written to `path` in the order of `records`.
-bool WriteCutCache(const DatasetCacheReader& cache, const std::vector<int64_t>& records,
+bool WriteCutCache(const io::DatasetCacheReader& cache, const std::vector<int64_t>& records,
                    const std::map<int64_t, std::set<int>>& interacting_rows,
                    const std::string& path, std::string* error) {
-  DatasetCacheWriter writer;
+  io::DatasetCacheWriter writer;
   if (!writer.Open(path, "{\"context_edit\": \"interacting agents removed\"}", error)) return false;
   for (int64_t record : records) {
-    CachedScene scene, cut;
+    io::CachedScene scene, cut;
     if (!cache.Read(record, &scene, error)) return false;
     const auto it = interacting_rows.find(record);
     cut.tensors = solver::WithoutActors(
@@ -145,23 +146,24 @@ bool MakeQualitativeFigure(const QualitativeFigureOptions& o, std::string* svg,
     chosen.push_back(gains[gains.size() - 1 - i].second);
 
   // Records of the chosen scenes and their interacting agents.
-  DatasetCacheReader cache;
+  io::DatasetCacheReader cache;
   if (!cache.Open(o.val_cache, error)) return false;
   const std::set<std::string> wanted(chosen.begin(), chosen.end());
   std::map<std::string, int64_t> record_of;
   std::map<std::string, std::set<std::string>> drawn_tracks;
   std::map<int64_t, std::set<int>> interacting_rows;
   for (int i = 0; i < cache.size() && record_of.size() < wanted.size(); ++i) {
-    CachedScene cached;
+    io::CachedScene cached;
     if (!cache.Read(i, &cached, error)) return false;
     if (!wanted.count(cached.tensors.name)) continue;
     record_of[cached.tensors.name] = i;
     std::set<std::string>& drawn = drawn_tracks[cached.tensors.name];
     drawn.insert(cached.tensors.track_id[0]);
-    InteractionSection section;
-    auto it = cached.sections.find(kSectionInteractionLabels);
-    if (it != cached.sections.end() && DecodeInteractionSection(it->second, &section, error)) {
-      for (const InteractionPair& p : section.pairs) {
+    interact::InteractionSection section;
+    auto it = cached.sections.find(io::kSectionInteractionLabels);
+    if (it != cached.sections.end() &&
+        interact::DecodeInteractionSection(it->second, &section, error)) {
+      for (const interact::InteractionPair& p : section.pairs) {
         if (!p.kept) continue;
         drawn.insert(cached.tensors.track_id[p.actor]);
         interacting_rows[i].insert(p.actor);
@@ -198,7 +200,7 @@ bool MakeQualitativeFigure(const QualitativeFigureOptions& o, std::string* svg,
     all.records.clear();
     const bool ok = WriteCutCache(cache, predict.records, interacting_rows, cut_path, error) &&
                     solver::LoadTrainedNet(o.pretext_run + "/last.ckpt", &trained, error) && [&] {
-                      DatasetCacheReader cut;
+                      io::DatasetCacheReader cut;
                       return cut.Open(cut_path, error) &&
                              solver::PredictScenes(trained, cut, all, &cut_pred, error);
                     }();
@@ -207,7 +209,7 @@ bool MakeQualitativeFigure(const QualitativeFigureOptions& o, std::string* svg,
     if (!ok) return false;
   }
 
-  MapCatalog maps;
+  io::MapCatalog maps;
   if (!o.map.empty() && !maps.Open(o.map, error)) return false;
   constexpr int kColumns = 4;
   const std::string columns[kColumns][2] = {
@@ -221,16 +223,16 @@ bool MakeQualitativeFigure(const QualitativeFigureOptions& o, std::string* svg,
   const double row_height = panel + 40 + 16 + gap;
   std::ostringstream body;
   for (size_t r = 0; r < chosen.size(); ++r) {
-    Scene scene;
+    io::Scene scene;
     const std::string path = o.scene_dir + "/" + chosen[r] + ".csv";
-    if (!ReadArgoverseCsv(path, &scene, error)) return false;
-    const VectorMap* map = nullptr;
+    if (!io::ReadArgoverseCsv(path, &scene, error)) return false;
+    const io::VectorMap* map = nullptr;
     if (!o.map.empty() && !maps.ForCity(scene.city, &map, error)) return false;
     const bool worse = base_fde[chosen[r]] < pretext_fde[chosen[r]];
     const std::set<std::string>& drawn = drawn_tracks[chosen[r]];
     const std::string target_id = base_pred[r].actors[0].track_id;
     for (int column = 0; column < kColumns; ++column) {
-      SceneSvgOptions s;
+      io::SceneSvgOptions s;
       s.view_radius = kPanelRadius;
       s.pixels_per_metre = kPixelsPerMetre;
       s.highlight = drawn;
@@ -248,7 +250,7 @@ bool MakeQualitativeFigure(const QualitativeFigureOptions& o, std::string* svg,
         s.title = "target minFDE_6 " + (std::isnan(fde) ? std::string("n/a") : Fixed(fde) + " m");
       }
       if (column == 3) s.highlight_legend = "interacting (cut): red";
-      body << Placed(RenderSceneSvg(scene, map, s), column * (panel + gap),
+      body << Placed(io::RenderSceneSvg(scene, map, s), column * (panel + gap),
                      header + r * row_height);
     }
   }
@@ -265,8 +267,8 @@ bool MakeQualitativeFigure(const QualitativeFigureOptions& o, std::string* svg,
   for (int column = 0; column < kColumns; ++column) {
     const double x = column * (panel + gap) + 4;
     out << "<text x=\"" << x << "\" y=\"48\" font-size=\"14\" font-weight=\"bold\">"
-        << XmlEscaped(columns[column][0]) << "</text>\n<text x=\"" << x
-        << "\" y=\"66\" font-size=\"12\" fill=\"#333\">" << XmlEscaped(columns[column][1])
+        << io::XmlEscaped(columns[column][0]) << "</text>\n<text x=\"" << x
+        << "\" y=\"66\" font-size=\"12\" fill=\"#333\">" << io::XmlEscaped(columns[column][1])
         << "</text>\n";
   }
   out << body.str() << "</svg>\n";
@@ -274,4 +276,4 @@ bool MakeQualitativeFigure(const QualitativeFigureOptions& o, std::string* svg,
   return true;
 }
 
-}  // namespace ssli
+}  // namespace ssli::study

@@ -24,7 +24,7 @@
 
 #include <string>
 
-namespace ssli {
+namespace ssli::study {
 
 struct QualitativeFigureOptions {
   std::string baseline_run;  // run directories (last.ckpt, eval_val/metrics.json)
@@ -41,4 +41,4 @@ struct QualitativeFigureOptions {
 bool MakeQualitativeFigure(const QualitativeFigureOptions& options, std::string* svg,
                            std::string* error);
 
-}  // namespace ssli
+}  // namespace ssli::study

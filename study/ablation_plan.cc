@@ -11,7 +11,7 @@
 #include "solver/net_variant.h"
 #include "study/target_validation.h"
 
-namespace ssli::solver {
+namespace ssli::study {
 
 const std::vector<AblationVariant>& AllAblationVariants() {
   static const std::vector<AblationVariant> variants = {
@@ -116,17 +116,17 @@ std::vector<AblationRun> PlanRuns(const AblationOptions& options) {
 }
 
 bool MakeRunTrainingOptions(const AblationOptions& options, const AblationRun& run,
-                            NetTrainingOptions* training, int64_t train_scenes,
+                            solver::NetTrainingOptions* training, int64_t train_scenes,
                             std::string* error) {
-  NetTrainingOptions t;
+  solver::NetTrainingOptions t;
   t.train_cache = options.train_cache;
   t.val_cache = options.val_cache;
   t.validation = TargetValidationScorer();
   t.run_dir = run.run_dir;
-  if (!MakeNetVariant(run.variant.variant, run.variant.pretext, run.variant.task_weighting, &t.net,
-                      &t.weights, error) ||
-      (options.net_width != 128 && !SetNetWidth(options.net_width, &t.net, error)) ||
-      !SetA2aInit(options.a2a_init, &t.net, error)) {
+  if (!solver::MakeNetVariant(run.variant.variant, run.variant.pretext, run.variant.task_weighting,
+                              &t.net, &t.weights, error) ||
+      (options.net_width != 128 && !solver::SetNetWidth(options.net_width, &t.net, error)) ||
+      !solver::SetA2aInit(options.a2a_init, &t.net, error)) {
     return false;
   }
   t.adam.batch_size = options.batch_size;
@@ -137,7 +137,7 @@ bool MakeRunTrainingOptions(const AblationOptions& options, const AblationRun& r
       static_cast<int64_t>(std::llround(options.decay_fraction * options.budget_steps));
   t.adam.max_iterations = options.budget_steps;
   // Enough epochs for the budget; max_iterations ends the run.
-  const int64_t per_epoch = BatchesPerEpoch(t.adam, std::max<int64_t>(train_scenes, 1));
+  const int64_t per_epoch = solver::BatchesPerEpoch(t.adam, std::max<int64_t>(train_scenes, 1));
   t.adam.max_epochs = static_cast<int>((options.budget_steps + per_epoch - 1) / per_epoch);
   t.threads = 1;
   t.validate_every_epochs = 0;  // the learning curve is step-based; the end is always validated
@@ -150,4 +150,4 @@ bool MakeRunTrainingOptions(const AblationOptions& options, const AblationRun& r
   return training->IsValid(error);
 }
 
-}  // namespace ssli::solver
+}  // namespace ssli::study

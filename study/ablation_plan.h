@@ -30,7 +30,7 @@
 
 #include "solver/net_trainer.h"
 
-namespace ssli::solver {
+namespace ssli::study {
 
 struct AblationVariant {
   std::string name;                      // "dm"
@@ -88,6 +88,7 @@ std::vector<AblationRun> PlanRuns(const AblationOptions& options);
 // validation validation_points times (evenly spaced), one kernel thread, no
 // progress line. False with a message (an unknown weighting, say).
 bool MakeRunTrainingOptions(const AblationOptions& options, const AblationRun& run,
-                            NetTrainingOptions* training, int64_t train_scenes, std::string* error);
+                            solver::NetTrainingOptions* training, int64_t train_scenes,
+                            std::string* error);
 
-}  // namespace ssli::solver
+}  // namespace ssli::study

@@ -26,7 +26,7 @@
 
 extern char** environ;
 
-namespace ssli {
+namespace ssli::study {
 namespace {
 
 namespace fs = std::filesystem;
@@ -46,8 +46,7 @@ std::string Exact(double v) {
 
 }  // namespace
 
-std::vector<std::string> AblationWorkerArguments(const solver::AblationOptions& o,
-                                                 const std::string& key) {
+std::vector<std::string> AblationWorkerArguments(const AblationOptions& o, const std::string& key) {
   return {"ssli",
           "ablate",
           "--train=" + o.train_cache,
@@ -111,16 +110,16 @@ std::string LastLogLine(const std::string& path) {
   std::string line, last;
   while (std::getline(in, line))
     if (!line.empty()) last = line;
-  return EscapedExcerpt(last, 300);
+  return io::EscapedExcerpt(last, 300);
 }
 
 // plan.json: written by the first invocation, every resuming one must match it.
-bool CheckPlan(const solver::AblationOptions& options, std::string* error) {
+bool CheckPlan(const AblationOptions& options, std::string* error) {
   const std::string path = options.out_dir + "/plan.json";
   const std::string plan = options.PlanJson();
   if (fs::exists(path)) {
     std::string existing;
-    if (!ReadFileToString(path, &existing, error)) return false;
+    if (!io::ReadFileToString(path, &existing, error)) return false;
     if (existing != plan) {
       *error = path + ": this study was started with other options:\n" + existing + "now:\n" +
                plan + "(use another --out, or the same options)";
@@ -128,26 +127,25 @@ bool CheckPlan(const solver::AblationOptions& options, std::string* error) {
     }
     return true;
   }
-  return WriteFileAtomically(path, plan, error) &&
-         WriteFileAtomically(options.out_dir + "/.gitignore",
-                             "# checkpoints, logs and evaluations; results/ and the tables are "
-                             "the committed record\nruns/\n.lock\n",
-                             error);
+  return io::WriteFileAtomically(path, plan, error) &&
+         io::WriteFileAtomically(options.out_dir + "/.gitignore",
+                                 "# checkpoints, logs and evaluations; results/ and the tables are "
+                                 "the committed record\nruns/\n.lock\n",
+                                 error);
 }
 
 struct Worker {
-  solver::AblationRun run;
+  AblationRun run;
   pid_t pid = -1;
   int64_t first_step = 0;
 };
 
 // Runs the pending runs, `parallel` at a time; false if any failed.
-bool RunPending(const solver::AblationOptions& options,
-                const std::vector<solver::AblationRun>& pending, int parallel,
-                std::string* failures) {
+bool RunPending(const AblationOptions& options, const std::vector<AblationRun>& pending,
+                int parallel, std::string* failures) {
   long long total = 0;
   for (const auto& run : pending) total += options.budget_steps - LatestStep(run.run_dir);
-  ProgressLine progress("ablate", total, "steps", true, ::isatty(STDERR_FILENO) ? 1.0 : 60.0);
+  io::ProgressLine progress("ablate", total, "steps", true, ::isatty(STDERR_FILENO) ? 1.0 : 60.0);
   std::vector<Worker> active;
   size_t next = 0;
   long long finished_steps = 0;
@@ -207,11 +205,12 @@ bool RunPending(const solver::AblationOptions& options,
 }
 
 // The results files present, in plan order.
-std::vector<Json> LoadResults(const std::vector<solver::AblationRun>& runs, std::string* error) {
+std::vector<Json> LoadResults(const std::vector<AblationRun>& runs, std::string* error) {
   std::vector<Json> results;
   for (const auto& run : runs) {
     std::string text;
-    if (!fs::exists(run.result_path) || !ReadFileToString(run.result_path, &text, error)) continue;
+    if (!fs::exists(run.result_path) || !io::ReadFileToString(run.result_path, &text, error))
+      continue;
     try {
       results.push_back(Json::parse(text));
     } catch (const std::exception& e) {
@@ -222,7 +221,7 @@ std::vector<Json> LoadResults(const std::vector<solver::AblationRun>& runs, std:
 }
 
 // The pretext variant with the lowest mean curated minFDE_6 ("" if none).
-std::string BestPretextVariant(const solver::AblationTables& tables) {
+std::string BestPretextVariant(const AblationTables& tables) {
   std::string best;
   double best_value = 0;
   for (const auto& row : tables.table1["rows"]) {
@@ -234,30 +233,31 @@ std::string BestPretextVariant(const solver::AblationTables& tables) {
   return best;
 }
 
-bool WriteOutputs(const AblationStudyOptions& study, const std::vector<solver::AblationRun>& runs,
+bool WriteOutputs(const AblationStudyOptions& study, const std::vector<AblationRun>& runs,
                   std::string* error) {
-  const solver::AblationOptions& options = study.plan;
+  const AblationOptions& options = study.plan;
   const std::vector<Json> results = LoadResults(runs, error);
   if (results.empty()) {
     *error = options.out_dir + ": no finished run to tabulate";
     return false;
   }
-  const solver::AblationTables tables = solver::MakeAblationTables(results);
+  const AblationTables tables = MakeAblationTables(results);
   Json table1 = tables.table1;
   table1["control"] = tables.control;
   table1["plan"] = Json::parse(options.PlanJson());
   const std::string dir = options.out_dir;
-  if (!WriteFileAtomically(dir + "/table1.md", tables.table1_markdown, error) ||
-      !WriteFileAtomically(dir + "/table1.json", table1.dump(2) + "\n", error) ||
-      !WriteFileAtomically(dir + "/table2.md", tables.table2_markdown, error) ||
-      !WriteFileAtomically(dir + "/table2.json", tables.table2.dump(2) + "\n", error) ||
-      !WriteFileAtomically(dir + "/val_curve.svg", solver::LearningCurveSvg(results), error) ||
+  if (!io::WriteFileAtomically(dir + "/table1.md", tables.table1_markdown, error) ||
+      !io::WriteFileAtomically(dir + "/table1.json", table1.dump(2) + "\n", error) ||
+      !io::WriteFileAtomically(dir + "/table2.md", tables.table2_markdown, error) ||
+      !io::WriteFileAtomically(dir + "/table2.json", tables.table2.dump(2) + "\n", error) ||
+      !io::WriteFileAtomically(dir + "/val_curve.svg", LearningCurveSvg(results), error) ||
       (!tables.per_class_markdown.empty() &&
-       (!WriteFileAtomically(dir + "/per_class.md", tables.per_class_markdown, error) ||
-        !WriteFileAtomically(dir + "/per_class.json", tables.per_class.dump(2) + "\n", error))) ||
+       (!io::WriteFileAtomically(dir + "/per_class.md", tables.per_class_markdown, error) ||
+        !io::WriteFileAtomically(dir + "/per_class.json", tables.per_class.dump(2) + "\n",
+                                 error))) ||
       (!tables.paired_markdown.empty() &&
-       (!WriteFileAtomically(dir + "/paired.md", tables.paired_markdown, error) ||
-        !WriteFileAtomically(dir + "/paired.json", tables.paired.dump(2) + "\n", error)))) {
+       (!io::WriteFileAtomically(dir + "/paired.md", tables.paired_markdown, error) ||
+        !io::WriteFileAtomically(dir + "/paired.json", tables.paired.dump(2) + "\n", error)))) {
     return false;
   }
   std::cout << "\n" << tables.table1_markdown << "\n" << tables.table2_markdown << "\n";
@@ -287,8 +287,8 @@ bool WriteOutputs(const AblationStudyOptions& study, const std::vector<solver::A
   QualitativeFigureOptions figure;
   figure.baseline_run = dir + "/runs/baseline/seed1";
   figure.pretext_run = dir + "/runs/" + best + "/seed1";
-  solver::AblationVariant variant;
-  solver::FindAblationVariant(best, &variant);
+  AblationVariant variant;
+  FindAblationVariant(best, &variant);
   figure.pretext_label = variant.label;
   figure.val_cache = options.val_cache;
   figure.scene_dir = study.scene_dir;
@@ -296,7 +296,7 @@ bool WriteOutputs(const AblationStudyOptions& study, const std::vector<solver::A
   figure.scenes = study.figure_scenes;
   std::string svg;
   if (!MakeQualitativeFigure(figure, &svg, error) ||
-      !WriteFileAtomically(dir + "/qualitative.svg", svg, error)) {
+      !io::WriteFileAtomically(dir + "/qualitative.svg", svg, error)) {
     return false;
   }
   std::cout << "wrote " << dir << "/qualitative.svg (baseline vs " << best << ", seed 1)\n";
@@ -310,11 +310,11 @@ bool WriteAblationTables(const AblationStudyOptions& study, std::string* error) 
     *error = study.plan.out_dir + ": no study here (no plan.json)";
     return false;
   }
-  return CheckPlan(study.plan, error) && WriteOutputs(study, solver::PlanRuns(study.plan), error);
+  return CheckPlan(study.plan, error) && WriteOutputs(study, PlanRuns(study.plan), error);
 }
 
 bool RunAblationStudy(const AblationStudyOptions& study, std::string* error) {
-  const solver::AblationOptions& options = study.plan;
+  const AblationOptions& options = study.plan;
   std::error_code ec;
   fs::create_directories(options.out_dir + "/results", ec);
   if (ec) {
@@ -329,8 +329,8 @@ bool RunAblationStudy(const AblationStudyOptions& study, std::string* error) {
     *error = lock_path + ": another study is running in this directory";
     return false;
   }
-  const std::vector<solver::AblationRun> runs = solver::PlanRuns(options);
-  std::vector<solver::AblationRun> pending;
+  const std::vector<AblationRun> runs = PlanRuns(options);
+  std::vector<AblationRun> pending;
   for (const auto& run : runs)
     if (!fs::exists(run.result_path)) pending.push_back(run);
   std::cout << "ablation study " << options.out_dir << ": " << runs.size() << " runs ("
@@ -345,4 +345,4 @@ bool RunAblationStudy(const AblationStudyOptions& study, std::string* error) {
   return all_ran && written;
 }
 
-}  // namespace ssli
+}  // namespace ssli::study

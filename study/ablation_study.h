@@ -19,10 +19,10 @@
 
 #include "study/ablation_plan.h"
 
-namespace ssli {
+namespace ssli::study {
 
 struct AblationStudyOptions {
-  solver::AblationOptions plan;
+  AblationOptions plan;
   int parallel = 2;       // runs at the same time, one kernel thread each
   std::string scene_dir;  // validation CSV files, for the qualitative figure ("" = none)
   std::string map;        // their map file or directory
@@ -39,7 +39,7 @@ bool RunAblationStudy(const AblationStudyOptions& study, std::string* error);
 bool WriteAblationTables(const AblationStudyOptions& study, std::string* error);
 
 // The arguments of the child that runs `key` with these options.
-std::vector<std::string> AblationWorkerArguments(const solver::AblationOptions& options,
+std::vector<std::string> AblationWorkerArguments(const AblationOptions& options,
                                                  const std::string& key);
 
-}  // namespace ssli
+}  // namespace ssli::study

@@ -6,7 +6,7 @@
 #include <limits>
 #include <map>
 
-namespace ssli::solver {
+namespace ssli::study {
 namespace {
 
 using Json = nlohmann::ordered_json;
@@ -306,4 +306,4 @@ AblationTables MakeAblationTables(const std::vector<Json>& results) {
   return tables;
 }
 
-}  // namespace ssli::solver
+}  // namespace ssli::study

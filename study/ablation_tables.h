@@ -32,7 +32,7 @@
 
 #include <nlohmann/json.hpp>
 
-namespace ssli::solver {
+namespace ssli::study {
 
 // Mean and sample standard deviation (n - 1) of the finite values; NaN mean
 // without any, NaN deviation with fewer than two.
@@ -57,4 +57,4 @@ struct AblationTables {
 
 AblationTables MakeAblationTables(const std::vector<nlohmann::ordered_json>& results);
 
-}  // namespace ssli::solver
+}  // namespace ssli::study

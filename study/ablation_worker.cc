@@ -14,7 +14,7 @@
 #include "solver/predict.h"
 #include "study/eval_model.h"
 
-namespace ssli {
+namespace ssli::study {
 namespace {
 
 namespace fs = std::filesystem;
@@ -22,7 +22,7 @@ using Json = nlohmann::ordered_json;
 
 bool ReadJson(const std::string& path, Json* json, std::string* error) {
   std::string text;
-  if (!ReadFileToString(path, &text, error)) return false;
+  if (!io::ReadFileToString(path, &text, error)) return false;
   try {
     *json = Json::parse(text);
   } catch (const std::exception& e) {
@@ -34,14 +34,14 @@ bool ReadJson(const std::string& path, Json* json, std::string* error) {
 
 // Trains the run unless RUN/trained.json says it was; continues a stopped
 // run from its last.ckpt.
-bool Train(const solver::AblationOptions& options, const solver::AblationRun& run, Json* trained,
+bool Train(const AblationOptions& options, const AblationRun& run, Json* trained,
            std::string* error) {
   const std::string marker = run.run_dir + "/trained.json";
   if (fs::exists(marker)) return ReadJson(marker, trained, error);
-  DatasetCacheReader train;
+  io::DatasetCacheReader train;
   if (!train.Open(options.train_cache, error)) return false;
   solver::NetTrainingOptions training;
-  if (!solver::MakeRunTrainingOptions(options, run, &training, train.size(), error)) return false;
+  if (!MakeRunTrainingOptions(options, run, &training, train.size(), error)) return false;
   training.resume = fs::exists(run.run_dir + "/last.ckpt");
   // Killed before its first checkpoint, a run has nothing worth keeping.
   training.overwrite = !training.resume;
@@ -59,7 +59,7 @@ bool Train(const solver::AblationOptions& options, const solver::AblationRun& ru
   (*trained)["train_scenes"] = result.train.scenes;
   (*trained)["steps"] = options.budget_steps;
   (*trained)["run_summary"] = summary;
-  return WriteFileAtomically(marker, trained->dump(2) + "\n", error);
+  return io::WriteFileAtomically(marker, trained->dump(2) + "\n", error);
 }
 
 // Validation minFDE_6 at each validated step of the training log.
@@ -89,7 +89,7 @@ bool LearningCurve(const std::string& run_dir, Json* curve, std::string* error) 
 
 // Evaluates last.ckpt on `cache` into RUN/<name>/metrics.json and returns
 // that JSON without its per-scene values.
-bool Evaluate(const solver::AblationRun& run, const std::string& cache, const std::string& name,
+bool Evaluate(const AblationRun& run, const std::string& cache, const std::string& name,
               bool per_scene, Json* metrics, std::string* error) {
   const std::string dir = run.run_dir + "/" + name;
   const std::string metrics_path = dir + "/metrics.json";
@@ -103,7 +103,7 @@ bool Evaluate(const solver::AblationRun& run, const std::string& cache, const st
     eval.eval.per_scene_json = per_scene;
     eval.eval.progress = false;
     eval.eval.table_model = run.variant.label;
-    EvalSummary summary;
+    metrics::EvalSummary summary;
     if (!EvaluateModelOnCache(eval, &summary, error)) return false;
   }
   if (!ReadJson(metrics_path, metrics, error)) return false;
@@ -133,8 +133,7 @@ bool CheckpointBlocksHash(const std::string& checkpoint_path,
   return true;
 }
 
-bool RunAblationWorker(const solver::AblationOptions& options, const solver::AblationRun& run,
-                       std::string* error) {
+bool RunAblationWorker(const AblationOptions& options, const AblationRun& run, std::string* error) {
   if (fs::exists(run.result_path)) return true;
   std::error_code ec;
   fs::create_directories(run.run_dir, ec);
@@ -184,7 +183,7 @@ bool RunAblationWorker(const solver::AblationOptions& options, const solver::Abl
     return false;
   }
   result["backbone_fnv1a"] = hash;
-  return WriteFileAtomically(run.result_path, result.dump(2) + "\n", error);
+  return io::WriteFileAtomically(run.result_path, result.dump(2) + "\n", error);
 }
 
-}  // namespace ssli
+}  // namespace ssli::study

@@ -25,10 +25,9 @@
 
 #include "study/ablation_plan.h"
 
-namespace ssli {
+namespace ssli::study {
 
-bool RunAblationWorker(const solver::AblationOptions& options, const solver::AblationRun& run,
-                       std::string* error);
+bool RunAblationWorker(const AblationOptions& options, const AblationRun& run, std::string* error);
 
 // FNV-1a (64 bit) over the bytes of the named blocks' parameters of a
 // checkpoint, as 16 hex digits; false with a message if it cannot be read.
@@ -36,4 +35,4 @@ bool CheckpointBlocksHash(const std::string& checkpoint_path,
                           const std::vector<std::string>& blocks, std::string* hash,
                           std::string* error);
 
-}  // namespace ssli
+}  // namespace ssli::study

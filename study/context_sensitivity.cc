@@ -13,16 +13,16 @@
 #include "solver/scene_edit.h"
 #include "study/target_validation.h"
 
-namespace ssli::solver {
+namespace ssli::study {
 namespace {
 
 // `scene` with its target's row only, followed by the non-target rows of
 // `others` (nullptr: none).
-SceneTensors EditedScene(const SceneTensors& scene, const SceneTensors* others) {
+io::SceneTensors EditedScene(const io::SceneTensors& scene, const io::SceneTensors* others) {
   const int n = 1 + (others ? others->num_actors() - 1 : 0);
-  SceneTensors edited = WithActorRows(scene, n);
-  CopyActorRow(scene, 0, &edited, 0, "");
-  for (int r = 1; r < n; ++r) CopyActorRow(*others, r, &edited, r, "other_scene_");
+  io::SceneTensors edited = solver::WithActorRows(scene, n);
+  solver::CopyActorRow(scene, 0, &edited, 0, "");
+  for (int r = 1; r < n; ++r) solver::CopyActorRow(*others, r, &edited, r, "other_scene_");
   return edited;
 }
 
@@ -33,7 +33,7 @@ double Percentile(std::vector<double> values, double q) {
   return values[i];
 }
 
-nlohmann::ordered_json MetricsJson(const ValidationMetrics& m) {
+nlohmann::ordered_json MetricsJson(const solver::ValidationMetrics& m) {
   nlohmann::ordered_json j;
   j["count"] = m.count;
   j["min_fde_6"] = m.min_fde_6;
@@ -43,14 +43,15 @@ nlohmann::ordered_json MetricsJson(const ValidationMetrics& m) {
   return j;
 }
 
-bool Predict(const TrainedNet& trained, const std::string& cache_path, int count, int batch_size,
-             std::vector<ScenePrediction>* predictions, std::string* error) {
-  DatasetCacheReader cache;
+bool Predict(const solver::TrainedNet& trained, const std::string& cache_path, int count,
+             int batch_size, std::vector<solver::ScenePrediction>* predictions,
+             std::string* error) {
+  io::DatasetCacheReader cache;
   if (!cache.Open(cache_path, error)) return false;
-  PredictOptions options;
+  solver::PredictOptions options;
   options.batch_size = batch_size;
   for (int64_t r = 0; r < count; ++r) options.records.push_back(r);
-  return PredictScenes(trained, cache, options, predictions, error);
+  return solver::PredictScenes(trained, cache, options, predictions, error);
 }
 
 }  // namespace
@@ -86,7 +87,8 @@ bool ContextSensitivityOptions::IsValid(std::string* error) const {
   return problem == nullptr;
 }
 
-bool MeanEndpointShift(const PredictedActor& a, const PredictedActor& b, double* shift) {
+bool MeanEndpointShift(const solver::PredictedActor& a, const solver::PredictedActor& b,
+                       double* shift) {
   if (a.modes.empty() || a.modes.size() != b.modes.size()) return false;
   double sum = 0;
   for (size_t k = 0; k < a.modes.size(); ++k) sum += (a.modes[k].back() - b.modes[k].back()).norm();
@@ -123,9 +125,9 @@ std::string ContextSensitivity::Report() const {
 bool MeasureContextSensitivity(const ContextSensitivityOptions& options, ContextSensitivity* result,
                                std::string* error) {
   if (!options.IsValid(error)) return false;
-  TrainedNet trained;
-  if (!LoadTrainedNet(options.checkpoint_path, &trained, error)) return false;
-  DatasetCacheReader cache;
+  solver::TrainedNet trained;
+  if (!solver::LoadTrainedNet(options.checkpoint_path, &trained, error)) return false;
+  io::DatasetCacheReader cache;
   if (!cache.Open(options.cache_path, error)) return false;
   const int count =
       options.max_scenes > 0 ? std::min(options.max_scenes, cache.size()) : cache.size();
@@ -142,19 +144,19 @@ bool MeasureContextSensitivity(const ContextSensitivityOptions& options, Context
   // The edited copy: scene i with scene (i + 1) % count's other agents (or none).
   const std::string edited_path = options.out_dir + "/edited.cache";
   {
-    DatasetCacheWriter writer;
+    io::DatasetCacheWriter writer;
     if (!writer.Open(edited_path,
                      "{\"context_edit\": \"" + std::string(ContextEditName(options.edit)) + "\"}",
                      error)) {
       return false;
     }
-    CachedScene first, current, next;
+    io::CachedScene first, current, next;
     if (!cache.Read(0, &first, error)) return false;
     current = first;
     for (int i = 0; i < count; ++i) {
       const bool last = i + 1 == count;
       if (!last && !cache.Read(i + 1, &next, error)) return false;
-      CachedScene edited;
+      io::CachedScene edited;
       edited.tensors = EditedScene(current.tensors, options.edit == ContextEdit::kSwapped
                                                         ? &(last ? first : next).tensors
                                                         : nullptr);
@@ -163,7 +165,7 @@ bool MeasureContextSensitivity(const ContextSensitivityOptions& options, Context
     }
     if (!writer.Finish(error)) return false;
   }
-  std::vector<ScenePrediction> full, edited;
+  std::vector<solver::ScenePrediction> full, edited;
   if (!Predict(trained, options.cache_path, count, options.batch_size, &full, error) ||
       !Predict(trained, edited_path, count, options.batch_size, &edited, error)) {
     return false;
@@ -174,8 +176,8 @@ bool MeasureContextSensitivity(const ContextSensitivityOptions& options, Context
   const TargetValidation validation;
   std::vector<double> full_values, edited_values;
   for (int i = 0; i < count; ++i) {
-    const ScenePrediction& a = full[i];
-    const ScenePrediction& b = edited[i];
+    const solver::ScenePrediction& a = full[i];
+    const solver::ScenePrediction& b = edited[i];
     if (a.actors.empty() || b.actors.empty()) continue;
     const bool has_future = std::any_of(a.actors[0].truth_valid.begin(),
                                         a.actors[0].truth_valid.end(), [](bool v) { return v; });
@@ -203,8 +205,8 @@ bool MeasureContextSensitivity(const ContextSensitivityOptions& options, Context
   }
   result->full = validation.Summarize(full_values);
   result->edited = validation.Summarize(edited_values);
-  return WriteFileAtomically(options.out_dir + "/context_sensitivity.json", result->ToJson(),
-                             error);
+  return io::WriteFileAtomically(options.out_dir + "/context_sensitivity.json", result->ToJson(),
+                                 error);
 }
 
-}  // namespace ssli::solver
+}  // namespace ssli::study

@@ -35,7 +35,7 @@
 
 #include "solver/validation_scorer.h"
 
-namespace ssli::solver {
+namespace ssli::study {
 
 enum class ContextEdit { kRemoved, kSwapped };
 const char* ContextEditName(ContextEdit edit);  // "removed", "swapped"
@@ -59,8 +59,8 @@ struct ContextSensitivity {
   ContextEdit edit = ContextEdit::kRemoved;
   int scenes = 0;                                                         // measured
   double mean_shift = 0, median_shift = 0, p90_shift = 0, max_shift = 0;  // metres
-  double moved_share = 0;          // of measured scenes, endpoint shift > kMovedThreshold
-  ValidationMetrics full, edited;  // over the measured scenes (target_validation.h)
+  double moved_share = 0;                  // of measured scenes, endpoint shift > kMovedThreshold
+  solver::ValidationMetrics full, edited;  // over the measured scenes (target_validation.h)
 
   std::string ToJson() const;
   std::string Report() const;
@@ -68,7 +68,8 @@ struct ContextSensitivity {
 
 // The mean over modes of the endpoint distance between two forecasts of the
 // same actor (same K); false if either has no modes or K differs.
-bool MeanEndpointShift(const PredictedActor& a, const PredictedActor& b, double* shift);
+bool MeanEndpointShift(const solver::PredictedActor& a, const solver::PredictedActor& b,
+                       double* shift);
 
 // See the header comment. False with the reason for a bad checkpoint or
 // cache, an unwritable out_dir, or a cache with fewer than 2 scenes for
@@ -76,4 +77,4 @@ bool MeanEndpointShift(const PredictedActor& a, const PredictedActor& b, double*
 bool MeasureContextSensitivity(const ContextSensitivityOptions& options, ContextSensitivity* result,
                                std::string* error);
 
-}  // namespace ssli::solver
+}  // namespace ssli::study

@@ -22,20 +22,20 @@
 #include "nets/net_config.h"
 #include "solver/predict.h"
 
-namespace ssli {
+namespace ssli::study {
 
 namespace {
 
-static_assert(std::is_same_v<solver::CityTrajectory, FutureXY>,
+static_assert(std::is_same_v<solver::CityTrajectory, metrics::FutureXY>,
               "the network's trajectories move into TrackPrediction unchanged");
 
 // The tracks of one forecast, in actor-row order.
-RecordPredictions ToRecordPredictions(solver::ScenePrediction&& scene) {
-  RecordPredictions out;
+metrics::RecordPredictions ToRecordPredictions(solver::ScenePrediction&& scene) {
+  metrics::RecordPredictions out;
   out.record = scene.record;
   out.tracks.reserve(scene.actors.size());
   for (solver::PredictedActor& actor : scene.actors) {
-    TrackPrediction t;
+    metrics::TrackPrediction t;
     t.scene = scene.name;
     t.track = std::move(actor.track_id);
     t.modes = std::move(actor.modes);
@@ -46,7 +46,7 @@ RecordPredictions ToRecordPredictions(solver::ScenePrediction&& scene) {
 }
 
 // The table columns of the network: A2A yes / no, its pretext heads.
-void DescribeNet(const nets::NetConfig& config, EvalOptions* eval) {
+void DescribeNet(const nets::NetConfig& config, metrics::EvalOptions* eval) {
   eval->table_a2a = config.use_a2a ? "yes" : "no";
   std::string pretext;
   for (int t = 0; t < nets::kNumPretextTasks; ++t) {
@@ -78,18 +78,18 @@ bool EvalModelOptions::IsValid(std::string* error) const {
   return eval.IsValid(error);
 }
 
-bool EvaluateModelOnCache(const EvalModelOptions& options, EvalSummary* summary,
+bool EvaluateModelOnCache(const EvalModelOptions& options, metrics::EvalSummary* summary,
                           std::string* error) {
   if (!options.IsValid(error)) return false;
   solver::TrainedNet trained;
   if (!solver::LoadTrainedNet(options.checkpoint_path, &trained, error)) return false;
 
-  EvalOptions eval = options.eval;
+  metrics::EvalOptions eval = options.eval;
   if (eval.source.empty()) eval.source = "model " + options.checkpoint_path;
   eval.isa = nets::DescribeIsa();
   eval.table_model = std::filesystem::path(options.checkpoint_path).stem().string();
   DescribeNet(trained.net->config(), &eval);
-  CacheEvaluation evaluation;
+  metrics::CacheEvaluation evaluation;
   if (!evaluation.Open(eval, error)) return false;
 
   // A chunk is one forward pass of batch_size records, the same whatever
@@ -114,7 +114,7 @@ bool EvaluateModelOnCache(const EvalModelOptions& options, EvalSummary* summary,
   constexpr int64_t kMaxParkedChunks = 64;
   std::condition_variable committed;
   struct ParkedChunk {
-    std::vector<ScoredScene> scored;
+    std::vector<metrics::ScoredScene> scored;
     double predict_seconds = 0;
   };
   std::map<int64_t, ParkedChunk> parked;  // guarded by mutex
@@ -132,7 +132,7 @@ bool EvaluateModelOnCache(const EvalModelOptions& options, EvalSummary* summary,
       nets::kernels::SetNumThreads(1);
     }
     ready.arrive_and_wait();
-    std::vector<RecordPredictions> predicted;
+    std::vector<metrics::RecordPredictions> predicted;
     solver::PredictOptions predict;
     predict.batch_size = options.batch_size;
     // The worker's tape and batch buffers, reused chunk after chunk.
@@ -153,7 +153,7 @@ bool EvaluateModelOnCache(const EvalModelOptions& options, EvalSummary* summary,
           &workspace, &problem);
       const double predict_seconds =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      std::vector<ScoredScene> scored;
+      std::vector<metrics::ScoredScene> scored;
       if (ok) evaluation.ScoreScenes(predicted, /*threads=*/1, &scored);
 
       std::unique_lock<std::mutex> lock(mutex);
@@ -196,8 +196,8 @@ bool EvaluateModelOnCache(const EvalModelOptions& options, EvalSummary* summary,
   return evaluation.Finish(summary, error);
 }
 
-bool MergeEvalShards(const std::vector<std::string>& shard_dirs, const EvalOptions& eval,
-                     EvalSummary* summary, std::string* error) {
+bool MergeEvalShards(const std::vector<std::string>& shard_dirs, const metrics::EvalOptions& eval,
+                     metrics::EvalSummary* summary, std::string* error) {
   if (shard_dirs.empty()) {
     *error = "no shard directories to merge";
     return false;
@@ -230,15 +230,15 @@ bool MergeEvalShards(const std::vector<std::string>& shard_dirs, const EvalOptio
     merged.append(text, i == 0 ? 0 : header_end + 1, std::string::npos);
   }
   const std::string merged_path = eval.out_dir + "/predictions.csv";
-  if (!WriteFileAtomically(merged_path, merged, error)) return false;
-  EvalPredictionsOptions rescore;
+  if (!io::WriteFileAtomically(merged_path, merged, error)) return false;
+  metrics::EvalPredictionsOptions rescore;
   rescore.eval = eval;
   rescore.predictions_path = merged_path;
-  return EvaluatePredictionsOnCache(rescore, summary, error);
+  return metrics::EvaluatePredictionsOnCache(rescore, summary, error);
 }
 
 bool EvaluateModel(const EvalModelOptions& model_options, solver::RankGroup& ranks,
-                   EvalSummary* summary, std::string* error) {
+                   metrics::EvalSummary* summary, std::string* error) {
   if (ranks.size() == 1) return EvaluateModelOnCache(model_options, summary, error);
   if (model_options.num_shards != 1) {
     *error = "EvalModelOptions: shards and several ranks are two ways to split one run";
@@ -251,13 +251,13 @@ bool EvaluateModel(const EvalModelOptions& model_options, solver::RankGroup& ran
   options.num_shards = ranks.size();
   options.eval.out_dir = part(ranks.rank());
   options.eval.progress = options.eval.progress && ranks.is_root();
-  EvalSummary mine;
+  metrics::EvalSummary mine;
   if (!ranks.ExchangeStatus(EvaluateModelOnCache(options, &mine, error), error)) return false;
   bool merged = true;
   if (ranks.is_root()) {
     std::vector<std::string> parts;
     for (int r = 0; r < ranks.size(); ++r) parts.push_back(part(r));
-    EvalOptions eval = options.eval;
+    metrics::EvalOptions eval = options.eval;
     eval.out_dir = out;
     eval.source =
         "model " + options.checkpoint_path + " (" + std::to_string(ranks.size()) + " ranks)";
@@ -270,4 +270,4 @@ bool EvaluateModel(const EvalModelOptions& model_options, solver::RankGroup& ran
   return ranks.ExchangeStatus(merged, error);
 }
 
-}  // namespace ssli
+}  // namespace ssli::study

@@ -4,13 +4,13 @@
 // optional Argoverse HDF5 file). Lives in study/ because it joins solver/
 // (the network) and metrics/, which must not depend on each other.
 //
-//   ssli::EvalModelOptions options;
+//   ssli::study::EvalModelOptions options;
 //   options.checkpoint_path = "runs/base/best.ckpt";
 //   options.eval.cache_path = "out/val_labels/dataset.cache";
 //   options.eval.out_dir = "out/eval";
-//   ssli::EvalSummary summary;
+//   ssli::metrics::EvalSummary summary;
 //   std::string error;
-//   if (!ssli::EvaluateModelOnCache(options, &summary, &error)) LOG(ERROR) << error;
+//   if (!ssli::study::EvaluateModelOnCache(options, &summary, &error)) LOG(ERROR) << error;
 //   std::cout << summary.tables << summary.BriefReport();
 //
 // The network's forecasts (city coordinates, softmax probabilities, modes
@@ -29,11 +29,11 @@
 #include "metrics/eval_run.h"
 #include "solver/rank_group.h"
 
-namespace ssli {
+namespace ssli::study {
 
 struct EvalModelOptions {
   std::string checkpoint_path;  // an `ssli train` checkpoint (best.ckpt / last.ckpt)
-  EvalOptions eval;
+  metrics::EvalOptions eval;
   int batch_size = 8;  // scenes per forward pass (memory grows with it)
   // Evaluate only part `shard` of `num_shards` (`--shard=K/N`, one task of
   // a cluster job array, or one MPI rank): a contiguous run of whole
@@ -47,7 +47,7 @@ struct EvalModelOptions {
 
 // False with a message for invalid options, an unreadable checkpoint or
 // cache, a non-finite network output, or an output that cannot be written.
-bool EvaluateModelOnCache(const EvalModelOptions& options, EvalSummary* summary,
+bool EvaluateModelOnCache(const EvalModelOptions& options, metrics::EvalSummary* summary,
                           std::string* error);
 
 // EvaluateModelOnCache on every rank of `ranks` (`mpirun -np N ssli eval
@@ -56,15 +56,15 @@ bool EvaluateModelOnCache(const EvalModelOptions& options, EvalSummary* summary,
 // and removes them; `summary` is the merged one on rank 0. With one rank,
 // EvaluateModelOnCache itself. Under several ranks options.num_shards
 // must be 1. False on every rank with the first failure's message.
-bool EvaluateModel(const EvalModelOptions& options, solver::RankGroup& ranks, EvalSummary* summary,
-                   std::string* error);
+bool EvaluateModel(const EvalModelOptions& options, solver::RankGroup& ranks,
+                   metrics::EvalSummary* summary, std::string* error);
 
 // Joins the shards' outputs: their predictions.csv files (in shard order,
 // contiguous record runs) into eval.out_dir/predictions.csv, byte for byte
 // the unsharded run's, then scores that file against the cache (as `ssli
 // eval --predictions`), which reproduces the unsharded metrics.json (its
 // "eval" run information apart).
-bool MergeEvalShards(const std::vector<std::string>& shard_dirs, const EvalOptions& eval,
-                     EvalSummary* summary, std::string* error);
+bool MergeEvalShards(const std::vector<std::string>& shard_dirs, const metrics::EvalOptions& eval,
+                     metrics::EvalSummary* summary, std::string* error);
 
-}  // namespace ssli
+}  // namespace ssli::study

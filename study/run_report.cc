@@ -15,7 +15,7 @@
 #include "io/output_files.h"
 #include "study/svg_plot.h"
 
-namespace ssli::solver {
+namespace ssli::study {
 namespace {
 
 using Json = nlohmann::ordered_json;
@@ -82,7 +82,7 @@ double Num(const Json& j, const char* key) {
 
 bool ReadRunLog(const std::string& path, RunLog* log, std::string* error) {
   std::string text;
-  if (!ReadFileToString(path, &text, error)) return false;
+  if (!io::ReadFileToString(path, &text, error)) return false;
   std::istringstream lines(text);
   std::string line;
   int number = 0;
@@ -151,7 +151,7 @@ std::string TerminationSection(const std::string& run_dir, const RunLog& log) {
   std::string out = "Termination\n";
   std::string text, error;
   const std::string path = run_dir + "/run_summary.json";
-  const Json summary = ReadFileToString(path, &text, &error)
+  const Json summary = io::ReadFileToString(path, &text, &error)
                            ? Json::parse(text, nullptr, /*allow_exceptions=*/false)
                            : Json();
   if (summary.is_object()) {
@@ -304,7 +304,7 @@ std::string TimeSection(const std::string& run_dir, const RunLog& log, double* s
   out += Format("  %-28s %10.3f s  (other: %.3f s)\n", "steps total", iteration,
                 std::max(0.0, iteration - phases));
   std::string text, error;
-  if (ReadFileToString(run_dir + "/run_summary.json", &text, &error)) {
+  if (io::ReadFileToString(run_dir + "/run_summary.json", &text, &error)) {
     const Json summary = Json::parse(text, nullptr, /*allow_exceptions=*/false);
     if (summary.is_object() && summary.contains("time")) {
       for (const char* part : {"validation", "checkpoints", "logging"}) {
@@ -388,8 +388,8 @@ bool WritePlots(const std::string& run_dir, const RunLog& log, std::vector<std::
   }
   for (const auto& [name, plot] : plots) {
     const std::string path = run_dir + "/" + name;
-    RemoveStaleTemporaryFiles(path);  // of a killed earlier report
-    if (!WriteFileAtomically(path, plot.ToSvg(), error)) return false;
+    io::RemoveStaleTemporaryFiles(path);  // of a killed earlier report
+    if (!io::WriteFileAtomically(path, plot.ToSvg(), error)) return false;
     written->push_back(path);
   }
   return true;
@@ -402,7 +402,7 @@ bool MakeRunReport(const std::string& run_dir, bool write_plots, RunReport* repo
   *report = RunReport();
   std::string text;
   const std::string options_path = run_dir + "/options.json";
-  if (!ReadFileToString(options_path, &text, error)) return false;
+  if (!io::ReadFileToString(options_path, &text, error)) return false;
   const Json options = Json::parse(text, nullptr, /*allow_exceptions=*/false);
   if (!options.is_object()) {
     *error = options_path + ": not a JSON object";
@@ -431,4 +431,4 @@ bool MakeRunReport(const std::string& run_dir, bool write_plots, RunReport* repo
   return true;
 }
 
-}  // namespace ssli::solver
+}  // namespace ssli::study

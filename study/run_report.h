@@ -20,7 +20,7 @@
 #include <string>
 #include <vector>
 
-namespace ssli::solver {
+namespace ssli::study {
 
 struct RunReport {
   std::string text;
@@ -40,4 +40,4 @@ struct RunReport {
 bool MakeRunReport(const std::string& run_dir, bool write_plots, RunReport* report,
                    std::string* error);
 
-}  // namespace ssli::solver
+}  // namespace ssli::study

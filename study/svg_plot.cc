@@ -9,7 +9,7 @@
 
 #include "io/xml_text.h"
 
-namespace ssli::solver {
+namespace ssli::study {
 namespace {
 
 constexpr const char* kColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd",
@@ -117,7 +117,8 @@ std::string LinePlot::ToSvg() const {
          "\" font-family=\"sans-serif\" font-size=\"12\">\n";
   svg += "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
   svg += "<text x=\"" + Coordinate(left + plot_w / 2) +
-         "\" y=\"22\" text-anchor=\"middle\" font-size=\"15\">" + XmlEscaped(title) + "</text>\n";
+         "\" y=\"22\" text-anchor=\"middle\" font-size=\"15\">" + io::XmlEscaped(title) +
+         "</text>\n";
   // Grid and ticks.
   for (double t : Ticks(x_lo, x_hi, 6)) {
     const std::string x = Coordinate(px(t));
@@ -141,10 +142,10 @@ std::string LinePlot::ToSvg() const {
          Coordinate(plot_w) + "\" height=\"" + Coordinate(plot_h) +
          "\" fill=\"none\" stroke=\"black\"/>\n";
   svg += "<text x=\"" + Coordinate(left + plot_w / 2) + "\" y=\"" + Coordinate(height - 12.0) +
-         "\" text-anchor=\"middle\">" + XmlEscaped(x_label) + "</text>\n";
+         "\" text-anchor=\"middle\">" + io::XmlEscaped(x_label) + "</text>\n";
   svg += "<text transform=\"translate(16," + Coordinate(top + plot_h / 2) +
-         ") rotate(-90)\" text-anchor=\"middle\">" + XmlEscaped(y_label + (log_y ? " (log)" : "")) +
-         "</text>\n";
+         ") rotate(-90)\" text-anchor=\"middle\">" +
+         io::XmlEscaped(y_label + (log_y ? " (log)" : "")) + "</text>\n";
   if (any_right) {
     for (double t : Ticks(y2_lo, y2_hi, 6)) {
       svg += "<line x1=\"" + Coordinate(left + plot_w) + "\" y1=\"" + Coordinate(py2(t)) +
@@ -155,7 +156,7 @@ std::string LinePlot::ToSvg() const {
     }
     svg += "<text transform=\"translate(" + Coordinate(left + plot_w + axis2 - 8) + "," +
            Coordinate(top + plot_h / 2) + ") rotate(90)\" text-anchor=\"middle\">" +
-           XmlEscaped(y2_label) + "</text>\n";
+           io::XmlEscaped(y2_label) + "</text>\n";
   }
   // Series and legend.
   for (size_t s = 0; s < series.size(); ++s) {
@@ -186,7 +187,8 @@ std::string LinePlot::ToSvg() const {
            "\" stroke-width=\"2\"" + (series[s].right_axis ? " stroke-dasharray=\"5 3\"" : "") +
            "/>\n";
     svg += "<text x=\"" + Coordinate(lx + 36) + "\" y=\"" + Coordinate(ly + 4) + "\">" +
-           XmlEscaped(series[s].name + (series[s].right_axis ? " (right axis)" : "")) + "</text>\n";
+           io::XmlEscaped(series[s].name + (series[s].right_axis ? " (right axis)" : "")) +
+           "</text>\n";
   }
   if (empty) {
     svg += "<text x=\"" + Coordinate(left + plot_w / 2) + "\" y=\"" + Coordinate(top + plot_h / 2) +
@@ -196,4 +198,4 @@ std::string LinePlot::ToSvg() const {
   return svg;
 }
 
-}  // namespace ssli::solver
+}  // namespace ssli::study

@@ -18,7 +18,7 @@
 #include <string>
 #include <vector>
 
-namespace ssli::solver {
+namespace ssli::study {
 
 struct PlotSeries {
   std::string name;
@@ -44,4 +44,4 @@ struct LinePlot {
   std::string ToSvg() const;
 };
 
-}  // namespace ssli::solver
+}  // namespace ssli::study

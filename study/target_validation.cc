@@ -7,15 +7,15 @@
 
 #include "metrics/displacement.h"
 
-namespace ssli::solver {
+namespace ssli::study {
 
-const ValidationScorer* TargetValidationScorer() {
+const solver::ValidationScorer* TargetValidationScorer() {
   static const TargetValidation* const scorer = new TargetValidation();
   return scorer;
 }
 
-AgentForecast PredictedActorForecast(const PredictedActor& actor) {
-  AgentForecast agent;
+metrics::AgentForecast PredictedActorForecast(const solver::PredictedActor& actor) {
+  metrics::AgentForecast agent;
   agent.track_id = actor.track_id;
   agent.agent_class = actor.agent_class;
   agent.modes = actor.modes;
@@ -26,9 +26,10 @@ AgentForecast PredictedActorForecast(const PredictedActor& actor) {
   return agent;
 }
 
-void TargetValidation::ScoreScene(const ScenePrediction& scene, std::vector<double>* values) const {
+void TargetValidation::ScoreScene(const solver::ScenePrediction& scene,
+                                  std::vector<double>* values) const {
   if (scene.actors.empty()) return;
-  const PredictedActor& target = scene.actors[0];
+  const solver::PredictedActor& target = scene.actors[0];
   const bool has_truth =
       std::any_of(target.truth_valid.begin(), target.truth_valid.end(), [](bool v) { return v; });
   if (!has_truth || target.modes.empty()) return;
@@ -38,26 +39,26 @@ void TargetValidation::ScoreScene(const ScenePrediction& scene, std::vector<doub
     values->insert(values->end(), {0.0, kNan, kNan, 0.0, kNan});
     return;
   }
-  const AgentForecast agent = PredictedActorForecast(target);
-  DisplacementOptions six, one;
+  const metrics::AgentForecast agent = PredictedActorForecast(target);
+  metrics::DisplacementOptions six, one;
   one.k = 1;
-  const AgentDisplacement d6 = EvaluateAgentDisplacement(agent, six);
-  const AgentDisplacement d1 = EvaluateAgentDisplacement(agent, one);
+  const metrics::AgentDisplacement d6 = metrics::EvaluateAgentDisplacement(agent, six);
+  const metrics::AgentDisplacement d1 = metrics::EvaluateAgentDisplacement(agent, one);
   CHECK(d6.evaluated && d1.evaluated);
   values->insert(values->end(), {1.0, d6.ade, d6.fde, d6.miss ? 1.0 : 0.0, d1.fde});
 }
 
-ValidationMetrics TargetValidation::Summarize(const std::vector<double>& values) const {
+solver::ValidationMetrics TargetValidation::Summarize(const std::vector<double>& values) const {
   CHECK_EQ(values.size() % kValuesPerTarget, 0u);
-  DisplacementMeans k6, k1;
-  ValidationMetrics m;
+  metrics::DisplacementMeans k6, k1;
+  solver::ValidationMetrics m;
   for (size_t i = 0; i < values.size(); i += kValuesPerTarget) {
     ++m.count;
     if (values[i] != 1.0) {
       ++m.non_finite;
       continue;
     }
-    AgentDisplacement d6, d1;
+    metrics::AgentDisplacement d6, d1;
     d6.evaluated = d1.evaluated = true;
     d6.ade = values[i + 1];
     d6.fde = values[i + 2];
@@ -74,4 +75,4 @@ ValidationMetrics TargetValidation::Summarize(const std::vector<double>& values)
   return m;
 }
 
-}  // namespace ssli::solver
+}  // namespace ssli::study

@@ -19,24 +19,24 @@
 #include "solver/predict.h"
 #include "solver/validation_scorer.h"
 
-namespace ssli::solver {
+namespace ssli::study {
 
-class TargetValidation final : public ValidationScorer {
+class TargetValidation final : public solver::ValidationScorer {
  public:
   // Per target: finite (1 or 0), minADE_6, minFDE_6, miss_6 (1 or 0), minFDE_1.
   static constexpr int kValuesPerTarget = 5;
 
   int values_per_target() const override { return kValuesPerTarget; }
-  void ScoreScene(const ScenePrediction& scene, std::vector<double>* values) const override;
-  ValidationMetrics Summarize(const std::vector<double>& values) const override;
+  void ScoreScene(const solver::ScenePrediction& scene, std::vector<double>* values) const override;
+  solver::ValidationMetrics Summarize(const std::vector<double>& values) const override;
 };
 
 // A process-wide instance (the scorer holds no state), e.g. for
 // NetTrainingOptions::validation.
-const ValidationScorer* TargetValidationScorer();
+const solver::ValidationScorer* TargetValidationScorer();
 
 // A predicted actor as metrics/ sees it: its modes (branch order), their
 // probabilities and the ground truth, all in city coordinates.
-AgentForecast PredictedActorForecast(const PredictedActor& actor);
+metrics::AgentForecast PredictedActorForecast(const solver::PredictedActor& actor);
 
-}  // namespace ssli::solver
+}  // namespace ssli::study

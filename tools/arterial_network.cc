@@ -4,7 +4,7 @@
 
 #include "io/atomic_file.h"
 
-namespace ssli {
+namespace ssli::tools {
 namespace {
 
 struct PlainNode {
@@ -126,9 +126,9 @@ bool WriteArterialPlainXml(const std::string& prefix, std::string* error) {
       "    <connection from=\"wb2\" to=\"wb3\" fromLane=\"0\" toLane=\"1\"/>\n"
       "    <connection from=\"wb2\" to=\"wb3\" fromLane=\"1\" toLane=\"2\"/>\n"
       "</connections>\n";
-  return WriteFileAtomically(prefix + ".nod.xml", nodes.str(), error) &&
-         WriteFileAtomically(prefix + ".edg.xml", edges.str(), error) &&
-         WriteFileAtomically(prefix + ".con.xml", connections, error);
+  return io::WriteFileAtomically(prefix + ".nod.xml", nodes.str(), error) &&
+         io::WriteFileAtomically(prefix + ".edg.xml", edges.str(), error) &&
+         io::WriteFileAtomically(prefix + ".con.xml", connections, error);
 }
 
-}  // namespace ssli
+}  // namespace ssli::tools

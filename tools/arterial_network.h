@@ -10,15 +10,15 @@
 // after J1. Cross streets at J1/J3 have 2 lanes; all bays are ~100 m long.
 //
 //   std::string error;
-//   if (!ssli::WriteArterialPlainXml(work_dir + "/arterial", &error)) ...
+//   if (!ssli::tools::WriteArterialPlainXml(work_dir + "/arterial", &error)) ...
 //   // netconvert -n arterial.nod.xml -e arterial.edg.xml -x arterial.con.xml ...
 #pragma once
 
 #include <string>
 
-namespace ssli {
+namespace ssli::tools {
 
 // Writes "<prefix>.nod.xml", "<prefix>.edg.xml" and "<prefix>.con.xml".
 bool WriteArterialPlainXml(const std::string& prefix, std::string* error);
 
-}  // namespace ssli
+}  // namespace ssli::tools

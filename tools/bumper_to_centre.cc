@@ -6,7 +6,7 @@
 
 #include <glog/logging.h>
 
-namespace ssli {
+namespace ssli::tools {
 
 bool BumperShiftOptions::IsValid(std::string* error) const {
   if (!(sigma_steps > 0.0)) {
@@ -64,4 +64,4 @@ void ShiftBumperToCentre(const std::vector<Eigen::Vector2d>& front,
   }
 }
 
-}  // namespace ssli
+}  // namespace ssli::tools

@@ -6,8 +6,8 @@
 // angle over neighbouring steps of the same contiguous run (SUMO_NOTES.md).
 //
 //   std::vector<Eigen::Vector2d> centre;
-//   ssli::ShiftBumperToCentre(front, angle_deg, valid, /*length=*/4.6,
-//                             ssli::BumperShiftOptions{}, &centre);
+//   ssli::tools::ShiftBumperToCentre(front, angle_deg, valid, /*length=*/4.6,
+//                             ssli::tools::BumperShiftOptions{}, &centre);
 #pragma once
 
 #include <string>
@@ -15,7 +15,7 @@
 
 #include <Eigen/Core>
 
-namespace ssli {
+namespace ssli::tools {
 
 struct BumperShiftOptions {
   // Gaussian weights exp(-d^2 / (2 sigma^2)) over |d| <= half_window steps.
@@ -39,4 +39,4 @@ void ShiftBumperToCentre(const std::vector<Eigen::Vector2d>& front,
                          double length, const BumperShiftOptions& options,
                          std::vector<Eigen::Vector2d>* centre);
 
-}  // namespace ssli
+}  // namespace ssli::tools

@@ -15,7 +15,7 @@
 #include "io/scene_tensors.h"
 #include "tools/random_stream.h"
 
-namespace ssli {
+namespace ssli::tools {
 namespace {
 
 constexpr double kStepSeconds = 0.1;
@@ -28,15 +28,15 @@ constexpr int kMaxDraws = 1000;
 double Between(RandomStream* rng, double lo, double hi) { return lo + (hi - lo) * rng->Uniform(); }
 
 // Seconds from step 19 (t = 0 at "now"; negative in the past).
-double StepTime(int step) { return (step - kNowStep) * kStepSeconds; }
+double StepTime(int step) { return (step - io::kNowStep) * kStepSeconds; }
 
 // A track moving at constant velocity through `now_xy` at step 19.
-Track ConstantVelocityTrack(const std::string& id, ObjectType type, const Eigen::Vector2d& now_xy,
-                            const Eigen::Vector2d& velocity) {
-  Track track;
+io::Track ConstantVelocityTrack(const std::string& id, io::ObjectType type,
+                                const Eigen::Vector2d& now_xy, const Eigen::Vector2d& velocity) {
+  io::Track track;
   track.id = id;
   track.type = type;
-  for (int s = 0; s < kSceneSteps; ++s) {
+  for (int s = 0; s < io::kSceneSteps; ++s) {
     track.xy[s] = now_xy + velocity * StepTime(s);
     track.valid[s] = true;
   }
@@ -85,7 +85,7 @@ std::string CrossingSceneSummary::Report() const {
   return out.str();
 }
 
-Scene MakeCrossingScene(const CrossingSceneOptions& o, int index, bool* crossing_first) {
+io::Scene MakeCrossingScene(const CrossingSceneOptions& o, int index, bool* crossing_first) {
   RandomStream rng(MixSeed(o.seed, static_cast<uint64_t>(index)));
   double v_t = 0, v_c = 0, x_c = 0, t_c = 0;
   *crossing_first = rng.Uniform() < o.crossing_first_probability;
@@ -102,26 +102,27 @@ Scene MakeCrossingScene(const CrossingSceneOptions& o, int index, bool* crossing
   const double side = rng.Uniform() < 0.5 ? 1.0 : -1.0;  // +1: comes from y < 0
 
   // Scene frame = target frame; moved to a random city pose at the end.
-  Scene scene;
+  io::Scene scene;
   scene.name = std::to_string(index);
   scene.city = o.city;
-  for (int s = 0; s < kSceneSteps; ++s) scene.timestamps[s] = kFirstTimestamp + s * kStepSeconds;
+  for (int s = 0; s < io::kSceneSteps; ++s)
+    scene.timestamps[s] = kFirstTimestamp + s * kStepSeconds;
 
-  Track target = ConstantVelocityTrack("target", ObjectType::kAgent, Eigen::Vector2d::Zero(),
-                                       Eigen::Vector2d(v_t, 0));
+  io::Track target = ConstantVelocityTrack("target", io::ObjectType::kAgent,
+                                           Eigen::Vector2d::Zero(), Eigen::Vector2d(v_t, 0));
   if (*crossing_first) {
     // Constant deceleration from t = 0 to a stop at x_c - stop_margin.
     const double stop_x = x_c - o.stop_margin;
     const double decel = v_t * v_t / (2 * stop_x);
     const double stop_time = v_t / decel;
-    for (int s = kNowStep + 1; s < kSceneSteps; ++s) {
+    for (int s = io::kNowStep + 1; s < io::kSceneSteps; ++s) {
       const double t = std::min(StepTime(s), stop_time);
       target.xy[s] = Eigen::Vector2d(v_t * t - 0.5 * decel * t * t, 0);
     }
   }
   scene.tracks.push_back(target);
   scene.target_index = 0;
-  scene.tracks.push_back(ConstantVelocityTrack("crossing", ObjectType::kOthers,
+  scene.tracks.push_back(ConstantVelocityTrack("crossing", io::ObjectType::kOthers,
                                                Eigen::Vector2d(x_c, -side * v_c * t_c),
                                                Eigen::Vector2d(0, side * v_c)));
   for (int d = 0; d < o.distractors; ++d) {
@@ -129,14 +130,14 @@ Scene MakeCrossingScene(const CrossingSceneOptions& o, int index, bool* crossing
     const double x = Between(&rng, -60.0, 40.0);
     const double v = (rng.Uniform() < 0.5 ? 1.0 : -1.0) * Between(&rng, 3.0, 12.0);
     scene.tracks.push_back(ConstantVelocityTrack("distractor_" + std::to_string(d),
-                                                 ObjectType::kOthers, Eigen::Vector2d(x, y),
+                                                 io::ObjectType::kOthers, Eigen::Vector2d(x, y),
                                                  Eigen::Vector2d(v, 0)));
   }
 
   const double heading = Between(&rng, -std::numbers::pi, std::numbers::pi);
   const Eigen::Vector2d origin(Between(&rng, -2000.0, 2000.0), Between(&rng, -2000.0, 2000.0));
-  const TargetFrame frame = TargetFrame::FromOriginAndHeading(origin, heading);
-  for (Track& track : scene.tracks) {
+  const io::TargetFrame frame = io::TargetFrame::FromOriginAndHeading(origin, heading);
+  for (io::Track& track : scene.tracks) {
     for (Eigen::Vector2d& xy : track.xy) xy = frame.ToCity(xy);
   }
   return scene;
@@ -147,9 +148,9 @@ bool WriteCrossingScenes(const CrossingSceneOptions& options, CrossingSceneSumma
   if (!options.IsValid(error)) return false;
   // Written under a temporary name and published whole (io/atomic_directory.h):
   // a killed run leaves the previous split as it was.
-  RemoveStaleTemporaryFiles(options.out_dir);
-  RemoveStaleTemporaryFiles(options.out_dir + ".old");
-  const std::string staged = TemporaryPathFor(options.out_dir);
+  io::RemoveStaleTemporaryFiles(options.out_dir);
+  io::RemoveStaleTemporaryFiles(options.out_dir + ".old");
+  const std::string staged = io::TemporaryPathFor(options.out_dir);
   std::error_code ec;
   std::filesystem::remove_all(staged, ec);
   std::filesystem::create_directories(staged, ec);
@@ -160,15 +161,15 @@ bool WriteCrossingScenes(const CrossingSceneOptions& options, CrossingSceneSumma
   *summary = CrossingSceneSummary();
   for (int n = 0; n < options.scenes; ++n) {
     bool crossing_first = false;
-    const Scene scene = MakeCrossingScene(options, n, &crossing_first);
-    if (!WriteArgoverseCsv(scene, staged + "/" + scene.name + ".csv", error)) {
+    const io::Scene scene = MakeCrossingScene(options, n, &crossing_first);
+    if (!io::WriteArgoverseCsv(scene, staged + "/" + scene.name + ".csv", error)) {
       std::filesystem::remove_all(staged, ec);
       return false;
     }
     ++summary->scenes_written;
     summary->crossing_first += crossing_first ? 1 : 0;
   }
-  return PublishDirectory(staged, options.out_dir, error);
+  return io::PublishDirectory(staged, options.out_dir, error);
 }
 
-}  // namespace ssli
+}  // namespace ssli::tools

@@ -33,7 +33,7 @@
 
 #include "io/scene.h"
 
-namespace ssli {
+namespace ssli::tools {
 
 struct CrossingSceneOptions {
   std::string out_dir;  // replaced whole by <n>.csv (n = 0..scenes-1); created if missing
@@ -63,11 +63,11 @@ struct CrossingSceneSummary {
 
 // One scene, as WriteCrossingScenes writes it as `<index>.csv`.
 // Precondition: options.IsValid().
-Scene MakeCrossingScene(const CrossingSceneOptions& options, int index, bool* crossing_first);
+io::Scene MakeCrossingScene(const CrossingSceneOptions& options, int index, bool* crossing_first);
 
 // Writes options.scenes scenes (atomic per file, deterministic by seed).
 // False with "<path>: <problem>" when a file cannot be written.
 bool WriteCrossingScenes(const CrossingSceneOptions& options, CrossingSceneSummary* summary,
                          std::string* error);
 
-}  // namespace ssli
+}  // namespace ssli::tools

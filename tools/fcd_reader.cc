@@ -3,7 +3,7 @@
 #include <charconv>
 #include <cmath>
 
-namespace ssli {
+namespace ssli::tools {
 namespace {
 
 std::string_view Trim(std::string_view s) {
@@ -197,4 +197,4 @@ bool FcdReader::Next(FcdStep* step, std::string* error) {
   return false;
 }
 
-}  // namespace ssli
+}  // namespace ssli::tools

@@ -15,8 +15,8 @@
 // a step costs no string allocation once every name has been seen.
 //
 //   std::ifstream in(path);
-//   ssli::FcdReader reader(&in, path);
-//   ssli::FcdStep step;
+//   ssli::tools::FcdReader reader(&in, path);
+//   ssli::tools::FcdStep step;
 //   std::string error;
 //   while (reader.Next(&step, &error)) { ... }
 //   if (!error.empty()) LOG(ERROR) << error;
@@ -28,7 +28,7 @@
 #include <unordered_map>
 #include <vector>
 
-namespace ssli {
+namespace ssli::tools {
 
 // One <vehicle/> or <person/> line. x, y are SUMO's position: the *front
 // bumper* for vehicles. angle is SUMO's heading in degrees, clockwise from
@@ -96,4 +96,4 @@ class FcdReader {
   std::vector<std::string> object_names_, type_names_, lane_names_;
 };
 
-}  // namespace ssli
+}  // namespace ssli::tools

@@ -5,13 +5,13 @@
 
 #include <glog/logging.h>
 
-namespace ssli {
+namespace ssli::tools {
 
 uint64_t MixSeed(uint64_t a, uint64_t b) {
   uint64_t state = a;
-  uint64_t mixed_a = SplitMix64(&state);
+  uint64_t mixed_a = io::SplitMix64(&state);
   state = mixed_a ^ (b * 0xd1342543de82ef95ULL + 0x632be59bd9b4e019ULL);
-  return SplitMix64(&state);
+  return io::SplitMix64(&state);
 }
 
 double RandomStream::Uniform() { return static_cast<double>(NextU64() >> 11) * 0x1.0p-53; }
@@ -40,4 +40,4 @@ int RandomStream::Index(int n) {
   return static_cast<int>(x % range);
 }
 
-}  // namespace ssli
+}  // namespace ssli::tools

@@ -6,7 +6,7 @@
 // defines every draw itself: the same seed gives the same numbers
 // everywhere, which is what "deterministic by seed" needs.
 //
-//   ssli::RandomStream rng(ssli::MixSeed(seed, scene_index));
+//   ssli::tools::RandomStream rng(ssli::tools::MixSeed(seed, scene_index));
 //   double u = rng.Uniform();        // [0, 1)
 //   double n = rng.Normal();         // N(0, 1)
 //   int k = rng.Index(10);           // 0..9
@@ -16,7 +16,7 @@
 
 #include "io/xoshiro256.h"
 
-namespace ssli {
+namespace ssli::tools {
 
 // Combines two values into a well-spread 64-bit seed (SplitMix64 of a^b'),
 // so streams for (seed, 0), (seed, 1), ... are unrelated.
@@ -37,9 +37,9 @@ class RandomStream {
   int Index(int n);
 
  private:
-  Xoshiro256 bits_;
+  io::Xoshiro256 bits_;
   bool has_spare_normal_ = false;
   double spare_normal_ = 0.0;
 };
 
-}  // namespace ssli
+}  // namespace ssli::tools

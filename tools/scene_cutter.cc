@@ -11,7 +11,7 @@
 #include "io/vector_map.h"
 #include "tools/random_stream.h"
 
-namespace ssli {
+namespace ssli::tools {
 namespace {
 
 // x rounded to a multiple of r; divides by 1/r when that is an integer
@@ -28,8 +28,9 @@ double WrapAngle(double a) {
   return a;
 }
 
-bool IsMotorVehicle(AgentClass cls) {
-  return cls == AgentClass::kCar || cls == AgentClass::kTruck || cls == AgentClass::kBus;
+bool IsMotorVehicle(io::AgentClass cls) {
+  return cls == io::AgentClass::kCar || cls == io::AgentClass::kTruck ||
+         cls == io::AgentClass::kBus;
 }
 
 std::string TrackUuid(int group, int64_t number) {
@@ -48,7 +49,7 @@ constexpr int kUnknownType = -2;
 // window step 0 in the arrays.
 struct SceneCutter::WindowTrack {
   int object = -1;
-  AgentClass cls = AgentClass::kUnknown;
+  io::AgentClass cls = io::AgentClass::kUnknown;
   double length = 0.0;
   int offset = 0;
   std::vector<bool> valid;
@@ -59,7 +60,7 @@ struct SceneCutter::WindowTrack {
   bool full = false;        // observed at every window step
   int reference_step = -1;  // observed window step nearest 19 (earlier on a tie)
   int future_valid = 0;     // observed window steps in 20..49
-  Box2d future_box{Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()};
+  io::Box2d future_box{Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()};
 
   bool Valid(int s) const { return valid[s + offset]; }
   const Eigen::Vector2d& At(int s) const { return centre[s + offset]; }
@@ -71,18 +72,18 @@ struct SceneCutter::WindowTrack {
       if (valid[e]) centre[e] = front[e] - 0.5 * length * direction[e];
     }
     full = true;
-    for (int s = 0; s < kSceneSteps; ++s) full = full && Valid(s);
-    for (int d = 0; d < kSceneSteps && reference_step < 0; ++d) {
-      if (kNowStep - d >= 0 && Valid(kNowStep - d))
-        reference_step = kNowStep - d;
-      else if (kNowStep + d < kSceneSteps && Valid(kNowStep + d))
-        reference_step = kNowStep + d;
+    for (int s = 0; s < io::kSceneSteps; ++s) full = full && Valid(s);
+    for (int d = 0; d < io::kSceneSteps && reference_step < 0; ++d) {
+      if (io::kNowStep - d >= 0 && Valid(io::kNowStep - d))
+        reference_step = io::kNowStep - d;
+      else if (io::kNowStep + d < io::kSceneSteps && Valid(io::kNowStep + d))
+        reference_step = io::kNowStep + d;
     }
-    for (int s = kNowStep + 1; s < kSceneSteps; ++s) {
+    for (int s = io::kNowStep + 1; s < io::kSceneSteps; ++s) {
       if (!Valid(s)) continue;
       future_box = future_valid == 0
-                       ? Box2d{At(s), At(s)}
-                       : Box2d{future_box.min.cwiseMin(At(s)), future_box.max.cwiseMax(At(s))};
+                       ? io::Box2d{At(s), At(s)}
+                       : io::Box2d{future_box.min.cwiseMin(At(s)), future_box.max.cwiseMax(At(s))};
       ++future_valid;
     }
   }
@@ -107,7 +108,7 @@ bool SceneCutterOptions::IsValid(std::string* error) const {
   }
   if (!(others_radius > 0.0) || !(av_radius > 0.0)) return fail("radii must be > 0");
   if (!(interaction_distance > 0.0)) return fail("interaction_distance must be > 0");
-  if (min_future_steps < 1 || min_future_steps > kFutureSteps) {
+  if (min_future_steps < 1 || min_future_steps > io::kFutureSteps) {
     return fail("min_future_steps must be in [1, 30]");
   }
   if (near_weight < 0.0 || left_turn_weight < 0.0 || lane_change_weight < 0.0) {
@@ -149,7 +150,7 @@ SceneCutter::SceneCutter(const SceneCutterOptions& options, std::vector<VehicleT
                          const IncidentLog* incidents)
     : options_(options), types_(std::move(types)), incidents_(incidents) {}
 
-bool SceneCutter::ResolveType(const FcdObject& object, const FcdReader& reader, AgentClass* cls,
+bool SceneCutter::ResolveType(const FcdObject& object, const FcdReader& reader, io::AgentClass* cls,
                               double* length, std::string* problem) {
   const VehicleTypeSpec* spec = nullptr;
   if (object.type < 0) {
@@ -203,11 +204,11 @@ bool SceneCutter::Run(FcdReader* reader, const std::function<bool(CutScene&&)>& 
   while (reader->Next(&step, error)) {
     if (!AddStep(std::move(step), *reader, error)) return false;
     step = FcdStep();
-    if (!cut_ready(kSceneSteps - 1 + margin)) return true;
+    if (!cut_ready(io::kSceneSteps - 1 + margin)) return true;
   }
   if (!error->empty()) return false;
   // The end of the run: windows that still fit, with truncated context.
-  cut_ready(kSceneSteps - 1);
+  cut_ready(io::kSceneSteps - 1);
   return true;
 }
 
@@ -221,7 +222,7 @@ bool SceneCutter::AddStep(FcdStep&& step, const FcdReader& reader, std::string* 
     return false;
   }
   // Every road user's type must be known: its class and length come from it.
-  AgentClass cls;
+  io::AgentClass cls;
   double length;
   std::string problem;
   for (const FcdObject& object : step.objects) {
@@ -250,7 +251,7 @@ std::vector<SceneCutter::WindowTrack> SceneCutter::GatherTracks(int64_t start,
   const int margin = options_.bumper.half_window;
   const int64_t buffer_last = buffer_first_ + static_cast<int64_t>(buffer_.size()) - 1;
   const int64_t first = std::max(start - margin, buffer_first_);
-  const int64_t last = std::min(start + kSceneSteps - 1 + margin, buffer_last);
+  const int64_t last = std::min(start + io::kSceneSteps - 1 + margin, buffer_last);
   const int extent = static_cast<int>(last - first + 1);
   std::vector<WindowTrack> tracks;
   std::map<int, int> local_of;  // object -> track, in order of first appearance
@@ -284,29 +285,30 @@ bool SceneCutter::ScoreCandidate(const std::vector<WindowTrack>& tracks, int ind
                                  const FcdReader& reader, Candidate* candidate) const {
   const WindowTrack& t = tracks[index];
   const bool eligible_class =
-      IsMotorVehicle(t.cls) || (options_.vulnerable_targets && t.cls == AgentClass::kBicycle);
+      IsMotorVehicle(t.cls) || (options_.vulnerable_targets && t.cls == io::AgentClass::kBicycle);
   if (!t.full || !eligible_class) return false;
-  if ((t.At(kSceneSteps - 1) - t.At(0)).norm() < options_.min_target_travel) return false;
+  if ((t.At(io::kSceneSteps - 1) - t.At(0)).norm() < options_.min_target_travel) return false;
   auto last = last_target_start_.find(t.object);
-  if (last != last_target_start_.end() && start - last->second < kSceneSteps) return false;
+  if (last != last_target_start_.end() && start - last->second < io::kSceneSteps) return false;
   Candidate c;
   c.track = index;
   // near (SPEC §2 step 1): min over both future step sets below d_th.
   const double d_th = options_.interaction_distance;
-  const Box2d reach{t.future_box.min.array() - d_th, t.future_box.max.array() + d_th};
+  const io::Box2d reach{t.future_box.min.array() - d_th, t.future_box.max.array() + d_th};
   for (int j = 0; j < static_cast<int>(tracks.size()) && !c.near; ++j) {
     const WindowTrack& o = tracks[j];
-    if (j == index || !o.Valid(kNowStep) || o.future_valid < options_.min_future_steps) continue;
+    if (j == index || !o.Valid(io::kNowStep) || o.future_valid < options_.min_future_steps)
+      continue;
     if (!reach.Intersects(o.future_box)) continue;
-    for (int t1 = kNowStep + 1; t1 < kSceneSteps && !c.near; ++t1) {
-      for (int t2 = kNowStep + 1; t2 < kSceneSteps && !c.near; ++t2) {
+    for (int t1 = io::kNowStep + 1; t1 < io::kSceneSteps && !c.near; ++t1) {
+      for (int t2 = io::kNowStep + 1; t2 < io::kSceneSteps && !c.near; ++t2) {
         c.near = o.Valid(t2) && (t.At(t1) - o.At(t2)).norm() < d_th;
       }
     }
   }
   // left (SPEC §3): unwrapped smoothed-heading change 19 -> 49, left positive.
   double dpsi = 0.0;
-  for (int s = kNowStep + 1; s < kSceneSteps; ++s) {
+  for (int s = io::kNowStep + 1; s < io::kSceneSteps; ++s) {
     const Eigen::Vector2d& a = t.direction[s - 1 + t.offset];
     const Eigen::Vector2d& b = t.direction[s + t.offset];
     dpsi += WrapAngle(std::atan2(b.y(), b.x()) - std::atan2(a.y(), a.x()));
@@ -314,7 +316,7 @@ bool SceneCutter::ScoreCandidate(const std::vector<WindowTrack>& tracks, int ind
   const double dpsi_deg = dpsi * 180.0 / std::numbers::pi;
   c.left = dpsi_deg >= options_.left_turn_degrees && dpsi_deg <= options_.uturn_degrees;
   // lane change: another lane of the same normal edge.
-  for (int s = kNowStep + 1; s < kSceneSteps && !c.lane_change; ++s) {
+  for (int s = io::kNowStep + 1; s < io::kSceneSteps && !c.lane_change; ++s) {
     const int la = t.lane[s - 1 + t.offset], lb = t.lane[s + t.offset];
     if (la < 0 || lb < 0 || la == lb) continue;
     std::string_view ea, eb;
@@ -334,7 +336,7 @@ bool SceneCutter::ScoreCandidate(const std::vector<WindowTrack>& tracks, int ind
 double SceneCutter::MaxAcceleration(const WindowTrack& track, int* at_step) const {
   double max_acceleration = 0.0;
   const double dt2 = options_.step_length * options_.step_length;
-  for (int s = 1; s + 1 < kSceneSteps; ++s) {
+  for (int s = 1; s + 1 < io::kSceneSteps; ++s) {
     const double a = (track.At(s + 1) - 2.0 * track.At(s) + track.At(s - 1)).norm() / dt2;
     if (a > max_acceleration) {
       max_acceleration = a;
@@ -344,11 +346,11 @@ double SceneCutter::MaxAcceleration(const WindowTrack& track, int* at_step) cons
   return max_acceleration;
 }
 
-Scene SceneCutter::MakeScene(const std::vector<WindowTrack>& tracks,
-                             const std::vector<int>& members, int64_t start) const {
-  Scene scene;
+io::Scene SceneCutter::MakeScene(const std::vector<WindowTrack>& tracks,
+                                 const std::vector<int>& members, int64_t start) const {
+  io::Scene scene;
   scene.city = options_.city;
-  for (int s = 0; s < kSceneSteps; ++s) {
+  for (int s = 0; s < io::kSceneSteps; ++s) {
     scene.timestamps[s] = options_.timestamp_origin + (start + s) * options_.step_length;
   }
   // members[1] is the target; its object id seeds the noise of this scene.
@@ -357,11 +359,13 @@ Scene SceneCutter::MakeScene(const std::vector<WindowTrack>& tracks,
   const double r = options_.coordinate_resolution;
   for (size_t m = 0; m < members.size(); ++m) {
     const WindowTrack& w = tracks[members[m]];
-    Track track;
-    track.type = m == 0 ? ObjectType::kAv : m == 1 ? ObjectType::kAgent : ObjectType::kOthers;
+    io::Track track;
+    track.type = m == 0   ? io::ObjectType::kAv
+                 : m == 1 ? io::ObjectType::kAgent
+                          : io::ObjectType::kOthers;
     track.id = m == 0 ? TrackUuid(0, 0) : TrackUuid(options_.track_id_group, w.object + 1);
     track.agent_class = w.cls;
-    for (int s = 0; s < kSceneSteps; ++s) {
+    for (int s = 0; s < io::kSceneSteps; ++s) {
       if (!w.Valid(s)) continue;
       Eigen::Vector2d p = w.At(s);
       if (options_.position_noise > 0.0) {
@@ -413,9 +417,9 @@ bool SceneCutter::CutWindow(int64_t start, const FcdReader& reader,
     const Candidate cand = candidates[pick];
     candidates.erase(candidates.begin() + pick);
     const WindowTrack& target = tracks[cand.track];
-    const Eigen::Vector2d now = target.At(kNowStep);
+    const Eigen::Vector2d now = target.At(io::kNowStep);
     const bool separated = std::all_of(targets.begin(), targets.end(), [&](int other) {
-      return (tracks[other].At(kNowStep) - now).norm() >= options_.min_target_separation;
+      return (tracks[other].At(io::kNowStep) - now).norm() >= options_.min_target_separation;
     });
     if (!separated) continue;
     ++attempts;
@@ -424,8 +428,8 @@ bool SceneCutter::CutWindow(int64_t start, const FcdReader& reader,
     std::vector<int> near_cars, far_cars;
     for (int j = 0; j < static_cast<int>(tracks.size()); ++j) {
       const WindowTrack& o = tracks[j];
-      if (j == cand.track || !o.full || o.cls != AgentClass::kCar) continue;
-      const double d = (o.At(kNowStep) - now).norm();
+      if (j == cand.track || !o.full || o.cls != io::AgentClass::kCar) continue;
+      const double d = (o.At(io::kNowStep) - now).norm();
       if (d <= options_.av_radius)
         near_cars.push_back(j);
       else if (d <= options_.others_radius)
@@ -451,7 +455,7 @@ bool SceneCutter::CutWindow(int64_t start, const FcdReader& reader,
     if (incidents_ != nullptr) {
       const double begin = start * options_.step_length - options_.incident_margin;
       const double end =
-          (start + kSceneSteps - 1) * options_.step_length + options_.incident_margin;
+          (start + io::kSceneSteps - 1) * options_.step_length + options_.incident_margin;
       for (size_t m = 0; m < members.size() && incident == nullptr; ++m) {
         incident = incidents_->Find(reader.ObjectName(tracks[members[m]].object), begin, end);
       }
@@ -483,8 +487,8 @@ bool SceneCutter::CutWindow(int64_t start, const FcdReader& reader,
     stats_.targets_near += cand.near;
     stats_.targets_left_turn += cand.left;
     stats_.targets_lane_change += cand.lane_change;
-    for (int j : members) ++stats_.track_classes[AgentClassName(tracks[j].cls)];
-    ++stats_.target_classes[AgentClassName(target.cls)];
+    for (int j : members) ++stats_.track_classes[io::AgentClassName(tracks[j].cls)];
+    ++stats_.target_classes[io::AgentClassName(target.cls)];
     last_target_start_[target.object] = start;
     targets.push_back(cand.track);
     if (!emit(std::move(cut))) return false;
@@ -492,4 +496,4 @@ bool SceneCutter::CutWindow(int64_t start, const FcdReader& reader,
   return true;
 }
 
-}  // namespace ssli
+}  // namespace ssli::tools

@@ -34,10 +34,10 @@
 // is 00000000-0000-0000-0000-000000000000 as in Argoverse. Everything is a
 // function of the FCD input and `seed`.
 //
-//   ssli::SceneCutter cutter(options, ssli::DefaultVehicleTypes(), &incidents);
+//   ssli::tools::SceneCutter cutter(options, ssli::tools::DefaultVehicleTypes(), &incidents);
 //   std::ifstream in(fcd_path);
-//   ssli::FcdReader reader(&in, fcd_path);
-//   bool ok = cutter.Run(&reader, [&](ssli::CutScene&& s) { return Save(s); }, &error);
+//   ssli::tools::FcdReader reader(&in, fcd_path);
+//   bool ok = cutter.Run(&reader, [&](ssli::tools::CutScene&& s) { return Save(s); }, &error);
 //   LOG(INFO) << cutter.stats().BriefReport();
 #pragma once
 
@@ -56,7 +56,7 @@
 #include "tools/sumo_incidents.h"
 #include "tools/vehicle_types.h"
 
-namespace ssli {
+namespace ssli::tools {
 
 struct SceneCutterOptions {
   double step_length = 0.1;             // s; FCD times must be multiples of it
@@ -93,7 +93,7 @@ struct SceneCutterOptions {
 };
 
 struct CutScene {
-  Scene scene;                 // name left empty (the caller names files)
+  io::Scene scene;             // name left empty (the caller names files)
   std::string target_sumo_id;  // SUMO id of the AGENT
   double start_time = 0.0;     // simulation time of step 0
   bool target_near = false;    // see the header comment
@@ -149,12 +149,12 @@ class SceneCutter {
                       const FcdReader& reader, Candidate* candidate) const;
   double MaxAcceleration(const WindowTrack& track, int* at_step) const;
   // members: AV, AGENT, OTHERS (indices into tracks).
-  Scene MakeScene(const std::vector<WindowTrack>& tracks, const std::vector<int>& members,
-                  int64_t start) const;
+  io::Scene MakeScene(const std::vector<WindowTrack>& tracks, const std::vector<int>& members,
+                      int64_t start) const;
   // Cuts one window; false if `emit` asked to stop.
   bool CutWindow(int64_t start, const FcdReader& reader,
                  const std::function<bool(CutScene&&)>& emit);
-  bool ResolveType(const FcdObject& object, const FcdReader& reader, AgentClass* cls,
+  bool ResolveType(const FcdObject& object, const FcdReader& reader, io::AgentClass* cls,
                    double* length, std::string* problem);
 
   SceneCutterOptions options_;
@@ -170,4 +170,4 @@ class SceneCutter {
   std::map<int, int64_t> last_target_start_;  // object -> window it was a target of
 };
 
-}  // namespace ssli
+}  // namespace ssli::tools

@@ -29,7 +29,7 @@
 #include "tools/sumo_incidents.h"
 #include "tools/vector_map_prune.h"
 
-namespace ssli {
+namespace ssli::tools {
 namespace fs = std::filesystem;
 namespace {
 
@@ -248,13 +248,13 @@ RunResult ExecuteRun(const RunPlan& plan, const GenerateOptions& options,
   auto emit = [&](CutScene&& scene) {
     StagedScene staged;
     staged.staged_csv = staging + "/" + std::to_string(result.scenes.size()) + ".csv";
-    if (!WriteArgoverseCsv(scene.scene, staged.staged_csv, &write_error)) return false;
+    if (!io::WriteArgoverseCsv(scene.scene, staged.staged_csv, &write_error)) return false;
     staged.target_sumo_id = scene.target_sumo_id;
     staged.start_time = scene.start_time;
     staged.near = scene.target_near;
     staged.left = scene.target_left_turn;
     staged.lane_change = scene.target_lane_change;
-    staged.target_now = scene.scene.target().xy[kNowStep];
+    staged.target_now = scene.scene.target().xy[io::kNowStep];
     staged.csv_bytes = static_cast<int64_t>(fs::file_size(staged.staged_csv, ec));
     result.scenes.push_back(std::move(staged));
     progress->AddScenes(1);
@@ -391,7 +391,7 @@ bool PrepareSplitDirectories(const GenerateOptions& options, SplitDirectories* d
                              std::string* error) {
   dirs->out = fs::absolute(options.out_dir);
   dirs->final_split = dirs->out / options.split;
-  dirs->split = TemporaryPathFor(dirs->final_split.string());
+  dirs->split = io::TemporaryPathFor(dirs->final_split.string());
   dirs->maps = dirs->out / "maps";
   dirs->work_root = dirs->out / ".work" / options.split;
   dirs->staging_root = dirs->split / ".staging";
@@ -401,8 +401,8 @@ bool PrepareSplitDirectories(const GenerateOptions& options, SplitDirectories* d
         dirs->final_split.string() + ": exists and is not empty (remove it or pass --overwrite)";
     return false;
   }
-  RemoveStaleTemporaryFiles(dirs->final_split.string());
-  RemoveStaleTemporaryFiles(dirs->final_split.string() + ".old");
+  io::RemoveStaleTemporaryFiles(dirs->final_split.string());
+  io::RemoveStaleTemporaryFiles(dirs->final_split.string() + ".old");
   fs::remove_all(dirs->split, ec);
   fs::remove_all(dirs->work_root, ec);
   for (const fs::path& dir : {dirs->split, dirs->maps, dirs->work_root, dirs->staging_root}) {
@@ -418,7 +418,7 @@ bool PrepareSplitDirectories(const GenerateOptions& options, SplitDirectories* d
 // One SUMO network and its Argoverse vector map.
 struct BuiltNetwork {
   std::string net_path;
-  VectorMap map;
+  io::VectorMap map;
   std::vector<SumoLaneMapping> lane_mappings;
 };
 
@@ -593,7 +593,7 @@ class SimulationRounds {
 // (for pruned maps).
 bool PublishScenes(std::vector<RunResult> results, const GenerateOptions& options,
                    const fs::path& split_dir, GenerateSummary* summary, nlohmann::json* scene_list,
-                   std::map<NetworkKind, std::vector<Box2d>>* used_area, std::string* error) {
+                   std::map<NetworkKind, std::vector<io::Box2d>>* used_area, std::string* error) {
   std::stable_sort(results.begin(), results.end(), [](const RunResult& a, const RunResult& b) {
     if (a.report.network != b.report.network) return a.report.network < b.report.network;
     return a.report.index < b.report.index;
@@ -629,7 +629,7 @@ bool PublishScenes(std::vector<RunResult> results, const GenerateOptions& option
       ++summary->scenes_per_city[city];
       const double m = options.prune_margin;
       (*used_area)[r.report.network].push_back(
-          Box2d{s.target_now.array() - m, s.target_now.array() + m});
+          io::Box2d{s.target_now.array() - m, s.target_now.array() + m});
       scene_list->push_back({{"file", stem + ".csv"},
                              {"city", city},
                              {"map", "../maps/" + city + ".xml"},
@@ -650,19 +650,20 @@ bool PublishScenes(std::vector<RunResult> results, const GenerateOptions& option
 // scenes' areas with `prune_maps`.
 bool WriteMaps(const std::vector<NetworkKind>& kinds,
                const std::map<NetworkKind, BuiltNetwork>& networks,
-               const std::map<NetworkKind, std::vector<Box2d>>& used_area,
+               const std::map<NetworkKind, std::vector<io::Box2d>>& used_area,
                const GenerateOptions& options, const fs::path& maps_dir, GenerateSummary* summary,
                std::string* error) {
   for (NetworkKind k : kinds) {
     const std::string city = NetworkCityName(k);
     const BuiltNetwork& built = networks.at(k);
     auto area = used_area.find(k);
-    VectorMap map = options.prune_maps
-                        ? PruneVectorMap(built.map, area != used_area.end() ? area->second
-                                                                            : std::vector<Box2d>())
-                        : built.map;
+    io::VectorMap map =
+        options.prune_maps
+            ? PruneVectorMap(built.map,
+                             area != used_area.end() ? area->second : std::vector<io::Box2d>())
+            : built.map;
     summary->map_lanes[city] = map.NumLanes();
-    if (!WriteVectorMapXml(map, (maps_dir / (city + ".xml")).string(), error)) return false;
+    if (!io::WriteVectorMapXml(map, (maps_dir / (city + ".xml")).string(), error)) return false;
     std::vector<SumoLaneMapping> kept;
     for (const SumoLaneMapping& m : built.lane_mappings)
       if (map.IndexOf(m.lane_id) >= 0) kept.push_back(m);
@@ -706,7 +707,7 @@ bool WriteSceneIndex(const GenerateOptions& options, const GenerateSummary& summ
                       {"track_classes", summary.cutter.track_classes},
                       {"target_classes", summary.cutter.target_classes},
                       {"simulated_seconds", summary.simulated_seconds}};
-  return WriteFileAtomically((split_dir / "scenes.json").string(), index.dump(1) + "\n", error);
+  return io::WriteFileAtomically((split_dir / "scenes.json").string(), index.dump(1) + "\n", error);
 }
 
 // Whatever happens, the split being filled and (unless asked to keep them)
@@ -757,7 +758,7 @@ bool GenerateScenes(const GenerateOptions& options, GenerateSummary* summary, st
   if (!simulated) return false;
 
   nlohmann::json scene_list;
-  std::map<NetworkKind, std::vector<Box2d>> used_area;
+  std::map<NetworkKind, std::vector<io::Box2d>> used_area;
   if (!PublishScenes(std::move(results), options, dirs.split, summary, &scene_list, &used_area,
                      error) ||
       !WriteMaps(kinds, networks, used_area, options, dirs.maps, summary, error)) {
@@ -767,9 +768,9 @@ bool GenerateScenes(const GenerateOptions& options, GenerateSummary* summary, st
   if (!WriteSceneIndex(options, *summary, std::move(scene_list), dirs.split, error)) return false;
   std::error_code ec;
   fs::remove_all(dirs.staging_root, ec);
-  if (!PublishDirectory(dirs.split.string(), dirs.final_split.string(), error)) return false;
+  if (!io::PublishDirectory(dirs.split.string(), dirs.final_split.string(), error)) return false;
   rounds.WarnShortNetworks();
   return true;
 }
 
-}  // namespace ssli
+}  // namespace ssli::tools

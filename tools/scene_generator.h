@@ -22,13 +22,13 @@
 // scene files are numbered in (network, run, window) order after all runs
 // finish. Independent train/val/test sets come from different seeds.
 //
-//   ssli::GenerateOptions options;
+//   ssli::tools::GenerateOptions options;
 //   options.out_dir = "data/generated";
 //   options.split = "train";
 //   options.seed = 1;
 //   options.scenes = 2000;
-//   ssli::GenerateSummary summary;
-//   if (!ssli::GenerateScenes(options, &summary, &error)) LOG(FATAL) << error;
+//   ssli::tools::GenerateSummary summary;
+//   if (!ssli::tools::GenerateScenes(options, &summary, &error)) LOG(FATAL) << error;
 //   std::cout << summary.FullReport();
 #pragma once
 
@@ -42,7 +42,7 @@
 #include "tools/sumo_network.h"
 #include "tools/sumo_run.h"
 
-namespace ssli {
+namespace ssli::tools {
 
 struct GenerateOptions {
   std::string out_dir;
@@ -106,4 +106,4 @@ struct GenerateSummary {
 
 bool GenerateScenes(const GenerateOptions& options, GenerateSummary* summary, std::string* error);
 
-}  // namespace ssli
+}  // namespace ssli::tools

@@ -14,7 +14,7 @@
 
 extern char** environ;
 
-namespace ssli {
+namespace ssli::tools {
 
 std::string ShellQuoteCommand(const std::vector<std::string>& argv) {
   std::string out;
@@ -111,4 +111,4 @@ bool RunSubprocess(const std::vector<std::string>& argv, const SubprocessOptions
   return true;
 }
 
-}  // namespace ssli
+}  // namespace ssli::tools

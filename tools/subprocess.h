@@ -4,19 +4,19 @@
 // log file. The command line is appended to the log first (shell-quoted), so
 // every work directory records exactly how its files were made.
 //
-//   ssli::SubprocessOptions options;
+//   ssli::tools::SubprocessOptions options;
 //   options.working_dir = work_dir;
 //   options.log_path = work_dir + "/commands.log";
 //   options.environment = {{"SUMO_HOME", "/usr/share/sumo"}};
 //   std::string error;
-//   if (!ssli::RunSubprocess({"sumo", "-c", "run.sumocfg"}, options, &error)) ...
+//   if (!ssli::tools::RunSubprocess({"sumo", "-c", "run.sumocfg"}, options, &error)) ...
 #pragma once
 
 #include <string>
 #include <utility>
 #include <vector>
 
-namespace ssli {
+namespace ssli::tools {
 
 struct SubprocessOptions {
   // Directory the child runs in; empty = the caller's.
@@ -37,4 +37,4 @@ bool RunSubprocess(const std::vector<std::string>& argv, const SubprocessOptions
 // The argument vector as a copy-pasteable shell command line.
 std::string ShellQuoteCommand(const std::vector<std::string>& argv);
 
-}  // namespace ssli
+}  // namespace ssli::tools

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <fstream>
 
-namespace ssli {
+namespace ssli::tools {
 namespace {
 
 // The value of name="..." in an XML line, or false.
@@ -148,4 +148,4 @@ bool ReadTeleportWarnings(const std::string& path, IncidentLog* log, std::string
   return true;
 }
 
-}  // namespace ssli
+}  // namespace ssli::tools

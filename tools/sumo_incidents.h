@@ -9,17 +9,17 @@
 // Each incident is a point in time attached to one road user (a collision
 // gives one for the collider and one for the victim).
 //
-//   ssli::IncidentLog incidents;
-//   ssli::ReadCollisionOutput(dir + "/collisions.xml", &incidents, &error);
-//   ssli::ReadTeleportWarnings(dir + "/sumo.log", &incidents, &error);
-//   if (const ssli::Incident* i = incidents.Find("car62", 118.0, 125.0)) ...
+//   ssli::tools::IncidentLog incidents;
+//   ssli::tools::ReadCollisionOutput(dir + "/collisions.xml", &incidents, &error);
+//   ssli::tools::ReadTeleportWarnings(dir + "/sumo.log", &incidents, &error);
+//   if (const ssli::tools::Incident* i = incidents.Find("car62", 118.0, 125.0)) ...
 #pragma once
 
 #include <string>
 #include <unordered_map>
 #include <vector>
 
-namespace ssli {
+namespace ssli::tools {
 
 enum class IncidentKind { kCollision, kTeleport };
 const char* IncidentKindName(IncidentKind kind);  // "collision", "teleport"
@@ -55,4 +55,4 @@ bool ReadTeleportWarnings(const std::string& path, IncidentLog* log, std::string
 bool ParseCollisionLine(const std::string& line, std::vector<std::string>* objects, double* time);
 bool ParseTeleportLine(const std::string& line, std::string* object, double* time);
 
-}  // namespace ssli
+}  // namespace ssli::tools

@@ -12,7 +12,7 @@
 
 #include "io/atomic_file.h"
 
-namespace ssli {
+namespace ssli::tools {
 namespace {
 
 // x rounded to a multiple of r; divides by 1/r when that is an integer
@@ -122,7 +122,7 @@ struct NetLane {
   bool degenerate = false;  // zero-length shape: bridged, not mapped
   Polyline shape;
   // Filled from connections.
-  TurnDirection turn = TurnDirection::kNone;
+  io::TurnDirection turn = io::TurnDirection::kNone;
   bool signalised = false;       // internal: its connection has a tl
   bool ends_at_signal = false;   // normal: an outgoing connection has a tl
   bool has_turn_source = false;  // internal: a connection set `turn`
@@ -131,10 +131,10 @@ struct NetLane {
   std::vector<int64_t> pieces;
 };
 
-TurnDirection TurnFromDir(const std::string& dir) {
-  if (dir == "l" || dir == "L") return TurnDirection::kLeft;
-  if (dir == "r" || dir == "R") return TurnDirection::kRight;
-  return TurnDirection::kNone;
+io::TurnDirection TurnFromDir(const std::string& dir) {
+  if (dir == "l" || dir == "L") return io::TurnDirection::kLeft;
+  if (dir == "r" || dir == "R") return io::TurnDirection::kRight;
+  return io::TurnDirection::kNone;
 }
 
 void AddUnique(std::vector<int64_t>* list, int64_t id) {
@@ -178,16 +178,16 @@ bool PermitsMotorVehicles(const std::string& allow, const std::string& disallow)
 }
 
 bool ConvertSumoNetToVectorMap(const std::string& net_path, const SumoNetConversionOptions& options,
-                               const std::string& city, VectorMap* map,
+                               const std::string& city, io::VectorMap* map,
                                std::vector<SumoLaneMapping>* mapping, std::string* error) {
   std::string xml;
-  if (!ReadFileToString(net_path, &xml, error)) return false;
+  if (!io::ReadFileToString(net_path, &xml, error)) return false;
   return ConvertSumoNetXmlToVectorMap(xml, net_path, options, city, map, mapping, error);
 }
 
 bool ConvertSumoNetXmlToVectorMap(const std::string& xml, const std::string& display_path,
                                   const SumoNetConversionOptions& options, const std::string& city,
-                                  VectorMap* map, std::vector<SumoLaneMapping>* mapping,
+                                  io::VectorMap* map, std::vector<SumoLaneMapping>* mapping,
                                   std::string* error) {
   if (!options.IsValid(error)) return false;
   auto line_of = [&](ptrdiff_t offset) {
@@ -300,10 +300,10 @@ bool ConvertSumoNetXmlToVectorMap(const std::string& xml, const std::string& dis
   }
 
   // Map lanes (pieces), ids in file order.
-  *map = VectorMap();
+  *map = io::VectorMap();
   map->city = city;
   mapping->clear();
-  std::vector<Lane> out;
+  std::vector<io::Lane> out;
   int64_t next_id = 1;
   for (const std::string& edge_id : edge_order) {
     const std::vector<int>& members = edge_lanes[edge_id];
@@ -319,7 +319,7 @@ bool ConvertSumoNetXmlToVectorMap(const std::string& xml, const std::string& dis
         pieces = static_cast<int>(std::ceil(longest / options.max_lane_length - 1e-9));
       }
       for (int p = 0; p < pieces; ++p) {
-        Lane lane;
+        io::Lane lane;
         lane.id = next_id++;
         Polyline part = pieces == 1
                             ? l.shape
@@ -334,7 +334,7 @@ bool ConvertSumoNetXmlToVectorMap(const std::string& xml, const std::string& dis
         }
         if (lane.centerline.size() < 2) lane.centerline = {part.front(), part.back()};
         lane.is_intersection = l.internal;
-        lane.turn_direction = l.internal ? l.turn : TurnDirection::kNone;
+        lane.turn_direction = l.internal ? l.turn : io::TurnDirection::kNone;
         lane.has_traffic_control =
             l.internal ? l.signalised : (p == pieces - 1 && l.ends_at_signal);
         l.pieces.push_back(lane.id);
@@ -345,7 +345,7 @@ bool ConvertSumoNetXmlToVectorMap(const std::string& xml, const std::string& dis
   }
   std::unordered_map<int64_t, int> out_index;
   for (int i = 0; i < static_cast<int>(out.size()); ++i) out_index[out[i].id] = i;
-  auto lane_of = [&](int64_t id) -> Lane& { return out[out_index.at(id)]; };
+  auto lane_of = [&](int64_t id) -> io::Lane& { return out[out_index.at(id)]; };
 
   // Links: pieces chained, then connections last piece -> first piece.
   for (const NetLane& l : lanes) {
@@ -380,7 +380,7 @@ bool ConvertSumoNetXmlToVectorMap(const std::string& xml, const std::string& dis
       auto left = by_index.find(index + 1);
       auto right = by_index.find(index - 1);
       for (size_t p = 0; p < l->pieces.size(); ++p) {
-        Lane& lane = lane_of(l->pieces[p]);
+        io::Lane& lane = lane_of(l->pieces[p]);
         if (left != by_index.end() && p < left->second->pieces.size()) {
           lane.l_neighbor_id = left->second->pieces[p];
         }
@@ -390,7 +390,7 @@ bool ConvertSumoNetXmlToVectorMap(const std::string& xml, const std::string& dis
       }
     }
   }
-  for (Lane& lane : out) map->AddLane(std::move(lane));
+  for (io::Lane& lane : out) map->AddLane(std::move(lane));
   return true;
 }
 
@@ -401,7 +401,7 @@ bool WriteLaneMappingCsv(const std::vector<SumoLaneMapping>& mapping, const std:
   for (const SumoLaneMapping& m : mapping) {
     out << m.lane_id << "," << m.sumo_lane << "," << m.piece << "," << m.pieces << "\n";
   }
-  return WriteFileAtomically(path, out.str(), error);
+  return io::WriteFileAtomically(path, out.str(), error);
 }
 
-}  // namespace ssli
+}  // namespace ssli::tools

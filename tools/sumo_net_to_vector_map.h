@@ -25,9 +25,9 @@
 //  - Ids: sequential int64 from 1 in file order; `mapping` records which
 //    SUMO lane and piece each id came from.
 //
-//   ssli::VectorMap map;
-//   std::vector<ssli::SumoLaneMapping> mapping;
-//   if (!ssli::ConvertSumoNetToVectorMap("grid.net.xml", {}, "SUMO_GRID", &map, &mapping,
+//   ssli::io::VectorMap map;
+//   std::vector<ssli::tools::SumoLaneMapping> mapping;
+//   if (!ssli::tools::ConvertSumoNetToVectorMap("grid.net.xml", {}, "SUMO_GRID", &map, &mapping,
 //                                         &error)) LOG(FATAL) << error;
 #pragma once
 
@@ -37,7 +37,7 @@
 
 #include "io/vector_map.h"
 
-namespace ssli {
+namespace ssli::tools {
 
 struct SumoNetConversionOptions {
   // Normal lanes longer than this (m) are split into pieces; <= 0: never split.
@@ -62,13 +62,13 @@ struct SumoLaneMapping {
 // False with "<path>:<line>: <problem>" for unreadable XML, malformed
 // shapes or indices, or a connection naming an unknown lane.
 bool ConvertSumoNetToVectorMap(const std::string& net_path, const SumoNetConversionOptions& options,
-                               const std::string& city, VectorMap* map,
+                               const std::string& city, io::VectorMap* map,
                                std::vector<SumoLaneMapping>* mapping, std::string* error);
 
 // Same, from XML text in memory (`display_path` is used in messages).
 bool ConvertSumoNetXmlToVectorMap(const std::string& xml, const std::string& display_path,
                                   const SumoNetConversionOptions& options, const std::string& city,
-                                  VectorMap* map, std::vector<SumoLaneMapping>* mapping,
+                                  io::VectorMap* map, std::vector<SumoLaneMapping>* mapping,
                                   std::string* error);
 
 // "lane_id,sumo_lane,piece,pieces" lines with a header (atomic write).
@@ -79,4 +79,4 @@ bool WriteLaneMappingCsv(const std::vector<SumoLaneMapping>& mapping, const std:
 // empty = absent) permits at least one motor-vehicle class.
 bool PermitsMotorVehicles(const std::string& allow, const std::string& disallow);
 
-}  // namespace ssli
+}  // namespace ssli::tools

@@ -6,7 +6,7 @@
 #include "tools/subprocess.h"
 #include "tools/turn_bay_jogs.h"
 
-namespace ssli {
+namespace ssli::tools {
 namespace {
 
 // Junction settings shared by every build and re-build (SUMO_NOTES.md).
@@ -186,4 +186,4 @@ bool BuildSumoNetwork(NetworkKind kind, const NetworkOptions& options, const std
   return true;
 }
 
-}  // namespace ssli
+}  // namespace ssli::tools

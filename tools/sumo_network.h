@@ -21,13 +21,14 @@
 // not depend on the scene seed: every split of a data set shares the maps.
 //
 //   std::string net_path, error;
-//   if (!ssli::BuildSumoNetwork(ssli::NetworkKind::kGrid, {}, work_dir, &net_path, &error)) ...
+//   if (!ssli::tools::BuildSumoNetwork(ssli::tools::NetworkKind::kGrid, {}, work_dir, &net_path,
+//   &error)) ...
 #pragma once
 
 #include <string>
 #include <vector>
 
-namespace ssli {
+namespace ssli::tools {
 
 enum class NetworkKind { kGrid = 0, kPriority = 1, kArterial = 2 };
 
@@ -52,4 +53,4 @@ struct NetworkOptions {
 bool BuildSumoNetwork(NetworkKind kind, const NetworkOptions& options, const std::string& work_dir,
                       std::string* net_path, std::string* error);
 
-}  // namespace ssli
+}  // namespace ssli::tools

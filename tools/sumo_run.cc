@@ -9,7 +9,7 @@
 #include "tools/random_stream.h"
 #include "tools/subprocess.h"
 
-namespace ssli {
+namespace ssli::tools {
 namespace {
 
 std::string Number(double value) {
@@ -98,22 +98,22 @@ bool RunSumoSimulation(const SumoRunOptions& options, SumoRunOutputs* outputs, s
     ++stream;
     double period = 0.0;
     switch (type.agent_class) {
-      case AgentClass::kCar:
+      case io::AgentClass::kCar:
         period = d.car_period;
         break;
-      case AgentClass::kTruck:
+      case io::AgentClass::kTruck:
         period = d.truck_period;
         break;
-      case AgentClass::kBus:
+      case io::AgentClass::kBus:
         period = d.bus_period;
         break;
-      case AgentClass::kBicycle:
+      case io::AgentClass::kBicycle:
         period = d.bike_period;
         break;
-      case AgentClass::kPedestrian:
+      case io::AgentClass::kPedestrian:
         period = d.pedestrian_period;
         break;
-      case AgentClass::kUnknown:
+      case io::AgentClass::kUnknown:
         break;
     }
     if (!(period > 0.0)) continue;
@@ -137,7 +137,7 @@ bool RunSumoSimulation(const SumoRunOptions& options, SumoRunOutputs* outputs, s
                                     "--validate",
                                     "--output-trip-file",
                                     trips};
-    if (type.agent_class == AgentClass::kPedestrian) {
+    if (type.agent_class == io::AgentClass::kPedestrian) {
       cmd.insert(cmd.end(), {"--pedestrians", "--max-distance", Number(d.max_pedestrian_trip),
                              "--trip-attributes", "type=\"" + type.id + "\""});
     } else {
@@ -215,4 +215,4 @@ double LastLoggedSimulationTime(const std::string& stdout_path) {
   return err == std::errc() && ptr != begin ? time : -1.0;
 }
 
-}  // namespace ssli
+}  // namespace ssli::tools

@@ -8,11 +8,11 @@
 // and scenes containing them dropped later), teleports logged to sumo.log,
 // --fcd-output.attributes x,y,angle,type,speed,lane.
 //
-//   ssli::SumoRunOptions run;
+//   ssli::tools::SumoRunOptions run;
 //   run.net_path = net; run.work_dir = dir; run.seed = 7; run.end_time = 900;
-//   run.demand = ssli::DefaultDemand(ssli::NetworkKind::kGrid);
-//   ssli::SumoRunOutputs out;
-//   if (!ssli::RunSumoSimulation(run, &out, &error)) ...
+//   run.demand = ssli::tools::DefaultDemand(ssli::tools::NetworkKind::kGrid);
+//   ssli::tools::SumoRunOutputs out;
+//   if (!ssli::tools::RunSumoSimulation(run, &out, &error)) ...
 #pragma once
 
 #include <cstdint>
@@ -22,7 +22,7 @@
 #include "tools/sumo_network.h"
 #include "tools/vehicle_types.h"
 
-namespace ssli {
+namespace ssli::tools {
 
 // Mean seconds between departures per class (randomTrips --period) and trip
 // placement. Random networks jam at demands a grid handles, so each network
@@ -73,4 +73,4 @@ bool RunSumoSimulation(const SumoRunOptions& options, SumoRunOutputs* outputs, s
 // -1 if none yet (used for progress lines while a run is going).
 double LastLoggedSimulationTime(const std::string& stdout_path);
 
-}  // namespace ssli
+}  // namespace ssli::tools

@@ -8,7 +8,7 @@
 
 #include "io/atomic_file.h"
 
-namespace ssli {
+namespace ssli::tools {
 
 bool FindTurnBayJogs(const std::string& net_xml, const std::string& display_path,
                      std::vector<ConnectionDeletion>* deletions, std::string* error) {
@@ -67,7 +67,7 @@ bool FindTurnBayJogs(const std::string& net_xml, const std::string& display_path
 bool WriteTurnBayJogDeletions(const std::string& net_path, const std::string& connection_path,
                               int* num_deleted, std::string* error) {
   std::string xml;
-  if (!ReadFileToString(net_path, &xml, error)) return false;
+  if (!io::ReadFileToString(net_path, &xml, error)) return false;
   std::vector<ConnectionDeletion> deletions;
   if (!FindTurnBayJogs(xml, net_path, &deletions, error)) return false;
   std::ostringstream out;
@@ -78,7 +78,7 @@ bool WriteTurnBayJogDeletions(const std::string& net_path, const std::string& co
   }
   out << "</connections>\n";
   *num_deleted = static_cast<int>(deletions.size());
-  return WriteFileAtomically(connection_path, out.str(), error);
+  return io::WriteFileAtomically(connection_path, out.str(), error);
 }
 
-}  // namespace ssli
+}  // namespace ssli::tools

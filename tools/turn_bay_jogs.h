@@ -13,7 +13,8 @@
 // and indices include sidewalks, exactly as in the .net.xml.
 //
 //   int deleted = 0;
-//   if (!ssli::WriteTurnBayJogDeletions(net_path, work_dir + "/jogs.con.xml", &deleted, &error))
+//   if (!ssli::tools::WriteTurnBayJogDeletions(net_path, work_dir + "/jogs.con.xml", &deleted,
+//   &error))
 //     ...
 //   // netconvert --sumo-net-file net.xml --connection-files jogs.con.xml ...
 #pragma once
@@ -21,7 +22,7 @@
 #include <string>
 #include <vector>
 
-namespace ssli {
+namespace ssli::tools {
 
 struct ConnectionDeletion {
   std::string from, to;
@@ -38,4 +39,4 @@ bool FindTurnBayJogs(const std::string& net_xml, const std::string& display_path
 bool WriteTurnBayJogDeletions(const std::string& net_path, const std::string& connection_path,
                               int* num_deleted, std::string* error);
 
-}  // namespace ssli
+}  // namespace ssli::tools

@@ -3,22 +3,22 @@
 #include <algorithm>
 #include <set>
 
-namespace ssli {
+namespace ssli::tools {
 
-VectorMap PruneVectorMap(const VectorMap& map, const std::vector<Box2d>& areas) {
+io::VectorMap PruneVectorMap(const io::VectorMap& map, const std::vector<io::Box2d>& areas) {
   std::set<int> keep;
   std::vector<int> hits;
-  for (const Box2d& area : areas) {
+  for (const io::Box2d& area : areas) {
     map.LanesInBox(area, &hits);
     keep.insert(hits.begin(), hits.end());
   }
   std::set<int64_t> kept_ids;
   for (int i : keep) kept_ids.insert(map.lane(i).id);
   auto kept = [&](int64_t id) { return kept_ids.count(id) > 0; };
-  VectorMap out;
+  io::VectorMap out;
   out.city = map.city;
   for (int i : keep) {
-    Lane lane = map.lane(i);
+    io::Lane lane = map.lane(i);
     std::erase_if(lane.predecessors, [&](int64_t id) { return !kept(id); });
     std::erase_if(lane.successors, [&](int64_t id) { return !kept(id); });
     if (lane.l_neighbor_id && !kept(*lane.l_neighbor_id)) lane.l_neighbor_id.reset();
@@ -28,4 +28,4 @@ VectorMap PruneVectorMap(const VectorMap& map, const std::vector<Box2d>& areas) 
   return out;
 }
 
-}  // namespace ssli
+}  // namespace ssli::tools

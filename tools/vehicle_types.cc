@@ -4,15 +4,15 @@
 
 #include "io/atomic_file.h"
 
-namespace ssli {
+namespace ssli::tools {
 
 std::vector<VehicleTypeSpec> DefaultVehicleTypes() {
   return {
-      {"car", "passenger", AgentClass::kCar, 4.6, 1.8, "maxSpeedLat=\"1.5\""},
-      {"truck", "truck", AgentClass::kTruck, 7.5, 2.4, "maxSpeedLat=\"1.5\""},
-      {"bus", "bus", AgentClass::kBus, 12.0, 2.5, "maxSpeedLat=\"1.5\""},
-      {"bike", "bicycle", AgentClass::kBicycle, 1.6, 0.65, "maxSpeedLat=\"1.0\""},
-      {"ped", "pedestrian", AgentClass::kPedestrian, 0.215, 0.478, ""},
+      {"car", "passenger", io::AgentClass::kCar, 4.6, 1.8, "maxSpeedLat=\"1.5\""},
+      {"truck", "truck", io::AgentClass::kTruck, 7.5, 2.4, "maxSpeedLat=\"1.5\""},
+      {"bus", "bus", io::AgentClass::kBus, 12.0, 2.5, "maxSpeedLat=\"1.5\""},
+      {"bike", "bicycle", io::AgentClass::kBicycle, 1.6, 0.65, "maxSpeedLat=\"1.0\""},
+      {"ped", "pedestrian", io::AgentClass::kPedestrian, 0.215, 0.478, ""},
   };
 }
 
@@ -25,7 +25,7 @@ const VehicleTypeSpec* FindVehicleType(const std::vector<VehicleTypeSpec>& types
 
 const VehicleTypeSpec* FindPedestrianType(const std::vector<VehicleTypeSpec>& types) {
   for (const VehicleTypeSpec& t : types)
-    if (t.agent_class == AgentClass::kPedestrian) return &t;
+    if (t.agent_class == io::AgentClass::kPedestrian) return &t;
   return nullptr;
 }
 
@@ -40,7 +40,7 @@ bool WriteVehicleTypesXml(const std::vector<VehicleTypeSpec>& types, const std::
     out << "/>\n";
   }
   out << "</additional>\n";
-  return WriteFileAtomically(path, out.str(), error);
+  return io::WriteFileAtomically(path, out.str(), error);
 }
 
-}  // namespace ssli
+}  // namespace ssli::tools

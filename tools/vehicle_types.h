@@ -2,9 +2,9 @@
 // write SUMO's vType file and to interpret FCD rows (class and length: FCD
 // positions are front bumpers, so the converter needs each vehicle's length).
 //
-//   std::vector<ssli::VehicleTypeSpec> types = ssli::DefaultVehicleTypes();
-//   ssli::WriteVehicleTypesXml(types, work_dir + "/vtypes.add.xml", &error);
-//   const ssli::VehicleTypeSpec* t = ssli::FindVehicleType(types, "truck");
+//   std::vector<ssli::tools::VehicleTypeSpec> types = ssli::tools::DefaultVehicleTypes();
+//   ssli::tools::WriteVehicleTypesXml(types, work_dir + "/vtypes.add.xml", &error);
+//   const ssli::tools::VehicleTypeSpec* t = ssli::tools::FindVehicleType(types, "truck");
 #pragma once
 
 #include <string>
@@ -12,12 +12,12 @@
 
 #include "io/scene.h"
 
-namespace ssli {
+namespace ssli::tools {
 
 struct VehicleTypeSpec {
   std::string id;      // SUMO vType id, also randomTrips' trip prefix
   std::string vclass;  // SUMO vClass: passenger, truck, bus, bicycle, pedestrian
-  AgentClass agent_class = AgentClass::kUnknown;
+  io::AgentClass agent_class = io::AgentClass::kUnknown;
   double length = 5.0;  // m; FCD x,y is the front, the centre is length/2 behind
   double width = 1.8;   // m
   // Further vType attributes written verbatim, e.g. maxSpeedLat="1.5".
@@ -40,4 +40,4 @@ const VehicleTypeSpec* FindPedestrianType(const std::vector<VehicleTypeSpec>& ty
 bool WriteVehicleTypesXml(const std::vector<VehicleTypeSpec>& types, const std::string& path,
                           std::string* error);
 
-}  // namespace ssli
+}  // namespace ssli::tools

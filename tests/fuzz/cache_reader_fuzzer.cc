@@ -20,13 +20,13 @@ void FuzzWholeFile(const uint8_t* data, size_t size) {
   if (size > 0 && ::write(fd, data, size) != static_cast<ssize_t>(size)) std::abort();
   const std::string path = "/proc/self/fd/" + std::to_string(fd);
   {
-    ssli::DatasetCacheReader reader;
+    ssli::io::DatasetCacheReader reader;
     std::string error;
     if (reader.Open(path, &error)) {
       uint32_t digest;
       reader.ContentDigest(&digest, &error);
       for (int i = 0; i < reader.size(); ++i) {
-        ssli::CachedScene scene;
+        ssli::io::CachedScene scene;
         if (!reader.Read(i, &scene, &error) && error.empty()) std::abort();
       }
     } else if (error.empty()) {
@@ -44,13 +44,13 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     FuzzWholeFile(data + 1, size - 1);
     return 0;
   }
-  ssli::CachedScene scene;
+  ssli::io::CachedScene scene;
   std::string error;
   const std::string_view payload(reinterpret_cast<const char*>(data + 1), size - 1);
-  if (ssli::DecodeCachedScene(payload, &scene, &error)) {
+  if (ssli::io::DecodeCachedScene(payload, &scene, &error)) {
     // An accepted record encodes back to the same bytes.
     std::string again;
-    ssli::EncodeCachedScene(scene, &again);
+    ssli::io::EncodeCachedScene(scene, &again);
     if (again != payload) std::abort();
   } else if (error.empty()) {
     std::abort();

@@ -19,11 +19,11 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (data[0] & 1) {
     bytes = std::string(rest);
   } else {
-    ssli::ByteWriter w;
+    ssli::io::ByteWriter w;
     w.PutBytes("SSLICKPT", 8);
     w.PutU32(ssli::solver::kCheckpointVersion);
     w.PutU64(rest.size());
-    w.PutU32(ssli::Crc32(rest));
+    w.PutU32(ssli::io::Crc32(rest));
     w.PutBytes(rest.data(), rest.size());
     bytes = w.bytes();
   }

@@ -14,21 +14,21 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
-  ssli::Scene scene;
+  ssli::io::Scene scene;
   std::string error;
-  ssli::CsvSkipReason reason;
-  if (!ssli::ParseArgoverseCsv(text, "fuzz.csv", &scene, &error, &reason)) {
-    if (error.empty() || reason == ssli::CsvSkipReason::kNone) std::abort();
+  ssli::io::CsvSkipReason reason;
+  if (!ssli::io::ParseArgoverseCsv(text, "fuzz.csv", &scene, &error, &reason)) {
+    if (error.empty() || reason == ssli::io::CsvSkipReason::kNone) std::abort();
     return 0;
   }
-  for (const ssli::Track& track : scene.tracks) {
-    for (int s = 0; s < ssli::kSceneSteps; ++s) {
-      if (track.valid[s] && !(track.xy[s].cwiseAbs().maxCoeff() <= ssli::kMaxAbsCoordinate))
+  for (const ssli::io::Track& track : scene.tracks) {
+    for (int s = 0; s < ssli::io::kSceneSteps; ++s) {
+      if (track.valid[s] && !(track.xy[s].cwiseAbs().maxCoeff() <= ssli::io::kMaxAbsCoordinate))
         std::abort();
     }
   }
-  ssli::SceneTensors tensors;
-  if (ssli::PreprocessScene(scene, nullptr, ssli::PreprocessOptions(), &tensors, &error)) {
+  ssli::io::SceneTensors tensors;
+  if (ssli::io::PreprocessScene(scene, nullptr, ssli::io::PreprocessOptions(), &tensors, &error)) {
     if (!tensors.past.allFinite() || !tensors.ctrs.allFinite() || !tensors.future.allFinite())
       std::abort();
   }

@@ -11,15 +11,15 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
-  ssli::VectorMap map;
+  ssli::io::VectorMap map;
   std::string error;
-  if (!ssli::ParseVectorMapXml(text, "fuzz.xml", &map, &error)) {
+  if (!ssli::io::ParseVectorMapXml(text, "fuzz.xml", &map, &error)) {
     if (error.empty()) std::abort();
     return 0;
   }
-  for (const ssli::Lane& lane : map.lanes()) {
+  for (const ssli::io::Lane& lane : map.lanes()) {
     for (const Eigen::Vector2d& p : lane.centerline) {
-      if (!(p.cwiseAbs().maxCoeff() <= ssli::kMaxAbsCoordinate)) std::abort();
+      if (!(p.cwiseAbs().maxCoeff() <= ssli::io::kMaxAbsCoordinate)) std::abort();
     }
   }
   map.BuildIndex();

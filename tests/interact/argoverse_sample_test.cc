@@ -16,7 +16,7 @@
 #include "interact/scene_labels.h"
 #include "io/argoverse_csv.h"
 
-namespace ssli {
+namespace ssli::interact {
 namespace {
 
 struct ExpectedCandidate {
@@ -122,9 +122,9 @@ TEST(ArgoverseSampleTest, MapFreeLabelsMatchTheIndependentLabeler) {
   int kept = 0;
   for (const ExpectedScene& want : Reference()) {
     SCOPED_TRACE(want.name);
-    Scene scene;
+    io::Scene scene;
     std::string error;
-    ASSERT_TRUE(ReadArgoverseCsv(SampleFile(want.name), &scene, &error)) << error;
+    ASSERT_TRUE(io::ReadArgoverseCsv(SampleFile(want.name), &scene, &error)) << error;
     SceneLabels got;
     ASSERT_TRUE(LabelScene(scene, nullptr, options, &got, &error)) << error;
     EXPECT_EQ(got.intent, want.intent) << IntentName(got.intent);
@@ -167,9 +167,9 @@ TEST(ArgoverseSampleTest, MapFreeLabelsMatchTheIndependentLabeler) {
 }
 
 TEST(ArgoverseSampleTest, PairTableRowsOfScene3861) {
-  Scene scene;
+  io::Scene scene;
   std::string error;
-  ASSERT_TRUE(ReadArgoverseCsv(SampleFile("3861"), &scene, &error)) << error;
+  ASSERT_TRUE(io::ReadArgoverseCsv(SampleFile("3861"), &scene, &error)) << error;
   LabelOptions options;
   options.exact_far_distances = true;
   SceneLabels labels;
@@ -186,4 +186,4 @@ TEST(ArgoverseSampleTest, PairTableRowsOfScene3861) {
 }
 
 }  // namespace
-}  // namespace ssli
+}  // namespace ssli::interact

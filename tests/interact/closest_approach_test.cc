@@ -7,23 +7,23 @@
 
 #include "tests/interact/test_scenes.h"
 
-namespace ssli {
+namespace ssli::interact {
 namespace {
 
 using testing::MakeTrack;
 
 // A future with the given points at the given future steps (1..30).
 FutureTrajectory FutureWith(const std::vector<std::pair<int, Eigen::Vector2d>>& points) {
-  Track t;
+  io::Track t;
   for (const auto& [k, p] : points) {
-    t.xy[kNowStep + k] = p;
-    t.valid[kNowStep + k] = true;
+    t.xy[io::kNowStep + k] = p;
+    t.valid[io::kNowStep + k] = true;
   }
   return FutureTrajectory::FromTrack(t);
 }
 
 TEST(FutureTrajectoryTest, TakesTheRawFutureRowsAndTheirBox) {
-  Track t = MakeTrack(
+  io::Track t = MakeTrack(
       "a", [](int s) { return Eigen::Vector2d(s, -2.0 * s); }, 0, 30);
   const FutureTrajectory f = FutureTrajectory::FromTrack(t);
   EXPECT_EQ(f.num_valid, 11);  // steps 20..30
@@ -125,8 +125,8 @@ TEST(FutureBroadPhaseTest, MatchesBruteForceOnRandomScenes) {
           EXPECT_TRUE(hit) << "scene " << scene << " query " << q << " missed " << i;
           ++exact_hits;
         }
-        const Box2d& a = futures[q].box;
-        const Box2d& b = futures[i].box;
+        const io::Box2d& a = futures[q].box;
+        const io::Box2d& b = futures[i].box;
         const double gx = std::max({0.0, b.min.x() - a.max.x(), a.min.x() - b.max.x()});
         const double gy = std::max({0.0, b.min.y() - a.max.y(), a.min.y() - b.max.y()});
         // Away from the boundary (slack 1e-3) the box test decides exactly.
@@ -159,4 +159,4 @@ TEST(FutureBroadPhaseTest, ReportsATrajectoryExactlyAtTheRadius) {
 }
 
 }  // namespace
-}  // namespace ssli
+}  // namespace ssli::interact

@@ -13,7 +13,7 @@
 #include "interact/scene_labels.h"
 #include "tests/interact/test_scenes.h"
 
-namespace ssli {
+namespace ssli::interact {
 namespace {
 
 using testing::AddTrack;
@@ -25,9 +25,9 @@ using testing::MakeTrack;
 using testing::PositionAt;
 using testing::TurnAt29;
 
-SceneLabels LabelTarget(const PositionAt& pos, const VectorMap* map = nullptr) {
-  Scene scene = EmptyScene();
-  AddTrack(&scene, MakeTrack("T", pos), ObjectType::kAgent);
+SceneLabels LabelTarget(const PositionAt& pos, const io::VectorMap* map = nullptr) {
+  io::Scene scene = EmptyScene();
+  AddTrack(&scene, MakeTrack("T", pos), io::ObjectType::kAgent);
   SceneLabels labels;
   std::string error;
   EXPECT_TRUE(LabelScene(scene, map, LabelOptions(), &labels, &error)) << error;
@@ -37,7 +37,7 @@ SceneLabels LabelTarget(const PositionAt& pos, const VectorMap* map = nullptr) {
 // Smoothstep lateral shift of `offset` between future steps 5 and 25.
 PositionAt LaneChange(double offset) {
   return [=](int s) -> Eigen::Vector2d {
-    const double k = s - kNowStep;
+    const double k = s - io::kNowStep;
     const double u = std::clamp((k - 5.0) / 20.0, 0.0, 1.0);
     return {k, offset * u * u * (3 - 2 * u)};
   };
@@ -69,7 +69,7 @@ TEST(IntentTest, WaitingBeforeTheTurn) {
   // checks below make sure of that margin.
   auto waiting = [](bool left) -> PositionAt {
     return [=](int s) -> Eigen::Vector2d {
-      if (s <= kNowStep) return {double(s - kNowStep), 0.0};
+      if (s <= io::kNowStep) return {double(s - io::kNowStep), 0.0};
       if (s <= 39) return {0.0, 0.0};
       return {0.0, (left ? 0.5 : -0.5) * (s - 39)};
     };
@@ -86,7 +86,7 @@ TEST(IntentTest, UTurnIsOther) {
   // Along +x to (10, 0), a half circle of radius 2 to (10, 4) over 6 steps,
   // then back along -x: dpsi accumulates to +180 > 150 (unwrapped).
   const SceneLabels l = LabelTarget([](int s) -> Eigen::Vector2d {
-    const int k = s - kNowStep;
+    const int k = s - io::kNowStep;
     if (k <= 10) return {double(k), 0.0};
     if (k <= 16) {
       const double a = -std::numbers::pi / 2 + std::numbers::pi * (k - 10) / 6.0;
@@ -114,8 +114,8 @@ TEST(IntentTest, StationaryAndBarelyMovingTargetsAreOther) {
 TEST(IntentTest, GentleCurveBetween15And30DegreesIsOther) {
   // Heading grows linearly to 20 degrees over the future.
   const SceneLabels l = LabelTarget([](int s) -> Eigen::Vector2d {
-    Eigen::Vector2d p(std::min(s, kNowStep) - kNowStep, 0.0);
-    for (int k = 1; k <= s - kNowStep; ++k) {
+    Eigen::Vector2d p(std::min(s, io::kNowStep) - io::kNowStep, 0.0);
+    for (int k = 1; k <= s - io::kNowStep; ++k) {
       const double a = 20.0 * k / 30.0 * std::numbers::pi / 180.0;
       p += Eigen::Vector2d(std::cos(a), std::sin(a));
     }
@@ -144,9 +144,9 @@ TEST(IntentTest, MapFreeLaneChangeByLateralOffset) {
 // steps with k > x0 are nearer to it than to the NONE lane ending there.
 TEST(IntentTest, TurnLaneStepsCountWithAMap) {
   for (const double x0 : {20.5, 21.5}) {
-    VectorMap map;
-    Lane straight = MakeLane(1, {{-100, 0}, {x0, 0}});
-    Lane turn = MakeLane(2, {{x0, 0}, {200, 0}}, TurnDirection::kLeft);
+    io::VectorMap map;
+    io::Lane straight = MakeLane(1, {{-100, 0}, {x0, 0}});
+    io::Lane turn = MakeLane(2, {{x0, 0}, {200, 0}}, io::TurnDirection::kLeft);
     Link(&straight, &turn);
     map.AddLane(straight);
     map.AddLane(turn);
@@ -159,16 +159,16 @@ TEST(IntentTest, TurnLaneStepsCountWithAMap) {
 
 TEST(IntentTest, MapLaneChangeNeedsANeighbourLink) {
   auto two_lanes = [](double y, bool linked) {
-    VectorMap map;
-    Lane a = MakeLane(1, {{-100, 0}, {200, 0}});
-    Lane b = MakeLane(2, {{-100, y}, {200, y}});
+    io::VectorMap map;
+    io::Lane a = MakeLane(1, {{-100, 0}, {200, 0}});
+    io::Lane b = MakeLane(2, {{-100, y}, {200, y}});
     if (linked) (y > 0 ? a.l_neighbor_id : a.r_neighbor_id) = 2;
     map.AddLane(a);
     map.AddLane(b);
     return map;
   };
   {
-    const VectorMap map = two_lanes(3.5, true);
+    const io::VectorMap map = two_lanes(3.5, true);
     const SceneLabels l = LabelTarget(LaneChange(3.5), &map);
     EXPECT_EQ(l.intent_evidence.lane_now, 0);
     EXPECT_EQ(l.intent_evidence.lane_last, 1);
@@ -176,13 +176,13 @@ TEST(IntentTest, MapLaneChangeNeedsANeighbourLink) {
     EXPECT_EQ(l.intent, Intent::kLaneChange);
   }
   {
-    const VectorMap map = two_lanes(-3.5, true);
+    const io::VectorMap map = two_lanes(-3.5, true);
     EXPECT_EQ(LabelTarget(LaneChange(-3.5), &map).intent, Intent::kLaneChange);
   }
   {
     // Unlinked lanes: the map says "not a lane change" although the offset
     // (3.5 m) alone would.
-    const VectorMap map = two_lanes(3.5, false);
+    const io::VectorMap map = two_lanes(3.5, false);
     const SceneLabels l = LabelTarget(LaneChange(3.5), &map);
     EXPECT_TRUE(l.intent_evidence.lane_change_by_map);
     EXPECT_EQ(l.intent, Intent::kStraight);
@@ -190,14 +190,14 @@ TEST(IntentTest, MapLaneChangeNeedsANeighbourLink) {
   {
     // Linked lanes 2.4 m apart: a lane change by the map, though the offset
     // is below 2.5 m.
-    const VectorMap map = two_lanes(2.4, true);
+    const io::VectorMap map = two_lanes(2.4, true);
     const SceneLabels l = LabelTarget(LaneChange(2.4), &map);
     EXPECT_EQ(l.intent_evidence.lane_last, 1);
     EXPECT_EQ(l.intent, Intent::kLaneChange);
   }
   {
     // Lanes far away: unmatched, so the map-free offset rule decides.
-    VectorMap far;
+    io::VectorMap far;
     far.AddLane(MakeLane(1, {{-100, 50}, {200, 50}}));
     const SceneLabels l = LabelTarget(LaneChange(3.5), &far);
     EXPECT_EQ(l.intent_evidence.lane_now, -1);
@@ -207,4 +207,4 @@ TEST(IntentTest, MapLaneChangeNeedsANeighbourLink) {
 }
 
 }  // namespace
-}  // namespace ssli
+}  // namespace ssli::interact

@@ -4,7 +4,7 @@
 
 #include <gtest/gtest.h>
 
-namespace ssli {
+namespace ssli::interact {
 namespace {
 
 InteractionSection Sample() {
@@ -103,4 +103,4 @@ TEST(InteractionSectionTest, RejectsTruncatedAndMalformedBytes) {
 }
 
 }  // namespace
-}  // namespace ssli
+}  // namespace ssli::interact

@@ -5,18 +5,18 @@
 
 #include <gtest/gtest.h>
 
-namespace ssli {
+namespace ssli::interact {
 namespace {
 
 // Step s at t = 0.1 (s - 19) s.
-double T(int s) { return 0.1 * (s - kNowStep); }
+double T(int s) { return 0.1 * (s - io::kNowStep); }
 
-Track MakeTrack(const std::string& id, ObjectType type,
-                const std::function<Eigen::Vector2d(double)>& position) {
-  Track track;
+io::Track MakeTrack(const std::string& id, io::ObjectType type,
+                    const std::function<Eigen::Vector2d(double)>& position) {
+  io::Track track;
   track.id = id;
   track.type = type;
-  for (int s = 0; s < kSceneSteps; ++s) {
+  for (int s = 0; s < io::kSceneSteps; ++s) {
     track.xy[s] = position(T(s));
     track.valid[s] = true;
   }
@@ -24,12 +24,12 @@ Track MakeTrack(const std::string& id, ObjectType type,
 }
 
 // Target along +x at 10 m/s until t = 0; afterwards `future(t)`.
-Scene SceneWithTarget(const std::function<double(double)>& future_x) {
-  Scene scene;
+io::Scene SceneWithTarget(const std::function<double(double)>& future_x) {
+  io::Scene scene;
   scene.name = "s";
   scene.city = "X";
-  for (int s = 0; s < kSceneSteps; ++s) scene.timestamps[s] = 100 + 0.1 * s;
-  scene.tracks.push_back(MakeTrack("t", ObjectType::kAgent, [&](double t) {
+  for (int s = 0; s < io::kSceneSteps; ++s) scene.timestamps[s] = 100 + 0.1 * s;
+  scene.tracks.push_back(MakeTrack("t", io::ObjectType::kAgent, [&](double t) {
     return Eigen::Vector2d(t <= 0 ? 10 * t : future_x(t), 0);
   }));
   scene.target_index = 0;
@@ -37,15 +37,15 @@ Scene SceneWithTarget(const std::function<double(double)>& future_x) {
 }
 
 // The target stops at x = 16, 4 m behind a car stopped 20 m ahead.
-Scene HeldByStoppedLeader() {
-  Scene scene = SceneWithTarget([](double t) { return std::min(10 * t, 16.0); });
+io::Scene HeldByStoppedLeader() {
+  io::Scene scene = SceneWithTarget([](double t) { return std::min(10 * t, 16.0); });
   scene.tracks.push_back(
-      MakeTrack("lead", ObjectType::kOthers, [](double) { return Eigen::Vector2d(20, 0.5); }));
+      MakeTrack("lead", io::ObjectType::kOthers, [](double) { return Eigen::Vector2d(20, 0.5); }));
   return scene;
 }
 
 TEST(InteractionSignalTest, ALoneCruisingTargetIsFreeFlow) {
-  const Scene scene = SceneWithTarget([](double t) { return 10 * t; });
+  const io::Scene scene = SceneWithTarget([](double t) { return 10 * t; });
   const TargetSignal s = MeasureTargetSignal(scene, InteractionSignalOptions{});
   ASSERT_TRUE(s.valid);
   EXPECT_NEAR(s.free_flow_fde, 0, 1e-9);
@@ -74,8 +74,8 @@ TEST(InteractionSignalTest, AStoppedLeaderHoldsTheOracle) {
 // pass 12 - 6 = 6 m while the agent is inside; it resumes at 10 m/s after
 // t = 1.4 and ends at 6 + 10 * (3.0 - 1.4) = 22 m, 8 m short of the truth.
 TEST(InteractionSignalTest, ACrossingAgentHoldsTheOracleWhileInTheBand) {
-  Scene scene = SceneWithTarget([](double t) { return 10 * t; });
-  scene.tracks.push_back(MakeTrack("cross", ObjectType::kOthers,
+  io::Scene scene = SceneWithTarget([](double t) { return 10 * t; });
+  scene.tracks.push_back(MakeTrack("cross", io::ObjectType::kOthers,
                                    [](double t) { return Eigen::Vector2d(12, -5.25 + 5 * t); }));
   const TargetSignal s = MeasureTargetSignal(scene, InteractionSignalOptions{});
   ASSERT_TRUE(s.valid);
@@ -86,10 +86,10 @@ TEST(InteractionSignalTest, ACrossingAgentHoldsTheOracleWhileInTheBand) {
 }
 
 TEST(InteractionSignalTest, OncomingAndSideAgentsDoNotHold) {
-  Scene scene = SceneWithTarget([](double t) { return 10 * t; });
-  scene.tracks.push_back(MakeTrack("oncoming", ObjectType::kOthers,
+  io::Scene scene = SceneWithTarget([](double t) { return 10 * t; });
+  scene.tracks.push_back(MakeTrack("oncoming", io::ObjectType::kOthers,
                                    [](double t) { return Eigen::Vector2d(60 - 10 * t, 1.0); }));
-  scene.tracks.push_back(MakeTrack("beside", ObjectType::kOthers,
+  scene.tracks.push_back(MakeTrack("beside", io::ObjectType::kOthers,
                                    [](double t) { return Eigen::Vector2d(15 + 2 * t, 3.5); }));
   const TargetSignal s = MeasureTargetSignal(scene, InteractionSignalOptions{});
   ASSERT_TRUE(s.valid);
@@ -102,8 +102,8 @@ TEST(InteractionSignalTest, SummaryAveragesAndSharesOverMeasuredTargets) {
   InteractionSignalAccumulator acc(InteractionSignalOptions{});
   acc.Add(SceneWithTarget([](double t) { return 10 * t; }));
   acc.Add(HeldByStoppedLeader());
-  Scene unmeasured = SceneWithTarget([](double t) { return 10 * t; });
-  for (int s = kNowStep + 1; s < kSceneSteps; ++s) unmeasured.tracks[0].valid[s] = false;
+  io::Scene unmeasured = SceneWithTarget([](double t) { return 10 * t; });
+  for (int s = io::kNowStep + 1; s < io::kSceneSteps; ++s) unmeasured.tracks[0].valid[s] = false;
   acc.Add(unmeasured);
   const InteractionSignalSummary sum = acc.Summary();
   EXPECT_EQ(sum.scenes, 3);
@@ -117,4 +117,4 @@ TEST(InteractionSignalTest, SummaryAveragesAndSharesOverMeasuredTargets) {
 }
 
 }  // namespace
-}  // namespace ssli
+}  // namespace ssli::interact

@@ -6,7 +6,7 @@
 
 #include "interact/label_classes.h"
 
-namespace ssli {
+namespace ssli::interact {
 namespace {
 
 TEST(LabelOptionsTest, DefaultsAreTheSpecValues) {
@@ -23,7 +23,7 @@ TEST(LabelOptionsTest, DefaultsAreTheSpecValues) {
   EXPECT_EQ(o.range_gap_future_step, 20);
   EXPECT_EQ(o.ti_weak_distance, 3.0);
   EXPECT_EQ(o.smoother.smoothness_weight, 30.0);
-  EXPECT_EQ(o.frame_mode, FrameMode::kRobust);
+  EXPECT_EQ(o.frame_mode, io::FrameMode::kRobust);
 }
 
 TEST(LabelOptionsTest, RejectsBadValuesWithTheFieldName) {
@@ -67,4 +67,4 @@ TEST(LabelClassesTest, NamesRoundTripAndMatchTheDumpSpelling) {
 }
 
 }  // namespace
-}  // namespace ssli
+}  // namespace ssli::interact

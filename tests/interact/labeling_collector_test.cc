@@ -16,7 +16,7 @@
 #include "interact/interaction_section.h"
 #include "io/dataset_cache.h"
 
-namespace ssli {
+namespace ssli::interact {
 namespace {
 
 namespace fs = std::filesystem;
@@ -39,16 +39,16 @@ class LabelingCollectorTest : public ::testing::Test {
 
 TEST_F(LabelingCollectorTest, LabelsCachesAndReports) {
   LabelingCollector collector(LabelOptions(), /*collect_pairs=*/true);
-  CacheBuildOptions build;
+  io::CacheBuildOptions build;
   std::string error;
-  build.inputs = ListSceneFiles((dir_ / "scenes").string(), &error);
+  build.inputs = io::ListSceneFiles((dir_ / "scenes").string(), &error);
   ASSERT_EQ(build.inputs.size(), 6u) << error;
   build.output_path = (dir_ / "labels.cache").string();
   build.jobs = 2;
   build.show_progress = false;
   build.processor = collector.Processor();
-  CacheBuildSummary summary;
-  ASSERT_TRUE(BuildDatasetCache(build, &summary, &error)) << error;
+  io::CacheBuildSummary summary;
+  ASSERT_TRUE(io::BuildDatasetCache(build, &summary, &error)) << error;
   EXPECT_EQ(summary.scenes_written, 5);
 
   const LabelReport report = collector.Report(summary);
@@ -94,17 +94,17 @@ TEST_F(LabelingCollectorTest, LabelsCachesAndReports) {
 
   // Every cached scene has its section; its pairs point at actor rows with
   // the candidate's TRACK_ID.
-  DatasetCacheReader reader;
+  io::DatasetCacheReader reader;
   ASSERT_TRUE(reader.Open(build.output_path, &error)) << error;
   ASSERT_EQ(reader.size(), 5);
   int kept = 0, interactive = 0;
   for (int i = 0; i < reader.size(); ++i) {
-    CachedScene cached;
+    io::CachedScene cached;
     ASSERT_TRUE(reader.Read(i, &cached, &error)) << error;
-    ASSERT_TRUE(cached.sections.count(kSectionInteractionLabels));
+    ASSERT_TRUE(cached.sections.count(io::kSectionInteractionLabels));
     InteractionSection section;
     ASSERT_TRUE(
-        DecodeInteractionSection(cached.sections[kSectionInteractionLabels], &section, &error))
+        DecodeInteractionSection(cached.sections[io::kSectionInteractionLabels], &section, &error))
         << error;
     interactive += section.interactive;
     for (const InteractionPair& p : section.pairs) {
@@ -133,14 +133,14 @@ TEST_F(LabelingCollectorTest, SelectionSplitsInteractiveFromNonInteractive) {
   std::map<SceneSelection, std::vector<std::string>> names;
   for (SceneSelection selection : {SceneSelection::kInteractive, SceneSelection::kNonInteractive}) {
     LabelingCollector collector(LabelOptions(), /*collect_pairs=*/false, selection);
-    CacheBuildOptions build;
+    io::CacheBuildOptions build;
     std::string error;
-    build.inputs = ListSceneFiles((dir_ / "scenes").string(), &error);
+    build.inputs = io::ListSceneFiles((dir_ / "scenes").string(), &error);
     build.output_path = (dir_ / "selected.cache").string();
     build.show_progress = false;
     build.processor = collector.Processor();
-    CacheBuildSummary summary;
-    ASSERT_TRUE(BuildDatasetCache(build, &summary, &error)) << error;
+    io::CacheBuildSummary summary;
+    ASSERT_TRUE(io::BuildDatasetCache(build, &summary, &error)) << error;
     const bool want_interactive = selection == SceneSelection::kInteractive;
     EXPECT_EQ(summary.scenes_written, want_interactive ? 4 : 1);
     EXPECT_EQ(summary.skipped.at(want_interactive ? "deselected_non_interactive"
@@ -154,14 +154,14 @@ TEST_F(LabelingCollectorTest, SelectionSplitsInteractiveFromNonInteractive) {
     EXPECT_EQ(report.interactive, 4);
     EXPECT_EQ(report.non_interactive, 1);
 
-    DatasetCacheReader reader;
+    io::DatasetCacheReader reader;
     ASSERT_TRUE(reader.Open(build.output_path, &error)) << error;
     for (int i = 0; i < reader.size(); ++i) {
-      CachedScene cached;
+      io::CachedScene cached;
       ASSERT_TRUE(reader.Read(i, &cached, &error)) << error;
       InteractionSection section;
-      ASSERT_TRUE(
-          DecodeInteractionSection(cached.sections[kSectionInteractionLabels], &section, &error));
+      ASSERT_TRUE(DecodeInteractionSection(cached.sections[io::kSectionInteractionLabels], &section,
+                                           &error));
       EXPECT_EQ(section.interactive, want_interactive) << cached.tensors.name;
       names[selection].push_back(cached.tensors.name);
     }
@@ -183,4 +183,4 @@ TEST(SceneSelection, ParsesTheFlagNames) {
 }
 
 }  // namespace
-}  // namespace ssli
+}  // namespace ssli::interact

@@ -7,7 +7,7 @@
 #include "interact/lane_matching.h"
 #include "tests/interact/test_scenes.h"
 
-namespace ssli {
+namespace ssli::interact {
 namespace {
 
 using testing::Link;
@@ -34,7 +34,7 @@ class LaneMatchingTest : public ::testing::Test {
     if (heading_deg) h = *heading_deg * kDeg;
     return MatchLane(map_, p, h, 3.0, 45.0);
   }
-  VectorMap map_;
+  io::VectorMap map_;
 };
 
 TEST_F(LaneMatchingTest, NearestAlignedSegmentWithTiesToTheLowestId) {
@@ -72,10 +72,10 @@ class LaneCorridorTest : public ::testing::Test {
     lanes_ = {straight(1, 0, 20),      straight(2, 20, 50),     straight(3, 50, 80),
               straight(4, 80, 110),    straight(5, 110, 140),   straight(11, -30, 0),
               straight(12, -60, -30),  straight(13, -90, -60),  straight(14, -120, -90),
-              MakeLane(21, {{50, 0}, {60, 10}}, TurnDirection::kLeft),
-              MakeLane(22, {{60, 10}, {60, 40}}, TurnDirection::kLeft),
+              MakeLane(21, {{50, 0}, {60, 10}}, io::TurnDirection::kLeft),
+              MakeLane(22, {{60, 10}, {60, 40}}, io::TurnDirection::kLeft),
               MakeLane(23, {{60, 40}, {60, 70}}),
-              MakeLane(24, {{60, 10}, {70, 10}}, TurnDirection::kRight),
+              MakeLane(24, {{60, 10}, {70, 10}}, io::TurnDirection::kRight),
               straight(32, 20, 50, -3.5),  straight(33, 50, 80, -3.5),
               straight(42, 20, 50, -7.0)};
     Link(&L(1), &L(2)); Link(&L(2), &L(3)); Link(&L(3), &L(4)); Link(&L(4), &L(5));
@@ -88,10 +88,10 @@ class LaneCorridorTest : public ::testing::Test {
     L(33).l_neighbor_id = 3;
     L(3).r_neighbor_id = 33;
     // clang-format on
-    for (const Lane& lane : lanes_) map_.AddLane(lane);
+    for (const io::Lane& lane : lanes_) map_.AddLane(lane);
   }
-  Lane& L(int64_t id) {
-    for (Lane& lane : lanes_)
+  io::Lane& L(int64_t id) {
+    for (io::Lane& lane : lanes_)
       if (lane.id == id) return lane;
     ADD_FAILURE() << "no lane " << id;
     return lanes_[0];
@@ -103,8 +103,8 @@ class LaneCorridorTest : public ::testing::Test {
     return out;
   }
   int I(int64_t id) { return map_.IndexOf(id); }
-  std::vector<Lane> lanes_;
-  VectorMap map_;
+  std::vector<io::Lane> lanes_;
+  io::VectorMap map_;
 };
 
 TEST_F(LaneCorridorTest, AheadAndBehindWithin60MetresInclusive) {
@@ -150,9 +150,9 @@ TEST_F(LaneCorridorTest, NeighbourCorridorsAndReach) {
 }
 
 TEST(LaneCorridorLoopTest, NeighbourCyclesTerminate) {
-  VectorMap map;
-  Lane a = MakeLane(1, {{0, 0}, {10, 0}});
-  Lane b = MakeLane(2, {{0, 3}, {10, 3}});
+  io::VectorMap map;
+  io::Lane a = MakeLane(1, {{0, 0}, {10, 0}});
+  io::Lane b = MakeLane(2, {{0, 3}, {10, 3}});
   a.l_neighbor_id = 2;
   b.l_neighbor_id = 1;  // malformed: each is the other's left neighbour
   Link(&a, &b);
@@ -165,4 +165,4 @@ TEST(LaneCorridorLoopTest, NeighbourCyclesTerminate) {
 }
 
 }  // namespace
-}  // namespace ssli
+}  // namespace ssli::interact

@@ -8,7 +8,7 @@
 #include "io/preprocess.h"
 #include "tests/interact/test_scenes.h"
 
-namespace ssli {
+namespace ssli::interact {
 namespace {
 
 using testing::MakeTrack;
@@ -16,12 +16,13 @@ using testing::MakeTrack;
 // T at (k, 0) for future steps k = 1..30; j at (k, d(k)).
 FutureTrajectory TargetAlongX() {
   return FutureTrajectory::FromTrack(
-      MakeTrack("T", [](int s) { return Eigen::Vector2d(s - kNowStep, 0.0); }));
+      MakeTrack("T", [](int s) { return Eigen::Vector2d(s - io::kNowStep, 0.0); }));
 }
 
 FutureTrajectory Beside(const std::function<double(int k)>& y, int first = 0, int last = 49) {
   return FutureTrajectory::FromTrack(MakeTrack(
-      "j", [&](int s) { return Eigen::Vector2d(s - kNowStep, y(s - kNowStep)); }, first, last));
+      "j", [&](int s) { return Eigen::Vector2d(s - io::kNowStep, y(s - io::kNowStep)); }, first,
+      last));
 }
 
 PretextLabels DistanceLabels(const FutureTrajectory& t, const FutureTrajectory& j) {
@@ -56,8 +57,8 @@ TEST(ClosestDistanceClassTest, BinEdgesBelongToTheLowerClass) {
 TEST(ClosestDistanceClassTest, UsesOnlyCommonStepsAndMasksWithoutThem) {
   // T only on k = 1..16; j at (k, 20 - k) would be closest at k = 20, which
   // is not common, so D is taken at k = 16.
-  Track partial = MakeTrack(
-      "T", [](int s) { return Eigen::Vector2d(s - kNowStep, 0.0); }, 0, 35);
+  io::Track partial = MakeTrack(
+      "T", [](int s) { return Eigen::Vector2d(s - io::kNowStep, 0.0); }, 0, 35);
   const FutureTrajectory t_short = FutureTrajectory::FromTrack(partial);  // k = 1..16
   const PretextLabels l = DistanceLabels(t_short, Beside([](int k) { return 20.0 - k; }));
   EXPECT_TRUE(l[PretextTask::kClosestDistance].valid);
@@ -112,7 +113,7 @@ TEST(RangeGapTest, IsTheDistanceAtFutureStep20) {
   ASSERT_TRUE(l[PretextTask::kRangeGap].valid);
   EXPECT_EQ(l[PretextTask::kRangeGap].value, 7.0);
   // j missing exactly step 39: masked, while CD / DM still exist.
-  Track gap = MakeTrack("j", [](int s) { return Eigen::Vector2d(s - kNowStep, 1.0); });
+  io::Track gap = MakeTrack("j", [](int s) { return Eigen::Vector2d(s - io::kNowStep, 1.0); });
   gap.valid[39] = false;
   const PretextLabels masked = DistanceLabels(t, FutureTrajectory::FromTrack(gap));
   EXPECT_FALSE(masked[PretextTask::kRangeGap].valid);
@@ -128,7 +129,7 @@ class TypeOfInteractionTest : public ::testing::Test {
     return TypeOfInteraction(intent, relation, approach, t_, j, frame_, LabelOptions());
   }
   FutureTrajectory t_ = TargetAlongX();
-  TargetFrame frame_ = TargetFrame::FromOriginAndHeading({0, 0}, 0.0);
+  io::TargetFrame frame_ = io::TargetFrame::FromOriginAndHeading({0, 0}, 0.0);
   FutureTrajectory j_ = Beside([](int) { return 1.0; });
   LaneRelation same_{true, false, false};
   LaneRelation right_{false, true, false};
@@ -173,9 +174,9 @@ TEST_F(TypeOfInteractionTest, EqualStepsUseTheSignAlongTheFrameX) {
   // x_hat is the frame's +x, not the city's: with the frame turned to +y
   // (heading 90 deg) p_j - p_T = (0.5, 1) has x_hat component +1 (lead);
   // turned to -y it has -1 (follow).
-  frame_ = TargetFrame::FromOriginAndHeading({0, 0}, std::numbers::pi / 2);
+  frame_ = io::TargetFrame::FromOriginAndHeading({0, 0}, std::numbers::pi / 2);
   EXPECT_EQ(Ti(Intent::kStraight, same_, {1.1, 4, 4}, at4(4.5)), Interaction::kCloseLead);
-  frame_ = TargetFrame::FromOriginAndHeading({0, 0}, -std::numbers::pi / 2);
+  frame_ = io::TargetFrame::FromOriginAndHeading({0, 0}, -std::numbers::pi / 2);
   EXPECT_EQ(Ti(Intent::kStraight, same_, {1.1, 4, 4}, at4(4.5)), Interaction::kCloseFollow);
 }
 
@@ -200,4 +201,4 @@ TEST(GeometricLaneRelationTest, BandsAndHeadingTest) {
 }
 
 }  // namespace
-}  // namespace ssli
+}  // namespace ssli::interact

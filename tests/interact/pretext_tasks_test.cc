@@ -9,7 +9,7 @@
 
 #include "interact/pretext_labels.h"
 
-namespace ssli {
+namespace ssli::interact {
 namespace {
 
 TEST(PretextTasksTest, TableHoldsThePapersFourTasksInOrder) {
@@ -53,4 +53,4 @@ TEST(PretextTasksTest, LabelsAreIndexedByTask) {
 }
 
 }  // namespace
-}  // namespace ssli
+}  // namespace ssli::interact

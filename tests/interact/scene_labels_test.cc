@@ -11,7 +11,7 @@
 
 #include "tests/interact/test_scenes.h"
 
-namespace ssli {
+namespace ssli::interact {
 namespace {
 
 using testing::AddTrack;
@@ -22,14 +22,14 @@ using testing::MakeTrack;
 using testing::PositionAt;
 using testing::TurnAt29;
 
-Scene TwoAgents(const PositionAt& target, const PositionAt& other) {
-  Scene scene = EmptyScene();
-  AddTrack(&scene, MakeTrack("T", target), ObjectType::kAgent);
+io::Scene TwoAgents(const PositionAt& target, const PositionAt& other) {
+  io::Scene scene = EmptyScene();
+  AddTrack(&scene, MakeTrack("T", target), io::ObjectType::kAgent);
   AddTrack(&scene, MakeTrack("j", other));
   return scene;
 }
 
-SceneLabels Label(const Scene& scene, const VectorMap* map = nullptr,
+SceneLabels Label(const io::Scene& scene, const io::VectorMap* map = nullptr,
                   const LabelOptions& options = LabelOptions()) {
   SceneLabels labels;
   std::string error;
@@ -89,11 +89,11 @@ TEST(SceneLabelsTest, FollowerFourMetresBehindIsCloseFollow) {
 TEST(SceneLabelsTest, SameLaneByCorridorWithAMap) {
   // One lane along the x axis: both agents match it, j is in T's corridor;
   // the labels equal the map-free ones.
-  VectorMap map;
+  io::VectorMap map;
   map.AddLane(MakeLane(1, {{-200, 0}, {-20, 0}}));
   map.AddLane(MakeLane(2, {{-20, 0}, {200, 0}}));
-  Lane a = map.lane(0), b = map.lane(1);
-  VectorMap linked;
+  io::Lane a = map.lane(0), b = map.lane(1);
+  io::VectorMap linked;
   testing::Link(&a, &b);
   linked.AddLane(a);
   linked.AddLane(b);
@@ -187,10 +187,10 @@ TEST(SceneLabelsTest, RightNeighbourLaneByMapCorridors) {
   // Lanes: A (y = 0, up to the junction at x = 10), a LEFT lane up +y from
   // there, and N (y = -3.5) = A's right neighbour. j at y = -2.9 is 2.9 m
   // from A but 0.6 m from N: it matches N. d_I = 2.9 <= 3.
-  VectorMap map;
-  Lane a = MakeLane(100, {{-200, 0}, {10, 0}});
-  Lane turn = MakeLane(101, {{10, 0}, {10, 100}}, TurnDirection::kLeft);
-  Lane n = MakeLane(200, {{-200, -3.5}, {200, -3.5}});
+  io::VectorMap map;
+  io::Lane a = MakeLane(100, {{-200, 0}, {10, 0}});
+  io::Lane turn = MakeLane(101, {{10, 0}, {10, 100}}, io::TurnDirection::kLeft);
+  io::Lane n = MakeLane(200, {{-200, -3.5}, {200, -3.5}});
   testing::Link(&a, &turn);
   a.r_neighbor_id = 200;
   map.AddLane(a);
@@ -203,7 +203,7 @@ TEST(SceneLabelsTest, RightNeighbourLaneByMapCorridors) {
   EXPECT_DOUBLE_EQ(Only(l).d_min, 2.9);
   EXPECT_EQ(Only(l).labels[PretextTask::kTypeOfInteraction].As<Interaction>(), Interaction::kWeak);
   // Without the neighbour link j is in no relation to T's lane: not weak.
-  VectorMap unlinked;
+  io::VectorMap unlinked;
   a.r_neighbor_id.reset();
   unlinked.AddLane(a);
   unlinked.AddLane(turn);
@@ -217,8 +217,8 @@ TEST(SceneLabelsTest, EqualStepTiesUseTheFrameX) {
   // t1 - t2 in {0, 1}; the smallest t1 is 1, with t2 = 1. At that step
   // p_j - p_T = (0.5, 1): ahead, lead. j2(k) = (k - 0.5, 1): t1 - t2 in
   // {0, -1}, t1 = 1, smallest t2 = 1; p_j - p_T = (-0.5, 1): follow.
-  Scene scene = EmptyScene();
-  AddTrack(&scene, MakeTrack("T", kTargetStraight), ObjectType::kAgent);
+  io::Scene scene = EmptyScene();
+  AddTrack(&scene, MakeTrack("T", kTargetStraight), io::ObjectType::kAgent);
   AddTrack(&scene, MakeTrack("ahead", Line({0.5, 1}, {10, 0})));
   AddTrack(&scene, MakeTrack("behind", Line({-0.5, 1}, {10, 0})));
   const SceneLabels l = Label(scene);
@@ -237,15 +237,15 @@ TEST(SceneLabelsTest, EqualStepTiesUseTheFrameX) {
 
 TEST(SceneLabelsTest, CandidateRules) {
   // All 4 m ahead in T's lane, differing only in which steps exist.
-  Scene scene = EmptyScene();
-  AddTrack(&scene, MakeTrack("T", kTargetStraight), ObjectType::kAgent);
+  io::Scene scene = EmptyScene();
+  AddTrack(&scene, MakeTrack("T", kTargetStraight), io::ObjectType::kAgent);
   const PositionAt ahead = Line({4, 0}, {10, 0});
-  AddTrack(&scene, MakeTrack("nine", ahead, 0, 28));  // future steps 20..28: 9
-  AddTrack(&scene, MakeTrack("ten", ahead, 0, 29));   // 20..29: 10
-  Track gappy = MakeTrack("gappy", ahead, 10, 49);    // 10 of 30 future steps
+  AddTrack(&scene, MakeTrack("nine", ahead, 0, 28));    // future steps 20..28: 9
+  AddTrack(&scene, MakeTrack("ten", ahead, 0, 29));     // 20..29: 10
+  io::Track gappy = MakeTrack("gappy", ahead, 10, 49);  // 10 of 30 future steps
   for (int s = 20; s < 50; ++s) gappy.valid[s] = (s % 3 == 0);
   AddTrack(&scene, gappy);
-  Track no_now = MakeTrack("no_now", ahead);  // not observed at step 19
+  io::Track no_now = MakeTrack("no_now", ahead);  // not observed at step 19
   no_now.valid[19] = false;
   AddTrack(&scene, no_now);
   AddTrack(&scene, MakeTrack("box_edge", Line({100, -100}, {10, 0})));  // on the box: kept
@@ -260,16 +260,16 @@ TEST(SceneLabelsTest, CandidateRules) {
 
 TEST(SceneLabelsTest, TargetWithFewFutureStepsAndNoFuture) {
   // T observed to step 24 (5 future steps): d_Tj over those only.
-  Scene scene = EmptyScene();
-  AddTrack(&scene, MakeTrack("T", kTargetStraight, 0, 24), ObjectType::kAgent);
+  io::Scene scene = EmptyScene();
+  AddTrack(&scene, MakeTrack("T", kTargetStraight, 0, 24), io::ObjectType::kAgent);
   AddTrack(&scene, MakeTrack("j", Line({30, 1}, {-1, 0})));  // j(k) = (30 - 0.1 k, 1)
   SceneLabels l = Label(scene);
   // Nearest pair: T(5) = (5, 0) and j(30) = (27, 1): sqrt(22^2 + 1).
   EXPECT_DOUBLE_EQ(Only(l).d_min, std::sqrt(485.0));
   EXPECT_FALSE(Only(l).labels[PretextTask::kRangeGap].valid);  // T has no step 39
   // T ending at step 19: no future pair at all, no interaction.
-  Scene none = EmptyScene();
-  AddTrack(&none, MakeTrack("T", kTargetStraight, 0, 19), ObjectType::kAgent);
+  io::Scene none = EmptyScene();
+  AddTrack(&none, MakeTrack("T", kTargetStraight, 0, 19), io::ObjectType::kAgent);
   AddTrack(&none, MakeTrack("j", Line({4, 0}, {10, 0})));
   l = Label(none);
   EXPECT_TRUE(std::isinf(Only(l).d_min));
@@ -281,8 +281,9 @@ TEST(SceneLabelsTest, StationaryTarget) {
   // (-10 + 0.5 k, 2) passes at 2 m: all T points are equal, so t1 = 1 and
   // t2 = 20 (j at (0, 2)): t1 < t2, close-follow. A static target is never
   // in an oncoming pair, so j2 coming head-on, j2(k) = (20 - k, 1), is kept.
-  Scene scene = EmptyScene();
-  AddTrack(&scene, MakeTrack("T", [](int) { return Eigen::Vector2d(0, 0); }), ObjectType::kAgent);
+  io::Scene scene = EmptyScene();
+  AddTrack(&scene, MakeTrack("T", [](int) { return Eigen::Vector2d(0, 0); }),
+           io::ObjectType::kAgent);
   AddTrack(&scene, MakeTrack("j", Line({-10, 2}, {5, 0})));
   AddTrack(&scene, MakeTrack("j2", Line({20, 1}, {-10, 0})));
   const SceneLabels l = Label(scene);
@@ -318,12 +319,12 @@ TEST(SceneLabelsTest, CandidatesAreSmoothedOnlyWhenARuleNeedsThem) {
   // > eps_d makes it weak whatever its lane (no heading needed); "far" is
   // not interacting at all; "gap" is 4 m ahead with step 29 missing, so the
   // closing test needs its smoothed position there.
-  Scene scene = EmptyScene();
-  AddTrack(&scene, MakeTrack("T", kTargetStraight), ObjectType::kAgent);
+  io::Scene scene = EmptyScene();
+  AddTrack(&scene, MakeTrack("T", kTargetStraight), io::ObjectType::kAgent);
   AddTrack(&scene, MakeTrack("oncoming", Line({20, 3}, {-10, 0})));
   AddTrack(&scene, MakeTrack("beside", Line({0, -4.5}, {10, 0})));
   AddTrack(&scene, MakeTrack("far", Line({0, 50}, {10, 0})));
-  Track gap = MakeTrack("gap", Line({4, 0}, {10, 0}));
+  io::Track gap = MakeTrack("gap", Line({4, 0}, {10, 0}));
   gap.valid[29] = false;
   AddTrack(&scene, gap);
   const SceneLabels l = Label(scene);
@@ -342,8 +343,8 @@ TEST(SceneLabelsTest, CandidatesAreSmoothedOnlyWhenARuleNeedsThem) {
 }
 
 TEST(SceneLabelsTest, NoCandidatesIsNonInteractive) {
-  Scene scene = EmptyScene();
-  AddTrack(&scene, MakeTrack("T", kTargetStraight), ObjectType::kAgent);
+  io::Scene scene = EmptyScene();
+  AddTrack(&scene, MakeTrack("T", kTargetStraight), io::ObjectType::kAgent);
   AddTrack(&scene, MakeTrack("far", Line({0, 150}, {10, 0})));  // outside the box
   const SceneLabels l = Label(scene);
   EXPECT_TRUE(l.candidates.empty());
@@ -352,9 +353,9 @@ TEST(SceneLabelsTest, NoCandidatesIsNonInteractive) {
 }
 
 TEST(SceneLabelsTest, MapWithoutNearbyLanesGivesTheMapFreeLabels) {
-  VectorMap far;
+  io::VectorMap far;
   far.AddLane(MakeLane(1, {{-300, 500}, {300, 500}}));
-  const Scene scene = TwoAgents(TurnAt29(true), Line({0, -2.5}, {10, 0}));
+  const io::Scene scene = TwoAgents(TurnAt29(true), Line({0, -2.5}, {10, 0}));
   const SceneLabels with_map = Label(scene, &far);
   const SceneLabels map_free = Label(scene);
   EXPECT_EQ(with_map.intent, map_free.intent);
@@ -365,7 +366,7 @@ TEST(SceneLabelsTest, MapWithoutNearbyLanesGivesTheMapFreeLabels) {
 }
 
 TEST(SceneLabelsTest, ErrorsNameTheScene) {
-  Scene scene = TwoAgents(kTargetStraight, Line({4, 0}, {10, 0}));
+  io::Scene scene = TwoAgents(kTargetStraight, Line({4, 0}, {10, 0}));
   scene.name = "s1";
   scene.tracks[0].valid[19] = false;
   SceneLabels labels;
@@ -387,9 +388,9 @@ TEST(SceneLabelsTest, BroadPhaseChangesNoLabel) {
   std::normal_distribution<double> normal(0.0, 1.0);
   int kept = 0, far = 0;
   for (int trial = 0; trial < 20; ++trial) {
-    Scene scene = EmptyScene();
+    io::Scene scene = EmptyScene();
     AddTrack(&scene, MakeTrack("T", Line({0, 0}, {8 * normal(rng), 8 * normal(rng)})),
-             ObjectType::kAgent);
+             io::ObjectType::kAgent);
     for (int i = 0; i < 60; ++i) {
       const Eigen::Vector2d p(25 * normal(rng), 25 * normal(rng));
       const Eigen::Vector2d v(8 * normal(rng), 8 * normal(rng));
@@ -430,4 +431,4 @@ TEST(SceneLabelsTest, BroadPhaseChangesNoLabel) {
 }
 
 }  // namespace
-}  // namespace ssli
+}  // namespace ssli::interact

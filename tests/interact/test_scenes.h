@@ -11,23 +11,23 @@
 #include "io/scene.h"
 #include "io/vector_map.h"
 
-namespace ssli::testing {
+namespace ssli::interact::testing {
 
 using PositionAt = std::function<Eigen::Vector2d(int step)>;
 
 // A scene with timestamps 0.1 * s and no tracks yet.
-inline Scene EmptyScene(const std::string& name = "hand") {
-  Scene scene;
+inline io::Scene EmptyScene(const std::string& name = "hand") {
+  io::Scene scene;
   scene.name = name;
   scene.city = "TST";
-  for (int s = 0; s < kSceneSteps; ++s) scene.timestamps[s] = 0.1 * s;
+  for (int s = 0; s < io::kSceneSteps; ++s) scene.timestamps[s] = 0.1 * s;
   return scene;
 }
 
 // A track observed on [first, last] at pos(step).
-inline Track MakeTrack(const std::string& id, const PositionAt& pos, int first = 0,
-                       int last = kSceneSteps - 1) {
-  Track t;
+inline io::Track MakeTrack(const std::string& id, const PositionAt& pos, int first = 0,
+                           int last = io::kSceneSteps - 1) {
+  io::Track t;
   t.id = id;
   for (int s = first; s <= last; ++s) {
     t.xy[s] = pos(s);
@@ -37,11 +37,12 @@ inline Track MakeTrack(const std::string& id, const PositionAt& pos, int first =
 }
 
 // Appends a track; the first AGENT becomes the target. Returns its index.
-inline int AddTrack(Scene* scene, Track track, ObjectType type = ObjectType::kOthers) {
+inline int AddTrack(io::Scene* scene, io::Track track,
+                    io::ObjectType type = io::ObjectType::kOthers) {
   track.type = type;
   scene->tracks.push_back(std::move(track));
   const int index = static_cast<int>(scene->tracks.size()) - 1;
-  if (type == ObjectType::kAgent) scene->target_index = index;
+  if (type == io::ObjectType::kAgent) scene->target_index = index;
   return index;
 }
 
@@ -49,7 +50,7 @@ inline int AddTrack(Scene* scene, Track track, ObjectType type = ObjectType::kOt
 // that v = 10 m/s gives exact integer metres (0.1 is not a double).
 inline PositionAt Line(Eigen::Vector2d p19, Eigen::Vector2d velocity) {
   return [=](int s) -> Eigen::Vector2d {
-    return p19 + velocity * static_cast<double>(s - kNowStep) / 10.0;
+    return p19 + velocity * static_cast<double>(s - io::kNowStep) / 10.0;
   };
 }
 
@@ -58,24 +59,24 @@ inline PositionAt Line(Eigen::Vector2d p19, Eigen::Vector2d velocity) {
 // per step (future step k at (10, k - 10)) if `left`, along -y if not.
 inline PositionAt TurnAt29(bool left) {
   return [=](int s) -> Eigen::Vector2d {
-    const int k = s - kNowStep;
+    const int k = s - io::kNowStep;
     if (k <= 10) return {static_cast<double>(k), 0.0};
     return {10.0, (left ? 1.0 : -1.0) * (k - 10)};
   };
 }
 
-inline Lane MakeLane(int64_t id, std::vector<Eigen::Vector2d> centerline,
-                     TurnDirection turn = TurnDirection::kNone) {
-  Lane lane;
+inline io::Lane MakeLane(int64_t id, std::vector<Eigen::Vector2d> centerline,
+                         io::TurnDirection turn = io::TurnDirection::kNone) {
+  io::Lane lane;
   lane.id = id;
   lane.centerline = std::move(centerline);
   lane.turn_direction = turn;
   return lane;
 }
 
-inline void Link(Lane* from, Lane* to) {
+inline void Link(io::Lane* from, io::Lane* to) {
   from->successors.push_back(to->id);
   to->predecessors.push_back(from->id);
 }
 
-}  // namespace ssli::testing
+}  // namespace ssli::interact::testing

@@ -36,7 +36,7 @@
 #include "io/scene.h"
 #include "tests/io/file_text.h"
 
-namespace ssli {
+namespace ssli::io {
 namespace {
 
 namespace fs = std::filesystem;
@@ -868,9 +868,9 @@ TEST(ArgoverseCsvWriteTest, RefusesScenesTheReaderCouldNotGiveBack) {
 }
 
 }  // namespace
-}  // namespace ssli
+}  // namespace ssli::io
 
-namespace ssli {
+namespace ssli::io {
 namespace {
 
 using ::testing::HasSubstr;
@@ -938,4 +938,4 @@ TEST(ArgoverseCsvObservationOnlyTest, WriterRoundTripsAnObservationOnlyScene) {
 }
 
 }  // namespace
-}  // namespace ssli
+}  // namespace ssli::io

@@ -11,7 +11,7 @@
 #include "io/output_files.h"
 #include "tests/io/file_text.h"
 
-namespace ssli {
+namespace ssli::io {
 namespace {
 
 namespace fs = std::filesystem;
@@ -85,4 +85,4 @@ TEST(AtomicDirectoryTest, StagedDirectoriesOfDeadProcessesAreRemoved) {
 }
 
 }  // namespace
-}  // namespace ssli
+}  // namespace ssli::io

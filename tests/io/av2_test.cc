@@ -20,7 +20,7 @@
 #include "io/map_catalog.h"
 #include "io/scene_file.h"
 
-namespace ssli {
+namespace ssli::io {
 namespace {
 
 using ::testing::HasSubstr;
@@ -240,4 +240,4 @@ TEST(SceneFileTest, BadParquetIsSkippedWithItsReason) {
 }
 
 }  // namespace
-}  // namespace ssli
+}  // namespace ssli::io

@@ -11,7 +11,7 @@
 #include "io/atomic_file.h"
 #include "io/cache_builder.h"
 
-namespace ssli {
+namespace ssli::io {
 namespace {
 
 namespace fs = std::filesystem;
@@ -251,4 +251,4 @@ TEST(CacheBuilderTest, BuildsRealFilesInOrderAndCountsSkips) {
 }
 
 }  // namespace
-}  // namespace ssli
+}  // namespace ssli::io

@@ -30,7 +30,7 @@
 #include "io/vector_map.h"
 #include "tests/io/file_text.h"
 
-namespace ssli {
+namespace ssli::io {
 namespace {
 
 namespace fs = std::filesystem;
@@ -366,4 +366,4 @@ TEST(CacheBuilderTest, AllSkippedRunLeavesTheExistingOutput) {
 }
 
 }  // namespace
-}  // namespace ssli
+}  // namespace ssli::io

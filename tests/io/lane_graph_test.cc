@@ -6,7 +6,7 @@
 
 #include <gtest/gtest.h>
 
-namespace ssli {
+namespace ssli::io {
 namespace {
 
 std::set<std::pair<int, int>> AsSet(const EdgeList& e) {
@@ -129,4 +129,4 @@ TEST(LaneGraphTest, EmptyMapGivesEmptyWellShapedGraph) {
 }
 
 }  // namespace
-}  // namespace ssli
+}  // namespace ssli::io

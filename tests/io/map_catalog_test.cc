@@ -14,7 +14,7 @@
 
 #include "io/vector_map.h"
 
-namespace ssli {
+namespace ssli::io {
 namespace {
 
 using ::testing::HasSubstr;
@@ -143,4 +143,4 @@ TEST(MapCatalogTest, SingleFileWithoutCityServesEveryScene) {
 }
 
 }  // namespace
-}  // namespace ssli
+}  // namespace ssli::io

@@ -10,7 +10,7 @@
 
 #include "io/argoverse_csv.h"
 
-namespace ssli {
+namespace ssli::io {
 namespace {
 
 std::string SamplePath(const std::string& stem) {
@@ -176,4 +176,4 @@ TEST(BatchTest, CollateOffsetsAndReindexedEdges) {
 }
 
 }  // namespace
-}  // namespace ssli
+}  // namespace ssli::io

@@ -8,7 +8,7 @@
 #include <gtest/gtest.h>
 #include <pugixml.hpp>
 
-namespace ssli {
+namespace ssli::io {
 namespace {
 
 Scene TwoTrackScene() {
@@ -96,4 +96,4 @@ TEST(SceneSvgTest, LongLegendWrapsLeftOfTheScaleBarAndTheImageGrows) {
 }
 
 }  // namespace
-}  // namespace ssli
+}  // namespace ssli::io

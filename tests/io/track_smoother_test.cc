@@ -6,7 +6,7 @@
 
 #include <gtest/gtest.h>
 
-namespace ssli {
+namespace ssli::io {
 namespace {
 
 std::array<double, kSceneSteps> UniformTimestamps() {
@@ -167,4 +167,4 @@ TEST(TrackSmootherTest, OptionsValidation) {
 }
 
 }  // namespace
-}  // namespace ssli
+}  // namespace ssli::io

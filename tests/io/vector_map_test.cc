@@ -13,7 +13,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-namespace ssli {
+namespace ssli::io {
 namespace {
 
 using ::testing::ElementsAre;
@@ -244,4 +244,4 @@ TEST(VectorMapTest, UnusualExtentsStillMatchBruteForce) {
 }
 
 }  // namespace
-}  // namespace ssli
+}  // namespace ssli::io

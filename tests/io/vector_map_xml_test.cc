@@ -18,7 +18,7 @@
 #include "io/atomic_file.h"
 #include "io/vector_map.h"
 
-namespace ssli {
+namespace ssli::io {
 namespace {
 
 using ::testing::ElementsAre;
@@ -470,4 +470,4 @@ TEST(VectorMapXmlErrorTest, UnexpectedText) {
 }
 
 }  // namespace
-}  // namespace ssli
+}  // namespace ssli::io

@@ -7,7 +7,7 @@
 
 #include "io/scene_svg.h"
 
-namespace ssli {
+namespace ssli::io {
 namespace {
 
 TEST(XmlTextTest, EscapesTheFiveMarkupCharactersOnly) {
@@ -51,4 +51,4 @@ TEST(XmlTextTest, ScenePictureWithMarkupInIdsParsesBack) {
 }
 
 }  // namespace
-}  // namespace ssli
+}  // namespace ssli::io

@@ -5,7 +5,7 @@
 
 #include <gtest/gtest.h>
 
-namespace ssli {
+namespace ssli::io {
 namespace {
 
 TEST(Xoshiro256Test, SplitMix64MatchesItsPublishedFirstOutput) {
@@ -26,4 +26,4 @@ TEST(Xoshiro256Test, MatchesReferenceStreamAndResumesFromItsState) {
 }
 
 }  // namespace
-}  // namespace ssli
+}  // namespace ssli::io

@@ -14,9 +14,9 @@ namespace {
 TEST(PretextCostsTest, EachTaskVisitsItsCostFunctor) {
   const std::string expected[] = {"range_gap", "closest_distance", "direction_of_movement",
                                   "interaction_type"};
-  for (int t = 0; t < kNumPretextTasks; ++t) {
+  for (int t = 0; t < interact::kNumPretextTasks; ++t) {
     std::string name;
-    VisitPretextCost(TaskAt(t), [&]<typename Cost>() { name = Cost::kName; });
+    VisitPretextCost(interact::TaskAt(t), [&]<typename Cost>() { name = Cost::kName; });
     EXPECT_EQ(name, expected[t]) << t;
   }
 }
@@ -27,15 +27,15 @@ TEST(TaskPairsTest, PairsCarryTheTasksLabelMaskAndTheTargetsBestMode) {
   best[0].mode = 4;
   best[2].mode = -1;
   const std::vector<nets::ActorPair> pairs = {{0, 1}, {0, 3}, {2, 3}};
-  std::vector<PretextLabels> labels(3);
-  labels[0][PretextTask::kRangeGap] = {true, 12.5};
-  labels[0][PretextTask::kDirectionOfMovement] = {true, kDmClosing};
-  labels[1][PretextTask::kRangeGap] = {false, 3.0};
-  labels[1][PretextTask::kDirectionOfMovement] = {true, kDmReceding};
-  labels[2][PretextTask::kDirectionOfMovement] = {true, kDmSteady};
+  std::vector<interact::PretextLabels> labels(3);
+  labels[0][interact::PretextTask::kRangeGap] = {true, 12.5};
+  labels[0][interact::PretextTask::kDirectionOfMovement] = {true, interact::kDmClosing};
+  labels[1][interact::PretextTask::kRangeGap] = {false, 3.0};
+  labels[1][interact::PretextTask::kDirectionOfMovement] = {true, interact::kDmReceding};
+  labels[2][interact::PretextTask::kDirectionOfMovement] = {true, interact::kDmSteady};
 
   const std::vector<RangeGapPair> rg =
-      TaskPairs<RangeGapPair>(PretextTask::kRangeGap, pairs, labels, best);
+      TaskPairs<RangeGapPair>(interact::PretextTask::kRangeGap, pairs, labels, best);
   ASSERT_EQ(rg.size(), 3u);
   EXPECT_EQ(rg[0].target, 0);
   EXPECT_EQ(rg[0].mode, 4);
@@ -47,12 +47,12 @@ TEST(TaskPairsTest, PairsCarryTheTasksLabelMaskAndTheTargetsBestMode) {
   EXPECT_EQ(rg[2].mode, -1);
 
   const std::vector<ClassPair> dm =
-      TaskPairs<ClassPair>(PretextTask::kDirectionOfMovement, pairs, labels, best);
+      TaskPairs<ClassPair>(interact::PretextTask::kDirectionOfMovement, pairs, labels, best);
   ASSERT_EQ(dm.size(), 3u);
-  EXPECT_EQ(dm[0].label, kDmClosing);
-  EXPECT_EQ(dm[1].label, kDmReceding);
+  EXPECT_EQ(dm[0].label, interact::kDmClosing);
+  EXPECT_EQ(dm[1].label, interact::kDmReceding);
   EXPECT_TRUE(dm[1].valid);
-  EXPECT_EQ(dm[2].label, kDmSteady);
+  EXPECT_EQ(dm[2].label, interact::kDmSteady);
   EXPECT_FALSE(IsScored(dm[2]));  // the target has no best mode
 }
 

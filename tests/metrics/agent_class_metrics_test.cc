@@ -15,7 +15,7 @@
 #include "tests/metrics/eval_test_scene.h"
 #include "tests/metrics/test_forecasts.h"
 
-namespace ssli {
+namespace ssli::metrics {
 namespace {
 
 using testing::Agent;
@@ -52,10 +52,11 @@ SceneForecast SceneP() {
       Agent(At(60, 0), {At(63, 0), Path([](int k) { return Eigen::Vector2d(60, 2.5 * k / 30.0); })},
             {0.5, 0.5}),
       Agent(At(80, 0), {At(80, 0)}, {1.0})};
-  for (int k = 11; k <= kFutureSteps; ++k) s.agents[2].truth_valid[k - 1] = false;
+  for (int k = 11; k <= io::kFutureSteps; ++k) s.agents[2].truth_valid[k - 1] = false;
   s.agents[4].truth_valid.fill(false);
-  const AgentClass classes[] = {AgentClass::kCar, AgentClass::kCar, AgentClass::kPedestrian,
-                                AgentClass::kPedestrian, AgentClass::kPedestrian};
+  const io::AgentClass classes[] = {io::AgentClass::kCar, io::AgentClass::kCar,
+                                    io::AgentClass::kPedestrian, io::AgentClass::kPedestrian,
+                                    io::AgentClass::kPedestrian};
   const char* const tracks[] = {"p0", "p1", "p2", "p3", "p4"};
   for (int i = 0; i < 5; ++i) {
     s.agents[i].agent_class = classes[i];
@@ -73,7 +74,7 @@ SceneForecast SceneQ() {
   SceneForecast s;
   s.name = "Q";
   s.agents = {Agent(At(0, 0), {At(0, 4)}, {1.0})};
-  s.agents[0].agent_class = AgentClass::kPedestrian;
+  s.agents[0].agent_class = io::AgentClass::kPedestrian;
   s.labels_available = true;
   return s;
 }
@@ -92,11 +93,11 @@ MetricsReport ReportPQ() { return AggregateMetrics({Evaluate(SceneP()), Evaluate
 
 TEST(AgentClassMetricsTest, SceneKeepsHandComputedSumsPerClass) {
   const SceneMetrics m = Evaluate(SceneP());
-  EXPECT_EQ(m.target_class, AgentClass::kCar);
+  EXPECT_EQ(m.target_class, io::AgentClass::kCar);
   ASSERT_EQ(m.per_class.size(), 2u);  // classes present, in AgentClass order
   const SceneClassMetrics& car = m.per_class[0];
   const SceneClassMetrics& ped = m.per_class[1];
-  EXPECT_EQ(car.agent_class, AgentClass::kCar);
+  EXPECT_EQ(car.agent_class, io::AgentClass::kCar);
   EXPECT_EQ(car.k6.count(), 2);
   EXPECT_EQ(car.agents(), 2);
   EXPECT_EQ(car.unevaluated, 0);
@@ -106,7 +107,7 @@ TEST(AgentClassMetricsTest, SceneKeepsHandComputedSumsPerClass) {
   EXPECT_NEAR(car.k6.MinAde(), 0.75, kTol);
   EXPECT_NEAR(car.k6.MinFde(), 0.75, kTol);
   EXPECT_EQ(car.k6.MissRate(), 0.0);
-  EXPECT_EQ(ped.agent_class, AgentClass::kPedestrian);
+  EXPECT_EQ(ped.agent_class, io::AgentClass::kPedestrian);
   EXPECT_EQ(ped.k6.count(), 2);
   EXPECT_EQ(ped.agents(), 3);  // with the one without ground truth
   EXPECT_EQ(ped.unevaluated, 1);
@@ -122,8 +123,8 @@ TEST(AgentClassMetricsTest, SceneKeepsHandComputedSumsPerClass) {
 TEST(AgentClassMetricsTest, AggregatesAllScenesAndTheCuratedSet) {
   const MetricsReport r = ReportPQ();
   ASSERT_EQ(r.per_class.size(), 2u);
-  const ClassSetMetrics& car = r.per_class.at(AgentClass::kCar);
-  const ClassSetMetrics& ped = r.per_class.at(AgentClass::kPedestrian);
+  const ClassSetMetrics& car = r.per_class.at(io::AgentClass::kCar);
+  const ClassSetMetrics& ped = r.per_class.at(io::AgentClass::kPedestrian);
   EXPECT_NEAR(car.k6.MinFde(), 0.75, kTol);
   EXPECT_EQ(car.target_k6.count(), 1);  // P's target
   EXPECT_NEAR(car.target_k1.MinFde(), 3.0, kTol);
@@ -142,12 +143,12 @@ TEST(AgentClassMetricsTest, AggregatesAllScenesAndTheCuratedSet) {
   // The classes' targets are the report's targets.
   EXPECT_EQ(car.target_k6.count() + ped.target_k6.count(), r.all.k6.count());
   // Curated: P only, so no pedestrian target.
-  const ClassSetMetrics& cur_ped = r.per_class_curated.at(AgentClass::kPedestrian);
+  const ClassSetMetrics& cur_ped = r.per_class_curated.at(io::AgentClass::kPedestrian);
   EXPECT_EQ(cur_ped.k6.count(), 2);
   EXPECT_NEAR(cur_ped.k6.MinFde(), 1.75, kTol);
   EXPECT_EQ(cur_ped.target_k6.count(), 0);
   EXPECT_TRUE(std::isnan(cur_ped.target_k6.MinFde()));
-  EXPECT_NEAR(r.per_class_curated.at(AgentClass::kCar).target_k6.MinFde(), 1.0, kTol);
+  EXPECT_NEAR(r.per_class_curated.at(io::AgentClass::kCar).target_k6.MinFde(), 1.0, kTol);
 }
 
 TEST(AgentClassMetricsTest, MetricsJsonHasPerClassWithoutEmptyClasses) {
@@ -230,9 +231,9 @@ TEST(AgentClassMetricsTest, TableHasOneRowPerClassAndSet) {
 // i-minFDE_6 (FDE at its last valid step, 12), and an actor row without a
 // prediction is in no class.
 TEST(AgentClassMetricsTest, CachedSceneClassesComeFromTheTensors) {
-  CachedScene cached = testing::EvalScene("s1");
-  cached.tensors.agent_class = {AgentClass::kCar, AgentClass::kCar, AgentClass::kBicycle,
-                                AgentClass::kPedestrian};
+  io::CachedScene cached = testing::EvalScene("s1");
+  cached.tensors.agent_class = {io::AgentClass::kCar, io::AgentClass::kCar,
+                                io::AgentClass::kBicycle, io::AgentClass::kPedestrian};
   CachedSceneTruth truth;
   std::string error;
   ASSERT_TRUE(ReadCachedSceneTruth(cached, &truth, &error)) << error;
@@ -248,10 +249,10 @@ TEST(AgentClassMetricsTest, CachedSceneClassesComeFromTheTensors) {
   ASSERT_TRUE(e.scored);
   const SceneMetrics& m = e.metrics;
   ASSERT_EQ(m.per_class.size(), 2u);
-  EXPECT_EQ(m.per_class[0].agent_class, AgentClass::kCar);
+  EXPECT_EQ(m.per_class[0].agent_class, io::AgentClass::kCar);
   EXPECT_EQ(m.per_class[0].k6.count(), 2);
   EXPECT_NEAR(m.per_class[0].k6.MinFde(), 0.0, 1e-9);
-  EXPECT_EQ(m.per_class[1].agent_class, AgentClass::kBicycle);
+  EXPECT_EQ(m.per_class[1].agent_class, io::AgentClass::kBicycle);
   EXPECT_EQ(m.per_class[1].k6.count(), 1);
   EXPECT_EQ(m.per_class[1].partial_future, 1);
   EXPECT_NEAR(m.per_class[1].k6.MinFde(), 1.5, 1e-9);
@@ -263,4 +264,4 @@ TEST(AgentClassMetricsTest, CachedSceneClassesComeFromTheTensors) {
 }
 
 }  // namespace
-}  // namespace ssli
+}  // namespace ssli::metrics

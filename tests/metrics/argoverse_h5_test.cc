@@ -9,12 +9,12 @@
 
 #include "tests/metrics/test_forecasts.h"
 
-namespace ssli {
+namespace ssli::metrics {
 namespace {
 
 FutureXY Mode(double x0, double y0, double dy) {
   FutureXY xy;
-  for (int k = 0; k < kFutureSteps; ++k) xy[k] = Eigen::Vector2d(x0 + 0.1 * k, y0 + dy * k);
+  for (int k = 0; k < io::kFutureSteps; ++k) xy[k] = Eigen::Vector2d(x0 + 0.1 * k, y0 + dy * k);
   return xy;
 }
 
@@ -40,7 +40,7 @@ TEST(ArgoverseH5Test, WriteThenReadBackWithFloat32Coordinates) {
     EXPECT_EQ(out[i].probabilities, in[i].probabilities);
     ASSERT_EQ(out[i].modes.size(), in[i].modes.size());
     for (size_t m = 0; m < in[i].modes.size(); ++m)
-      for (int k = 0; k < kFutureSteps; ++k) {
+      for (int k = 0; k < io::kFutureSteps; ++k) {
         const Eigen::Vector2d& a = in[i].modes[m][k];
         const Eigen::Vector2d& b = out[i].modes[m][k];
         // Exactly the float32 value, as argoverse-api's np.float32.
@@ -148,4 +148,4 @@ TEST(ArgoverseH5Test, TargetsFromPredictionsInSequenceOrder) {
 }
 
 }  // namespace
-}  // namespace ssli
+}  // namespace ssli::metrics

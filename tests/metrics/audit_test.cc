@@ -11,33 +11,33 @@
 #include "metrics/scene_forecast_builder.h"
 #include "tests/metrics/test_forecasts.h"
 
-namespace ssli {
+namespace ssli::metrics {
 namespace {
 
 namespace fs = std::filesystem;
 
 const std::string kSampleDir = std::string(SSLI_TEST_DATA_DIR) + "/argoverse_sample/data";
 
-Scene ReadSample(const std::string& name) {
-  Scene scene;
+io::Scene ReadSample(const std::string& name) {
+  io::Scene scene;
   std::string error;
-  EXPECT_TRUE(ReadArgoverseCsv(kSampleDir + "/" + name + ".csv", &scene, &error)) << error;
+  EXPECT_TRUE(io::ReadArgoverseCsv(kSampleDir + "/" + name + ".csv", &scene, &error)) << error;
   return scene;
 }
 
 // Constant-velocity forecasts from the last two observed steps, six speed
 // factors, for every track observed at steps 18 and 19.
-std::vector<TrackPrediction> ConstantVelocity(const Scene& scene) {
+std::vector<TrackPrediction> ConstantVelocity(const io::Scene& scene) {
   std::vector<TrackPrediction> out;
-  for (const Track& t : scene.tracks) {
-    if (!t.valid[kNowStep] || !t.valid[kNowStep - 1]) continue;
-    const Eigen::Vector2d v = t.xy[kNowStep] - t.xy[kNowStep - 1];
+  for (const io::Track& t : scene.tracks) {
+    if (!t.valid[io::kNowStep] || !t.valid[io::kNowStep - 1]) continue;
+    const Eigen::Vector2d v = t.xy[io::kNowStep] - t.xy[io::kNowStep - 1];
     TrackPrediction p;
     p.scene = scene.name;
     p.track = t.id;
     for (double f : {1.0, 0.8, 1.2, 0.5, 1.5, 0.0}) {
       FutureXY xy;
-      for (int k = 1; k <= kFutureSteps; ++k) xy[k - 1] = t.xy[kNowStep] + f * k * v;
+      for (int k = 1; k <= io::kFutureSteps; ++k) xy[k - 1] = t.xy[io::kNowStep] + f * k * v;
       p.modes.push_back(xy);
     }
     p.probabilities = SoftmaxProbabilities({1.0, 0.5, 0.5, 0.1, 0.1, 0.0});
@@ -47,7 +47,7 @@ std::vector<TrackPrediction> ConstantVelocity(const Scene& scene) {
 }
 
 TEST(BuildSceneForecastTest, JoinsPredictionsWithGroundTruth) {
-  const Scene scene = ReadSample("2645");
+  const io::Scene scene = ReadSample("2645");
   const std::vector<TrackPrediction> predictions = ConstantVelocity(scene);
   const std::vector<ScenePredictions> groups = GroupPredictionsByScene(predictions);
   ASSERT_EQ(groups.size(), 1u);
@@ -57,11 +57,11 @@ TEST(BuildSceneForecastTest, JoinsPredictionsWithGroundTruth) {
   EXPECT_EQ(f.agents.size(), predictions.size());
   const AgentForecast& target = f.agents[f.target];
   EXPECT_EQ(target.track_id, scene.target().id);
-  for (int k = 1; k <= kFutureSteps; ++k) {
-    EXPECT_EQ(target.truth_valid[k - 1], scene.target().valid[kNowStep + k]);
-    EXPECT_EQ(target.truth[k - 1], scene.target().xy[kNowStep + k]);
+  for (int k = 1; k <= io::kFutureSteps; ++k) {
+    EXPECT_EQ(target.truth_valid[k - 1], scene.target().valid[io::kNowStep + k]);
+    EXPECT_EQ(target.truth[k - 1], scene.target().xy[io::kNowStep + k]);
   }
-  EXPECT_EQ(*target.current_xy, scene.target().xy[kNowStep]);
+  EXPECT_EQ(*target.current_xy, scene.target().xy[io::kNowStep]);
   EXPECT_FALSE(f.labels_available);
 
   std::vector<const TrackPrediction*> no_agent;
@@ -81,12 +81,13 @@ TEST(BuildSceneForecastTest, JoinsPredictionsWithGroundTruth) {
 }
 
 TEST(ObservedHeadingTest, DirectionOfTheLastMetreOfThePast) {
-  Track t;
-  for (int s = 0; s <= kNowStep; ++s) t.xy[s] = Eigen::Vector2d(0.0, 0.3 * s), t.valid[s] = true;
+  io::Track t;
+  for (int s = 0; s <= io::kNowStep; ++s)
+    t.xy[s] = Eigen::Vector2d(0.0, 0.3 * s), t.valid[s] = true;
   EXPECT_NEAR(*ObservedHeading(t), M_PI / 2, 1e-12);
-  for (int s = 0; s <= kNowStep; ++s) t.xy[s] = Eigen::Vector2d(5, 5);
+  for (int s = 0; s <= io::kNowStep; ++s) t.xy[s] = Eigen::Vector2d(5, 5);
   EXPECT_FALSE(ObservedHeading(t).has_value());
-  t.valid[kNowStep] = false;
+  t.valid[io::kNowStep] = false;
   EXPECT_FALSE(ObservedHeading(t).has_value());
 }
 
@@ -103,20 +104,20 @@ TEST(RunAuditTest, ScoresTheSampleListsEveryEventAndWritesTheReport) {
   // Plant a CAM event in 3700: at future step 10 every mode of the target
   // sits at P and every mode of another agent 0.5 m from P, though truly
   // they are >= 2 m apart then.
-  const Scene s3700 = ReadSample("3700");
+  const io::Scene s3700 = ReadSample("3700");
   const std::string target_id = s3700.target().id;
   std::string other_id;
-  for (const Track& t : s3700.tracks) {
-    if (t.id == target_id || !t.valid[kNowStep] || !t.valid[kNowStep - 1] ||
-        !t.valid[kNowStep + 10])
+  for (const io::Track& t : s3700.tracks) {
+    if (t.id == target_id || !t.valid[io::kNowStep] || !t.valid[io::kNowStep - 1] ||
+        !t.valid[io::kNowStep + 10])
       continue;
-    if (PointDistance(t.xy[kNowStep + 10], s3700.target().xy[kNowStep + 10]) >= 2.0) {
+    if (PointDistance(t.xy[io::kNowStep + 10], s3700.target().xy[io::kNowStep + 10]) >= 2.0) {
       other_id = t.id;
       break;
     }
   }
   ASSERT_FALSE(other_id.empty());
-  const Eigen::Vector2d planted = s3700.target().xy[kNowStep + 10];
+  const Eigen::Vector2d planted = s3700.target().xy[io::kNowStep + 10];
   for (TrackPrediction& p : predictions) {
     if (p.scene != "3700") continue;
     for (FutureXY& mode : p.modes) {
@@ -263,4 +264,4 @@ TEST(RunAuditTest, FatalProblemsAreErrors) {
 }
 
 }  // namespace
-}  // namespace ssli
+}  // namespace ssli::metrics

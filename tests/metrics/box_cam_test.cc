@@ -7,7 +7,7 @@
 
 #include "tests/metrics/test_forecasts.h"
 
-namespace ssli {
+namespace ssli::metrics {
 namespace {
 
 using testing::Line;
@@ -83,8 +83,9 @@ double SeparatingMargin(const Eigen::Vector2d& ca, double ha, const Footprint& a
 TEST(FootprintsOverlapTest, AgreesWithSeparatingAxisTestOnRandomBoxes) {
   std::mt19937 rng(77);
   std::uniform_real_distribution<double> pos(-6, 6), ang(-M_PI, M_PI);
-  const AgentClass classes[] = {AgentClass::kCar, AgentClass::kTruck, AgentClass::kBus,
-                                AgentClass::kBicycle, AgentClass::kPedestrian};
+  const io::AgentClass classes[] = {io::AgentClass::kCar, io::AgentClass::kTruck,
+                                    io::AgentClass::kBus, io::AgentClass::kBicycle,
+                                    io::AgentClass::kPedestrian};
   int overlapping = 0, separated = 0;
   for (int i = 0; i < 3000; ++i) {
     const Footprint a = FootprintOf(classes[i % 5]), b = FootprintOf(classes[(i / 5) % 5]);
@@ -109,7 +110,7 @@ BoxCamAgent StillCar(const Eigen::Vector2d& predicted, const Eigen::Vector2d& tr
   a.path.predicted.fill(predicted);
   a.path.truth.fill(truth);
   a.path.truth_valid.fill(true);
-  a.footprint = FootprintOf(AgentClass::kCar);  // 4.6 x 1.8
+  a.footprint = FootprintOf(io::AgentClass::kCar);  // 4.6 x 1.8
   a.predicted_heading.fill(heading);
   a.true_heading.fill(heading);
   return a;
@@ -166,11 +167,11 @@ TEST(BoxCamTest, MakeBoxCamAgentTakesHeadingsFromTheTrajectories) {
   path.predicted = Line({0, 0}, {0, 1});  // north
   path.truth = Line({0, 0}, {1, 0});      // east
   path.truth_valid.fill(true);
-  const BoxCamAgent a = MakeBoxCamAgent(path, FootprintOf(AgentClass::kBus), std::nullopt, 0.0);
+  const BoxCamAgent a = MakeBoxCamAgent(path, FootprintOf(io::AgentClass::kBus), std::nullopt, 0.0);
   EXPECT_NEAR(a.predicted_heading[10], M_PI / 2, 1e-12);
   EXPECT_NEAR(a.true_heading[10], 0.0, 1e-12);
   EXPECT_EQ(a.footprint.length, 12.0);
 }
 
 }  // namespace
-}  // namespace ssli
+}  // namespace ssli::metrics

@@ -7,14 +7,14 @@
 
 #include <gtest/gtest.h>
 
-namespace ssli {
+namespace ssli::metrics {
 namespace {
 
 // An agent at x0 + v t (t = 0.1 s per step), y = y0, every step valid.
 AgentForecast Moving(double x0, double y0, double v) {
   AgentForecast a;
   a.current_xy = Eigen::Vector2d(x0, y0);
-  for (int k = 1; k <= kFutureSteps; ++k) {
+  for (int k = 1; k <= io::kFutureSteps; ++k) {
     a.truth[k - 1] = Eigen::Vector2d(x0 + v * 0.1 * k, y0);
     a.truth_valid[k - 1] = true;
   }
@@ -52,4 +52,4 @@ TEST(CamContactTest, ClassesAroundTheThreshold) {
 }
 
 }  // namespace
-}  // namespace ssli
+}  // namespace ssli::metrics

@@ -9,7 +9,7 @@
 
 #include "tests/metrics/test_forecasts.h"
 
-namespace ssli {
+namespace ssli::metrics {
 namespace {
 
 using testing::Agent;
@@ -21,9 +21,9 @@ using testing::Path;
 // published arrays and expected figures, horizon 30, miss threshold 1.0.
 
 FutureXY ArrayOf(const nlohmann::json& rows) {
-  EXPECT_EQ(rows.size(), static_cast<size_t>(kFutureSteps));
+  EXPECT_EQ(rows.size(), static_cast<size_t>(io::kFutureSteps));
   FutureXY xy;
-  for (int k = 0; k < kFutureSteps; ++k)
+  for (int k = 0; k < io::kFutureSteps; ++k)
     xy[k] = Eigen::Vector2d(rows[k][0].get<double>(), rows[k][1].get<double>());
   return xy;
 }
@@ -298,4 +298,4 @@ TEST(DisplacementOptionsTest, RejectsBadValues) {
 }
 
 }  // namespace
-}  // namespace ssli
+}  // namespace ssli::metrics

@@ -9,7 +9,7 @@
 #include "metrics/metrics_report.h"
 #include "tests/metrics/eval_test_scene.h"
 
-namespace ssli {
+namespace ssli::metrics {
 namespace {
 
 using testing::EvalScene;
@@ -57,7 +57,7 @@ TEST(ReadCachedSceneTruthTest, ConvertsFrameToCityAndReadsLabels) {
   ASSERT_EQ(truth.actors.size(), 4u);
   EXPECT_EQ(truth.actors[0].track_id, "T");
   EXPECT_EQ(truth.actors[2].track_id, "B");
-  EXPECT_EQ(truth.actors[2].agent_class, AgentClass::kCar);
+  EXPECT_EQ(truth.actors[2].agent_class, io::AgentClass::kCar);
   // Frame (k, 0) of the target is city (100, 50 + k); B starts at frame
   // (-10, -3.5) = city (103.5, 40).
   EXPECT_NEAR(truth.actors[0].truth[0].x(), 100.0, kTol);
@@ -86,26 +86,28 @@ TEST(ReadCachedSceneTruthTest, SceneWithoutLabelSectionHasNoLabels) {
 }
 
 TEST(ReadCachedSceneTruthTest, MissingTiCountsAsWeak) {
-  CachedScene scene = EvalScene("s1");
-  InteractionSection s;
+  io::CachedScene scene = EvalScene("s1");
+  interact::InteractionSection s;
   std::string error;
-  ASSERT_TRUE(DecodeInteractionSection(scene.sections[kSectionInteractionLabels], &s, &error));
-  s.pairs[0].labels[PretextTask::kTypeOfInteraction].valid = false;
-  s.pairs[0].labels[PretextTask::kTypeOfInteraction].value =
-      static_cast<int>(Interaction::kCloseLead);
-  scene.sections[kSectionInteractionLabels] = EncodeInteractionSection(s);
+  ASSERT_TRUE(interact::DecodeInteractionSection(scene.sections[io::kSectionInteractionLabels], &s,
+                                                 &error));
+  s.pairs[0].labels[interact::PretextTask::kTypeOfInteraction].valid = false;
+  s.pairs[0].labels[interact::PretextTask::kTypeOfInteraction].value =
+      static_cast<int>(interact::Interaction::kCloseLead);
+  scene.sections[io::kSectionInteractionLabels] = interact::EncodeInteractionSection(s);
   CachedSceneTruth truth;
   ASSERT_TRUE(ReadCachedSceneTruth(scene, &truth, &error)) << error;
   EXPECT_EQ(truth.interacting_weak, (std::vector<bool>{true, true}));
 }
 
 TEST(ReadCachedSceneTruthTest, RejectsLabelsForAMissingActorRow) {
-  CachedScene scene = EvalScene("s1");
-  InteractionSection s;
+  io::CachedScene scene = EvalScene("s1");
+  interact::InteractionSection s;
   std::string error;
-  ASSERT_TRUE(DecodeInteractionSection(scene.sections[kSectionInteractionLabels], &s, &error));
+  ASSERT_TRUE(interact::DecodeInteractionSection(scene.sections[io::kSectionInteractionLabels], &s,
+                                                 &error));
   s.pairs[1].actor = 7;
-  scene.sections[kSectionInteractionLabels] = EncodeInteractionSection(s);
+  scene.sections[io::kSectionInteractionLabels] = interact::EncodeInteractionSection(s);
   CachedSceneTruth truth;
   EXPECT_FALSE(ReadCachedSceneTruth(scene, &truth, &error));
   EXPECT_NE(error.find("s1: "), std::string::npos) << error;
@@ -113,8 +115,8 @@ TEST(ReadCachedSceneTruthTest, RejectsLabelsForAMissingActorRow) {
 }
 
 TEST(ReadCachedSceneTruthTest, RejectsMalformedLabelSection) {
-  CachedScene scene = EvalScene("s1");
-  scene.sections[kSectionInteractionLabels] = "\x01\x02";
+  io::CachedScene scene = EvalScene("s1");
+  scene.sections[io::kSectionInteractionLabels] = "\x01\x02";
   CachedSceneTruth truth;
   std::string error;
   EXPECT_FALSE(ReadCachedSceneTruth(scene, &truth, &error));
@@ -304,4 +306,4 @@ TEST(BuildCachedSceneForecastTest, AgentsInRowOrderWithLabelsOfPredictedAgents) 
 }
 
 }  // namespace
-}  // namespace ssli
+}  // namespace ssli::metrics

@@ -8,7 +8,7 @@
 #include "io/atomic_file.h"
 #include "tests/metrics/test_forecasts.h"
 
-namespace ssli {
+namespace ssli::metrics {
 namespace {
 
 using testing::Line;
@@ -52,7 +52,7 @@ TEST(PredictionsCsvStreamTest, SceneBySceneRowsReadBackExactly) {
   }
   // The same bytes as the one-shot formatter.
   std::string text, one_shot;
-  ASSERT_TRUE(ReadFileToString(path, &text, &error));
+  ASSERT_TRUE(io::ReadFileToString(path, &text, &error));
   ASSERT_TRUE(FormatPredictionsCsv({scene1[0], scene1[1], scene2[0]}, &one_shot, &error));
   EXPECT_EQ(text, one_shot);
   // 1 header + 3 tracks x 2 modes x 30 steps.
@@ -62,16 +62,16 @@ TEST(PredictionsCsvStreamTest, SceneBySceneRowsReadBackExactly) {
 TEST(PredictionsCsvStreamTest, UnfinishedStreamLeavesThePathUntouched) {
   const std::string path = ScratchPath("predictions.csv");
   std::string error;
-  ASSERT_TRUE(WriteFileAtomically(path, "old\n", &error));
+  ASSERT_TRUE(io::WriteFileAtomically(path, "old\n", &error));
   {
     PredictionsCsvStream stream;
     ASSERT_TRUE(stream.Open(path, &error)) << error;
     ASSERT_TRUE(stream.Append("1,a,0,1,1,0,0\n", &error));
   }
   std::string text;
-  ASSERT_TRUE(ReadFileToString(path, &text, &error));
+  ASSERT_TRUE(io::ReadFileToString(path, &text, &error));
   EXPECT_EQ(text, "old\n");
-  EXPECT_FALSE(std::filesystem::exists(TemporaryPathFor(path)));
+  EXPECT_FALSE(std::filesystem::exists(io::TemporaryPathFor(path)));
 }
 
 TEST(AppendPredictionRowsTest, RejectsATrackGivenTwiceAndBadProbabilities) {
@@ -94,4 +94,4 @@ TEST(PredictionsCsvStreamTest, UnwritableDirectoryIsAnError) {
 }
 
 }  // namespace
-}  // namespace ssli
+}  // namespace ssli::metrics

@@ -11,7 +11,7 @@
 #include "tests/metrics/eval_test_scene.h"
 #include "tests/metrics/test_forecasts.h"
 
-namespace ssli {
+namespace ssli::metrics {
 namespace {
 
 using testing::EvalScene;
@@ -25,7 +25,7 @@ const char* const kTracks[kEvalSceneRows] = {"T", "A", "B", "C"};
 // A cache of three copies of the test scene, named "1", "2", "3".
 std::string WriteCache() {
   const std::string path = ScratchPath("eval.cache");
-  DatasetCacheWriter writer;
+  io::DatasetCacheWriter writer;
   std::string error;
   EXPECT_TRUE(writer.Open(path, "{}", &error)) << error;
   for (const char* name : {"1", "2", "3"}) EXPECT_TRUE(writer.Append(EvalScene(name), &error));
@@ -68,7 +68,7 @@ EvalOptions Options(const std::string& cache, const std::string& out, int thread
 
 nlohmann::json ReadJson(const std::string& path) {
   std::string text, error;
-  EXPECT_TRUE(ReadFileToString(path, &text, &error)) << error;
+  EXPECT_TRUE(io::ReadFileToString(path, &text, &error)) << error;
   return nlohmann::json::parse(text);
 }
 
@@ -180,7 +180,7 @@ TEST(CacheEvaluationTest, HdfFileHasTheScoredTargets) {
 
 TEST(CacheEvaluationTest, HdfFileNeedsIntegerSceneNames) {
   const std::string cache = ScratchPath("named.cache");
-  DatasetCacheWriter writer;
+  io::DatasetCacheWriter writer;
   std::string error;
   ASSERT_TRUE(writer.Open(cache, "{}", &error)) << error;
   ASSERT_TRUE(writer.Append(EvalScene("north"), &error)) << error;
@@ -211,8 +211,8 @@ TEST(CacheEvaluationTest, ResultsDoNotDependOnTheThreadCount) {
   b.erase("eval");
   EXPECT_EQ(a, b);
   std::string csv1, csv3, error;
-  ASSERT_TRUE(ReadFileToString(out1 + "/predictions.csv", &csv1, &error));
-  ASSERT_TRUE(ReadFileToString(out3 + "/predictions.csv", &csv3, &error));
+  ASSERT_TRUE(io::ReadFileToString(out1 + "/predictions.csv", &csv1, &error));
+  ASSERT_TRUE(io::ReadFileToString(out3 + "/predictions.csv", &csv3, &error));
   EXPECT_EQ(csv1, csv3);
 }
 
@@ -303,7 +303,7 @@ TEST(EvaluatePredictionsOnCacheTest, MalformedFileIsAnErrorWithItsLine) {
   const std::string path = ScratchPath("bad.csv");
   std::string error;
   ASSERT_TRUE(
-      WriteFileAtomically(path, "scene,track,mode,prob,step,x,y\n1,T,0,1,31,0,0\n", &error));
+      io::WriteFileAtomically(path, "scene,track,mode,prob,step,x,y\n1,T,0,1,31,0,0\n", &error));
   EvalPredictionsOptions options;
   options.predictions_path = path;
   options.eval = Options(cache, ScratchPath("out"));
@@ -326,4 +326,4 @@ TEST(EvalOptionsTest, RequiresCacheOutputAndThreads) {
 }
 
 }  // namespace
-}  // namespace ssli
+}  // namespace ssli::metrics

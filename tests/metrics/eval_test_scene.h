@@ -20,7 +20,7 @@
 #include "io/dataset_cache.h"
 #include "metrics/forecast.h"
 
-namespace ssli::testing {
+namespace ssli::metrics::testing {
 
 inline constexpr int kEvalSceneRows = 4;
 
@@ -42,51 +42,53 @@ inline bool EvalSceneValid(int row, int k) { return row != 2 || k <= 12; }
 
 // The scene named `name`; `labels` false: no label section (an unlabeled
 // cache).
-inline CachedScene EvalScene(const std::string& name, bool labels = true) {
-  CachedScene c;
-  SceneTensors& t = c.tensors;
+inline io::CachedScene EvalScene(const std::string& name, bool labels = true) {
+  io::CachedScene c;
+  io::SceneTensors& t = c.tensors;
   t.name = name;
   t.city = "SUMO_GRID";
-  t.frame = TargetFrame::FromOriginAndHeading({100.0, 50.0}, M_PI / 2);
+  t.frame = io::TargetFrame::FromOriginAndHeading({100.0, 50.0}, M_PI / 2);
   t.track_id = {"T", "A", "B", "C"};
-  t.agent_class.assign(kEvalSceneRows, AgentClass::kCar);
-  t.object_type = {ObjectType::kAgent, ObjectType::kOthers, ObjectType::kOthers,
-                   ObjectType::kOthers};
+  t.agent_class.assign(kEvalSceneRows, io::AgentClass::kCar);
+  t.object_type = {io::ObjectType::kAgent, io::ObjectType::kOthers, io::ObjectType::kOthers,
+                   io::ObjectType::kOthers};
   const int n = kEvalSceneRows;
-  t.past = MatrixXfR::Zero(n, kPastChannels * 20);
-  t.ctrs = MatrixXfR::Zero(n, 2);
+  t.past = io::MatrixXfR::Zero(n, io::kPastChannels * 20);
+  t.ctrs = io::MatrixXfR::Zero(n, 2);
   t.ctrs.row(1) << 0.0f, 3.5f;
   t.ctrs.row(2) << -10.0f, -3.5f;
   t.ctrs.row(3) << 0.0f, 30.0f;
-  t.future = MatrixXfR::Zero(n, 2 * kFutureSteps);
-  t.future_valid = MatrixXfR::Zero(n, kFutureSteps);
+  t.future = io::MatrixXfR::Zero(n, 2 * io::kFutureSteps);
+  t.future_valid = io::MatrixXfR::Zero(n, io::kFutureSteps);
   const float frame_y[kEvalSceneRows] = {0.0f, 3.5f, -3.5f, 30.0f};
   const float frame_x0[kEvalSceneRows] = {0.0f, 0.0f, -10.0f, 0.0f};
   for (int r = 0; r < n; ++r)
-    for (int k = 1; k <= kFutureSteps; ++k) {
+    for (int k = 1; k <= io::kFutureSteps; ++k) {
       if (!EvalSceneValid(r, k)) continue;
       t.future(r, 2 * (k - 1)) = frame_x0[r] + static_cast<float>(k);
       t.future(r, 2 * (k - 1) + 1) = frame_y[r];
       t.future_valid(r, k - 1) = 1.0f;
     }
   if (labels) {
-    InteractionSection s;
-    s.intent = Intent::kStraight;
+    interact::InteractionSection s;
+    s.intent = interact::Intent::kStraight;
     s.interactive = true;
-    InteractionPair a, b, c_dropped;
+    interact::InteractionPair a, b, c_dropped;
     a.actor = 1;
     a.kept = true;
-    a.labels[PretextTask::kTypeOfInteraction].valid = true;
-    a.labels[PretextTask::kTypeOfInteraction].value = static_cast<int>(Interaction::kCloseLead);
+    a.labels[interact::PretextTask::kTypeOfInteraction].valid = true;
+    a.labels[interact::PretextTask::kTypeOfInteraction].value =
+        static_cast<int>(interact::Interaction::kCloseLead);
     b.actor = 2;
     b.kept = true;
-    b.labels[PretextTask::kTypeOfInteraction].valid = true;
-    b.labels[PretextTask::kTypeOfInteraction].value = static_cast<int>(Interaction::kWeak);
+    b.labels[interact::PretextTask::kTypeOfInteraction].valid = true;
+    b.labels[interact::PretextTask::kTypeOfInteraction].value =
+        static_cast<int>(interact::Interaction::kWeak);
     c_dropped.actor = 3;
     c_dropped.d_min = 30.0;
     c_dropped.kept = false;
     s.pairs = {a, b, c_dropped};
-    c.sections[kSectionInteractionLabels] = EncodeInteractionSection(s);
+    c.sections[io::kSectionInteractionLabels] = interact::EncodeInteractionSection(s);
   }
   return c;
 }
@@ -94,8 +96,8 @@ inline CachedScene EvalScene(const std::string& name, bool labels = true) {
 // Row `row`'s ground truth moved by `shift` (city metres) at every step.
 inline FutureXY EvalSceneShifted(int row, const Eigen::Vector2d& shift) {
   FutureXY xy;
-  for (int k = 1; k <= kFutureSteps; ++k) xy[k - 1] = EvalSceneCity(row, k) + shift;
+  for (int k = 1; k <= io::kFutureSteps; ++k) xy[k - 1] = EvalSceneCity(row, k) + shift;
   return xy;
 }
 
-}  // namespace ssli::testing
+}  // namespace ssli::metrics::testing

@@ -9,7 +9,7 @@
 
 #include <gtest/gtest.h>
 
-namespace ssli {
+namespace ssli::metrics {
 namespace {
 
 int Count(const std::string& text, const std::string& what) {
@@ -92,4 +92,4 @@ TEST(HtmlReportTest, TablesRowsPicturesAndLinks) {
 }
 
 }  // namespace
-}  // namespace ssli
+}  // namespace ssli::metrics

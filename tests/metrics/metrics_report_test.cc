@@ -10,7 +10,7 @@
 #include "metrics/scene_metrics.h"
 #include "tests/metrics/test_forecasts.h"
 
-namespace ssli {
+namespace ssli::metrics {
 namespace {
 
 using testing::Agent;
@@ -244,4 +244,4 @@ TEST(MetricsTableTest, PaperLayoutWithImprovementsOverTheBaseline) {
 }
 
 }  // namespace
-}  // namespace ssli
+}  // namespace ssli::metrics

@@ -9,7 +9,7 @@
 
 #include "tests/metrics/test_forecasts.h"
 
-namespace ssli {
+namespace ssli::metrics {
 namespace {
 
 // Awkward doubles: no short decimal form, tiny, huge, negative zero.
@@ -242,4 +242,4 @@ TEST(PredictionsCsvTest, WriterRejectsWhatTheReaderWouldReject) {
 }
 
 }  // namespace
-}  // namespace ssli
+}  // namespace ssli::metrics

@@ -2,15 +2,15 @@
 
 #include <gtest/gtest.h>
 
-namespace ssli {
+namespace ssli::metrics {
 namespace {
 
 // Tracks t0 (AGENT), t1, t2, t3; the forecast predicts t3, t0, t1 (not t2).
-Scene FourTracks() {
-  Scene s;
+io::Scene FourTracks() {
+  io::Scene s;
   s.name = std::string("s");  // not = "s": GCC 12 false -Wrestrict
   for (const char* id : {"t0", "t1", "t2", "t3"}) {
-    Track t;
+    io::Track t;
     t.id = id;
     s.tracks.push_back(t);
   }
@@ -30,22 +30,22 @@ SceneForecast Predicted(const std::vector<std::string>& ids, int target) {
   return f;
 }
 
-CandidateLabel Candidate(int track, bool kept, bool ti_valid, Interaction ti) {
-  CandidateLabel c;
+interact::CandidateLabel Candidate(int track, bool kept, bool ti_valid, interact::Interaction ti) {
+  interact::CandidateLabel c;
   c.track_index = track;
   c.kept = kept;
-  c.labels[PretextTask::kTypeOfInteraction].valid = ti_valid;
-  c.labels[PretextTask::kTypeOfInteraction].value = static_cast<int>(ti);
+  c.labels[interact::PretextTask::kTypeOfInteraction].valid = ti_valid;
+  c.labels[interact::PretextTask::kTypeOfInteraction].value = static_cast<int>(ti);
   return c;
 }
 
 TEST(AttachSceneLabelsTest, MapsKeptCandidatesToAgentsByTrackId) {
-  SceneLabels labels;
+  interact::SceneLabels labels;
   labels.target_index = 0;
   labels.candidates = {
-      Candidate(1, true, true, Interaction::kCloseLead),
-      Candidate(2, false, false, Interaction::kWeak),  // dropped: no prediction needed
-      Candidate(3, true, true, Interaction::kWeak)};
+      Candidate(1, true, true, interact::Interaction::kCloseLead),
+      Candidate(2, false, false, interact::Interaction::kWeak),  // dropped: no prediction needed
+      Candidate(3, true, true, interact::Interaction::kWeak)};
   SceneForecast f = Predicted({"t3", "t0", "t1"}, 1);
   std::string error;
   ASSERT_TRUE(AttachSceneLabels(FourTracks(), labels, &f, &error)) << error;
@@ -56,9 +56,9 @@ TEST(AttachSceneLabelsTest, MapsKeptCandidatesToAgentsByTrackId) {
 }
 
 TEST(AttachSceneLabelsTest, NoKeptCandidateIsNonInteractiveAndMissingTiIsWeak) {
-  SceneLabels labels;
+  interact::SceneLabels labels;
   labels.target_index = 0;
-  labels.candidates = {Candidate(1, false, false, Interaction::kWeak)};
+  labels.candidates = {Candidate(1, false, false, interact::Interaction::kWeak)};
   SceneForecast f = Predicted({"t0", "t1"}, 0);
   std::string error;
   ASSERT_TRUE(AttachSceneLabels(FourTracks(), labels, &f, &error)) << error;
@@ -66,15 +66,15 @@ TEST(AttachSceneLabelsTest, NoKeptCandidateIsNonInteractiveAndMissingTiIsWeak) {
   EXPECT_FALSE(f.interactive);
   EXPECT_TRUE(f.interacting.empty());
 
-  labels.candidates = {Candidate(1, true, false, Interaction::kCloseFollow)};
+  labels.candidates = {Candidate(1, true, false, interact::Interaction::kCloseFollow)};
   ASSERT_TRUE(AttachSceneLabels(FourTracks(), labels, &f, &error)) << error;
   EXPECT_EQ(f.interacting_weak, (std::vector<bool>{true}));
 }
 
 TEST(AttachSceneLabelsTest, RejectsMismatches) {
-  SceneLabels labels;
+  interact::SceneLabels labels;
   labels.target_index = 0;
-  labels.candidates = {Candidate(2, true, true, Interaction::kCloseLead)};
+  labels.candidates = {Candidate(2, true, true, interact::Interaction::kCloseLead)};
   SceneForecast f = Predicted({"t0", "t1"}, 0);
   std::string error;
   EXPECT_FALSE(AttachSceneLabels(FourTracks(), labels, &f, &error));
@@ -89,4 +89,4 @@ TEST(AttachSceneLabelsTest, RejectsMismatches) {
 }
 
 }  // namespace
-}  // namespace ssli
+}  // namespace ssli::metrics

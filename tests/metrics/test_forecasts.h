@@ -12,12 +12,12 @@
 
 #include "metrics/forecast.h"
 
-namespace ssli::testing {
+namespace ssli::metrics::testing {
 
 // xy[k - 1] = f(k) for future steps k = 1..30.
 inline FutureXY Path(const std::function<Eigen::Vector2d(int)>& f) {
   FutureXY xy;
-  for (int k = 1; k <= kFutureSteps; ++k) xy[k - 1] = f(k);
+  for (int k = 1; k <= io::kFutureSteps; ++k) xy[k - 1] = f(k);
   return xy;
 }
 
@@ -44,4 +44,4 @@ inline std::string ScratchPath(const std::string& name) {
          ::testing::UnitTest::GetInstance()->current_test_info()->name() + "_" + name;
 }
 
-}  // namespace ssli::testing
+}  // namespace ssli::metrics::testing

@@ -38,7 +38,7 @@ TEST(EncodersTest, MapNetGradients) {
   ParameterLayout layout;
   layout.AddBlock("map_net");
   MapNet net(&layout, "map_net", config);
-  const SceneTensors scene = test::SmallScene(1, 40, 62);
+  const io::SceneTensors scene = test::SmallScene(1, 40, 62);
   const int m = scene.graph.num_nodes();
   ASSERT_GT(m, 10);
   ASSERT_GT(scene.graph.pre[4].size(), 0);  // 16-hop relations exist
@@ -70,7 +70,7 @@ TEST(EncodersTest, MapNetOnAnEmptyGraph) {
   Parameters<double> p(layout);
   p.Initialize(1);
   Tape<double> tape;
-  LaneGraph empty;
+  io::LaneGraph empty;
   Var<double> out =
       net.Forward(p, tape.Constant(0, 2), tape.Constant(0, 2), MakeLaneRelations(&tape, empty));
   EXPECT_EQ(out.rows(), 0);

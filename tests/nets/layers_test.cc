@@ -77,7 +77,7 @@ TEST(LayersTest, Res1dGradients) {
 // agent {2} and no context in range except one node; scene 2 (agent 3) has
 // no context rows at all.
 struct AttentionFixture {
-  MatrixXfR agent_ctrs, context_ctrs;
+  io::MatrixXfR agent_ctrs, context_ctrs;
   std::vector<int> agent_offsets = {0, 2, 3, 4};
   std::vector<int> context_offsets = {0, 3, 5, 5};
   AttentionFixture() {

@@ -25,10 +25,10 @@ std::vector<std::pair<int, int>> EdgesOf(const GraphRelations& g, int r) {
 using Edges = std::vector<std::pair<int, int>>;
 
 // A chain 0 - 1 - ... - 7 by 1-hop predecessors and one left edge 6 <- 1.
-LaneGraph ChainGraph() {
-  LaneGraph g;
-  g.ctrs = MatrixXfR::Zero(8, 2);
-  g.feats = MatrixXfR::Zero(8, 2);
+io::LaneGraph ChainGraph() {
+  io::LaneGraph g;
+  g.ctrs = io::MatrixXfR::Zero(8, 2);
+  g.feats = io::MatrixXfR::Zero(8, 2);
   for (int i = 1; i < 8; ++i) {
     g.pre[0].u.push_back(i);
     g.pre[0].v.push_back(i - 1);
@@ -48,7 +48,7 @@ TEST(MapRowsTest, HandWorkedTwoBlockPlan) {
   EXPECT_EQ(plan.rows, (std::vector<int>{7, 5, 2}));
   ASSERT_EQ(plan.relations.size(), 2u);
   // New numbers: 3->0 6->1 1->2 2->3 5->4 0->5 4->6.
-  const int pre1 = 0, left = 2 * kNumDilations;
+  const int pre1 = 0, left = 2 * io::kNumDilations;
   EXPECT_EQ(plan.relations[0].num_nodes, 7);
   EXPECT_EQ(plan.relations[0].num_targets, 5);
   EXPECT_EQ(EdgesOf(plan.relations[0], pre1), (Edges{{0, 3}, {1, 4}, {2, 5}, {3, 2}, {4, 6}}));

@@ -24,15 +24,17 @@ inline NetConfig SmallConfig() {
 
 // Scenes that own their tensors, plus their batch.
 struct TestBatch {
-  std::vector<std::unique_ptr<SceneTensors>> scenes;
-  SceneBatch batch;
+  std::vector<std::unique_ptr<io::SceneTensors>> scenes;
+  io::SceneBatch batch;
   std::vector<ActorPair> pairs;  // (target, j) for every other actor of each scene
 
-  void Add(const SceneTensors& scene) { scenes.push_back(std::make_unique<SceneTensors>(scene)); }
+  void Add(const io::SceneTensors& scene) {
+    scenes.push_back(std::make_unique<io::SceneTensors>(scene));
+  }
   void Collate() {
-    std::vector<const SceneTensors*> ptrs;
+    std::vector<const io::SceneTensors*> ptrs;
     for (const auto& s : scenes) ptrs.push_back(s.get());
-    batch = CollateScenes(ptrs);
+    batch = io::CollateScenes(ptrs);
     pairs.clear();
     for (int s = 0; s < batch.num_scenes(); ++s) {
       for (int j = batch.actor_offset[s] + 1; j < batch.actor_offset[s + 1]; ++j) {
@@ -44,7 +46,7 @@ struct TestBatch {
 
 // Small synthetic scenes: `actors` actors, about `nodes` lane nodes in a
 // 20 m box (so M2A pairs exist within 12 m).
-inline SceneTensors SmallScene(int actors, int nodes, uint64_t seed) {
+inline io::SceneTensors SmallScene(int actors, int nodes, uint64_t seed) {
   SyntheticSceneOptions o;
   o.actors = actors;
   o.lane_nodes = nodes;

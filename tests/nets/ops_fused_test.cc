@@ -113,7 +113,7 @@ TEST(OpsFusedTest, ConvTermGradients) {
 
 TEST(OpsFusedTest, GraphTermGradients) {
   std::mt19937_64 rng(31);
-  EdgeList r1, r2;
+  io::EdgeList r1, r2;
   for (int e = 0; e < 9; ++e) {
     r1.u.push_back(rng() % 6);
     r1.v.push_back(rng() % 6);
@@ -124,7 +124,7 @@ TEST(OpsFusedTest, GraphTermGradients) {
              g = RandomMatrix(1, 4, 34, 0.5, 1.5), b = RandomMatrix(1, 4, 35);
   EXPECT_TRUE(CheckTapeGradients(
       [&](Tape<double>* t, In in) {
-        const EdgeList* rel[2] = {&r1, &r2};
+        const io::EdgeList* rel[2] = {&r1, &r2};
         SumTerms<double> terms;
         terms.Graph(in[0], in[1], MakeGraphRelations(t, 6, rel));
         return NormalizedSum(terms, in[2], in[3], Relu());

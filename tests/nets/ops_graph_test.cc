@@ -20,12 +20,12 @@ using In = std::span<const Var<double>>;
 
 TEST(OpsGraphTest, HandValues) {
   Tape<double> tape;
-  EdgeList r1, r2, empty;
+  io::EdgeList r1, r2, empty;
   r1.u = {0, 0};
   r1.v = {1, 2};
   r2.u = {2};
   r2.v = {0};
-  const EdgeList* rel[3] = {&r1, &r2, &empty};
+  const io::EdgeList* rel[3] = {&r1, &r2, &empty};
   GraphRelations g = MakeGraphRelations(&tape, 3, rel);
   const double x[3] = {1, 2, 3};
   const double w[4] = {1, 10, 100, 1000};  // [W_0 | W_r1 | W_r2 | W_empty], 1 x 4
@@ -35,8 +35,8 @@ TEST(OpsGraphTest, HandValues) {
   EXPECT_EQ(y.value()[2], 3 + 100 * 1);
 }
 
-EdgeList RandomEdges(int nodes, int edges, std::mt19937_64* rng) {
-  EdgeList e;
+io::EdgeList RandomEdges(int nodes, int edges, std::mt19937_64* rng) {
+  io::EdgeList e;
   for (int i = 0; i < edges; ++i) {
     e.u.push_back(static_cast<int32_t>((*rng)() % nodes));
     e.v.push_back(static_cast<int32_t>((*rng)() % nodes));
@@ -52,7 +52,7 @@ struct EdgeLoop {
 };
 
 EdgeLoop EdgeLoopReference(const test::TestMatrix& x, const test::TestMatrix& w,
-                           const test::TestMatrix& dy, const std::vector<EdgeList>& edges,
+                           const test::TestMatrix& dy, const std::vector<io::EdgeList>& edges,
                            int m_out, int in, int out) {
   const int width = (static_cast<int>(edges.size()) + 1) * in;
   EdgeLoop ref{std::vector<double>(static_cast<size_t>(m_out) * out, 0.0),
@@ -80,8 +80,9 @@ EdgeLoop EdgeLoopReference(const test::TestMatrix& x, const test::TestMatrix& w,
 TEST(OpsGraphTest, MatchesEdgeLoopAcrossChunksForwardAndBackward) {
   const int m = 5000, in = 3, out = 2, relations = 3;  // 5000 nodes: three 2048-row chunks
   std::mt19937_64 rng(3);
-  std::vector<EdgeList> edges = {RandomEdges(m, 7000, &rng), RandomEdges(m, 300, &rng), EdgeList()};
-  const EdgeList* rel[3] = {&edges[0], &edges[1], &edges[2]};
+  std::vector<io::EdgeList> edges = {RandomEdges(m, 7000, &rng), RandomEdges(m, 300, &rng),
+                                     io::EdgeList()};
+  const io::EdgeList* rel[3] = {&edges[0], &edges[1], &edges[2]};
   const auto x = RandomMatrix(m, in, 1), w = RandomMatrix(out, (relations + 1) * in, 2),
              dy = RandomMatrix(m, out, 3);
   std::vector<double> gx(x.values.size(), 0.0), gw(w.values.size(), 0.0);
@@ -102,13 +103,14 @@ TEST(OpsGraphTest, MatchesEdgeLoopAcrossChunksForwardAndBackward) {
 
 TEST(OpsGraphTest, Gradients) {
   std::mt19937_64 rng(5);
-  std::vector<EdgeList> edges = {RandomEdges(6, 9, &rng), RandomEdges(6, 2, &rng), EdgeList()};
+  std::vector<io::EdgeList> edges = {RandomEdges(6, 9, &rng), RandomEdges(6, 2, &rng),
+                                     io::EdgeList()};
   edges[0].u.push_back(edges[0].u[0]);  // a repeated edge counts twice
   edges[0].v.push_back(edges[0].v[0]);
   const auto x = RandomMatrix(6, 3, 1), w = RandomMatrix(4, 12, 2);
   EXPECT_TRUE(CheckTapeGradients(
       [&](Tape<double>* t, In in) {
-        const EdgeList* rel[3] = {&edges[0], &edges[1], &edges[2]};
+        const io::EdgeList* rel[3] = {&edges[0], &edges[1], &edges[2]};
         return GraphConv(in[0], in[1], MakeGraphRelations(t, 6, rel));
       },
       {x, w}));
@@ -116,7 +118,7 @@ TEST(OpsGraphTest, Gradients) {
   const auto none = RandomMatrix(0, 3, 3);
   EXPECT_TRUE(CheckTapeGradients(
       [&](Tape<double>* t, In in) {
-        const EdgeList* rel[1] = {&edges[2]};
+        const io::EdgeList* rel[1] = {&edges[2]};
         return GraphConv(in[0], in[1], MakeGraphRelations(t, 0, rel));
       },
       {none, RandomMatrix(4, 6, 4)}));
@@ -131,7 +133,7 @@ TEST(OpsGraphTest, Gradients) {
 TEST(OpsGraphTest, SparseAndDenseRelationsMatchEdgeLoop) {
   const int m = 1200, in = 4, out = 3;  // three chunks
   std::mt19937_64 rng(11);
-  std::vector<EdgeList> edges(5);
+  std::vector<io::EdgeList> edges(5);
   for (int u = 0; u < m; ++u) {
     if (u % 5 == 0) continue;
     edges[0].u.push_back(u);
@@ -152,14 +154,14 @@ TEST(OpsGraphTest, SparseAndDenseRelationsMatchEdgeLoop) {
   const std::vector<double>& egx = ref.gx;
   const std::vector<double>& egw = ref.gw;
   for (const bool reversed_edge_order : {false, true}) {
-    std::vector<EdgeList> order = edges;
+    std::vector<io::EdgeList> order = edges;
     if (reversed_edge_order) {
-      for (EdgeList& e : order) {
+      for (io::EdgeList& e : order) {
         std::reverse(e.u.begin(), e.u.end());
         std::reverse(e.v.begin(), e.v.end());
       }
     }
-    const EdgeList* rel[5] = {&order[0], &order[1], &order[2], &order[3], &order[4]};
+    const io::EdgeList* rel[5] = {&order[0], &order[1], &order[2], &order[3], &order[4]};
     std::vector<double> gx(x.values.size(), 0.0), gw(w.values.size(), 0.0);
     Tape<double> tape;
     const GraphRelations g = MakeGraphRelations(&tape, m, rel);
@@ -186,8 +188,9 @@ TEST(OpsGraphTest, SparseAndDenseRelationsMatchEdgeLoop) {
 TEST(OpsGraphTest, RowSparseAdjointMatchesEdgeLoop) {
   const int m = 1100, in = 3, out = 2, relations = 3;
   std::mt19937_64 rng(41);
-  std::vector<EdgeList> edges = {RandomEdges(m, 1500, &rng), RandomEdges(m, 40, &rng), EdgeList()};
-  const EdgeList* rel[3] = {&edges[0], &edges[1], &edges[2]};
+  std::vector<io::EdgeList> edges = {RandomEdges(m, 1500, &rng), RandomEdges(m, 40, &rng),
+                                     io::EdgeList()};
+  const io::EdgeList* rel[3] = {&edges[0], &edges[1], &edges[2]};
   const int width = (relations + 1) * in;
   const auto x = RandomMatrix(m, in, 42), w = RandomMatrix(out, width, 43);
   auto dy = RandomMatrix(m, out, 44);
@@ -212,11 +215,12 @@ TEST(OpsGraphTest, RowSparseAdjointGradients) {
   // Only 3 of 10 output rows reach the loss, and x also feeds it directly
   // (so the row-sparse dx accumulates onto another contribution).
   std::mt19937_64 rng(51);
-  std::vector<EdgeList> edges = {RandomEdges(10, 25, &rng), RandomEdges(10, 3, &rng), EdgeList()};
+  std::vector<io::EdgeList> edges = {RandomEdges(10, 25, &rng), RandomEdges(10, 3, &rng),
+                                     io::EdgeList()};
   const auto x = RandomMatrix(10, 2, 52), w = RandomMatrix(2, 8, 53);
   EXPECT_TRUE(CheckTapeGradients(
       [&](Tape<double>* t, In in) {
-        const EdgeList* rel[3] = {&edges[0], &edges[1], &edges[2]};
+        const io::EdgeList* rel[3] = {&edges[0], &edges[1], &edges[2]};
         const Var<double> y = GraphConv(in[0], in[1], MakeGraphRelations(t, 10, rel));
         const std::vector<int32_t> rows = {7, 2, 7, 4};
         const RowIndex some = MakeRowIndex(t, rows, 10);
@@ -229,7 +233,7 @@ TEST(OpsGraphTest, SparseRelationGradients) {
   // 10 nodes: a fan-out from node 2 into 8 of them (dense forward, sparse
   // backward), a fan-in of 8 into node 4 (the reverse), 3 edges with a
   // repeated target and a repeated edge (sparse both ways), an empty one.
-  std::vector<EdgeList> edges(4);
+  std::vector<io::EdgeList> edges(4);
   for (int u = 0; u < 10; ++u) {
     if (u == 2 || u == 6) continue;
     edges[0].u.push_back(u);
@@ -242,7 +246,7 @@ TEST(OpsGraphTest, SparseRelationGradients) {
   const auto x = RandomMatrix(10, 3, 31), w = RandomMatrix(2, 15, 32);
   EXPECT_TRUE(CheckTapeGradients(
       [&](Tape<double>* t, In in) {
-        const EdgeList* rel[4] = {&edges[0], &edges[1], &edges[2], &edges[3]};
+        const io::EdgeList* rel[4] = {&edges[0], &edges[1], &edges[2], &edges[3]};
         return GraphConv(in[0], in[1], MakeGraphRelations(t, 10, rel));
       },
       {x, w}));
@@ -255,7 +259,7 @@ TEST(OpsGraphTest, SparseRelationGradients) {
 TEST(OpsGraphTest, RectangularGraphMatchesEdgeLoop) {
   const int m_in = 1500, m_out = 700, in = 3, out = 2;
   std::mt19937_64 rng(61);
-  std::vector<EdgeList> edges(4);
+  std::vector<io::EdgeList> edges(4);
   for (int e = 0; e < 2 * m_out; ++e) {  // dense: into most of the outputs
     edges[0].u.push_back(static_cast<int32_t>(rng() % m_out));
     edges[0].v.push_back(static_cast<int32_t>(rng() % m_in));
@@ -282,7 +286,7 @@ TEST(OpsGraphTest, RectangularGraphMatchesEdgeLoop) {
     const std::vector<double>& ey = ref.y;
     const std::vector<double>& egx = ref.gx;
     const std::vector<double>& egw = ref.gw;
-    const EdgeList* rel[4] = {&edges[0], &edges[1], &edges[2], &edges[3]};
+    const io::EdgeList* rel[4] = {&edges[0], &edges[1], &edges[2], &edges[3]};
     std::vector<double> gx(x.values.size(), 0.0), gw(w.values.size(), 0.0);
     Tape<double> tape;
     const GraphRelations g = MakeGraphRelations(&tape, m_in, m_out, rel);
@@ -300,7 +304,7 @@ TEST(OpsGraphTest, RectangularGraphMatchesEdgeLoop) {
 TEST(OpsGraphTest, RectangularGraphGradients) {
   // 9 inputs, 5 outputs; edges from output and input-only nodes, a repeated
   // edge, an empty relation.
-  std::vector<EdgeList> edges(3);
+  std::vector<io::EdgeList> edges(3);
   edges[0].u = {0, 0, 2, 4, 4, 1};
   edges[0].v = {8, 3, 6, 0, 0, 7};
   edges[1].u = {3};
@@ -308,7 +312,7 @@ TEST(OpsGraphTest, RectangularGraphGradients) {
   const auto x = RandomMatrix(9, 2, 71), w = RandomMatrix(3, 8, 72);
   EXPECT_TRUE(CheckTapeGradients(
       [&](Tape<double>* t, In in) {
-        const EdgeList* rel[3] = {&edges[0], &edges[1], &edges[2]};
+        const io::EdgeList* rel[3] = {&edges[0], &edges[1], &edges[2]};
         return GraphConv(in[0], in[1], MakeGraphRelations(t, 9, 5, rel));
       },
       {x, w}));
@@ -316,10 +320,10 @@ TEST(OpsGraphTest, RectangularGraphGradients) {
 
 TEST(OpsGraphDeathTest, RectangularGraphRejectsEdgeIntoNonOutput) {
   Tape<double> tape;
-  EdgeList e;
+  io::EdgeList e;
   e.u = {3};
   e.v = {0};
-  const EdgeList* rel[1] = {&e};
+  const io::EdgeList* rel[1] = {&e};
   EXPECT_DEATH(MakeGraphRelations(&tape, 5, 3, rel), "outside \\[0, 3\\) <- \\[0, 5\\)");
   EXPECT_DEATH(MakeGraphRelations(&tape, 5, 6, rel), "5 nodes with 6 targets");
 }

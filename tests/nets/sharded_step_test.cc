@@ -15,7 +15,7 @@ namespace {
 
 // sum over actors of (weight of the actor's scene) * (sum of its outputs):
 // decomposable over scenes, so each shard computes its own part.
-Var<double> SceneWeightedSum(const NetOutputs<double>& out, const SceneBatch& batch,
+Var<double> SceneWeightedSum(const NetOutputs<double>& out, const io::SceneBatch& batch,
                              int first_scene) {
   Tape<double>* tape = out.reg.tape();
   Var<double> w_reg = tape->Constant(out.reg.rows(), out.reg.cols());
@@ -34,14 +34,14 @@ class ShardedStepTest : public ::testing::Test {
  protected:
   ShardedStepTest() : net_(test::SmallConfig()) {
     for (int i = 0; i < 5; ++i) scenes_.push_back(test::SmallScene(2 + i % 3, 30, 80 + i));
-    for (const SceneTensors& s : scenes_) {
+    for (const io::SceneTensors& s : scenes_) {
       ptrs_.push_back(&s);
       pairs_.emplace_back();
       for (int j = 1; j < s.num_actors(); ++j) pairs_.back().push_back({0, j});
     }
   }
-  std::vector<SceneTensors> scenes_;
-  std::vector<const SceneTensors*> ptrs_;
+  std::vector<io::SceneTensors> scenes_;
+  std::vector<const io::SceneTensors*> ptrs_;
   std::vector<std::vector<ActorPair>> pairs_;
   SsliNet net_;
 };
@@ -50,7 +50,7 @@ TEST_F(ShardedStepTest, ShardGradientsSumToTheBatchGradient) {
   Parameters<double> params(net_.layout());
   test::RandomizeParameters(81, &params);
   // Whole batch on one tape.
-  SceneBatch batch = CollateScenes(ptrs_);
+  io::SceneBatch batch = io::CollateScenes(ptrs_);
   std::vector<ActorPair> pairs;
   for (int s = 0; s < 5; ++s) {
     for (const ActorPair& p : pairs_[s]) {
@@ -109,8 +109,8 @@ TEST_F(ShardedStepTest, RepeatedStepsAreBitIdentical) {
     }
   }
   // The pretext loss went only where the mask allows.
-  EXPECT_GT(params.BlockGradientNorm(PretextHeadBlock(PretextTask::kClosestDistance)), 0);
-  EXPECT_EQ(params.BlockGradientNorm(PretextHeadBlock(PretextTask::kRangeGap)), 0);
+  EXPECT_GT(params.BlockGradientNorm(PretextHeadBlock(interact::PretextTask::kClosestDistance)), 0);
+  EXPECT_EQ(params.BlockGradientNorm(PretextHeadBlock(interact::PretextTask::kRangeGap)), 0);
 }
 
 }  // namespace

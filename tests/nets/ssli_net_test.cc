@@ -73,12 +73,13 @@ TEST(SsliNetTest, PretextHeadAndVariantCounts) {
   c.pretext = {true, true, true, true};
   SsliNet net(c);
   // LinearRes(129, 128) 50,176 + LinearRes(128, 128) 33,280 + Linear(128, 6 x outputs).
-  EXPECT_EQ(BlockSize(net, PretextHeadBlock(PretextTask::kRangeGap)), 50176 + 33280 + 128 * 6 + 6);
-  EXPECT_EQ(BlockSize(net, PretextHeadBlock(PretextTask::kClosestDistance)),
+  EXPECT_EQ(BlockSize(net, PretextHeadBlock(interact::PretextTask::kRangeGap)),
+            50176 + 33280 + 128 * 6 + 6);
+  EXPECT_EQ(BlockSize(net, PretextHeadBlock(interact::PretextTask::kClosestDistance)),
             50176 + 33280 + 128 * 24 + 24);
-  EXPECT_EQ(BlockSize(net, PretextHeadBlock(PretextTask::kDirectionOfMovement)),
+  EXPECT_EQ(BlockSize(net, PretextHeadBlock(interact::PretextTask::kDirectionOfMovement)),
             50176 + 33280 + 128 * 18 + 18);
-  EXPECT_EQ(BlockSize(net, PretextHeadBlock(PretextTask::kTypeOfInteraction)),
+  EXPECT_EQ(BlockSize(net, PretextHeadBlock(interact::PretextTask::kTypeOfInteraction)),
             50176 + 33280 + 128 * 30 + 30);
   NetConfig no_a2a;
   no_a2a.use_a2a = false;
@@ -102,7 +103,7 @@ TEST(SsliNetTest, OutputShapesAndRegressionAroundActorCentres) {
   EXPECT_EQ(out.reg.cols(), 6 * 30 * 2);
   EXPECT_EQ(out.cls.rows(), n);
   EXPECT_EQ(out.cls.cols(), 6);
-  for (int t = 0; t < kNumPretextTasks; ++t) {
+  for (int t = 0; t < interact::kNumPretextTasks; ++t) {
     EXPECT_EQ(out.pretext[t].rows(), static_cast<int>(tb.pairs.size()));
     const int outputs[] = {1, 4, 3, 5};  // rg, cd, dm, ti
     EXPECT_EQ(out.pretext[t].cols(), 6 * outputs[t]);
@@ -122,9 +123,9 @@ std::vector<double> RowsOf(const Var<double>& v, int first, int count) {
 
 TEST(SsliNetTest, SceneOutputsDoNotDependOnBatchMates) {
   // A lane-less one-actor scene before scene B must not shift B's pairs (LaneGCN's bug).
-  SceneTensors lonely = test::SmallScene(1, 1, 3);
-  lonely.graph = LaneGraph();
-  const SceneTensors b = test::SmallScene(4, 30, 4);
+  io::SceneTensors lonely = test::SmallScene(1, 1, 3);
+  lonely.graph = io::LaneGraph();
+  const io::SceneTensors b = test::SmallScene(4, 30, 4);
   SsliNet net(test::SmallConfig());
   Parameters<double> params(net.layout());
   test::RandomizeParameters(5, &params);
@@ -171,7 +172,7 @@ TEST(SsliNetTest, FloatForwardMatchesDouble) {
 
 // sum(R .* [reg - centres, cls, pretext...]) for fixed random R of scale
 // 1/sqrt(size) (so the loss is O(1) and its rounding error tiny).
-Var<double> WeightedOutputs(const NetOutputs<double>& out, const SceneBatch& batch,
+Var<double> WeightedOutputs(const NetOutputs<double>& out, const io::SceneBatch& batch,
                             Tape<double>* tape, bool main, bool pretext, bool cls = false) {
   std::vector<Var<double>> terms;
   auto weigh = [&](const Var<double>& v, uint64_t seed) {
@@ -191,7 +192,7 @@ Var<double> WeightedOutputs(const NetOutputs<double>& out, const SceneBatch& bat
   }
   if (cls) weigh(out.cls, 12);
   if (pretext) {
-    for (int t = 0; t < kNumPretextTasks; ++t) weigh(out.pretext[t], 13 + t);
+    for (int t = 0; t < interact::kNumPretextTasks; ++t) weigh(out.pretext[t], 13 + t);
   }
   Var<double> total = terms[0];
   for (size_t i = 1; i < terms.size(); ++i) total = Add(total, terms[i]);
@@ -207,9 +208,9 @@ TEST(SsliNetTest, MapNetOnReadRowsMatchesAllRows) {
   spread.lane_nodes = 80;
   spread.box = 60.0;
   spread.nodes_per_lane = 4;
-  SceneTensors lonely = test::SmallScene(1, 1, 33);
-  lonely.graph = LaneGraph();
-  SceneTensors far = test::SmallScene(2, 30, 34);
+  io::SceneTensors lonely = test::SmallScene(1, 1, 33);
+  lonely.graph = io::LaneGraph();
+  io::SceneTensors far = test::SmallScene(2, 30, 34);
   for (int i = 0; i < far.graph.num_nodes(); ++i) far.graph.ctrs(i, 0) += 500.0f;
   test::TestBatch mixed, distant;
   mixed.Add(MakeSyntheticScene(spread, 31));

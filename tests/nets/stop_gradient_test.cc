@@ -32,7 +32,8 @@ Var<T> MainLoss(const NetOutputs<T>& out) {
 template <typename T>
 Var<T> PretextLoss(const NetOutputs<T>& out) {
   Var<T> total = Weighted(out.pretext[0], 3);
-  for (int t = 1; t < kNumPretextTasks; ++t) total = Add(total, Weighted(out.pretext[t], 3 + t));
+  for (int t = 1; t < interact::kNumPretextTasks; ++t)
+    total = Add(total, Weighted(out.pretext[t], 3 + t));
   return total;
 }
 
@@ -75,7 +76,7 @@ TEST_F(StopGradientTest, PretextLossReachesOnlyA2aAndHeads) {
   };
   const double h = 1e-5;
   for (int b : {static_cast<int>(kA2ABlock),
-                static_cast<int>(PretextHeadBlock(PretextTask::kTypeOfInteraction))}) {
+                static_cast<int>(PretextHeadBlock(interact::PretextTask::kTypeOfInteraction))}) {
     const ParameterBlock& block = net_.layout().blocks()[b];
     for (int k = 0; k < 10; ++k) {
       const int64_t i = block.offset + (block.size - 1) * k / 9;
@@ -189,7 +190,7 @@ TEST(StopGradientVariantTest, NoA2aVariantsKeepBitIdenticalBackbones) {
   // The backbone blocks come first in both layouts, at the same offsets.
   ASSERT_EQ(run.pa.size(), run.plain.layout().blocks()[kHeaderBlock].offset +
                                run.plain.layout().blocks()[kHeaderBlock].size);
-  EXPECT_GT(run.pb.BlockGradientNorm(PretextHeadBlock(PretextTask::kRangeGap)), 0);
+  EXPECT_GT(run.pb.BlockGradientNorm(PretextHeadBlock(interact::PretextTask::kRangeGap)), 0);
   for (int64_t i = 0; i < run.pa.size(); ++i) {
     ASSERT_EQ(run.pa.values()[i], run.pb.values()[i]) << i;
   }
@@ -199,7 +200,7 @@ TEST(StopGradientVariantTest, NoA2aVariantsKeepBitIdenticalBackbones) {
 template <typename T>
 std::vector<PretextTerm<T>> PretextTerms(const NetOutputs<T>& out) {
   std::vector<PretextTerm<T>> terms;
-  for (int t = 0; t < kNumPretextTasks; ++t) {
+  for (int t = 0; t < interact::kNumPretextTasks; ++t) {
     PretextTerm<T> term;
     term.task = t;
     term.loss = Weighted(out.pretext[t], 3 + t);

@@ -51,10 +51,12 @@ TEST(TaskWeightsLayoutTest, BlockComesLastWithOneZeroParameterPerHead) {
   EXPECT_EQ(block.size, 2);  // rg and dm
   EXPECT_EQ(b.layout().size(), a.layout().size() + 2);
   EXPECT_EQ(b.layout().FindParameter("task_weights.rg"),
-            b.task_log_variance(static_cast<int>(PretextTask::kRangeGap)).index);
-  EXPECT_EQ(b.layout().FindParameter("task_weights.dm"),
-            b.task_log_variance(static_cast<int>(PretextTask::kDirectionOfMovement)).index);
-  EXPECT_FALSE(b.task_log_variance(static_cast<int>(PretextTask::kClosestDistance)).valid());
+            b.task_log_variance(static_cast<int>(interact::PretextTask::kRangeGap)).index);
+  EXPECT_EQ(
+      b.layout().FindParameter("task_weights.dm"),
+      b.task_log_variance(static_cast<int>(interact::PretextTask::kDirectionOfMovement)).index);
+  EXPECT_FALSE(
+      b.task_log_variance(static_cast<int>(interact::PretextTask::kClosestDistance)).valid());
   EXPECT_FALSE(a.task_log_variance(0).valid());
   EXPECT_EQ(b.layout().info(b.task_log_variance(0)).offset, block.offset);
 
@@ -91,8 +93,8 @@ class TaskWeightsGradientTest : public ::testing::Test {
     tb_.Collate();
     test::RandomizeParameters(83, &params_);
     // Distinct weights, above and below 1.
-    const double s[kNumPretextTasks] = {0.3, -0.5, 0.8, -0.2};
-    for (int t = 0; t < kNumPretextTasks; ++t) {
+    const double s[interact::kNumPretextTasks] = {0.3, -0.5, 0.8, -0.2};
+    for (int t = 0; t < interact::kNumPretextTasks; ++t) {
       params_.values()[net_.layout().info(net_.task_log_variance(t)).offset] = s[t];
     }
   }
@@ -112,7 +114,7 @@ class TaskWeightsGradientTest : public ::testing::Test {
     // Not cls: the header detaches the endpoints its confidence branch reads
     // (LaneGCN), so cls's tape gradient is not its total derivative.
     l.main = Weighted(out.reg, 1);
-    for (int t = 0; t < kNumPretextTasks; ++t) {
+    for (int t = 0; t < interact::kNumPretextTasks; ++t) {
       PretextTerm<double> term;
       term.task = t;
       term.loss = Weighted(out.pretext[t], 3 + t);
@@ -142,7 +144,7 @@ class TaskWeightsGradientTest : public ::testing::Test {
     return (-l[0] + 8 * l[1] - 8 * l[2] + l[3]) / (12 * h);
   }
 
-  static constexpr double kLambda[kNumPretextTasks] = {1.0, 0.5, 2.0, 1.5};
+  static constexpr double kLambda[interact::kNumPretextTasks] = {1.0, 0.5, 2.0, 1.5};
   test::TestBatch tb_;
   SsliNet net_;
   Parameters<double> params_;
@@ -152,7 +154,7 @@ TEST_F(TaskWeightsGradientTest, TotalIsTheUncertaintyWeightedSum) {
   Tape<double> tape;
   const Losses l = Forward(&tape);
   double expected = 0;
-  for (int t = 0; t < kNumPretextTasks; ++t) {
+  for (int t = 0; t < interact::kNumPretextTasks; ++t) {
     const double s = LogVariance(t);
     EXPECT_DOUBLE_EQ(net_.TaskWeight(params_, t), std::exp(-s));
     const double term = std::exp(-s) * kLambda[t] * l.pretext[t].loss.value()[0] + s;
@@ -173,7 +175,7 @@ TEST_F(TaskWeightsGradientTest, LogVarianceGradientMatchesFiniteDifferences) {
   const Losses l = Forward(&tape);
   net_.BackwardPretext(&params_, std::span<const PretextTerm<double>>(l.pretext), &tape);
   tape.Backward(l.main);
-  for (int t = 0; t < kNumPretextTasks; ++t) {
+  for (int t = 0; t < interact::kNumPretextTasks; ++t) {
     const int64_t i = net_.layout().info(net_.task_log_variance(t)).offset;
     const double g = params_.gradients()[i];
     // The analytic derivative, 1 - exp(-s) lambda L ...
@@ -182,7 +184,8 @@ TEST_F(TaskWeightsGradientTest, LogVarianceGradientMatchesFiniteDifferences) {
     // ... is the derivative of the total.
     const double fd = FiniteDifference(i, 1e-4);
     EXPECT_LT(std::abs(fd - g) / std::max({std::abs(fd), std::abs(g), 1e-3}), 1e-8)
-        << PretextTaskName(static_cast<PretextTask>(t)) << ": fd " << fd << ", analytic " << g;
+        << interact::PretextTaskName(static_cast<interact::PretextTask>(t)) << ": fd " << fd
+        << ", analytic " << g;
   }
 }
 
@@ -199,10 +202,10 @@ TEST_F(TaskWeightsGradientTest, NetworkGradientUnderLearnedWeightsMatchesFiniteD
   const double h = 5e-6;
   int checked = 0;
   for (int b : {static_cast<int>(kA2ABlock), static_cast<int>(kHeaderBlock),
-                static_cast<int>(PretextHeadBlock(PretextTask::kRangeGap)),
-                static_cast<int>(PretextHeadBlock(PretextTask::kClosestDistance)),
-                static_cast<int>(PretextHeadBlock(PretextTask::kDirectionOfMovement)),
-                static_cast<int>(PretextHeadBlock(PretextTask::kTypeOfInteraction))}) {
+                static_cast<int>(PretextHeadBlock(interact::PretextTask::kRangeGap)),
+                static_cast<int>(PretextHeadBlock(interact::PretextTask::kClosestDistance)),
+                static_cast<int>(PretextHeadBlock(interact::PretextTask::kDirectionOfMovement)),
+                static_cast<int>(PretextHeadBlock(interact::PretextTask::kTypeOfInteraction))}) {
     const ParameterBlock& block = net_.layout().blocks()[b];
     ASSERT_GT(block.size, 0) << block.name;
     for (int k = 0; k < 8; ++k) {
@@ -228,12 +231,15 @@ TEST_F(TaskWeightsGradientTest, UnscoredTermsLeaveTheirLogVarianceAlone) {
   auto gradient = [&](int task) {
     return params_.gradients()[net_.layout().info(net_.task_log_variance(task)).offset];
   };
-  EXPECT_EQ(gradient(static_cast<int>(PretextTask::kClosestDistance)), 0.0);
-  EXPECT_EQ(gradient(static_cast<int>(PretextTask::kDirectionOfMovement)), 0.0);
-  EXPECT_NE(gradient(static_cast<int>(PretextTask::kRangeGap)), 0.0);
-  EXPECT_NE(gradient(static_cast<int>(PretextTask::kTypeOfInteraction)), 0.0);
-  EXPECT_EQ(params_.BlockGradientNorm(PretextHeadBlock(PretextTask::kClosestDistance)), 0.0);
-  EXPECT_EQ(params_.BlockGradientNorm(PretextHeadBlock(PretextTask::kDirectionOfMovement)), 0.0);
+  EXPECT_EQ(gradient(static_cast<int>(interact::PretextTask::kClosestDistance)), 0.0);
+  EXPECT_EQ(gradient(static_cast<int>(interact::PretextTask::kDirectionOfMovement)), 0.0);
+  EXPECT_NE(gradient(static_cast<int>(interact::PretextTask::kRangeGap)), 0.0);
+  EXPECT_NE(gradient(static_cast<int>(interact::PretextTask::kTypeOfInteraction)), 0.0);
+  EXPECT_EQ(params_.BlockGradientNorm(PretextHeadBlock(interact::PretextTask::kClosestDistance)),
+            0.0);
+  EXPECT_EQ(
+      params_.BlockGradientNorm(PretextHeadBlock(interact::PretextTask::kDirectionOfMovement)),
+      0.0);
 }
 
 }  // namespace

@@ -26,35 +26,35 @@ json LoadFixture() {
   return json::parse(in);
 }
 
-MatrixXfR Matrix(const json& rows, int cols) {
-  MatrixXfR m(static_cast<int>(rows.size()), cols);
+io::MatrixXfR Matrix(const json& rows, int cols) {
+  io::MatrixXfR m(static_cast<int>(rows.size()), cols);
   for (size_t r = 0; r < rows.size(); ++r) {
     for (int c = 0; c < cols; ++c) m(r, c) = rows[r][c].get<float>();
   }
   return m;
 }
 
-EdgeList Edges(const json& uv) {
-  EdgeList e;
+io::EdgeList Edges(const json& uv) {
+  io::EdgeList e;
   for (const auto& u : uv[0]) e.u.push_back(u.get<int32_t>());
   for (const auto& v : uv[1]) e.v.push_back(v.get<int32_t>());
   return e;
 }
 
-SceneTensors Scene(const json& s) {
-  SceneTensors t;
+io::SceneTensors Scene(const json& s) {
+  io::SceneTensors t;
   t.past = Matrix(s["past"], 60);
   t.ctrs = Matrix(s["ctrs"], 2);
   const int n = t.num_actors();
-  t.future = MatrixXfR::Zero(n, 60);
-  t.future_valid = MatrixXfR::Zero(n, 30);
+  t.future = io::MatrixXfR::Zero(n, 60);
+  t.future_valid = io::MatrixXfR::Zero(n, 30);
   t.graph.ctrs = Matrix(s["graph_ctrs"], 2);
   t.graph.feats = Matrix(s["graph_feats"], 2);
   const int m = t.graph.num_nodes();
-  t.graph.turn = MatrixXfR::Zero(m, 2);
-  t.graph.control = MatrixXfR::Zero(m, 1);
-  t.graph.intersect = MatrixXfR::Zero(m, 1);
-  for (int i = 0; i < kNumDilations; ++i) {
+  t.graph.turn = io::MatrixXfR::Zero(m, 2);
+  t.graph.control = io::MatrixXfR::Zero(m, 1);
+  t.graph.intersect = io::MatrixXfR::Zero(m, 1);
+  for (int i = 0; i < io::kNumDilations; ++i) {
     t.graph.pre[i] = Edges(s["pre"][i]);
     t.graph.suc[i] = Edges(s["suc"][i]);
   }
@@ -79,8 +79,9 @@ NetConfig Config(const json& c) {
   config.future_steps = c["future_steps"];
   config.pretext_width = c["pretext_width"];
   for (const auto& task : c["pretext"]) {
-    for (int t = 0; t < kNumPretextTasks; ++t) {
-      if (task.get<std::string>() == PretextTaskName(static_cast<PretextTask>(t))) {
+    for (int t = 0; t < interact::kNumPretextTasks; ++t) {
+      if (task.get<std::string>() ==
+          interact::PretextTaskName(static_cast<interact::PretextTask>(t))) {
         config.pretext[t] = true;
       }
     }
@@ -151,7 +152,7 @@ TEST_F(TwinForwardTest, ActorAndMapBranchesMatchPyTorch) {
   Parameters<double> params(layout);
   LoadParameters(fixture_, &params);
   Tape<double> tape;
-  const SceneBatch& b = tb_.batch;
+  const io::SceneBatch& b = tb_.batch;
   Var<double> past = tape.Constant(b.num_actors() * 20, 3);
   for (int n = 0; n < b.num_actors(); ++n) {
     for (int c = 0; c < 3; ++c) {
@@ -177,8 +178,9 @@ TEST_F(TwinForwardTest, WholeNetworkMatchesPyTorch) {
   ExpectMatches(out.actor_features, fixture_["outputs"]["features"], "A2A features");
   ExpectMatches(out.reg, fixture_["outputs"]["reg"], "reg");
   ExpectMatches(out.cls, fixture_["outputs"]["cls"], "cls");
-  for (int t = 0; t < kNumPretextTasks; ++t) {
-    const std::string name = std::string("pretext_") + PretextTaskName(static_cast<PretextTask>(t));
+  for (int t = 0; t < interact::kNumPretextTasks; ++t) {
+    const std::string name =
+        std::string("pretext_") + interact::PretextTaskName(static_cast<interact::PretextTask>(t));
     ExpectMatches(out.pretext[t], fixture_["outputs"][name], name);
   }
 }

@@ -29,20 +29,20 @@ constexpr int kSteps = 1500;
 
 std::string CrossingCache(const std::string& dir, const std::string& split, int scenes,
                           uint64_t seed) {
-  CrossingSceneOptions scene_options;
+  tools::CrossingSceneOptions scene_options;
   scene_options.out_dir = dir + "/" + split;
   scene_options.scenes = scenes;
   scene_options.seed = seed;
-  CrossingSceneSummary scene_summary;
+  tools::CrossingSceneSummary scene_summary;
   std::string error;
-  EXPECT_TRUE(WriteCrossingScenes(scene_options, &scene_summary, &error)) << error;
-  CacheBuildOptions cache_options;
-  cache_options.inputs = ListSceneFiles(scene_options.out_dir, &error);
+  EXPECT_TRUE(tools::WriteCrossingScenes(scene_options, &scene_summary, &error)) << error;
+  io::CacheBuildOptions cache_options;
+  cache_options.inputs = io::ListSceneFiles(scene_options.out_dir, &error);
   cache_options.output_path = dir + "/" + split + ".cache";
   cache_options.jobs = 1;
   cache_options.show_progress = false;
-  CacheBuildSummary cache_summary;
-  EXPECT_TRUE(BuildDatasetCache(cache_options, &cache_summary, &error)) << error;
+  io::CacheBuildSummary cache_summary;
+  EXPECT_TRUE(io::BuildDatasetCache(cache_options, &cache_summary, &error)) << error;
   EXPECT_EQ(cache_summary.scenes_written, scenes) << cache_summary.Table();
   return cache_options.output_path;
 }
@@ -52,7 +52,7 @@ ValidationMetrics TrainAndValidate(const std::string& variant, const std::string
   NetTrainingOptions o;
   o.train_cache = train;
   o.val_cache = val;
-  o.validation = TargetValidationScorer();
+  o.validation = study::TargetValidationScorer();
   o.run_dir = run_dir;
   o.net = test::VariantConfig(variant, "none", kWidth);
   o.adam.batch_size = 32;

@@ -83,12 +83,12 @@ class CheckpointDamageTest : public ::testing::Test {
     path_ = TestDir() + "/c.ckpt";
     std::string error;
     ASSERT_TRUE(WriteCheckpoint(path_, SampleCheckpoint(), &error)) << error;
-    ASSERT_TRUE(ReadFileToString(path_, &bytes_, &error)) << error;
+    ASSERT_TRUE(io::ReadFileToString(path_, &bytes_, &error)) << error;
   }
   // Writes `bytes` over the checkpoint and returns ReadCheckpoint's error.
   std::string ReadError(const std::string& bytes, const std::string& architecture = "toy:4") {
     std::string error;
-    EXPECT_TRUE(WriteFileAtomically(path_, bytes, &error)) << error;
+    EXPECT_TRUE(io::WriteFileAtomically(path_, bytes, &error)) << error;
     Checkpoint c;
     EXPECT_FALSE(ReadCheckpoint(path_, architecture, &c, &error));
     return error;

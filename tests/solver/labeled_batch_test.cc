@@ -17,17 +17,17 @@ namespace {
 
 class LabeledBatchTest : public test::LabeledSamplesTest {
  protected:
-  CachedScene Record(int i) {
-    CachedScene s;
+  io::CachedScene Record(int i) {
+    io::CachedScene s;
     std::string error;
     EXPECT_TRUE(cache_.Read(i, &s, &error)) << error;
     return s;
   }
-  InteractionSection Section(int i) {
-    InteractionSection section;
+  interact::InteractionSection Section(int i) {
+    interact::InteractionSection section;
     std::string error;
-    EXPECT_TRUE(DecodeInteractionSection(Record(i).sections.at(kSectionInteractionLabels), &section,
-                                         &error))
+    EXPECT_TRUE(interact::DecodeInteractionSection(
+        Record(i).sections.at(io::kSectionInteractionLabels), &section, &error))
         << error;
     return section;
   }
@@ -46,10 +46,10 @@ TEST_F(LabeledBatchTest, PairsAreTheTargetsKeptCandidatesInBatchRows) {
     EXPECT_EQ(batch.record(s), records[s]);
     EXPECT_EQ(batch.scene(s).name, Record(records[s]).tensors.name);
     EXPECT_EQ(batch.target_row(s), offset);
-    for (const InteractionPair& p : Section(records[s]).pairs) {
+    for (const interact::InteractionPair& p : Section(records[s]).pairs) {
       if (p.kept)
         expected.push_back({offset, offset + p.actor}),
-            expected_rg.push_back(p.labels[PretextTask::kRangeGap].value);
+            expected_rg.push_back(p.labels[interact::PretextTask::kRangeGap].value);
     }
     offset += Record(records[s]).tensors.num_actors();
   }
@@ -59,7 +59,7 @@ TEST_F(LabeledBatchTest, PairsAreTheTargetsKeptCandidatesInBatchRows) {
   for (size_t i = 0; i < expected.size(); ++i) {
     EXPECT_EQ(batch.pairs()[i].target, expected[i].target);
     EXPECT_EQ(batch.pairs()[i].other, expected[i].other);
-    EXPECT_EQ(batch.pair_labels()[i][PretextTask::kRangeGap].value, expected_rg[i]);
+    EXPECT_EQ(batch.pair_labels()[i][interact::PretextTask::kRangeGap].value, expected_rg[i]);
   }
   // The truth is the batch's futures.
   const losses::FutureTruth truth = batch.Truth();
@@ -73,7 +73,7 @@ TEST_F(LabeledBatchTest, PairsAreTheTargetsKeptCandidatesInBatchRows) {
 
 TEST_F(LabeledBatchTest, UnlabeledScenesHaveNoPairs) {
   test::WritePlainCache(dir_ + "/plain.cache", {"3861"});
-  DatasetCacheReader plain;
+  io::DatasetCacheReader plain;
   std::string error;
   ASSERT_TRUE(plain.Open(dir_ + "/plain.cache", &error)) << error;
   LabeledBatch batch;
@@ -90,7 +90,7 @@ TEST_F(LabeledBatchTest, ScanCountsTheSet) {
   ASSERT_TRUE(ScanCache(cache_, true, &scan, &error)) << error;
   CacheScan expected;
   for (int i = 0; i < cache_.size(); ++i) {
-    const SceneTensors t = Record(i).tensors;
+    const io::SceneTensors t = Record(i).tensors;
     ++expected.scenes;
     expected.actors += t.num_actors();
     for (int a = 0; a < t.num_actors(); ++a) {
@@ -99,7 +99,7 @@ TEST_F(LabeledBatchTest, ScanCountsTheSet) {
       if (a == 0) expected.targets_with_future += future;
     }
     int kept = 0;
-    for (const InteractionPair& p : Section(i).pairs) kept += p.kept;
+    for (const interact::InteractionPair& p : Section(i).pairs) kept += p.kept;
     expected.interactive_scenes += kept > 0;
     expected.interacting_pairs += kept;
   }

@@ -25,20 +25,20 @@ inline std::vector<std::string> SampleNames() { return {"2645", "3700", "3828", 
 // only if `path` is not needed to hold distinct names). Fails the test on
 // error.
 inline void WriteLabeledCache(const std::string& path, const std::vector<std::string>& names) {
-  CacheBuildOptions build;
+  io::CacheBuildOptions build;
   for (const std::string& n : names) build.inputs.push_back(SampleDir() + "/" + n + ".csv");
   build.output_path = path;
   build.jobs = 1;
   build.show_progress = false;
   build.metadata_json = "{\"labels\":1}";
-  LabelOptions label_options;
+  interact::LabelOptions label_options;
   label_options.frame_mode = build.preprocess.frame_mode;
   label_options.actor_box = build.preprocess.actor_box;
-  LabelingCollector collector(label_options, /*collect_pairs=*/false);
+  interact::LabelingCollector collector(label_options, /*collect_pairs=*/false);
   build.processor = collector.Processor();
-  CacheBuildSummary summary;
+  io::CacheBuildSummary summary;
   std::string error;
-  ASSERT_TRUE(BuildDatasetCache(build, &summary, &error)) << error;
+  ASSERT_TRUE(io::BuildDatasetCache(build, &summary, &error)) << error;
   ASSERT_EQ(summary.scenes_written, static_cast<int>(names.size())) << summary.Table();
 }
 
@@ -48,9 +48,9 @@ inline std::string SumoDir() { return std::string(SSLI_TEST_DATA_DIR) + "/sumo_f
 // Writes `path` from the first `count` SUMO fixture scenes (in name order),
 // labeled with their maps.
 inline void WriteLabeledSumoCache(const std::string& path, int count) {
-  CacheBuildOptions build;
+  io::CacheBuildOptions build;
   std::string error;
-  build.inputs = ListSceneFiles(SumoDir() + "/val", &error);
+  build.inputs = io::ListSceneFiles(SumoDir() + "/val", &error);
   ASSERT_GE(static_cast<int>(build.inputs.size()), count) << error;
   build.inputs.resize(count);
   build.map = SumoDir() + "/maps";
@@ -58,26 +58,26 @@ inline void WriteLabeledSumoCache(const std::string& path, int count) {
   build.jobs = 1;
   build.show_progress = false;
   build.metadata_json = "{\"labels\":1}";
-  LabelOptions label_options;
+  interact::LabelOptions label_options;
   label_options.frame_mode = build.preprocess.frame_mode;
   label_options.actor_box = build.preprocess.actor_box;
-  LabelingCollector collector(label_options, /*collect_pairs=*/false);
+  interact::LabelingCollector collector(label_options, /*collect_pairs=*/false);
   build.processor = collector.Processor();
-  CacheBuildSummary summary;
-  ASSERT_TRUE(BuildDatasetCache(build, &summary, &error)) << error;
+  io::CacheBuildSummary summary;
+  ASSERT_TRUE(io::BuildDatasetCache(build, &summary, &error)) << error;
   ASSERT_EQ(summary.scenes_written, count) << summary.Table();
 }
 
 // A cache without interaction labels (plain `ssli cache`).
 inline void WritePlainCache(const std::string& path, const std::vector<std::string>& names) {
-  CacheBuildOptions build;
+  io::CacheBuildOptions build;
   for (const std::string& n : names) build.inputs.push_back(SampleDir() + "/" + n + ".csv");
   build.output_path = path;
   build.jobs = 1;
   build.show_progress = false;
-  CacheBuildSummary summary;
+  io::CacheBuildSummary summary;
   std::string error;
-  ASSERT_TRUE(BuildDatasetCache(build, &summary, &error)) << error;
+  ASSERT_TRUE(io::BuildDatasetCache(build, &summary, &error)) << error;
   ASSERT_EQ(summary.scenes_written, static_cast<int>(names.size())) << summary.Table();
 }
 

@@ -26,12 +26,12 @@ class NetMapScenesTest : public ::testing::Test {
     test::WriteLabeledSumoCache(path, 4);
     std::string error;
     ASSERT_TRUE(cache_.Open(path, &error)) << error;
-    CachedScene scene;
+    io::CachedScene scene;
     ASSERT_TRUE(cache_.Read(0, &scene, &error)) << error;
     ASSERT_GT(scene.tensors.graph.num_nodes(), 0);
   }
   const std::vector<int64_t> records_ = {0, 1, 2, 3};
-  DatasetCacheReader cache_;
+  io::DatasetCacheReader cache_;
 };
 
 bool AllZero(const std::vector<float>& v) {

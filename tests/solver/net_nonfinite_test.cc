@@ -24,11 +24,11 @@ class NetNonFiniteTest : public test::LabeledSamplesTest {
   // The labeled samples with a NaN in one past displacement of record `bad`.
   std::string PoisonedCache(int bad) {
     const std::string path = dir_ + "/poisoned.cache";
-    DatasetCacheWriter writer;
+    io::DatasetCacheWriter writer;
     std::string error;
     EXPECT_TRUE(writer.Open(path, "{\"labels\":1}", &error)) << error;
     for (int i = 0; i < cache_.size(); ++i) {
-      CachedScene scene;
+      io::CachedScene scene;
       EXPECT_TRUE(cache_.Read(i, &scene, &error)) << error;
       if (i == bad) scene.tensors.past(1, 7) = std::numeric_limits<float>::quiet_NaN();
       EXPECT_TRUE(writer.Append(scene, &error)) << error;
@@ -47,7 +47,7 @@ bool AllFinite(const std::vector<float>& v) {
 
 TEST_F(NetNonFiniteTest, ABatchWithANanInputFailsItsEvaluation) {
   const std::string path = PoisonedCache(2);
-  DatasetCacheReader poisoned;
+  io::DatasetCacheReader poisoned;
   std::string error;
   ASSERT_TRUE(poisoned.Open(path, &error)) << error;
   test::NetUnderTest t(test::VariantConfig("baseline", "all"), &poisoned, 1);
@@ -70,7 +70,7 @@ TEST_F(NetNonFiniteTest, ABatchWithANanInputFailsItsEvaluation) {
 
 TEST_F(NetNonFiniteTest, TheSolverRejectsTheStepAndKeepsGoing) {
   const std::string path = PoisonedCache(3);
-  DatasetCacheReader poisoned;
+  io::DatasetCacheReader poisoned;
   std::string error;
   ASSERT_TRUE(poisoned.Open(path, &error)) << error;
   test::NetUnderTest t(test::VariantConfig("baseline", "rg"), &poisoned, 2);
@@ -95,7 +95,7 @@ TEST_F(NetNonFiniteTest, TheSolverRejectsTheStepAndKeepsGoing) {
 
 TEST_F(NetNonFiniteTest, RepeatedNonFiniteStepsEndTheRunWithTheReason) {
   const std::string path = PoisonedCache(0);
-  DatasetCacheReader poisoned;
+  io::DatasetCacheReader poisoned;
   std::string error;
   ASSERT_TRUE(poisoned.Open(path, &error)) << error;
   test::NetUnderTest t(test::VariantConfig("baseline", "none"), &poisoned, 3);
@@ -145,8 +145,8 @@ TEST_F(NetNonFiniteTest, ADivergingRunStopsWithTheReasonAndFiniteWeights) {
   EXPECT_TRUE(AllFinite(last.parameters));
   EXPECT_EQ(last.state.total_nonfinite, 3);
   EXPECT_EQ(last.state.adam_step, 1);
-  RunReport report;
-  ASSERT_TRUE(MakeRunReport(dir_ + "/run", false, &report, &error)) << error;
+  study::RunReport report;
+  ASSERT_TRUE(study::MakeRunReport(dir_ + "/run", false, &report, &error)) << error;
   EXPECT_NE(report.text.find("FAILURE"), std::string::npos) << report.text;
   EXPECT_NE(report.text.find("(1 accepted, 3 rejected)"), std::string::npos) << report.text;
 }

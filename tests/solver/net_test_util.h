@@ -43,7 +43,7 @@ inline losses::LossWeights AllHeads(const nets::NetConfig& config) {
 // A network, its parameters (initialised with `seed`) and its objective
 // over `cache`.
 struct NetUnderTest {
-  NetUnderTest(const nets::NetConfig& config, const DatasetCacheReader* cache, uint64_t seed)
+  NetUnderTest(const nets::NetConfig& config, const io::DatasetCacheReader* cache, uint64_t seed)
       : net(config), params(net.layout()) {
     params.Initialize(seed);
     NetObjectiveOptions options;
@@ -75,7 +75,7 @@ inline NetTrainingOptions QuickTraining(const std::string& cache, const std::str
   NetTrainingOptions o;
   o.train_cache = cache;
   o.val_cache = cache;
-  o.validation = TargetValidationScorer();
+  o.validation = study::TargetValidationScorer();
   o.run_dir = run_dir;
   o.net = VariantConfig("baseline", pretext);
   o.weights = AllHeads(o.net);
@@ -100,7 +100,7 @@ class LabeledSamplesTest : public ::testing::Test {
   }
   std::string dir_;
   std::string cache_path_;
-  DatasetCacheReader cache_;
+  io::DatasetCacheReader cache_;
 };
 
 }  // namespace ssli::solver::test

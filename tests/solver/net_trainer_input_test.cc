@@ -29,7 +29,7 @@ class NetTrainerInputTest : public test::LabeledSamplesTest {
     if (!fs::exists(dir, ec)) return files;
     for (const auto& entry : fs::directory_iterator(dir)) {
       std::string bytes, error;
-      EXPECT_TRUE(ReadFileToString(entry.path().string(), &bytes, &error)) << error;
+      EXPECT_TRUE(io::ReadFileToString(entry.path().string(), &bytes, &error)) << error;
       files[entry.path().filename().string()] = bytes;
     }
     return files;
@@ -48,7 +48,7 @@ class NetTrainerInputTest : public test::LabeledSamplesTest {
 
   std::string CopyWithByteFlipped(const std::string& from, const std::string& to, long offset) {
     std::string bytes, error;
-    EXPECT_TRUE(ReadFileToString(from, &bytes, &error)) << error;
+    EXPECT_TRUE(io::ReadFileToString(from, &bytes, &error)) << error;
     if (offset < 0) offset += static_cast<long>(bytes.size());
     bytes[offset] ^= 0x5a;
     std::ofstream(to, std::ios::binary) << bytes;
@@ -88,7 +88,7 @@ TEST_F(NetTrainerInputTest, ValidationCacheWithoutScorer) {
 
 TEST_F(NetTrainerInputTest, TruncatedOrCorruptedCache) {
   std::string bytes, error;
-  ASSERT_TRUE(ReadFileToString(cache_path_, &bytes, &error));
+  ASSERT_TRUE(io::ReadFileToString(cache_path_, &bytes, &error));
   std::ofstream(dir_ + "/truncated.cache", std::ios::binary) << bytes.substr(0, bytes.size() / 2);
   ExpectRejected(test::QuickTraining(dir_ + "/truncated.cache", dir_ + "/run"), "truncated.cache");
   // A flipped byte inside a scene record: found by the up-front scan.
@@ -112,7 +112,7 @@ TEST_F(NetTrainerInputTest, PretextTrainingNeedsALabeledCache) {
 }
 
 TEST_F(NetTrainerInputTest, EmptyTrainingSet) {
-  DatasetCacheWriter writer;
+  io::DatasetCacheWriter writer;
   std::string error;
   ASSERT_TRUE(writer.Open(dir_ + "/empty.cache", "{}", &error)) << error;
   ASSERT_TRUE(writer.Finish(&error)) << error;

@@ -37,7 +37,7 @@ std::vector<Json> Log(const std::string& run) {
 
 Json ReadJson(const std::string& path) {
   std::string text, error;
-  EXPECT_TRUE(ReadFileToString(path, &text, &error)) << error;
+  EXPECT_TRUE(io::ReadFileToString(path, &text, &error)) << error;
   return Json::parse(text);
 }
 
@@ -96,7 +96,7 @@ TEST_F(NetTrainerTest, TheRunDirectoryHoldsTheRun) {
   EXPECT_EQ(summary["accepted"], 9);
   EXPECT_GT(summary["time"]["backward"].get<double>(), 0.0);
   std::string report;
-  ASSERT_TRUE(ReadFileToString(o.run_dir + "/solver_report.txt", &report, &error)) << error;
+  ASSERT_TRUE(io::ReadFileToString(o.run_dir + "/solver_report.txt", &report, &error)) << error;
   EXPECT_NE(report.find("ssli training report (adam)"), std::string::npos);
   EXPECT_NE(report.find("range_gap"), std::string::npos);
 }
@@ -187,7 +187,7 @@ TEST_F(NetTrainerTest, LbfgsThroughCeres) {
   EXPECT_FALSE(last.state.initialized);  // no Adam state, only the step count
   EXPECT_EQ(last.state.iteration, static_cast<int64_t>(result.summary.records.size()));
   std::string report;
-  ASSERT_TRUE(ReadFileToString(o.run_dir + "/solver_report.txt", &report, &error)) << error;
+  ASSERT_TRUE(io::ReadFileToString(o.run_dir + "/solver_report.txt", &report, &error)) << error;
   EXPECT_NE(report.find("Solver Summary"), std::string::npos) << report;  // Ceres' FullReport
   const std::vector<Json> log = Log(o.run_dir);
   ASSERT_EQ(log.size(), result.summary.records.size());

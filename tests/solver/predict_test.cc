@@ -49,13 +49,13 @@ TEST_F(PredictTest, ForecastsAreTheNetworkOutputsInCityCoordinates) {
     EXPECT_EQ(p.record, r);
     EXPECT_EQ(p.name, test::SampleNames()[r]);
     EXPECT_TRUE(p.finite);
-    CachedScene cached;
+    io::CachedScene cached;
     ASSERT_TRUE(cache_.Read(r, &cached, &error)) << error;
-    const SceneTensors& tensors = cached.tensors;
+    const io::SceneTensors& tensors = cached.tensors;
     ASSERT_EQ(p.actors.size(), static_cast<size_t>(tensors.num_actors()));
 
     // A forward pass of this scene alone, by hand.
-    const SceneBatch batch = CollateScenes({&tensors});
+    const io::SceneBatch batch = io::CollateScenes({&tensors});
     nets::Tape<float> tape;
     tape.set_recording(false);
     const nets::NetOutputs<float> out = trained.net->Forward(*trained.parameters, batch, {}, &tape);
@@ -71,8 +71,8 @@ TEST_F(PredictTest, ForecastsAreTheNetworkOutputsInCityCoordinates) {
         EXPECT_NEAR(actor.probabilities[m], std::exp(out.cls.value(a, m) - max_score) / sum, 1e-6);
         total += actor.probabilities[m];
         for (int t : {0, 13, 29}) {
-          const Eigen::Vector2d frame(out.reg.value(a, 2 * (m * kFutureSteps + t)),
-                                      out.reg.value(a, 2 * (m * kFutureSteps + t) + 1));
+          const Eigen::Vector2d frame(out.reg.value(a, 2 * (m * io::kFutureSteps + t)),
+                                      out.reg.value(a, 2 * (m * io::kFutureSteps + t) + 1));
           EXPECT_LT((actor.modes[m][t] - tensors.frame.ToCity(frame)).norm(), 1e-3)
               << p.name << " actor " << a << " mode " << m << " step " << t;
         }
@@ -81,16 +81,17 @@ TEST_F(PredictTest, ForecastsAreTheNetworkOutputsInCityCoordinates) {
     }
 
     // The target's ground truth and position are the CSV's.
-    Scene scene;
-    ASSERT_TRUE(ReadArgoverseCsv(test::SampleDir() + "/" + p.name + ".csv", &scene, &error))
+    io::Scene scene;
+    ASSERT_TRUE(io::ReadArgoverseCsv(test::SampleDir() + "/" + p.name + ".csv", &scene, &error))
         << error;
-    const Track& target = scene.tracks[scene.target_index];
+    const io::Track& target = scene.tracks[scene.target_index];
     EXPECT_EQ(p.actors[0].track_id, target.id);
-    EXPECT_LT((p.actors[0].current_xy - target.xy[kNowStep]).norm(), 1e-3);
-    for (int t = 0; t < kFutureSteps; ++t) {
-      EXPECT_EQ(p.actors[0].truth_valid[t], target.valid[kNowStep + 1 + t]) << p.name << " " << t;
-      if (target.valid[kNowStep + 1 + t]) {
-        EXPECT_LT((p.actors[0].truth[t] - target.xy[kNowStep + 1 + t]).norm(), 1e-3)
+    EXPECT_LT((p.actors[0].current_xy - target.xy[io::kNowStep]).norm(), 1e-3);
+    for (int t = 0; t < io::kFutureSteps; ++t) {
+      EXPECT_EQ(p.actors[0].truth_valid[t], target.valid[io::kNowStep + 1 + t])
+          << p.name << " " << t;
+      if (target.valid[io::kNowStep + 1 + t]) {
+        EXPECT_LT((p.actors[0].truth[t] - target.xy[io::kNowStep + 1 + t]).norm(), 1e-3)
             << p.name << " step " << t + 1;
       }
     }
@@ -127,8 +128,8 @@ TEST_F(PredictTest, TensorsInTheSameBatchesGiveTheCacheForecasts) {
   options.batch_size = 2;
   std::vector<ScenePrediction> from_cache;
   ASSERT_TRUE(PredictScenes(trained, cache_, options, &from_cache, &error)) << error;
-  std::vector<CachedScene> cached(cache_.size());
-  std::vector<const SceneTensors*> tensors;
+  std::vector<io::CachedScene> cached(cache_.size());
+  std::vector<const io::SceneTensors*> tensors;
   for (int r = 0; r < cache_.size(); ++r) {
     ASSERT_TRUE(cache_.Read(r, &cached[r], &error)) << error;
     tensors.push_back(&cached[r].tensors);

@@ -29,12 +29,13 @@ bool RunCost(const Cost& cost, const double* outputs, double* value, double* gra
 // the pairs losses::TaskPairs assembles (checked on its own in
 // tests/losses/pretext_costs_test.cc).
 inline bool PretextCost(int task, const std::vector<nets::ActorPair>& pairs,
-                        const std::vector<PretextLabels>& labels,
+                        const std::vector<interact::PretextLabels>& labels,
                         const std::vector<losses::BestMode>& best, int k, const double* outputs,
                         double* value, double* gradient = nullptr) {
   bool ok = false;
-  losses::VisitPretextCost(TaskAt(task), [&]<typename Cost>() {
-    const Cost cost(losses::TaskPairs<typename Cost::Pair>(TaskAt(task), pairs, labels, best), k);
+  losses::VisitPretextCost(interact::TaskAt(task), [&]<typename Cost>() {
+    const Cost cost(
+        losses::TaskPairs<typename Cost::Pair>(interact::TaskAt(task), pairs, labels, best), k);
     ok = RunCost(cost, outputs, value, gradient);
   });
   return ok;
@@ -42,24 +43,24 @@ inline bool PretextCost(int task, const std::vector<nets::ActorPair>& pairs,
 
 // The terms by a second path: records decoded and pairs assembled here,
 // every loss by its cost functor in double on the network's float outputs.
-inline std::vector<double> FunctorTerms(const NetUnderTest& t, const DatasetCacheReader& cache,
+inline std::vector<double> FunctorTerms(const NetUnderTest& t, const io::DatasetCacheReader& cache,
                                         const std::vector<int64_t>& records) {
-  std::vector<CachedScene> scenes(records.size());
-  std::vector<InteractionSection> sections(records.size());
-  std::vector<const SceneTensors*> tensors;
+  std::vector<io::CachedScene> scenes(records.size());
+  std::vector<interact::InteractionSection> sections(records.size());
+  std::vector<const io::SceneTensors*> tensors;
   std::string error;
   for (size_t s = 0; s < records.size(); ++s) {
     EXPECT_TRUE(cache.Read(static_cast<int>(records[s]), &scenes[s], &error)) << error;
-    EXPECT_TRUE(DecodeInteractionSection(scenes[s].sections.at(kSectionInteractionLabels),
-                                         &sections[s], &error))
+    EXPECT_TRUE(interact::DecodeInteractionSection(
+        scenes[s].sections.at(io::kSectionInteractionLabels), &sections[s], &error))
         << error;
     tensors.push_back(&scenes[s].tensors);
   }
-  const SceneBatch batch = CollateScenes(tensors);
+  const io::SceneBatch batch = io::CollateScenes(tensors);
   std::vector<nets::ActorPair> pairs;
-  std::vector<PretextLabels> labels;
+  std::vector<interact::PretextLabels> labels;
   for (size_t s = 0; s < records.size(); ++s) {
-    for (const InteractionPair& p : sections[s].pairs) {
+    for (const interact::InteractionPair& p : sections[s].pairs) {
       if (!p.kept) continue;
       pairs.push_back({batch.actor_offset[s], batch.actor_offset[s] + p.actor});
       labels.push_back(p.labels);
@@ -71,13 +72,13 @@ inline std::vector<double> FunctorTerms(const NetUnderTest& t, const DatasetCach
   const int k = t.net.config().num_modes;
   const std::vector<double> reg(out.reg.value(), out.reg.value() + out.reg.size());
   const std::vector<double> cls(out.cls.value(), out.cls.value() + out.cls.size());
-  const losses::FutureTruth truth(batch.num_actors(), kFutureSteps, batch.future.data(),
+  const losses::FutureTruth truth(batch.num_actors(), io::kFutureSteps, batch.future.data(),
                                   batch.future_valid.data());
   std::vector<double> terms(2);
   EXPECT_TRUE(losses::TrajectoryRegressionCost(truth, k)(reg.data(), &terms[0]));
   EXPECT_TRUE(losses::ModeConfidenceCost(truth, k)(reg.data(), cls.data(), &terms[1]));
   const std::vector<losses::BestMode> best = losses::FindBestModes(truth, k, reg.data());
-  for (int task = 0; task < kNumPretextTasks; ++task) {
+  for (int task = 0; task < interact::kNumPretextTasks; ++task) {
     if (!t.net.config().pretext[task]) continue;
     const nets::Var<float>& o = out.pretext[task];
     const std::vector<double> values(o.value(), o.value() + o.size());
@@ -95,24 +96,24 @@ inline std::vector<double> FunctorTerms(const NetUnderTest& t, const DatasetCach
 // check on purpose: by design (SPEC §6 stop-gradient, LaneGCN's detached
 // endpoints in the confidence branch) the training gradient is not the
 // derivative of the total.
-inline std::vector<double> ReferenceGradient(const NetUnderTest& t, const DatasetCacheReader& cache,
-                                             const std::vector<int64_t>& records,
-                                             const std::array<double, kNumPretextTasks>& lambda) {
-  std::vector<CachedScene> scenes(records.size());
-  std::vector<const SceneTensors*> tensors;
+inline std::vector<double> ReferenceGradient(
+    const NetUnderTest& t, const io::DatasetCacheReader& cache, const std::vector<int64_t>& records,
+    const std::array<double, interact::kNumPretextTasks>& lambda) {
+  std::vector<io::CachedScene> scenes(records.size());
+  std::vector<const io::SceneTensors*> tensors;
   std::vector<nets::ActorPair> pairs;
-  std::vector<PretextLabels> labels;
+  std::vector<interact::PretextLabels> labels;
   std::string error;
   for (size_t s = 0; s < records.size(); ++s) {
     EXPECT_TRUE(cache.Read(static_cast<int>(records[s]), &scenes[s], &error)) << error;
     tensors.push_back(&scenes[s].tensors);
   }
-  const SceneBatch batch = CollateScenes(tensors);
+  const io::SceneBatch batch = io::CollateScenes(tensors);
   for (size_t s = 0; s < records.size(); ++s) {
-    InteractionSection section;
-    EXPECT_TRUE(DecodeInteractionSection(scenes[s].sections.at(kSectionInteractionLabels), &section,
-                                         &error));
-    for (const InteractionPair& p : section.pairs) {
+    interact::InteractionSection section;
+    EXPECT_TRUE(interact::DecodeInteractionSection(
+        scenes[s].sections.at(io::kSectionInteractionLabels), &section, &error));
+    for (const interact::InteractionPair& p : section.pairs) {
       if (!p.kept) continue;
       pairs.push_back({batch.actor_offset[s], batch.actor_offset[s] + p.actor});
       labels.push_back(p.labels);
@@ -123,11 +124,11 @@ inline std::vector<double> ReferenceGradient(const NetUnderTest& t, const Datase
   nets::Tape<double> tape;
   const nets::NetOutputs<double> out = t.net.Forward(params, batch, pairs, &tape);
   const int k = t.net.config().num_modes;
-  const losses::FutureTruth truth(batch.num_actors(), kFutureSteps, batch.future.data(),
+  const losses::FutureTruth truth(batch.num_actors(), io::kFutureSteps, batch.future.data(),
                                   batch.future_valid.data());
   const std::vector<losses::BestMode> best = losses::FindBestModes(truth, k, out.reg.value());
   double cost;
-  for (int task = 0; task < kNumPretextTasks; ++task) {
+  for (int task = 0; task < interact::kNumPretextTasks; ++task) {
     if (!t.net.config().pretext[task]) continue;
     const nets::Var<double>& o = out.pretext[task];
     std::vector<double> seed(o.size());

@@ -7,14 +7,14 @@
 namespace ssli::solver {
 namespace {
 
-SceneTensors FourActors() {
-  SceneTensors t;
+io::SceneTensors FourActors() {
+  io::SceneTensors t;
   t.name = "s";
   t.city = "MIA";
   const int n = 4;
   t.track_id = {"t", "a", "b", "c"};
-  t.agent_class.assign(n, AgentClass::kUnknown);
-  t.object_type.assign(n, ObjectType::kOthers);
+  t.agent_class.assign(n, io::AgentClass::kUnknown);
+  t.object_type.assign(n, io::ObjectType::kOthers);
   t.past.resize(n, 60);
   t.ctrs.resize(n, 2);
   t.future.resize(n, 60);
@@ -29,8 +29,8 @@ SceneTensors FourActors() {
 }
 
 TEST(SceneEditTest, RemovesTheListedRowsOnly) {
-  const SceneTensors scene = FourActors();
-  const SceneTensors cut = WithoutActors(scene, {0, 2, 7});  // 0 and 7 ignored
+  const io::SceneTensors scene = FourActors();
+  const io::SceneTensors cut = WithoutActors(scene, {0, 2, 7});  // 0 and 7 ignored
   ASSERT_EQ(cut.num_actors(), 3);
   EXPECT_EQ(cut.track_id, (std::vector<std::string>{"t", "a", "c"}));
   const int from[] = {0, 1, 3};

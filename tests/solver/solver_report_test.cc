@@ -36,7 +36,7 @@ TEST(SolverReportTest, WritesTheAdamReportThenTheLbfgsReport) {
   std::string error;
   ASSERT_TRUE(WriteSolverReport(path, &adam, &lbfgs, &error)) << error;
   std::string text;
-  ASSERT_TRUE(ReadFileToString(path, &text, &error)) << error;
+  ASSERT_TRUE(io::ReadFileToString(path, &text, &error)) << error;
   EXPECT_EQ(text, adam.FullReport() + "\n\n" + lbfgs.FullReport());
   const size_t adam_at = text.find("ssli training report (adam)");
   const size_t lbfgs_at = text.find("ssli training report (lbfgs)");
@@ -47,7 +47,7 @@ TEST(SolverReportTest, WritesTheAdamReportThenTheLbfgsReport) {
   EXPECT_THAT(text, HasSubstr("Ceres GradientProblemSolver report"));
 
   ASSERT_TRUE(WriteSolverReport(path, &adam, nullptr, &error)) << error;
-  ASSERT_TRUE(ReadFileToString(path, &text, &error)) << error;
+  ASSERT_TRUE(io::ReadFileToString(path, &text, &error)) << error;
   EXPECT_EQ(text, adam.FullReport());
   EXPECT_FALSE(WriteSolverReport("/nonexistent/solver_report.txt", &adam, nullptr, &error));
   EXPECT_THAT(error, HasSubstr("/nonexistent/solver_report.txt"));

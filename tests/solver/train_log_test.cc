@@ -24,7 +24,7 @@ using ::testing::HasSubstr;
 
 std::vector<nlohmann::json> ReadLines(const std::string& path) {
   std::string text, error;
-  EXPECT_TRUE(ReadFileToString(path, &text, &error)) << error;
+  EXPECT_TRUE(io::ReadFileToString(path, &text, &error)) << error;
   std::vector<nlohmann::json> records;
   std::istringstream lines(text);
   std::string line;
@@ -104,7 +104,7 @@ TEST(TrainLogTest, ResumeKeepsRecordsThroughTheCheckpointStep) {
     text += "{\"step\":" + std::to_string(step) + ",\"loss\":1.0}\n";
   }
   text += "{\"step\":11,\"lo";  // torn by a crash
-  ASSERT_TRUE(WriteFileAtomically(path, text, &error)) << error;
+  ASSERT_TRUE(io::WriteFileAtomically(path, text, &error)) << error;
   {
     TrainLogWriter writer;
     ASSERT_TRUE(writer.Open(path, 6, &error)) << error;
@@ -119,25 +119,25 @@ TEST(TrainLogTest, ResumeKeepsRecordsThroughTheCheckpointStep) {
 TEST(TrainLogTest, MalformedRecordInTheMiddleIsAnErrorWithItsLine) {
   const std::string path = TestDir() + "/train_log.jsonl";
   std::string error;
-  ASSERT_TRUE(WriteFileAtomically(path, "{\"step\":1}\ngarbage\n{\"step\":3}\n", &error));
+  ASSERT_TRUE(io::WriteFileAtomically(path, "{\"step\":1}\ngarbage\n{\"step\":3}\n", &error));
   TrainLogWriter writer;
   EXPECT_FALSE(writer.Open(path, 2, &error));
   EXPECT_EQ(error, path + ":2: not a train-log record");
   std::string text;
-  ASSERT_TRUE(ReadFileToString(path, &text, &error));
+  ASSERT_TRUE(io::ReadFileToString(path, &text, &error));
   EXPECT_THAT(text, HasSubstr("garbage"));  // nothing overwritten
 }
 
 TEST(TrainLogTest, NewRunStartsEmptyAndMissingFileIsFineOnResume) {
   const std::string dir = TestDir();
   std::string error;
-  ASSERT_TRUE(WriteFileAtomically(dir + "/a.jsonl", "{\"step\":1}\n", &error));
+  ASSERT_TRUE(io::WriteFileAtomically(dir + "/a.jsonl", "{\"step\":1}\n", &error));
   {
     TrainLogWriter writer;
     ASSERT_TRUE(writer.Open(dir + "/a.jsonl", -1, &error)) << error;
   }
   std::string text;
-  ASSERT_TRUE(ReadFileToString(dir + "/a.jsonl", &text, &error));
+  ASSERT_TRUE(io::ReadFileToString(dir + "/a.jsonl", &text, &error));
   EXPECT_EQ(text, "");
   TrainLogWriter writer;
   EXPECT_TRUE(writer.Open(dir + "/missing.jsonl", 5, &error)) << error;

@@ -11,7 +11,7 @@
 #include "study/ablation_plan.h"
 #include "study/ablation_tables.h"
 
-namespace ssli::solver {
+namespace ssli::study {
 namespace {
 
 using Json = nlohmann::ordered_json;
@@ -61,7 +61,7 @@ TEST(AblationPlan, RunTrainingOptionsFollowTheBudget) {
   ASSERT_TRUE(FindAblationVariant("no_a2a_all", &run.variant));
   run.seed = 3;
   run.run_dir = "study/runs/no_a2a_all/seed3";
-  NetTrainingOptions t;
+  solver::NetTrainingOptions t;
   std::string error;
   ASSERT_TRUE(MakeRunTrainingOptions(o, run, &t, /*train_scenes=*/20000, &error)) << error;
   EXPECT_FALSE(t.net.use_a2a);
@@ -80,7 +80,7 @@ TEST(AblationPlan, LearnedWeightingVariantGetsItsBlock) {
   AblationRun run;
   ASSERT_TRUE(FindAblationVariant("all_learned", &run.variant));
   run.run_dir = "study/runs/all_learned/seed1";
-  NetTrainingOptions t;
+  solver::NetTrainingOptions t;
   std::string error;
   ASSERT_TRUE(MakeRunTrainingOptions(Study(), run, &t, 100, &error)) << error;
   EXPECT_EQ(t.net.task_weighting, nets::TaskWeighting::kUncertainty);
@@ -185,4 +185,4 @@ TEST(AblationCurve, MeanOverSeedsAtStepsEverySeedReached) {
 }
 
 }  // namespace
-}  // namespace ssli::solver
+}  // namespace ssli::study

@@ -13,27 +13,27 @@
 #include "solver/net_architecture.h"
 #include "tests/solver/net_test_util.h"
 
-namespace ssli::solver {
+namespace ssli::study {
 namespace {
 
-class ContextSensitivityTest : public test::LabeledSamplesTest {
+class ContextSensitivityTest : public solver::test::LabeledSamplesTest {
  protected:
   // A checkpoint of a freshly initialised width-16 `variant` net, with
   // LaneGCN's A2A init: with the default zero init a fresh baseline computes
   // exactly what no-A2A does (tests/nets/a2a_init_test.cc).
   std::string Checkpoint(const std::string& variant) {
-    nets::NetConfig config = test::VariantConfig(variant, "none");
+    nets::NetConfig config = solver::test::VariantConfig(variant, "none");
     config.a2a_init = nets::A2aInit::kLaneGcn;
     nets::SsliNet net(config);
     nets::Parameters<float> params(net.layout());
     params.Initialize(4);
     solver::Checkpoint ckpt;
-    ckpt.architecture = NetArchitecture(net);
+    ckpt.architecture = solver::NetArchitecture(net);
     ckpt.options_json = "{}";
     ckpt.parameters.assign(params.values(), params.values() + params.size());
     const std::string path = dir_ + "/" + variant + ".ckpt";
     std::string error;
-    EXPECT_TRUE(WriteCheckpoint(path, ckpt, &error)) << error;
+    EXPECT_TRUE(solver::WriteCheckpoint(path, ckpt, &error)) << error;
     return path;
   }
 
@@ -65,16 +65,17 @@ TEST_F(ContextSensitivityTest, NoA2aIgnoresTheOtherAgentsAndTheBaselineDoesNot) 
   }
   std::string json;
   std::string error;
-  ASSERT_TRUE(ReadFileToString(dir_ + "/baseline.removed/context_sensitivity.json", &json, &error))
+  ASSERT_TRUE(
+      io::ReadFileToString(dir_ + "/baseline.removed/context_sensitivity.json", &json, &error))
       << error;
   EXPECT_NE(json.find("\"edit\": \"removed\""), std::string::npos) << json;
 }
 
 TEST(MeanEndpointShiftTest, MeanOverModesOfTheEndpointDistance) {
-  PredictedActor a, b;
+  solver::PredictedActor a, b;
   a.modes.resize(2);
   b.modes.resize(2);
-  for (int t = 0; t < kFutureSteps; ++t) {
+  for (int t = 0; t < io::kFutureSteps; ++t) {
     a.modes[0][t] = b.modes[0][t] = Eigen::Vector2d(t, 0);
     a.modes[1][t] = Eigen::Vector2d(0, t);
     b.modes[1][t] = Eigen::Vector2d(3, t + 4);  // endpoint 5 m away
@@ -103,4 +104,4 @@ TEST(ContextSensitivityOptionsTest, RejectsMissingPathsAndBadCounts) {
 }
 
 }  // namespace
-}  // namespace ssli::solver
+}  // namespace ssli::study

@@ -17,25 +17,26 @@
 #include "io/atomic_file.h"
 #include "tests/solver/net_test_util.h"
 
-namespace ssli::solver {
+namespace ssli::study {
 namespace {
 
 namespace fs = std::filesystem;
 
-class RunReportTest : public test::LabeledSamplesTest {
+class RunReportTest : public solver::test::LabeledSamplesTest {
  protected:
   std::string Train(const std::string& name, const std::string& pretext) {
-    NetTrainingOptions o = test::QuickTraining(cache_path_, dir_ + "/" + name, pretext);
-    NetTrainingResult result;
+    solver::NetTrainingOptions o =
+        solver::test::QuickTraining(cache_path_, dir_ + "/" + name, pretext);
+    solver::NetTrainingResult result;
     std::string error;
-    EXPECT_TRUE(TrainNetwork(o, &result, &error)) << error;
+    EXPECT_TRUE(solver::TrainNetwork(o, &result, &error)) << error;
     return o.run_dir;
   }
 };
 
 int Polylines(const std::string& svg_path) {
   std::string text, error;
-  EXPECT_TRUE(ReadFileToString(svg_path, &text, &error)) << error;
+  EXPECT_TRUE(io::ReadFileToString(svg_path, &text, &error)) << error;
   pugi::xml_document doc;
   EXPECT_TRUE(doc.load_string(text.c_str())) << svg_path;
   int n = 0;
@@ -111,13 +112,13 @@ TEST_F(RunReportTest, BrokenRunDirectoriesAreErrors) {
   std::string error;
   // A torn last line (a crash mid-write) is skipped.
   std::string log;
-  ASSERT_TRUE(ReadFileToString(run + "/train_log.jsonl", &log, &error));
-  ASSERT_TRUE(WriteFileAtomically(run + "/train_log.jsonl", log + "{\"step\":13,\"ep", &error));
+  ASSERT_TRUE(io::ReadFileToString(run + "/train_log.jsonl", &log, &error));
+  ASSERT_TRUE(io::WriteFileAtomically(run + "/train_log.jsonl", log + "{\"step\":13,\"ep", &error));
   ASSERT_TRUE(MakeRunReport(run, false, &report, &error)) << error;
   EXPECT_EQ(report.steps, 12);
   // A malformed line elsewhere is not.
   const size_t first_end = log.find('\n');
-  ASSERT_TRUE(WriteFileAtomically(
+  ASSERT_TRUE(io::WriteFileAtomically(
       run + "/train_log.jsonl",
       log.substr(0, first_end + 1) + "garbage\n" + log.substr(first_end + 1), &error));
   EXPECT_FALSE(MakeRunReport(run, false, &report, &error));
@@ -129,4 +130,4 @@ TEST_F(RunReportTest, BrokenRunDirectoriesAreErrors) {
 }
 
 }  // namespace
-}  // namespace ssli::solver
+}  // namespace ssli::study

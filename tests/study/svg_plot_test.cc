@@ -12,7 +12,7 @@
 #include <gtest/gtest.h>
 #include <pugixml.hpp>
 
-namespace ssli::solver {
+namespace ssli::study {
 namespace {
 
 std::vector<std::pair<double, double>> Points(const pugi::xml_node& polyline) {
@@ -126,4 +126,4 @@ TEST(SvgPlotTest, LegendIsNeverClipped) {
 }
 
 }  // namespace
-}  // namespace ssli::solver
+}  // namespace ssli::study

@@ -11,14 +11,14 @@
 
 #include "metrics/displacement.h"
 
-namespace ssli::solver {
+namespace ssli::study {
 namespace {
 
 // A target with ground truth (t + 1, 0) at future step t + 1, valid for the
 // first `valid_steps` steps.
-PredictedActor Target(int valid_steps) {
-  PredictedActor a;
-  for (int t = 0; t < kFutureSteps; ++t) {
+solver::PredictedActor Target(int valid_steps) {
+  solver::PredictedActor a;
+  for (int t = 0; t < io::kFutureSteps; ++t) {
     a.truth[t] = Eigen::Vector2d(t + 1.0, 0.0);
     a.truth_valid[t] = t < valid_steps;
   }
@@ -26,10 +26,10 @@ PredictedActor Target(int valid_steps) {
 }
 
 // Adds a mode equal to the truth plus offset(t).
-void AddMode(PredictedActor* a, double probability,
+void AddMode(solver::PredictedActor* a, double probability,
              const std::function<Eigen::Vector2d(int)>& offset) {
-  CityTrajectory mode;
-  for (int t = 0; t < kFutureSteps; ++t) mode[t] = a->truth[t] + offset(t);
+  solver::CityTrajectory mode;
+  for (int t = 0; t < io::kFutureSteps; ++t) mode[t] = a->truth[t] + offset(t);
   a->modes.push_back(mode);
   a->probabilities.push_back(probability);
 }
@@ -38,33 +38,34 @@ Eigen::Vector2d Constant(double dx, double dy) { return Eigen::Vector2d(dx, dy);
 
 // minADE_k / minFDE_k of `actor` by metrics/displacement; false if the
 // actor has no valid future step.
-bool ActorMinDisplacement(const PredictedActor& actor, int k, double* ade, double* fde) {
+bool ActorMinDisplacement(const solver::PredictedActor& actor, int k, double* ade, double* fde) {
   if (actor.modes.empty()) return false;  // metrics/ needs K >= 1 modes
-  DisplacementOptions options;
+  metrics::DisplacementOptions options;
   options.k = k;
-  const AgentDisplacement d = EvaluateAgentDisplacement(PredictedActorForecast(actor), options);
+  const metrics::AgentDisplacement d =
+      metrics::EvaluateAgentDisplacement(PredictedActorForecast(actor), options);
   *ade = d.ade;
   *fde = d.fde;
   return d.evaluated;
 }
 
 // The scorer's numbers over `scenes`, summarised.
-ValidationMetrics Validate(const std::vector<ScenePrediction>& scenes) {
+solver::ValidationMetrics Validate(const std::vector<solver::ScenePrediction>& scenes) {
   const TargetValidation validation;
   std::vector<double> values;
-  for (const ScenePrediction& s : scenes) validation.ScoreScene(s, &values);
+  for (const solver::ScenePrediction& s : scenes) validation.ScoreScene(s, &values);
   EXPECT_EQ(values.size() % validation.values_per_target(), 0u);
   return validation.Summarize(values);
 }
 
-ScenePrediction SceneOf(const PredictedActor& target) {
-  ScenePrediction s;
+solver::ScenePrediction SceneOf(const solver::PredictedActor& target) {
+  solver::ScenePrediction s;
   s.actors = {target};
   return s;
 }
 
 TEST(TargetValidationTest, MinDisplacementIsThatOfTheModeWithTheSmallestFde) {
-  PredictedActor a = Target(kFutureSteps);
+  solver::PredictedActor a = Target(io::kFutureSteps);
   AddMode(&a, 0.5, [](int) { return Constant(0, 3); });                // FDE 3, ADE 3
   AddMode(&a, 0.2, [](int) { return Constant(1.5, 0); });              // FDE 1.5, ADE 1.5
   AddMode(&a, 0.3, [](int t) { return Constant(0, 0.1 * (t + 1)); });  // FDE 3, ADE 1.55
@@ -85,7 +86,7 @@ TEST(TargetValidationTest, MinDisplacementIsThatOfTheModeWithTheSmallestFde) {
 
 TEST(TargetValidationTest, TiesGoToTheMoreProbableModeAndTheAdeIsItsOwn) {
   for (const bool constant_first : {true, false}) {
-    PredictedActor a = Target(kFutureSteps);
+    solver::PredictedActor a = Target(io::kFutureSteps);
     // Both end 1 m off: constant offset (ADE 1) and a growing one (ADE 15.5 / 30).
     AddMode(&a, constant_first ? 0.6 : 0.4, [](int) { return Constant(0, 1.0); });
     AddMode(&a, constant_first ? 0.4 : 0.6, [](int t) { return Constant(0, (t + 1) / 30.0); });
@@ -97,33 +98,33 @@ TEST(TargetValidationTest, TiesGoToTheMoreProbableModeAndTheAdeIsItsOwn) {
 }
 
 TEST(TargetValidationTest, MissingFutureStepsEndTheTrajectoryEarly) {
-  PredictedActor a = Target(20);                                              // steps 1..20 valid
+  solver::PredictedActor a = Target(20);                                      // steps 1..20 valid
   AddMode(&a, 0.3, [](int t) { return Constant(0, t < 20 ? 1.0 : 100.0); });  // FDE 1 at step 20
   AddMode(&a, 0.7, [](int) { return Constant(0, 2.5); });
   double ade, fde;
   ASSERT_TRUE(ActorMinDisplacement(a, 6, &ade, &fde));
   EXPECT_DOUBLE_EQ(fde, 1.0);
   EXPECT_DOUBLE_EQ(ade, 1.0);  // over the 20 valid steps only
-  PredictedActor no_truth = Target(0);
+  solver::PredictedActor no_truth = Target(0);
   AddMode(&no_truth, 1.0, [](int) { return Constant(0, 1.0); });
   EXPECT_FALSE(ActorMinDisplacement(no_truth, 6, &ade, &fde));
 }
 
 TEST(TargetValidationTest, MeansOverTargetsWithAStrictMissThreshold) {
-  std::vector<ScenePrediction> scenes;
-  PredictedActor a = Target(kFutureSteps);  // minFDE 1.5, minADE 1.5, minFDE_1 3
+  std::vector<solver::ScenePrediction> scenes;
+  solver::PredictedActor a = Target(io::kFutureSteps);  // minFDE 1.5, minADE 1.5, minFDE_1 3
   AddMode(&a, 0.5, [](int) { return Constant(0, 3); });
   AddMode(&a, 0.2, [](int) { return Constant(1.5, 0); });
   scenes.push_back(SceneOf(a));
-  PredictedActor b = Target(kFutureSteps);  // exactly 2.0 m: not a miss
+  solver::PredictedActor b = Target(io::kFutureSteps);  // exactly 2.0 m: not a miss
   AddMode(&b, 1.0, [](int) { return Constant(0, 2.0); });
   scenes.push_back(SceneOf(b));
-  PredictedActor c = Target(kFutureSteps);  // 2.5 m: a miss
+  solver::PredictedActor c = Target(io::kFutureSteps);  // 2.5 m: a miss
   AddMode(&c, 1.0, [](int) { return Constant(2.5, 0); });
   scenes.push_back(SceneOf(c));
-  scenes.push_back(SceneOf(Target(0)));  // no ground truth: skipped
-  scenes.push_back(ScenePrediction());   // no actors: skipped
-  const ValidationMetrics m = Validate(scenes);
+  scenes.push_back(SceneOf(Target(0)));         // no ground truth: skipped
+  scenes.push_back(solver::ScenePrediction());  // no actors: skipped
+  const solver::ValidationMetrics m = Validate(scenes);
   EXPECT_EQ(m.count, 3);
   EXPECT_EQ(m.non_finite, 0);
   EXPECT_DOUBLE_EQ(m.min_fde_6, (1.5 + 2.0 + 2.5) / 3);
@@ -135,11 +136,11 @@ TEST(TargetValidationTest, MeansOverTargetsWithAStrictMissThreshold) {
 }
 
 TEST(TargetValidationTest, NonFiniteForecastsMakeTheMeansNan) {
-  PredictedActor a = Target(kFutureSteps);
+  solver::PredictedActor a = Target(io::kFutureSteps);
   AddMode(&a, 1.0, [](int) { return Constant(0, 1.0); });
-  ScenePrediction bad = SceneOf(a);
+  solver::ScenePrediction bad = SceneOf(a);
   bad.finite = false;
-  const ValidationMetrics m = Validate({SceneOf(a), bad});
+  const solver::ValidationMetrics m = Validate({SceneOf(a), bad});
   EXPECT_EQ(m.count, 2);
   EXPECT_EQ(m.non_finite, 1);
   EXPECT_TRUE(std::isnan(m.min_fde_6));
@@ -150,4 +151,4 @@ TEST(TargetValidationTest, NonFiniteForecastsMakeTheMeansNan) {
 }
 
 }  // namespace
-}  // namespace ssli::solver
+}  // namespace ssli::study

@@ -19,27 +19,27 @@
 #include "study/target_validation.h"
 #include "tests/solver/net_test_util.h"
 
-namespace ssli::solver {
+namespace ssli::study {
 namespace {
 
 struct DirectMeans {
-  DisplacementMeans k6, k1;
+  metrics::DisplacementMeans k6, k1;
 };
 
 // metrics/displacement's means over the targets of `predictions`, in
 // record order.
-DirectMeans MetricsOf(const std::vector<ScenePrediction>& predictions) {
-  DisplacementOptions six, one;
+DirectMeans MetricsOf(const std::vector<solver::ScenePrediction>& predictions) {
+  metrics::DisplacementOptions six, one;
   one.k = 1;
   DirectMeans means;
-  for (const ScenePrediction& p : predictions) {
+  for (const solver::ScenePrediction& p : predictions) {
     EXPECT_TRUE(p.finite) << p.name;
     if (p.actors.empty()) continue;
-    const AgentForecast agent = PredictedActorForecast(p.actors[0]);
-    const AgentDisplacement d6 = EvaluateAgentDisplacement(agent, six);
+    const metrics::AgentForecast agent = PredictedActorForecast(p.actors[0]);
+    const metrics::AgentDisplacement d6 = metrics::EvaluateAgentDisplacement(agent, six);
     if (!d6.evaluated) continue;
     means.k6.Add(d6);
-    means.k1.Add(EvaluateAgentDisplacement(agent, one));
+    means.k1.Add(metrics::EvaluateAgentDisplacement(agent, one));
   }
   return means;
 }
@@ -55,24 +55,24 @@ nlohmann::json LastValRecord(const std::string& log_path) {
   return last;
 }
 
-class ValidationMetricsTest : public test::LabeledSamplesTest {};
+class ValidationMetricsTest : public solver::test::LabeledSamplesTest {};
 
 TEST_F(ValidationMetricsTest, TrainerValidationEqualsMetricsDisplacementOnTheSameForecasts) {
   for (const char* pretext : {"rg", "all"}) {
     SCOPED_TRACE(pretext);
     const std::string run = dir_ + "/run_" + pretext;
-    NetTrainingOptions o = test::QuickTraining(cache_path_, run, pretext);
+    solver::NetTrainingOptions o = solver::test::QuickTraining(cache_path_, run, pretext);
     o.adam.max_epochs = 2;
-    NetTrainingResult result;
+    solver::NetTrainingResult result;
     std::string error;
-    ASSERT_TRUE(TrainNetwork(o, &result, &error)) << error;
+    ASSERT_TRUE(solver::TrainNetwork(o, &result, &error)) << error;
 
-    TrainedNet trained;
-    ASSERT_TRUE(LoadTrainedNet(run + "/last.ckpt", &trained, &error)) << error;
-    PredictOptions predict;
+    solver::TrainedNet trained;
+    ASSERT_TRUE(solver::LoadTrainedNet(run + "/last.ckpt", &trained, &error)) << error;
+    solver::PredictOptions predict;
     predict.batch_size = o.validation_batch_size;  // the batches validation forms
-    std::vector<ScenePrediction> predictions;
-    ASSERT_TRUE(PredictScenes(trained, cache_, predict, &predictions, &error)) << error;
+    std::vector<solver::ScenePrediction> predictions;
+    ASSERT_TRUE(solver::PredictScenes(trained, cache_, predict, &predictions, &error)) << error;
     const DirectMeans direct = MetricsOf(predictions);
     ASSERT_GT(direct.k6.count(), 0);
 
@@ -95,4 +95,4 @@ TEST_F(ValidationMetricsTest, TrainerValidationEqualsMetricsDisplacementOnTheSam
 }
 
 }  // namespace
-}  // namespace ssli::solver
+}  // namespace ssli::study

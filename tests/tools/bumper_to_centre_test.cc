@@ -5,7 +5,7 @@
 
 #include <gtest/gtest.h>
 
-namespace ssli {
+namespace ssli::tools {
 namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
@@ -82,4 +82,4 @@ TEST(BumperToCentreTest, GapsSeparateRuns) {
 }
 
 }  // namespace
-}  // namespace ssli
+}  // namespace ssli::tools

@@ -9,7 +9,7 @@
 
 #include "io/argoverse_csv.h"
 
-namespace ssli {
+namespace ssli::tools {
 namespace fs = std::filesystem;
 namespace {
 
@@ -26,8 +26,8 @@ std::string FileText(const std::string& path) {
   return text.str();
 }
 
-const Track& TrackById(const Scene& scene, const std::string& id) {
-  for (const Track& t : scene.tracks) {
+const io::Track& TrackById(const io::Scene& scene, const std::string& id) {
+  for (const io::Track& t : scene.tracks) {
     if (t.id == id) return t;
   }
   ADD_FAILURE() << "no track " << id;
@@ -67,27 +67,29 @@ TEST(CrossingScenesTest, TargetStopsExactlyWhenTheCrossingAgentArrivesFirst) {
   ASSERT_EQ(summary.scenes_written, 60);
   int stops = 0;
   for (int n = 0; n < o.scenes; ++n) {
-    Scene scene;
-    ASSERT_TRUE(ReadArgoverseCsv(o.out_dir + "/" + std::to_string(n) + ".csv", &scene, &error))
+    io::Scene scene;
+    ASSERT_TRUE(io::ReadArgoverseCsv(o.out_dir + "/" + std::to_string(n) + ".csv", &scene, &error))
         << error;
     ASSERT_EQ(scene.tracks.size(), 2u + o.distractors);
     EXPECT_EQ(scene.city, "SYNTH_CROSSING");
-    const Track& target = scene.target();
-    const Track& crossing = TrackById(scene, "crossing");
-    const Eigen::Vector2d origin = target.xy[kNowStep];
-    const Eigen::Vector2d along = (target.xy[kNowStep] - target.xy[kNowStep - 1]).normalized();
+    const io::Track& target = scene.target();
+    const io::Track& crossing = TrackById(scene, "crossing");
+    const Eigen::Vector2d origin = target.xy[io::kNowStep];
+    const Eigen::Vector2d along =
+        (target.xy[io::kNowStep] - target.xy[io::kNowStep - 1]).normalized();
     const Eigen::Vector2d left(-along.y(), along.x());
-    const double target_speed = (target.xy[kNowStep] - target.xy[kNowStep - 1]).norm() / 0.1;
+    const double target_speed =
+        (target.xy[io::kNowStep] - target.xy[io::kNowStep - 1]).norm() / 0.1;
     // The crossing agent's line is x = its (constant) along-coordinate.
-    const double line_x = (crossing.xy[kNowStep] - origin).dot(along);
-    const Eigen::Vector2d crossing_velocity = (crossing.xy[kNowStep] - crossing.xy[0]) / 1.9;
-    const double crossing_y = (crossing.xy[kNowStep] - origin).dot(left);
+    const double line_x = (crossing.xy[io::kNowStep] - origin).dot(along);
+    const Eigen::Vector2d crossing_velocity = (crossing.xy[io::kNowStep] - crossing.xy[0]) / 1.9;
+    const double crossing_y = (crossing.xy[io::kNowStep] - origin).dot(left);
     const double crossing_vy = crossing_velocity.dot(left);
     const double crossing_arrival = -crossing_y / crossing_vy;
     const double target_arrival = line_x / target_speed;
     ASSERT_GT(crossing_arrival, 0) << "scene " << n;
-    const double end_x = (target.xy[kSceneSteps - 1] - origin).dot(along);
-    const double end_y = (target.xy[kSceneSteps - 1] - origin).dot(left);
+    const double end_x = (target.xy[io::kSceneSteps - 1] - origin).dot(along);
+    const double end_y = (target.xy[io::kSceneSteps - 1] - origin).dot(left);
     EXPECT_NEAR(end_y, 0.0, 1e-6) << "scene " << n;
     EXPECT_GE(std::abs(crossing_arrival - target_arrival), o.min_gap - 1e-6) << "scene " << n;
     if (crossing_arrival < target_arrival) {
@@ -128,4 +130,4 @@ TEST(CrossingScenesTest, SameSeedSameBytesOtherSeedOtherScenes) {
 }
 
 }  // namespace
-}  // namespace ssli
+}  // namespace ssli::tools

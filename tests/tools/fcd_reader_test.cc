@@ -4,7 +4,7 @@
 
 #include <gtest/gtest.h>
 
-namespace ssli {
+namespace ssli::tools {
 namespace {
 
 // Shaped like SUMO 1.15 output: declaration, configuration comment,
@@ -116,4 +116,4 @@ TEST(FcdReaderTest, SplitLaneId) {
 }
 
 }  // namespace
-}  // namespace ssli
+}  // namespace ssli::tools

@@ -5,7 +5,7 @@
 
 #include <gtest/gtest.h>
 
-namespace ssli {
+namespace ssli::tools {
 namespace {
 
 // Reference values from an independent Python transcription of SplitMix64
@@ -59,4 +59,4 @@ TEST(RandomStreamTest, MixSeedSeparatesStreams) {
 }
 
 }  // namespace
-}  // namespace ssli
+}  // namespace ssli::tools

@@ -6,7 +6,7 @@
 
 #include <gtest/gtest.h>
 
-namespace ssli {
+namespace ssli::tools {
 namespace {
 
 // One synthetic road user: present on steps [first, last], position and
@@ -106,48 +106,49 @@ TEST(SceneCutterTest, AgentAvAndTheHundredMetreRule) {
   EXPECT_EQ(stats.windows, 1);  // steps 50..99 do not exist
   ASSERT_EQ(scenes.size(), 1u);
   const CutScene& cut = scenes[0];
-  const Scene& scene = cut.scene;
+  const io::Scene& scene = cut.scene;
   EXPECT_EQ(cut.target_sumo_id, "target");
   EXPECT_TRUE(cut.target_near);         // the av is 3.5 m from the future path
   EXPECT_TRUE(cut.target_lane_change);  // e_1 -> e_2 after step 19
   EXPECT_FALSE(cut.target_left_turn);
   EXPECT_EQ(scene.city, "SUMO_TEST");
-  for (int s = 0; s < kSceneSteps; ++s) EXPECT_DOUBLE_EQ(scene.timestamps[s], 1000.0 + s * 0.1);
+  for (int s = 0; s < io::kSceneSteps; ++s) EXPECT_DOUBLE_EQ(scene.timestamps[s], 1000.0 + s * 0.1);
 
   // AV, AGENT, then OTHERS in order of first appearance: early, partial, late.
   ASSERT_EQ(scene.tracks.size(), 5u);
   EXPECT_EQ(scene.av_index, 0);
   EXPECT_EQ(scene.target_index, 1);
-  const Track& av = scene.tracks[0];
-  const Track& agent = scene.tracks[1];
-  EXPECT_EQ(av.type, ObjectType::kAv);
+  const io::Track& av = scene.tracks[0];
+  const io::Track& agent = scene.tracks[1];
+  EXPECT_EQ(av.type, io::ObjectType::kAv);
   EXPECT_EQ(av.id, "00000000-0000-0000-0000-000000000000");
-  EXPECT_EQ(agent.type, ObjectType::kAgent);
-  EXPECT_EQ(agent.agent_class, AgentClass::kCar);
+  EXPECT_EQ(agent.type, io::ObjectType::kAgent);
+  EXPECT_EQ(agent.agent_class, io::AgentClass::kCar);
   EXPECT_EQ(agent.NumValid(), 50);
   EXPECT_EQ(av.NumValid(), 50);
-  for (int s = 0; s < kSceneSteps; ++s) {
+  for (int s = 0; s < io::kSceneSteps; ++s) {
     // Centre = front - 4.6 / 2 along +x.
     EXPECT_NEAR(agent.xy[s].x(), 100.0 + s - 2.3, 1e-9);
     EXPECT_NEAR(agent.xy[s].y(), 0.0, 1e-9);
     EXPECT_NEAR(av.xy[s].x(), 127.7, 1e-9);
   }
-  const Track& early = scene.tracks[2];
-  const Track& partial = scene.tracks[3];
-  const Track& late = scene.tracks[4];
-  EXPECT_EQ(early.agent_class, AgentClass::kPedestrian);
+  const io::Track& early = scene.tracks[2];
+  const io::Track& partial = scene.tracks[3];
+  const io::Track& late = scene.tracks[4];
+  EXPECT_EQ(early.agent_class, io::AgentClass::kPedestrian);
   EXPECT_EQ(early.FirstValid(), 0);
   EXPECT_EQ(early.LastValid(), 5);
   EXPECT_NEAR(early.xy[0].y(), -10.0 + 0.215 / 2, 1e-9);  // heading south
-  EXPECT_EQ(partial.agent_class, AgentClass::kCar);
+  EXPECT_EQ(partial.agent_class, io::AgentClass::kCar);
   EXPECT_EQ(partial.FirstValid(), 10);
   EXPECT_EQ(partial.LastValid(), 30);
   EXPECT_EQ(partial.NumValid(), 21);
   EXPECT_NEAR(partial.xy[10].x(), 202.3, 1e-9);  // heading west
-  EXPECT_EQ(late.agent_class, AgentClass::kBicycle);
+  EXPECT_EQ(late.agent_class, io::AgentClass::kBicycle);
   EXPECT_EQ(late.FirstValid(), 30);
   EXPECT_EQ(late.LastValid(), 49);
-  for (const Track& t : scene.tracks) EXPECT_EQ(t.type == ObjectType::kOthers, &t >= &early);
+  for (const io::Track& t : scene.tracks)
+    EXPECT_EQ(t.type == io::ObjectType::kOthers, &t >= &early);
   EXPECT_EQ(stats.scenes, 1);
   EXPECT_EQ(stats.targets_near, 1);
   EXPECT_EQ(stats.track_classes.at("car"), 3);
@@ -194,12 +195,12 @@ TEST(SceneCutterTest, NoiseIsSeededAndHasTheRequestedSpread) {
   ASSERT_EQ(a.size(), 1u);
   ASSERT_EQ(b.size(), 1u);
   double sum2 = 0.0;
-  for (int s = 0; s < kSceneSteps; ++s) {
+  for (int s = 0; s < io::kSceneSteps; ++s) {
     EXPECT_EQ(a[0].scene.tracks[0].xy[s], b[0].scene.tracks[0].xy[s]);
     sum2 += (a[0].scene.tracks[0].xy[s] - Eigen::Vector2d(127.7, 3.5)).squaredNorm();
   }
   // 100 draws of sigma 0.2: RMS within 25 % of 0.2.
-  EXPECT_NEAR(std::sqrt(sum2 / (2 * kSceneSteps)), 0.2, 0.05);
+  EXPECT_NEAR(std::sqrt(sum2 / (2 * io::kSceneSteps)), 0.2, 0.05);
   options.seed = 6;
   const std::vector<CutScene> c = Cut(Actors(), options, nullptr, &stats);
   EXPECT_NE(a[0].scene.tracks[0].xy[0], c[0].scene.tracks[0].xy[0]);
@@ -231,4 +232,4 @@ TEST(SceneCutterTest, UnknownTypeIsAnError) {
 }
 
 }  // namespace
-}  // namespace ssli
+}  // namespace ssli::tools

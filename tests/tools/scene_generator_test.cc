@@ -14,7 +14,7 @@
 #include "io/atomic_file.h"
 #include "io/vector_map.h"
 
-namespace ssli {
+namespace ssli::tools {
 namespace fs = std::filesystem;
 namespace {
 
@@ -46,7 +46,7 @@ std::map<std::string, std::string> Files(const fs::path& root) {
   for (const auto& entry : fs::recursive_directory_iterator(root)) {
     if (!entry.is_regular_file()) continue;
     std::string text, error;
-    EXPECT_TRUE(ReadFileToString(entry.path().string(), &text, &error)) << error;
+    EXPECT_TRUE(io::ReadFileToString(entry.path().string(), &text, &error)) << error;
     files[fs::relative(entry.path(), root).string()] = text;
   }
   return files;
@@ -85,18 +85,20 @@ TEST(SceneGeneratorTest, SameSeedGivesIdenticalFilesAndScenesReadBack) {
   EXPECT_TRUE(a.at("maps/SUMO_GRID.xml") == c.at("maps/SUMO_GRID.xml"))
       << "the map does not depend on the seed";
 
-  VectorMap map;
-  ASSERT_TRUE(ReadVectorMapXml((root / "a/maps/SUMO_GRID.xml").string(), &map, &error)) << error;
+  io::VectorMap map;
+  ASSERT_TRUE(io::ReadVectorMapXml((root / "a/maps/SUMO_GRID.xml").string(), &map, &error))
+      << error;
   EXPECT_GT(map.NumLanes(), 100);
   for (int n = 1; n <= 4; ++n) {
-    Scene scene;
+    io::Scene scene;
     const std::string path = (root / "a/val" / (std::to_string(n) + ".csv")).string();
-    ASSERT_TRUE(ReadArgoverseCsv(path, &scene, &error)) << error;
+    ASSERT_TRUE(io::ReadArgoverseCsv(path, &scene, &error)) << error;
     EXPECT_EQ(scene.city, "SUMO_GRID");
-    EXPECT_EQ(scene.target().NumValid(), kSceneSteps) << path;
+    EXPECT_EQ(scene.target().NumValid(), io::kSceneSteps) << path;
     ASSERT_GE(scene.av_index, 0) << path;
-    EXPECT_EQ(scene.tracks[scene.av_index].NumValid(), kSceneSteps) << path;
-    for (const Track& t : scene.tracks) EXPECT_NE(t.agent_class, AgentClass::kUnknown) << path;
+    EXPECT_EQ(scene.tracks[scene.av_index].NumValid(), io::kSceneSteps) << path;
+    for (const io::Track& t : scene.tracks)
+      EXPECT_NE(t.agent_class, io::AgentClass::kUnknown) << path;
   }
   fs::remove_all(root);
 }
@@ -141,4 +143,4 @@ TEST(SceneGeneratorTest, AFailedOverwriteKeepsThePreviousSplitWhole) {
 }
 
 }  // namespace
-}  // namespace ssli
+}  // namespace ssli::tools

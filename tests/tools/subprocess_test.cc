@@ -6,7 +6,7 @@
 
 #include "io/atomic_file.h"
 
-namespace ssli {
+namespace ssli::tools {
 namespace {
 
 TEST(SubprocessTest, RunsInTheWorkingDirectoryWithEnvironmentAndLog) {
@@ -23,7 +23,7 @@ TEST(SubprocessTest, RunsInTheWorkingDirectoryWithEnvironmentAndLog) {
       RunSubprocess({"sh", "-c", "pwd; echo \"$SSLI_TEST_VALUE\"; echo oops >&2"}, options, &error))
       << error;
   std::string text;
-  ASSERT_TRUE(ReadFileToString(log, &text, &error)) << error;
+  ASSERT_TRUE(io::ReadFileToString(log, &text, &error)) << error;
   const std::string canonical = std::filesystem::canonical(dir).string();
   EXPECT_EQ(text, "$ (cd " + dir + ") sh -c 'pwd; echo \"$SSLI_TEST_VALUE\"; echo oops >&2'\n" +
                       canonical + "\nit's here\noops\n");
@@ -45,4 +45,4 @@ TEST(SubprocessTest, ShellQuoting) {
 }
 
 }  // namespace
-}  // namespace ssli
+}  // namespace ssli::tools

@@ -12,7 +12,7 @@
 #include "io/atomic_file.h"
 #include "io/vector_map.h"
 
-namespace ssli {
+namespace ssli::tools {
 namespace fs = std::filesystem;
 namespace {
 
@@ -27,9 +27,9 @@ double DistanceToSegment(const Eigen::Vector2d& p, const Eigen::Vector2d& a,
 }
 
 // Distance from p to the nearest centerline of `map`.
-double DistanceToMap(const VectorMap& map, const Eigen::Vector2d& p) {
+double DistanceToMap(const io::VectorMap& map, const Eigen::Vector2d& p) {
   std::vector<int> lanes;
-  map.LanesInBox(Box2d{p.array() - 10.0, p.array() + 10.0}, &lanes);
+  map.LanesInBox(io::Box2d{p.array() - 10.0, p.array() + 10.0}, &lanes);
   double best = std::numeric_limits<double>::infinity();
   for (int i : lanes) {
     const auto& line = map.lane(i).centerline;
@@ -41,7 +41,8 @@ double DistanceToMap(const VectorMap& map, const Eigen::Vector2d& p) {
 
 TEST(SumoFixtureTest, ScenesAndMapsReadBack) {
   std::string text, error;
-  ASSERT_TRUE(ReadFileToString((kFixture / "val/scenes.json").string(), &text, &error)) << error;
+  ASSERT_TRUE(io::ReadFileToString((kFixture / "val/scenes.json").string(), &text, &error))
+      << error;
   const nlohmann::json index = nlohmann::json::parse(text);
   const auto& entries = index.at("scenes");
   int csv_files = 0;
@@ -50,7 +51,7 @@ TEST(SumoFixtureTest, ScenesAndMapsReadBack) {
   ASSERT_GE(entries.size(), 20u);
   EXPECT_EQ(static_cast<int>(entries.size()), csv_files);
 
-  std::map<std::string, VectorMap> maps;
+  std::map<std::string, io::VectorMap> maps;
   int near = 0;
   for (const auto& entry : entries) {
     const std::string file = entry.at("file");
@@ -58,34 +59,34 @@ TEST(SumoFixtureTest, ScenesAndMapsReadBack) {
     SCOPED_TRACE(file);
     if (!maps.count(city)) {
       ASSERT_TRUE(
-          ReadVectorMapXml((kFixture / "maps" / (city + ".xml")).string(), &maps[city], &error))
+          io::ReadVectorMapXml((kFixture / "maps" / (city + ".xml")).string(), &maps[city], &error))
           << error;
       EXPECT_GT(maps[city].NumLanes(), 100);
     }
-    Scene scene;
-    CsvSkipReason reason;
-    ASSERT_TRUE(ReadArgoverseCsv((kFixture / "val" / file).string(), &scene, &error, &reason))
+    io::Scene scene;
+    io::CsvSkipReason reason;
+    ASSERT_TRUE(io::ReadArgoverseCsv((kFixture / "val" / file).string(), &scene, &error, &reason))
         << error;
     EXPECT_EQ(scene.city, city);
-    for (int s = 1; s < kSceneSteps; ++s) {
+    for (int s = 1; s < io::kSceneSteps; ++s) {
       EXPECT_NEAR(scene.timestamps[s] - scene.timestamps[s - 1], 0.1, 1e-6);
     }
-    const Track& target = scene.target();
-    EXPECT_EQ(target.NumValid(), kSceneSteps);
+    const io::Track& target = scene.target();
+    EXPECT_EQ(target.NumValid(), io::kSceneSteps);
     ASSERT_GE(scene.av_index, 0);
-    EXPECT_EQ(scene.tracks[scene.av_index].NumValid(), kSceneSteps);
-    EXPECT_EQ(scene.tracks[scene.av_index].agent_class, AgentClass::kCar);
-    const Eigen::Vector2d now = target.xy[kNowStep];
-    for (const Track& t : scene.tracks) {
-      EXPECT_NE(t.agent_class, AgentClass::kUnknown) << t.id;
-      if (t.type != ObjectType::kOthers) continue;
+    EXPECT_EQ(scene.tracks[scene.av_index].NumValid(), io::kSceneSteps);
+    EXPECT_EQ(scene.tracks[scene.av_index].agent_class, io::AgentClass::kCar);
+    const Eigen::Vector2d now = target.xy[io::kNowStep];
+    for (const io::Track& t : scene.tracks) {
+      EXPECT_NE(t.agent_class, io::AgentClass::kUnknown) << t.id;
+      if (t.type != io::ObjectType::kOthers) continue;
       // The 100 m rule, at the valid step nearest to 19 (the earlier on a tie).
       int ref = -1;
-      for (int d = 0; d < kSceneSteps && ref < 0; ++d) {
-        if (kNowStep - d >= 0 && t.valid[kNowStep - d])
-          ref = kNowStep - d;
-        else if (kNowStep + d < kSceneSteps && t.valid[kNowStep + d])
-          ref = kNowStep + d;
+      for (int d = 0; d < io::kSceneSteps && ref < 0; ++d) {
+        if (io::kNowStep - d >= 0 && t.valid[io::kNowStep - d])
+          ref = io::kNowStep - d;
+        else if (io::kNowStep + d < io::kSceneSteps && t.valid[io::kNowStep + d])
+          ref = io::kNowStep + d;
       }
       ASSERT_GE(ref, 0);
       EXPECT_LE((t.xy[ref] - now).norm(), 100.0 + 2e-3) << t.id;
@@ -98,4 +99,4 @@ TEST(SumoFixtureTest, ScenesAndMapsReadBack) {
 }
 
 }  // namespace
-}  // namespace ssli
+}  // namespace ssli::tools

@@ -6,7 +6,7 @@
 
 #include <gtest/gtest.h>
 
-namespace ssli {
+namespace ssli::tools {
 namespace {
 
 TEST(SumoIncidentsTest, ParsesCollisionLines) {
@@ -80,4 +80,4 @@ TEST(SumoIncidentsTest, ReadsFiles) {
 }
 
 }  // namespace
-}  // namespace ssli
+}  // namespace ssli::tools

@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-namespace ssli {
+namespace ssli::tools {
 namespace {
 
 // A hand-written SUMO network: edge "in" (sidewalk + 2 lanes, east-bound)
@@ -60,7 +60,7 @@ SumoNetConversionOptions KeepShapes() {
 }
 
 TEST(SumoNetToVectorMapTest, HandWrittenJunction) {
-  VectorMap map;
+  io::VectorMap map;
   std::vector<SumoLaneMapping> mapping;
   std::string error;
   ASSERT_TRUE(ConvertSumoNetXmlToVectorMap(kNet, "tiny.net.xml", KeepShapes(), "SUMO_TINY", &map,
@@ -79,33 +79,33 @@ TEST(SumoNetToVectorMapTest, HandWrittenJunction) {
     EXPECT_EQ(mapping[i].pieces, 1);
   }
   using V = std::vector<int64_t>;
-  const Lane& straight = *map.FindLane(1);
+  const io::Lane& straight = *map.FindLane(1);
   EXPECT_TRUE(straight.is_intersection);
-  EXPECT_EQ(straight.turn_direction, TurnDirection::kNone);
+  EXPECT_EQ(straight.turn_direction, io::TurnDirection::kNone);
   EXPECT_TRUE(straight.has_traffic_control);
   EXPECT_EQ(straight.predecessors, V{4});
   EXPECT_EQ(straight.successors, V{6});
   EXPECT_FALSE(straight.l_neighbor_id.has_value());
 
-  const Lane& left1 = *map.FindLane(2);
+  const io::Lane& left1 = *map.FindLane(2);
   EXPECT_TRUE(left1.is_intersection);
-  EXPECT_EQ(left1.turn_direction, TurnDirection::kLeft);
+  EXPECT_EQ(left1.turn_direction, io::TurnDirection::kLeft);
   EXPECT_TRUE(left1.has_traffic_control);
   EXPECT_EQ(left1.predecessors, V{5});
   EXPECT_EQ(left1.successors, V{3});
 
-  const Lane& left2 = *map.FindLane(3);
+  const io::Lane& left2 = *map.FindLane(3);
   EXPECT_TRUE(left2.is_intersection);
-  EXPECT_EQ(left2.turn_direction, TurnDirection::kLeft);
+  EXPECT_EQ(left2.turn_direction, io::TurnDirection::kLeft);
   EXPECT_TRUE(left2.has_traffic_control);  // inherited from :J_1_0
   EXPECT_EQ(left2.predecessors, V{2});
   EXPECT_EQ(left2.successors, V{7});
   ASSERT_EQ(left2.centerline.size(), 3u);
   EXPECT_EQ(left2.centerline[1], Eigen::Vector2d(101.0, 3.5));
 
-  const Lane& in1 = *map.FindLane(4);
+  const io::Lane& in1 = *map.FindLane(4);
   EXPECT_FALSE(in1.is_intersection);
-  EXPECT_EQ(in1.turn_direction, TurnDirection::kNone);
+  EXPECT_EQ(in1.turn_direction, io::TurnDirection::kNone);
   EXPECT_TRUE(in1.has_traffic_control);  // ends at the signal
   EXPECT_EQ(in1.l_neighbor_id, std::optional<int64_t>(5));
   EXPECT_FALSE(in1.r_neighbor_id.has_value());  // the sidewalk is not a map lane
@@ -115,16 +115,16 @@ TEST(SumoNetToVectorMapTest, HandWrittenJunction) {
   EXPECT_EQ(in1.centerline[0], Eigen::Vector2d(0.0, -1.6));
   EXPECT_EQ(in1.centerline[1], Eigen::Vector2d(95.0, -1.6));
 
-  const Lane& in2 = *map.FindLane(5);
+  const io::Lane& in2 = *map.FindLane(5);
   EXPECT_EQ(in2.r_neighbor_id, std::optional<int64_t>(4));
   EXPECT_FALSE(in2.l_neighbor_id.has_value());
   EXPECT_EQ(in2.successors, V{2});
 
-  const Lane& out = *map.FindLane(6);
+  const io::Lane& out = *map.FindLane(6);
   EXPECT_FALSE(out.has_traffic_control);
   EXPECT_EQ(out.predecessors, V{1});
   EXPECT_TRUE(out.successors.empty());
-  const Lane& up = *map.FindLane(7);
+  const io::Lane& up = *map.FindLane(7);
   EXPECT_EQ(up.predecessors, V{3});
   EXPECT_FALSE(up.is_intersection);
 }
@@ -145,7 +145,7 @@ TEST(SumoNetToVectorMapTest, SplitsAndResamplesLongLanes) {
   options.max_lane_length = 30.0;
   options.points_per_lane = 10;
   options.coordinate_resolution = 0.0;
-  VectorMap map;
+  io::VectorMap map;
   std::vector<SumoLaneMapping> mapping;
   std::string error;
   ASSERT_TRUE(
@@ -154,8 +154,8 @@ TEST(SumoNetToVectorMapTest, SplitsAndResamplesLongLanes) {
   ASSERT_EQ(map.NumLanes(), 8);
   // Lane e_0 -> ids 1..4, e_1 -> ids 5..8.
   for (int p = 0; p < 4; ++p) {
-    const Lane& right = *map.FindLane(1 + p);
-    const Lane& left = *map.FindLane(5 + p);
+    const io::Lane& right = *map.FindLane(1 + p);
+    const io::Lane& left = *map.FindLane(5 + p);
     EXPECT_EQ(mapping[p].sumo_lane, "e_0");
     EXPECT_EQ(mapping[p].piece, p);
     EXPECT_EQ(mapping[p].pieces, 4);
@@ -188,7 +188,7 @@ TEST(SumoNetToVectorMapTest, ErrorsNameFileAndLine) {
     <connection from="e" to="f" fromLane="0" toLane="0"/>
 </net>
 )";
-  VectorMap map;
+  io::VectorMap map;
   std::vector<SumoLaneMapping> mapping;
   std::string error;
   EXPECT_FALSE(ConvertSumoNetXmlToVectorMap(bad_connection, "b.net.xml", KeepShapes(), "B", &map,
@@ -215,4 +215,4 @@ TEST(SumoNetToVectorMapTest, PermitsMotorVehicles) {
 }
 
 }  // namespace
-}  // namespace ssli
+}  // namespace ssli::tools

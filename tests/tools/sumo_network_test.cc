@@ -12,7 +12,7 @@
 #include "tools/sumo_net_to_vector_map.h"
 #include "tools/turn_bay_jogs.h"
 
-namespace ssli {
+namespace ssli::tools {
 namespace {
 
 class ArterialTest : public ::testing::Test {
@@ -34,7 +34,7 @@ class ArterialTest : public ::testing::Test {
   }
   void TearDown() override { std::filesystem::remove_all(dir_); }
 
-  const Lane& L(const std::string& sumo_lane) { return *map_.FindLane(id_.at(sumo_lane)); }
+  const io::Lane& L(const std::string& sumo_lane) { return *map_.FindLane(id_.at(sumo_lane)); }
   // SUMO lanes two links downstream (through the junction's internal lane).
   std::vector<std::string> Through(const std::string& sumo_lane) {
     std::map<int64_t, std::string> name;
@@ -46,7 +46,7 @@ class ArterialTest : public ::testing::Test {
   }
 
   std::string dir_;
-  VectorMap map_;
+  io::VectorMap map_;
   std::map<std::string, int64_t> id_;
 };
 
@@ -69,9 +69,9 @@ TEST_F(ArterialTest, MergesBaysAndWideningsAreWiredAsDesigned) {
   EXPECT_TRUE(L("wb3_1").predecessors.empty());
   // The bay at J1 turns left through a signalised junction lane; J2 is a
   // priority junction.
-  const Lane& left_turn = *map_.FindLane(L("eb1_4").successors.at(0));
+  const io::Lane& left_turn = *map_.FindLane(L("eb1_4").successors.at(0));
   EXPECT_TRUE(left_turn.is_intersection);
-  EXPECT_EQ(left_turn.turn_direction, TurnDirection::kLeft);
+  EXPECT_EQ(left_turn.turn_direction, io::TurnDirection::kLeft);
   EXPECT_TRUE(left_turn.has_traffic_control);
   for (int64_t via : L("eb4_1").successors) EXPECT_FALSE(map_.FindLane(via)->has_traffic_control);
 
@@ -89,4 +89,4 @@ TEST_F(ArterialTest, MergesBaysAndWideningsAreWiredAsDesigned) {
 }
 
 }  // namespace
-}  // namespace ssli
+}  // namespace ssli::tools

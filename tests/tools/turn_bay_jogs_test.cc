@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-namespace ssli {
+namespace ssli::tools {
 namespace {
 
 // "a" (sidewalk + 2 lanes) widens into "bay" (sidewalk + 3 lanes): lane 2
@@ -55,4 +55,4 @@ TEST(TurnBayJogsTest, RejectsNonNetworks) {
 }
 
 }  // namespace
-}  // namespace ssli
+}  // namespace ssli::tools

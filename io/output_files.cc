@@ -33,21 +33,24 @@ bool CheckWritableFilePath(const std::string& path, std::string* error) {
   return true;
 }
 
-int RemoveStaleTemporaryFiles(const std::string& path) {
+namespace {
+
+// Removes the entries of `dir` named "<stem>.tmp.<pid>" of dead processes
+// whose stem is `stem` (any stem when empty).
+int RemoveDeadTemporaries(const std::filesystem::path& dir, const std::string& stem) {
   namespace fs = std::filesystem;
-  const fs::path target(path);
-  const std::string prefix = target.filename().string() + ".tmp.";
-  fs::path dir = target.parent_path();
-  if (dir.empty()) dir = ".";
   int removed = 0;
   std::error_code ec;
   for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
     const std::string name = it->path().filename().string();
-    if (!name.starts_with(prefix) || name.size() == prefix.size() ||
-        name.size() > prefix.size() + 9)
+    const size_t mark = name.rfind(".tmp.");
+    if (mark == std::string::npos || mark == 0) continue;
+    if (!stem.empty() && name.compare(0, mark, stem) != 0) continue;
+    if (!stem.empty() && mark != stem.size()) continue;
+    const std::string digits = name.substr(mark + 5);
+    if (digits.empty() || digits.size() > 9 ||
+        digits.find_first_not_of("0123456789") != std::string::npos)
       continue;
-    const std::string digits = name.substr(prefix.size());
-    if (digits.find_first_not_of("0123456789") != std::string::npos) continue;
     const pid_t pid = static_cast<pid_t>(std::stol(digits));
     if (pid <= 0 || pid == ::getpid()) continue;
     if (::kill(pid, 0) == 0 || errno != ESRCH) continue;  // alive (or not ours to signal)
@@ -55,6 +58,19 @@ int RemoveStaleTemporaryFiles(const std::string& path) {
     if (fs::remove_all(it->path(), remove_error) > 0) ++removed;  // a file or a staged directory
   }
   return removed;
+}
+
+}  // namespace
+
+int RemoveStaleTemporaryFiles(const std::string& path) {
+  const std::filesystem::path target(path);
+  std::filesystem::path dir = target.parent_path();
+  if (dir.empty()) dir = ".";
+  return RemoveDeadTemporaries(dir, target.filename().string());
+}
+
+int RemoveStaleTemporariesIn(const std::string& dir) {
+  return RemoveDeadTemporaries(dir.empty() ? "." : dir, "");
 }
 
 }  // namespace ssli::io

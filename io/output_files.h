@@ -24,4 +24,9 @@ bool CheckWritableFilePath(const std::string& path, std::string* error);
 // predictions), not per small file: it lists the directory.
 int RemoveStaleTemporaryFiles(const std::string& path);
 
+// The same for every output in `dir` ("<anything>.tmp.<pid>" of dead
+// processes): for a command that owns the whole directory (audit, eval) and
+// writes files whose names depend on the data (pictures, shards).
+int RemoveStaleTemporariesIn(const std::string& dir);
+
 }  // namespace ssli::io

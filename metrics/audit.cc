@@ -19,6 +19,7 @@
 #include "io/argoverse_csv.h"
 #include "io/atomic_file.h"
 #include "io/map_catalog.h"
+#include "io/output_files.h"
 #include "io/scene_svg.h"
 #include "metrics/cam_contact.h"
 #include "metrics/html_report.h"
@@ -359,6 +360,9 @@ bool RunAudit(const AuditOptions& options, AuditSummary* summary, std::string* e
     if (error) *error = options.out_dir + ": cannot create directory: " + ec.message();
     return false;
   }
+  // Temporaries of an audit killed mid-write would outlive this one's outputs.
+  io::RemoveStaleTemporariesIn(options.out_dir);
+  io::RemoveStaleTemporariesIn((fs::path(options.out_dir) / "svg").string());
   const bool data_is_dir = fs::is_directory(options.data_path);
   if (!data_is_dir && !fs::is_regular_file(options.data_path)) {
     if (error) *error = options.data_path + ": no such scene file or directory";

@@ -309,7 +309,7 @@ bool CacheEvaluation::Finish(EvalSummary* summary, std::string* error) {
   if (!options_.isa.empty()) run["isa"] = options_.isa;
   j["eval"] = std::move(run);
   const std::string metrics_path = JoinPath(options_.out_dir, kMetricsFile);
-  io::RemoveStaleTemporaryFiles(metrics_path);
+  io::RemoveStaleTemporariesIn(options_.out_dir);  // every output of a killed earlier run
   if (!io::WriteFileAtomically(metrics_path, j.dump(2) + "\n", error)) return false;
   s.written.push_back(metrics_path);
 

@@ -305,6 +305,29 @@ TEST(StaleTemporaryTest, OnlyTemporariesOfDeadProcessesAreRemoved) {
   for (const std::string& p : {mine, init, other_file, not_a_pid}) EXPECT_TRUE(fs::exists(p)) << p;
 }
 
+// A directory a command owns (audit, eval): every dead process's temporary
+// goes, whatever its output's name; live ones and non-temporaries stay.
+TEST(StaleTemporaryTest, DirectoryWideRemovalKeepsLiveAndOtherFiles) {
+  const std::string dir = FreshDir();
+  const pid_t dead = ::fork();
+  if (dead == 0) ::_exit(0);
+  ::waitpid(dead, nullptr, 0);
+  const std::string d = std::to_string(dead);
+  const std::vector<std::string> stale = {dir + "/audit_report.json.tmp." + d,
+                                          dir + "/a.b.svg.tmp." + d};
+  const std::vector<std::string> kept = {TemporaryPathFor(dir + "/metrics.json"),
+                                         dir + "/report.html.tmp.1",  // live: this, init
+                                         dir + "/summary.txt",
+                                         dir + "/x.tmp.",
+                                         dir + "/x.tmp.12ab",
+                                         dir + "/.tmp." + d};
+  for (const std::string& p : stale) Spit(p, "x");
+  for (const std::string& p : kept) Spit(p, "x");
+  EXPECT_EQ(RemoveStaleTemporariesIn(dir), 2);
+  for (const std::string& p : stale) EXPECT_FALSE(fs::exists(p)) << p;
+  for (const std::string& p : kept) EXPECT_TRUE(fs::exists(p)) << p;
+}
+
 TEST(CacheMetadataTest, FlippedMetadataByteIsDetected) {
   const std::string path = FreshDir() + "/m.cache";
   DatasetCacheWriter writer;

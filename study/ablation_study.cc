@@ -19,6 +19,7 @@
 
 #include "io/atomic_file.h"
 #include "io/echo_text.h"
+#include "io/output_files.h"
 #include "io/progress.h"
 #include "study/ablation_curve.h"
 #include "study/ablation_figures.h"
@@ -341,6 +342,10 @@ bool RunAblationStudy(const AblationStudyOptions& study, std::string* error) {
     *error = lock_path + ": another study is running in this directory";
     return false;
   }
+  // The tables and results of a study killed mid-write left temporaries
+  // (each run's own directory is its trainer's to clean).
+  io::RemoveStaleTemporariesIn(options.out_dir);
+  io::RemoveStaleTemporariesIn(options.out_dir + "/results");
   const std::vector<AblationRun> runs = PlanRuns(options);
   std::vector<AblationRun> pending;
   for (const auto& run : runs)

@@ -9,6 +9,7 @@
 #include "bin/common_flags.h"
 #include "io/atomic_file.h"
 #include "io/cache_builder.h"
+#include "io/cache_metadata.h"
 #include "io/output_files.h"
 
 DEFINE_string(summary_json, "", "also write the build summary as JSON here");
@@ -41,7 +42,8 @@ int RunCache(const std::vector<std::string>&) {
     std::cerr << "ssli cache: --frame must be robust or paper\n";
     return 2;
   }
-  options.metadata_json = "{\"frame\":\"" + FLAGS_frame + "\",\"map\":\"" + FLAGS_map + "\"}";
+  options.metadata_json =
+      io::MetadataText(io::CacheMetadata(options.preprocess.frame_mode, FLAGS_map));
   io::CacheBuildSummary summary;
   if (!io::BuildDatasetCache(options, &summary, &error)) {
     if (summary.scenes_read > 0) std::cout << summary.Table();

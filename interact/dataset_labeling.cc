@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 
 #include "io/atomic_file.h"
+#include "io/cache_metadata.h"
 #include "io/output_files.h"
 
 namespace ssli::interact {
@@ -24,11 +25,10 @@ bool DatasetLabelingOptions::IsValid(std::string* error) const {
 }
 
 std::string LabeledCacheMetadata(const DatasetLabelingOptions& options) {
-  // Keys in this order, as caches written before this function have them.
-  return std::string("{\"frame\":\"") + io::FrameModeName(options.frame_mode) + "\",\"map\":" +
-         nlohmann::json(options.map)
-             .dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) +
-         ",\"labels\":1,\"select\":\"" + SceneSelectionName(options.selection) + "\"}";
+  nlohmann::ordered_json metadata = io::CacheMetadata(options.frame_mode, options.map);
+  metadata["labels"] = 1;
+  metadata["select"] = SceneSelectionName(options.selection);
+  return io::MetadataText(metadata);
 }
 
 bool LabelDataset(const DatasetLabelingOptions& options, DatasetLabelingResult* result,

@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <map>
@@ -15,6 +16,35 @@
 extern char** environ;
 
 namespace ssli::tools {
+namespace {
+
+// argv[0] as execvp would find it: itself when it holds a '/', else the first
+// executable file of that name on PATH. False with errno's reason otherwise.
+bool FindProgram(const std::string& name, std::string* path, std::string* reason) {
+  if (name.find('/') != std::string::npos) {
+    *path = name;
+    if (::access(name.c_str(), X_OK) == 0) return true;
+    *reason = std::strerror(errno);
+    return false;
+  }
+  const char* env_path = std::getenv("PATH");
+  const std::string dirs = env_path != nullptr ? env_path : "/usr/local/bin:/usr/bin:/bin";
+  for (size_t begin = 0; begin <= dirs.size();) {
+    size_t end = dirs.find(':', begin);
+    if (end == std::string::npos) end = dirs.size();
+    const std::string dir = end > begin ? dirs.substr(begin, end - begin) : ".";
+    const std::string candidate = dir + "/" + name;
+    if (::access(candidate.c_str(), X_OK) == 0) {
+      *path = candidate;
+      return true;
+    }
+    begin = end + 1;
+  }
+  *reason = std::strerror(ENOENT);
+  return false;
+}
+
+}  // namespace
 
 std::string ShellQuoteCommand(const std::vector<std::string>& argv) {
   std::string out;
@@ -70,7 +100,15 @@ bool RunSubprocess(const std::vector<std::string>& argv, const SubprocessOptions
   for (std::string& s : env_strings) envp.push_back(s.data());
   envp.push_back(nullptr);
 
-  std::vector<std::string> args = argv;
+  // The program is found here so that a missing one is reported as such, not
+  // as setpriv's exit status.
+  std::string program, reason;
+  if (!FindProgram(argv[0], &program, &reason)) {
+    *error = argv[0] + ": cannot start: " + reason + log_note;
+    return false;
+  }
+  std::vector<std::string> args = {"setpriv", "--pdeathsig", "KILL", "--", program};
+  args.insert(args.end(), argv.begin() + 1, argv.end());
   std::vector<char*> c_argv;
   for (std::string& a : args) c_argv.push_back(a.data());
   c_argv.push_back(nullptr);
@@ -90,7 +128,7 @@ bool RunSubprocess(const std::vector<std::string>& argv, const SubprocessOptions
       posix_spawnp(&pid, c_argv[0], &actions, nullptr, c_argv.data(), envp.data());
   posix_spawn_file_actions_destroy(&actions);
   if (spawn_status != 0) {
-    *error = argv[0] + ": cannot start: " + std::strerror(spawn_status) + log_note;
+    *error = argv[0] + ": cannot start setpriv: " + std::strerror(spawn_status) + log_note;
     return false;
   }
   int status = 0;

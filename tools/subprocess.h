@@ -4,6 +4,11 @@
 // log file. The command line is appended to the log first (shell-quoted), so
 // every work directory records exactly how its files were made.
 //
+// The child dies with its parent: it runs under util-linux's
+// `setpriv --pdeathsig KILL` (Debian's essential util-linux), so a caller
+// killed by SIGKILL leaves no simulator running (docs/reliability.md). The
+// signal is tied to the calling thread, which waits for the child.
+//
 //   ssli::tools::SubprocessOptions options;
 //   options.working_dir = work_dir;
 //   options.log_path = work_dir + "/commands.log";
@@ -28,7 +33,7 @@ struct SubprocessOptions {
   std::vector<std::pair<std::string, std::string>> environment;
 };
 
-// Runs argv[0] (searched on PATH) and waits. False with
+// Runs argv[0] (searched on PATH before the start) and waits. False with
 // "<program>: <reason> (log: <log_path>)" if it cannot start, is killed by a
 // signal or exits non-zero.
 bool RunSubprocess(const std::vector<std::string>& argv, const SubprocessOptions& options,

@@ -380,3 +380,14 @@ add_test(NAME cli.eval_report_html
 set_tests_properties(cli.eval_report_html PROPERTIES
   PASS_REGULAR_EXPRESSION "wrote [^\n]*report.html.*report.html in Chromium: OK"
   FIXTURES_REQUIRED "eval_labels;eval_model" TIMEOUT 300)
+
+# The picture and table of the committed held-target curve (scripts/interaction_curve's records).
+add_test(NAME cli.curve_of_committed_records
+         COMMAND sh -c "'$<TARGET_FILE:ssli>' curve \
+             --data='${PROJECT_SOURCE_DIR}/results/interaction_curve_held12_lt2' \
+             --out='${CLI_OUT}/curve.svg' && echo polylines $(grep -o '<polyline' '${CLI_OUT}/curve.svg' | wc -l); \
+             rm -rf '${CLI_OUT}/curve_empty' && mkdir -p '${CLI_OUT}/curve_empty' && \
+             '$<TARGET_FILE:ssli>' curve --data='${CLI_OUT}/curve_empty' >/dev/null 2>&1; \
+             echo empty status $?")
+set_tests_properties(cli.curve_of_committed_records PROPERTIES
+  PASS_REGULAR_EXPRESSION "\\| 128000 \\| 1.104 \\| 1.074 \\|.*polylines 2.*empty status 1")

@@ -39,6 +39,66 @@ double AlongSpeed(const io::Track& track, int step, const io::Scene& scene, cons
   return 0;
 }
 
+// Distance along +x covered after `tau` seconds from speed v at constant
+// acceleration `accel`, standing still once the speed reaches 0.
+double Travelled(double v, double accel, double tau) {
+  if (accel < 0 && v + accel * tau <= 0) return v * v / (-2 * accel);
+  return v * tau + 0.5 * accel * tau * tau;
+}
+
+// One forecast along +x from speed v at acceleration `accel`, free and held:
+// the held one never passes, along +x, an agent inside the lane band ahead
+// of it closer than min_gap_m at that agent's true position at each step.
+struct HeldRun {
+  double free_s = 0, held_s = 0;
+  bool has_leader = false, has_crossing = false;
+};
+
+HeldRun RunHeld(const io::Scene& scene, const Frame& frame, const InteractionSignalOptions& o,
+                int now, int last, double v, double accel) {
+  HeldRun run;
+  double& free_s = run.free_s;
+  double& held_s = run.held_s;
+  for (int s = now + 1; s <= last; ++s) {
+    const double dt = scene.timestamps[s] - scene.timestamps[s - 1];
+    // accel = 0 advances by v * dt exactly (the free-flow forecast's bits).
+    const double advance =
+        accel == 0 ? v * dt
+                   : Travelled(v, accel, scene.timestamps[s] - scene.timestamps[now]) -
+                         Travelled(v, accel, scene.timestamps[s - 1] - scene.timestamps[now]);
+    free_s += advance;
+    double bound = held_s + advance;
+    int binding = -1;
+    for (size_t j = 0; j < scene.tracks.size(); ++j) {
+      if (static_cast<int>(j) == scene.target_index) continue;
+      const io::Track& other = scene.tracks[j];
+      if (!other.valid[s]) continue;
+      const Eigen::Vector2d p = frame.To(other.xy[s]);
+      if (std::abs(p.y()) >= o.lane_half_width_m || p.x() <= held_s) continue;
+      if (AlongSpeed(other, s, scene, frame) < -kOncomingSpeed) continue;
+      if (p.x() - o.min_gap_m < bound) {
+        bound = p.x() - o.min_gap_m;
+        binding = static_cast<int>(j);
+      }
+    }
+    held_s = std::max(held_s, bound);
+    if (binding >= 0) {
+      const io::Track& other = scene.tracks[binding];
+      bool leader = false;
+      if (other.valid[now]) {
+        const Eigen::Vector2d p = frame.To(other.xy[now]);
+        leader = std::abs(p.y()) < o.lane_half_width_m && p.x() > 0 && p.x() <= o.leader_range_m;
+      }
+      if (leader) {
+        run.has_leader = true;
+      } else {
+        run.has_crossing = true;
+      }
+    }
+  }
+  return run;
+}
+
 double Ratio(double a, double b) { return b > 0 ? a / b : 0; }
 
 }  // namespace
@@ -51,6 +111,12 @@ bool InteractionSignalOptions::IsValid(std::string* error) const {
   if (!(departure_m > 0 && near_m > 0 && leader_range_m > 0 && lane_half_width_m > 0 &&
         min_gap_m >= 0)) {
     *error = "distances must be positive (min_gap_m >= 0)";
+    return false;
+  }
+  if (hedge_accelerations.empty() ||
+      !std::all_of(hedge_accelerations.begin(), hedge_accelerations.end(),
+                   [](double a) { return std::isfinite(a); })) {
+    *error = "hedge_accelerations must be one or more finite values";
     return false;
   }
   return true;
@@ -94,45 +160,22 @@ TargetSignal MeasureTargetSignal(const io::Scene& scene, const InteractionSignal
     }
   }
 
-  // Free flow and the oracle, both along +x; the oracle is held behind any
-  // agent inside the lane band ahead of it at each step (true positions).
-  double free_s = 0, held_s = 0;
-  for (int s = now + 1; s <= last; ++s) {
-    const double dt = scene.timestamps[s] - scene.timestamps[s - 1];
-    free_s += v * dt;
-    double bound = held_s + v * dt;
-    int binding = -1;
-    for (size_t j = 0; j < scene.tracks.size(); ++j) {
-      if (static_cast<int>(j) == scene.target_index) continue;
-      const io::Track& other = scene.tracks[j];
-      if (!other.valid[s]) continue;
-      const Eigen::Vector2d p = frame.To(other.xy[s]);
-      if (std::abs(p.y()) >= o.lane_half_width_m || p.x() <= held_s) continue;
-      if (AlongSpeed(other, s, scene, frame) < -kOncomingSpeed) continue;
-      if (p.x() - o.min_gap_m < bound) {
-        bound = p.x() - o.min_gap_m;
-        binding = static_cast<int>(j);
-      }
-    }
-    held_s = std::max(held_s, bound);
-    if (binding >= 0) {
-      const io::Track& other = scene.tracks[binding];
-      bool leader = false;
-      if (other.valid[now]) {
-        const Eigen::Vector2d p = frame.To(other.xy[now]);
-        leader = std::abs(p.y()) < o.lane_half_width_m && p.x() > 0 && p.x() <= o.leader_range_m;
-      }
-      if (leader) {
-        result.has_leader = true;
-      } else {
-        result.has_crossing = true;
-      }
-    }
-  }
+  const HeldRun flow = RunHeld(scene, frame, o, now, last, v, /*accel=*/0.0);
+  result.has_leader = flow.has_leader;
+  result.has_crossing = flow.has_crossing;
+  const double free_s = flow.free_s, held_s = flow.held_s;
   const Eigen::Vector2d truth = frame.To(target.xy[last]);
   result.free_flow_fde = (truth - Eigen::Vector2d(free_s, 0)).norm();
   result.oracle_fde = (truth - Eigen::Vector2d(held_s, 0)).norm();
   result.departs = result.free_flow_fde > o.departure_m;
+  result.hedged_free_flow_fde = result.hedged_oracle_fde = std::numeric_limits<double>::infinity();
+  for (double accel : o.hedge_accelerations) {
+    const HeldRun run = RunHeld(scene, frame, o, now, last, v, accel);
+    result.hedged_free_flow_fde =
+        std::min(result.hedged_free_flow_fde, (truth - Eigen::Vector2d(run.free_s, 0)).norm());
+    result.hedged_oracle_fde =
+        std::min(result.hedged_oracle_fde, (truth - Eigen::Vector2d(run.held_s, 0)).norm());
+  }
   return result;
 }
 
@@ -142,6 +185,10 @@ double InteractionSignalSummary::oracle_gain() const {
 
 double InteractionSignalSummary::applies_oracle_gain() const {
   return applies_free_flow_fde > 0 ? 1 - applies_oracle_fde / applies_free_flow_fde : 0;
+}
+
+double InteractionSignalSummary::hedged_oracle_gain() const {
+  return hedged_free_flow_fde > 0 ? 1 - hedged_oracle_fde / hedged_free_flow_fde : 0;
 }
 
 std::string InteractionSignalSummary::ToJson() const {
@@ -161,6 +208,9 @@ std::string InteractionSignalSummary::ToJson() const {
   j["applies_free_flow_fde"] = applies_free_flow_fde;
   j["applies_oracle_fde"] = applies_oracle_fde;
   j["applies_oracle_gain"] = applies_oracle_gain();
+  j["hedged_free_flow_fde"] = hedged_free_flow_fde;
+  j["hedged_oracle_fde"] = hedged_oracle_fde;
+  j["hedged_oracle_gain"] = hedged_oracle_gain();
   return j.dump(2) + "\n";
 }
 
@@ -179,7 +229,10 @@ std::string InteractionSignalSummary::Table() const {
       << oracle_fde << " m (" << std::setprecision(1) << 100 * oracle_gain() << " % lower)\n"
       << std::setprecision(3) << "  where the oracle acts " << applies_free_flow_fde << " m -> "
       << applies_oracle_fde << " m (" << std::setprecision(1) << 100 * applies_oracle_gain()
-      << " % lower, " << pct(oracle_applies, measured) << " % of targets)\n";
+      << " % lower, " << pct(oracle_applies, measured) << " % of targets)\n"
+      << std::setprecision(3) << "best hedge hypothesis   " << hedged_free_flow_fde << " m, oracle "
+      << hedged_oracle_fde << " m (" << std::setprecision(1) << 100 * hedged_oracle_gain()
+      << " % lower)\n";
   return out.str();
 }
 
@@ -198,6 +251,8 @@ void InteractionSignalAccumulator::Add(const io::Scene& scene) {
   sums_.with_crossing += t.has_crossing;
   sums_.free_flow_fde += t.free_flow_fde;
   sums_.oracle_fde += t.oracle_fde;
+  sums_.hedged_free_flow_fde += t.hedged_free_flow_fde;
+  sums_.hedged_oracle_fde += t.hedged_oracle_fde;
   if (t.has_leader || t.has_crossing) {
     ++sums_.oracle_applies;
     sums_.applies_free_flow_fde += t.free_flow_fde;
@@ -210,6 +265,8 @@ InteractionSignalSummary InteractionSignalAccumulator::Summary() const {
   if (s.measured > 0) {
     s.free_flow_fde /= s.measured;
     s.oracle_fde /= s.measured;
+    s.hedged_free_flow_fde /= s.measured;
+    s.hedged_oracle_fde /= s.measured;
   }
   if (s.oracle_applies > 0) {
     s.applies_free_flow_fde /= s.oracle_applies;

@@ -24,6 +24,14 @@
 // How much the oracle lowers the mean FDE is the part of the target's
 // future that the others' behaviour explains for a simple predictor -- an
 // upper bound of sorts on what A2A can add to it.
+//   hedged      the same two forecasts as six hypotheses, constant
+//               accelerations (hedge_accelerations) along the same line, each
+//               scored by the best of six (min FDE, as minFDE_6 scores
+//               modes): what the others' futures add to a forecaster that
+//               already spreads its modes over braking and not braking.
+//               Where the oracle's gain is large but the hedged gain small,
+//               the others decide *which* mode is right (minFDE_1), not
+//               whether one of six is (minFDE_6).
 //
 //   InteractionSignalAccumulator acc(InteractionSignalOptions{});
 //   for (const Scene& scene : scenes) acc.Add(scene);
@@ -44,6 +52,8 @@ struct InteractionSignalOptions {
   double leader_range_m = 60.0;
   double lane_half_width_m = 2.0;
   double min_gap_m = 6.0;  // bumper-to-bumper plus standstill, centre to centre
+  // m/s^2; speed held at 0 once reached. From hard braking to mild acceleration.
+  std::vector<double> hedge_accelerations = {-4.0, -2.0, -1.0, 0.0, 0.5, 1.5};
 
   bool IsValid(std::string* error) const;
 };
@@ -57,7 +67,9 @@ struct TargetSignal {
   bool departs = false;
   bool near = false;
   bool has_leader = false;
-  bool has_crossing = false;  // a crossing agent holds the target at some step
+  bool has_crossing = false;        // a crossing agent holds the target at some step
+  double hedged_free_flow_fde = 0;  // best of the hedge hypotheses, free
+  double hedged_oracle_fde = 0;     // best of the hedge hypotheses, each held by the oracle
 };
 
 TargetSignal MeasureTargetSignal(const io::Scene& scene, const InteractionSignalOptions& options);
@@ -68,8 +80,10 @@ struct InteractionSignalSummary {
   int with_leader = 0, with_crossing = 0, oracle_applies = 0;  // leader or crossing
   double free_flow_fde = 0, oracle_fde = 0;                    // means over measured
   double applies_free_flow_fde = 0, applies_oracle_fde = 0;    // means where the oracle applies
+  double hedged_free_flow_fde = 0, hedged_oracle_fde = 0;      // means over measured
   double oracle_gain() const;          // 1 - oracle / free flow, all measured
   double applies_oracle_gain() const;  // the same where it applies
+  double hedged_oracle_gain() const;   // 1 - hedged oracle / hedged free flow
 
   std::string ToJson() const;
   std::string Table() const;

@@ -78,6 +78,30 @@ TEST(InteractionSignalTest, AStoppedLeaderHoldsTheOracle) {
 // t = 0.7 ... 1.4. The free-flowing oracle is at 6 m at t = 0.6 and may not
 // pass 12 - 6 = 6 m while the agent is inside; it resumes at 10 m/s after
 // t = 1.4 and ends at 6 + 10 * (3.0 - 1.4) = 22 m, 8 m short of the truth.
+// The same scene as six hedged hypotheses (a = -4, -2, -1, 0, 0.5, 1.5 m/s^2
+// from 10 m/s over 3 s: 12.5 (stopped at 2.5 s), 21, 25.5, 30, 32.25, 36.75 m)
+// against the truth 16 m: the best free one is a = -4 (FDE 3.5). Held at
+// 20 - 6 = 14 m, every hypothesis that gets there ends at 14 (FDE 2); a = -4
+// never does. So the others' futures lower the best of six by 1 - 2 / 3.5.
+TEST(InteractionSignalTest, HedgedHypothesesScoreTheBestOfSix) {
+  const TargetSignal s = MeasureTargetSignal(HeldByStoppedLeader(), InteractionSignalOptions{});
+  ASSERT_TRUE(s.valid);
+  EXPECT_NEAR(s.hedged_free_flow_fde, 3.5, 1e-9);
+  EXPECT_NEAR(s.hedged_oracle_fde, 2.0, 1e-9);
+  InteractionSignalAccumulator acc(InteractionSignalOptions{});
+  acc.Add(HeldByStoppedLeader());
+  acc.Add(SceneWithTarget([](double t) { return 10 * t; }));  // cruising: both 0
+  const InteractionSignalSummary summary = acc.Summary();
+  EXPECT_NEAR(summary.hedged_free_flow_fde, 1.75, 1e-9);
+  EXPECT_NEAR(summary.hedged_oracle_fde, 1.0, 1e-9);
+  EXPECT_NEAR(summary.hedged_oracle_gain(), 1 - 2.0 / 3.5, 1e-9);
+  InteractionSignalOptions no_hedge;
+  no_hedge.hedge_accelerations.clear();
+  std::string error;
+  EXPECT_FALSE(no_hedge.IsValid(&error));
+  EXPECT_EQ(error, "hedge_accelerations must be one or more finite values");
+}
+
 TEST(InteractionSignalTest, ACrossingAgentHoldsTheOracleWhileInTheBand) {
   io::Scene scene = SceneWithTarget([](double t) { return 10 * t; });
   scene.tracks.push_back(MakeTrack("cross", io::ObjectType::kOthers,

@@ -1,6 +1,7 @@
 #include "nets/ops_fused.h"
 
 #include <cstring>
+#include <type_traits>
 
 #include "nets/graph_conv_compute.h"
 #include "nets/kernels/kernels.h"
@@ -15,6 +16,28 @@ namespace {
 constexpr int kColumnsSlot = 0;
 constexpr int kColumnGradientSlot = 1;
 constexpr int kSumGradientSlot = 3;
+
+// The Conv1d columns of conv term `t` (rows x x_cols*kernel, Im2Col1d) in
+// scratch, for a product that rounds them when `rounds`: then written
+// straight in bfloat16 (kernels.h's producers), else in T.
+template <typename T>
+ProductOperand<T> ColumnsOperand(Tape<T>* tape, const SumTerm<T>& t, int64_t rows, bool rounds) {
+  const int64_t sequences = t.x_rows / t.steps;
+  const int64_t width = static_cast<int64_t>(t.x_cols) * t.kernel;
+  if constexpr (std::is_same_v<T, float>) {
+    if (rounds) {
+      uint16_t* columns = RoundedCopyAfter(
+          tape->template Scratch<T>(kColumnsSlot, RoundedCopySize<T>(rows * width)), 0);
+      kernels::Im2Col1dToBfloat16(sequences, t.steps, t.x_cols, t.kernel, t.stride, t.padding,
+                                  t.out_steps, t.x->value, columns);
+      return ProductOperand<T>::Bfloat16Only(columns, rows, width);
+    }
+  }
+  T* columns = tape->template Scratch<T>(kColumnsSlot, rows * width);
+  kernels::Im2Col1d(sequences, t.steps, t.x_cols, t.kernel, t.stride, t.padding, t.out_steps,
+                    t.x->value, columns);
+  return ProductOperand<T>(columns, rows, width, width);
+}
 
 // out (rows x cols) (+)= the term's value.
 template <typename T>
@@ -34,18 +57,17 @@ void ForwardTerm(Tape<T>* tape, const SumTerm<T>& t, int64_t rows, int64_t cols,
                                  out, accumulate);
       break;
     case Kind::kConv: {
-      const int64_t sequences = t.x_rows / t.steps;
-      const int64_t out_steps = t.out_steps;
       const int64_t width = static_cast<int64_t>(t.x_cols) * t.kernel;
-      const T* columns = t.x->value;
-      if (t.kernel != 1 || t.stride != 1) {
-        T* buffer = tape->template Scratch<T>(kColumnsSlot, rows * width);
-        kernels::Im2Col1d(sequences, t.steps, t.x_cols, t.kernel, t.stride, t.padding, out_steps,
-                          t.x->value, buffer);
-        columns = buffer;
+      const ProductOperand<T> weight(t.weight->value, cols, width, width);
+      if (t.kernel == 1 && t.stride == 1) {
+        GemmShared(false, true, rows, cols, width, T(1),
+                   ProductOperand<T>(t.x->value, rows, width, width), weight, T(accumulate), out,
+                   cols);
+      } else {
+        GemmShared(false, true, rows, cols, width, T(1),
+                   ColumnsOperand(tape, t, rows, ProductRoundsToBfloat16<T>(width)), weight,
+                   T(accumulate), out, cols);
       }
-      kernels::Gemm(false, true, rows, cols, width, T(1), columns, width, t.weight->value, width,
-                    T(accumulate), out, cols);
       break;
     }
   }
@@ -92,15 +114,10 @@ void BackwardTerm(Tape<T>* tape, const SumTerm<T>& t, int64_t rows, int64_t cols
       const bool direct = t.kernel == 1 && t.stride == 1;
       T* dw = tape->AdjointForAccumulate(t.weight);
       if (dw) {
-        const T* columns = t.x->value;
-        if (!direct) {
-          T* buffer = tape->template Scratch<T>(kColumnsSlot, rows * width);
-          kernels::Im2Col1d(sequences, t.steps, t.x_cols, t.kernel, t.stride, t.padding, out_steps,
-                            t.x->value, buffer);
-          columns = buffer;
-        }
         GemmShared(true, false, cols, width, rows, T(1), dz,
-                   ProductOperand<T>(columns, rows, width, width), T(1), dw, width);
+                   direct ? ProductOperand<T>(t.x->value, rows, width, width)
+                          : ColumnsOperand(tape, t, rows, ProductRoundsToBfloat16<T>(rows)),
+                   T(1), dw, width);
       }
       if (T* dx = tape->AdjointForWrite(t.x, &acc)) {
         const ProductOperand<T> weight(t.weight->value, cols, width, width);
@@ -316,9 +333,11 @@ Var<T> NormalizedSum(const SumTerms<T>& terms, const Var<T>& gamma, const Var<T>
   T* inv_std = y.requires_grad() ? tape->template NewArray<T>(blocks)
                                  : tape->template Scratch<T>(kColumnGradientSlot, blocks);
   for (int i = 0; i < terms.size(); ++i) ForwardTerm(tape, terms[i], rows, cols, sum, i > 0);
+  // xhat is stored (in place) only for a backward step.
   kernels::GroupNormForward(shape, sum, gamma.value(), beta.value(),
                             residual.valid() ? residual.value() : nullptr, options.relu,
-                            static_cast<T>(options.eps), sum, inv_std, y.mutable_value());
+                            static_cast<T>(options.eps), y.requires_grad() ? sum : nullptr, inv_std,
+                            y.mutable_value());
   if (y.requires_grad()) {
     std::array<SumTerm<T>, kMaxSumTerms> copy;
     for (int i = 0; i < terms.size(); ++i) copy[i] = terms[i];
@@ -341,8 +360,7 @@ Var<T> LinearRelu(const Var<T>& x, const Var<T>& weight, const Var<T>& bias) {
                              x.requires_grad() || weight.requires_grad() || bias.requires_grad());
   kernels::Gemm(false, true, x.rows(), out, x.cols(), T(1), x.value(), x.cols(), weight.value(),
                 x.cols(), T(0), y.mutable_value(), out);
-  kernels::AddRowVector(x.rows(), out, y.value(), bias.value(), y.mutable_value());
-  kernels::Relu(y.size(), y.value(), y.mutable_value());
+  kernels::AddRowVectorRelu(x.rows(), out, y.value(), bias.value(), y.mutable_value());
   if (y.requires_grad()) {
     tape->template Record<LinearReluStep<T>>(y, x.record(), weight.record(), bias.record(),
                                              x.rows(), x.cols(), out);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstring>
+#include <type_traits>
 
 #include "nets/graph_conv_compute.h"
 #include "nets/kernels/kernels.h"
@@ -81,6 +82,33 @@ void GatherRelations(const T* x, int64_t x_rows, int64_t cols, const GraphRelati
     const int32_t* index = reversed ? ri.targets : ri.sources;
     kernels::SegmentSumRows(rows, cols, x, cols, offsets + r0, index, out + (j + 1) * cols, width,
                             false);
+  }
+}
+
+// GatherRelations written straight in bfloat16 (the same float sums,
+// rounded: kernels.h's producers) into `out` (rows x (n+1)*cols, dense),
+// for a chunk that only products that round read (product_operand.h).
+template <typename T>
+void GatherRelationsToBfloat16(const T* x, int64_t x_rows, int64_t cols, const GraphRelations& rel,
+                               const RelationSplit& split, bool reversed, int64_t r0, int64_t rows,
+                               uint16_t* out) {
+  if constexpr (std::is_same_v<T, float>) {
+    const int64_t width = (split.num_dense + 1) * cols;
+    const int64_t self_rows = std::clamp<int64_t>(x_rows - r0, 0, rows);
+    if (self_rows > 0)
+      kernels::RoundRowsToBfloat16(self_rows, cols, x + r0 * cols, cols, out, width);
+    for (int64_t r = self_rows; r < rows; ++r) {
+      std::memset(out + r * width, 0, sizeof(uint16_t) * cols);  // +0.0f in bfloat16
+    }
+    for (int j = 0; j < split.num_dense; ++j) {
+      const RelationIndex& ri = rel.relations[split.dense[j]];
+      const int32_t* offsets = reversed ? ri.source_offsets : ri.target_offsets;
+      const int32_t* index = reversed ? ri.targets : ri.sources;
+      kernels::SegmentSumRowsToBfloat16(rows, cols, x, cols, offsets + r0, index,
+                                        out + (j + 1) * cols, width);
+    }
+  } else {
+    LOG(FATAL) << "double operands are never rounded";
   }
 }
 
@@ -181,16 +209,28 @@ void GraphConvForward(Tape<T>* tape, const T* x, int64_t in, const T* w, int64_t
     dense_w = slot0;
     ldw = width;
   }
-  // Slot 2: the chunk, then (bf16) the rounded weights, rounded once for all
-  // chunks (product_operand.h).
+  // Slot 2: the chunk, then (bf16) the weights rounded once for all chunks
+  // and the chunk gathered straight in bfloat16 (product_operand.h), when
+  // the product rounds; the float chunk is then left unused.
   const int64_t chunk_size = std::min(m, kChunkRows) * width;
-  T* chunk = tape->template Scratch<T>(2, chunk_size + RoundedCopySize<T>(out * width));
+  const int64_t rounded_weight = RoundedCopySize<T>(out * width);
+  const bool rounds = ProductRoundsToBfloat16<T>(width);
+  T* chunk = tape->template Scratch<T>(
+      2, chunk_size + rounded_weight + (rounds ? RoundedCopySize<T>(chunk_size) : 0));
   const ProductOperand<T> weight(dense_w, out, width, ldw, RoundedCopyAfter(chunk, chunk_size));
+  uint16_t* chunk16 = RoundedCopyAfter(chunk, chunk_size + rounded_weight);
   for (int64_t r0 = 0; r0 < m; r0 += kChunkRows) {
     const int64_t rows = std::min(kChunkRows, m - r0);
-    GatherRelations(x, m, in, relations, split, /*reversed=*/false, r0, rows, chunk);
-    GemmShared(false, true, rows, out, width, T(1), ProductOperand<T>(chunk, rows, width, width),
-               weight, T(accumulate), y + r0 * out, out);
+    if (rounds) {
+      GatherRelationsToBfloat16(x, m, in, relations, split, /*reversed=*/false, r0, rows, chunk16);
+      GemmShared(false, true, rows, out, width, T(1),
+                 ProductOperand<T>::Bfloat16Only(chunk16, rows, width), weight, T(accumulate),
+                 y + r0 * out, out);
+    } else {
+      GatherRelations(x, m, in, relations, split, /*reversed=*/false, r0, rows, chunk);
+      GemmShared(false, true, rows, out, width, T(1), ProductOperand<T>(chunk, rows, width, width),
+                 weight, T(accumulate), y + r0 * out, out);
+    }
   }
   // y[u] += (sum_{v in E_r(u)} x[v]) W_{r+1}^T on the u with edges only.
   T* gathered = slot0 + packed;
@@ -256,9 +296,19 @@ void GraphConvBackward(Tape<T>* tape, const T* dy, const T* x, int64_t in, const
                                          RoundedCopyAfter(chunk, chunk_size + rounded_chunk));
   for (int64_t r0 = 0; r0 < m; r0 += kChunkRows) {
     const int64_t rows = std::min(kChunkRows, m - r0);
-    GatherRelations(dy, m_out, out, relations, split, /*reversed=*/true, r0, rows, chunk);
-    const ProductOperand<T> gathered(chunk, rows, width, width,
-                                     RoundedCopyAfter(chunk, chunk_size));
+    // When both products round, the chunk is gathered straight in bfloat16.
+    const bool rounds = (!dx || ProductRoundsToBfloat16<T>(width)) &&
+                        (!dstacked || ProductRoundsToBfloat16<T>(rows));
+    uint16_t* chunk16 = RoundedCopyAfter(chunk, chunk_size);
+    if (rounds) {
+      GatherRelationsToBfloat16(dy, m_out, out, relations, split, /*reversed=*/true, r0, rows,
+                                chunk16);
+    } else {
+      GatherRelations(dy, m_out, out, relations, split, /*reversed=*/true, r0, rows, chunk);
+    }
+    const ProductOperand<T> gathered = rounds
+                                           ? ProductOperand<T>::Bfloat16Only(chunk16, rows, width)
+                                           : ProductOperand<T>(chunk, rows, width, width, chunk16);
     if (dx) {
       GemmShared(false, false, rows, in, width, T(1), gathered, stacked_weight, T(accumulate_dx),
                  dx + r0 * in, in);

@@ -68,9 +68,9 @@ Var<T> GroupNorm(const Var<T>& x, const Var<T>& gamma, const Var<T>& beta,
   shape.rows_per_sample = options.rows_per_sample;
   shape.groups = options.groups;
   const int64_t blocks = shape.rows / shape.rows_per_sample * shape.groups;
-  // The statistics outlive the call only when a backward step needs them.
-  T* xhat = y.requires_grad() ? tape->template NewArray<T>(y.size())
-                              : tape->template Scratch<T>(0, y.size());
+  // The statistics outlive the call only when a backward step needs them;
+  // xhat is stored only then.
+  T* xhat = y.requires_grad() ? tape->template NewArray<T>(y.size()) : nullptr;
   T* inv_std =
       y.requires_grad() ? tape->template NewArray<T>(blocks) : tape->template Scratch<T>(1, blocks);
   kernels::GroupNormForward(shape, x.value(), gamma.value(), beta.value(),

@@ -9,6 +9,15 @@
 namespace ssli::nets {
 
 template <>
+bool ProductRoundsToBfloat16<float>(int64_t k) {
+  return kernels::GemmRoundsToBfloat16(k);
+}
+template <>
+bool ProductRoundsToBfloat16<double>(int64_t) {
+  return false;
+}
+
+template <>
 int64_t RoundedCopySize<float>(int64_t count) {
   return kernels::CurrentGemmPrecision() == kernels::GemmPrecision::kBfloat16 ? (count + 1) / 2 : 0;
 }
@@ -22,6 +31,13 @@ const uint16_t* ProductOperand<T>::Rounded() const {
   if (storage_ == nullptr) return nullptr;
   if (!rounded_) {
     if constexpr (std::is_same_v<T, float>) {
+      // A dense matrix inside a held array (FixedBfloat16Weights) is
+      // already rounded.
+      if (ld_ == cols_) {
+        if (const uint16_t* held = kernels::HeldBfloat16Copy(values_, rows_, cols_, ld_)) {
+          return held;
+        }
+      }
       kernels::RoundToBfloat16(rows_, cols_, values_, ld_, storage_);
     } else {
       LOG(FATAL) << "double operands are never rounded";
@@ -47,8 +63,21 @@ void GemmShared(bool trans_a, bool trans_b, int64_t m, int64_t n, int64_t k, T a
       return;
     }
   }
+  if (m == 0 || n == 0) return;  // as kernels::Gemm
+  CHECK(a.values() != nullptr && b.values() != nullptr)
+      << "GemmShared: a bfloat16-only operand in a product that does not round (k=" << k << ")";
   kernels::Gemm(trans_a, trans_b, m, n, k, alpha, a.values(), a.ld(), b.values(), b.ld(), beta, c,
                 ldc);
+}
+
+FixedBfloat16Weights::FixedBfloat16Weights(const float* values, int64_t count)
+    : values_(values),
+      count_(count),
+      held_(kernels::CurrentGemmPrecision() == kernels::GemmPrecision::kBfloat16) {
+  if (held_) kernels::HoldBfloat16Copy(values_, count_);
+}
+FixedBfloat16Weights::~FixedBfloat16Weights() {
+  if (held_) kernels::ReleaseBfloat16Copy(values_, count_);
 }
 
 template class ProductOperand<float>;

@@ -23,6 +23,11 @@
 
 namespace ssli::nets {
 
+// True when kernels::Gemm with inner dimension k rounds T operands to
+// bfloat16 (float under bf16 precision, k > 4; never for double).
+template <typename T>
+bool ProductRoundsToBfloat16(int64_t k);
+
 // T values that hold a bfloat16 copy of `count` values when float products
 // round (bf16 precision); 0 otherwise (f32, and double, never rounded).
 template <typename T>
@@ -47,6 +52,15 @@ class ProductOperand {
   ProductOperand(const T* values, int64_t rows, int64_t cols, int64_t ld, uint16_t* storage)
       : values_(values), rows_(rows), cols_(cols), ld_(ld), storage_(storage) {}
 
+  // Given only in bfloat16 (`rounded`: rows x cols, dense), written by a
+  // producer that rounds as it computes (kernels.h): for products that
+  // round (ProductRoundsToBfloat16 of their k; GemmShared checks).
+  static ProductOperand Bfloat16Only(const uint16_t* rounded, int64_t rows, int64_t cols) {
+    ProductOperand operand(nullptr, rows, cols, cols, const_cast<uint16_t*>(rounded));
+    operand.rounded_ = true;
+    return operand;
+  }
+
   const T* values() const { return values_; }
   int64_t rows() const { return rows_; }
   int64_t cols() const { return cols_; }
@@ -68,5 +82,23 @@ class ProductOperand {
 template <typename T>
 void GemmShared(bool trans_a, bool trans_b, int64_t m, int64_t n, int64_t k, T alpha,
                 const ProductOperand<T>& a, const ProductOperand<T>& b, T beta, T* c, int64_t ldc);
+
+// Under bf16 precision, `count` float values (a trained model's weights,
+// nets/parameters.h) rounded to bfloat16 once, for every product that reads
+// them while this object lives, instead of in every forward pass
+// (kernels::HoldBfloat16Copy); under f32 it does nothing. The values must
+// not change while it lives.
+class FixedBfloat16Weights {
+ public:
+  FixedBfloat16Weights(const float* values, int64_t count);
+  ~FixedBfloat16Weights();
+  FixedBfloat16Weights(const FixedBfloat16Weights&) = delete;
+  FixedBfloat16Weights& operator=(const FixedBfloat16Weights&) = delete;
+
+ private:
+  const float* values_;
+  int64_t count_;
+  bool held_;
+};
 
 }  // namespace ssli::nets

@@ -20,6 +20,7 @@
 #include "nets/isa.h"
 #include "nets/kernels/kernels.h"
 #include "nets/net_config.h"
+#include "nets/product_operand.h"
 #include "solver/predict.h"
 
 namespace ssli::study {
@@ -182,6 +183,10 @@ bool EvaluateModelOnCache(const EvalModelOptions& options, metrics::EvalSummary*
       }
     }
   };
+  // Under bf16 the trained weights are rounded once for the whole
+  // evaluation, not in every forward pass (docs/kernels.md).
+  const nets::FixedBfloat16Weights rounded_weights(trained.parameters->values(),
+                                                   trained.parameters->size());
   // The GEMM counter is process-wide: the difference is this evaluation's.
   const int64_t flops_before = nets::kernels::GemmFlops();
   std::vector<std::thread> pool;

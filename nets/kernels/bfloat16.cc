@@ -1,35 +1,72 @@
 // RoundToBfloat16 of isa_kernels.h: the operand rounding of bf16 products
-// (gemm.cc), one copy per instruction set. Plain integer code that the
-// compiler vectorises (the rounding is memory-bound, so AVX512_BF16's
-// conversion instruction would not change its speed).
+// (gemm.cc), and the producers that write a product's bfloat16 operand
+// directly (kernels.h; Im2Col1dToBfloat16 is in sequence.cc), one copy per
+// instruction set. Plain integer code that the compiler vectorises (the
+// rounding is memory-bound, so AVX512_BF16's conversion instruction would
+// not change its speed).
 #include <cstdint>
 #include <cstring>
+#include <vector>
 
+#include "nets/kernels/bfloat16_bits.h"
 #include "nets/kernels/isa_kernels.h"
 #include "nets/kernels/partial_sums.h"
 
 namespace ssli::nets::kernels::SSLI_KERNEL_ISA {
 namespace {
 
-// The upper 16 bits of x rounded to nearest, ties to even; a NaN keeps a
-// set mantissa bit (quiet), so it never rounds to infinity.
-inline uint16_t Bfloat16Bits(float x) {
-  uint32_t u;
-  std::memcpy(&u, &x, sizeof(u));
-  const bool nan = (u & 0x7fffffffu) > 0x7f800000u;
-  const uint32_t rounded = (u + 0x7fffu + ((u >> 16) & 1u)) >> 16;
-  return static_cast<uint16_t>(nan ? (u >> 16) | 0x40u : rounded);
+using internal::Bfloat16Bits;
+
+inline void RoundRow(int64_t cols, const float* s, uint16_t* d) {
+#pragma omp simd
+  for (int64_t c = 0; c < cols; ++c) d[c] = Bfloat16Bits(s[c]);
 }
 
 }  // namespace
 
 void RoundToBfloat16(int64_t rows, int64_t cols, const float* src, int64_t ld, uint16_t* dst) {
+  RoundRowsToBfloat16(rows, cols, src, ld, dst, cols);
+}
+
+void RoundRowsToBfloat16(int64_t rows, int64_t cols, const float* src, int64_t lds, uint16_t* dst,
+                         int64_t ldd) {
 #pragma omp parallel for schedule(static) if (internal::Parallel(rows * cols))
-  for (int64_t r = 0; r < rows; ++r) {
-    const float* s = src + r * ld;
-    uint16_t* d = dst + r * cols;
+  for (int64_t r = 0; r < rows; ++r) RoundRow(cols, src + r * lds, dst + r * ldd);
+}
+
+// The float sums of SegmentSumRows (elementwise.cc: the first term copied,
+// the others added in edge order), each row rounded once complete.
+void SegmentSumRowsToBfloat16(int64_t rows, int64_t cols, const float* src, int64_t lds,
+                              const int32_t* offsets, const int32_t* index, uint16_t* dst,
+                              int64_t ldd) {
+  const int64_t work = (static_cast<int64_t>(offsets[rows]) + rows) * cols;
+#pragma omp parallel if (internal::Parallel(work))
+  {
+    thread_local std::vector<float> sum;
+    if (sum.size() < static_cast<size_t>(cols)) sum.resize(cols);
+    float* d = sum.data();
+#pragma omp for schedule(static)
+    for (int64_t r = 0; r < rows; ++r) {
+      uint16_t* out = dst + r * ldd;
+      int32_t e = offsets[r];
+      const int32_t end = offsets[r + 1];
+      if (e == end) {
+        std::memset(out, 0, sizeof(uint16_t) * cols);  // +0.0f rounds to 0x0000
+        continue;
+      }
+      const float* first = src + static_cast<int64_t>(index[e]) * lds;
+      if (end - e == 1) {
+        RoundRow(cols, first, out);
+        continue;
+      }
+      std::memcpy(d, first, sizeof(float) * cols);
+      for (++e; e < end; ++e) {
+        const float* s = src + static_cast<int64_t>(index[e]) * lds;
 #pragma omp simd
-    for (int64_t c = 0; c < cols; ++c) d[c] = Bfloat16Bits(s[c]);
+        for (int64_t c = 0; c < cols; ++c) d[c] += s[c];
+      }
+      RoundRow(cols, d, out);
+    }
   }
 }
 

@@ -45,14 +45,18 @@ void AddImpl(int64_t n, const T* a, const T* b, T* y) {
   for (int64_t i = 0; i < n; ++i) y[i] = a[i] + b[i];
 }
 
-template <typename T>
+// y = x + b broadcast over rows, then max(., 0) when kRelu.
+template <bool kRelu, typename T>
 void AddRowVectorImpl(int64_t rows, int64_t cols, const T* x, const T* b, T* y) {
 #pragma omp parallel for schedule(static) if (Parallel(rows * cols))
   for (int64_t r = 0; r < rows; ++r) {
     const T* xr = x + r * cols;
     T* yr = y + r * cols;
 #pragma omp simd
-    for (int64_t c = 0; c < cols; ++c) yr[c] = xr[c] + b[c];
+    for (int64_t c = 0; c < cols; ++c) {
+      const T v = xr[c] + b[c];
+      yr[c] = kRelu && v <= T(0) ? T(0) : v;  // as ReluImpl: NaN stays NaN
+    }
   }
 }
 
@@ -141,7 +145,10 @@ void SegmentSumRowsImpl(int64_t rows, int64_t cols, const T* src, int64_t lds,
   }                                                                                               \
   void Add(int64_t n, const T* a, const T* b, T* y) { AddImpl(n, a, b, y); }                      \
   void AddRowVector(int64_t rows, int64_t cols, const T* x, const T* b, T* y) {                   \
-    AddRowVectorImpl(rows, cols, x, b, y);                                                        \
+    AddRowVectorImpl<false>(rows, cols, x, b, y);                                                 \
+  }                                                                                               \
+  void AddRowVectorRelu(int64_t rows, int64_t cols, const T* x, const T* b, T* y) {               \
+    AddRowVectorImpl<true>(rows, cols, x, b, y);                                                  \
   }                                                                                               \
   void ColumnSums(int64_t rows, int64_t cols, const T* x, int64_t ldx, T* out, bool accumulate) { \
     ColumnSumsImpl(rows, cols, x, ldx, out, accumulate);                                          \

@@ -23,7 +23,10 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <list>
 #include <map>
+#include <mutex>
+#include <shared_mutex>
 #include <tuple>
 #include <type_traits>
 #include <vector>
@@ -151,8 +154,39 @@ dnnl::matmul MakeBfloat16Matmul(bool trans_a, bool trans_b, float alpha, float b
   return dnnl::matmul(dnnl::matmul::primitive_desc(desc, attr, CpuEngine()));
 }
 
+// The arrays of HoldBfloat16Copy, each held by `holders` callers (two
+// evaluations of one model may run side by side). A product finds its
+// operand under the shared lock; its holder keeps the copy alive until
+// after its products.
+struct HeldCopy {
+  const float* begin;
+  int64_t count;
+  int holders;
+  std::vector<uint16_t> bits;
+};
+std::shared_mutex held_mutex;
+std::list<HeldCopy> held_copies;  // guarded by held_mutex; a list keeps bits in place
+
+// HeldBfloat16Copy of kernels.h.
+const uint16_t* FindHeldCopy(const float* values, int64_t rows, int64_t cols, int64_t ld) {
+  std::shared_lock<std::shared_mutex> lock(held_mutex);
+  if (held_copies.empty()) return nullptr;
+  const auto address = reinterpret_cast<uintptr_t>(values);
+  for (const HeldCopy& held : held_copies) {
+    const auto begin = reinterpret_cast<uintptr_t>(held.begin);
+    const auto end = reinterpret_cast<uintptr_t>(held.begin + held.count);
+    if (address < begin || address >= end) continue;
+    const int64_t offset = values - held.begin;
+    // The last element read must lie inside the same array.
+    if (rows > 0 && cols > 0 && offset + (rows - 1) * ld + cols > held.count) return nullptr;
+    return held.bits.data() + offset;
+  }
+  return nullptr;
+}
+
 // C = alpha op(A) op(B) + beta C on bfloat16 operands: each is used as
-// given rounded, or rounded here into a dense buffer of the stored layout.
+// given rounded (dense), from a held copy (with its float matrix's leading
+// dimension), or rounded here into a dense buffer of the stored layout.
 void Bfloat16Gemm(bool trans_a, bool trans_b, int64_t m, int64_t n, int64_t k, float alpha,
                   const Bfloat16Operand& a, const Bfloat16Operand& b, float beta, float* c,
                   int64_t ldc) {
@@ -173,12 +207,16 @@ void Bfloat16Gemm(bool trans_a, bool trans_b, int64_t m, int64_t n, int64_t k, f
     // The buffers only grow: resize() to a larger size would zero the
     // new part on every call (once ~3 % of a bf16 step in memset).
     const uint16_t* a_bits = a.rounded;
+    int64_t lda = a_cols;
+    if (a_bits == nullptr && (a_bits = FindHeldCopy(a.values, a_rows, a_cols, a.ld))) lda = a.ld;
     if (a_bits == nullptr) {
       if (a16.size() < static_cast<size_t>(a_rows * a_cols)) a16.resize(a_rows * a_cols);
       RoundToBfloat16(a_rows, a_cols, a.values, a.ld, a16.data());
       a_bits = a16.data();
     }
     const uint16_t* b_bits = b.rounded;
+    int64_t ldb = b_cols;
+    if (b_bits == nullptr && (b_bits = FindHeldCopy(b.values, b_rows, b_cols, b.ld))) ldb = b.ld;
     if (b_bits == nullptr) {
       if (b16.size() < static_cast<size_t>(b_rows * b_cols)) b16.resize(b_rows * b_cols);
       RoundToBfloat16(b_rows, b_cols, b.values, b.ld, b16.data());
@@ -186,8 +224,8 @@ void Bfloat16Gemm(bool trans_a, bool trans_b, int64_t m, int64_t n, int64_t k, f
     }
     using dt = dnnl::memory::data_type;
     using dims = dnnl::memory::dims;
-    const dnnl::memory::desc a_md({m, k}, dt::bf16, trans_a ? dims{1, m} : dims{k, 1});
-    const dnnl::memory::desc b_md({k, n}, dt::bf16, trans_b ? dims{1, k} : dims{n, 1});
+    const dnnl::memory::desc a_md({m, k}, dt::bf16, trans_a ? dims{1, lda} : dims{lda, 1});
+    const dnnl::memory::desc b_md({k, n}, dt::bf16, trans_b ? dims{1, ldb} : dims{ldb, 1});
     const dnnl::memory::desc c_md({m, n}, dt::f32, dims{ldc, 1});
     // oneDNN only reads the source operands.
     dnnl::memory am(a_md, CpuEngine(), const_cast<uint16_t*>(a_bits)),
@@ -253,6 +291,31 @@ void ResetGemmFlops() {
 void RoundToBfloat16(int64_t rows, int64_t cols, const float* src, int64_t ld, uint16_t* dst) {
   const ThreadTimeScope timer(&rounding_thread_ns);
   internal::RoundToBfloat16(rows, cols, src, ld, dst);
+}
+
+void HoldBfloat16Copy(const float* values, int64_t count) {
+  std::unique_lock<std::shared_mutex> lock(held_mutex);
+  for (HeldCopy& held : held_copies) {
+    if (held.begin == values && held.count == count) {
+      ++held.holders;  // the values are fixed: the copy stands
+      return;
+    }
+  }
+  HeldCopy& held = held_copies.emplace_back(HeldCopy{values, count, 1, {}});
+  held.bits.resize(count);
+  RoundToBfloat16(1, count, values, count, held.bits.data());
+}
+void ReleaseBfloat16Copy(const float* values, int64_t count) {
+  std::unique_lock<std::shared_mutex> lock(held_mutex);
+  for (auto it = held_copies.begin(); it != held_copies.end(); ++it) {
+    if (it->begin == values && it->count == count) {
+      if (--it->holders == 0) held_copies.erase(it);
+      return;
+    }
+  }
+}
+const uint16_t* HeldBfloat16Copy(const float* values, int64_t rows, int64_t cols, int64_t ld) {
+  return FindHeldCopy(values, rows, cols, ld);
 }
 
 void SetGemmPrecision(GemmPrecision precision) { gemm_precision.store(precision); }

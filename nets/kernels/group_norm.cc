@@ -34,6 +34,21 @@ Blocks BlocksOf(const GroupNormShape& s) {
   return blocks;
 }
 
+// One row of a block: xhat (stored when kStoreXhat) and y.
+template <bool kStoreXhat, typename T>
+inline void NormalizeRow(int64_t cols, const T* x, T mean, T inv, const T* g, const T* bt,
+                         const T* res, bool relu, T* xhat, T* y) {
+#pragma omp simd
+  for (int64_t c = 0; c < cols; ++c) {
+    const T h = (x[c] - mean) * inv;
+    if constexpr (kStoreXhat) xhat[c] = h;
+    T v = g[c] * h + bt[c];
+    if (res) v += res[c];
+    if (relu) v = v <= T(0) ? T(0) : v;  // NaN stays NaN (as Relu)
+    y[c] = v;
+  }
+}
+
 template <typename T>
 void ForwardImpl(const GroupNormShape& s, const T* x, const T* gamma, const T* beta,
                  const T* residual, bool relu, T eps, T* xhat, T* inv_std, T* y) {
@@ -60,17 +75,13 @@ void ForwardImpl(const GroupNormShape& s, const T* x, const T* gamma, const T* b
     inv_std[b] = inv;
     for (int64_t r = 0; r < blocks.block_rows; ++r) {
       const int64_t o = base + r * s.cols;
-      const T* g = gamma + c0;
-      const T* bt = beta + c0;
       const T* res = residual ? residual + o : nullptr;
-#pragma omp simd
-      for (int64_t c = 0; c < blocks.block_cols; ++c) {
-        const T h = (x[o + c] - mean) * inv;
-        xhat[o + c] = h;
-        T v = g[c] * h + bt[c];
-        if (res) v += res[c];
-        if (relu) v = v <= T(0) ? T(0) : v;  // NaN stays NaN (as Relu)
-        y[o + c] = v;
+      if (xhat) {
+        NormalizeRow<true>(blocks.block_cols, x + o, mean, inv, gamma + c0, beta + c0, res, relu,
+                           xhat + o, y + o);
+      } else {
+        NormalizeRow<false>(blocks.block_cols, x + o, mean, inv, gamma + c0, beta + c0, res, relu,
+                            static_cast<T*>(nullptr), y + o);
       }
     }
   }

@@ -135,6 +135,20 @@ void RoundToBfloat16(int64_t rows, int64_t cols, const float* src, int64_t ld, u
 
 }  // namespace internal
 
+void RoundRowsToBfloat16(int64_t rows, int64_t cols, const float* src, int64_t lds, uint16_t* dst,
+                         int64_t ldd) {
+  SSLI_ISA_CALL(RoundRowsToBfloat16, rows, cols, src, lds, dst, ldd);
+}
+void SegmentSumRowsToBfloat16(int64_t rows, int64_t cols, const float* src, int64_t lds,
+                              const int32_t* offsets, const int32_t* index, uint16_t* dst,
+                              int64_t ldd) {
+  SSLI_ISA_CALL(SegmentSumRowsToBfloat16, rows, cols, src, lds, offsets, index, dst, ldd);
+}
+void Im2Col1dToBfloat16(int64_t n, int64_t steps, int64_t c, int64_t kernel, int64_t stride,
+                        int64_t padding, int64_t out_steps, const float* x, uint16_t* cols) {
+  SSLI_ISA_CALL(Im2Col1dToBfloat16, n, steps, c, kernel, stride, padding, out_steps, x, cols);
+}
+
 #define SSLI_DEFINE_ISA_FORWARDING(T)                                                              \
   void GroupNormForward(const GroupNormShape& shape, const T* x, const T* gamma, const T* beta,    \
                         const T* residual, bool relu, T eps, T* xhat, T* inv_std, T* y) {          \
@@ -156,6 +170,9 @@ void RoundToBfloat16(int64_t rows, int64_t cols, const float* src, int64_t ld, u
   void Add(int64_t n, const T* a, const T* b, T* y) { SSLI_ISA_CALL(Add, n, a, b, y); }            \
   void AddRowVector(int64_t rows, int64_t cols, const T* x, const T* b, T* y) {                    \
     SSLI_ISA_CALL(AddRowVector, rows, cols, x, b, y);                                              \
+  }                                                                                                \
+  void AddRowVectorRelu(int64_t rows, int64_t cols, const T* x, const T* b, T* y) {                \
+    SSLI_ISA_CALL(AddRowVectorRelu, rows, cols, x, b, y);                                          \
   }                                                                                                \
   void ColumnSums(int64_t rows, int64_t cols, const T* x, int64_t ldx, T* out, bool accumulate) {  \
     SSLI_ISA_CALL(ColumnSums, rows, cols, x, ldx, out, accumulate);                                \

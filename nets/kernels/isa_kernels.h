@@ -13,21 +13,30 @@
 
 #include "nets/kernels/kernels.h"
 
-#define SSLI_DECLARE_ISA_NAMESPACE(isa)                                                          \
-  namespace ssli::nets::kernels::isa {                                                           \
-  SSLI_DECLARE_ISA_KERNELS(float)                                                                \
-  SSLI_DECLARE_ISA_KERNELS(double)                                                               \
-  /* Gemm's products with 1 <= k <= kThinGemmMaxK (thin_gemm.h). */                              \
-  SSLI_KERNEL_API void ThinGemm(bool trans_a, bool trans_b, int64_t m, int64_t n, int64_t k,     \
-                                float alpha, const float* a, int64_t lda, const float* b,        \
-                                int64_t ldb, float beta, float* c, int64_t ldc);                 \
-  SSLI_KERNEL_API void ThinGemm(bool trans_a, bool trans_b, int64_t m, int64_t n, int64_t k,     \
-                                double alpha, const double* a, int64_t lda, const double* b,     \
-                                int64_t ldb, double beta, double* c, int64_t ldc);               \
-  /* dst (rows x cols, dense) = src (rows x cols, leading dimension ld) rounded to bfloat16      \
-     bits, to nearest even; NaN stays NaN (bfloat16.cc). */                                      \
-  SSLI_KERNEL_API void RoundToBfloat16(int64_t rows, int64_t cols, const float* src, int64_t ld, \
-                                       uint16_t* dst);                                           \
+#define SSLI_DECLARE_ISA_NAMESPACE(isa)                                                            \
+  namespace ssli::nets::kernels::isa {                                                             \
+  SSLI_DECLARE_ISA_KERNELS(float)                                                                  \
+  SSLI_DECLARE_ISA_KERNELS(double)                                                                 \
+  /* Gemm's products with 1 <= k <= kThinGemmMaxK (thin_gemm.h). */                                \
+  SSLI_KERNEL_API void ThinGemm(bool trans_a, bool trans_b, int64_t m, int64_t n, int64_t k,       \
+                                float alpha, const float* a, int64_t lda, const float* b,          \
+                                int64_t ldb, float beta, float* c, int64_t ldc);                   \
+  SSLI_KERNEL_API void ThinGemm(bool trans_a, bool trans_b, int64_t m, int64_t n, int64_t k,       \
+                                double alpha, const double* a, int64_t lda, const double* b,       \
+                                int64_t ldb, double beta, double* c, int64_t ldc);                 \
+  /* dst (rows x cols, dense) = src (rows x cols, leading dimension ld) rounded to bfloat16        \
+     bits, to nearest even; NaN stays NaN (bfloat16.cc). */                                        \
+  SSLI_KERNEL_API void RoundToBfloat16(int64_t rows, int64_t cols, const float* src, int64_t ld,   \
+                                       uint16_t* dst);                                             \
+  /* The bfloat16 operand producers of kernels.h (bfloat16.cc). */                                 \
+  SSLI_KERNEL_API void RoundRowsToBfloat16(int64_t rows, int64_t cols, const float* src,           \
+                                           int64_t lds, uint16_t* dst, int64_t ldd);               \
+  SSLI_KERNEL_API void SegmentSumRowsToBfloat16(int64_t rows, int64_t cols, const float* src,      \
+                                                int64_t lds, const int32_t* offsets,               \
+                                                const int32_t* index, uint16_t* dst, int64_t ldd); \
+  SSLI_KERNEL_API void Im2Col1dToBfloat16(int64_t n, int64_t steps, int64_t c, int64_t kernel,     \
+                                          int64_t stride, int64_t padding, int64_t out_steps,      \
+                                          const float* x, uint16_t* cols);                         \
   }
 
 SSLI_DECLARE_ISA_NAMESPACE(x86_64_v3)

@@ -84,6 +84,35 @@ SSLI_KERNEL_API bool GemmRoundsToBfloat16(int64_t k);
 // to bfloat16 bits, to nearest even; NaN stays NaN.
 SSLI_KERNEL_API void RoundToBfloat16(int64_t rows, int64_t cols, const float* src, int64_t ld,
                                      uint16_t* dst);
+// Producers of a product's bfloat16 operand: each writes the bits that
+// RoundToBfloat16 gives for the float values of its float counterpart,
+// without storing the float matrix and reading it again to round it
+// (docs/kernels.md). `dst` rows are ldd bfloat16 values apart.
+//  - RoundRowsToBfloat16: RoundToBfloat16 into a strided dst;
+//  - SegmentSumRowsToBfloat16: SegmentSumRows (not accumulating);
+//  - Im2Col1dToBfloat16: Im2Col1d (dense columns).
+SSLI_KERNEL_API void RoundRowsToBfloat16(int64_t rows, int64_t cols, const float* src, int64_t lds,
+                                         uint16_t* dst, int64_t ldd);
+SSLI_KERNEL_API void SegmentSumRowsToBfloat16(int64_t rows, int64_t cols, const float* src,
+                                              int64_t lds, const int32_t* offsets,
+                                              const int32_t* index, uint16_t* dst, int64_t ldd);
+SSLI_KERNEL_API void Im2Col1dToBfloat16(int64_t n, int64_t steps, int64_t c, int64_t kernel,
+                                        int64_t stride, int64_t padding, int64_t out_steps,
+                                        const float* x, uint16_t* cols);
+// Float arrays whose values stay fixed for a while (a trained model's
+// weights during an evaluation), rounded to bfloat16 once: every bf16
+// product (Gemm, GemmBfloat16) whose operand lies inside a held array reads
+// its held copy instead of rounding the operand again (the same bits).
+// HoldBfloat16Copy rounds `count` values now (or counts one more holder of
+// the same array); they must not change until each holder has called
+// ReleaseBfloat16Copy with the same arguments, after its last product.
+// Thread-safe.
+SSLI_KERNEL_API void HoldBfloat16Copy(const float* values, int64_t count);
+SSLI_KERNEL_API void ReleaseBfloat16Copy(const float* values, int64_t count);
+// The held copy of the stored rows x cols matrix at `values` (leading
+// dimension ld, the same in the copy), or null when no held array holds it.
+SSLI_KERNEL_API const uint16_t* HeldBfloat16Copy(const float* values, int64_t rows, int64_t cols,
+                                                 int64_t ld);
 // C = alpha * op(A) * op(B) + beta * C of Gemm's contract on operands
 // rounded to bfloat16 (given rounded, or rounded here), accumulated in
 // float32 into the float32 C. Requires GemmRoundsToBfloat16(k). Counts in
@@ -118,7 +147,7 @@ struct GroupNormShape {
   /* y = act(gamma * xhat + beta + residual), xhat = (x - mean) * inv_std per (sample, group),     \
      inv_std = 1 / sqrt(var + eps) (biased variance). residual may be null; act is ReLU when       \
      `relu`. Stores xhat (rows x cols) and inv_std (one per sample and group) for backward;        \
-     xhat may alias x. */                                                                          \
+     xhat may alias x, or be null (inference: not stored). */                                      \
   SSLI_KERNEL_API void GroupNormForward(const GroupNormShape& shape, const T* x, const T* gamma,   \
                                         const T* beta, const T* residual, bool relu, T eps,        \
                                         T* xhat, T* inv_std, T* y);                                \
@@ -138,6 +167,9 @@ struct GroupNormShape {
   SSLI_KERNEL_API void Add(int64_t n, const T* a, const T* b, T* y);                               \
   /* y (rows x cols) = x + b broadcast over rows (b has cols entries). y may alias x. */           \
   SSLI_KERNEL_API void AddRowVector(int64_t rows, int64_t cols, const T* x, const T* b, T* y);     \
+  /* y = max(x + b, 0), b broadcast over rows: AddRowVector then Relu in one pass. y may alias     \
+     x. */                                                                                         \
+  SSLI_KERNEL_API void AddRowVectorRelu(int64_t rows, int64_t cols, const T* x, const T* b, T* y); \
   /* out[c] (+)= sum_r x[r][c]. */                                                                 \
   SSLI_KERNEL_API void ColumnSums(int64_t rows, int64_t cols, const T* x, int64_t ldx, T* out,     \
                                   bool accumulate);                                                \

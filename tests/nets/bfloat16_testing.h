@@ -2,6 +2,10 @@
 #pragma once
 
 #include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <random>
+#include <vector>
 
 #include "nets/kernels/kernels.h"
 
@@ -28,6 +32,20 @@ inline float RoundedToBfloat16(float x) {
   int exponent;
   const double mantissa = std::frexp(static_cast<double>(x), &exponent);
   return static_cast<float>(std::ldexp(std::nearbyint(std::ldexp(mantissa, 8)), exponent - 8));
+}
+
+// `size` floats uniform in [-1, 1) from `seed`.
+inline std::vector<float> RandomFloats(int64_t size, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> uniform(-1, 1);
+  std::vector<float> v(size);
+  for (float& x : v) x = uniform(rng);
+  return v;
+}
+
+template <typename T>
+bool SameBits(const std::vector<T>& a, const std::vector<T>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), sizeof(T) * a.size()) == 0;
 }
 
 }  // namespace ssli::nets::testing

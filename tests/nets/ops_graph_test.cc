@@ -3,12 +3,17 @@
 #include "nets/ops_graph.h"
 
 #include <algorithm>
+#include <cmath>
 #include <random>
+#include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
+#include "nets/kernels/kernels.h"
 #include "nets/ops_basic.h"
 #include "nets/ops_rows.h"
+#include "tests/nets/bfloat16_testing.h"
 #include "tests/nets/gradient_check.h"
 
 namespace ssli::nets {
@@ -326,6 +331,88 @@ TEST(OpsGraphDeathTest, RectangularGraphRejectsEdgeIntoNonOutput) {
   const io::EdgeList* rel[1] = {&e};
   EXPECT_DEATH(MakeGraphRelations(&tape, 5, 3, rel), "outside \\[0, 3\\) <- \\[0, 5\\)");
   EXPECT_DEATH(MakeGraphRelations(&tape, 5, 6, rel), "5 nodes with 6 targets");
+}
+
+// Row `row` of A_r src (reversed: of A_r^T src) summed in float in edge
+// order, as the gathers sum it (the CSR keeps edges in edge order).
+std::vector<float> RelationSum(const io::EdgeList& edges, bool reversed, int row, const float* src,
+                               int cols) {
+  std::vector<float> sum(cols, 0.0f);
+  bool first = true;
+  for (int e = 0; e < edges.size(); ++e) {
+    if ((reversed ? edges.v[e] : edges.u[e]) != row) continue;
+    const float* s = src + static_cast<int64_t>(reversed ? edges.u[e] : edges.v[e]) * cols;
+    for (int c = 0; c < cols; ++c) sum[c] = first ? s[c] : sum[c] + s[c];
+    first = false;
+  }
+  return sum;
+}
+
+// GraphConv under bf16 (its chunks gathered straight in bfloat16:
+// kernels.h's producers) on 1,200 nodes (three chunks, the last partial),
+// two dense relations and a sparse one: y, dx and dW are the products of
+// the bfloat16-rounded relation sums and weights (summed in long double
+// here; the op differs only by its float32 accumulation).
+TEST(OpsGraphTest, Bfloat16MultipliesRoundedRelationSums) {
+  if (!kernels::CpuHasBfloat16()) GTEST_SKIP() << "no native bf16: " << kernels::IsaDescription();
+  testing::ScopedGemmPrecision bf16(kernels::GemmPrecision::kBfloat16);
+  const int m = 1200, in = 16, out = 8, relations = 3, width = (relations + 1) * in;
+  std::mt19937_64 rng(11);
+  const std::vector<io::EdgeList> edges = {RandomEdges(m, 3000, &rng), RandomEdges(m, 2500, &rng),
+                                           RandomEdges(m, 100, &rng)};
+  const io::EdgeList* rel[relations] = {&edges[0], &edges[1], &edges[2]};
+  std::vector<float> x = testing::RandomFloats(m * in, 12),
+                     w = testing::RandomFloats(out * width, 13),
+                     dy = testing::RandomFloats(m * out, 14);
+  std::vector<float> dx(m * in, 0.0f), dw(out * width, 0.0f);
+  Tape<float> tape;
+  Var<float> y =
+      GraphConv(tape.Parameter(x.data(), dx.data(), m, in),
+                tape.Parameter(w.data(), dw.data(), out, width), MakeGraphRelations(&tape, m, rel));
+  tape.BackwardFrom(y, dy.data());
+
+  // Block j of node v's relation sums [x_v | A_1 x | ...] (reversed: of dy).
+  auto block = [&](bool reversed, int v, int j) {
+    const float* src = reversed ? dy.data() : x.data();
+    const int cols = reversed ? out : in;
+    if (j == 0)
+      return std::vector<float>(src + static_cast<int64_t>(v) * cols, src + (v + 1) * cols);
+    return RelationSum(edges[j - 1], reversed, v, src, cols);
+  };
+  auto expect_near = [](float got, long double want, const std::string& what) {
+    ASSERT_NEAR(got, want, 2e-5 * (1 + std::abs(static_cast<double>(want)))) << what;
+  };
+  // y_u = sum_j bf16(G_j(u)) bf16(W_j)^T; dx_v = sum_j bf16(H_j(v)) bf16(W_j),
+  // H_j the reversed sums of dy; dW_j = sum_v bf16(H_j(v))^T bf16(x_v).
+  std::vector<long double> want_dw(out * width, 0.0L);
+  for (int v = 0; v < m; ++v) {
+    for (int o = 0; o < out; ++o) {
+      long double want = 0;
+      for (int j = 0; j <= relations; ++j) {
+        const std::vector<float> g = block(false, v, j);
+        for (int i = 0; i < in; ++i)
+          want += static_cast<long double>(testing::RoundedToBfloat16(g[i])) *
+                  testing::RoundedToBfloat16(w[o * width + j * in + i]);
+      }
+      expect_near(y.value()[v * out + o], want, "y " + std::to_string(v) + "," + std::to_string(o));
+    }
+    std::vector<long double> want_dx(in, 0.0L);
+    for (int j = 0; j <= relations; ++j) {
+      const std::vector<float> h = block(true, v, j);
+      for (int o = 0; o < out; ++o) {
+        for (int i = 0; i < in; ++i) {
+          want_dx[i] += static_cast<long double>(testing::RoundedToBfloat16(h[o])) *
+                        testing::RoundedToBfloat16(w[o * width + j * in + i]);
+          want_dw[o * width + j * in + i] +=
+              static_cast<long double>(testing::RoundedToBfloat16(h[o])) *
+              testing::RoundedToBfloat16(x[v * in + i]);
+        }
+      }
+    }
+    for (int i = 0; i < in; ++i)
+      expect_near(dx[v * in + i], want_dx[i], "dx " + std::to_string(v) + "," + std::to_string(i));
+  }
+  for (int e = 0; e < out * width; ++e) expect_near(dw[e], want_dw[e], "dw " + std::to_string(e));
 }
 
 }  // namespace

@@ -19,19 +19,10 @@ namespace ssli::nets {
 namespace {
 
 using testing::RoundedToBfloat16;
+using testing::SameBits;
 using testing::ScopedGemmPrecision;
 
-std::vector<float> Random(int64_t size, unsigned seed) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<float> uniform(-1, 1);
-  std::vector<float> v(size);
-  for (float& x : v) x = uniform(rng);
-  return v;
-}
-
-bool SameBits(const std::vector<float>& a, const std::vector<float>& b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), sizeof(float) * a.size()) == 0;
-}
+std::vector<float> Random(int64_t size, unsigned seed) { return testing::RandomFloats(size, seed); }
 
 // dy (m x n) shared by a "dx" product dy w (w n x k) and a "dw" product
 // dy^T x (x m x k), with w and x shared or not, plus a thin product (k = 3).

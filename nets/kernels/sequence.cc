@@ -68,7 +68,8 @@ SSLI_DEFINE_SEQUENCE(double)
 
 void Im2Col1dToBfloat16(int64_t n, int64_t steps, int64_t c, int64_t kernel, int64_t stride,
                         int64_t padding, int64_t out_steps, const float* x, uint16_t* cols) {
-  Im2ColImpl(n, steps, c, kernel, stride, padding, out_steps, x, cols, internal::Bfloat16Bits);
+  Im2ColImpl(n, steps, c, kernel, stride, padding, out_steps, x, cols,
+             [](float v) { return internal::Bfloat16Bits(v); });  // inlined, unlike a pointer
 }
 
 }  // namespace ssli::nets::kernels::SSLI_KERNEL_ISA

@@ -249,5 +249,43 @@ TEST(GemmTest, ThinProductsUseTheirThreadsOutsideAParallelRegion) {
   EXPECT_FLOAT_EQ(c1[0], a[0] * b[0] + a[1] * b[1]);
 }
 
+// A bf16 product whose operand lies inside a held array reads the copy
+// rounded when it was held (the same bits as rounding per product), until
+// its last holder releases it; a product that reaches past the array's end
+// rounds its operand itself.
+TEST(GemmTest, HeldBfloat16CopiesStandForTheirValuesUntilReleased) {
+  if (!kernels::CpuHasBfloat16()) GTEST_SKIP() << "no native bf16: " << kernels::IsaDescription();
+  ScopedGemmPrecision bf16(kernels::GemmPrecision::kBfloat16);
+  const int64_t m = 40, n = 24, k = 32, ldw = 50, first_col = 10;  // w: n rows of ldw values
+  const std::vector<float> x = testing::RandomFloats(m * k, 21);
+  std::vector<float> weights = testing::RandomFloats(n * ldw, 22);
+  const std::vector<float> original = weights;
+  // y = x w^T on columns [first_col, first_col + k) of the weights.
+  auto product = [&](const std::vector<float>& w) {
+    std::vector<float> y(m * n);
+    kernels::Gemm(false, true, m, n, k, 1.0f, x.data(), k, w.data() + first_col, ldw, 0.0f,
+                  y.data(), n);
+    return y;
+  };
+  const std::vector<float> want = product(original);
+  for (float& v : weights) v *= 3.0f;
+  const std::vector<float> tripled = product(weights);
+  weights = original;
+
+  kernels::HoldBfloat16Copy(weights.data(), n * ldw);
+  kernels::HoldBfloat16Copy(weights.data(), n * ldw);  // a second holder
+  EXPECT_TRUE(testing::SameBits(product(weights), want));
+  EXPECT_NE(kernels::HeldBfloat16Copy(weights.data() + first_col, n, k, ldw), nullptr);
+  // Past the array's end: not held.
+  EXPECT_EQ(kernels::HeldBfloat16Copy(weights.data() + first_col, n + 1, k, ldw), nullptr);
+  for (float& v : weights) v *= 3.0f;  // breaks the contract, to see the copy being read
+  EXPECT_TRUE(testing::SameBits(product(weights), want));
+  kernels::ReleaseBfloat16Copy(weights.data(), n * ldw);
+  EXPECT_TRUE(testing::SameBits(product(weights), want)) << "released by one of two holders";
+  kernels::ReleaseBfloat16Copy(weights.data(), n * ldw);
+  EXPECT_EQ(kernels::HeldBfloat16Copy(weights.data() + first_col, n, k, ldw), nullptr);
+  EXPECT_TRUE(testing::SameBits(product(weights), tripled));
+}
+
 }  // namespace
 }  // namespace ssli::nets

@@ -104,5 +104,26 @@ TEST(ProductOperandTest, Bfloat16BackwardMultipliesTheRoundedOperands) {
   }
 }
 
+// FixedBfloat16Weights holds a bf16 copy of the weights while it lives,
+// only under bf16 precision.
+TEST(ProductOperandTest, FixedBfloat16WeightsHoldACopyOnlyUnderBfloat16) {
+  const std::vector<float> w = Random(64, 7);
+  {
+    ScopedGemmPrecision f32(kernels::GemmPrecision::kFloat32);
+    const FixedBfloat16Weights fixed(w.data(), 64);
+    EXPECT_EQ(kernels::HeldBfloat16Copy(w.data(), 8, 8, 8), nullptr);
+  }
+  ScopedGemmPrecision bf16(kernels::GemmPrecision::kBfloat16);
+  {
+    const FixedBfloat16Weights fixed(w.data(), 64);
+    const uint16_t* held = kernels::HeldBfloat16Copy(w.data(), 8, 8, 8);
+    ASSERT_NE(held, nullptr);
+    std::vector<uint16_t> want(64);
+    kernels::RoundToBfloat16(8, 8, w.data(), 8, want.data());
+    EXPECT_EQ(std::memcmp(held, want.data(), sizeof(uint16_t) * 64), 0);
+  }
+  EXPECT_EQ(kernels::HeldBfloat16Copy(w.data(), 8, 8, 8), nullptr);
+}
+
 }  // namespace
 }  // namespace ssli::nets

@@ -19,19 +19,10 @@ namespace ssli::nets {
 namespace {
 
 using testing::RoundedToBfloat16;
+using testing::SameBits;
 using testing::ScopedGemmPrecision;
 
-std::vector<float> Random(int64_t size, unsigned seed) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<float> uniform(-1, 1);
-  std::vector<float> v(size);
-  for (float& x : v) x = uniform(rng);
-  return v;
-}
-
-bool SameBits(const std::vector<float>& a, const std::vector<float>& b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), sizeof(float) * a.size()) == 0;
-}
+std::vector<float> Random(int64_t size, unsigned seed) { return testing::RandomFloats(size, seed); }
 
 // dy (m x n) shared by a "dx" product dy w (w n x k) and a "dw" product
 // dy^T x (x m x k), with w and x shared or not, plus a thin product (k = 3).
@@ -111,6 +102,27 @@ TEST(ProductOperandTest, Bfloat16BackwardMultipliesTheRoundedOperands) {
         dw, out, in, rows, [&](int o, int r) { return dy[r * out + o]; },
         [&](int r, int i) { return x[r * in + i]; }, op + " dw");
   }
+}
+
+// FixedBfloat16Weights holds a bf16 copy of the weights while it lives,
+// only under bf16 precision.
+TEST(ProductOperandTest, FixedBfloat16WeightsHoldACopyOnlyUnderBfloat16) {
+  const std::vector<float> w = Random(64, 7);
+  {
+    ScopedGemmPrecision f32(kernels::GemmPrecision::kFloat32);
+    const FixedBfloat16Weights fixed(w.data(), 64);
+    EXPECT_EQ(kernels::HeldBfloat16Copy(w.data(), 8, 8, 8), nullptr);
+  }
+  ScopedGemmPrecision bf16(kernels::GemmPrecision::kBfloat16);
+  {
+    const FixedBfloat16Weights fixed(w.data(), 64);
+    const uint16_t* held = kernels::HeldBfloat16Copy(w.data(), 8, 8, 8);
+    ASSERT_NE(held, nullptr);
+    std::vector<uint16_t> want(64);
+    kernels::RoundToBfloat16(8, 8, w.data(), 8, want.data());
+    EXPECT_EQ(std::memcmp(held, want.data(), sizeof(uint16_t) * 64), 0);
+  }
+  EXPECT_EQ(kernels::HeldBfloat16Copy(w.data(), 8, 8, 8), nullptr);
 }
 
 }  // namespace

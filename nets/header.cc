@@ -6,6 +6,7 @@
 #include "nets/ops_linear.h"
 #include "nets/ops_norm.h"
 #include "nets/ops_rows.h"
+#include "nets/precision.h"
 
 namespace ssli::nets {
 
@@ -67,6 +68,8 @@ HeaderOutputs<T> Header::Forward(const Parameters<T>& p, const Var<T>& actors,
   result.reg = Add(offsets, centres);
 
   // Confidence: AttDest on (actor centre - mode endpoint), endpoint detached.
+  // Its products run in float32 under any precision (nets/precision.h).
+  const PrecisionScope float32(Precision::kFloat32);
   if (endpoints.valid()) CHECK(endpoints.rows() == n * k && endpoints.cols() == 2);
   Var<T> dist = tape->Constant(n * k, 2);
   std::vector<int32_t> actor_of_row(static_cast<size_t>(n) * k);

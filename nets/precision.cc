@@ -47,4 +47,11 @@ Precision PrecisionInUse() {
                                                                               : Precision::kFloat32;
 }
 
+PrecisionScope::PrecisionScope(Precision precision)
+    : previous_(kernels::SetThreadGemmPrecision(precision == Precision::kBfloat16
+                                                    ? kernels::ThreadGemmPrecision::kBfloat16
+                                                    : kernels::ThreadGemmPrecision::kFloat32)) {}
+
+PrecisionScope::~PrecisionScope() { kernels::SetThreadGemmPrecision(previous_); }
+
 }  // namespace ssli::nets

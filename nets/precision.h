@@ -10,13 +10,33 @@
 //         would emulate it more slowly than f32.
 // Gradient checks run in double and are never affected.
 //
+// Per-op precision: a PrecisionScope runs the products its thread calls in
+// a chosen precision, whatever the process's; every op recorded on a tape
+// inside it runs its backward products in the same precision (the tape
+// tags each step with the precision of its forward, tape.h). Under bf16,
+// the products that stay float32 are:
+//   - the header's confidence branch (nets/header.cc: AttDest's dist and
+//     agt layers, cls), forward and backward. Its scores rank the modes
+//     (minFDE_1, the classification loss's margins), and they are small
+//     differences of large numbers: the branch embeds each mode's endpoint
+//     offset in metres (30-50 m, which bfloat16's 8-bit mantissa rounds to
+//     0.1-0.2 m), and bf16 training made that ranking fragile. It is
+//     under 1 % of a step's GEMM work. (Measured: it alone does not remove
+//     bf16's minFDE_1 failures; docs/kernels.md, "bf16 accuracy".)
+//
 //   std::string error;
 //   Precision precision;
 //   if (!ParsePrecision("bf16", &precision, &error) || !UsePrecision(precision, &error)) ...
+//   {
+//     const PrecisionScope f32(Precision::kFloat32);
+//     ...  // products (and their backward) in float32
+//   }
 #pragma once
 
 #include <string>
 #include <vector>
+
+#include "nets/kernels/kernels.h"
 
 namespace ssli::nets {
 
@@ -38,6 +58,24 @@ bool ParsePrecision(const std::string& name, Precision* precision, std::string* 
 // AVX512_BF16, or with the ISA capped below it). Call before starting
 // threads.
 bool UsePrecision(Precision precision, std::string* error);
+// The precision of this thread's next products: its innermost
+// PrecisionScope's, else the process's.
 Precision PrecisionInUse();
+
+// Runs this thread's products in `precision` while it lives (see the
+// header comment); scopes nest, and each thread has its own (the shards of
+// nets/sharded_step.h run their forward and backward on their own thread).
+// No CPU check: float32 always runs, and bf16 inside a scope is for tests
+// and callers that checked UsePrecision.
+class PrecisionScope {
+ public:
+  explicit PrecisionScope(Precision precision);
+  ~PrecisionScope();
+  PrecisionScope(const PrecisionScope&) = delete;
+  PrecisionScope& operator=(const PrecisionScope&) = delete;
+
+ private:
+  kernels::ThreadGemmPrecision previous_;
+};
 
 }  // namespace ssli::nets

@@ -19,6 +19,13 @@ double Now() {
   return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
+// In the precision of the step's forward products (tape.h).
+template <typename T>
+void RunBackward(BackwardStep<T>* step) {
+  const PrecisionScope precision(step->precision);
+  step->Backward();
+}
+
 }  // namespace
 
 BlockMask BlockMask::Only(std::initializer_list<int> blocks) {
@@ -192,14 +199,14 @@ void Tape<T>::Sweep(const BlockMask& mask, const SweepObserver* observer) {
       continue;  // no gradient reached it, or it is masked out
     }
     if (!profiling_) {
-      step->Backward();
+      RunBackward(step);
       if (observer != nullptr) (*observer)(i);
       continue;
     }
     const double t0 = Now();
     const int64_t f0 = kernels::GemmFlops();
     const size_t a0 = adjoints_.bytes_used();
-    step->Backward();
+    RunBackward(step);
     profile_.backward_seconds[step->block + 1] += Now() - t0;
     profile_.backward_flops[step->block + 1] += kernels::GemmFlops() - f0;
     profile_.adjoint_bytes[step->block + 1] += adjoints_.bytes_used() - a0;

@@ -35,6 +35,12 @@
 // gradient is final (parameter_leaves(), SweepObserver). This is what lets
 // the gradient sum across ranks start during the sweep (docs/cluster.md).
 //
+// Precision by op (nets/precision.h): every step is also tagged with the
+// precision of the products its forward ran in (PrecisionInUse() when it
+// was recorded, e.g. float32 inside a PrecisionScope under bf16), and a
+// sweep runs its Backward() in that precision, on the sweeping thread; the
+// products of one op thus share one precision in both passes.
+//
 // T is float for training and double for gradient checks. A Tape is not
 // thread-safe; kernels parallelise inside each op.
 #pragma once
@@ -48,6 +54,7 @@
 #include <glog/logging.h>
 
 #include "nets/arena.h"
+#include "nets/precision.h"
 
 namespace ssli::nets {
 
@@ -135,6 +142,7 @@ class BackwardStep {
 
   TensorRecord<T>* output = nullptr;
   int block = kNoBlock;
+  Precision precision = Precision::kFloat32;  // of its forward's products
 
  protected:
   ~BackwardStep() = default;
@@ -206,7 +214,7 @@ class Tape {
     return static_cast<U*>(ScratchBytes(slot, sizeof(U) * static_cast<size_t>(count)));
   }
   // For ops: records `Step(args...)` as the producer of `output` (which must
-  // require a gradient), tagged with the current block.
+  // require a gradient), tagged with the current block and precision.
   template <typename Step, typename... Args>
   Step* Record(const Var<T>& output, Args&&... args);
 
@@ -312,6 +320,7 @@ Step* Tape<T>::Record(const Var<T>& output, Args&&... args) {
   Step* step = values_.New<Step>(std::forward<Args>(args)...);
   step->output = output.record();
   step->block = current_block_;
+  step->precision = PrecisionInUse();
   steps_.push_back(step);
   return step;
 }

@@ -6,7 +6,8 @@
 //    within 10 % of a matmul primitive made for the exact shape, and needs
 //    no primitive: the row counts change with every batch, and creating a
 //    primitive costs 0.4-2.8 ms, longer than most products here take.
-//  - bfloat16 inputs (GemmPrecision::kBfloat16): the matmul primitive with
+//  - bfloat16 inputs (CurrentGemmPrecision() kBfloat16: the process's
+//    precision or the calling thread's override): the matmul primitive with
 //    run-time shapes and strides (one primitive per thread, alpha and beta),
 //    on operands rounded to bfloat16, accumulating into the float32 C;
 //    GemmBfloat16 takes operands its caller rounded once for several
@@ -66,6 +67,20 @@ class ThreadTimeScope {
   std::chrono::steady_clock::time_point start_;
 };
 std::atomic<GemmPrecision> gemm_precision{GemmPrecision::kFloat32};
+// Per thread: the shards of nets/sharded_step.h each run their own tape.
+thread_local ThreadGemmPrecision thread_precision = ThreadGemmPrecision::kNone;
+
+GemmPrecision EffectivePrecision() {
+  switch (thread_precision) {
+    case ThreadGemmPrecision::kFloat32:
+      return GemmPrecision::kFloat32;
+    case ThreadGemmPrecision::kBfloat16:
+      return GemmPrecision::kBfloat16;
+    case ThreadGemmPrecision::kNone:
+      break;
+  }
+  return gemm_precision.load(std::memory_order_relaxed);
+}
 
 bool UseEigenForFloat() {
   static const bool eigen = [] {
@@ -201,7 +216,7 @@ void Bfloat16Gemm(bool trans_a, bool trans_b, int64_t m, int64_t n, int64_t k, f
 
 bool RoundsToBfloat16(int64_t k) {
   return k > kThinGemmMaxK && !UseEigenForFloat() &&
-         gemm_precision.load(std::memory_order_relaxed) == GemmPrecision::kBfloat16;
+         EffectivePrecision() == GemmPrecision::kBfloat16;
 }
 
 template <typename T>
@@ -256,7 +271,12 @@ void RoundToBfloat16(int64_t rows, int64_t cols, const float* src, int64_t ld, u
 }
 
 void SetGemmPrecision(GemmPrecision precision) { gemm_precision.store(precision); }
-GemmPrecision CurrentGemmPrecision() { return gemm_precision.load(); }
+GemmPrecision CurrentGemmPrecision() { return EffectivePrecision(); }
+ThreadGemmPrecision SetThreadGemmPrecision(ThreadGemmPrecision precision) {
+  const ThreadGemmPrecision previous = thread_precision;
+  thread_precision = precision;
+  return previous;
+}
 
 void Gemm(bool trans_a, bool trans_b, int64_t m, int64_t n, int64_t k, float alpha, const float* a,
           int64_t lda, const float* b, int64_t ldb, float beta, float* c, int64_t ldc) {

@@ -59,10 +59,19 @@ SSLI_KERNEL_API const char* GemmBackend();
 // operands to bfloat16 (round to nearest even) and accumulates in float32
 // into a float32 C: the mixed precision of `--precision=bf16`. Weights,
 // gradients and optimiser state stay float32; double products (gradient
-// checks) are never affected. Process-wide; set it before starting threads.
+// checks) are never affected. SetGemmPrecision sets the process's precision
+// (before starting threads); a thread may override it for the products it
+// calls (SetThreadGemmPrecision: nets/precision.h's PrecisionScope, and the
+// tape running an op's backward in the precision of its forward).
 enum class GemmPrecision { kFloat32, kBfloat16 };
 SSLI_KERNEL_API void SetGemmPrecision(GemmPrecision precision);
+// The precision of this thread's next products: its override if it has
+// one, else the process's.
 SSLI_KERNEL_API GemmPrecision CurrentGemmPrecision();
+// This thread's override of the process precision; kNone = no override.
+enum class ThreadGemmPrecision { kNone, kFloat32, kBfloat16 };
+// Sets this thread's override and returns the previous one (to restore it).
+SSLI_KERNEL_API ThreadGemmPrecision SetThreadGemmPrecision(ThreadGemmPrecision precision);
 // A product's operand under GemmPrecision::kBfloat16 (GemmBfloat16): a
 // float matrix (`values`, rounded by the product), or the same matrix
 // already rounded by RoundToBfloat16 (`rounded`, dense: its leading
@@ -74,7 +83,7 @@ struct Bfloat16Operand {
   int64_t ld = 0;
 };
 // True when Gemm with inner dimension k rounds its operands to bfloat16
-// (GemmPrecision::kBfloat16, the oneDNN backend, k > 4): then GemmBfloat16
+// (CurrentGemmPrecision() kBfloat16, the oneDNN backend, k > 4): then GemmBfloat16
 // computes the same product, to the bit. A matrix that feeds several
 // products (a weight read by every chunk of a graph convolution, a gathered
 // chunk read by the dx and the dW product) is rounded once that way instead

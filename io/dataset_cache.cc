@@ -138,7 +138,11 @@ bool DecodeCachedScene(std::string_view bytes, CachedScene* scene, std::string* 
     uint32_t tag;
     std::string data;
     if (!r.GetU32(&tag) || !r.GetString(&data)) return fail("truncated section");
-    scene->sections[tag] = std::move(data);
+    // The writer puts sections in ascending tag order, each once; anything
+    // else would not be the record it claims to be (and would not encode back).
+    if (!scene->sections.empty() && tag <= scene->sections.rbegin()->first)
+      return fail("section tags repeated or out of order");
+    scene->sections.emplace(tag, std::move(data));
   }
   if (!r.AtEnd()) return fail("trailing bytes");
   return true;

@@ -105,6 +105,34 @@ TEST(DatasetCacheTest, RoundTripIsExact) {
   }
 }
 
+// A record's sections come in ascending tag order, each once (the writer's
+// std::map order); a payload that repeats or reorders tags would decode to a
+// scene that encodes to other bytes, so it is refused.
+TEST(DatasetCacheTest, RepeatedOrReorderedSectionTagsAreRefused) {
+  CachedScene scene = MakeScene("a", 2, 3);
+  scene.sections.clear();
+  scene.sections[7] = "x";
+  scene.sections[9] = "y";
+  std::string bytes;
+  EncodeCachedScene(scene, &bytes);
+  CachedScene back;
+  std::string error;
+  ASSERT_TRUE(DecodeCachedScene(bytes, &back, &error)) << error;
+  // The two sections are the payload's last 2 x (4 + 8 + 1) bytes: tag, length, one byte.
+  const size_t second_tag = bytes.size() - 13, first_tag = bytes.size() - 26;
+  ASSERT_EQ(static_cast<uint8_t>(bytes[first_tag]), 7);
+  ASSERT_EQ(static_cast<uint8_t>(bytes[second_tag]), 9);
+  std::string repeated = bytes;
+  repeated[second_tag] = 7;
+  EXPECT_FALSE(DecodeCachedScene(repeated, &back, &error));
+  EXPECT_EQ(error, "cached scene: section tags repeated or out of order");
+  std::string reordered = bytes;
+  reordered[first_tag] = 9;
+  reordered[second_tag] = 7;
+  EXPECT_FALSE(DecodeCachedScene(reordered, &back, &error));
+  EXPECT_EQ(error, "cached scene: section tags repeated or out of order");
+}
+
 TEST(DatasetCacheTest, CacheWithoutRecordsOpensEmpty) {
   // No records: an empty offset table, read without touching its data
   // (a null pointer; the sanitizer build checks that).

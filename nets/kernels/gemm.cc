@@ -221,22 +221,23 @@ void Bfloat16Gemm(bool trans_a, bool trans_b, int64_t m, int64_t n, int64_t k, f
     const int64_t b_rows = trans_b ? n : k, b_cols = trans_b ? k : n;
     // The buffers only grow: resize() to a larger size would zero the
     // new part on every call (once ~3 % of a bf16 step in memset).
-    const uint16_t* a_bits = a.rounded;
-    int64_t lda = a_cols;
-    if (a_bits == nullptr && (a_bits = FindHeldCopy(a.values, a_rows, a_cols, a.ld))) lda = a.ld;
-    if (a_bits == nullptr) {
-      if (a16.size() < static_cast<size_t>(a_rows * a_cols)) a16.resize(a_rows * a_cols);
-      RoundToBfloat16(a_rows, a_cols, a.values, a.ld, a16.data());
-      a_bits = a16.data();
-    }
-    const uint16_t* b_bits = b.rounded;
-    int64_t ldb = b_cols;
-    if (b_bits == nullptr && (b_bits = FindHeldCopy(b.values, b_rows, b_cols, b.ld))) ldb = b.ld;
-    if (b_bits == nullptr) {
-      if (b16.size() < static_cast<size_t>(b_rows * b_cols)) b16.resize(b_rows * b_cols);
-      RoundToBfloat16(b_rows, b_cols, b.values, b.ld, b16.data());
-      b_bits = b16.data();
-    }
+    // An operand's bf16 bits and their leading dimension: given already
+    // rounded (dense), a held copy (the float matrix's ld), else rounded here.
+    auto bits_of = [](const Bfloat16Operand& x, int64_t rows, int64_t cols,
+                      std::vector<uint16_t>* buffer, int64_t* ld) -> const uint16_t* {
+      *ld = cols;
+      if (x.rounded != nullptr) return x.rounded;
+      if (const uint16_t* held = FindHeldCopy(x.values, rows, cols, x.ld)) {
+        *ld = x.ld;
+        return held;
+      }
+      if (buffer->size() < static_cast<size_t>(rows * cols)) buffer->resize(rows * cols);
+      RoundToBfloat16(rows, cols, x.values, x.ld, buffer->data());
+      return buffer->data();
+    };
+    int64_t lda = 0, ldb = 0;
+    const uint16_t* a_bits = bits_of(a, a_rows, a_cols, &a16, &lda);
+    const uint16_t* b_bits = bits_of(b, b_rows, b_cols, &b16, &ldb);
     using dt = dnnl::memory::data_type;
     using dims = dnnl::memory::dims;
     const dnnl::memory::desc a_md({m, k}, dt::bf16, trans_a ? dims{1, lda} : dims{lda, 1});

@@ -170,7 +170,7 @@ TargetSignal MeasureTargetSignal(const io::Scene& scene, const InteractionSignal
   result.departs = result.free_flow_fde > o.departure_m;
   result.hedged_free_flow_fde = result.hedged_oracle_fde = std::numeric_limits<double>::infinity();
   for (double accel : o.hedge_accelerations) {
-    const HeldRun run = RunHeld(scene, frame, o, now, last, v, accel);
+    const HeldRun run = accel == 0 ? flow : RunHeld(scene, frame, o, now, last, v, accel);
     result.hedged_free_flow_fde =
         std::min(result.hedged_free_flow_fde, (truth - Eigen::Vector2d(run.free_s, 0)).norm());
     result.hedged_oracle_fde =

@@ -41,6 +41,12 @@ DEFINE_double(held_target_weight, 0.0,
 DEFINE_double(left_turn_target_weight, 12.0, "extra draw weight of left-turning target candidates");
 DEFINE_double(lane_change_target_weight, 5.0,
               "extra draw weight of lane-changing target candidates");
+DEFINE_double(driver_imperfection, -1.0,
+              "SUMO driver imperfection (Krauss sigma, 0-1) of cars, trucks and buses; negative: "
+              "SUMO's default 0.5 (docs/design.md section 9)");
+DEFINE_double(reaction_time, 0.0,
+              "seconds between a motor-vehicle driver's decisions (SUMO actionStepLength, a "
+              "multiple of 0.1); 0: every step");
 
 namespace ssli {
 namespace {
@@ -110,6 +116,8 @@ int RunGenerate(const std::vector<std::string>&) {
   options.cutter.held_weight = FLAGS_held_target_weight;
   options.cutter.left_turn_weight = FLAGS_left_turn_target_weight;
   options.cutter.lane_change_weight = FLAGS_lane_change_target_weight;
+  options.driver.imperfection = FLAGS_driver_imperfection;
+  options.driver.reaction_time = FLAGS_reaction_time;
   tools::GenerateSummary summary;
   std::string error;
   if (!tools::GenerateScenes(options, &summary, &error)) {

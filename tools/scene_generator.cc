@@ -220,6 +220,7 @@ RunResult ExecuteRun(const RunPlan& plan, const GenerateOptions& options,
   auto demand = options.demand.find(plan.network);
   run.demand = demand != options.demand.end() ? demand->second : DefaultDemand(plan.network);
   if (options.demand_scale != 1.0) run.demand = ScaledDemand(run.demand, options.demand_scale);
+  run.types = WithDriverBehaviour(run.types, options.driver);
   run.sumo_home = sumo_home;
   progress->SetRunning(plan.ordinal, work_dir + "/sumo.out");
   SumoRunOutputs outputs;
@@ -304,6 +305,8 @@ bool GenerateOptions::IsValid(std::string* error) const {
   if (noise < 0.0 || noise > 1.0) return fail("--noise must be in [0, 1] m");
   if (!(demand_scale > 0.0) || demand_scale > 10.0)
     return fail("--demand_scale must be in (0, 10]");
+  std::string driver_error;
+  if (!driver.IsValid(cutter.step_length, &driver_error)) return fail(driver_error);
   if (max_scenes_per_run < 1 || max_rounds < 1) return fail("run limits must be >= 1");
   if (warmup_seconds < 0.0) return fail("warmup_seconds must be >= 0");
   for (NetworkKind k : networks) {
@@ -693,6 +696,10 @@ bool WriteSceneIndex(const GenerateOptions& options, const GenerateSummary& summ
   index["split"] = options.split;
   index["seed"] = options.seed;
   index["noise"] = options.noise;
+  if (!options.driver.IsDefault()) {  // absent for SUMO's drivers: older indexes keep their bytes
+    index["driver"] = {{"imperfection", options.driver.imperfection},
+                       {"reaction_time_s", options.driver.reaction_time}};
+  }
   index["map_lookup"] =
       "maps/<CITY_NAME>.xml, relative to the data set root (the parent of this directory)";
   nlohmann::json runs = nlohmann::json::array();

@@ -37,6 +37,7 @@
 #include <string>
 #include <vector>
 
+#include "tools/driver_behaviour.h"
 #include "tools/scene_cutter.h"
 #include "tools/sumo_net_to_vector_map.h"
 #include "tools/sumo_network.h"
@@ -75,6 +76,8 @@ struct GenerateOptions {
   std::map<NetworkKind, DemandRates> demand;
   // Every class's departure rate times this (its period divided by it).
   double demand_scale = 1.0;
+  // Motor-vehicle drivers' imperfection and reaction time (default: SUMO's).
+  DriverBehaviour driver;
 
   bool IsValid(std::string* error) const;
 };

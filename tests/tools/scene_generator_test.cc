@@ -123,6 +123,51 @@ TEST(SceneGeneratorTest, DemandScaleDividesEveryPeriodAndIsChecked) {
   EXPECT_TRUE(options.IsValid(&error)) << error;
 }
 
+// The driver knobs (docs/design.md §9) reach SUMO's vType file, are recorded in
+// the index, and change the traffic; unset, the index has no "driver" key.
+TEST(SceneGeneratorTest, DriverKnobsReachSumoAndTheIndex) {
+  if (!SumoInstalled()) GTEST_SKIP() << "SUMO is not installed (scripts/setup)";
+  const fs::path root = fs::path(::testing::TempDir()) / "ssli_generate_driver_test";
+  fs::remove_all(root);
+  GenerateOptions plain = TinyRun((root / "plain").string(), 11);
+  plain.scenes = 2;
+  GenerateOptions late = TinyRun((root / "late").string(), 11);
+  late.scenes = 2;
+  late.keep_work = true;
+  late.driver.imperfection = 0.9;
+  late.driver.reaction_time = 1.0;
+  GenerateSummary summary;
+  std::string error;
+  ASSERT_TRUE(GenerateScenes(plain, &summary, &error)) << error;
+  ASSERT_TRUE(GenerateScenes(late, &summary, &error)) << error;
+
+  std::string vtypes;
+  ASSERT_TRUE(io::ReadFileToString((root / "late/.work/val/grid-0/vtypes.add.xml").string(),
+                                   &vtypes, &error))
+      << error;
+  EXPECT_NE(vtypes.find("<vType id=\"car\" vClass=\"passenger\" length=\"4.6\" width=\"1.8\" "
+                        "maxSpeedLat=\"1.5\" sigma=\"0.9\" actionStepLength=\"1\"/>"),
+            std::string::npos)
+      << vtypes;
+  EXPECT_NE(vtypes.find("<vType id=\"bike\" vClass=\"bicycle\" length=\"1.6\" width=\"0.65\" "
+                        "maxSpeedLat=\"1.0\"/>"),
+            std::string::npos)
+      << vtypes;
+
+  std::string plain_index, late_index;
+  ASSERT_TRUE(
+      io::ReadFileToString((root / "plain/val/scenes.json").string(), &plain_index, &error));
+  ASSERT_TRUE(io::ReadFileToString((root / "late/val/scenes.json").string(), &late_index, &error));
+  EXPECT_EQ(plain_index.find("\"driver\""), std::string::npos);
+  EXPECT_NE(
+      late_index.find("\"driver\": {\n  \"imperfection\": 0.9,\n  \"reaction_time_s\": 1.0\n }"),
+      std::string::npos)
+      << late_index.substr(0, 400);
+  EXPECT_TRUE(Files(root / "plain/val").at("1.csv") != Files(root / "late/val").at("1.csv"))
+      << "drivers who react a second late should drive other traffic";
+  fs::remove_all(root);
+}
+
 TEST(SceneGeneratorTest, RefusesANonEmptySplitWithoutOverwrite) {
   const fs::path root = fs::path(::testing::TempDir()) / "ssli_generate_refuse";
   fs::remove_all(root);

@@ -45,8 +45,8 @@ DEFINE_double(driver_imperfection, -1.0,
               "SUMO driver imperfection (Krauss sigma, 0-1) of cars, trucks and buses; negative: "
               "SUMO's default 0.5 (docs/design.md section 9)");
 DEFINE_double(reaction_time, 0.0,
-              "seconds between a motor-vehicle driver's decisions (SUMO actionStepLength, a "
-              "multiple of 0.1); 0: every step");
+              "seconds between a motor-vehicle driver's decisions (SUMO actionStepLength, whole "
+              "seconds); 0: every step");
 
 namespace ssli {
 namespace {

@@ -12,6 +12,7 @@
 #include "solver/finite_var.h"
 #include "solver/gradient_norms.h"
 #include "solver/net_architecture.h"
+#include "solver/seconds_since.h"
 #include "solver/term_losses.h"
 
 namespace ssli::solver {
@@ -20,10 +21,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 using losses::kNumMainLossTerms;
 using nets::Var;
-
-double SecondsSince(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
 
 // Sum of `parts` (valid Vars), or an invalid Var when there is none.
 Var<float> SumOf(const std::vector<Var<float>>& parts) {

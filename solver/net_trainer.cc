@@ -33,6 +33,7 @@
 #include "solver/predict.h"
 #include "solver/replica_check.h"
 #include "solver/root_callbacks.h"
+#include "solver/seconds_since.h"
 #include "solver/shuffle_rng.h"
 #include "solver/solver_report.h"
 #include "solver/train_log.h"
@@ -42,10 +43,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 using Json = nlohmann::ordered_json;
-
-double SecondsSince(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
 
 Json JsonNumber(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
 

@@ -21,6 +21,16 @@ bool DriverBehaviour::IsValid(double step_length, std::string* error) const {
     *error = "--reaction_time must be in [0, 5] s (0: SUMO's default)";
     return false;
   }
+  // randomTrips --validate routes the trips with duarouter, which copies each
+  // vType into the trip file SUMO reads and rounds actionStepLength to its own
+  // 1 s step (1.5 s became 1.00): only whole seconds reach the simulation.
+  if (reaction_time > 0.0 && reaction_time != std::round(reaction_time)) {
+    std::ostringstream out;
+    out << "--reaction_time " << reaction_time
+        << " s is not a whole number of seconds (duarouter rounds SUMO's actionStepLength to 1 s)";
+    *error = out.str();
+    return false;
+  }
   if (reaction_time > 0.0) {
     const double steps = reaction_time / step_length;
     if (std::abs(steps - std::round(steps)) > 1e-6) {

@@ -21,8 +21,8 @@ struct DriverBehaviour {
   // Krauss sigma in [0, 1]: random braking below the safe speed each action
   // step. Negative: not written, SUMO's default (0.5).
   double imperfection = -1.0;
-  // Seconds between a driver's decisions (SUMO actionStepLength), a multiple
-  // of the simulation step. 0: not written, one decision per step.
+  // Seconds between a driver's decisions (SUMO actionStepLength), whole
+  // seconds (see IsValid). 0: not written, one decision per step.
   double reaction_time = 0.0;
 
   bool IsDefault() const { return imperfection < 0.0 && reaction_time == 0.0; }

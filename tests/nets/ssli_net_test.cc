@@ -229,7 +229,9 @@ TEST(SsliNetTest, MapNetOnReadRowsMatchesAllRows) {
           &tape, tb->batch.ctrs, std::span<const int>(tb->batch.actor_offset), tb->batch.graph.ctrs,
           std::span<const int>(tb->batch.node_offset), 12.0);
       EXPECT_LT(pairs.used_context.size, tb->batch.graph.num_nodes() * 3 / 4);
-      if (tb == &distant) EXPECT_EQ(pairs.size, 0);
+      if (tb == &distant) {
+        EXPECT_EQ(pairs.size, 0);
+      }
     }
     std::vector<double> values[2], gradients[2];
     for (const MapNetRows rows : {MapNetRows::kAll, MapNetRows::kReadByM2A}) {

@@ -141,18 +141,19 @@ TEST(SceneGeneratorTest, DriverKnobsReachSumoAndTheIndex) {
   ASSERT_TRUE(GenerateScenes(plain, &summary, &error)) << error;
   ASSERT_TRUE(GenerateScenes(late, &summary, &error)) << error;
 
-  std::string vtypes;
-  ASSERT_TRUE(io::ReadFileToString((root / "late/.work/val/grid-0/vtypes.add.xml").string(),
-                                   &vtypes, &error))
+  // SUMO reads the vTypes that duarouter copied into the trip files.
+  std::string car_trips, bike_trips;
+  const fs::path work = root / "late/.work/val/grid-0";
+  ASSERT_TRUE(io::ReadFileToString((work / "car.trips.xml").string(), &car_trips, &error)) << error;
+  ASSERT_TRUE(io::ReadFileToString((work / "bike.trips.xml").string(), &bike_trips, &error))
       << error;
-  EXPECT_NE(vtypes.find("<vType id=\"car\" vClass=\"passenger\" length=\"4.6\" width=\"1.8\" "
-                        "maxSpeedLat=\"1.5\" sigma=\"0.9\" actionStepLength=\"1\"/>"),
-            std::string::npos)
-      << vtypes;
-  EXPECT_NE(vtypes.find("<vType id=\"bike\" vClass=\"bicycle\" length=\"1.6\" width=\"0.65\" "
-                        "maxSpeedLat=\"1.0\"/>"),
-            std::string::npos)
-      << vtypes;
+  EXPECT_NE(
+      car_trips.find("<vType id=\"car\" length=\"4.60\" actionStepLength=\"1.00\" "
+                     "vClass=\"passenger\" width=\"1.80\" maxSpeedLat=\"1.50\" sigma=\"0.9\"/>"),
+      std::string::npos)
+      << car_trips.substr(0, 600);
+  EXPECT_EQ(bike_trips.find("actionStepLength"), std::string::npos);
+  EXPECT_EQ(bike_trips.find("sigma"), std::string::npos);
 
   std::string plain_index, late_index;
   ASSERT_TRUE(

@@ -285,6 +285,15 @@ bool CacheEvaluation::Finish(EvalSummary* summary, std::string* error) {
   CHECK(summary != nullptr);
   open_ = false;
   progress_->Finish(summary_.scenes_given);
+  // predictions.csv is committed (fsync, rename) on a thread of its own
+  // while this one aggregates the metrics and builds metrics.json: the fsync
+  // of a large file mostly waits for the disk (3.6 GB: ~2 s), and so does
+  // not hold up the rest (docs/kernels.md, "Where an evaluation's time goes").
+  // metrics.json is still written after predictions.csv is in place.
+  bool csv_committed = true;
+  std::string csv_error;
+  std::thread csv_commit;
+  if (csv_.is_open()) csv_commit = std::thread([&] { csv_committed = csv_.Finish(&csv_error); });
   EvalSummary s = std::move(summary_);
   s.report = AggregateMetrics(std::move(per_scene_), metrics_options_);
   s.tables = FormatMetricsTables(
@@ -298,12 +307,6 @@ bool CacheEvaluation::Finish(EvalSummary* summary, std::string* error) {
     s.tables += "\n" + FormatAv2Table(av2);
   }
 
-  if (csv_.is_open()) {
-    if (!csv_.Finish(error)) return false;
-    s.written.push_back(JoinPath(options_.out_dir, kPredictionsFile));
-  }
-  s.seconds = progress_->ElapsedSeconds();
-
   MetricsJsonOptions json_options;
   json_options.include_scenes = options_.per_scene_json;
   nlohmann::json j = MetricsReportJson(s.report, json_options);
@@ -311,6 +314,16 @@ bool CacheEvaluation::Finish(EvalSummary* summary, std::string* error) {
     j["av2"] = Av2MetricsJson(av2);
     j["av2"]["horizon"] = horizon.Name();
   }
+
+  if (csv_commit.joinable()) {
+    csv_commit.join();
+    if (!csv_committed) {
+      if (error) *error = csv_error;
+      return false;
+    }
+    s.written.push_back(JoinPath(options_.out_dir, kPredictionsFile));
+  }
+  s.seconds = progress_->ElapsedSeconds();
   nlohmann::json run;
   run["source"] = options_.source;
   run["cache"] = options_.cache_path;

@@ -7,6 +7,7 @@
 // (rows_per_sample == 1).
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -49,6 +50,102 @@ inline void NormalizeRow(int64_t cols, const T* x, T mean, T inv, const T* g, co
   }
 }
 
+// The statistics of several blocks at once (BlockStatistics), each summed
+// in the order that the one-block `#pragma omp simd reduction` loops
+// (ForwardImpl, still used for double) compiled to for float on this ISA,
+// as read from their disassembly, so that every output keeps its bits: per
+// row, kLanes partial sums (lane l adds the row's columns l, l + kLanes, ...
+// in turn, starting from zero), the columns past the last whole vector
+// added to lane 0 in turn, then the lanes added to the block's running
+// total in lane order; the squared deviations accumulated with fused
+// multiply-adds, as the compiler contracted them there. One block's sums
+// are a chain of dependent additions; interleaving independent blocks
+// overlaps their latencies (docs/kernels.md, "Where an evaluation's time
+// goes"; tests/nets/group_norm_kernel_test.cc models the order).
+#if defined(__AVX512F__)
+constexpr int64_t kVectorBytes = 64;  // -mprefer-vector-width=512 (CMakeLists.txt)
+#else
+constexpr int64_t kVectorBytes = 32;
+#endif
+constexpr int64_t kLanes = kVectorBytes / static_cast<int64_t>(sizeof(float));
+constexpr int kMaxBlocks = 8;
+
+// total[j] += the sum of one row of block j (or of its squared deviations
+// from mean[j] when kSquares), in the order described above.
+template <bool kSquares, int kBlocks>
+inline void AddRowSums(int64_t cols, const float* const* rows, const float* mean, float* total) {
+  float lane[kBlocks][kLanes] = {};
+  int64_t c = 0;
+  for (; c + kLanes <= cols; c += kLanes) {
+    for (int j = 0; j < kBlocks; ++j) {
+      const float* x = rows[j] + c;
+      if constexpr (kSquares) {
+#pragma omp simd
+        for (int64_t l = 0; l < kLanes; ++l) {
+          const float d = x[l] - mean[j];
+          lane[j][l] = std::fma(d, d, lane[j][l]);
+        }
+      } else {
+#pragma omp simd
+        for (int64_t l = 0; l < kLanes; ++l) lane[j][l] += x[l];
+      }
+    }
+  }
+  for (; c < cols; ++c) {
+    for (int j = 0; j < kBlocks; ++j) {
+      if constexpr (kSquares) {
+        const float d = rows[j][c] - mean[j];
+        lane[j][0] = std::fma(d, d, lane[j][0]);
+      } else {
+        lane[j][0] += rows[j][c];
+      }
+    }
+  }
+  for (int64_t l = 0; l < kLanes; ++l)
+    for (int j = 0; j < kBlocks; ++j) total[j] += lane[j][l];
+}
+
+// mean and inv_std of blocks b0 .. b0 + kBlocks - 1.
+template <int kBlocks>
+inline void BlockStatistics(const GroupNormShape& s, const Blocks& blocks, int64_t b0,
+                            const float* x, float eps, float* mean, float* inv) {
+  const int64_t n = blocks.block_rows * blocks.block_cols;
+  const float* rows[kBlocks];
+  float total[kBlocks] = {};
+  for (int64_t r = 0; r < blocks.block_rows; ++r) {
+    for (int j = 0; j < kBlocks; ++j)
+      rows[j] = x + blocks.Base(b0 + j, s.cols, s.groups) + r * s.cols;
+    AddRowSums<false, kBlocks>(blocks.block_cols, rows, nullptr, total);
+  }
+  for (int j = 0; j < kBlocks; ++j) mean[j] = total[j] / float(n);
+  float sq[kBlocks] = {};
+  for (int64_t r = 0; r < blocks.block_rows; ++r) {
+    for (int j = 0; j < kBlocks; ++j)
+      rows[j] = x + blocks.Base(b0 + j, s.cols, s.groups) + r * s.cols;
+    AddRowSums<true, kBlocks>(blocks.block_cols, rows, mean, sq);
+  }
+  for (int j = 0; j < kBlocks; ++j) inv[j] = 1.0f / std::sqrt(sq[j] / float(n) + eps);
+}
+
+template <typename T>
+void NormalizeBlock(const GroupNormShape& s, const Blocks& blocks, int64_t b, const T* x,
+                    const T* gamma, const T* beta, const T* residual, bool relu, T mean, T inv,
+                    T* xhat, T* y) {
+  const int64_t base = blocks.Base(b, s.cols, s.groups);
+  const int64_t c0 = blocks.FirstColumn(b, s.groups);
+  for (int64_t r = 0; r < blocks.block_rows; ++r) {
+    const int64_t o = base + r * s.cols;
+    const T* res = residual ? residual + o : nullptr;
+    if (xhat) {
+      NormalizeRow<true>(blocks.block_cols, x + o, mean, inv, gamma + c0, beta + c0, res, relu,
+                         xhat + o, y + o);
+    } else {
+      NormalizeRow<false>(blocks.block_cols, x + o, mean, inv, gamma + c0, beta + c0, res, relu,
+                          static_cast<T*>(nullptr), y + o);
+    }
+  }
+}
+
 template <typename T>
 void ForwardImpl(const GroupNormShape& s, const T* x, const T* gamma, const T* beta,
                  const T* residual, bool relu, T eps, T* xhat, T* inv_std, T* y) {
@@ -57,7 +154,6 @@ void ForwardImpl(const GroupNormShape& s, const T* x, const T* gamma, const T* b
 #pragma omp parallel for schedule(static) if (internal::Parallel(s.rows * s.cols))
   for (int64_t b = 0; b < blocks.count; ++b) {
     const int64_t base = blocks.Base(b, s.cols, s.groups);
-    const int64_t c0 = blocks.FirstColumn(b, s.groups);
     T sum = 0;
     for (int64_t r = 0; r < blocks.block_rows; ++r) {
       const T* xr = x + base + r * s.cols;
@@ -73,16 +169,30 @@ void ForwardImpl(const GroupNormShape& s, const T* x, const T* gamma, const T* b
     }
     const T inv = T(1) / std::sqrt(sq / T(n) + eps);
     inv_std[b] = inv;
-    for (int64_t r = 0; r < blocks.block_rows; ++r) {
-      const int64_t o = base + r * s.cols;
-      const T* res = residual ? residual + o : nullptr;
-      if (xhat) {
-        NormalizeRow<true>(blocks.block_cols, x + o, mean, inv, gamma + c0, beta + c0, res, relu,
-                           xhat + o, y + o);
-      } else {
-        NormalizeRow<false>(blocks.block_cols, x + o, mean, inv, gamma + c0, beta + c0, res, relu,
-                            static_cast<T*>(nullptr), y + o);
-      }
+    NormalizeBlock(s, blocks, b, x, gamma, beta, residual, relu, mean, inv, xhat, y);
+  }
+}
+
+// float: kMaxBlocks blocks at a time (BlockStatistics), the same bits.
+template <>
+void ForwardImpl(const GroupNormShape& s, const float* x, const float* gamma, const float* beta,
+                 const float* residual, bool relu, float eps, float* xhat, float* inv_std,
+                 float* y) {
+  const Blocks blocks = BlocksOf(s);
+  const int64_t batches = (blocks.count + kMaxBlocks - 1) / kMaxBlocks;
+#pragma omp parallel for schedule(static) if (internal::Parallel(s.rows * s.cols))
+  for (int64_t batch = 0; batch < batches; ++batch) {
+    const int64_t b0 = batch * kMaxBlocks;
+    const int k = static_cast<int>(std::min<int64_t>(kMaxBlocks, blocks.count - b0));
+    float mean[kMaxBlocks], inv[kMaxBlocks];
+    if (k == kMaxBlocks) {
+      BlockStatistics<kMaxBlocks>(s, blocks, b0, x, eps, mean, inv);
+    } else {
+      for (int j = 0; j < k; ++j) BlockStatistics<1>(s, blocks, b0 + j, x, eps, mean + j, inv + j);
+    }
+    for (int j = 0; j < k; ++j) {
+      inv_std[b0 + j] = inv[j];
+      NormalizeBlock(s, blocks, b0 + j, x, gamma, beta, residual, relu, mean[j], inv[j], xhat, y);
     }
   }
 }

@@ -1,0 +1,131 @@
+// kernels::GroupNormForward in float against a scalar model of the summation
+// order it keeps (nets/kernels/group_norm.cc): per row, one partial sum per
+// vector lane (16 lanes with the x86-64-v4 kernels, 8 with x86-64-v3), the
+// columns past the last whole vector added to lane 0, the lanes added to the
+// block's total in lane order; squared deviations with fused multiply-adds.
+// Bit for bit, so that a faster kernel cannot move a bit of any output.
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "nets/kernels/kernels.h"
+
+namespace ssli::nets {
+namespace {
+
+int64_t KernelLanes() {
+  return std::string(kernels::IsaDescription()).find("x86-64-v4") != std::string::npos ? 16 : 8;
+}
+
+// total += the row's sum (or the sum of its squared deviations from mean).
+void AddRowSum(int64_t lanes, int64_t cols, const float* x, bool squares, float mean,
+               float* total) {
+  std::vector<float> lane(lanes, 0.0f);
+  int64_t c = 0;
+  auto add = [&](int64_t l, float v) {
+    if (squares) {
+      const float d = v - mean;
+      lane[l] = std::fma(d, d, lane[l]);
+    } else {
+      lane[l] += v;
+    }
+  };
+  for (; c + lanes <= cols; c += lanes)
+    for (int64_t l = 0; l < lanes; ++l) add(l, x[c + l]);
+  for (; c < cols; ++c) add(0, x[c]);
+  for (int64_t l = 0; l < lanes; ++l) *total += lane[l];
+}
+
+struct Output {
+  std::vector<float> xhat, inv_std, y;
+};
+
+Output ReferenceForward(const kernels::GroupNormShape& s, const std::vector<float>& x,
+                        const std::vector<float>& gamma, const std::vector<float>& beta,
+                        const std::vector<float>* residual, bool relu, float eps) {
+  const int64_t lanes = KernelLanes();
+  const int64_t block_cols = s.cols / s.groups;
+  const int64_t blocks = s.rows / s.rows_per_sample * s.groups;
+  const int64_t n = s.rows_per_sample * block_cols;
+  Output out{std::vector<float>(x.size()), std::vector<float>(blocks),
+             std::vector<float>(x.size())};
+  for (int64_t b = 0; b < blocks; ++b) {
+    const int64_t c0 = (b % s.groups) * block_cols;
+    const int64_t base = (b / s.groups) * s.rows_per_sample * s.cols + c0;
+    float sum = 0.0f;
+    for (int64_t r = 0; r < s.rows_per_sample; ++r)
+      AddRowSum(lanes, block_cols, &x[base + r * s.cols], false, 0.0f, &sum);
+    const float mean = sum / static_cast<float>(n);
+    float sq = 0.0f;
+    for (int64_t r = 0; r < s.rows_per_sample; ++r)
+      AddRowSum(lanes, block_cols, &x[base + r * s.cols], true, mean, &sq);
+    const float inv = 1.0f / std::sqrt(sq / static_cast<float>(n) + eps);
+    out.inv_std[b] = inv;
+    for (int64_t r = 0; r < s.rows_per_sample; ++r) {
+      for (int64_t c = 0; c < block_cols; ++c) {
+        const int64_t i = base + r * s.cols + c;
+        const float h = (x[i] - mean) * inv;
+        out.xhat[i] = h;
+        float v = std::fma(gamma[c0 + c], h, beta[c0 + c]);
+        if (residual) v += (*residual)[i];
+        if (relu) v = v <= 0.0f ? 0.0f : v;
+        out.y[i] = v;
+      }
+    }
+  }
+  return out;
+}
+
+bool SameBits(const std::vector<float>& a, const std::vector<float>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(float)) == 0;
+}
+
+std::vector<float> Random(int64_t n, std::mt19937* rng) {
+  // Offset values, so that a different summation order would round differently.
+  std::uniform_real_distribution<float> uniform(-3.0f, 5.0f);
+  std::vector<float> v(n);
+  for (float& e : v) e = uniform(*rng);
+  return v;
+}
+
+TEST(GroupNormKernelTest, ForwardKeepsTheLaneSummationOrderBitForBit) {
+  std::mt19937 rng(11);
+  // {rows, cols, rows_per_sample, groups}: 128-wide rows in a count that
+  // leaves a partial batch of blocks, Conv1d samples of several rows, column
+  // groups, and rows with columns past the last whole vector (or fewer
+  // columns than one vector).
+  const std::vector<kernels::GroupNormShape> shapes = {{37, 128, 1, 1}, {60, 32, 6, 1},
+                                                       {40, 64, 1, 4},  {90, 20, 3, 1},
+                                                       {19, 7, 1, 1},   {16, 96, 1, 3}};
+  for (const kernels::GroupNormShape& shape : shapes) {
+    const int64_t n = shape.rows * shape.cols;
+    const std::vector<float> x = Random(n, &rng), gamma = Random(shape.cols, &rng),
+                             beta = Random(shape.cols, &rng), residual = Random(n, &rng);
+    for (bool with_residual : {false, true}) {
+      for (bool relu : {false, true}) {
+        const Output want = ReferenceForward(shape, x, gamma, beta,
+                                             with_residual ? &residual : nullptr, relu, 1e-5f);
+        Output got{std::vector<float>(n), std::vector<float>(want.inv_std.size()),
+                   std::vector<float>(n)};
+        kernels::GroupNormForward(shape, x.data(), gamma.data(), beta.data(),
+                                  with_residual ? residual.data() : nullptr, relu, 1e-5f,
+                                  got.xhat.data(), got.inv_std.data(), got.y.data());
+        const std::string where = std::to_string(shape.rows) + "x" + std::to_string(shape.cols) +
+                                  " per sample " + std::to_string(shape.rows_per_sample) +
+                                  " groups " + std::to_string(shape.groups) + " residual " +
+                                  std::to_string(with_residual) + " relu " + std::to_string(relu);
+        EXPECT_TRUE(SameBits(got.inv_std, want.inv_std)) << where;
+        EXPECT_TRUE(SameBits(got.xhat, want.xhat)) << where;
+        EXPECT_TRUE(SameBits(got.y, want.y)) << where;
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace ssli::nets

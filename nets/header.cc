@@ -41,6 +41,9 @@ HeaderOutputs<T> Header::Forward(const Parameters<T>& p, const Var<T>& actors,
   CHECK_EQ(actors.cols(), width_);
   CHECK(actor_ctrs.rows() == actors.rows() && actor_ctrs.cols() == 2);
   Tape<T>* tape = actors.tape();
+  // Every product of the header runs in float32 under any precision
+  // (nets/precision.h), forward and backward.
+  const PrecisionScope float32(Precision::kFloat32);
   const int n = actors.rows(), k = modes_, out = 2 * steps_;
   GroupNormOptions grouped;
   grouped.groups = k;
@@ -68,8 +71,6 @@ HeaderOutputs<T> Header::Forward(const Parameters<T>& p, const Var<T>& actors,
   result.reg = Add(offsets, centres);
 
   // Confidence: AttDest on (actor centre - mode endpoint), endpoint detached.
-  // Its products run in float32 under any precision (nets/precision.h).
-  const PrecisionScope float32(Precision::kFloat32);
   if (endpoints.valid()) CHECK(endpoints.rows() == n * k && endpoints.cols() == 2);
   Var<T> dist = tape->Constant(n * k, 2);
   std::vector<int32_t> actor_of_row(static_cast<size_t>(n) * k);

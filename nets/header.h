@@ -14,8 +14,9 @@
 // LaneGCN's PredNet does: the losses and metrics pick or sort modes
 // themselves, and mode k of the pretext heads is tied to branch k. The
 // endpoint fed to the confidence branch is a constant (LaneGCN's detach).
-// The confidence branch's products run in float32 under --precision=bf16,
-// forward and backward (nets/precision.h says why).
+// All its products (the K regressions and the confidence branch) run in
+// float32 under --precision=bf16, forward and backward (nets/precision.h
+// says why).
 //
 //   Header header(&layout, "header", config);
 //   HeaderOutputs<float> out = header.Forward(params, actors, actor_ctrs);

@@ -15,14 +15,17 @@
 // inside it runs its backward products in the same precision (the tape
 // tags each step with the precision of its forward, tape.h). Under bf16,
 // the products that stay float32 are:
-//   - the header's confidence branch (nets/header.cc: AttDest's dist and
-//     agt layers, cls), forward and backward. Its scores rank the modes
-//     (minFDE_1, the classification loss's margins), and they are small
-//     differences of large numbers: the branch embeds each mode's endpoint
-//     offset in metres (30-50 m, which bfloat16's 8-bit mantissa rounds to
-//     0.1-0.2 m), and bf16 training made that ranking fragile. It is
-//     under 1 % of a step's GEMM work. (Measured: it alone does not remove
-//     bf16's minFDE_1 failures; docs/kernels.md, "bf16 accuracy".)
+//   - every product of the header (nets/header.cc: the K regressions, and
+//     the confidence branch: AttDest's dist and agt layers, cls), forward
+//     and backward. Its outputs are what the losses and the metrics read:
+//     each mode's endpoint offsets in metres (30-50 m, which bfloat16's
+//     8-bit mantissa rounds to 0.1-0.2 m) and the scores that rank the
+//     modes (minFDE_1, the classification loss's margins), small
+//     differences of large numbers computed from those endpoints. With
+//     only the confidence branch in float32, bf16 training still broke the
+//     mode ranking of some seeds; with the whole header it did not
+//     (docs/kernels.md, "bf16 accuracy"). About 1.5 % of a step's GEMM
+//     work.
 //
 //   std::string error;
 //   Precision precision;

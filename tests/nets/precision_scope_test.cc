@@ -1,8 +1,8 @@
 // Precision by op (nets/precision.h, nets/tape.h): a PrecisionScope sets the
 // precision of its thread's products only, an op recorded inside it runs its
 // backward products in the same precision wherever the sweep runs, and under
-// bf16 the header's confidence branch computes exactly what an all-float32
-// run computes from the same inputs while every other product still rounds.
+// bf16 the header computes exactly what an all-float32 run computes from the
+// same inputs while every product before and after it still rounds.
 #include <algorithm>
 #include <cstring>
 #include <random>
@@ -113,17 +113,50 @@ TEST(PrecisionScopeTest, AnOpsBackwardRunsInThePrecisionOfItsForward) {
   EXPECT_TRUE(SameRun(RunLinear(GemmPrecision::kFloat32, Scope::kBfloat16, Scope::kNone), bf16));
 }
 
+// A product y = x w^T of the test on the tape, outside the header: its
+// output and weight gradient, and both computed directly at the process
+// precision (kernels::Gemm) from x, w and the adjoint dy the sweep seeds.
+struct OuterProduct {
+  std::vector<float> w, w_gradient;
+  Var<float> y;
+  std::vector<float> y_value, y_want, w_gradient_got, w_gradient_want;
+
+  void Record(Tape<float>* tape, const Var<float>& x, int out, unsigned seed) {
+    w = Random(out * x.cols(), seed);
+    w_gradient.assign(w.size(), 0.0f);
+    y = Linear(x, tape->Parameter(w.data(), w_gradient.data(), out, x.cols()));
+    y_value.assign(y.value(), y.value() + y.size());
+    y_want.resize(y.size());
+    kernels::Gemm(false, true, x.rows(), out, x.cols(), 1.0f, x.value(), x.cols(), w.data(),
+                  x.cols(), 0.0f, y_want.data(), out);
+  }
+  // After the sweep: dy is the seed's columns [first, first + out) of a seed
+  // with `seed_cols` columns.
+  void Check(const Var<float>& x, const std::vector<float>& seed, int seed_cols, int first) {
+    const int rows = x.rows(), out = y.cols(), in = x.cols();
+    std::vector<float> dy(static_cast<size_t>(rows) * out);
+    for (int r = 0; r < rows; ++r) {
+      std::memcpy(&dy[r * out], &seed[r * seed_cols + first], sizeof(float) * out);
+    }
+    w_gradient_got = w_gradient;
+    w_gradient_want.assign(w.size(), 0.0f);  // accumulated into, as a leaf
+    kernels::Gemm(true, false, out, in, rows, 1.0f, dy.data(), out, x.value(), in, 1.0f,
+                  w_gradient_want.data(), in);
+  }
+};
+
 // One header forward and two sweeps at process precision `process`, with
 // the endpoints fixed (so the confidence branch's inputs do not depend on
-// the regression) and a product `after` (actors w_after^T) recorded after
-// the header. Sweep 1 seeds reg, cls and after at once (so the sweep runs
-// rounded steps before and after the confidence branch's); sweep 2 seeds
-// cls alone (the branch's gradient into the actors).
+// the regression), a product `before` recorded before the header and one
+// `after` recorded after it (x = the actors for both). Sweep 1 seeds
+// before, reg, cls and after at once (so the sweep runs rounded steps before
+// and after the header's); sweep 2 seeds reg and cls (the header's gradient
+// into the actors).
 struct HeaderRun {
-  std::vector<float> reg, cls, after, after_want;
-  std::vector<float> gradients, w_after_gradient, w_after_gradient_want, actors_gradient;
+  std::vector<float> reg, cls, gradients, actors_gradient;
+  OuterProduct before, after;
 };
-constexpr int kActors = 24, kWidth = 32, kAfter = 16;
+constexpr int kActors = 24, kWidth = 32, kBefore = 12, kAfter = 16;
 
 HeaderRun RunHeader(GemmPrecision process) {
   ScopedGemmPrecision process_precision(process);
@@ -136,82 +169,68 @@ HeaderRun RunHeader(GemmPrecision process) {
   p.Initialize(7);
   const int modes = config.num_modes;
   std::vector<float> actors = Random(kActors * kWidth, 11), ctrs = Random(kActors * 2, 12, 40),
-                     endpoints = Random(kActors * modes * 2, 13, 40),
-                     w_after = Random(kAfter * kWidth, 14);
-  std::vector<float> actors_gradient(actors.size(), 0), w_after_gradient(w_after.size(), 0);
+                     endpoints = Random(kActors * modes * 2, 13, 40);
+  std::vector<float> actors_gradient(actors.size(), 0);
   Tape<float> tape;
   const Var<float> actor_leaf =
       tape.Parameter(actors.data(), actors_gradient.data(), kActors, kWidth);
+  HeaderRun run;
+  run.before.Record(&tape, actor_leaf, kBefore, 14);
   const HeaderOutputs<float> out =
       header.Forward(p, actor_leaf, tape.Constant(kActors, 2, ctrs.data()),
                      tape.Constant(kActors * modes, 2, endpoints.data()));
-  const Var<float> after =
-      Linear(actor_leaf, tape.Parameter(w_after.data(), w_after_gradient.data(), kAfter, kWidth));
-  HeaderRun run;
+  run.after.Record(&tape, actor_leaf, kAfter, 15);
   run.reg = Values(out.reg);
   run.cls = Values(out.cls);
-  run.after = Values(after);
-  run.after_want.resize(kActors * kAfter);
-  kernels::Gemm(false, true, kActors, kAfter, kWidth, 1.0f, actors.data(), kWidth, w_after.data(),
-                kWidth, 0.0f, run.after_want.data(), kAfter);
 
-  const Var<float> all = ConcatColumns({out.reg, out.cls, after});
-  const std::vector<float> seed = Random(all.size(), 15);
+  const Var<float> all = ConcatColumns({run.before.y, out.reg, out.cls, run.after.y});
+  const std::vector<float> seed = Random(all.size(), 16);
   tape.BackwardFrom(all, seed.data());
   run.gradients.assign(p.gradients(), p.gradients() + p.size());
-  run.w_after_gradient = w_after_gradient;
-  // d w_after = dafter^T actors, dafter = the seed's last kAfter columns.
-  std::vector<float> dafter(kActors * kAfter);
-  for (int r = 0; r < kActors; ++r) {
-    std::memcpy(&dafter[r * kAfter], &seed[(r + 1) * all.cols() - kAfter], sizeof(float) * kAfter);
-  }
-  run.w_after_gradient_want.assign(w_after.size(), 0.0f);  // accumulated into, as a leaf
-  kernels::Gemm(true, false, kAfter, kWidth, kActors, 1.0f, dafter.data(), kAfter, actors.data(),
-                kWidth, 1.0f, run.w_after_gradient_want.data(), kWidth);
+  run.before.Check(actor_leaf, seed, all.cols(), 0);
+  run.after.Check(actor_leaf, seed, all.cols(), all.cols() - kAfter);
 
   std::fill(actors_gradient.begin(), actors_gradient.end(), 0.0f);
-  tape.BackwardFrom(out.cls, Random(out.cls.size(), 16).data());
+  const Var<float> outputs = ConcatColumns({out.reg, out.cls});
+  tape.BackwardFrom(outputs, Random(outputs.size(), 17).data());
   run.actors_gradient = actors_gradient;
   return run;
 }
 
-bool InConfidenceBranch(const std::string& name) {
-  return name.rfind("header.att_dest.", 0) == 0 || name.rfind("header.cls.", 0) == 0;
-}
-
-TEST(HeaderPrecisionTest, ConfidenceBranchIsFloat32UnderBfloat16AndNothingElse) {
+TEST(HeaderPrecisionTest, WholeHeaderIsFloat32UnderBfloat16AndNothingElse) {
   if (!kernels::CpuHasBfloat16()) GTEST_SKIP() << "no native bf16: " << kernels::IsaDescription();
   const HeaderRun f32 = RunHeader(GemmPrecision::kFloat32);
   const HeaderRun bf16 = RunHeader(GemmPrecision::kBfloat16);
-  // The confidence branch: forward and gradients of an all-float32 run.
+  // The header: the forward and gradients of an all-float32 run.
+  EXPECT_TRUE(SameBits(bf16.reg, f32.reg));
   EXPECT_TRUE(SameBits(bf16.cls, f32.cls));
   EXPECT_TRUE(SameBits(bf16.actors_gradient, f32.actors_gradient));
-  // The regression, and a product recorded after the header, still round.
-  EXPECT_FALSE(SameBits(bf16.reg, f32.reg));
-  EXPECT_FALSE(SameBits(bf16.after, f32.after));
-  EXPECT_TRUE(SameBits(bf16.after, bf16.after_want));
-  EXPECT_TRUE(SameBits(bf16.w_after_gradient, bf16.w_after_gradient_want));
-  EXPECT_FALSE(SameBits(bf16.w_after_gradient, f32.w_after_gradient));
-
+  ASSERT_EQ(bf16.gradients.size(), f32.gradients.size());
   NetConfig config;
   config.actor_width = kWidth;
   ParameterLayout layout;
   layout.AddBlock("header");
   const Header header(&layout, "header", config);
-  int branch = 0, rest = 0;
+  int matrices = 0;
   for (const ParameterInfo& info : layout.parameters()) {
-    const float* got = bf16.gradients.data() + info.offset;
-    const float* want = f32.gradients.data() + info.offset;
-    if (InConfidenceBranch(info.name)) {
-      ++branch;
-      EXPECT_TRUE(SameBits(got, want, info.size())) << info.name;
-    } else if (info.rows > 1 && info.cols > 1) {  // the regression's weights
-      ++rest;
-      EXPECT_FALSE(SameBits(got, want, info.size())) << info.name << " not rounded";
-    }
+    EXPECT_TRUE(SameBits(bf16.gradients.data() + info.offset, f32.gradients.data() + info.offset,
+                         info.size()))
+        << info.name;
+    if (info.rows > 1 && info.cols > 1) ++matrices;
   }
-  EXPECT_GE(branch, 10);
-  EXPECT_EQ(rest, 3);  // linear1, linear2 and the output weight of the K modes
+  // The K modes' linear1, linear2 and output weights; AttDest's dist.0, dist.2
+  // and agt; cls.0's two (cls.1's is a row).
+  EXPECT_EQ(matrices, 8);
+  // Products recorded before and after the header still round, forward and
+  // backward (the scope neither leaks nor stays set in the sweep).
+  for (const OuterProduct* product : {&bf16.before, &bf16.after}) {
+    EXPECT_TRUE(SameBits(product->y_value, product->y_want));
+    EXPECT_TRUE(SameBits(product->w_gradient_got, product->w_gradient_want));
+  }
+  EXPECT_FALSE(SameBits(bf16.before.y_value, f32.before.y_value));
+  EXPECT_FALSE(SameBits(bf16.after.y_value, f32.after.y_value));
+  EXPECT_FALSE(SameBits(bf16.before.w_gradient_got, f32.before.w_gradient_got));
+  EXPECT_FALSE(SameBits(bf16.after.w_gradient_got, f32.after.w_gradient_got));
 }
 
 }  // namespace

@@ -289,11 +289,12 @@ bool CacheEvaluation::Finish(EvalSummary* summary, std::string* error) {
   // while this one aggregates the metrics and builds metrics.json: the fsync
   // of a large file mostly waits for the disk (3.6 GB: ~2 s), and so does
   // not hold up the rest (docs/kernels.md, "Where an evaluation's time goes").
-  // metrics.json is still written after predictions.csv is in place.
+  // metrics.json is still written after predictions.csv is in place. A
+  // jthread joins when it goes out of scope, also if what follows throws.
   bool csv_committed = true;
   std::string csv_error;
-  std::thread csv_commit;
-  if (csv_.is_open()) csv_commit = std::thread([&] { csv_committed = csv_.Finish(&csv_error); });
+  std::jthread csv_commit;
+  if (csv_.is_open()) csv_commit = std::jthread([&] { csv_committed = csv_.Finish(&csv_error); });
   EvalSummary s = std::move(summary_);
   s.report = AggregateMetrics(std::move(per_scene_), metrics_options_);
   s.tables = FormatMetricsTables(

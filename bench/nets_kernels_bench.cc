@@ -40,22 +40,60 @@ void BM_GroupNormForward(benchmark::State& state) {
   const int64_t n = shape.rows * shape.cols;
   const std::vector<float> x = RandomValues(n, 1), gamma = RandomValues(shape.cols, 2),
                            beta = RandomValues(shape.cols, 3), res = RandomValues(n, 4);
-  std::vector<float> y(n), inv_std(shape.rows / shape.rows_per_sample);
+  std::vector<float> y_storage(n + 1024), inv_std(shape.rows / shape.rows_per_sample);
+  float* y_data = y_storage.data() + state.range(4);
   for (auto _ : state) {
     kernels::GroupNormForward(shape, x.data(), gamma.data(), beta.data(),
                               residual ? res.data() : nullptr, /*relu=*/true, 1e-5f, nullptr,
-                              inv_std.data(), y.data());
-    benchmark::DoNotOptimize(y.data());
+                              inv_std.data(), y_data);
+    benchmark::DoNotOptimize(y_data);
   }
   state.SetItemsProcessed(state.iterations() * shape.rows);
   state.SetLabel(kernels::IsaDescription());
 }
 BENCHMARK(BM_GroupNormForward)
-    ->Args({512, 128, 1, 0})
-    ->Args({4096, 128, 1, 0})
-    ->Args({4096, 128, 1, 1})
-    ->Args({20 * 256, 32, 20, 0})
-    ->Args({10 * 256, 64, 10, 1});
+    ->Args({512, 128, 1, 0, 0})
+    ->Args({512, 128, 1, 0, 16})
+    ->Args({512, 128, 1, 0, 272})
+    ->Args({4096, 128, 1, 0, 0})
+    ->Args({4096, 128, 1, 1, 0})
+    ->Args({20 * 256, 32, 20, 0, 0})
+    ->Args({10 * 256, 64, 10, 1, 0});
+
+// RoundRowsToBfloat16 (a product's activation operand): Args = rows, cols.
+void BM_RoundRowsToBfloat16(benchmark::State& state) {
+  kernels::SetNumThreads(1);
+  const int64_t rows = state.range(0), cols = state.range(1);
+  const std::vector<float> x = RandomValues(rows * cols, 5);
+  std::vector<uint16_t> out(rows * cols);
+  for (auto _ : state) {
+    kernels::RoundRowsToBfloat16(rows, cols, x.data(), cols, out.data(), cols);
+    benchmark::DoNotOptimize(out.data());
+  }
+  state.SetItemsProcessed(state.iterations() * rows);
+  state.SetLabel(kernels::IsaDescription());
+}
+BENCHMARK(BM_RoundRowsToBfloat16)->Args({512, 128})->Args({4096, 128});
+
+// Im2Col1dToBfloat16 (a Conv1d's columns): Args = sequences, steps, channels,
+// stride; kernel 3, padding 1 (ActorNet's Conv1d blocks).
+void BM_Im2Col1dToBfloat16(benchmark::State& state) {
+  kernels::SetNumThreads(1);
+  const int64_t n = state.range(0), steps = state.range(1), c = state.range(2),
+                stride = state.range(3);
+  const int64_t kernel = 3, padding = 1, out_steps = (steps + 2 * padding - kernel) / stride + 1;
+  const std::vector<float> x = RandomValues(n * steps * c, 6);
+  std::vector<uint16_t> cols(n * out_steps * c * kernel);
+  for (auto _ : state) {
+    kernels::Im2Col1dToBfloat16(n, steps, c, kernel, stride, padding, out_steps, x.data(),
+                                cols.data());
+    benchmark::DoNotOptimize(cols.data());
+  }
+  state.SetItemsProcessed(state.iterations() * n * out_steps);
+  state.SetLabel(kernels::IsaDescription());
+}
+BENCHMARK(BM_Im2Col1dToBfloat16)->Args({160, 20, 32, 1})->Args({160, 10, 64, 1})
+    ->Args({160, 20, 32, 2});
 
 }  // namespace
 }  // namespace ssli::nets

@@ -5,12 +5,14 @@
 // Every (sample, group) block is contiguous in memory: a block is either
 // `rows_per_sample` whole rows (groups == 1) or one column group of one row
 // (rows_per_sample == 1).
+#include <immintrin.h>
 #include <omp.h>
 
 #include <algorithm>
 #include <cmath>
 #include <vector>
 
+#include "nets/kernels/block_sums.h"
 #include "nets/kernels/isa_kernels.h"
 #include "nets/kernels/partial_sums.h"
 
@@ -105,6 +107,28 @@ inline void AddRowSums(int64_t cols, const float* const* rows, const float* mean
     for (int j = 0; j < kBlocks; ++j) total[j] += lane[j][l];
 }
 
+// mean and inv_std of blocks b0 .. b0 + 7 with whole vectors only
+// (block_sums.h): the same sums as BlockStatistics<8>, in registers.
+inline void VectorBlockStatistics(const GroupNormShape& s, const Blocks& blocks, int64_t b0,
+                                  const float* x, float eps, float* mean, float* inv) {
+  const float n = float(blocks.block_rows * blocks.block_cols);
+  const float* rows[8];
+  __m256 total = _mm256_setzero_ps();
+  for (int64_t r = 0; r < blocks.block_rows; ++r) {
+    for (int j = 0; j < 8; ++j) rows[j] = x + blocks.Base(b0 + j, s.cols, s.groups) + r * s.cols;
+    total = internal::AddRowsOf8Blocks<false>(blocks.block_cols, rows, nullptr, total);
+  }
+  _mm256_storeu_ps(mean, _mm256_div_ps(total, _mm256_set1_ps(n)));
+  __m256 sq = _mm256_setzero_ps();
+  for (int64_t r = 0; r < blocks.block_rows; ++r) {
+    for (int j = 0; j < 8; ++j) rows[j] = x + blocks.Base(b0 + j, s.cols, s.groups) + r * s.cols;
+    sq = internal::AddRowsOf8Blocks<true>(blocks.block_cols, rows, mean, sq);
+  }
+  // 1 / sqrt(sq / n + eps), each operation correctly rounded as the scalar one.
+  const __m256 var = _mm256_add_ps(_mm256_div_ps(sq, _mm256_set1_ps(n)), _mm256_set1_ps(eps));
+  _mm256_storeu_ps(inv, _mm256_div_ps(_mm256_set1_ps(1.0f), _mm256_sqrt_ps(var)));
+}
+
 // mean and inv_std of blocks b0 .. b0 + kBlocks - 1.
 template <int kBlocks>
 inline void BlockStatistics(const GroupNormShape& s, const Blocks& blocks, int64_t b0,
@@ -146,6 +170,36 @@ void NormalizeBlock(const GroupNormShape& s, const Blocks& blocks, int64_t b, co
   }
 }
 
+// NormalizeBlock for blocks of whole vectors (block_sums.h).
+template <bool kStoreXhat>
+void NormalizeBlockVectors(const GroupNormShape& s, const Blocks& blocks, int64_t b,
+                           const float* x, const float* gamma, const float* beta,
+                           const float* residual, bool relu, float mean, float inv, float* xhat,
+                           float* y) {
+  const int64_t base = blocks.Base(b, s.cols, s.groups);
+  const int64_t c0 = blocks.FirstColumn(b, s.groups);
+  const int64_t bc = blocks.block_cols;
+  for (int64_t r = 0; r < blocks.block_rows; ++r) {
+    const int64_t o = base + r * s.cols;
+    float* h = kStoreXhat ? xhat + o : nullptr;
+    const float* g = gamma + c0;
+    const float* bt = beta + c0;
+    if (residual && relu) {
+      internal::NormalizeRowVectors<kStoreXhat, true, true>(bc, x + o, mean, inv, g, bt,
+                                                             residual + o, h, y + o);
+    } else if (residual) {
+      internal::NormalizeRowVectors<kStoreXhat, true, false>(bc, x + o, mean, inv, g, bt,
+                                                              residual + o, h, y + o);
+    } else if (relu) {
+      internal::NormalizeRowVectors<kStoreXhat, false, true>(bc, x + o, mean, inv, g, bt, nullptr,
+                                                              h, y + o);
+    } else {
+      internal::NormalizeRowVectors<kStoreXhat, false, false>(bc, x + o, mean, inv, g, bt,
+                                                               nullptr, h, y + o);
+    }
+  }
+}
+
 template <typename T>
 void ForwardImpl(const GroupNormShape& s, const T* x, const T* gamma, const T* beta,
                  const T* residual, bool relu, T eps, T* xhat, T* inv_std, T* y) {
@@ -180,19 +234,36 @@ void ForwardImpl(const GroupNormShape& s, const float* x, const float* gamma, co
                  float* y) {
   const Blocks blocks = BlocksOf(s);
   const int64_t batches = (blocks.count + kMaxBlocks - 1) / kMaxBlocks;
+  // Blocks of whole vectors go through block_sums.h, the same operations in registers.
+  const bool vectors = blocks.block_cols % internal::kBlockSumLanes == 0;
+  const auto normalize_vectors = [&](int64_t b, float mean, float inv) {
+    if (xhat) {
+      NormalizeBlockVectors<true>(s, blocks, b, x, gamma, beta, residual, relu, mean, inv, xhat, y);
+    } else {
+      NormalizeBlockVectors<false>(s, blocks, b, x, gamma, beta, residual, relu, mean, inv, xhat,
+                                   y);
+    }
+  };
 #pragma omp parallel for schedule(static) if (internal::Parallel(s.rows * s.cols))
   for (int64_t batch = 0; batch < batches; ++batch) {
     const int64_t b0 = batch * kMaxBlocks;
     const int k = static_cast<int>(std::min<int64_t>(kMaxBlocks, blocks.count - b0));
     float mean[kMaxBlocks], inv[kMaxBlocks];
-    if (k == kMaxBlocks) {
+    if (k == kMaxBlocks && vectors) {
+      VectorBlockStatistics(s, blocks, b0, x, eps, mean, inv);
+    } else if (k == kMaxBlocks) {
       BlockStatistics<kMaxBlocks>(s, blocks, b0, x, eps, mean, inv);
     } else {
       for (int j = 0; j < k; ++j) BlockStatistics<1>(s, blocks, b0 + j, x, eps, mean + j, inv + j);
     }
-    for (int j = 0; j < k; ++j) {
-      inv_std[b0 + j] = inv[j];
-      NormalizeBlock(s, blocks, b0 + j, x, gamma, beta, residual, relu, mean[j], inv[j], xhat, y);
+    for (int j = 0; j < k; ++j) inv_std[b0 + j] = inv[j];
+    if (vectors) {
+      for (int j = 0; j < k; ++j)
+        normalize_vectors(b0 + j, mean[j], inv[j]);
+    } else {
+      for (int j = 0; j < k; ++j)
+        NormalizeBlock(s, blocks, b0 + j, x, gamma, beta, residual, relu, mean[j], inv[j], xhat,
+                       y);
     }
   }
 }

@@ -1,5 +1,6 @@
 // Im2Col1d / Col2Im1d / Im2Col1dToBfloat16 of kernels.h.
 #include <cstring>
+#include <vector>
 
 #include "nets/kernels/bfloat16_bits.h"
 #include "nets/kernels/isa_kernels.h"
@@ -8,24 +9,49 @@
 namespace ssli::nets::kernels::SSLI_KERNEL_ISA {
 namespace {
 
-// cols = the columns of x, each value passed through `convert` (the float
-// value itself, or its bfloat16 bits).
-template <typename T, typename Out, typename Convert>
+// row[3 i + k] = tap_k[i]: the columns of a kernel-3 Conv1d (ActorNet's),
+// written in order rather than as three strided passes.
+template <typename V>
+inline void Interleave3(int64_t c, const V* a, const V* b, const V* d, V* row) {
+  for (int64_t i = 0; i < c; ++i) {
+    row[3 * i] = a[i];
+    row[3 * i + 1] = b[i];
+    row[3 * i + 2] = d[i];
+  }
+}
+
+// One column row: row[ci * kernel + k] = tap[k][ci].
+template <typename V>
+inline void ColumnRow(int64_t c, int64_t kernel, const V* const* tap, V* row) {
+  if (kernel == 3) {
+    Interleave3(c, tap[0], tap[1], tap[2], row);
+    return;
+  }
+  for (int64_t k = 0; k < kernel; ++k)
+    for (int64_t ci = 0; ci < c; ++ci) row[ci * kernel + k] = tap[k][ci];
+}
+
+// The columns of the sequences of x (n sequences of steps x c values):
+// `source(s)` gives sequence s's values of type V (x itself, or a rounded
+// copy), padding is V{} (+0.0f, or bfloat16 0x0000).
+template <typename V, typename Source>
 void Im2ColImpl(int64_t n, int64_t steps, int64_t c, int64_t kernel, int64_t stride,
-                int64_t padding, int64_t out_steps, const T* x, Out* cols, Convert convert) {
+                int64_t padding, int64_t out_steps, V* cols, Source source) {
   const int64_t width = c * kernel;
-#pragma omp parallel for schedule(static) if (internal::Parallel(n * out_steps * width))
-  for (int64_t s = 0; s < n; ++s) {
-    for (int64_t l = 0; l < out_steps; ++l) {
-      Out* row = cols + (s * out_steps + l) * width;
-      for (int64_t k = 0; k < kernel; ++k) {
-        const int64_t src = l * stride + k - padding;
-        if (src < 0 || src >= steps) {
-          for (int64_t ci = 0; ci < c; ++ci) row[ci * kernel + k] = convert(T(0));
-          continue;
+#pragma omp parallel if (internal::Parallel(n * out_steps * width))
+  {
+    thread_local std::vector<V> zeros;
+    zeros.assign(c, V{});
+    std::vector<const V*> tap(kernel);
+#pragma omp for schedule(static)
+    for (int64_t s = 0; s < n; ++s) {
+      const V* xs = source(s);
+      for (int64_t l = 0; l < out_steps; ++l) {
+        for (int64_t k = 0; k < kernel; ++k) {
+          const int64_t src = l * stride + k - padding;
+          tap[k] = src < 0 || src >= steps ? zeros.data() : xs + src * c;
         }
-        const T* xr = x + (s * steps + src) * c;
-        for (int64_t ci = 0; ci < c; ++ci) row[ci * kernel + k] = convert(xr[ci]);
+        ColumnRow(c, kernel, tap.data(), cols + (s * out_steps + l) * width);
       }
     }
   }
@@ -56,7 +82,8 @@ void Col2ImImpl(int64_t n, int64_t steps, int64_t c, int64_t kernel, int64_t str
 #define SSLI_DEFINE_SEQUENCE(T)                                                                  \
   void Im2Col1d(int64_t n, int64_t steps, int64_t c, int64_t kernel, int64_t stride,             \
                 int64_t padding, int64_t out_steps, const T* x, T* cols) {                       \
-    Im2ColImpl(n, steps, c, kernel, stride, padding, out_steps, x, cols, [](T v) { return v; }); \
+    Im2ColImpl(n, steps, c, kernel, stride, padding, out_steps, cols,                           \
+               [&](int64_t s) { return x + s * steps * c; });                                   \
   }                                                                                              \
   void Col2Im1d(int64_t n, int64_t steps, int64_t c, int64_t kernel, int64_t stride,             \
                 int64_t padding, int64_t out_steps, const T* cols, T* dx, bool accumulate) {     \
@@ -66,10 +93,20 @@ void Col2ImImpl(int64_t n, int64_t steps, int64_t c, int64_t kernel, int64_t str
 SSLI_DEFINE_SEQUENCE(float)
 SSLI_DEFINE_SEQUENCE(double)
 
+// Im2ColImpl's columns of bfloat16 values: each sequence is rounded once
+// (every value appears in up to `kernel` columns), then its rounded rows are
+// interleaved. Rounding is per value, so the bits are those of rounding each
+// column entry; padding is +0.0f, whose bits are 0x0000.
 void Im2Col1dToBfloat16(int64_t n, int64_t steps, int64_t c, int64_t kernel, int64_t stride,
                         int64_t padding, int64_t out_steps, const float* x, uint16_t* cols) {
-  Im2ColImpl(n, steps, c, kernel, stride, padding, out_steps, x, cols,
-             [](float v) { return internal::Bfloat16Bits(v); });  // inlined, unlike a pointer
+  Im2ColImpl(n, steps, c, kernel, stride, padding, out_steps, cols, [&](int64_t s) {
+    thread_local std::vector<uint16_t> rounded;  // sequence s in bfloat16
+    if (rounded.size() < static_cast<size_t>(steps * c)) rounded.resize(steps * c);
+    const float* xs = x + s * steps * c;
+#pragma omp simd
+    for (int64_t i = 0; i < steps * c; ++i) rounded[i] = internal::Bfloat16Bits(xs[i]);
+    return static_cast<const uint16_t*>(rounded.data());
+  });
 }
 
 }  // namespace ssli::nets::kernels::SSLI_KERNEL_ISA

@@ -82,18 +82,30 @@ TEST(Bfloat16ProducersTest, SegmentSumRowsToBfloat16RoundsSegmentSumRows) {
 }
 
 TEST(Bfloat16ProducersTest, Im2Col1dToBfloat16RoundsIm2Col1d) {
-  const int64_t n = 3, steps = 11, c = 7, kernel = 3, padding = 1;
-  for (int64_t stride : {1, 2}) {
-    const int64_t out_steps = (steps + 2 * padding - kernel) / stride + 1;
-    const int64_t size = n * out_steps * c * kernel;
-    const std::vector<float> x = Values(n * steps * c, 4);
-    std::vector<float> columns(size);
-    std::vector<uint16_t> got(size), want(size);
-    kernels::Im2Col1dToBfloat16(n, steps, c, kernel, stride, padding, out_steps, x.data(),
-                                got.data());
-    kernels::Im2Col1d(n, steps, c, kernel, stride, padding, out_steps, x.data(), columns.data());
-    kernels::RoundToBfloat16(n * out_steps, c * kernel, columns.data(), c * kernel, want.data());
-    EXPECT_TRUE(SameBits(got, want)) << "stride " << stride;
+  // Kernel 3 (ActorNet's Conv1d, its own interleaving path) and other
+  // kernel widths, with and without padding; 200 sequences give enough work
+  // for the threaded loop.
+  for (int64_t n : {3, 200}) {
+    for (int64_t kernel : {1, 2, 3, 5}) {
+      for (int64_t padding : {int64_t{0}, kernel / 2}) {
+        for (int64_t stride : {1, 2}) {
+          const int64_t steps = 11, c = 7;
+          const int64_t out_steps = (steps + 2 * padding - kernel) / stride + 1;
+          const int64_t size = n * out_steps * c * kernel;
+          const std::vector<float> x = Values(n * steps * c, 4);
+          std::vector<float> columns(size);
+          std::vector<uint16_t> got(size, 0xabcd), want(size);
+          kernels::Im2Col1dToBfloat16(n, steps, c, kernel, stride, padding, out_steps, x.data(),
+                                      got.data());
+          kernels::Im2Col1d(n, steps, c, kernel, stride, padding, out_steps, x.data(),
+                            columns.data());
+          kernels::RoundToBfloat16(n * out_steps, c * kernel, columns.data(), c * kernel,
+                                   want.data());
+          EXPECT_TRUE(SameBits(got, want)) << "n " << n << " kernel " << kernel << " padding "
+                                           << padding << " stride " << stride;
+        }
+      }
+    }
   }
 }
 

@@ -1,26 +1,19 @@
 // RoundToBfloat16 of isa_kernels.h: the operand rounding of bf16 products
 // (gemm.cc), and the producers that write a product's bfloat16 operand
 // directly (kernels.h; Im2Col1dToBfloat16 is in sequence.cc), one copy per
-// instruction set. Plain integer code that the compiler vectorises (the
-// rounding is memory-bound, so AVX512_BF16's conversion instruction would
-// not change its speed).
+// instruction set; one row at a time through bfloat16_row.h.
 #include <cstdint>
 #include <cstring>
 #include <vector>
 
-#include "nets/kernels/bfloat16_bits.h"
+#include "nets/kernels/bfloat16_row.h"
 #include "nets/kernels/isa_kernels.h"
 #include "nets/kernels/partial_sums.h"
 
 namespace ssli::nets::kernels::SSLI_KERNEL_ISA {
 namespace {
 
-using internal::Bfloat16Bits;
-
-inline void RoundRow(int64_t cols, const float* s, uint16_t* d) {
-#pragma omp simd
-  for (int64_t c = 0; c < cols; ++c) d[c] = Bfloat16Bits(s[c]);
-}
+using internal::RoundRow;
 
 }  // namespace
 

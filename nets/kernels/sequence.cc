@@ -2,7 +2,7 @@
 #include <cstring>
 #include <vector>
 
-#include "nets/kernels/bfloat16_bits.h"
+#include "nets/kernels/bfloat16_row.h"
 #include "nets/kernels/isa_kernels.h"
 #include "nets/kernels/partial_sums.h"
 
@@ -103,8 +103,7 @@ void Im2Col1dToBfloat16(int64_t n, int64_t steps, int64_t c, int64_t kernel, int
     thread_local std::vector<uint16_t> rounded;  // sequence s in bfloat16
     if (rounded.size() < static_cast<size_t>(steps * c)) rounded.resize(steps * c);
     const float* xs = x + s * steps * c;
-#pragma omp simd
-    for (int64_t i = 0; i < steps * c; ++i) rounded[i] = internal::Bfloat16Bits(xs[i]);
+    internal::RoundRow(steps * c, xs, rounded.data());
     return static_cast<const uint16_t*>(rounded.data());
   });
 }

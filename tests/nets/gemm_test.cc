@@ -166,6 +166,64 @@ TEST(GemmTest, RoundToBfloat16MatchesTheNearestEvenDefinition) {
   EXPECT_EQ(dst[0], 0x3f80);  // 1.0f
 }
 
+// Whole vectors of 16 and the columns past them, with the values whose
+// bfloat16 bits are easy to get wrong: denormals (a hardware conversion
+// treats them as zero), zeros of both signs, infinities, NaNs (quiet and
+// signalling: they stay NaN, with the quiet bit set), ties, and the largest
+// float (rounds to infinity). The expected bits come from the definition:
+// 8 significant bits for normal values, the quantum 2^-133 of bfloat16's
+// denormals below 2^-126, the upper half of a NaN with its quiet bit set.
+uint16_t DefinitionBfloat16Bits(float x) {
+  uint32_t u;
+  std::memcpy(&u, &x, sizeof(u));
+  if (std::isnan(x)) return static_cast<uint16_t>((u >> 16) | 0x40u);
+  float rounded;
+  if (std::isinf(x)) {
+    rounded = x;
+  } else if (std::abs(x) < std::ldexp(1.0f, -126)) {
+    rounded = static_cast<float>(std::ldexp(std::nearbyint(std::ldexp(double(x), 133)), -133));
+  } else {
+    rounded = RoundedToBfloat16(x);
+  }
+  uint32_t r;
+  std::memcpy(&r, &rounded, sizeof(r));
+  if (rounded == 0.0f) r = u & 0x80000000u;  // a zero keeps the sign of x
+  return static_cast<uint16_t>(r >> 16);
+}
+
+TEST(GemmTest, RoundRowsToBfloat16KeepsTheDefinitionOnSpecialValues) {
+  const int64_t rows = 4, cols = 100;
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<float> uniform(-300, 300);
+  std::vector<float> src(rows * cols);
+  for (float& v : src) v = uniform(rng);
+  auto from_bits = [](uint32_t bits) {
+    float v;
+    std::memcpy(&v, &bits, sizeof(v));
+    return v;
+  };
+  const std::vector<float> special = {
+      from_bits(0x00000001u),  from_bits(0x807fffffu),  from_bits(0x00008000u),
+      from_bits(0x00018000u),  from_bits(0x00400000u),  0.0f,
+      -0.0f,                   std::numeric_limits<float>::infinity(),
+      -std::numeric_limits<float>::infinity(), std::numeric_limits<float>::quiet_NaN(),
+      from_bits(0x7f800001u),  from_bits(0xff812345u),  1.0f + std::ldexp(1.0f, -8),
+      1.0f + 3 * std::ldexp(1.0f, -8), std::numeric_limits<float>::max(),
+      std::numeric_limits<float>::min()};
+  // Row 0: special values in its first vector and past the last whole one;
+  // row 1: one denormal in a vector of ordinary values; rows 2-3 ordinary.
+  for (size_t i = 0; i < special.size(); ++i) src[i] = special[i];
+  for (size_t i = 0; i < 4; ++i) src[96 + i] = special[i * 3];
+  src[cols + 37] = from_bits(0x00000101u);
+  std::vector<uint16_t> dst(rows * cols);
+  kernels::RoundRowsToBfloat16(rows, cols, src.data(), cols, dst.data(), cols);
+  for (int64_t i = 0; i < rows * cols; ++i)
+    EXPECT_EQ(dst[i], DefinitionBfloat16Bits(src[i])) << "value " << i << " = " << src[i];
+  EXPECT_EQ(dst[0], 0x0000);  // 2^-149 rounds to +0
+  EXPECT_EQ(dst[3], 0x0002);  // 0x00018000 = 1.5 quanta of 2^-133: the tie goes to even 2
+  EXPECT_EQ(dst[14], 0x7f80);  // the largest float rounds to infinity
+}
+
 // Gemm under bf16 precision against GemmBfloat16 on the same operands given
 // rounded once (both, or one of them): the same bits, for every transpose,
 // strides, alpha and beta.

@@ -358,9 +358,8 @@ Var<T> LinearRelu(const Var<T>& x, const Var<T>& weight, const Var<T>& bias) {
   const int out = weight.rows();
   Var<T> y = tape->NewResult(x.rows(), out,
                              x.requires_grad() || weight.requires_grad() || bias.requires_grad());
-  kernels::Gemm(false, true, x.rows(), out, x.cols(), T(1), x.value(), x.cols(), weight.value(),
-                x.cols(), T(0), y.mutable_value(), out);
-  kernels::AddRowVectorRelu(x.rows(), out, y.value(), bias.value(), y.mutable_value());
+  kernels::LinearBiasRelu(x.rows(), out, x.cols(), x.value(), weight.value(), bias.value(),
+                          y.mutable_value());
   if (y.requires_grad()) {
     tape->template Record<LinearReluStep<T>>(y, x.record(), weight.record(), bias.record(),
                                              x.rows(), x.cols(), out);

@@ -291,6 +291,19 @@ void GemmImpl(bool trans_a, bool trans_b, int64_t m, int64_t n, int64_t k, T alp
   EigenGemm(trans_a, trans_b, m, n, k, alpha, a, lda, b, ldb, beta, c, ldc);
 }
 
+template <typename T>
+void LinearBiasReluImpl(int64_t rows, int64_t out, int64_t k, const T* x, const T* w, const T* bias,
+                        T* y) {
+  if (k >= 1 && k <= kThinGemmMaxK) {
+    if (rows == 0 || out == 0) return;
+    gemm_flops.fetch_add(2 * rows * out * k, std::memory_order_relaxed);
+    internal::ThinLinearBiasRelu(rows, out, k, x, w, bias, y);
+    return;
+  }
+  GemmImpl(false, true, rows, out, k, T(1), x, k, w, k, T(0), y, out);
+  AddRowVectorRelu(rows, out, y, bias, y);
+}
+
 }  // namespace
 
 const char* GemmBackend() { return UseEigenForFloat() ? "eigen" : "onednn"; }
@@ -366,6 +379,15 @@ void Gemm(bool trans_a, bool trans_b, int64_t m, int64_t n, int64_t k, double al
           const double* a, int64_t lda, const double* b, int64_t ldb, double beta, double* c,
           int64_t ldc) {
   GemmImpl(trans_a, trans_b, m, n, k, alpha, a, lda, b, ldb, beta, c, ldc);
+}
+
+void LinearBiasRelu(int64_t rows, int64_t out, int64_t k, const float* x, const float* w,
+                    const float* bias, float* y) {
+  LinearBiasReluImpl(rows, out, k, x, w, bias, y);
+}
+void LinearBiasRelu(int64_t rows, int64_t out, int64_t k, const double* x, const double* w,
+                    const double* bias, double* y) {
+  LinearBiasReluImpl(rows, out, k, x, w, bias, y);
 }
 
 }  // namespace ssli::nets::kernels

@@ -129,6 +129,14 @@ void ThinGemm(bool trans_a, bool trans_b, int64_t m, int64_t n, int64_t k, doubl
               int64_t ldc) {
   SSLI_ISA_CALL(ThinGemm, trans_a, trans_b, m, n, k, alpha, a, lda, b, ldb, beta, c, ldc);
 }
+void ThinLinearBiasRelu(int64_t m, int64_t n, int64_t k, const float* x, const float* w,
+                        const float* bias, float* y) {
+  SSLI_ISA_CALL(ThinLinearBiasRelu, m, n, k, x, w, bias, y);
+}
+void ThinLinearBiasRelu(int64_t m, int64_t n, int64_t k, const double* x, const double* w,
+                        const double* bias, double* y) {
+  SSLI_ISA_CALL(ThinLinearBiasRelu, m, n, k, x, w, bias, y);
+}
 void RoundToBfloat16(int64_t rows, int64_t cols, const float* src, int64_t ld, uint16_t* dst) {
   SSLI_ISA_CALL(RoundToBfloat16, rows, cols, src, ld, dst);
 }

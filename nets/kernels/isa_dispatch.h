@@ -18,6 +18,10 @@ void ThinGemm(bool trans_a, bool trans_b, int64_t m, int64_t n, int64_t k, float
 void ThinGemm(bool trans_a, bool trans_b, int64_t m, int64_t n, int64_t k, double alpha,
               const double* a, int64_t lda, const double* b, int64_t ldb, double beta, double* c,
               int64_t ldc);
+void ThinLinearBiasRelu(int64_t m, int64_t n, int64_t k, const float* x, const float* w,
+                        const float* bias, float* y);
+void ThinLinearBiasRelu(int64_t m, int64_t n, int64_t k, const double* x, const double* w,
+                        const double* bias, double* y);
 void RoundToBfloat16(int64_t rows, int64_t cols, const float* src, int64_t ld, uint16_t* dst);
 
 }  // namespace ssli::nets::kernels::internal

@@ -24,6 +24,11 @@
   SSLI_KERNEL_API void ThinGemm(bool trans_a, bool trans_b, int64_t m, int64_t n, int64_t k,       \
                                 double alpha, const double* a, int64_t lda, const double* b,       \
                                 int64_t ldb, double beta, double* c, int64_t ldc);                 \
+  /* LinearBiasRelu of kernels.h for 1 <= k <= kThinGemmMaxK (thin_gemm.h). */                    \
+  SSLI_KERNEL_API void ThinLinearBiasRelu(int64_t m, int64_t n, int64_t k, const float* x,         \
+                                          const float* w, const float* bias, float* y);            \
+  SSLI_KERNEL_API void ThinLinearBiasRelu(int64_t m, int64_t n, int64_t k, const double* x,        \
+                                          const double* w, const double* bias, double* y);         \
   /* dst (rows x cols, dense) = src (rows x cols, leading dimension ld) rounded to bfloat16        \
      bits, to nearest even; NaN stays NaN (bfloat16.cc). */                                        \
   SSLI_KERNEL_API void RoundToBfloat16(int64_t rows, int64_t cols, const float* src, int64_t ld,   \

@@ -59,7 +59,58 @@ void ThinGemmImpl(bool trans_a, bool trans_b, int64_t m, int64_t n, int64_t k, T
   }
 }
 
+// y = max(x w^T + bias, 0) for x m x K, w n x K: each row as Rows writes it
+// (alpha 1, beta 0), then its bias and ReLU (as AddRowVectorRelu: v = y +
+// b, v <= 0 ? 0 : v) while the row is in cache. The row is stored before
+// the second loop reads it back, so the sums cannot be contracted with
+// the bias: the bits of the two passes.
+template <typename T, int K>
+void RowsBiasRelu(int64_t m, int64_t n, const T* x, const T* bp, const T* bias, T* y) {
+  const bool parallel = omp_get_max_threads() > 1 && !omp_in_parallel() && m * n >= 65536;
+#pragma omp parallel for schedule(static) if (parallel)
+  for (int64_t i = 0; i < m; ++i) {
+    T s[K];
+    for (int p = 0; p < K; ++p) s[p] = x[i * K + p];
+    T* yi = y + i * n;
+    Row<T, K>(n, s, bp, T(0), yi);
+#pragma omp simd
+    for (int64_t j = 0; j < n; ++j) {
+      const T v = yi[j] + bias[j];
+      yi[j] = v <= T(0) ? T(0) : v;  // NaN stays NaN
+    }
+  }
+}
+
+template <typename T>
+void ThinLinearBiasReluImpl(int64_t m, int64_t n, int64_t k, const T* x, const T* w, const T* bias,
+                            T* y) {
+  thread_local std::vector<T> packed;  // w^T as a contiguous k x n block
+  packed.resize(static_cast<size_t>(k * n));
+  T* bp = packed.data();
+  for (int64_t p = 0; p < k; ++p)
+    for (int64_t j = 0; j < n; ++j) bp[p * n + j] = w[j * k + p];
+  switch (k) {
+    case 1:
+      return RowsBiasRelu<T, 1>(m, n, x, bp, bias, y);
+    case 2:
+      return RowsBiasRelu<T, 2>(m, n, x, bp, bias, y);
+    case 3:
+      return RowsBiasRelu<T, 3>(m, n, x, bp, bias, y);
+    case 4:
+      return RowsBiasRelu<T, 4>(m, n, x, bp, bias, y);
+  }
+}
+
 }  // namespace
+
+void ThinLinearBiasRelu(int64_t m, int64_t n, int64_t k, const float* x, const float* w,
+                        const float* bias, float* y) {
+  ThinLinearBiasReluImpl(m, n, k, x, w, bias, y);
+}
+void ThinLinearBiasRelu(int64_t m, int64_t n, int64_t k, const double* x, const double* w,
+                        const double* bias, double* y) {
+  ThinLinearBiasReluImpl(m, n, k, x, w, bias, y);
+}
 
 void ThinGemm(bool trans_a, bool trans_b, int64_t m, int64_t n, int64_t k, float alpha,
               const float* a, int64_t lda, const float* b, int64_t ldb, float beta, float* c,

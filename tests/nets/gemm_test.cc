@@ -224,6 +224,35 @@ TEST(GemmTest, RoundRowsToBfloat16KeepsTheDefinitionOnSpecialValues) {
   EXPECT_EQ(dst[14], 0x7f80);  // the largest float rounds to infinity
 }
 
+// LinearBiasRelu against its definition, Gemm then AddRowVectorRelu, bit
+// for bit: thin products (k <= 4, one pass) and a blocked one (k = 6), rows
+// enough for the threaded loop, values around zero so that the ReLU cuts.
+TEST(GemmTest, LinearBiasReluIsGemmThenAddRowVectorRelu) {
+  std::mt19937 rng(12);
+  std::uniform_real_distribution<float> uniform(-2, 2);
+  for (int64_t k : {1, 2, 3, 4, 6}) {
+    for (int64_t rows : {5, 700}) {
+      const int64_t out = 128;
+      std::vector<float> x(rows * k), w(out * k), bias(out);
+      for (float& v : x) v = uniform(rng);
+      for (float& v : w) v = uniform(rng);
+      for (float& v : bias) v = uniform(rng);
+      std::vector<float> got(rows * out, std::numeric_limits<float>::quiet_NaN()),
+          want(rows * out);
+      kernels::LinearBiasRelu(rows, out, k, x.data(), w.data(), bias.data(), got.data());
+      kernels::Gemm(false, true, rows, out, k, 1.0f, x.data(), k, w.data(), k, 0.0f, want.data(),
+                    out);
+      kernels::AddRowVectorRelu(rows, out, want.data(), bias.data(), want.data());
+      EXPECT_EQ(std::memcmp(got.data(), want.data(), sizeof(float) * got.size()), 0)
+          << "k " << k << " rows " << rows;
+      int64_t zeros = 0;
+      for (float v : got) zeros += v == 0.0f;
+      EXPECT_GT(zeros, 0) << "the ReLU never cut";
+      EXPECT_LT(zeros, rows * out) << "the ReLU cut everything";
+    }
+  }
+}
+
 // Gemm under bf16 precision against GemmBfloat16 on the same operands given
 // rounded once (both, or one of them): the same bits, for every transpose,
 // strides, alpha and beta.

@@ -61,7 +61,9 @@ class NetObjectiveShardedTest : public test::LabeledSamplesTest {
         const double expected = one.extra_gradient_norms[b].value;
         EXPECT_NEAR(e->extra_gradient_norms[b].value, expected, 1e-4 * expected)
             << one.extra_gradient_norms[b].name;
-        if (expected == 0.0) EXPECT_EQ(e->extra_gradient_norms[b].value, 0.0);
+        if (expected == 0.0) {
+          EXPECT_EQ(e->extra_gradient_norms[b].value, 0.0);
+        }
       }
     }
     EXPECT_LT(MaxRelative(g1, g2), 1e-4);

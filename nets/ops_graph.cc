@@ -112,6 +112,18 @@ void GatherRelationsToBfloat16(const T* x, int64_t x_rows, int64_t cols, const G
   }
 }
 
+// kernels::SegmentSumRowsToBfloat16 into a dense rows x cols `out`, for
+// float (double operands are never rounded).
+template <typename T>
+void SegmentSumRowsToBfloat16(int64_t rows, int64_t cols, const T* x, const int32_t* offsets,
+                              const int32_t* index, uint16_t* out) {
+  if constexpr (std::is_same_v<T, float>) {
+    kernels::SegmentSumRowsToBfloat16(rows, cols, x, cols, offsets, index, out, cols);
+  } else {
+    LOG(FATAL) << "double operands are never rounded";
+  }
+}
+
 // The rows of dy (m x out) that hold a non-zero value, ascending, into
 // `rows`; returns their count.
 template <typename T>
@@ -195,8 +207,13 @@ void GraphConvForward(Tape<T>* tape, const T* x, int64_t in, const T* w, int64_t
   const int64_t width = (split.num_dense + 1) * in;
   // Slot 0: the dense relations' weight blocks packed side by side (when
   // some are left out), then the sparse relations' compact rows.
+  // When the sparse products round, the compact rows are gathered straight
+  // in bfloat16 (as the chunks below), after them.
   const int64_t packed = split.num_sparse > 0 ? out * width : 0;
-  T* slot0 = tape->template Scratch<T>(0, packed + split.max_sparse_rows * (in + out));
+  const bool sparse_rounds = split.num_sparse > 0 && ProductRoundsToBfloat16<T>(in);
+  const int64_t compact = split.max_sparse_rows * (in + out);
+  T* slot0 = tape->template Scratch<T>(
+      0, packed + compact + (sparse_rounds ? RoundedCopySize<T>(split.max_sparse_rows * in) : 0));
   const T* dense_w = w;
   int64_t ldw = blocks * in;
   if (split.num_sparse > 0) {
@@ -235,14 +252,23 @@ void GraphConvForward(Tape<T>* tape, const T* x, int64_t in, const T* w, int64_t
   // y[u] += (sum_{v in E_r(u)} x[v]) W_{r+1}^T on the u with edges only.
   T* gathered = slot0 + packed;
   T* product = gathered + split.max_sparse_rows * in;
+  uint16_t* gathered16 = RoundedCopyAfter(slot0, packed + compact);
   for (int j = 0; j < split.num_sparse; ++j) {
     const int k = split.sparse[j];
     const RelationIndex& ri = relations.relations[k];
     const int64_t n = ri.num_target_rows;
     if (n == 0) continue;
-    kernels::SegmentSumRows(n, in, x, in, ri.target_row_offsets, ri.sources, gathered, in, false);
-    kernels::Gemm(false, true, n, out, in, T(1), gathered, in, w + (k + 1) * in, blocks * in, T(0),
-                  product, out);
+    const ProductOperand<T> weight_k(w + (k + 1) * in, out, in, blocks * in);
+    if (sparse_rounds) {
+      SegmentSumRowsToBfloat16(n, in, x, ri.target_row_offsets, ri.sources, gathered16);
+      GemmShared(false, true, n, out, in, T(1), ProductOperand<T>::Bfloat16Only(gathered16, n, in),
+                 weight_k, T(0), product, out);
+    } else {
+      kernels::SegmentSumRows(n, in, x, in, ri.target_row_offsets, ri.sources, gathered, in,
+                              false);
+      kernels::Gemm(false, true, n, out, in, T(1), gathered, in, w + (k + 1) * in, blocks * in,
+                    T(0), product, out);
+    }
     kernels::ScatterAddRows(n, out, product, out, ri.target_rows, y, out);
   }
 }

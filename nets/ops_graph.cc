@@ -124,6 +124,16 @@ void SegmentSumRowsToBfloat16(int64_t rows, int64_t cols, const T* x, const int3
   }
 }
 
+// Rows index[0..n) of x (cols wide) rounded to bfloat16 into a dense n x
+// cols `out`: SegmentSumRowsToBfloat16 with one source per row.
+template <typename T>
+void GatherRowsToBfloat16(int64_t n, int64_t cols, const T* x, const int32_t* index,
+                          Tape<T>* tape, uint16_t* out) {
+  int32_t* offsets = tape->template NewArray<int32_t>(n + 1);
+  for (int64_t i = 0; i <= n; ++i) offsets[i] = static_cast<int32_t>(i);
+  SegmentSumRowsToBfloat16(n, cols, x, offsets, index, out);
+}
+
 // The rows of dy (m x out) that hold a non-zero value, ascending, into
 // `rows`; returns their count.
 template <typename T>
@@ -298,8 +308,12 @@ void GraphConvBackward(Tape<T>* tape, const T* dy, const T* x, int64_t in, const
   const int64_t width = dense_blocks * out;
   const int64_t stacked_size = dx ? dense_blocks * out * in : 0;
   // Slot 1: the stacked dense weights, then the sparse relations' Z, Z W_r
-  // and x rows.
-  T* slot1 = tape->template Scratch<T>(1, stacked_size + split.max_sparse_rows * (out + 2 * in));
+  // and x rows, then (bf16) Z and the x rows gathered straight in bfloat16.
+  const int64_t sparse_size = split.max_sparse_rows * (out + 2 * in);
+  const int64_t sparse16_size = split.num_sparse > 0
+                                    ? RoundedCopySize<T>(split.max_sparse_rows * (out + in))
+                                    : 0;
+  T* slot1 = tape->template Scratch<T>(1, stacked_size + sparse_size + sparse16_size);
   T* stacked = dx ? slot1 : nullptr;
   if (dx) {
     for (int64_t j = 0; j < dense_blocks; ++j) {
@@ -357,11 +371,31 @@ void GraphConvBackward(Tape<T>* tape, const T* dy, const T* x, int64_t in, const
   T* z = slot1 + stacked_size;
   T* z_w = z + split.max_sparse_rows * out;
   T* x_rows = z_w + split.max_sparse_rows * in;
+  uint16_t* z16 = RoundedCopyAfter(slot1, stacked_size + sparse_size);
+  uint16_t* x_rows16 = z16 + split.max_sparse_rows * out;
   for (int j = 0; j < split.num_sparse; ++j) {
     const int k = split.sparse[j];
     const RelationIndex& ri = relations.relations[k];
     const int64_t n = ri.num_source_rows;
     if (n == 0) continue;
+    const ProductOperand<T> weight_k(w + (k + 1) * in, out, in, blocks * in);
+    // When every product that reads them rounds, Z and the x rows are
+    // gathered straight in bfloat16 (the same values rounded).
+    if ((!dx || ProductRoundsToBfloat16<T>(out)) && (!dw || ProductRoundsToBfloat16<T>(n))) {
+      SegmentSumRowsToBfloat16(n, out, dy, ri.source_row_offsets, ri.targets, z16);
+      const ProductOperand<T> z_operand = ProductOperand<T>::Bfloat16Only(z16, n, out);
+      if (dx) {
+        GemmShared(false, false, n, in, out, T(1), z_operand, weight_k, T(0), z_w, in);
+        kernels::ScatterAddRows(n, in, z_w, in, ri.source_rows, dx, in);
+      }
+      if (dw) {
+        GatherRowsToBfloat16(n, in, x, ri.source_rows, tape, x_rows16);
+        GemmShared(true, false, out, in, n, T(1), z_operand,
+                   ProductOperand<T>::Bfloat16Only(x_rows16, n, in), T(1), dw + (k + 1) * in,
+                   blocks * in);
+      }
+      continue;
+    }
     kernels::SegmentSumRows(n, out, dy, out, ri.source_row_offsets, ri.targets, z, out, false);
     if (dx) {
       kernels::Gemm(false, false, n, in, out, T(1), z, out, w + (k + 1) * in, blocks * in, T(0),

@@ -9,11 +9,14 @@
 #include "nets/kernels/bfloat16_row.h"
 #include "nets/kernels/isa_kernels.h"
 #include "nets/kernels/partial_sums.h"
+#include "nets/kernels/prefetch.h"
 
 namespace ssli::nets::kernels::SSLI_KERNEL_ISA {
 namespace {
 
 using internal::RoundRow;
+using internal::kPrefetchRows;
+using internal::PrefetchRow;
 
 }  // namespace
 
@@ -40,6 +43,11 @@ void SegmentSumRowsToBfloat16(int64_t rows, int64_t cols, const float* src, int6
     float* d = sum.data();
 #pragma omp for schedule(static)
     for (int64_t r = 0; r < rows; ++r) {
+      // The source rows are scattered (prefetch.h).
+      if (r + kPrefetchRows < rows) {
+        for (int32_t p = offsets[r + kPrefetchRows]; p < offsets[r + kPrefetchRows + 1]; ++p)
+          PrefetchRow(src + static_cast<int64_t>(index[p]) * lds, cols);
+      }
       uint16_t* out = dst + r * ldd;
       int32_t e = offsets[r];
       const int32_t end = offsets[r + 1];

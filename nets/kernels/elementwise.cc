@@ -5,9 +5,14 @@
 
 #include "nets/kernels/isa_kernels.h"
 #include "nets/kernels/partial_sums.h"
+#include "nets/kernels/prefetch.h"
 
 namespace ssli::nets::kernels::SSLI_KERNEL_ISA {
 namespace {
+
+using internal::kPrefetchRows;
+using internal::PrefetchRow;
+
 
 using internal::Parallel;
 
@@ -84,6 +89,8 @@ void GatherRowsImpl(int64_t n, int64_t cols, const T* src, int64_t lds, const in
                     T* dst, int64_t ldd, bool accumulate) {
 #pragma omp parallel for schedule(static) if (Parallel(n * cols))
   for (int64_t i = 0; i < n; ++i) {
+    if (i + kPrefetchRows < n)
+      PrefetchRow(src + static_cast<int64_t>(index[i + kPrefetchRows]) * lds, cols);
     const T* s = src + static_cast<int64_t>(index[i]) * lds;
     T* d = dst + i * ldd;
     if (accumulate) {
@@ -99,6 +106,8 @@ template <typename T>
 void ScatterAddRowsImpl(int64_t n, int64_t cols, const T* src, int64_t lds, const int32_t* index,
                         T* dst, int64_t ldd) {
   for (int64_t i = 0; i < n; ++i) {
+    if (i + kPrefetchRows < n)
+      PrefetchRow<true>(dst + static_cast<int64_t>(index[i + kPrefetchRows]) * ldd, cols);
     const T* s = src + i * lds;
     T* d = dst + static_cast<int64_t>(index[i]) * ldd;
 #pragma omp simd
@@ -113,6 +122,10 @@ void SegmentSumRowsImpl(int64_t rows, int64_t cols, const T* src, int64_t lds,
   const int64_t work = (static_cast<int64_t>(offsets[rows]) + rows) * cols;
 #pragma omp parallel for schedule(static) if (Parallel(work))
   for (int64_t r = 0; r < rows; ++r) {
+    if (r + kPrefetchRows < rows) {
+      for (int32_t p = offsets[r + kPrefetchRows]; p < offsets[r + kPrefetchRows + 1]; ++p)
+        PrefetchRow(src + static_cast<int64_t>(index[p]) * lds, cols);
+    }
     T* d = dst + r * ldd;
     int32_t e = offsets[r];
     const int32_t end = offsets[r + 1];

@@ -95,6 +95,30 @@ void BM_Im2Col1dToBfloat16(benchmark::State& state) {
 BENCHMARK(BM_Im2Col1dToBfloat16)->Args({160, 20, 32, 1})->Args({160, 10, 64, 1})
     ->Args({160, 20, 32, 2});
 
+// GroupNormBackward as training runs it after a ReLU and a residual: Args =
+// rows, cols (one group, one row per sample).
+void BM_GroupNormBackward(benchmark::State& state) {
+  kernels::SetNumThreads(1);
+  kernels::GroupNormShape shape;
+  shape.rows = state.range(0);
+  shape.cols = state.range(1);
+  const int64_t n = shape.rows * shape.cols;
+  const std::vector<float> dy = RandomValues(n, 7), y = RandomValues(n, 8),
+                           xhat = RandomValues(n, 9), inv_std = RandomValues(shape.rows, 10),
+                           gamma = RandomValues(shape.cols, 11);
+  std::vector<float> dx(n), dres(n), dgamma(shape.cols), dbeta(shape.cols);
+  for (auto _ : state) {
+    kernels::GroupNormBackward(shape, dy.data(), y.data(), xhat.data(), inv_std.data(),
+                               gamma.data(), /*relu=*/true, dx.data(), /*accumulate_dx=*/false,
+                               dres.data(), /*accumulate_residual=*/true, dgamma.data(),
+                               dbeta.data());
+    benchmark::DoNotOptimize(dx.data());
+  }
+  state.SetItemsProcessed(state.iterations() * shape.rows);
+  state.SetLabel(kernels::IsaDescription());
+}
+BENCHMARK(BM_GroupNormBackward)->Args({512, 128})->Args({4096, 128})->Args({40960, 128});
+
 }  // namespace
 }  // namespace ssli::nets
 BENCHMARK_MAIN();

@@ -92,7 +92,9 @@ void BM_Im2Col1dToBfloat16(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * n * out_steps);
   state.SetLabel(kernels::IsaDescription());
 }
-BENCHMARK(BM_Im2Col1dToBfloat16)->Args({160, 20, 32, 1})->Args({160, 10, 64, 1})
+BENCHMARK(BM_Im2Col1dToBfloat16)
+    ->Args({160, 20, 32, 1})
+    ->Args({160, 10, 64, 1})
     ->Args({160, 20, 32, 2});
 
 // GroupNormBackward as training runs it after a ReLU and a residual: Args =

@@ -127,8 +127,8 @@ void SegmentSumRowsToBfloat16(int64_t rows, int64_t cols, const T* x, const int3
 // Rows index[0..n) of x (cols wide) rounded to bfloat16 into a dense n x
 // cols `out`: SegmentSumRowsToBfloat16 with one source per row.
 template <typename T>
-void GatherRowsToBfloat16(int64_t n, int64_t cols, const T* x, const int32_t* index,
-                          Tape<T>* tape, uint16_t* out) {
+void GatherRowsToBfloat16(int64_t n, int64_t cols, const T* x, const int32_t* index, Tape<T>* tape,
+                          uint16_t* out) {
   int32_t* offsets = tape->template NewArray<int32_t>(n + 1);
   for (int64_t i = 0; i <= n; ++i) offsets[i] = static_cast<int32_t>(i);
   SegmentSumRowsToBfloat16(n, cols, x, offsets, index, out);
@@ -274,8 +274,7 @@ void GraphConvForward(Tape<T>* tape, const T* x, int64_t in, const T* w, int64_t
       GemmShared(false, true, n, out, in, T(1), ProductOperand<T>::Bfloat16Only(gathered16, n, in),
                  weight_k, T(0), product, out);
     } else {
-      kernels::SegmentSumRows(n, in, x, in, ri.target_row_offsets, ri.sources, gathered, in,
-                              false);
+      kernels::SegmentSumRows(n, in, x, in, ri.target_row_offsets, ri.sources, gathered, in, false);
       kernels::Gemm(false, true, n, out, in, T(1), gathered, in, w + (k + 1) * in, blocks * in,
                     T(0), product, out);
     }
@@ -310,9 +309,8 @@ void GraphConvBackward(Tape<T>* tape, const T* dy, const T* x, int64_t in, const
   // Slot 1: the stacked dense weights, then the sparse relations' Z, Z W_r
   // and x rows, then (bf16) Z and the x rows gathered straight in bfloat16.
   const int64_t sparse_size = split.max_sparse_rows * (out + 2 * in);
-  const int64_t sparse16_size = split.num_sparse > 0
-                                    ? RoundedCopySize<T>(split.max_sparse_rows * (out + in))
-                                    : 0;
+  const int64_t sparse16_size =
+      split.num_sparse > 0 ? RoundedCopySize<T>(split.max_sparse_rows * (out + in)) : 0;
   T* slot1 = tape->template Scratch<T>(1, stacked_size + sparse_size + sparse16_size);
   T* stacked = dx ? slot1 : nullptr;
   if (dx) {

@@ -14,9 +14,9 @@
 namespace ssli::nets::kernels::SSLI_KERNEL_ISA {
 namespace {
 
-using internal::RoundRow;
 using internal::kPrefetchRows;
 using internal::PrefetchRow;
+using internal::RoundRow;
 
 }  // namespace
 

@@ -26,15 +26,15 @@ inline void RoundRowPortable(int64_t cols, const float* s, uint16_t* d) {
 
 #if defined(__AVX512F__)
 __attribute__((target("avx512bf16"))) inline void RoundRowNative(int64_t cols, const float* s,
-                                                                  uint16_t* d) {
+                                                                 uint16_t* d) {
   const __m512i exponent = _mm512_set1_epi32(0x7f800000);
   const __m512i mantissa = _mm512_set1_epi32(0x007fffff);
   int64_t c = 0;
   for (; c + 16 <= cols; c += 16) {
     const __m512 x = _mm512_loadu_ps(s + c);
     const __m512i bits = _mm512_castps_si512(x);
-    const __mmask16 denormal = _mm512_mask_test_epi32_mask(
-        _mm512_testn_epi32_mask(bits, exponent), bits, mantissa);
+    const __mmask16 denormal =
+        _mm512_mask_test_epi32_mask(_mm512_testn_epi32_mask(bits, exponent), bits, mantissa);
     if (denormal) {
       RoundRowPortable(16, s + c, d + c);
       continue;

@@ -130,9 +130,8 @@ inline __m256 AddRowsOf8Blocks(int64_t cols, const float* const rows[8], const f
 // One row of a block normalised, as group_norm.cc's NormalizeRow (the same
 // operations: h = (x - mean) * inv, y = fma(g, h, beta) [+ residual] [ReLU]).
 template <bool kStoreXhat, bool kResidual, bool kRelu>
-inline void NormalizeRowVectors(int64_t cols, const float* x, float mean, float inv,
-                                const float* g, const float* bt, const float* res, float* xhat,
-                                float* y) {
+inline void NormalizeRowVectors(int64_t cols, const float* x, float mean, float inv, const float* g,
+                                const float* bt, const float* res, float* xhat, float* y) {
   const LaneVector m = LaneBroadcast(mean), s = LaneBroadcast(inv);
   for (int64_t c = 0; c < cols; c += kBlockSumLanes) {
     const LaneVector h = LaneMul(LaneSub(LaneLoad(x + c), m), s);

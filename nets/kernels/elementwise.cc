@@ -13,7 +13,6 @@ namespace {
 using internal::kPrefetchRows;
 using internal::PrefetchRow;
 
-
 using internal::Parallel;
 
 template <typename T>

@@ -172,10 +172,9 @@ void NormalizeBlock(const GroupNormShape& s, const Blocks& blocks, int64_t b, co
 
 // NormalizeBlock for blocks of whole vectors (block_sums.h).
 template <bool kStoreXhat>
-void NormalizeBlockVectors(const GroupNormShape& s, const Blocks& blocks, int64_t b,
-                           const float* x, const float* gamma, const float* beta,
-                           const float* residual, bool relu, float mean, float inv, float* xhat,
-                           float* y) {
+void NormalizeBlockVectors(const GroupNormShape& s, const Blocks& blocks, int64_t b, const float* x,
+                           const float* gamma, const float* beta, const float* residual, bool relu,
+                           float mean, float inv, float* xhat, float* y) {
   const int64_t base = blocks.Base(b, s.cols, s.groups);
   const int64_t c0 = blocks.FirstColumn(b, s.groups);
   const int64_t bc = blocks.block_cols;
@@ -186,16 +185,16 @@ void NormalizeBlockVectors(const GroupNormShape& s, const Blocks& blocks, int64_
     const float* bt = beta + c0;
     if (residual && relu) {
       internal::NormalizeRowVectors<kStoreXhat, true, true>(bc, x + o, mean, inv, g, bt,
-                                                             residual + o, h, y + o);
+                                                            residual + o, h, y + o);
     } else if (residual) {
       internal::NormalizeRowVectors<kStoreXhat, true, false>(bc, x + o, mean, inv, g, bt,
-                                                              residual + o, h, y + o);
+                                                             residual + o, h, y + o);
     } else if (relu) {
       internal::NormalizeRowVectors<kStoreXhat, false, true>(bc, x + o, mean, inv, g, bt, nullptr,
-                                                              h, y + o);
+                                                             h, y + o);
     } else {
-      internal::NormalizeRowVectors<kStoreXhat, false, false>(bc, x + o, mean, inv, g, bt,
-                                                               nullptr, h, y + o);
+      internal::NormalizeRowVectors<kStoreXhat, false, false>(bc, x + o, mean, inv, g, bt, nullptr,
+                                                              h, y + o);
     }
   }
 }
@@ -258,12 +257,10 @@ void ForwardImpl(const GroupNormShape& s, const float* x, const float* gamma, co
     }
     for (int j = 0; j < k; ++j) inv_std[b0 + j] = inv[j];
     if (vectors) {
-      for (int j = 0; j < k; ++j)
-        normalize_vectors(b0 + j, mean[j], inv[j]);
+      for (int j = 0; j < k; ++j) normalize_vectors(b0 + j, mean[j], inv[j]);
     } else {
       for (int j = 0; j < k; ++j)
-        NormalizeBlock(s, blocks, b0 + j, x, gamma, beta, residual, relu, mean[j], inv[j], xhat,
-                       y);
+        NormalizeBlock(s, blocks, b0 + j, x, gamma, beta, residual, relu, mean[j], inv[j], xhat, y);
     }
   }
 }

@@ -24,7 +24,7 @@
   SSLI_KERNEL_API void ThinGemm(bool trans_a, bool trans_b, int64_t m, int64_t n, int64_t k,       \
                                 double alpha, const double* a, int64_t lda, const double* b,       \
                                 int64_t ldb, double beta, double* c, int64_t ldc);                 \
-  /* LinearBiasRelu of kernels.h for 1 <= k <= kThinGemmMaxK (thin_gemm.h). */                    \
+  /* LinearBiasRelu of kernels.h for 1 <= k <= kThinGemmMaxK (thin_gemm.h). */                     \
   SSLI_KERNEL_API void ThinLinearBiasRelu(int64_t m, int64_t n, int64_t k, const float* x,         \
                                           const float* w, const float* bias, float* y);            \
   SSLI_KERNEL_API void ThinLinearBiasRelu(int64_t m, int64_t n, int64_t k, const double* x,        \

@@ -210,9 +210,9 @@ struct GroupNormShape {
   SSLI_KERNEL_API void Gemm(bool trans_a, bool trans_b, int64_t m, int64_t n, int64_t k, T alpha, \
                             const T* a, int64_t lda, const T* b, int64_t ldb, T beta, T* c,       \
                             int64_t ldc);                                                         \
-  /* y (rows x out, dense) = max(x w^T + bias, 0): x is rows x k, w is out x k, bias has out       \
-     entries. The bits of Gemm(false, true, ...) then AddRowVectorRelu; for k <= kThinGemmMaxK     \
-     (thin_gemm.h) each row gets its bias and ReLU while it is still in cache. */                  \
+  /* y (rows x out, dense) = max(x w^T + bias, 0): x is rows x k, w is out x k, bias has out      \
+     entries. The bits of Gemm(false, true, ...) then AddRowVectorRelu; for k <= kThinGemmMaxK    \
+     (thin_gemm.h) each row gets its bias and ReLU while it is still in cache. */                 \
   SSLI_KERNEL_API void LinearBiasRelu(int64_t rows, int64_t out, int64_t k, const T* x,           \
                                       const T* w, const T* bias, T* y);                           \
   SSLI_DECLARE_ISA_KERNELS(T)

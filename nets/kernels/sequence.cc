@@ -79,15 +79,15 @@ void Col2ImImpl(int64_t n, int64_t steps, int64_t c, int64_t kernel, int64_t str
 
 }  // namespace
 
-#define SSLI_DEFINE_SEQUENCE(T)                                                                  \
-  void Im2Col1d(int64_t n, int64_t steps, int64_t c, int64_t kernel, int64_t stride,             \
-                int64_t padding, int64_t out_steps, const T* x, T* cols) {                       \
-    Im2ColImpl(n, steps, c, kernel, stride, padding, out_steps, cols,                           \
-               [&](int64_t s) { return x + s * steps * c; });                                   \
-  }                                                                                              \
-  void Col2Im1d(int64_t n, int64_t steps, int64_t c, int64_t kernel, int64_t stride,             \
-                int64_t padding, int64_t out_steps, const T* cols, T* dx, bool accumulate) {     \
-    Col2ImImpl(n, steps, c, kernel, stride, padding, out_steps, cols, dx, accumulate);           \
+#define SSLI_DEFINE_SEQUENCE(T)                                                              \
+  void Im2Col1d(int64_t n, int64_t steps, int64_t c, int64_t kernel, int64_t stride,         \
+                int64_t padding, int64_t out_steps, const T* x, T* cols) {                   \
+    Im2ColImpl(n, steps, c, kernel, stride, padding, out_steps, cols,                        \
+               [&](int64_t s) { return x + s * steps * c; });                                \
+  }                                                                                          \
+  void Col2Im1d(int64_t n, int64_t steps, int64_t c, int64_t kernel, int64_t stride,         \
+                int64_t padding, int64_t out_steps, const T* cols, T* dx, bool accumulate) { \
+    Col2ImImpl(n, steps, c, kernel, stride, padding, out_steps, cols, dx, accumulate);       \
   }
 
 SSLI_DEFINE_SEQUENCE(float)

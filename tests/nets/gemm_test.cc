@@ -202,14 +202,22 @@ TEST(GemmTest, RoundRowsToBfloat16KeepsTheDefinitionOnSpecialValues) {
     std::memcpy(&v, &bits, sizeof(v));
     return v;
   };
-  const std::vector<float> special = {
-      from_bits(0x00000001u),  from_bits(0x807fffffu),  from_bits(0x00008000u),
-      from_bits(0x00018000u),  from_bits(0x00400000u),  0.0f,
-      -0.0f,                   std::numeric_limits<float>::infinity(),
-      -std::numeric_limits<float>::infinity(), std::numeric_limits<float>::quiet_NaN(),
-      from_bits(0x7f800001u),  from_bits(0xff812345u),  1.0f + std::ldexp(1.0f, -8),
-      1.0f + 3 * std::ldexp(1.0f, -8), std::numeric_limits<float>::max(),
-      std::numeric_limits<float>::min()};
+  const std::vector<float> special = {from_bits(0x00000001u),
+                                      from_bits(0x807fffffu),
+                                      from_bits(0x00008000u),
+                                      from_bits(0x00018000u),
+                                      from_bits(0x00400000u),
+                                      0.0f,
+                                      -0.0f,
+                                      std::numeric_limits<float>::infinity(),
+                                      -std::numeric_limits<float>::infinity(),
+                                      std::numeric_limits<float>::quiet_NaN(),
+                                      from_bits(0x7f800001u),
+                                      from_bits(0xff812345u),
+                                      1.0f + std::ldexp(1.0f, -8),
+                                      1.0f + 3 * std::ldexp(1.0f, -8),
+                                      std::numeric_limits<float>::max(),
+                                      std::numeric_limits<float>::min()};
   // Row 0: special values in its first vector and past the last whole one;
   // row 1: one denormal in a vector of ordinary values; rows 2-3 ordinary.
   for (size_t i = 0; i < special.size(); ++i) src[i] = special[i];
@@ -219,8 +227,8 @@ TEST(GemmTest, RoundRowsToBfloat16KeepsTheDefinitionOnSpecialValues) {
   kernels::RoundRowsToBfloat16(rows, cols, src.data(), cols, dst.data(), cols);
   for (int64_t i = 0; i < rows * cols; ++i)
     EXPECT_EQ(dst[i], DefinitionBfloat16Bits(src[i])) << "value " << i << " = " << src[i];
-  EXPECT_EQ(dst[0], 0x0000);  // 2^-149 rounds to +0
-  EXPECT_EQ(dst[3], 0x0002);  // 0x00018000 = 1.5 quanta of 2^-133: the tie goes to even 2
+  EXPECT_EQ(dst[0], 0x0000);   // 2^-149 rounds to +0
+  EXPECT_EQ(dst[3], 0x0002);   // 0x00018000 = 1.5 quanta of 2^-133: the tie goes to even 2
   EXPECT_EQ(dst[14], 0x7f80);  // the largest float rounds to infinity
 }
 
@@ -237,8 +245,7 @@ TEST(GemmTest, LinearBiasReluIsGemmThenAddRowVectorRelu) {
       for (float& v : x) v = uniform(rng);
       for (float& v : w) v = uniform(rng);
       for (float& v : bias) v = uniform(rng);
-      std::vector<float> got(rows * out, std::numeric_limits<float>::quiet_NaN()),
-          want(rows * out);
+      std::vector<float> got(rows * out, std::numeric_limits<float>::quiet_NaN()), want(rows * out);
       kernels::LinearBiasRelu(rows, out, k, x.data(), w.data(), bias.data(), got.data());
       kernels::Gemm(false, true, rows, out, k, 1.0f, x.data(), k, w.data(), k, 0.0f, want.data(),
                     out);

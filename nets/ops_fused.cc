@@ -46,13 +46,6 @@ void ForwardTerm(Tape<T>* tape, const SumTerm<T>& t, int64_t rows, int64_t cols,
   using Kind = typename SumTerm<T>::Kind;
   switch (t.kind) {
     case Kind::kLinear:
-      if (t.x->bfloat16 != nullptr && ProductRoundsToBfloat16<T>(t.x_cols)) {
-        GemmShared(false, true, rows, cols, t.x_cols, T(1),
-                   ProductOperand<T>::Bfloat16Only(t.x->bfloat16, rows, t.x_cols),
-                   ProductOperand<T>(t.weight->value + t.first_col, cols, t.x_cols, t.weight_cols),
-                   T(accumulate), out, cols);
-        break;
-      }
       kernels::Gemm(false, true, rows, cols, t.x_cols, T(1), t.x->value, t.x_cols,
                     t.weight->value + t.first_col, t.weight_cols, T(accumulate), out, cols);
       break;
@@ -67,11 +60,9 @@ void ForwardTerm(Tape<T>* tape, const SumTerm<T>& t, int64_t rows, int64_t cols,
       const int64_t width = static_cast<int64_t>(t.x_cols) * t.kernel;
       const ProductOperand<T> weight(t.weight->value, cols, width, width);
       if (t.kernel == 1 && t.stride == 1) {
-        const bool copy = t.x->bfloat16 != nullptr && ProductRoundsToBfloat16<T>(width);
         GemmShared(false, true, rows, cols, width, T(1),
-                   copy ? ProductOperand<T>::Bfloat16Only(t.x->bfloat16, rows, width)
-                        : ProductOperand<T>(t.x->value, rows, width, width),
-                   weight, T(accumulate), out, cols);
+                   ProductOperand<T>(t.x->value, rows, width, width), weight, T(accumulate), out,
+                   cols);
       } else {
         GemmShared(false, true, rows, cols, width, T(1),
                    ColumnsOperand(tape, t, rows, ProductRoundsToBfloat16<T>(width)), weight,
@@ -342,27 +333,11 @@ Var<T> NormalizedSum(const SumTerms<T>& terms, const Var<T>& gamma, const Var<T>
   T* inv_std = y.requires_grad() ? tape->template NewArray<T>(blocks)
                                  : tape->template Scratch<T>(kColumnGradientSlot, blocks);
   for (int i = 0; i < terms.size(); ++i) ForwardTerm(tape, terms[i], rows, cols, sum, i > 0);
-  // xhat is stored (in place) only for a backward step. In inference under
-  // bf16, y's bfloat16 copy is written too, each row while it is in cache,
-  // for the Linear and 1x1 Conv terms that read y next (ForwardTerm): the
-  // values they would round, so the same bits, without a pass over y each.
-  bool wrote_copy = false;
-  if constexpr (std::is_same_v<T, float>) {
-    if (!y.requires_grad() && ProductRoundsToBfloat16<T>(cols)) {
-      uint16_t* y16 = tape->template NewArray<uint16_t>(n);
-      kernels::GroupNormForwardWithBfloat16(
-          shape, sum, gamma.value(), beta.value(), residual.valid() ? residual.value() : nullptr,
-          options.relu, static_cast<T>(options.eps), nullptr, inv_std, y.mutable_value(), y16);
-      y.record()->bfloat16 = y16;
-      wrote_copy = true;
-    }
-  }
-  if (!wrote_copy) {
-    kernels::GroupNormForward(shape, sum, gamma.value(), beta.value(),
-                              residual.valid() ? residual.value() : nullptr, options.relu,
-                              static_cast<T>(options.eps), y.requires_grad() ? sum : nullptr,
-                              inv_std, y.mutable_value());
-  }
+  // xhat is stored (in place) only for a backward step.
+  kernels::GroupNormForward(shape, sum, gamma.value(), beta.value(),
+                            residual.valid() ? residual.value() : nullptr, options.relu,
+                            static_cast<T>(options.eps), y.requires_grad() ? sum : nullptr, inv_std,
+                            y.mutable_value());
   if (y.requires_grad()) {
     std::array<SumTerm<T>, kMaxSumTerms> copy;
     for (int i = 0; i < terms.size(); ++i) copy[i] = terms[i];

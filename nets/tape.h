@@ -101,10 +101,6 @@ struct TensorRecord {
   uint32_t adjoint_sweep = 0;  // sweep that last initialised `adjoint`
   bool requires_grad = false;
   bool is_parameter = false;
-  // `value` rounded to bfloat16 (dense, `size` values), when the op that
-  // produced it wrote that copy for the products that will read it
-  // (NormalizedSum in inference under bf16; nets/precision.h); else null.
-  const uint16_t* bfloat16 = nullptr;
 };
 
 // A rows x cols row-major matrix on a tape: a cheap handle (copy freely).

@@ -12,7 +12,6 @@
 #include <cmath>
 #include <vector>
 
-#include "nets/kernels/bfloat16_row.h"
 #include "nets/kernels/block_sums.h"
 #include "nets/kernels/isa_kernels.h"
 #include "nets/kernels/partial_sums.h"
@@ -227,21 +226,11 @@ void ForwardImpl(const GroupNormShape& s, const T* x, const T* gamma, const T* b
   }
 }
 
-// The rows of block b of y rounded to bfloat16 into y16 (same layout).
-void RoundBlock(const GroupNormShape& s, const Blocks& blocks, int64_t b, const float* y,
-                uint16_t* y16) {
-  const int64_t base = blocks.Base(b, s.cols, s.groups);
-  for (int64_t r = 0; r < blocks.block_rows; ++r) {
-    const int64_t o = base + r * s.cols;
-    internal::RoundRow(blocks.block_cols, y + o, y16 + o);
-  }
-}
-
-// float: kMaxBlocks blocks at a time (BlockStatistics), the same bits; with
-// y16, each block's y is rounded to bfloat16 right after it is written.
-void ForwardFloat(const GroupNormShape& s, const float* x, const float* gamma, const float* beta,
-                  const float* residual, bool relu, float eps, float* xhat, float* inv_std,
-                  float* y, uint16_t* y16) {
+// float: kMaxBlocks blocks at a time (BlockStatistics), the same bits.
+template <>
+void ForwardImpl(const GroupNormShape& s, const float* x, const float* gamma, const float* beta,
+                 const float* residual, bool relu, float eps, float* xhat, float* inv_std,
+                 float* y) {
   const Blocks blocks = BlocksOf(s);
   const int64_t batches = (blocks.count + kMaxBlocks - 1) / kMaxBlocks;
   // Blocks of whole vectors go through block_sums.h, the same operations in registers.
@@ -273,17 +262,7 @@ void ForwardFloat(const GroupNormShape& s, const float* x, const float* gamma, c
       for (int j = 0; j < k; ++j)
         NormalizeBlock(s, blocks, b0 + j, x, gamma, beta, residual, relu, mean[j], inv[j], xhat, y);
     }
-    if (y16) {
-      for (int j = 0; j < k; ++j) RoundBlock(s, blocks, b0 + j, y, y16);
-    }
   }
-}
-
-template <>
-void ForwardImpl(const GroupNormShape& s, const float* x, const float* gamma, const float* beta,
-                 const float* residual, bool relu, float eps, float* xhat, float* inv_std,
-                 float* y) {
-  ForwardFloat(s, x, gamma, beta, residual, relu, eps, xhat, inv_std, y, nullptr);
 }
 
 template <typename T>
@@ -388,11 +367,5 @@ void BackwardImpl(const GroupNormShape& s, const T* dy, const T* y, const T* xha
 
 SSLI_DEFINE_GROUP_NORM(float)
 SSLI_DEFINE_GROUP_NORM(double)
-
-void GroupNormForwardWithBfloat16(const GroupNormShape& shape, const float* x, const float* gamma,
-                                  const float* beta, const float* residual, bool relu, float eps,
-                                  float* xhat, float* inv_std, float* y, uint16_t* y16) {
-  ForwardFloat(shape, x, gamma, beta, residual, relu, eps, xhat, inv_std, y, y16);
-}
 
 }  // namespace ssli::nets::kernels::SSLI_KERNEL_ISA

@@ -143,12 +143,6 @@ void RoundToBfloat16(int64_t rows, int64_t cols, const float* src, int64_t ld, u
 
 }  // namespace internal
 
-void GroupNormForwardWithBfloat16(const GroupNormShape& shape, const float* x, const float* gamma,
-                                  const float* beta, const float* residual, bool relu, float eps,
-                                  float* xhat, float* inv_std, float* y, uint16_t* y16) {
-  SSLI_ISA_CALL(GroupNormForwardWithBfloat16, shape, x, gamma, beta, residual, relu, eps, xhat,
-                inv_std, y, y16);
-}
 void RoundRowsToBfloat16(int64_t rows, int64_t cols, const float* src, int64_t lds, uint16_t* dst,
                          int64_t ldd) {
   SSLI_ISA_CALL(RoundRowsToBfloat16, rows, cols, src, lds, dst, ldd);

@@ -33,11 +33,6 @@
      bits, to nearest even; NaN stays NaN (bfloat16.cc). */                                        \
   SSLI_KERNEL_API void RoundToBfloat16(int64_t rows, int64_t cols, const float* src, int64_t ld,   \
                                        uint16_t* dst);                                             \
-  SSLI_KERNEL_API void GroupNormForwardWithBfloat16(const GroupNormShape& shape, const float* x,   \
-                                                    const float* gamma, const float* beta,         \
-                                                    const float* residual, bool relu, float eps,   \
-                                                    float* xhat, float* inv_std, float* y,         \
-                                                    uint16_t* y16);                                \
   /* The bfloat16 operand producers of kernels.h (bfloat16.cc). */                                 \
   SSLI_KERNEL_API void RoundRowsToBfloat16(int64_t rows, int64_t cols, const float* src,           \
                                            int64_t lds, uint16_t* dst, int64_t ldd);               \

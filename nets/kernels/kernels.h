@@ -150,15 +150,6 @@ struct GroupNormShape {
   int64_t groups = 1;
 };
 
-// GroupNormForward (float) that also writes y rounded to bfloat16 into y16
-// (dense, as y): each row rounded while it is in cache, for the products
-// that read y next. The same y, xhat and inv_std as GroupNormForward.
-SSLI_KERNEL_API void GroupNormForwardWithBfloat16(const GroupNormShape& shape, const float* x,
-                                                  const float* gamma, const float* beta,
-                                                  const float* residual, bool relu, float eps,
-                                                  float* xhat, float* inv_std, float* y,
-                                                  uint16_t* y16);
-
 // The kernels compiled once per instruction set (isa_kernels.h declares
 // the per-ISA copies with this list).
 #define SSLI_DECLARE_ISA_KERNELS(T)                                                                \

@@ -3,18 +3,15 @@
 #include "nets/ops_fused.h"
 
 #include <cmath>
-#include <cstring>
 #include <limits>
 #include <random>
 #include <vector>
 
 #include <gtest/gtest.h>
 
-#include "nets/kernels/kernels.h"
 #include "nets/ops_basic.h"
 #include "nets/ops_linear.h"
 #include "nets/ops_sequence.h"
-#include "tests/nets/bfloat16_testing.h"
 #include "tests/nets/gradient_check.h"
 
 namespace ssli::nets {
@@ -185,60 +182,6 @@ TEST(OpsFusedTest, FusedReluPropagatesNan) {
     EXPECT_EQ(lr.value()[o], row0[o]) << o;
     EXPECT_TRUE(std::isnan(lr.value()[4 + o])) << o;
   }
-}
-
-// Under bf16, a NormalizedSum of an inference tape writes its output's
-// bfloat16 copy (the output rounded), and the Linear and 1x1 Conv terms that
-// read that output multiply the copy: the same bits as on a recording tape,
-// which writes no copy and rounds the output in each product.
-TEST(OpsFusedTest, Bfloat16CopyOfANormalizedSumKeepsTheProductsBits) {
-  if (!kernels::CpuHasBfloat16()) GTEST_SKIP() << "no native bf16: " << kernels::IsaDescription();
-  testing::ScopedGemmPrecision bf16(kernels::GemmPrecision::kBfloat16);
-  const int rows = 300, in = 48, cols = 64, steps = 20;
-  std::vector<float> x = testing::RandomFloats(rows * in, 21),
-                     w1 = testing::RandomFloats(cols * in, 22),
-                     w2 = testing::RandomFloats(cols * cols, 23),
-                     wc = testing::RandomFloats(cols * cols, 24),
-                     gamma = testing::RandomFloats(cols, 25),
-                     beta = testing::RandomFloats(cols, 26);
-  std::vector<float> gradients(cols * cols, 0.0f);
-  struct Result {
-    std::vector<float> z;
-    bool copy_written = false;
-    bool copy_is_the_rounded_output = false;
-  };
-  auto run = [&](bool recording) {
-    Tape<float> tape;
-    tape.set_recording(recording);
-    Var<float> vx = tape.Constant(rows, in, x.data());
-    Var<float> vw1 = tape.Parameter(w1.data(), gradients.data(), cols, in);
-    Var<float> vw2 = tape.Parameter(w2.data(), gradients.data(), cols, cols);
-    Var<float> vwc = tape.Parameter(wc.data(), gradients.data(), cols, cols);
-    Var<float> vg = tape.Constant(1, cols, gamma.data()), vb = tape.Constant(1, cols, beta.data());
-    SumTerms<float> first;
-    first.Linear(vx, vw1);
-    Var<float> y = NormalizedSum(first, vg, vb, Relu());
-    SumTerms<float> second;
-    second.Linear(y, vw2).Conv(y, vwc, steps, 1, 1);
-    Var<float> z = NormalizedSum(second, vg, vb, Relu(), y);
-    Result result;
-    result.z.assign(z.value(), z.value() + z.size());
-    const uint16_t* copy = y.record()->bfloat16;
-    result.copy_written = copy != nullptr;
-    if (copy != nullptr) {
-      std::vector<uint16_t> rounded(y.size());
-      kernels::RoundToBfloat16(rows, cols, y.value(), cols, rounded.data());
-      result.copy_is_the_rounded_output =
-          std::memcmp(rounded.data(), copy, sizeof(uint16_t) * rounded.size()) == 0;
-    }
-    return result;
-  };
-  const Result recorded = run(true), inferred = run(false);
-  EXPECT_FALSE(recorded.copy_written);
-  ASSERT_TRUE(inferred.copy_written);
-  EXPECT_TRUE(inferred.copy_is_the_rounded_output);
-  EXPECT_EQ(std::memcmp(recorded.z.data(), inferred.z.data(), sizeof(float) * recorded.z.size()),
-            0);
 }
 
 }  // namespace

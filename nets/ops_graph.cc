@@ -268,16 +268,16 @@ void GraphConvForward(Tape<T>* tape, const T* x, int64_t in, const T* w, int64_t
     const RelationIndex& ri = relations.relations[k];
     const int64_t n = ri.num_target_rows;
     if (n == 0) continue;
-    const ProductOperand<T> weight_k(w + (k + 1) * in, out, in, blocks * in);
     if (sparse_rounds) {
       SegmentSumRowsToBfloat16(n, in, x, ri.target_row_offsets, ri.sources, gathered16);
-      GemmShared(false, true, n, out, in, T(1), ProductOperand<T>::Bfloat16Only(gathered16, n, in),
-                 weight_k, T(0), product, out);
     } else {
       kernels::SegmentSumRows(n, in, x, in, ri.target_row_offsets, ri.sources, gathered, in, false);
-      kernels::Gemm(false, true, n, out, in, T(1), gathered, in, w + (k + 1) * in, blocks * in,
-                    T(0), product, out);
     }
+    const ProductOperand<T> sums = sparse_rounds
+                                       ? ProductOperand<T>::Bfloat16Only(gathered16, n, in)
+                                       : ProductOperand<T>(gathered, n, in, in);
+    GemmShared(false, true, n, out, in, T(1), sums,
+               ProductOperand<T>(w + (k + 1) * in, out, in, blocks * in), T(0), product, out);
     kernels::ScatterAddRows(n, out, product, out, ri.target_rows, y, out);
   }
 }
@@ -376,34 +376,33 @@ void GraphConvBackward(Tape<T>* tape, const T* dy, const T* x, int64_t in, const
     const RelationIndex& ri = relations.relations[k];
     const int64_t n = ri.num_source_rows;
     if (n == 0) continue;
-    const ProductOperand<T> weight_k(w + (k + 1) * in, out, in, blocks * in);
     // When every product that reads them rounds, Z and the x rows are
     // gathered straight in bfloat16 (the same values rounded).
-    if ((!dx || ProductRoundsToBfloat16<T>(out)) && (!dw || ProductRoundsToBfloat16<T>(n))) {
+    const bool bf16_only =
+        (!dx || ProductRoundsToBfloat16<T>(out)) && (!dw || ProductRoundsToBfloat16<T>(n));
+    if (bf16_only) {
       SegmentSumRowsToBfloat16(n, out, dy, ri.source_row_offsets, ri.targets, z16);
-      const ProductOperand<T> z_operand = ProductOperand<T>::Bfloat16Only(z16, n, out);
-      if (dx) {
-        GemmShared(false, false, n, in, out, T(1), z_operand, weight_k, T(0), z_w, in);
-        kernels::ScatterAddRows(n, in, z_w, in, ri.source_rows, dx, in);
-      }
-      if (dw) {
-        GatherRowsToBfloat16(n, in, x, ri.source_rows, tape, x_rows16);
-        GemmShared(true, false, out, in, n, T(1), z_operand,
-                   ProductOperand<T>::Bfloat16Only(x_rows16, n, in), T(1), dw + (k + 1) * in,
-                   blocks * in);
-      }
-      continue;
+    } else {
+      kernels::SegmentSumRows(n, out, dy, out, ri.source_row_offsets, ri.targets, z, out, false);
     }
-    kernels::SegmentSumRows(n, out, dy, out, ri.source_row_offsets, ri.targets, z, out, false);
+    const ProductOperand<T> z_operand = bf16_only ? ProductOperand<T>::Bfloat16Only(z16, n, out)
+                                                  : ProductOperand<T>(z, n, out, out);
     if (dx) {
-      kernels::Gemm(false, false, n, in, out, T(1), z, out, w + (k + 1) * in, blocks * in, T(0),
-                    z_w, in);
+      GemmShared(false, false, n, in, out, T(1), z_operand,
+                 ProductOperand<T>(w + (k + 1) * in, out, in, blocks * in), T(0), z_w, in);
       kernels::ScatterAddRows(n, in, z_w, in, ri.source_rows, dx, in);
     }
     if (dw) {
-      kernels::GatherRows(n, in, x, in, ri.source_rows, x_rows, in, false);
-      kernels::Gemm(true, false, out, in, n, T(1), z, out, x_rows, in, T(1), dw + (k + 1) * in,
-                    blocks * in);
+      if (bf16_only) {
+        GatherRowsToBfloat16(n, in, x, ri.source_rows, tape, x_rows16);
+      } else {
+        kernels::GatherRows(n, in, x, in, ri.source_rows, x_rows, in, false);
+      }
+      const ProductOperand<T> x_operand = bf16_only
+                                              ? ProductOperand<T>::Bfloat16Only(x_rows16, n, in)
+                                              : ProductOperand<T>(x_rows, n, in, in);
+      GemmShared(true, false, out, in, n, T(1), z_operand, x_operand, T(1), dw + (k + 1) * in,
+                 blocks * in);
     }
   }
 }

@@ -23,9 +23,13 @@ void Row(int64_t n, const T* s, const T* bp, T beta, T* c) {
   }
 }
 
+// With bias_relu (alpha 1, beta 0: LinearBiasRelu), each row then gets its
+// bias and ReLU (as AddRowVectorRelu: v = c + b, v <= 0 ? 0 : v) while it is
+// in cache. The row is stored before that loop reads it back, so the sums
+// cannot be contracted with the bias: the bits of the two passes.
 template <typename T, int K>
 void Rows(bool trans_a, int64_t m, int64_t n, T alpha, const T* a, int64_t lda, const T* bp, T beta,
-          T* c, int64_t ldc) {
+          T* c, int64_t ldc, const T* bias_relu) {
   // Rows are independent: split over the kernel threads when called outside
   // a parallel region (as Eigen's GEMM would be), else one thread per call.
   const bool parallel = omp_get_max_threads() > 1 && !omp_in_parallel() && m * n >= 65536;
@@ -33,13 +37,21 @@ void Rows(bool trans_a, int64_t m, int64_t n, T alpha, const T* a, int64_t lda, 
   for (int64_t i = 0; i < m; ++i) {
     T s[K];
     for (int p = 0; p < K; ++p) s[p] = alpha * (trans_a ? a[p * lda + i] : a[i * lda + p]);
-    Row<T, K>(n, s, bp, beta, c + i * ldc);
+    T* ci = c + i * ldc;
+    Row<T, K>(n, s, bp, beta, ci);
+    if (bias_relu == nullptr) continue;
+#pragma omp simd
+    for (int64_t j = 0; j < n; ++j) {
+      const T v = ci[j] + bias_relu[j];
+      ci[j] = v <= T(0) ? T(0) : v;  // NaN stays NaN
+    }
   }
 }
 
 template <typename T>
 void ThinGemmImpl(bool trans_a, bool trans_b, int64_t m, int64_t n, int64_t k, T alpha, const T* a,
-                  int64_t lda, const T* b, int64_t ldb, T beta, T* c, int64_t ldc) {
+                  int64_t lda, const T* b, int64_t ldb, T beta, T* c, int64_t ldc,
+                  const T* bias_relu = nullptr) {
   // op(B) as a contiguous k x n block: bp[p * n + j] = op(B)_pj.
   thread_local std::vector<T> packed;
   packed.resize(static_cast<size_t>(k * n));
@@ -49,56 +61,21 @@ void ThinGemmImpl(bool trans_a, bool trans_b, int64_t m, int64_t n, int64_t k, T
   static_assert(kThinGemmMaxK == 4, "one case per k below");
   switch (k) {
     case 1:
-      return Rows<T, 1>(trans_a, m, n, alpha, a, lda, bp, beta, c, ldc);
+      return Rows<T, 1>(trans_a, m, n, alpha, a, lda, bp, beta, c, ldc, bias_relu);
     case 2:
-      return Rows<T, 2>(trans_a, m, n, alpha, a, lda, bp, beta, c, ldc);
+      return Rows<T, 2>(trans_a, m, n, alpha, a, lda, bp, beta, c, ldc, bias_relu);
     case 3:
-      return Rows<T, 3>(trans_a, m, n, alpha, a, lda, bp, beta, c, ldc);
+      return Rows<T, 3>(trans_a, m, n, alpha, a, lda, bp, beta, c, ldc, bias_relu);
     case 4:
-      return Rows<T, 4>(trans_a, m, n, alpha, a, lda, bp, beta, c, ldc);
+      return Rows<T, 4>(trans_a, m, n, alpha, a, lda, bp, beta, c, ldc, bias_relu);
   }
 }
 
-// y = max(x w^T + bias, 0) for x m x K, w n x K: each row as Rows writes it
-// (alpha 1, beta 0), then its bias and ReLU (as AddRowVectorRelu: v = y +
-// b, v <= 0 ? 0 : v) while the row is in cache. The row is stored before
-// the second loop reads it back, so the sums cannot be contracted with
-// the bias: the bits of the two passes.
-template <typename T, int K>
-void RowsBiasRelu(int64_t m, int64_t n, const T* x, const T* bp, const T* bias, T* y) {
-  const bool parallel = omp_get_max_threads() > 1 && !omp_in_parallel() && m * n >= 65536;
-#pragma omp parallel for schedule(static) if (parallel)
-  for (int64_t i = 0; i < m; ++i) {
-    T s[K];
-    for (int p = 0; p < K; ++p) s[p] = x[i * K + p];
-    T* yi = y + i * n;
-    Row<T, K>(n, s, bp, T(0), yi);
-#pragma omp simd
-    for (int64_t j = 0; j < n; ++j) {
-      const T v = yi[j] + bias[j];
-      yi[j] = v <= T(0) ? T(0) : v;  // NaN stays NaN
-    }
-  }
-}
-
+// y = max(x w^T + bias, 0) for x m x k, w n x k (LinearBiasRelu's thin case).
 template <typename T>
 void ThinLinearBiasReluImpl(int64_t m, int64_t n, int64_t k, const T* x, const T* w, const T* bias,
                             T* y) {
-  thread_local std::vector<T> packed;  // w^T as a contiguous k x n block
-  packed.resize(static_cast<size_t>(k * n));
-  T* bp = packed.data();
-  for (int64_t p = 0; p < k; ++p)
-    for (int64_t j = 0; j < n; ++j) bp[p * n + j] = w[j * k + p];
-  switch (k) {
-    case 1:
-      return RowsBiasRelu<T, 1>(m, n, x, bp, bias, y);
-    case 2:
-      return RowsBiasRelu<T, 2>(m, n, x, bp, bias, y);
-    case 3:
-      return RowsBiasRelu<T, 3>(m, n, x, bp, bias, y);
-    case 4:
-      return RowsBiasRelu<T, 4>(m, n, x, bp, bias, y);
-  }
+  ThinGemmImpl(false, true, m, n, k, T(1), x, k, w, k, T(0), y, n, bias);
 }
 
 }  // namespace

@@ -8,7 +8,7 @@
 
 #include "nets/kernels/bfloat16_row.h"
 #include "nets/kernels/isa_kernels.h"
-#include "nets/kernels/partial_sums.h"
+#include "nets/kernels/parallel_loops.h"
 #include "nets/kernels/prefetch.h"
 
 namespace ssli::nets::kernels::SSLI_KERNEL_ISA {
@@ -26,8 +26,8 @@ void RoundToBfloat16(int64_t rows, int64_t cols, const float* src, int64_t ld, u
 
 void RoundRowsToBfloat16(int64_t rows, int64_t cols, const float* src, int64_t lds, uint16_t* dst,
                          int64_t ldd) {
-#pragma omp parallel for schedule(static) if (internal::Parallel(rows * cols))
-  for (int64_t r = 0; r < rows; ++r) RoundRow(cols, src + r * lds, dst + r * ldd);
+  internal::ForEach(internal::Parallel(rows * cols), rows,
+                    [&](int64_t r) { RoundRow(cols, src + r * lds, dst + r * ldd); });
 }
 
 // The float sums of SegmentSumRows (elementwise.cc: the first term copied,
@@ -36,13 +36,11 @@ void SegmentSumRowsToBfloat16(int64_t rows, int64_t cols, const float* src, int6
                               const int32_t* offsets, const int32_t* index, uint16_t* dst,
                               int64_t ldd) {
   const int64_t work = (static_cast<int64_t>(offsets[rows]) + rows) * cols;
-#pragma omp parallel if (internal::Parallel(work))
-  {
+  internal::ForRanges(internal::Parallel(work), rows, [&](int64_t begin, int64_t end) {
     thread_local std::vector<float> sum;
     if (sum.size() < static_cast<size_t>(cols)) sum.resize(cols);
     float* d = sum.data();
-#pragma omp for schedule(static)
-    for (int64_t r = 0; r < rows; ++r) {
+    for (int64_t r = begin; r < end; ++r) {
       // The source rows are scattered (prefetch.h).
       if (r + kPrefetchRows < rows) {
         for (int32_t p = offsets[r + kPrefetchRows]; p < offsets[r + kPrefetchRows + 1]; ++p)
@@ -68,7 +66,7 @@ void SegmentSumRowsToBfloat16(int64_t rows, int64_t cols, const float* src, int6
       }
       RoundRow(cols, d, out);
     }
-  }
+  });
 }
 
 }  // namespace ssli::nets::kernels::SSLI_KERNEL_ISA

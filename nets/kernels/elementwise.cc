@@ -4,6 +4,7 @@
 #include <cstring>
 
 #include "nets/kernels/isa_kernels.h"
+#include "nets/kernels/parallel_loops.h"
 #include "nets/kernels/partial_sums.h"
 #include "nets/kernels/prefetch.h"
 
@@ -13,47 +14,56 @@ namespace {
 using internal::kPrefetchRows;
 using internal::PrefetchRow;
 
+using internal::ForEach;
+using internal::ForRanges;
 using internal::Parallel;
 
 template <typename T>
 void ReluImpl(int64_t n, const T* x, T* y) {
-#pragma omp parallel for simd schedule(static) if (Parallel(n))
-  for (int64_t i = 0; i < n; ++i) y[i] = x[i] <= T(0) ? T(0) : x[i];  // NaN stays NaN
+  ForRanges(Parallel(n), n, [&](int64_t begin, int64_t end) {
+#pragma omp simd
+    for (int64_t i = begin; i < end; ++i) y[i] = x[i] <= T(0) ? T(0) : x[i];  // NaN stays NaN
+  });
 }
 
 template <typename T>
 void ReluBackwardImpl(int64_t n, const T* y, const T* dy, T* dx, bool accumulate) {
-  if (accumulate) {
-#pragma omp parallel for simd schedule(static) if (Parallel(n))
-    for (int64_t i = 0; i < n; ++i) dx[i] += y[i] > T(0) ? dy[i] : T(0);
-  } else {
-#pragma omp parallel for simd schedule(static) if (Parallel(n))
-    for (int64_t i = 0; i < n; ++i) dx[i] = y[i] > T(0) ? dy[i] : T(0);
-  }
+  ForRanges(Parallel(n), n, [&](int64_t begin, int64_t end) {
+    if (accumulate) {
+#pragma omp simd
+      for (int64_t i = begin; i < end; ++i) dx[i] += y[i] > T(0) ? dy[i] : T(0);
+    } else {
+#pragma omp simd
+      for (int64_t i = begin; i < end; ++i) dx[i] = y[i] > T(0) ? dy[i] : T(0);
+    }
+  });
 }
 
 template <typename T>
 void ScaleImpl(int64_t n, T scale, const T* src, T* dst, bool accumulate) {
-  if (accumulate) {
-#pragma omp parallel for simd schedule(static) if (Parallel(n))
-    for (int64_t i = 0; i < n; ++i) dst[i] += scale * src[i];
-  } else {
-#pragma omp parallel for simd schedule(static) if (Parallel(n))
-    for (int64_t i = 0; i < n; ++i) dst[i] = scale * src[i];
-  }
+  ForRanges(Parallel(n), n, [&](int64_t begin, int64_t end) {
+    if (accumulate) {
+#pragma omp simd
+      for (int64_t i = begin; i < end; ++i) dst[i] += scale * src[i];
+    } else {
+#pragma omp simd
+      for (int64_t i = begin; i < end; ++i) dst[i] = scale * src[i];
+    }
+  });
 }
 
 template <typename T>
 void AddImpl(int64_t n, const T* a, const T* b, T* y) {
-#pragma omp parallel for simd schedule(static) if (Parallel(n))
-  for (int64_t i = 0; i < n; ++i) y[i] = a[i] + b[i];
+  ForRanges(Parallel(n), n, [&](int64_t begin, int64_t end) {
+#pragma omp simd
+    for (int64_t i = begin; i < end; ++i) y[i] = a[i] + b[i];
+  });
 }
 
 // y = x + b broadcast over rows, then max(., 0) when kRelu.
 template <bool kRelu, typename T>
 void AddRowVectorImpl(int64_t rows, int64_t cols, const T* x, const T* b, T* y) {
-#pragma omp parallel for schedule(static) if (Parallel(rows * cols))
-  for (int64_t r = 0; r < rows; ++r) {
+  ForEach(Parallel(rows * cols), rows, [&](int64_t r) {
     const T* xr = x + r * cols;
     T* yr = y + r * cols;
 #pragma omp simd
@@ -61,7 +71,7 @@ void AddRowVectorImpl(int64_t rows, int64_t cols, const T* x, const T* b, T* y) 
       const T v = xr[c] + b[c];
       yr[c] = kRelu && v <= T(0) ? T(0) : v;  // as ReluImpl: NaN stays NaN
     }
-  }
+  });
 }
 
 template <typename T>
@@ -70,24 +80,21 @@ void ColumnSumsImpl(int64_t rows, int64_t cols, const T* x, int64_t ldx, T* out,
   const bool parallel = Parallel(rows * cols);
   const int threads = parallel ? omp_get_max_threads() : 1;
   internal::PartialColumnSums<T> partial(threads, 1, cols);
-#pragma omp parallel num_threads(threads) if (parallel)
-  {
-    T* p = partial.Get(omp_get_thread_num(), 0);
-#pragma omp for schedule(static)
-    for (int64_t r = 0; r < rows; ++r) {
+  internal::ForThreadRanges(parallel, threads, rows, [&](int thread, int64_t begin, int64_t end) {
+    T* p = partial.Get(thread, 0);
+    for (int64_t r = begin; r < end; ++r) {
       const T* xr = x + r * ldx;
 #pragma omp simd
       for (int64_t c = 0; c < cols; ++c) p[c] += xr[c];
     }
-  }
+  });
   partial.ReduceInto(0, out);
 }
 
 template <typename T>
 void GatherRowsImpl(int64_t n, int64_t cols, const T* src, int64_t lds, const int32_t* index,
                     T* dst, int64_t ldd, bool accumulate) {
-#pragma omp parallel for schedule(static) if (Parallel(n * cols))
-  for (int64_t i = 0; i < n; ++i) {
+  ForEach(Parallel(n * cols), n, [&](int64_t i) {
     if (i + kPrefetchRows < n)
       PrefetchRow(src + static_cast<int64_t>(index[i + kPrefetchRows]) * lds, cols);
     const T* s = src + static_cast<int64_t>(index[i]) * lds;
@@ -98,7 +105,7 @@ void GatherRowsImpl(int64_t n, int64_t cols, const T* src, int64_t lds, const in
     } else {
       std::memcpy(d, s, sizeof(T) * cols);
     }
-  }
+  });
 }
 
 template <typename T>
@@ -119,8 +126,7 @@ void SegmentSumRowsImpl(int64_t rows, int64_t cols, const T* src, int64_t lds,
                         const int32_t* offsets, const int32_t* index, T* dst, int64_t ldd,
                         bool accumulate) {
   const int64_t work = (static_cast<int64_t>(offsets[rows]) + rows) * cols;
-#pragma omp parallel for schedule(static) if (Parallel(work))
-  for (int64_t r = 0; r < rows; ++r) {
+  ForEach(Parallel(work), rows, [&](int64_t r) {
     if (r + kPrefetchRows < rows) {
       for (int32_t p = offsets[r + kPrefetchRows]; p < offsets[r + kPrefetchRows + 1]; ++p)
         PrefetchRow(src + static_cast<int64_t>(index[p]) * lds, cols);
@@ -132,7 +138,7 @@ void SegmentSumRowsImpl(int64_t rows, int64_t cols, const T* src, int64_t lds,
       // The first term is copied (or the row zeroed): no separate clearing pass.
       if (e == end) {
         std::memset(d, 0, sizeof(T) * cols);
-        continue;
+        return;
       }
       std::memcpy(d, src + static_cast<int64_t>(index[e]) * lds, sizeof(T) * cols);
       ++e;
@@ -142,7 +148,7 @@ void SegmentSumRowsImpl(int64_t rows, int64_t cols, const T* src, int64_t lds,
 #pragma omp simd
       for (int64_t c = 0; c < cols; ++c) d[c] += s[c];
     }
-  }
+  });
 }
 
 }  // namespace

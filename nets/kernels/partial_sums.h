@@ -3,10 +3,10 @@
 // count. Internal to the kernels library.
 #pragma once
 
-#include <omp.h>
-
 #include <cstdint>
 #include <vector>
+
+#include "nets/kernels/parallel_loops.h"
 
 namespace ssli::nets::kernels::internal {
 
@@ -42,8 +42,5 @@ class PartialColumnSums {
   int64_t cols_;
   T* data_;
 };
-
-// Worth starting threads for this many scalar operations?
-inline bool Parallel(int64_t work) { return work >= 32768 && omp_get_max_threads() > 1; }
 
 }  // namespace ssli::nets::kernels::internal

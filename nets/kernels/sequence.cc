@@ -4,7 +4,7 @@
 
 #include "nets/kernels/bfloat16_row.h"
 #include "nets/kernels/isa_kernels.h"
-#include "nets/kernels/partial_sums.h"
+#include "nets/kernels/parallel_loops.h"
 
 namespace ssli::nets::kernels::SSLI_KERNEL_ISA {
 namespace {
@@ -38,23 +38,22 @@ template <typename V, typename Source>
 void Im2ColImpl(int64_t n, int64_t steps, int64_t c, int64_t kernel, int64_t stride,
                 int64_t padding, int64_t out_steps, V* cols, Source source) {
   const int64_t width = c * kernel;
-#pragma omp parallel if (internal::Parallel(n * out_steps * width))
-  {
-    thread_local std::vector<V> zeros;
-    zeros.assign(c, V{});
-    std::vector<const V*> tap(kernel);
-#pragma omp for schedule(static)
-    for (int64_t s = 0; s < n; ++s) {
-      const V* xs = source(s);
-      for (int64_t l = 0; l < out_steps; ++l) {
-        for (int64_t k = 0; k < kernel; ++k) {
-          const int64_t src = l * stride + k - padding;
-          tap[k] = src < 0 || src >= steps ? zeros.data() : xs + src * c;
-        }
-        ColumnRow(c, kernel, tap.data(), cols + (s * out_steps + l) * width);
-      }
-    }
-  }
+  internal::ForRanges(internal::Parallel(n * out_steps * width), n,
+                      [&](int64_t begin, int64_t end) {
+                        thread_local std::vector<V> zeros;
+                        zeros.assign(c, V{});
+                        std::vector<const V*> tap(kernel);
+                        for (int64_t s = begin; s < end; ++s) {
+                          const V* xs = source(s);
+                          for (int64_t l = 0; l < out_steps; ++l) {
+                            for (int64_t k = 0; k < kernel; ++k) {
+                              const int64_t src = l * stride + k - padding;
+                              tap[k] = src < 0 || src >= steps ? zeros.data() : xs + src * c;
+                            }
+                            ColumnRow(c, kernel, tap.data(), cols + (s * out_steps + l) * width);
+                          }
+                        }
+                      });
 }
 
 template <typename T>
@@ -62,8 +61,7 @@ void Col2ImImpl(int64_t n, int64_t steps, int64_t c, int64_t kernel, int64_t str
                 int64_t padding, int64_t out_steps, const T* cols, T* dx, bool accumulate) {
   const int64_t width = c * kernel;
   // Sequences own disjoint rows of dx: parallel over sequences.
-#pragma omp parallel for schedule(static) if (internal::Parallel(n * out_steps * width))
-  for (int64_t s = 0; s < n; ++s) {
+  internal::ForEach(internal::Parallel(n * out_steps * width), n, [&](int64_t s) {
     if (!accumulate) std::memset(dx + s * steps * c, 0, sizeof(T) * steps * c);
     for (int64_t l = 0; l < out_steps; ++l) {
       const T* row = cols + (s * out_steps + l) * width;
@@ -74,7 +72,7 @@ void Col2ImImpl(int64_t n, int64_t steps, int64_t c, int64_t kernel, int64_t str
         for (int64_t ci = 0; ci < c; ++ci) xr[ci] += row[ci * kernel + k];
       }
     }
-  }
+  });
 }
 
 }  // namespace

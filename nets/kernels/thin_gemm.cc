@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "nets/kernels/isa_kernels.h"
+#include "nets/kernels/parallel_loops.h"
 
 namespace ssli::nets::kernels::SSLI_KERNEL_ISA {
 namespace {
@@ -32,20 +33,19 @@ void Rows(bool trans_a, int64_t m, int64_t n, T alpha, const T* a, int64_t lda, 
           T* c, int64_t ldc, const T* bias_relu) {
   // Rows are independent: split over the kernel threads when called outside
   // a parallel region (as Eigen's GEMM would be), else one thread per call.
-  const bool parallel = omp_get_max_threads() > 1 && !omp_in_parallel() && m * n >= 65536;
-#pragma omp parallel for schedule(static) if (parallel)
-  for (int64_t i = 0; i < m; ++i) {
+  const bool parallel = m * n >= 65536 && internal::Parallel(m * n);
+  internal::ForEach(parallel, m, [&](int64_t i) {
     T s[K];
     for (int p = 0; p < K; ++p) s[p] = alpha * (trans_a ? a[p * lda + i] : a[i * lda + p]);
     T* ci = c + i * ldc;
     Row<T, K>(n, s, bp, beta, ci);
-    if (bias_relu == nullptr) continue;
+    if (bias_relu == nullptr) return;
 #pragma omp simd
     for (int64_t j = 0; j < n; ++j) {
       const T v = ci[j] + bias_relu[j];
       ci[j] = v <= T(0) ? T(0) : v;  // NaN stays NaN
     }
-  }
+  });
 }
 
 template <typename T>

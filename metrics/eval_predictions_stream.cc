@@ -76,6 +76,12 @@ bool PredictionsCsvStream::Append(const std::string& rows, std::string* error) {
     }
     p += n;
     left -= static_cast<size_t>(n);
+    written_ += n;
+  }
+  if (written_ - writeback_start_ >= writeback_bytes_) {
+    // Only a hint: a failure here leaves the bytes to Finish's fsync.
+    ::sync_file_range(fd_, writeback_start_, written_ - writeback_start_, SYNC_FILE_RANGE_WRITE);
+    writeback_start_ = written_;
   }
   return true;
 }

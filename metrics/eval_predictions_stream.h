@@ -18,6 +18,7 @@
 // rejects such a file); AppendPredictionRows checks it within one call only.
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -36,7 +37,16 @@ bool AppendPredictionRows(const std::vector<TrackPrediction>& tracks, std::strin
 
 class PredictionsCsvStream {
  public:
-  PredictionsCsvStream() = default;
+  // Bytes appended between two starts of the file's writeback.
+  static constexpr int64_t kWritebackBytes = int64_t{64} << 20;
+
+  // Every `writeback_bytes` appended, the kernel is asked to start writing
+  // them to disk (sync_file_range, asynchronous), so that Finish's fsync
+  // waits for the last few only instead of the whole file (an evaluation's
+  // predictions.csv is gigabytes; docs/kernels.md, "predictions.csv's
+  // writeback").
+  explicit PredictionsCsvStream(int64_t writeback_bytes = kWritebackBytes)
+      : writeback_bytes_(writeback_bytes) {}
   PredictionsCsvStream(const PredictionsCsvStream&) = delete;
   PredictionsCsvStream& operator=(const PredictionsCsvStream&) = delete;
   ~PredictionsCsvStream();  // an unfinished file is removed
@@ -54,6 +64,9 @@ class PredictionsCsvStream {
   void Abandon();
   std::string path_, tmp_path_;
   int fd_ = -1;
+  int64_t writeback_bytes_;
+  int64_t written_ = 0;          // bytes appended
+  int64_t writeback_start_ = 0;  // first byte whose writeback was not started
 };
 
 }  // namespace ssli::metrics

@@ -1,6 +1,12 @@
 #include "metrics/eval_predictions_stream.h"
 
+#include <fcntl.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
+#include <cstdint>
 #include <filesystem>
 
 #include <gtest/gtest.h>
@@ -91,6 +97,50 @@ TEST(PredictionsCsvStreamTest, UnwritableDirectoryIsAnError) {
   EXPECT_FALSE(stream.Open("/nonexistent_dir/predictions.csv", &error));
   EXPECT_NE(error.find("/nonexistent_dir/predictions.csv: cannot create"), std::string::npos)
       << error;
+}
+
+// The page-cache pages of [0, bytes) of `path` that are dirty (not yet handed
+// to writeback), by Linux's cachestat (6.5 and later; Debian 12's headers
+// lack it); -1 where the kernel has no cachestat.
+int64_t DirtyPages(const std::string& path, int64_t bytes) {
+  struct {
+    uint64_t off, len;
+  } range = {0, static_cast<uint64_t>(bytes)};
+  struct {
+    uint64_t nr_cache, nr_dirty, nr_writeback, nr_evicted, nr_recently_evicted;
+  } stat = {};
+  constexpr long kCachestat = 451;  // x86-64
+  const int fd = ::open(path.c_str(), O_RDONLY);
+  if (fd < 0) return -1;
+  const long rc = ::syscall(kCachestat, fd, &range, &stat, 0);
+  ::close(fd);
+  return rc == 0 ? static_cast<int64_t>(stat.nr_dirty) : -1;
+}
+
+TEST(PredictionsCsvStreamTest, AppendedBytesAreHandedToWritebackEveryWritebackBytes) {
+  const std::string path = ScratchPath("predictions.csv");
+  const std::string tmp = io::TemporaryPathFor(path);
+  const std::string rows(int64_t{2} << 20, 'x');
+  std::string error;
+  {
+    // The default interval (64 MiB) is not reached: the 2 MiB stay dirty
+    // (the kernel's own flusher waits 30 s for a file this fresh).
+    PredictionsCsvStream stream;
+    ASSERT_TRUE(stream.Open(path, &error)) << error;
+    ASSERT_TRUE(stream.Append(rows, &error)) << error;
+    const int64_t dirty = DirtyPages(tmp, rows.size());
+    if (dirty < 0) GTEST_SKIP() << "no cachestat on this kernel (Linux >= 6.5)";
+    EXPECT_GT(dirty, 0);
+  }
+  PredictionsCsvStream stream(/*writeback_bytes=*/int64_t{1} << 20);
+  ASSERT_TRUE(stream.Open(path, &error)) << error;
+  ASSERT_TRUE(stream.Append(rows, &error)) << error;
+  EXPECT_EQ(DirtyPages(tmp, rows.size()), 0);
+  ASSERT_TRUE(stream.Finish(&error)) << error;
+  std::string text;
+  ASSERT_TRUE(io::ReadFileToString(path, &text, &error));
+  EXPECT_EQ(text.size(), text.find('\n') + 1 + rows.size());  // the header, then every byte
+  EXPECT_EQ(text.substr(text.size() - rows.size()), rows);
 }
 
 }  // namespace

@@ -274,79 +274,77 @@ void BackwardImpl(const GroupNormShape& s, const T* dy, const T* y, const T* xha
   const bool parallel = internal::Parallel(s.rows * s.cols);
   const int threads = parallel ? omp_get_max_threads() : 1;
   internal::PartialColumnSums<T> partial(threads, 2, s.cols);
-  internal::ForThreadRanges(parallel, threads, blocks.count,
-                            [&](int t, int64_t begin, int64_t end) {
-                              T* pg = partial.Get(t, 0);
-                              T* pb = partial.Get(t, 1);
-                              // dz = dy masked by the ReLU, and dz * gamma, for one block.
-                              thread_local std::vector<T> dz_buffer, dg_buffer;
-                              dz_buffer.resize(n);
-                              dg_buffer.resize(n);
-                              T* dz = dz_buffer.data();
-                              T* dzg = dg_buffer.data();
-                              for (int64_t b = begin; b < end; ++b) {
-                                const int64_t base = blocks.Base(b, s.cols, s.groups);
-                                const int64_t c0 = blocks.FirstColumn(b, s.groups);
-                                const T* g = gamma + c0;
-                                T sum_d = 0;   // sum of dxhat = dz * gamma
-                                T sum_dh = 0;  // sum of dxhat * xhat
-                                for (int64_t r = 0; r < blocks.block_rows; ++r) {
-                                  const int64_t o = base + r * s.cols;
-                                  const T* dyr = dy + o;
-                                  const T* yr = y + o;
-                                  const T* hr = xhat + o;
-                                  T* dzr = dz + r * bc;
-                                  T* dzgr = dzg + r * bc;
-                                  if (relu) {
+  // Thread t's blocks [begin, end), its partial sums in partial.Get(t, .).
+  const auto backward_blocks = [&](int t, int64_t begin, int64_t end) {
+    T* pg = partial.Get(t, 0);
+    T* pb = partial.Get(t, 1);
+    // dz = dy masked by the ReLU, and dz * gamma, for one block.
+    thread_local std::vector<T> dz_buffer, dg_buffer;
+    dz_buffer.resize(n);
+    dg_buffer.resize(n);
+    T* dz = dz_buffer.data();
+    T* dzg = dg_buffer.data();
+    for (int64_t b = begin; b < end; ++b) {
+      const int64_t base = blocks.Base(b, s.cols, s.groups);
+      const int64_t c0 = blocks.FirstColumn(b, s.groups);
+      const T* g = gamma + c0;
+      T sum_d = 0;   // sum of dxhat = dz * gamma
+      T sum_dh = 0;  // sum of dxhat * xhat
+      for (int64_t r = 0; r < blocks.block_rows; ++r) {
+        const int64_t o = base + r * s.cols;
+        const T* dyr = dy + o;
+        const T* yr = y + o;
+        const T* hr = xhat + o;
+        T* dzr = dz + r * bc;
+        T* dzgr = dzg + r * bc;
+        if (relu) {
 #pragma omp simd
-                                    for (int64_t c = 0; c < bc; ++c)
-                                      dzr[c] = yr[c] > T(0) ? dyr[c] : T(0);
-                                  } else {
+          for (int64_t c = 0; c < bc; ++c) dzr[c] = yr[c] > T(0) ? dyr[c] : T(0);
+        } else {
 #pragma omp simd
-                                    for (int64_t c = 0; c < bc; ++c) dzr[c] = dyr[c];
-                                  }
-                                  T* pgr = pg + c0;
-                                  T* pbr = pb + c0;
+          for (int64_t c = 0; c < bc; ++c) dzr[c] = dyr[c];
+        }
+        T* pgr = pg + c0;
+        T* pbr = pb + c0;
 #pragma omp simd reduction(+ : sum_d, sum_dh)
-                                  for (int64_t c = 0; c < bc; ++c) {
-                                    pgr[c] += dzr[c] * hr[c];
-                                    pbr[c] += dzr[c];
-                                    dzgr[c] = dzr[c] * g[c];
-                                    sum_d += dzgr[c];
-                                    sum_dh += dzgr[c] * hr[c];
-                                  }
-                                  if (dresidual) {
-                                    T* dres = dresidual + o;
-                                    if (accumulate_residual) {
+        for (int64_t c = 0; c < bc; ++c) {
+          pgr[c] += dzr[c] * hr[c];
+          pbr[c] += dzr[c];
+          dzgr[c] = dzr[c] * g[c];
+          sum_d += dzgr[c];
+          sum_dh += dzgr[c] * hr[c];
+        }
+        if (dresidual) {
+          T* dres = dresidual + o;
+          if (accumulate_residual) {
 #pragma omp simd
-                                      for (int64_t c = 0; c < bc; ++c) dres[c] += dzr[c];
-                                    } else {
+            for (int64_t c = 0; c < bc; ++c) dres[c] += dzr[c];
+          } else {
 #pragma omp simd
-                                      for (int64_t c = 0; c < bc; ++c) dres[c] = dzr[c];
-                                    }
-                                  }
-                                }
-                                if (dx == nullptr) continue;
-                                const T inv = inv_std[b];
-                                const T m1 = inv * sum_d / T(n);
-                                const T m2 = inv * sum_dh / T(n);
-                                for (int64_t r = 0; r < blocks.block_rows; ++r) {
-                                  const int64_t o = base + r * s.cols;
-                                  const T* hr = xhat + o;
-                                  const T* dzgr = dzg + r * bc;
-                                  T* dxr = dx + o;
-                                  if (accumulate_dx) {
+            for (int64_t c = 0; c < bc; ++c) dres[c] = dzr[c];
+          }
+        }
+      }
+      if (dx == nullptr) continue;
+      const T inv = inv_std[b];
+      const T m1 = inv * sum_d / T(n);
+      const T m2 = inv * sum_dh / T(n);
+      for (int64_t r = 0; r < blocks.block_rows; ++r) {
+        const int64_t o = base + r * s.cols;
+        const T* hr = xhat + o;
+        const T* dzgr = dzg + r * bc;
+        T* dxr = dx + o;
+        if (accumulate_dx) {
 #pragma omp simd
-                                    for (int64_t c = 0; c < bc; ++c)
-                                      dxr[c] += inv * dzgr[c] - m1 - hr[c] * m2;
-                                  } else {
+          for (int64_t c = 0; c < bc; ++c) dxr[c] += inv * dzgr[c] - m1 - hr[c] * m2;
+        } else {
 #pragma omp simd
-                                    for (int64_t c = 0; c < bc; ++c)
-                                      dxr[c] = inv * dzgr[c] - m1 - hr[c] * m2;
-                                  }
-                                }
-                              }
-                            });
+          for (int64_t c = 0; c < bc; ++c) dxr[c] = inv * dzgr[c] - m1 - hr[c] * m2;
+        }
+      }
+    }
+  };
+  internal::ForThreadRanges(parallel, threads, blocks.count, backward_blocks);
   if (dgamma) partial.ReduceInto(0, dgamma);
   if (dbeta) partial.ReduceInto(1, dbeta);
 }

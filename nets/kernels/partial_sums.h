@@ -6,8 +6,6 @@
 #include <cstdint>
 #include <vector>
 
-#include "nets/kernels/parallel_loops.h"
-
 namespace ssli::nets::kernels::internal {
 
 template <typename T>

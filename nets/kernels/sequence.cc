@@ -38,22 +38,23 @@ template <typename V, typename Source>
 void Im2ColImpl(int64_t n, int64_t steps, int64_t c, int64_t kernel, int64_t stride,
                 int64_t padding, int64_t out_steps, V* cols, Source source) {
   const int64_t width = c * kernel;
-  internal::ForRanges(internal::Parallel(n * out_steps * width), n,
-                      [&](int64_t begin, int64_t end) {
-                        thread_local std::vector<V> zeros;
-                        zeros.assign(c, V{});
-                        std::vector<const V*> tap(kernel);
-                        for (int64_t s = begin; s < end; ++s) {
-                          const V* xs = source(s);
-                          for (int64_t l = 0; l < out_steps; ++l) {
-                            for (int64_t k = 0; k < kernel; ++k) {
-                              const int64_t src = l * stride + k - padding;
-                              tap[k] = src < 0 || src >= steps ? zeros.data() : xs + src * c;
-                            }
-                            ColumnRow(c, kernel, tap.data(), cols + (s * out_steps + l) * width);
-                          }
-                        }
-                      });
+  // Sequences [begin, end), each thread with its own zero step and taps.
+  const auto columns = [&](int64_t begin, int64_t end) {
+    thread_local std::vector<V> zeros;
+    zeros.assign(c, V{});
+    std::vector<const V*> tap(kernel);
+    for (int64_t s = begin; s < end; ++s) {
+      const V* xs = source(s);
+      for (int64_t l = 0; l < out_steps; ++l) {
+        for (int64_t k = 0; k < kernel; ++k) {
+          const int64_t src = l * stride + k - padding;
+          tap[k] = src < 0 || src >= steps ? zeros.data() : xs + src * c;
+        }
+        ColumnRow(c, kernel, tap.data(), cols + (s * out_steps + l) * width);
+      }
+    }
+  };
+  internal::ForRanges(internal::Parallel(n * out_steps * width), n, columns);
 }
 
 template <typename T>

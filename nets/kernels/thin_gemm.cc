@@ -1,8 +1,6 @@
 // ThinGemm of thin_gemm.h, one copy per instruction set (isa_kernels.h).
 #include "nets/kernels/thin_gemm.h"
 
-#include <omp.h>
-
 #include <cstddef>
 #include <vector>
 

@@ -121,6 +121,24 @@ void BM_GroupNormBackward(benchmark::State& state) {
 }
 BENCHMARK(BM_GroupNormBackward)->Args({512, 128})->Args({4096, 128})->Args({40960, 128});
 
+// The cost of one small kernel call on one thread (an evaluation's worker
+// makes about a million): Relu of `n` values. Before the kernels' loops
+// stopped entering one-thread OpenMP regions it was ~1.1 us more than the
+// work (docs/kernels.md, "Regions of one thread").
+void BM_OneThreadKernelCall(benchmark::State& state) {
+  kernels::SetNumThreads(1);
+  const int64_t n = state.range(0);
+  const std::vector<float> x = RandomValues(n, 12);
+  std::vector<float> y(n);
+  for (auto _ : state) {
+    kernels::Relu(n, x.data(), y.data());
+    benchmark::DoNotOptimize(y.data());
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.SetLabel(kernels::IsaDescription());
+}
+BENCHMARK(BM_OneThreadKernelCall)->Arg(128)->Arg(65536);
+
 }  // namespace
 }  // namespace ssli::nets
 BENCHMARK_MAIN();

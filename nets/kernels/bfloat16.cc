@@ -36,11 +36,11 @@ void SegmentSumRowsToBfloat16(int64_t rows, int64_t cols, const float* src, int6
                               const int32_t* offsets, const int32_t* index, uint16_t* dst,
                               int64_t ldd) {
   const int64_t work = (static_cast<int64_t>(offsets[rows]) + rows) * cols;
-  internal::ForRanges(internal::Parallel(work), rows, [&](int64_t begin, int64_t end) {
+  internal::ForRanges(internal::Parallel(work), rows, [&](int64_t first_row, int64_t last_row) {
     thread_local std::vector<float> sum;
     if (sum.size() < static_cast<size_t>(cols)) sum.resize(cols);
     float* d = sum.data();
-    for (int64_t r = begin; r < end; ++r) {
+    for (int64_t r = first_row; r < last_row; ++r) {
       // The source rows are scattered (prefetch.h).
       if (r + kPrefetchRows < rows) {
         for (int32_t p = offsets[r + kPrefetchRows]; p < offsets[r + kPrefetchRows + 1]; ++p)

@@ -139,6 +139,24 @@ void BM_OneThreadKernelCall(benchmark::State& state) {
 }
 BENCHMARK(BM_OneThreadKernelCall)->Arg(128)->Arg(65536);
 
+// ReluBackward on `n` values whose signs are random (as a ReLU layer's
+// outputs): until its loop read dy on every value it was compiled scalar,
+// with a branch per value (docs/kernels.md, "ReLU backward"). Args = n,
+// accumulate (0/1).
+void BM_ReluBackward(benchmark::State& state) {
+  kernels::SetNumThreads(1);
+  const int64_t n = state.range(0);
+  const std::vector<float> y = RandomValues(n, 13), dy = RandomValues(n, 14);
+  std::vector<float> dx(n);
+  for (auto _ : state) {
+    kernels::ReluBackward(n, y.data(), dy.data(), dx.data(), state.range(1) != 0);
+    benchmark::DoNotOptimize(dx.data());
+  }
+  state.SetItemsProcessed(state.iterations() * n);
+  state.SetLabel(kernels::IsaDescription());
+}
+BENCHMARK(BM_ReluBackward)->Args({65536, 0})->Args({20480 * 128, 0})->Args({20480 * 128, 1});
+
 }  // namespace
 }  // namespace ssli::nets
 BENCHMARK_MAIN();

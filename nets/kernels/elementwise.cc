@@ -26,15 +26,25 @@ void ReluImpl(int64_t n, const T* x, T* y) {
   });
 }
 
+// dy[i] is loaded on every i, also where y[i] <= 0: read only where selected,
+// its load (and that of the captured pointer dy) is conditional, and GCC 12
+// then leaves the loop scalar with a branch per value -- 4.6 ns per value on
+// random signs, against ~0.5 vectorised (docs/kernels.md, "ReLU backward").
 template <typename T>
 void ReluBackwardImpl(int64_t n, const T* y, const T* dy, T* dx, bool accumulate) {
   ForRanges(Parallel(n), n, [&](int64_t begin, int64_t end) {
     if (accumulate) {
 #pragma omp simd
-      for (int64_t i = begin; i < end; ++i) dx[i] += y[i] > T(0) ? dy[i] : T(0);
+      for (int64_t i = begin; i < end; ++i) {
+        const T g = dy[i];
+        dx[i] += y[i] > T(0) ? g : T(0);
+      }
     } else {
 #pragma omp simd
-      for (int64_t i = begin; i < end; ++i) dx[i] = y[i] > T(0) ? dy[i] : T(0);
+      for (int64_t i = begin; i < end; ++i) {
+        const T g = dy[i];
+        dx[i] = y[i] > T(0) ? g : T(0);
+      }
     }
   });
 }

@@ -12,7 +12,7 @@
 //   nets_train_bench [--threads=1,2] [--batch=32] [--steps=6] [--warmup=2]
 //                    [--actors=15] [--nodes=600] [--scales=1] [--pretext]
 //                    [--mode=train,infer] [--cache=FILE] [--export_batch=FILE]
-//                    [--gemm_rate] [--profile] [--parallel=intra,shards] [--shards_per_thread=1]
+//                    [--gemm_rate] [--profile] [--parallel=intra,shards] [--shards=0]
 //                    [--map_rows=read|all] [--precision=f32|bf16]
 //
 // --map_rows=all runs MapNet on every lane node (the reference order)
@@ -75,9 +75,10 @@ struct Flags {
   bool gemm_rate = false;
   bool profile = false;
   // "intra": one tape, kernels on --threads OpenMP threads; "shards": the
-  // batch split over --threads tapes run in parallel (nets/sharded_step.h).
+  // batch split into --shards tapes run in parallel on --threads threads
+  // (nets/sharded_step.h).
   std::vector<std::string> parallel = {"intra", "shards"};
-  int shards_per_thread = 1;
+  int shards = 0;  // with --parallel=shards; 0: nets::DefaultShardCount, as `ssli train`
   MapNetRows map_rows = MapNetRows::kReadByM2A;
   Precision precision = Precision::kFloat32;
 };
@@ -131,8 +132,8 @@ bool ParseFlags(int argc, char** argv, Flags* f) {
       f->profile = true;
     else if (key == "--parallel")
       f->parallel = Split(value);
-    else if (key == "--shards_per_thread")
-      f->shards_per_thread = std::stoi(value);
+    else if (key == "--shards")
+      f->shards = std::stoi(value);
     else if (key == "--precision") {
       std::string error;
       if (!ParsePrecision(value, &f->precision, &error)) {
@@ -398,12 +399,14 @@ void Run(const Flags& flags, int scale, const Batch& b) {
       const bool sharded = parallel == "shards";
       if (!sharded && parallel != "intra") LOG(FATAL) << "--parallel: intra or shards";
       for (int threads : flags.threads) {
-        if (sharded && threads == 1 && flags.parallel.size() > 1) continue;  // same as intra
+        const int shards =
+            flags.shards > 0 ? flags.shards : DefaultShardCount(b.batch.num_scenes(), threads);
+        if (sharded && shards == 1 && flags.parallel.size() > 1) continue;  // same as intra
         kernels::SetNumThreads(sharded ? 1 : threads);
         Tape<float> tape;
         tape.set_recording(train);
         tape.set_profiling(flags.profile);
-        ShardedStep<float> step(net, threads, threads * flags.shards_per_thread);
+        ShardedStep<float> step(net, threads, shards);
         std::vector<double> times, cpu_times;
         double gemm_thread_s = 0, rounding_thread_s = 0;  // summed over the timed steps
         double flops = 0;
@@ -465,15 +468,17 @@ void Run(const Flags& flags, int scale, const Batch& b) {
         }
         const double peak_mb = (sharded ? step.peak_bytes() : mem.peak_bytes) / 1048576.0;
         std::printf(
-            "ssli mode=%s precision=%s parallel=%s threads=%d batch=%d scale=%d actors=%d nodes=%d "
+            "ssli mode=%s precision=%s parallel=%s threads=%d shards=%d batch=%d scale=%d "
+            "actors=%d "
+            "nodes=%d "
             "edges=%d "
             "pretext=%d step_ms=%.1f min_step_ms=%.1f cpu_ms=%.1f scenes_per_s=%.2f "
             "gemm_gflop_per_step=%.2f gemm_gflop_per_s=%.1f tape_peak_mb=%.1f rss_peak_mb=%.1f "
             "page_faults_per_step=%ld gemm_thread_ms=%.1f rounding_thread_ms=%.1f "
             "gradient_fnv=%016llx\n",
             mode.c_str(), PrecisionName(flags.precision), parallel.c_str(), threads,
-            b.batch.num_scenes(), scale, b.batch.num_actors(), b.batch.graph.num_nodes(), edges,
-            flags.pretext ? 1 : 0, 1e3 * step_s,
+            sharded ? shards : 1, b.batch.num_scenes(), scale, b.batch.num_actors(),
+            b.batch.graph.num_nodes(), edges, flags.pretext ? 1 : 0, 1e3 * step_s,
             1e3 * *std::min_element(times.begin(), times.end()), 1e3 * Median(cpu_times),
             b.batch.num_scenes() / step_s, flops / 1e9, flops / 1e9 / step_s, peak_mb, PeakRssMb(),
             faults / flags.steps, 1e3 * gemm_thread_s / flags.steps,

@@ -97,6 +97,7 @@ int Run(int argc, char** argv) {
   for (int t : threads) {
     options.threads = t;
     options.shards = shards;
+    options.adam.batch_size = static_cast<int>(records.size());  // the default shard count's
     NetObjective objective(&net, &cache, PrepareTrainingObjective(options, &RankGroup::World()));
     std::vector<double> wall, cpu;
     for (int s = 0; s < warmup + steps; ++s) {

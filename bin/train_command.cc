@@ -31,11 +31,10 @@ DEFINE_string(task_weighting, "fixed",
               "(learned per task, Kendall et al. 2018; shown as weight_* in the logs)");
 DEFINE_int32(epochs, 36, "epochs to train (counted over resumes)");
 DEFINE_int32(shards, 0,
-             "shards per batch on this process (0: one per thread); results "
-             "depend on the "
-             "total shard count (x the mpirun ranks) only: a resumed run is "
-             "bit-identical "
-             "with the same count");
+             "shards per batch on this process (0: about 4 scenes a shard, at least one per "
+             "thread: 8 for a batch of 32 on 1, 2, 4 or 8 threads); results depend on the total "
+             "shard count (x the mpirun ranks) only: a resumed run is bit-identical with the "
+             "same count");
 DEFINE_int64(check_replicas_every, 0,
              "under mpirun: compare a hash of every rank's parameters and Adam moments "
              "every this many steps, stop if they differ (0: never)");
@@ -135,8 +134,8 @@ SSLI_REGISTER_COMMAND(train, "train the network on a labeled cache (checkpoints,
 SSLI_COMMAND_USAGE(train,
                    "ssli train --train=CACHE [--val=CACHE] --out=RUN_DIR [--resume | --overwrite]");
 SSLI_COMMAND_FLAG(train, threads, "1",
-                  "threads of this process (at most 256; more than its CPUs are capped). With "
-                  "several, the batch is split in one shard per thread (see --shards)");
+                  "threads of this process (at most 256; more than its CPUs are capped). They run "
+                  "the batch's shards, or with one shard its kernels (see --shards)");
 SSLI_COMMAND_FLAG(train, max_steps, "",
                   "stop after this many steps in total (adam); LBFGS iterations (lbfgs, default "
                   "50); -1: no limit");

@@ -48,6 +48,12 @@ double SceneWork(const io::SceneTensors& s, const NetConfig& config) {
 
 }  // namespace
 
+int DefaultShardCount(int scenes, int workers) {
+  CHECK_GE(workers, 1);
+  const int wanted = std::max(1, (std::max(scenes, 0) + kScenesPerShard - 1) / kScenesPerShard);
+  return std::max(1, (wanted + workers - 1) / workers) * workers;
+}
+
 template <typename T>
 ShardedStep<T>::ShardedStep(const SsliNet& net, int threads, int shards)
     : net_(net), threads_(threads), max_shards_(shards > 0 ? shards : threads) {

@@ -52,6 +52,21 @@ class SweepListener {
   virtual void Poll() = 0;
 };
 
+// Scenes per shard that DefaultShardCount aims at: on SUMO batches of 32
+// (~1,300 lane nodes a scene) shards of 4 scenes took the training step
+// from 408-411 to 394 ms (f32) against one shard per thread, because a
+// shard's activations then stay in cache between the passes over them
+// (docs/kernels.md, "Shards that fit in cache").
+inline constexpr int kScenesPerShard = 4;
+
+// The shard count of a batch of `scenes` run by `workers` (ranks x threads)
+// when none is given: about kScenesPerShard scenes a shard, at least one
+// shard per worker, rounded up to a multiple of `workers` so that each gets
+// as many. It depends on `workers` only where workers do not divide
+// ceil(scenes / kScenesPerShard): a batch of 32 gets 8 shards on 1, 2, 4 or
+// 8 workers, and so the same bits.
+int DefaultShardCount(int scenes, int workers);
+
 template <typename T>
 class ShardedStep {
  public:

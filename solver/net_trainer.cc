@@ -22,6 +22,7 @@
 #include "io/progress.h"
 #include "nets/kernels/kernels.h"
 #include "nets/parameters.h"
+#include "nets/sharded_step.h"
 #include "nets/ssli_net.h"
 #include "solver/adam_solver.h"
 #include "solver/batch_split.h"
@@ -508,7 +509,7 @@ std::string NetTrainingOptionsToJson(const NetTrainingOptions& o, const CacheSca
   j["threads"] = o.threads;
   // What determines the arithmetic: the batch's shard count over all ranks
   // (not how the shards are spread over ranks and threads).
-  j["shards"] = (o.shards > 0 ? o.shards : o.threads) * RankGroup::World().size();
+  j["shards"] = LocalShards(o, RankGroup::World().size()) * RankGroup::World().size();
   j["validate_every_epochs"] = o.validate_every_epochs;
   j["validation_batch_size"] = o.validation_batch_size;
   j["validate_every_iterations"] = o.validate_every_iterations;
@@ -519,10 +520,18 @@ std::string NetTrainingOptionsToJson(const NetTrainingOptions& o, const CacheSca
   return j.dump();
 }
 
+int LocalShards(const NetTrainingOptions& o, int ranks) {
+  CHECK_GE(ranks, 1);
+  if (o.shards > 0) return o.shards;
+  const int batch = o.solver == TrainingSolver::kLbfgs ? o.lbfgs_batch_size : o.adam.batch_size;
+  const int local = nets::DefaultShardCount(batch, ranks * o.threads) / ranks;
+  return std::min(local, kMaxThreads);  // as IsValid bounds an explicit count
+}
+
 NetObjectiveOptions PrepareTrainingObjective(const NetTrainingOptions& o, RankGroup* ranks) {
   NetObjectiveOptions options;
   options.weights = o.weights;
-  options.shards = o.shards > 0 ? o.shards : o.threads;
+  options.shards = LocalShards(o, ranks != nullptr ? ranks->size() : 1);
   options.threads = CapThreads(o.threads, nullptr);
   options.ranks = ranks;
   options.gradient_bucket_bytes = o.gradient_bucket_bytes;
@@ -551,7 +560,7 @@ bool TrainNetworkAtCacheHorizon(const NetTrainingOptions& o, NetTrainingResult* 
   }
   std::string thread_note;
   const int threads = CapThreads(o.threads, &thread_note);
-  const int local_shards = o.shards > 0 ? o.shards : o.threads;
+  const int local_shards = LocalShards(o, ranks.size());
   result->total_shards = local_shards * ranks.size();
   result->parallel = RanksAndThreads(ranks.size(), threads);
   if (root && o.show_progress) {

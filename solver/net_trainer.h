@@ -96,7 +96,8 @@ struct NetTrainingOptions {
   // shard they run the kernels (intra-op); with more, the shards.
   int threads = 1;
   // The batch is split into ranks x shards parts (solver/batch_split.h),
-  // each run on its own tape (net_objective.h); 0: one shard per thread.
+  // each run on its own tape (net_objective.h); 0: about 4 scenes a shard,
+  // at least one per thread (LocalShards).
   // Results depend on the total part count only: the same command with the
   // same count gives the same bytes, and N ranks x 1 shard equal one
   // process with N shards.
@@ -176,6 +177,13 @@ struct NetTrainingResult {
   bool already_complete = false;
   int64_t completed_steps = 0;  // last.ckpt's step count when already_complete
 };
+
+// The shards per batch on this process: options.shards, or with 0 the
+// default of nets::DefaultShardCount for the solver's batch over `ranks` x
+// options.threads workers (the threads as given, not as capped, so that the
+// count, and with it every bit, does not depend on the machine), divided
+// among the ranks.
+int LocalShards(const NetTrainingOptions& options, int ranks);
 
 // The objective options `ssli train` runs with for `options` on `ranks`,
 // with the kernels' thread count set to match (the threads capped at the

@@ -337,6 +337,14 @@ set_tests_properties(cli.train_pretext_on_unlabeled_cache_refused PROPERTIES
   PASS_REGULAR_EXPRESSION "interaction labels.*status 1.*no run"
   FIXTURES_REQUIRED sample_cache)
 
+# The default shard count does not depend on the thread count (docs/cluster.md).
+add_test(NAME cli.train_default_shards_thread_count_invariant
+         COMMAND ${CMAKE_COMMAND} -DSSLI=$<TARGET_FILE:ssli> -DCACHE=${CLI_OUT}/train_labels/dataset.cache
+                 -DOUT=${CLI_OUT}/train_threads -P ${CMAKE_CURRENT_SOURCE_DIR}/train_threads.cmake)
+set_tests_properties(cli.train_default_shards_thread_count_invariant PROPERTIES
+  PASS_REGULAR_EXPRESSION "1 and 2 threads, default shards: identical predictions"
+  FIXTURES_REQUIRED train_labels)
+
 # Solver edge cases (docs/reliability.md): LBFGS step count and resume;
 # best.ckpt after a stopped and resumed run.
 add_test(NAME cli.train_lbfgs_exact_steps_and_resume

@@ -3,6 +3,7 @@
 #include "nets/sharded_step.h"
 
 #include <cmath>
+#include <cstring>
 
 #include <gtest/gtest.h>
 
@@ -85,6 +86,45 @@ TEST_F(ShardedStepTest, ShardGradientsSumToTheBatchGradient) {
           worst, std::abs(params.gradients()[i] - expect[i]) / std::max(1.0, std::abs(expect[i])));
     }
     EXPECT_LT(worst, 1e-10) << shards << " shards";
+  }
+}
+
+TEST(DefaultShardCountTest, AboutFourScenesAShardAMultipleOfTheWorkers) {
+  // ceil(scenes / 4), at least 1, rounded up to a multiple of the workers.
+  EXPECT_EQ(DefaultShardCount(32, 1), 8);
+  EXPECT_EQ(DefaultShardCount(32, 2), 8);
+  EXPECT_EQ(DefaultShardCount(32, 4), 8);
+  EXPECT_EQ(DefaultShardCount(32, 8), 8);
+  EXPECT_EQ(DefaultShardCount(32, 3), 9);
+  EXPECT_EQ(DefaultShardCount(32, 16), 16);
+  EXPECT_EQ(DefaultShardCount(33, 1), 9);
+  EXPECT_EQ(DefaultShardCount(33, 2), 10);
+  EXPECT_EQ(DefaultShardCount(5, 1), 2);
+  EXPECT_EQ(DefaultShardCount(4, 1), 1);
+  EXPECT_EQ(DefaultShardCount(4, 2), 2);
+  EXPECT_EQ(DefaultShardCount(1, 1), 1);
+  EXPECT_EQ(DefaultShardCount(0, 1), 1);
+}
+
+// What makes the default shard count's results independent of the thread
+// count: the same shards on one thread or two give the same bits.
+TEST_F(ShardedStepTest, TheSameShardsOnOneOrTwoThreadsGiveTheSameBits) {
+  Parameters<float> params(net_.layout());
+  params.Initialize(83);
+  std::vector<float> first;
+  for (int threads : {1, 2}) {
+    params.ZeroGradients();
+    ShardedStep<float> step(net_, threads, /*shards=*/3);
+    step.Forward(params, ptrs_, pairs_);
+    ASSERT_EQ(step.num_shards(), 3);
+    step.Backward(&params,
+                  [&](int s) { return std::vector<ShardLoss<float>>{{Sum(step.outputs(s).reg)}}; });
+    std::vector<float> g(params.gradients(), params.gradients() + params.size());
+    if (threads == 1) {
+      first = g;
+    } else {
+      ASSERT_EQ(std::memcmp(g.data(), first.data(), sizeof(float) * g.size()), 0);
+    }
   }
 }
 

@@ -60,6 +60,12 @@ ValidationMetrics TrainAndValidate(const std::string& variant, const std::string
   o.adam.max_iterations = kSteps;
   o.adam.decay_at_iteration = kSteps * 8 / 9;  // LaneGCN's 32/36 point
   o.adam.seed = 3;
+  // One tape, the trajectory the thresholds below were measured on. The
+  // shard count changes the gradient's rounding, and the top-1 mode of a
+  // 1,500-step run is sensitive to it: with the default 8 shards the
+  // baseline's minFDE_1 was 2.21 m on the AVX-512 path but 5.01 m on the
+  // AVX2 path (its minFDE_6 0.70 m against no-A2A's 1.18 m on both).
+  o.shards = 1;
   o.validate_every_epochs = 0;
   o.show_progress = false;
   NetTrainingResult result;

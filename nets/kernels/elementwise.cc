@@ -28,8 +28,8 @@ void ReluImpl(int64_t n, const T* x, T* y) {
 
 // dy[i] is loaded on every i, also where y[i] <= 0: read only where selected,
 // its load (and that of the captured pointer dy) is conditional, and GCC 12
-// then leaves the loop scalar with a branch per value -- 4.6 ns per value on
-// random signs, against ~0.5 vectorised (docs/kernels.md, "ReLU backward").
+// then leaves the loop scalar with a branch per value -- 4.7 ns per value on
+// random signs, against 0.23 vectorised (docs/kernels.md, "ReLU backward").
 template <typename T>
 void ReluBackwardImpl(int64_t n, const T* y, const T* dy, T* dx, bool accumulate) {
   ForRanges(Parallel(n), n, [&](int64_t begin, int64_t end) {

@@ -32,9 +32,9 @@ DEFINE_string(task_weighting, "fixed",
 DEFINE_int32(epochs, 36, "epochs to train (counted over resumes)");
 DEFINE_int32(shards, 0,
              "shards per batch on this process (0: about 4 scenes a shard, at least one per "
-             "thread: 8 for a batch of 32 on 1, 2, 4 or 8 threads); results depend on the total "
-             "shard count (x the mpirun ranks) only: a resumed run is bit-identical with the "
-             "same count");
+             "thread: 8 for a batch of 32 on 1, 2, 4 or 8 threads; with --resume, the run's "
+             "own count); results depend on the total shard count (x the mpirun ranks) only: "
+             "a resumed run is bit-identical with the same count");
 DEFINE_int64(check_replicas_every, 0,
              "under mpirun: compare a hash of every rank's parameters and Adam moments "
              "every this many steps, stop if they differ (0: never)");

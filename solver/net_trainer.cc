@@ -818,16 +818,30 @@ bool TrainNetworkAtCacheHorizon(const NetTrainingOptions& o, NetTrainingResult* 
   return ranks.ExchangeStatus(reported, error);
 }
 
+int StoredShards(const NetTrainingOptions& o, int ranks) {
+  if (!o.resume || o.shards != 0) return o.shards;
+  Checkpoint last;
+  std::string ignored;  // a missing or unreadable checkpoint is reported by the run itself
+  if (!ReadCheckpoint(CheckpointCallback::LastPath(o.run_dir), "", &last, &ignored)) return 0;
+  const Json stored = Json::parse(last.options_json, nullptr, /*allow_exceptions=*/false);
+  if (!stored.is_object()) return 0;
+  // Runs from before "shards" was recorded ran one shard per thread.
+  const Json total = stored.value("shards", stored.value("threads", Json()));
+  if (!total.is_number_integer() || total.get<int>() < ranks || total.get<int>() % ranks != 0)
+    return 0;
+  return std::min(total.get<int>() / ranks, kMaxThreads);
+}
+
 bool TrainNetwork(const NetTrainingOptions& o, NetTrainingResult* result, std::string* error) {
+  NetTrainingOptions run = o;
+  run.shards = StoredShards(o, RankGroup::World().size());
   // The network follows the data set's horizon (io/horizon.h): ActorNet
   // reads its observed steps, the header predicts its future steps.
   io::DatasetCacheReader train;
   std::string ignored;  // an unreadable cache is reported by the run itself
-  if (!train.Open(o.train_cache, &ignored) || train.horizon() == o.net.horizon())
-    return TrainNetworkAtCacheHorizon(o, result, error);
-  NetTrainingOptions at_horizon = o;
-  at_horizon.net.set_horizon(train.horizon());
-  return TrainNetworkAtCacheHorizon(at_horizon, result, error);
+  if (train.Open(run.train_cache, &ignored) && train.horizon() != run.net.horizon())
+    run.net.set_horizon(train.horizon());
+  return TrainNetworkAtCacheHorizon(run, result, error);
 }
 
 }  // namespace ssli::solver

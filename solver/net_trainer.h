@@ -178,6 +178,14 @@ struct NetTrainingResult {
   int64_t completed_steps = 0;  // last.ckpt's step count when already_complete
 };
 
+// options.shards for the run TrainNetwork starts: as given, except that a
+// run resumed with 0 (the default) keeps its last.ckpt's count over `ranks`
+// ranks (runs from before the count was recorded ran one shard per thread),
+// so that it stays bit-identical to the uninterrupted run whatever the
+// default was when it started; 0 (LocalShards' default) when the checkpoint
+// holds no count the ranks divide or cannot be read.
+int StoredShards(const NetTrainingOptions& options, int ranks);
+
 // The shards per batch on this process: options.shards, or with 0 the
 // default of nets::DefaultShardCount for the solver's batch over `ranks` x
 // options.threads workers (the threads as given, not as capped, so that the

@@ -98,6 +98,46 @@ TEST_F(NetResumeTest, StoppedAndResumedRunMatchesTheUninterruptedOneBitForBit) {
   for (size_t i = 0; i < la.size(); ++i) EXPECT_EQ(la[i], lb[i]) << "step " << i + 1;
 }
 
+// A run started with 2 shards (here explicitly; runs from before the
+// default changed had one per thread) and resumed without --shards keeps
+// its 2, where the default for a batch of 2 would be 1: the same bits as
+// the uninterrupted 2-shard run.
+TEST_F(NetResumeTest, ResumedWithoutShardsKeepsTheRunsShardCount) {
+  constexpr int kSteps = 6;
+  std::string error;
+  NetTrainingResult result;
+  NetTrainingOptions straight = test::QuickTraining(cache_path_, dir_ + "/straight");
+  straight.adam.max_iterations = kSteps;
+  straight.shards = 2;
+  ASSERT_TRUE(TrainNetwork(straight, &result, &error)) << error;
+  ASSERT_EQ(result.total_shards, 2);
+
+  NetTrainingOptions first_half = straight;
+  first_half.run_dir = dir_ + "/resumed";
+  first_half.adam.max_iterations = kSteps / 2;
+  ASSERT_TRUE(TrainNetwork(first_half, &result, &error)) << error;
+  NetTrainingOptions second_half = first_half;
+  second_half.adam.max_iterations = kSteps;
+  second_half.shards = 0;
+  second_half.resume = true;
+  EXPECT_EQ(StoredShards(second_half, 1), 2);
+  EXPECT_EQ(LocalShards(second_half, 1), 1);  // what a new run of this batch would get
+  ASSERT_TRUE(TrainNetwork(second_half, &result, &error)) << error;
+  EXPECT_EQ(result.total_shards, 2);
+  EXPECT_TRUE(SameBits(Read(dir_ + "/straight/last.ckpt").parameters,
+                       Read(dir_ + "/resumed/last.ckpt").parameters));
+
+  // Not resuming, or with --shards given, the options stand.
+  NetTrainingOptions fresh = second_half;
+  fresh.resume = false;
+  EXPECT_EQ(StoredShards(fresh, 1), 0);
+  second_half.shards = 3;
+  EXPECT_EQ(StoredShards(second_half, 1), 3);
+  // A total the ranks do not divide falls back to the default.
+  second_half.shards = 0;
+  EXPECT_EQ(StoredShards(second_half, 3), 0);
+}
+
 TEST_F(NetResumeTest, ResumeAfterACompletedRunChangesNothing) {
   NetTrainingOptions o = test::QuickTraining(cache_path_, dir_ + "/run");
   o.adam.max_epochs = 1;

@@ -9,10 +9,10 @@
 #
 # BENCH: a nets_train_bench binary; *_KERNELS_DIR: <build>/nets/kernels of
 # the two builds; CACHE: a labeled dataset cache (its first 32 scenes are the
-# batch). ROUNDS defaults to 3. Configurations: 2 threads sharded bf16 and f32
-# training, 1 thread f32 training. Prints per run the fastest step, the CPU
-# per step and gradient_fnv (the bits of the two libraries must match when
-# the change claims to keep them).
+# batch). ROUNDS defaults to 3. Configurations: 2 threads sharded bf16 and
+# f32 training (the default shard count), 1 thread f32 training on one tape.
+# Prints per run the fastest step, the CPU per step and gradient_fnv (the
+# bits of the two libraries must match when the change claims to keep them).
 set -euo pipefail
 if [[ $# -lt 4 ]]; then
   sed -n '2,15p' "$0" >&2
@@ -26,7 +26,7 @@ for round in $(seq 1 "$rounds"); do
     for side in old new; do
       lib=$old
       [[ $side == new ]] && lib=$new
-      printf '%s r%s %-16s ' "$side" "$round" "$config"
+      printf '%s r%s threads=%s %-6s %-4s ' "$side" "$round" "$threads" "$parallel" "$precision"
       LD_LIBRARY_PATH=$lib "$bench" --cache="$cache" --threads="$threads" --parallel="$parallel" \
         --steps=4 --warmup=1 --mode=train --precision="$precision" 2>&1 |
         grep '^ssli mode' | grep -oE 'min_step_ms=[0-9.]+|cpu_ms=[0-9.]+|gradient_fnv=[0-9a-f]+' |

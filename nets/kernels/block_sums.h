@@ -58,6 +58,10 @@ inline void LaneStore(float* p, LaneVector v) { _mm512_storeu_ps(p, v); }
 inline LaneVector LaneRelu(LaneVector v) {
   return _mm512_maskz_mov_ps(_mm512_cmp_ps_mask(v, _mm512_setzero_ps(), _CMP_NLE_UQ), v);
 }
+// y > 0 ? v : 0 (y NaN: 0), ReluBackward's select.
+inline LaneVector LaneWherePositive(LaneVector y, LaneVector v) {
+  return _mm512_maskz_mov_ps(_mm512_cmp_ps_mask(y, _mm512_setzero_ps(), _CMP_GT_OQ), v);
+}
 // total[j] += lane[j][0], += lane[j][1], ... (lane order) for j = 0..7.
 // GCC 12's 512-to-256-bit intrinsics start from _mm256_undefined_ps(), which
 // its -Wuninitialized reports; the value is fully defined.
@@ -91,6 +95,9 @@ inline LaneVector LaneMul(LaneVector a, LaneVector b) { return _mm256_mul_ps(a, 
 inline void LaneStore(float* p, LaneVector v) { _mm256_storeu_ps(p, v); }
 inline LaneVector LaneRelu(LaneVector v) {
   return _mm256_and_ps(_mm256_cmp_ps(v, _mm256_setzero_ps(), _CMP_NLE_UQ), v);
+}
+inline LaneVector LaneWherePositive(LaneVector y, LaneVector v) {
+  return _mm256_and_ps(_mm256_cmp_ps(y, _mm256_setzero_ps(), _CMP_GT_OQ), v);
 }
 inline __m256 AddLanesInOrder(const LaneVector lane[8], __m256 total) {
   __m256 t[8];

@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 #include <vector>
 
 #include "nets/kernels/block_sums.h"
@@ -274,6 +275,64 @@ void BackwardImpl(const GroupNormShape& s, const T* dy, const T* y, const T* xha
   const bool parallel = internal::Parallel(s.rows * s.cols);
   const int threads = parallel ? omp_get_max_threads() : 1;
   internal::PartialColumnSums<T> partial(threads, 2, s.cols);
+  // Blocks [b, b + 8) of one row each (float, block_cols a multiple of
+  // kBlockSumLanes): the one-block loop's operations below, in its order,
+  // except that its reduction adds each row's lane partials to the block's
+  // sums one lane after another (two chains of dependent additions per row)
+  // and here the 8 blocks' lanes are added side by side (block_sums.h,
+  // AddLanesInOrder); docs/kernels.md, "GroupNorm backward".
+  const auto OneRowBlocksOf8 = [&](int64_t b, T* pg, T* pb, T* dzg) {
+    if constexpr (std::is_same_v<T, float>) {
+      using internal::LaneVector;
+      LaneVector lane_d[8], lane_dh[8];
+      int64_t base[8];
+      for (int j = 0; j < 8; ++j) {
+        const int64_t o = blocks.Base(b + j, s.cols, s.groups);
+        const int64_t c0 = blocks.FirstColumn(b + j, s.groups);
+        base[j] = o;
+        LaneVector d = internal::LaneZero(), dh = internal::LaneZero();
+        T* dzgr = dzg + j * bc;
+        for (int64_t c = 0; c < bc; c += internal::kBlockSumLanes) {
+          LaneVector z = internal::LaneLoad(dy + o + c);
+          if (relu) z = internal::LaneWherePositive(internal::LaneLoad(y + o + c), z);
+          const LaneVector h = internal::LaneLoad(xhat + o + c);
+          internal::LaneStore(pg + c0 + c,
+                              internal::LaneFma(z, h, internal::LaneLoad(pg + c0 + c)));
+          internal::LaneStore(pb + c0 + c, internal::LaneAdd(internal::LaneLoad(pb + c0 + c), z));
+          const LaneVector zg = internal::LaneMul(z, internal::LaneLoad(gamma + c0 + c));
+          internal::LaneStore(dzgr + c, zg);
+          d = internal::LaneAdd(d, zg);
+          dh = internal::LaneFma(zg, h, dh);
+          if (dresidual) {
+            T* dres = dresidual + o + c;
+            internal::LaneStore(
+                dres, accumulate_residual ? internal::LaneAdd(internal::LaneLoad(dres), z) : z);
+          }
+        }
+        lane_d[j] = d;
+        lane_dh[j] = dh;
+      }
+      if (dx == nullptr) return;
+      alignas(32) float sum_d[8], sum_dh[8];
+      _mm256_store_ps(sum_d, internal::AddLanesInOrder(lane_d, _mm256_setzero_ps()));
+      _mm256_store_ps(sum_dh, internal::AddLanesInOrder(lane_dh, _mm256_setzero_ps()));
+      for (int j = 0; j < 8; ++j) {
+        const T inv = inv_std[b + j];
+        const T m1 = inv * sum_d[j] / T(n);
+        const T m2 = inv * sum_dh[j] / T(n);
+        const T* hr = xhat + base[j];
+        const T* dzgr = dzg + j * bc;
+        T* dxr = dx + base[j];
+        if (accumulate_dx) {
+#pragma omp simd
+          for (int64_t c = 0; c < bc; ++c) dxr[c] += inv * dzgr[c] - m1 - hr[c] * m2;
+        } else {
+#pragma omp simd
+          for (int64_t c = 0; c < bc; ++c) dxr[c] = inv * dzgr[c] - m1 - hr[c] * m2;
+        }
+      }
+    }
+  };
   // Thread t's blocks [begin, end), its partial sums in partial.Get(t, .).
   const auto backward_blocks = [&](int t, int64_t begin, int64_t end) {
     T* pg = partial.Get(t, 0);
@@ -281,10 +340,16 @@ void BackwardImpl(const GroupNormShape& s, const T* dy, const T* y, const T* xha
     // dz = dy masked by the ReLU, and dz * gamma, for one block.
     thread_local std::vector<T> dz_buffer, dg_buffer;
     dz_buffer.resize(n);
-    dg_buffer.resize(n);
+    dg_buffer.resize(std::max<int64_t>(n, 8 * bc));
     T* dz = dz_buffer.data();
     T* dzg = dg_buffer.data();
-    for (int64_t b = begin; b < end; ++b) {
+    int64_t b = begin;
+    if constexpr (std::is_same_v<T, float>) {
+      if (blocks.block_rows == 1 && bc % internal::kBlockSumLanes == 0) {
+        for (; b + 8 <= end; b += 8) OneRowBlocksOf8(b, pg, pb, dzg);
+      }
+    }
+    for (; b < end; ++b) {
       const int64_t base = blocks.Base(b, s.cols, s.groups);
       const int64_t c0 = blocks.FirstColumn(b, s.groups);
       const T* g = gamma + c0;

@@ -4,6 +4,7 @@
 // columns past the last whole vector added to lane 0, the lanes added to the
 // block's total in lane order; squared deviations with fused multiply-adds.
 // Bit for bit, so that a faster kernel cannot move a bit of any output.
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -122,6 +123,71 @@ TEST(GroupNormKernelTest, ForwardKeepsTheLaneSummationOrderBitForBit) {
         EXPECT_TRUE(SameBits(got.inv_std, want.inv_std)) << where;
         EXPECT_TRUE(SameBits(got.xhat, want.xhat)) << where;
         EXPECT_TRUE(SameBits(got.y, want.y)) << where;
+      }
+    }
+  }
+}
+
+// GroupNormBackward on blocks of one row runs 8 blocks at a time where the
+// columns fill whole vectors (group_norm.cc, OneRowBlocksOf8). Its dx and
+// residual adjoint must be those of the one-block loop bit for bit (the
+// kernel called on each row alone takes that loop), and dgamma / dbeta the
+// model of its order: per thread, rows in order, dz * xhat fused, then the
+// threads' partials added to the accumulated values in thread order.
+TEST(GroupNormKernelTest, BackwardOfOneRowBlocksKeepsTheOneBlockBits) {
+  std::mt19937 rng(12);
+  // {rows, cols, rows_per_sample, groups}: 8-block groups and a remainder,
+  // column groups, enough rows for two threads.
+  const std::vector<kernels::GroupNormShape> shapes = {
+      {43, 128, 1, 1}, {21, 48, 1, 1}, {40, 64, 1, 4}, {325, 128, 1, 1}};
+  for (const kernels::GroupNormShape& shape : shapes) {
+    const int64_t n = shape.rows * shape.cols, c = shape.cols;
+    const std::vector<float> dy = Random(n, &rng), y = Random(n, &rng), xhat = Random(n, &rng),
+                             inv = Random(shape.rows * shape.groups, &rng), gamma = Random(c, &rng),
+                             dx0 = Random(n, &rng), dres0 = Random(n, &rng),
+                             dgamma0 = Random(c, &rng), dbeta0 = Random(c, &rng);
+    const int threads = shape.rows > 300 ? 2 : 1;
+    for (bool relu : {false, true}) {
+      for (int mode = 0; mode < 3; ++mode) {  // accumulate nothing / dx and dres / no dres
+        const bool acc = mode == 1, with_res = mode != 2;
+        kernels::SetNumThreads(threads);
+        std::vector<float> dx = dx0, dres = dres0, dgamma = dgamma0, dbeta = dbeta0;
+        kernels::GroupNormBackward(
+            shape, dy.data(), y.data(), xhat.data(), inv.data(), gamma.data(), relu, dx.data(), acc,
+            with_res ? dres.data() : nullptr, acc, dgamma.data(), dbeta.data());
+        kernels::SetNumThreads(1);
+        std::vector<float> want_dx = dx0, want_dres = dres0, ignored_g(c), ignored_b(c);
+        kernels::GroupNormShape row = shape;
+        row.rows = 1;
+        for (int64_t r = 0; r < shape.rows; ++r) {
+          kernels::GroupNormBackward(row, dy.data() + r * c, y.data() + r * c, xhat.data() + r * c,
+                                     inv.data() + r * shape.groups, gamma.data(), relu,
+                                     want_dx.data() + r * c, acc,
+                                     with_res ? want_dres.data() + r * c : nullptr, acc,
+                                     ignored_g.data(), ignored_b.data());
+        }
+        std::vector<float> want_dgamma = dgamma0, want_dbeta = dbeta0;
+        for (int t = 0; t < threads; ++t) {
+          const int64_t q = shape.rows / threads, extra = shape.rows % threads;
+          const int64_t begin = t * q + std::min<int64_t>(t, extra);
+          const int64_t end = begin + q + (t < extra ? 1 : 0);
+          std::vector<float> pg(c, 0.0f), pb(c, 0.0f);
+          for (int64_t r = begin; r < end; ++r) {
+            for (int64_t k = 0; k < c; ++k) {
+              const float dz = !relu || y[r * c + k] > 0.0f ? dy[r * c + k] : 0.0f;
+              pg[k] = std::fma(dz, xhat[r * c + k], pg[k]);
+              pb[k] += dz;
+            }
+          }
+          for (int64_t k = 0; k < c; ++k) want_dgamma[k] += pg[k], want_dbeta[k] += pb[k];
+        }
+        const std::string where = std::to_string(shape.rows) + "x" + std::to_string(c) +
+                                  " groups " + std::to_string(shape.groups) + " relu " +
+                                  std::to_string(relu) + " mode " + std::to_string(mode);
+        EXPECT_TRUE(SameBits(dx, want_dx)) << where;
+        EXPECT_TRUE(SameBits(dres, want_dres)) << where;
+        EXPECT_TRUE(SameBits(dgamma, want_dgamma)) << where;
+        EXPECT_TRUE(SameBits(dbeta, want_dbeta)) << where;
       }
     }
   }

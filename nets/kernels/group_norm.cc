@@ -275,6 +275,19 @@ void BackwardImpl(const GroupNormShape& s, const T* dy, const T* y, const T* xha
   const bool parallel = internal::Parallel(s.rows * s.cols);
   const int threads = parallel ? omp_get_max_threads() : 1;
   internal::PartialColumnSums<T> partial(threads, 2, s.cols);
+  // dx of one row of a block: inv * dxhat - m1 - xhat * m2, with m1 and m2
+  // the block's mean dxhat and mean dxhat * xhat, times inv.
+  const auto dx_row = [&](int64_t o, const T* dzgr, T inv, T m1, T m2) {
+    const T* hr = xhat + o;
+    T* dxr = dx + o;
+    if (accumulate_dx) {
+#pragma omp simd
+      for (int64_t c = 0; c < bc; ++c) dxr[c] += inv * dzgr[c] - m1 - hr[c] * m2;
+    } else {
+#pragma omp simd
+      for (int64_t c = 0; c < bc; ++c) dxr[c] = inv * dzgr[c] - m1 - hr[c] * m2;
+    }
+  };
   // Blocks [b, b + 8) of one row each (float, block_cols a multiple of
   // kBlockSumLanes): the one-block loop's operations below, in its order,
   // except that its reduction adds each row's lane partials to the block's
@@ -318,18 +331,7 @@ void BackwardImpl(const GroupNormShape& s, const T* dy, const T* y, const T* xha
       _mm256_store_ps(sum_dh, internal::AddLanesInOrder(lane_dh, _mm256_setzero_ps()));
       for (int j = 0; j < 8; ++j) {
         const T inv = inv_std[b + j];
-        const T m1 = inv * sum_d[j] / T(n);
-        const T m2 = inv * sum_dh[j] / T(n);
-        const T* hr = xhat + base[j];
-        const T* dzgr = dzg + j * bc;
-        T* dxr = dx + base[j];
-        if (accumulate_dx) {
-#pragma omp simd
-          for (int64_t c = 0; c < bc; ++c) dxr[c] += inv * dzgr[c] - m1 - hr[c] * m2;
-        } else {
-#pragma omp simd
-          for (int64_t c = 0; c < bc; ++c) dxr[c] = inv * dzgr[c] - m1 - hr[c] * m2;
-        }
+        dx_row(base[j], dzg + j * bc, inv, inv * sum_d[j] / T(n), inv * sum_dh[j] / T(n));
       }
     }
   };
@@ -395,17 +397,7 @@ void BackwardImpl(const GroupNormShape& s, const T* dy, const T* y, const T* xha
       const T m1 = inv * sum_d / T(n);
       const T m2 = inv * sum_dh / T(n);
       for (int64_t r = 0; r < blocks.block_rows; ++r) {
-        const int64_t o = base + r * s.cols;
-        const T* hr = xhat + o;
-        const T* dzgr = dzg + r * bc;
-        T* dxr = dx + o;
-        if (accumulate_dx) {
-#pragma omp simd
-          for (int64_t c = 0; c < bc; ++c) dxr[c] += inv * dzgr[c] - m1 - hr[c] * m2;
-        } else {
-#pragma omp simd
-          for (int64_t c = 0; c < bc; ++c) dxr[c] = inv * dzgr[c] - m1 - hr[c] * m2;
-        }
+        dx_row(base + r * s.cols, dzg + r * bc, inv, m1, m2);
       }
     }
   };

@@ -288,18 +288,22 @@ void BackwardImpl(const GroupNormShape& s, const T* dy, const T* y, const T* xha
       for (int64_t c = 0; c < bc; ++c) dxr[c] = inv * dzgr[c] - m1 - hr[c] * m2;
     }
   };
-  // Blocks [b, b + 8) of one row each (float, block_cols a multiple of
-  // kBlockSumLanes): the one-block loop's operations below, in its order,
-  // except that its reduction adds each row's lane partials to the block's
-  // sums one lane after another (two chains of dependent additions per row)
-  // and here the 8 blocks' lanes are added side by side (block_sums.h,
-  // AddLanesInOrder); docs/kernels.md, "GroupNorm backward".
-  const auto OneRowBlocksOf8 = [&](int64_t b, T* pg, T* pb, T* dzg) {
+  // Blocks [b, b + count) of one row each, count <= 8 (float, block_cols a
+  // multiple of kBlockSumLanes): the one-block loop's operations below, in
+  // the order GCC compiles that loop to, except that its reduction adds each
+  // row's lane partials to the block's sums one lane after another (two
+  // chains of dependent additions per row) and here 8 blocks' lanes are
+  // added side by side (block_sums.h, AddLanesInOrder). Every such block
+  // takes this path, so its bits do not depend on how a compiler lowers an
+  // `omp simd` reduction (clang's differs); docs/kernels.md, "GroupNorm
+  // backward".
+  const auto OneRowBlocks = [&](int64_t b, int count, T* pg, T* pb, T* dzg) {
     if constexpr (std::is_same_v<T, float>) {
       using internal::LaneVector;
       LaneVector lane_d[8], lane_dh[8];
       int64_t base[8];
-      for (int j = 0; j < 8; ++j) {
+      for (int j = count; j < 8; ++j) lane_d[j] = lane_dh[j] = internal::LaneZero();
+      for (int j = 0; j < count; ++j) {
         const int64_t o = blocks.Base(b + j, s.cols, s.groups);
         const int64_t c0 = blocks.FirstColumn(b + j, s.groups);
         base[j] = o;
@@ -329,7 +333,7 @@ void BackwardImpl(const GroupNormShape& s, const T* dy, const T* y, const T* xha
       alignas(32) float sum_d[8], sum_dh[8];
       _mm256_store_ps(sum_d, internal::AddLanesInOrder(lane_d, _mm256_setzero_ps()));
       _mm256_store_ps(sum_dh, internal::AddLanesInOrder(lane_dh, _mm256_setzero_ps()));
-      for (int j = 0; j < 8; ++j) {
+      for (int j = 0; j < count; ++j) {
         const T inv = inv_std[b + j];
         dx_row(base[j], dzg + j * bc, inv, inv * sum_d[j] / T(n), inv * sum_dh[j] / T(n));
       }
@@ -348,7 +352,8 @@ void BackwardImpl(const GroupNormShape& s, const T* dy, const T* y, const T* xha
     int64_t b = begin;
     if constexpr (std::is_same_v<T, float>) {
       if (blocks.block_rows == 1 && bc % internal::kBlockSumLanes == 0) {
-        for (; b + 8 <= end; b += 8) OneRowBlocksOf8(b, pg, pb, dzg);
+        for (; b < end; b += 8)
+          OneRowBlocks(b, static_cast<int>(std::min<int64_t>(8, end - b)), pg, pb, dzg);
       }
     }
     for (; b < end; ++b) {

@@ -129,12 +129,15 @@ TEST(GroupNormKernelTest, ForwardKeepsTheLaneSummationOrderBitForBit) {
 }
 
 // GroupNormBackward on blocks of one row runs 8 blocks at a time where the
-// columns fill whole vectors (group_norm.cc, OneRowBlocksOf8). Its dx and
-// residual adjoint must be those of the one-block loop bit for bit (the
-// kernel called on each row alone takes that loop), and dgamma / dbeta the
-// model of its order: per thread, rows in order, dz * xhat fused, then the
-// threads' partials added to the accumulated values in thread order.
-TEST(GroupNormKernelTest, BackwardOfOneRowBlocksKeepsTheOneBlockBits) {
+// columns fill whole vectors (group_norm.cc, OneRowBlocks). A block's dx and
+// residual adjoint must not depend on the blocks it is grouped with: the same
+// bits as the kernel called on its row alone, and within float rounding of a
+// double-precision reference; dgamma / dbeta the model of their order (per
+// thread, rows in order, dz * xhat fused, then the threads' partials added to
+// the accumulated values in thread order). That the lane order is the one
+// GCC gave the one-block loop is checked on the SUMO batch's gradient hash
+// (docs/kernels.md, "GroupNorm backward").
+TEST(GroupNormKernelTest, BackwardOfOneRowBlocksDoesNotDependOnItsGroup) {
   std::mt19937 rng(12);
   // {rows, cols, rows_per_sample, groups}: 8-block groups and a remainder,
   // column groups, enough rows for two threads.
@@ -185,6 +188,27 @@ TEST(GroupNormKernelTest, BackwardOfOneRowBlocksKeepsTheOneBlockBits) {
                                   " groups " + std::to_string(shape.groups) + " relu " +
                                   std::to_string(relu) + " mode " + std::to_string(mode);
         EXPECT_TRUE(SameBits(dx, want_dx)) << where;
+        // One group per block here (block_cols = cols / groups values).
+        const int64_t bc = c / shape.groups;
+        double worst = 0;
+        for (int64_t blk = 0; blk < shape.rows * shape.groups; ++blk) {
+          const int64_t o = blk / shape.groups * c + blk % shape.groups * bc;
+          double sum_d = 0, sum_dh = 0;
+          std::vector<double> dzg(bc);
+          for (int64_t k = 0; k < bc; ++k) {
+            const double dz = !relu || y[o + k] > 0.0f ? dy[o + k] : 0.0;
+            dzg[k] = dz * gamma[blk % shape.groups * bc + k];
+            sum_d += dzg[k];
+            sum_dh += dzg[k] * xhat[o + k];
+          }
+          const double iv = inv[blk];
+          for (int64_t k = 0; k < bc; ++k) {
+            const double ref = (acc ? dx0[o + k] : 0.0) + iv * dzg[k] - iv * sum_d / bc -
+                               xhat[o + k] * iv * sum_dh / bc;
+            worst = std::max(worst, std::abs(dx[o + k] - ref) / (1.0 + std::abs(ref)));
+          }
+        }
+        EXPECT_LT(worst, 1e-4) << where;
         EXPECT_TRUE(SameBits(dres, want_dres)) << where;
         EXPECT_TRUE(SameBits(dgamma, want_dgamma)) << where;
         EXPECT_TRUE(SameBits(dbeta, want_dbeta)) << where;

@@ -41,6 +41,24 @@ class ShardedStepTest : public ::testing::Test {
       for (int j = 1; j < s.num_actors(); ++j) pairs_.back().push_back({0, j});
     }
   }
+  // One step on `shards` shards run by `threads` threads, from zeroed
+  // gradients: the sum of reg (and with `pretext`, of the closest-distance
+  // output, swept with the pretext mask); the parameters' gradient after it.
+  std::vector<float> StepGradient(Parameters<float>* params, int threads, int shards,
+                                  bool pretext) {
+    params->ZeroGradients();
+    ShardedStep<float> step(net_, threads, shards);
+    step.Forward(*params, ptrs_, pairs_);
+    EXPECT_EQ(step.num_shards(), shards);
+    step.Backward(params, [&](int s) {
+      std::vector<ShardLoss<float>> losses = {{Sum(step.outputs(s).reg)}};
+      if (pretext) {
+        losses.push_back({Sum(step.outputs(s).pretext[1]), SsliNet::PretextGradientMask()});
+      }
+      return losses;
+    });
+    return std::vector<float>(params->gradients(), params->gradients() + params->size());
+  }
   std::vector<io::SceneTensors> scenes_;
   std::vector<const io::SceneTensors*> ptrs_;
   std::vector<std::vector<ActorPair>> pairs_;
@@ -111,43 +129,18 @@ TEST(DefaultShardCountTest, AboutFourScenesAShardAMultipleOfTheWorkers) {
 TEST_F(ShardedStepTest, TheSameShardsOnOneOrTwoThreadsGiveTheSameBits) {
   Parameters<float> params(net_.layout());
   params.Initialize(83);
-  std::vector<float> first;
-  for (int threads : {1, 2}) {
-    params.ZeroGradients();
-    ShardedStep<float> step(net_, threads, /*shards=*/3);
-    step.Forward(params, ptrs_, pairs_);
-    ASSERT_EQ(step.num_shards(), 3);
-    step.Backward(&params,
-                  [&](int s) { return std::vector<ShardLoss<float>>{{Sum(step.outputs(s).reg)}}; });
-    std::vector<float> g(params.gradients(), params.gradients() + params.size());
-    if (threads == 1) {
-      first = g;
-    } else {
-      ASSERT_EQ(std::memcmp(g.data(), first.data(), sizeof(float) * g.size()), 0);
-    }
-  }
+  const std::vector<float> one = StepGradient(&params, 1, /*shards=*/3, /*pretext=*/false);
+  const std::vector<float> two = StepGradient(&params, 2, /*shards=*/3, /*pretext=*/false);
+  ASSERT_EQ(two.size(), one.size());
+  ASSERT_EQ(std::memcmp(two.data(), one.data(), sizeof(float) * one.size()), 0);
 }
 
 TEST_F(ShardedStepTest, RepeatedStepsAreBitIdentical) {
   Parameters<float> params(net_.layout());
   params.Initialize(82);
-  std::vector<float> first;
-  for (int run = 0; run < 2; ++run) {
-    params.ZeroGradients();
-    ShardedStep<float> step(net_, 2);
-    step.Forward(params, ptrs_, pairs_);
-    step.Backward(&params, [&](int s) {
-      return std::vector<ShardLoss<float>>{
-          {Sum(step.outputs(s).reg)},
-          {Sum(step.outputs(s).pretext[1]), SsliNet::PretextGradientMask()}};
-    });
-    std::vector<float> g(params.gradients(), params.gradients() + params.size());
-    if (run == 0) {
-      first = g;
-    } else {
-      for (size_t i = 0; i < g.size(); ++i) ASSERT_EQ(g[i], first[i]) << i;
-    }
-  }
+  const std::vector<float> first = StepGradient(&params, 2, /*shards=*/2, /*pretext=*/true);
+  const std::vector<float> g = StepGradient(&params, 2, /*shards=*/2, /*pretext=*/true);
+  for (size_t i = 0; i < g.size(); ++i) ASSERT_EQ(g[i], first[i]) << i;
   // The pretext loss went only where the mask allows.
   EXPECT_GT(params.BlockGradientNorm(PretextHeadBlock(interact::PretextTask::kClosestDistance)), 0);
   EXPECT_EQ(params.BlockGradientNorm(PretextHeadBlock(interact::PretextTask::kRangeGap)), 0);

@@ -30,7 +30,7 @@
 #   bf16_train_step_speedup_vs_pytorch: X.XX
 #   bf16_inference_speedup_vs_pytorch: X.XX
 # and the best training step's GEMM rate against the oneDNN roof of the same
-# run (--gemm_rate: one product per thread, in cache):
+# run (--gemm_rate: one product per thread, in cache; best of the rounds):
 #   f32_train_step_gemm_rate: X GFLOP/s = Y % of the Z GFLOP/s roof
 # ISA=AVX2 emulates an AVX2-only machine on an AVX-512 one: ssli runs with
 # SSLI_MAX_CPU_ISA=AVX2 (its x86-64-v3 kernels, oneDNN capped at AVX2), PyTorch
@@ -112,8 +112,7 @@ for round in $(seq "$ROUNDS"); do
   for precision in $PRECISIONS; do
     echo "== round $round: ssli precision=$precision"
     env "${free_blas[@]}" "$BENCH" "${common[@]}" "${pretext[@]}" --threads=1,2 \
-      --parallel=intra,shards --precision="$precision" \
-      $([[ $round == 1 ]] && echo --gemm_rate) | tee -a "$log"
+      --parallel=intra,shards --precision="$precision" --gemm_rate | tee -a "$log"
     if [[ $precision == f32 && -n "${CACHE:-}" && -x "$COMMAND_BENCH" ]]; then
       env "${free_blas[@]}" "$COMMAND_BENCH" --cache="$CACHE" --batch=32 --steps="$STEPS" \
         --warmup="$WARMUP" "${pretext[@]}" --threads=1,2 | tee -a "$log"
@@ -210,13 +209,19 @@ for precision in precisions:
             print(f"{prefix}{name}_speedup_vs_pytorch: "
                   f"{s['best_scenes_per_s'] / t['best_scenes_per_s']:.2f}")
 # The step's GEMM work over its fastest time, against the oneDNN roof of
-# the same run (one product per thread, in cache).
+# the same run (one product per thread, in cache), measured in every round
+# and judged by its best, as every other figure: a roof measured while the
+# host slowed the cores is too low (seen on a 2-vCPU Zen 4: 111.5 GFLOP/s in
+# one round against 153.8 alone), and a step above it says so.
 for precision in precisions:
     s = best.get(("ssli", "train", precision))
     if s and precision in roof:
         rate = float(s["gemm_gflop_per_step"]) / (float(s["min_step_ms"]) / 1e3)
+        share = 100 * rate / roof[precision]
         print(f"{precision}_train_step_gemm_rate: {rate:.1f} GFLOP/s = "
-              f"{100 * rate / roof[precision]:.0f} % of the {roof[precision]:.1f} GFLOP/s roof")
+              f"{share:.0f} % of the {roof[precision]:.1f} GFLOP/s roof"
+              + (" (above the roof: its measurement was disturbed, run again)"
+                 if share > 100 else ""))
 t = best.get(("torch", "train", "f32"))
 if command and t:
     print(f"best ssli train command: {label(command)} {command['best_scenes_per_s']:.2f} scenes/s "

@@ -3,6 +3,7 @@
 #include "nets/precision.h"
 
 #include <cstdlib>
+#include <sstream>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -61,6 +62,29 @@ TEST(IsaTest, KernelsRunAvx512ExactlyWhenTheCpuHasItAndNothingCapsIt) {
     EXPECT_NE(isa.find(" avx2, bf16 none"), std::string::npos) << isa;
     EXPECT_FALSE(kernels::CpuHasBfloat16());
   }
+}
+
+TEST(IsaTest, CpuDescriptionIsTheFirstProcessorsModelFamilyAndVectorFlags) {
+  std::istringstream two_processors(
+      "processor\t: 0\n"
+      "vendor_id\t: AuthenticAMD\n"
+      "cpu family\t: 25\n"
+      "model\t\t: 17\n"
+      "model name\t: AMD EPYC\n"
+      "flags\t\t: fpu sse avx fma avx2 avx512f avx512dq avx512_bf16 avx512_vnni\n"
+      "\n"
+      "processor\t: 1\n"
+      "cpu family\t: 26\n"
+      "model\t\t: 2\n"
+      "model name\t: Other\n"
+      "flags\t\t: fpu amx_bf16\n");
+  EXPECT_EQ(DescribeCpuInfo(two_processors),
+            "AMD EPYC family 25 model 17 (avx2 fma avx512f avx512_bf16)");
+  // No family lines (a non-x86 kernel) and no vector flags.
+  std::istringstream bare("processor\t: 0\nmodel name\t: Some CPU\nflags\t\t: fpu sse2\n");
+  EXPECT_EQ(DescribeCpuInfo(bare), "Some CPU (no avx2)");
+  std::istringstream empty("");
+  EXPECT_EQ(DescribeCpuInfo(empty), "unknown (no avx2)");
 }
 
 }  // namespace

@@ -216,8 +216,12 @@ double GemmRate(int threads, bool sharded, GemmShape shape) {
     kernels::RoundToBfloat16(m, k, a[i].data(), k, a16[i].data());
     kernels::RoundToBfloat16(n, k, b[i].data(), k, b16[i].data());
   }
+  // The best of many products over at least half a second: on a VM whose
+  // host takes the cores away for milliseconds at a time, the best of a dozen
+  // (30 ms) stayed under the products' own rate inside a training step.
   double best = 1e30;
-  for (int rep = 0; rep < 12; ++rep) {
+  const auto start = std::chrono::steady_clock::now();
+  for (int rep = 0; rep < 12 || Seconds(std::chrono::steady_clock::now() - start) < 0.5; ++rep) {
     const auto t0 = std::chrono::steady_clock::now();
 #pragma omp parallel for num_threads(copies) if (copies > 1)
     for (int i = 0; i < copies; ++i) {

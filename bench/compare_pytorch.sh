@@ -12,8 +12,9 @@
 # The machine is shared by the team, so each side's configurations are run
 # ROUNDS times, alternating ssli and PyTorch, and every configuration is
 # judged by its fastest step over all rounds (the least disturbed one);
-# medians and CPU times are printed too, and cpu_parallelism= lines show how
-# many cores were free when ssli started.
+# medians and CPU times are printed too, cpu_parallelism= lines show how
+# many cores were free when ssli started, and fma_peak lines the two cores'
+# FMA rate before each side's block (what a VM's host left of them).
 #
 # ssli runs with 1 and 2 threads, intra-op (OpenMP inside kernels) and
 # sharded (the batch split over threads). PyTorch runs in its plain
@@ -108,9 +109,21 @@ twin() {  # twin <label> <env arguments...> -- <twin_bench arguments...>
     --warmup "$WARMUP" "${pretext[@]}" "$@" | sed "s/^torch /torch config=$label /" | tee -a "$log"
 }
 
+# The machine's FMA peak just before each side's block (bench/fma_peak_bench):
+# a VM's host can slow the cores for minutes while both look free to
+# cpu_parallelism (seen on a 2-vCPU Zen 4: 109.6-134.1 GFLOP/s on two cores
+# a minute apart), which these lines show per block.
+peak() {  # peak <label>
+  if [[ -x "$BUILD_DIR/bench/fma_peak_bench" ]]; then
+    "$BUILD_DIR/bench/fma_peak_bench" --seconds=0.3 | grep "threads=2" | sed "s/^/$1 /" |
+      tee -a "$log"
+  fi
+}
+
 for round in $(seq "$ROUNDS"); do
   for precision in $PRECISIONS; do
     echo "== round $round: ssli precision=$precision"
+    peak "ssli round=$round"
     env "${free_blas[@]}" "$BENCH" "${common[@]}" "${pretext[@]}" --threads=1,2 \
       --parallel=intra,shards --precision="$precision" --gemm_rate | tee -a "$log"
     if [[ $precision == f32 && -n "${CACHE:-}" && -x "$COMMAND_BENCH" ]]; then
@@ -118,6 +131,7 @@ for round in $(seq "$ROUNDS"); do
         --warmup="$WARMUP" "${pretext[@]}" --threads=1,2 | tee -a "$log"
     fi
     echo "== round $round: pytorch precision=$precision"
+    peak "torch round=$round"
     p=(--precision "$precision")
     # The plain configuration is slow and far from PyTorch's best: once.
     [[ $round == 1 ]] && twin plain "${plain_env[@]}" -- --threads 1,2 "${p[@]}"
@@ -140,6 +154,7 @@ import sys
 
 rows = []
 parallelism = []
+peaks = []  # "side:GFLOP/s" of the two-core FMA peak before each block
 roof = {}  # precision -> the best rate of one product per thread (--gemm_rate)
 for line in open(sys.argv[1]):
     fields = dict(re.findall(r"(\w+)=(\S+)", line))
@@ -148,6 +163,8 @@ for line in open(sys.argv[1]):
         roof[p] = max(roof.get(p, 0.0), float(fields["gflop_per_s"]))
     if line.startswith("ssli cpu_parallelism="):
         parallelism.append(fields["cpu_parallelism"])
+    if " fma_peak " in line and "round" in fields:
+        peaks.append(f"{line.split()[0]}:{fields['gflop_per_s']}")
     if line.startswith(("ssli mode=", "torch config=")) and "scenes_per_s" in fields:
         fields["side"] = line.split()[0]
         fields.setdefault("precision", "f32")
@@ -164,6 +181,9 @@ print()
 for r in rows:
     r["best_scenes_per_s"] = int(r["batch"]) / (float(r["min_step_ms"]) / 1e3)
 print("cpu_parallelism at each ssli start (2.0 = both cores free): " + " ".join(parallelism))
+if peaks:
+    print("two-core fma_peak before each block, GFLOP/s (a low one: the host slowed it): "
+          + " ".join(peaks))
 print(f"{'mode':6} {'configuration':39} {'scenes/s':>9} {'median/s':>9} {'min ms':>8} {'cpu ms':>8} "
       f"{'peak MB':>8}")
 # One row per configuration: its fastest step over all rounds.
